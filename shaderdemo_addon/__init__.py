@@ -1,0 +1,41 @@
+"""Shader Demo: classic real-time shader effects drawn by our own GLSL through Blender's gpu module.
+
+Public API (stable): `render_image`, `last_frame_stats`, `register`, `unregister`.
+"""
+
+from __future__ import annotations
+
+import gc
+
+from . import engine, handlers, operators, properties, renderer, ui
+from .renderer import last_frame_stats, render_image
+from .snapshot import UserError
+
+__all__ = ["render_image", "last_frame_stats", "register", "unregister", "UserError"]
+
+# Registration order; unregister runs it backwards.
+_MODULES = (properties, engine, operators, ui, handlers)
+_registered = False
+
+
+def register() -> None:
+    """Register properties, the engine, operators, panels and handlers (a no-op when registered)."""
+    global _registered
+    if _registered:
+        return
+    for module in _MODULES:
+        module.register()
+    renderer.start()
+    _registered = True
+
+
+def unregister() -> None:
+    """Remove everything register() added and free every GPU object and cache."""
+    global _registered
+    if not _registered:
+        return
+    renderer.stop()
+    for module in reversed(_MODULES):
+        module.unregister()
+    _registered = False
+    gc.collect()  # GPU objects are freed when their Python wrappers go

@@ -1,0 +1,107 @@
+"""Demo scenes, one per effect of the original program, each built in a scene of its own."""
+
+from __future__ import annotations
+
+
+import bmesh
+import bpy
+from mathutils import Vector
+
+DEMO_KEY = "shaderdemo_demo"  # custom property marking a scene as a built demo
+
+
+def _new_scene(title: str, demo_id: str):
+    scene = bpy.data.scenes.new(f"Shader Demo: {title}")
+    scene[DEMO_KEY] = demo_id
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x, scene.render.resolution_y = 960, 540
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"  # the original showed shaded values directly
+    world = bpy.data.worlds.new(f"Shader Demo: {title}")
+    world.color = (0.02, 0.02, 0.03)
+    scene.world = world
+    return scene
+
+
+def _link(scene, name: str, data):
+    ob = bpy.data.objects.new(name, data)
+    scene.collection.objects.link(ob)
+    return ob
+
+
+def _look_at(ob, target=(0.0, 0.0, 0.0)) -> None:
+    direction = Vector(target) - ob.location
+    ob.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
+
+
+def add_camera(scene, location, target=(0.0, 0.0, 0.0)):
+    camera = _link(scene, "Camera", bpy.data.cameras.new("Camera"))
+    camera.location = location
+    _look_at(camera, target)
+    scene.camera = camera
+    return camera
+
+
+def add_uv_sphere(scene, name="Sphere", radius=1.0, segments=64, rings=32, color=(0.8, 0.8, 0.8, 1.0)):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_uvsphere(bm, u_segments=segments, v_segments=rings, radius=radius, calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.shade_smooth()
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = color
+    mesh.materials.append(material)
+    return _link(scene, name, mesh)
+
+
+def add_sun(scene, name, color, direction_to_light, strength=1.0):
+    light = bpy.data.lights.new(name, "SUN")
+    light.color = color
+    light.energy = strength
+    ob = _link(scene, name, light)
+    # A sun shines along its -Z axis: aim +Z at the light's direction.
+    ob.rotation_euler = Vector(direction_to_light).to_track_quat("Z", "Y").to_euler()
+    return ob
+
+
+def build_directional_lights(scene) -> None:
+    """The original's first demo: a sphere lit by four coloured directional lights."""
+    add_uv_sphere(scene)
+    add_sun(scene, "Sun Red", (1.0, 0.15, 0.1), (-1.0, -0.6, 0.8), 0.8)
+    add_sun(scene, "Sun Green", (0.1, 1.0, 0.2), (1.0, -0.6, 0.8), 0.8)
+    add_sun(scene, "Sun Blue", (0.15, 0.3, 1.0), (0.0, -0.4, -1.0), 0.8)
+    add_sun(scene, "Sun White", (1.0, 1.0, 1.0), (0.0, -1.0, 1.5), 0.4)
+    add_camera(scene, (0.0, -5.5, 1.2))
+
+
+# id -> (menu label, description, builder). Later effects add their demos here.
+DEMOS = {
+    "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
+}
+
+
+def demo_scene(demo_id: str):
+    """The demo's scene, built the first time it is asked for."""
+    for scene in bpy.data.scenes:
+        if scene.get(DEMO_KEY) == demo_id:
+            return scene
+    title, _description, builder = DEMOS[demo_id]
+    scene = _new_scene(title, demo_id)
+    builder(scene)
+    return scene
+
+
+def slug(demo_id: str) -> str:
+    """File-name form of a demo id: DIRECTIONAL_LIGHTS -> directional_lights."""
+    return demo_id.lower()
+
+
+def demo_id_from_slug(name: str) -> str:
+    demo_id = name.strip().upper().replace("-", "_")
+    if demo_id not in DEMOS:
+        raise KeyError(f"unknown demo '{name}'; choose from: {', '.join(slug(d) for d in DEMOS)}")
+    return demo_id
+
+
+__all__ = ["DEMOS", "demo_scene", "slug", "demo_id_from_slug"]

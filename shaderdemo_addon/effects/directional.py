@@ -1,0 +1,90 @@
+"""Directional (sun) lights on LIT objects: additive Lambert + ambient, saturated.
+
+GLSL: glsl/lit_vert.glsl, glsl/lit_frag.glsl, glsl/lighting_lib.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from ..frame_data import FRAME_DATA_GLSL
+from ..frame_graph import FrameContext, RenderPass, framebuffer
+from ..shaders import load_glsl
+
+SHADER_NAME = "lit"
+SHADING_MODELS = {"LIT": 0, "UNLIT": 1}
+
+
+def build_lit_shader() -> gpu.types.GPUShaderCreateInfo:
+    interface = gpu.types.GPUStageInterfaceInfo("lit_interface")
+    interface.smooth("VEC3", "v_world_position")
+    interface.smooth("VEC3", "v_normal")
+    interface.smooth("VEC2", "v_uv")
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(FRAME_DATA_GLSL)
+    info.uniform_buf(0, "FrameData", "frame")
+    info.uniform_buf(1, "ObjectData", "object_data")
+    info.push_constant("VEC4", "base_color")
+    info.push_constant("INT", "use_texture")
+    info.push_constant("INT", "shading_model")
+    info.sampler(0, "FLOAT_2D", "base_texture")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC3", "nor")
+    info.vertex_in(2, "VEC2", "uv")
+    info.vertex_out(interface)
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("lit_vert.glsl"))
+    info.fragment_source(load_glsl("lit_frag.glsl"))
+    return info
+
+
+SHADERS = {SHADER_NAME: build_lit_shader}
+
+
+def passes(snapshot) -> list[RenderPass]:
+    """One pass that draws every LIT/UNLIT object with faces; none when there is nothing to draw."""
+    if not any(o.entry.arrays.triangle_count for o in snapshot.objects):
+        return []
+    return [RenderPass("lit_objects", draw_lit_objects, writes=("scene_color", "scene_depth"))]
+
+
+def draw_lit_objects(ctx: FrameContext) -> None:
+    shader = ctx.shaders.get(SHADER_NAME)
+    white = ctx.resources["white_texture"]
+    with framebuffer(ctx, ("scene_color",), "scene_depth").bind():
+        gpu.state.viewport_set(0, 0, ctx.width, ctx.height)
+        gpu.state.depth_test_set("LESS_EQUAL")
+        gpu.state.depth_mask_set(True)
+        gpu.state.face_culling_set("NONE")
+        shader.bind()
+        shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
+            mesh_gpu = ctx.meshes.gpu_for(ob.key, ob.entry)
+            if not mesh_gpu.triangle_batches:
+                continue
+            shader.uniform_block("object_data", object_ubo)
+            shader.uniform_int("shading_model", SHADING_MODELS.get(ob.shading_model, 0))
+            for material_index, batch in mesh_gpu.triangle_batches.items():
+                look = ob.material(material_index)
+                texture = ctx.resources["image_textures"].get(look.image.name) if look.image else None
+                shader.uniform_float("base_color", look.base_color)
+                shader.uniform_int("use_texture", int(texture is not None))
+                shader.uniform_sampler("base_texture", texture if texture is not None else white)
+                batch.draw(shader)
+                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
+
+
+def shade_reference(normals: np.ndarray, base_rgb: np.ndarray, suns: list, ambient, saturate: bool = True) -> np.ndarray:
+    """float64 reference of lit_frag.glsl: base x clamp(ambient + sum max(N.L, 0) x colour).
+
+    normals: (..., 3) unit vectors; base_rgb: broadcastable to (..., 3); suns: SunLight list.
+    """
+    normals = np.asarray(normals, dtype=np.float64)
+    light = np.broadcast_to(np.asarray(ambient, dtype=np.float64), normals.shape).copy()
+    for sun in suns:
+        n_dot_l = np.clip(normals @ np.asarray(sun.direction_to_light, dtype=np.float64), 0.0, None)
+        light += n_dot_l[..., None] * np.asarray(sun.color, dtype=np.float64)
+    if saturate:
+        light = np.clip(light, 0.0, 1.0)
+    return light * np.asarray(base_rgb, dtype=np.float64)

@@ -1,0 +1,58 @@
+"""Wireframe toggle: the mesh's real edges (quads stay quads) as a line batch over the shading.
+
+GLSL: glsl/wire_vert.glsl, glsl/wire_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+
+from ..frame_data import FRAME_DATA_GLSL
+from ..frame_graph import FrameContext, RenderPass, framebuffer
+from ..shaders import load_glsl
+
+SHADER_NAME = "wireframe"
+DEPTH_BIAS = 2.0e-4  # clip-space pull towards the camera so edges win over their own faces
+
+
+def build_wire_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(FRAME_DATA_GLSL)
+    info.uniform_buf(0, "FrameData", "frame")
+    info.uniform_buf(1, "ObjectData", "object_data")
+    info.push_constant("VEC4", "wire_color")
+    info.push_constant("FLOAT", "depth_bias")
+    info.vertex_in(0, "VEC3", "pos")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("wire_vert.glsl"))
+    info.fragment_source(load_glsl("wire_frag.glsl"))
+    return info
+
+
+SHADERS = {SHADER_NAME: build_wire_shader}
+
+
+def passes(snapshot) -> list[RenderPass]:
+    if not snapshot.settings.show_wireframe or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
+        return []
+    return [RenderPass("wireframe", draw_wireframe, writes=("scene_color", "scene_depth"))]
+
+
+def draw_wireframe(ctx: FrameContext) -> None:
+    shader = ctx.shaders.get(SHADER_NAME)
+    with framebuffer(ctx, ("scene_color",), "scene_depth").bind():
+        gpu.state.viewport_set(0, 0, ctx.width, ctx.height)
+        gpu.state.depth_test_set("LESS_EQUAL")
+        gpu.state.depth_mask_set(False)
+        gpu.state.line_width_set(1.0)
+        shader.bind()
+        shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        shader.uniform_float("wire_color", ctx.snapshot.settings.wireframe_color)
+        shader.uniform_float("depth_bias", DEPTH_BIAS)
+        for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
+            mesh_gpu = ctx.meshes.gpu_for(ob.key, ob.entry)
+            if mesh_gpu.edge_batch is None:
+                continue
+            shader.uniform_block("object_data", object_ubo)
+            mesh_gpu.edge_batch.draw(shader)
+            ctx.count_draw(0)

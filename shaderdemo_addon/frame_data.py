@@ -1,0 +1,73 @@
+"""std140 packing of the uniform blocks declared in glsl/frame_data.glsl."""
+
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+
+from .shaders import glsl_define, load_glsl
+
+MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
+FRAME_DATA_GLSL = load_glsl("frame_data.glsl")
+# Largest light colour x strength we upload: keeps every sum finite in float32.
+MAX_LIGHT_VALUE = 1.0e6
+
+Vec4 = ctypes.c_float * 4
+Mat4 = ctypes.c_float * 16
+
+
+class SunLightStd140(ctypes.Structure):
+    _fields_ = [("direction", Vec4), ("color", Vec4)]
+
+
+class FrameDataStd140(ctypes.Structure):
+    _fields_ = [
+        ("view_projection", Mat4),
+        ("camera_position", Vec4),
+        ("ambient", Vec4),
+        ("counts", ctypes.c_int32 * 4),
+        ("suns", SunLightStd140 * MAX_SUNS),
+    ]
+
+
+class ObjectDataStd140(ctypes.Structure):
+    _fields_ = [("model", Mat4), ("normal_matrix", Mat4)]
+
+
+def column_major(matrix) -> list[float]:
+    """A 4x4 matrix (mathutils or numpy, row-major) as GLSL's column-major floats."""
+    return np.asarray(matrix, dtype=np.float32).reshape(4, 4).T.ravel().tolist()
+
+
+def finite_color(rgb) -> np.ndarray:
+    """Light values made safe for float32 sums: NaN -> 0, clamped to [0, MAX_LIGHT_VALUE]."""
+    values = np.nan_to_num(np.asarray(rgb, dtype=np.float64), nan=0.0, posinf=MAX_LIGHT_VALUE)
+    return np.clip(values, 0.0, MAX_LIGHT_VALUE)
+
+
+def pack_frame_data(view_projection, camera_position, ambient, suns, saturate: bool) -> bytes:
+    """FrameData bytes; `suns` is a list of (direction_to_light, rgb) pairs, at most MAX_SUNS."""
+    data = FrameDataStd140()
+    data.view_projection[:] = column_major(view_projection)
+    data.camera_position[:] = [*map(float, camera_position[:3]), 1.0]
+    data.ambient[:] = [*finite_color(ambient[:3]), 1.0]
+    data.counts[:] = [min(len(suns), MAX_SUNS), int(bool(saturate)), 0, 0]
+    for slot, (direction, rgb) in zip(data.suns, suns[:MAX_SUNS]):
+        slot.direction[:] = [*map(float, direction[:3]), 0.0]
+        slot.color[:] = [*finite_color(rgb[:3]), 1.0]
+    return bytes(data)
+
+
+def pack_object_data(model, normal_matrix) -> bytes:
+    data = ObjectDataStd140()
+    data.model[:] = column_major(model)
+    data.normal_matrix[:] = column_major(normal_matrix)
+    return bytes(data)
+
+
+def uniform_buffer(raw: bytes):
+    """A GPU uniform buffer holding `raw` (std140 bytes)."""
+    import gpu
+
+    return gpu.types.GPUUniformBuf(gpu.types.Buffer("UBYTE", len(raw), raw))

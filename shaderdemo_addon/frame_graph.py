@@ -1,0 +1,153 @@
+"""Frame graph: the passes a frame needs, the targets they read and write, and what ran.
+
+Effects contribute `RenderPass`es; the graph allocates each pass's targets lazily from
+a pool (so a pass that does not run allocates nothing), clears a target on its first
+write, times every pass (GPU-synced) and records the statistics.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable
+
+import gpu
+
+BYTES_PER_TEXEL = {"RGBA32F": 16, "RGBA16F": 8, "RGBA8": 4, "DEPTH_COMPONENT32F": 4, "R32F": 4, "RG32F": 8}
+
+
+@dataclass(frozen=True)
+class TargetSpec:
+    """A render target: format, size as a fraction of the frame, and what clears it."""
+
+    format: str
+    scale: float = 1.0
+
+    @property
+    def is_depth(self) -> bool:
+        return self.format.startswith("DEPTH")
+
+
+@dataclass
+class RenderPass:
+    name: str
+    run: Callable[["FrameContext"], None]
+    writes: tuple[str, ...]
+    reads: tuple[str, ...] = ()
+
+
+class TexturePool:
+    """GPU textures reused across frames, keyed by (width, height, format).
+
+    Textures not used during a frame are released at its end, so a resize or a
+    disabled effect does not keep memory alive.
+    """
+
+    def __init__(self) -> None:
+        self._free: dict[tuple, list] = {}
+        self._in_use: list[tuple[tuple, object]] = []
+
+    def acquire(self, width: int, height: int, fmt: str):
+        key = (width, height, fmt)
+        free = self._free.get(key)
+        texture = free.pop() if free else gpu.types.GPUTexture((width, height), format=fmt)
+        self._in_use.append((key, texture))
+        return texture
+
+    def end_frame(self) -> None:
+        self._free = {}
+        for key, texture in self._in_use:
+            self._free.setdefault(key, []).append(texture)
+        self._in_use = []
+
+    def clear(self) -> None:
+        self._free.clear()
+        self._in_use.clear()
+
+
+@dataclass
+class FrameContext:
+    """What a pass may use: the snapshot, shaders, meshes, targets and the counters."""
+
+    snapshot: object
+    shaders: object
+    meshes: object
+    width: int
+    height: int
+    textures: dict[str, object] = field(default_factory=dict)
+    draw_calls: int = 0
+    triangles: int = 0
+    resources: dict = field(default_factory=dict)  # per-frame GPU objects passes share (UBOs)
+
+    def count_draw(self, triangles: int) -> None:
+        self.draw_calls += 1
+        self.triangles += triangles
+
+
+class FrameGraph:
+    def __init__(self, targets: dict[str, TargetSpec], output: str) -> None:
+        self.targets = targets
+        self.output = output
+        self.passes: list[RenderPass] = []
+
+    def add(self, render_pass: RenderPass) -> None:
+        for name in (*render_pass.writes, *render_pass.reads):
+            if name not in self.targets:
+                raise KeyError(f"pass '{render_pass.name}' uses undeclared target '{name}'")
+        self.passes.append(render_pass)
+
+    def execute(self, ctx: FrameContext, pool: TexturePool, clear_color: tuple) -> dict:
+        """Run the passes in order; returns the statistics of this frame."""
+        stats = {"passes": [], "ms": {}, "textures": [], "draw_calls": 0, "triangles": 0}
+        if not any(self.output in p.writes for p in self.passes):
+            self.passes.append(RenderPass("background", lambda c: None, writes=(self.output,)))
+        for render_pass in self.passes:
+            start = time.perf_counter()
+            for name in (*render_pass.reads, *render_pass.writes):
+                if name not in ctx.textures:
+                    self._allocate(name, ctx, pool, clear_color, stats)
+            render_pass.run(ctx)
+            _sync(ctx.textures[render_pass.writes[0]])
+            stats["passes"].append(render_pass.name)
+            stats["ms"][render_pass.name] = (time.perf_counter() - start) * 1000.0
+        gpu.state.depth_test_set("NONE")
+        gpu.state.depth_mask_set(False)
+        gpu.state.face_culling_set("NONE")
+        gpu.state.blend_set("NONE")
+        stats["draw_calls"] = ctx.draw_calls
+        stats["triangles"] = ctx.triangles
+        return stats
+
+    def _allocate(self, name: str, ctx: FrameContext, pool: TexturePool, clear_color: tuple, stats: dict) -> None:
+        spec = self.targets[name]
+        width = max(1, round(ctx.width * spec.scale))
+        height = max(1, round(ctx.height * spec.scale))
+        texture = pool.acquire(width, height, spec.format)
+        if spec.is_depth:
+            texture.clear(format="FLOAT", value=(1.0,))
+        else:
+            texture.clear(format="FLOAT", value=tuple(clear_color) if name == self.output else (0.0, 0.0, 0.0, 0.0))
+        ctx.textures[name] = texture
+        stats["textures"].append({
+            "name": name, "size": [width, height], "format": spec.format,
+            "bytes": width * height * BYTES_PER_TEXEL.get(spec.format, 16),
+        })
+
+
+def _sync(texture) -> None:
+    """Wait for the GPU: a one-texel read-back, so pass times are real, not queued."""
+    fb = gpu.types.GPUFrameBuffer(depth_slot=texture) if texture.format.startswith("DEPTH") else \
+        gpu.types.GPUFrameBuffer(color_slots=(texture,))
+    with fb.bind():
+        if texture.format.startswith("DEPTH"):
+            fb.read_depth(0, 0, 1, 1)
+        else:
+            fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
+
+
+def framebuffer(ctx: FrameContext, color: tuple[str, ...], depth: str | None = None):
+    """A framebuffer over the named targets (made per frame: framebuffers are per GPU context)."""
+    return gpu.types.GPUFrameBuffer(
+        depth_slot=ctx.textures[depth] if depth else None,
+        color_slots=tuple(ctx.textures[name] for name in color),
+    )

@@ -1,0 +1,45 @@
+"""A GPU context for `gpu` calls outside a render (scripts under `bpy`, tests).
+
+In background mode the gpu module is unavailable until a GPU context exists. One
+tiny render with our engine (bl_use_gpu_context = True) creates it for the rest of
+the process (measured: 0.07 s), see DESIGN.md.
+"""
+
+from __future__ import annotations
+
+import bpy
+
+_ready = False
+bootstrapping = False  # read by the engine: render nothing during the bootstrap render
+
+
+def ensure() -> None:
+    global _ready, bootstrapping
+    if _ready or not bpy.app.background:
+        _ready = True
+        return
+    from .engine import ShaderDemoRenderEngine
+
+    scene = bpy.data.scenes.new(".shaderdemo_gpu_context")
+    camera_data = bpy.data.cameras.new(".shaderdemo_gpu_context")
+    camera = bpy.data.objects.new(".shaderdemo_gpu_context", camera_data)
+    try:
+        scene.collection.objects.link(camera)
+        scene.camera = camera
+        scene.render.engine = ShaderDemoRenderEngine.bl_idname
+        scene.render.resolution_x = scene.render.resolution_y = 4
+        scene.render.resolution_percentage = 100
+        bootstrapping = True
+        bpy.ops.render.render(scene=scene.name)
+    finally:
+        bootstrapping = False
+        bpy.data.objects.remove(camera)
+        bpy.data.cameras.remove(camera_data)
+        bpy.data.scenes.remove(scene)
+    _ready = True
+
+
+def mark_ready() -> None:
+    """Any render of our engine leaves a usable context behind."""
+    global _ready
+    _ready = True

@@ -1,0 +1,56 @@
+"""Settings saved with the .blend: Scene.shaderdemo and Object.shaderdemo."""
+
+from __future__ import annotations
+
+import bpy
+from bpy.props import BoolProperty, EnumProperty, FloatVectorProperty, PointerProperty
+
+
+class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
+    ambient_color: FloatVectorProperty(
+        name="Ambient", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.2, 0.2, 0.2),
+        description="Light every LIT surface receives even when no light faces it (the original's 0.2 grey)")
+    saturate: BoolProperty(
+        name="Saturate", default=True,
+        description="Clamp ambient + lights to [0, 1] as the original did; off keeps HDR values")
+    use_background_override: BoolProperty(
+        name="Override Background", default=False,
+        description="Use the colour below instead of the World's viewport colour")
+    background_color: FloatVectorProperty(
+        name="Background", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.05, 0.05, 0.05, 1.0),
+        description="Background colour when overriding the World")
+    show_wireframe: BoolProperty(
+        name="Wireframe", default=False, description="Draw the meshes' real edges over the shading")
+    wireframe_color: FloatVectorProperty(
+        name="Wire Color", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.0, 0.0, 0.0),
+        description="Colour of the wireframe lines")
+    target_format: EnumProperty(
+        name="Precision",
+        items=(("RGBA32F", "Float 32", "32-bit float targets: exact read-back"),
+               ("RGBA16F", "Float 16", "Half-float targets: half the memory and bandwidth")),
+        default="RGBA32F", description="Format of the frame's colour targets")
+
+
+class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
+    shading_model: EnumProperty(
+        name="Shading",
+        items=(("LIT", "Lit", "Base colour x (ambient + Lambert from the scene's lights)"),
+               ("UNLIT", "Unlit", "Base colour only, no lighting")),
+        default="LIT", description="How Shader Demo shades this object")
+
+
+CLASSES = (ShaderDemoSceneSettings, ShaderDemoObjectSettings)
+
+
+def register() -> None:
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+    bpy.types.Scene.shaderdemo = PointerProperty(type=ShaderDemoSceneSettings)
+    bpy.types.Object.shaderdemo = PointerProperty(type=ShaderDemoObjectSettings)
+
+
+def unregister() -> None:
+    del bpy.types.Object.shaderdemo
+    del bpy.types.Scene.shaderdemo
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)

@@ -1,0 +1,208 @@
+"""The one render path: snapshot -> frame graph -> passes -> target texture.
+
+F12 and `blender -b` (engine.render), the viewport (engine.view_draw) and scripts
+(`render_image`) all call `Renderer.render`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import bpy
+import gpu
+import numpy as np
+
+from . import effects, gpu_context
+from .frame_data import pack_frame_data, pack_object_data, uniform_buffer
+from .frame_graph import FrameContext, FrameGraph, TargetSpec, TexturePool
+from .mesh_cache import MeshCache
+from .shaders import ShaderCache
+from .snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, camera_view_from_object
+
+OUTPUT_TARGET = "scene_color"
+
+
+def frame_targets(color_format: str) -> dict[str, TargetSpec]:
+    """Every target a pass may write; only the ones a kept pass touches get allocated."""
+    return {OUTPUT_TARGET: TargetSpec(color_format), "scene_depth": TargetSpec("DEPTH_COMPONENT32F")}
+
+
+def validate_size(width, height) -> tuple[int, int]:
+    limit = gpu.capabilities.max_texture_size_get()
+    for label, value in (("width", width), ("height", height)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise UserError(f"render {label} must be a whole number of pixels, got {value!r}")
+        if value <= 0:
+            raise UserError(f"render {label} must be at least 1 pixel, got {value}")
+        if value > limit:
+            raise UserError(f"render {label} {value} exceeds this GPU's texture limit of {limit} pixels")
+    return int(width), int(height)
+
+
+class Renderer:
+    """Holds what lives across frames: compiled shaders, cached meshes, pooled targets, stats."""
+
+    def __init__(self) -> None:
+        self.shaders = ShaderCache()
+        for effect in effects.EFFECTS:
+            for name, builder in effect.SHADERS.items():
+                self.shaders.declare(name, builder)
+        self.meshes = MeshCache()
+        self.pool = TexturePool()
+        self.last_stats: dict = {}
+        self._white_texture = None
+
+    def render(self, depsgraph, camera: CameraView, purpose: str):
+        """Draw one frame; returns (colour texture, stats). Raises UserError for bad input."""
+        start = time.perf_counter()
+        width, height = validate_size(camera.width, camera.height)
+        self.shaders.compiled_this_frame = []
+        self.meshes.begin_frame()
+        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose)
+        self.meshes.end_frame(depsgraph.mode)
+
+        ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height)
+        ctx.resources = self._frame_resources(snapshot)
+        graph = FrameGraph(frame_targets(snapshot.settings.target_format), output=OUTPUT_TARGET)
+        for effect in effects.EFFECTS:
+            for render_pass in effect.passes(snapshot):
+                graph.add(render_pass)
+        previous_viewport = gpu.state.viewport_get()
+        try:
+            stats = graph.execute(ctx, self.pool, snapshot.settings.background)
+        finally:
+            gpu.state.viewport_set(*previous_viewport)
+        texture = ctx.textures[OUTPUT_TARGET]
+        self.pool.end_frame()
+        stats.update(
+            size=[width, height],
+            purpose=purpose,
+            shaders_compiled=list(self.shaders.compiled_this_frame),
+            extracted=list(self.meshes.extracted_this_frame),
+            uploaded=list(self.meshes.uploaded_this_frame),
+            objects=len(snapshot.objects),
+            suns=len(snapshot.suns),
+            skipped=snapshot.skipped,
+            warnings=snapshot.warnings,
+            total_ms=(time.perf_counter() - start) * 1000.0,
+        )
+        self.last_stats = stats
+        return texture, stats
+
+    def _frame_resources(self, snapshot: SceneSnapshot) -> dict:
+        """Uniform buffers and textures the passes of this frame share."""
+        settings = snapshot.settings
+        suns = [(s.direction_to_light, s.color) for s in snapshot.suns]
+        from .frame_data import MAX_SUNS
+
+        if len(suns) > MAX_SUNS:
+            snapshot.warnings.append(f"{len(suns)} sun lights: only the first {MAX_SUNS} are used")
+        frame_raw = pack_frame_data(snapshot.camera.view_projection, snapshot.camera.position,
+                                    settings.ambient, suns, settings.saturate)
+        images = {}
+        for ob in snapshot.objects:
+            for look in ob.materials:
+                if look.image is not None and look.image.name not in images:
+                    images[look.image.name] = self._image_texture(look.image, snapshot)
+        return {
+            "frame_ubo": uniform_buffer(frame_raw),
+            "object_ubos": [uniform_buffer(pack_object_data(o.model, o.normal_matrix)) for o in snapshot.objects],
+            "image_textures": {name: tex for name, tex in images.items() if tex is not None},
+            "white_texture": self.white_texture(),
+        }
+
+    @staticmethod
+    def _image_texture(image, snapshot: SceneSnapshot):
+        if not image.has_data and image.source == "FILE":
+            try:
+                image.reload()
+            except RuntimeError:
+                pass
+        if image.size[0] == 0 or image.size[1] == 0:
+            snapshot.warnings.append(f"image '{image.name}' could not be loaded; its base colour is used alone")
+            return None
+        return gpu.texture.from_image(image)
+
+    def white_texture(self):
+        if self._white_texture is None:
+            self._white_texture = gpu.types.GPUTexture(
+                (1, 1), format="RGBA8", data=gpu.types.Buffer("FLOAT", 4, [1.0, 1.0, 1.0, 1.0]))
+        return self._white_texture
+
+    @staticmethod
+    def read_pixels(texture) -> np.ndarray:
+        """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them."""
+        width, height = texture.width, texture.height
+        buffer = gpu.types.Buffer("FLOAT", width * height * 4)
+        fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
+        with fb.bind():
+            fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
+        return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4).copy()
+
+    def free(self) -> None:
+        self.shaders.clear()
+        self.meshes.clear()
+        self.pool.clear()
+        self._white_texture = None
+        self.last_stats = {}
+
+
+_renderer: Renderer | None = None
+
+
+def get_renderer() -> Renderer:
+    if _renderer is None:
+        raise RuntimeError("Shader Demo is not registered: call shaderdemo_addon.register() first")
+    return _renderer
+
+
+def start() -> None:
+    global _renderer
+    _renderer = Renderer()
+
+
+def stop() -> None:
+    global _renderer
+    if _renderer is not None:
+        _renderer.free()
+    _renderer = None
+
+
+def evaluated_depsgraph(scene):
+    """The evaluated view-layer depsgraph of `scene`, which need not be the active scene."""
+    context = bpy.context
+    if context.scene == scene:
+        return context.evaluated_depsgraph_get()
+    with context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+        return context.evaluated_depsgraph_get()
+
+
+def output_size(scene) -> tuple[int, int]:
+    """Resolution x percentage, as Blender computes it."""
+    render = scene.render
+    return (render.resolution_x * render.resolution_percentage // 100,
+            render.resolution_y * render.resolution_percentage // 100)
+
+
+def render_image(scene, width: int | None = None, height: int | None = None, camera=None) -> np.ndarray:
+    """Render `scene` through the scene camera (or `camera`) to an (H, W, 4) float32 linear image, row 0 at the top."""
+    renderer = get_renderer()
+    default_width, default_height = output_size(scene)
+    width = default_width if width is None else width
+    height = default_height if height is None else height
+    camera = camera if camera is not None else scene.camera
+    if camera is None:
+        raise UserError(f"scene '{scene.name}' has no camera: set Scene > Camera or pass camera=")
+    if camera.type != "CAMERA":
+        raise UserError(f"object '{camera.name}' is a {camera.type.lower()}, not a camera")
+    gpu_context.ensure()
+    width, height = validate_size(width, height)
+    depsgraph = evaluated_depsgraph(scene)
+    view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
+    texture, _stats = renderer.render(depsgraph, view, "RENDER")
+    return np.ascontiguousarray(renderer.read_pixels(texture)[::-1])
+
+
+def last_frame_stats() -> dict:
+    """Statistics of the last frame drawn by any caller (see README: Python API)."""
+    return dict(_renderer.last_stats) if _renderer is not None else {}

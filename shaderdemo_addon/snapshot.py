@@ -1,0 +1,209 @@
+"""Scene snapshot: the plain data one frame needs, pulled from an evaluated depsgraph."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .mesh_cache import CacheEntry, MeshCache
+
+MESH_LIKE_TYPES = {"MESH", "CURVE", "SURFACE", "FONT", "META"}
+DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
+
+
+class UserError(ValueError):
+    """A problem the user can fix (no camera, bad size, ...); shown as a message, not a traceback."""
+
+
+@dataclass
+class CameraView:
+    view: np.ndarray  # 4x4 world -> view
+    projection: np.ndarray  # 4x4 view -> clip
+    position: np.ndarray  # world-space eye position
+    width: int
+    height: int
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.projection @ self.view
+
+
+@dataclass
+class SunLight:
+    name: str
+    direction_to_light: np.ndarray  # unit, world space
+    color: np.ndarray  # rgb: colour x strength
+
+
+@dataclass
+class MaterialLook:
+    base_color: tuple  # RGBA, linear
+    image: object | None  # bpy.types.Image feeding Base Color, or None
+
+
+@dataclass
+class DrawObject:
+    name: str
+    key: tuple
+    entry: CacheEntry
+    model: np.ndarray  # 4x4 object -> world
+    normal_matrix: np.ndarray  # 4x4 whose 3x3 is the cofactor matrix of the model's 3x3
+    materials: list[MaterialLook]
+    shading_model: str  # 'LIT' or 'UNLIT'
+
+    def material(self, index: int) -> MaterialLook:
+        if not self.materials:
+            return MaterialLook(DEFAULT_BASE_COLOR, None)
+        return self.materials[min(max(index, 0), len(self.materials) - 1)]
+
+
+@dataclass
+class FrameSettings:
+    ambient: np.ndarray
+    saturate: bool
+    background: tuple  # RGBA
+    show_wireframe: bool
+    wireframe_color: tuple
+    target_format: str
+
+
+@dataclass
+class SceneSnapshot:
+    camera: CameraView
+    settings: FrameSettings
+    objects: list[DrawObject] = field(default_factory=list)
+    suns: list[SunLight] = field(default_factory=list)
+    skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
+    warnings: list[str] = field(default_factory=list)
+
+
+def normal_matrix(model: np.ndarray) -> np.ndarray:
+    """Cofactor matrix of the model's 3x3: det x inverse-transpose, defined even when singular.
+
+    Its sign follows det, so on mirrored objects (det < 0) the normal flips once here and
+    once more by the two-sided flip on gl_FrontFacing: the result faces the right way.
+    """
+    m = np.asarray(model, dtype=np.float64)[:3, :3]
+    c0, c1, c2 = m[:, 0], m[:, 1], m[:, 2]
+    out = np.eye(4)
+    out[:3, :3] = np.stack([np.cross(c1, c2), np.cross(c2, c0), np.cross(c0, c1)], axis=1)
+    return out
+
+
+def camera_view_from_object(depsgraph, camera_eval, width: int, height: int) -> CameraView:
+    render = depsgraph.scene_eval.render
+    projection = camera_eval.calc_matrix_camera(
+        depsgraph, x=width, y=height, scale_x=render.pixel_aspect_x, scale_y=render.pixel_aspect_y
+    )
+    world = np.array(camera_eval.matrix_world, dtype=np.float64)
+    return CameraView(
+        view=np.linalg.inv(world), projection=np.array(projection, dtype=np.float64),
+        position=world[:3, 3].copy(), width=width, height=height,
+    )
+
+
+def material_look(material) -> MaterialLook:
+    """Viewport display colour x the image of an Image Texture feeding a Base Color input."""
+    if material is None:
+        return MaterialLook(DEFAULT_BASE_COLOR, None)
+    image = None
+    tree = material.node_tree
+    if tree is not None:
+        for node in tree.nodes:
+            socket = node.inputs.get("Base Color") if hasattr(node, "inputs") else None
+            if socket is None or not socket.is_linked:
+                continue
+            source = socket.links[0].from_node
+            if source.type == "TEX_IMAGE" and source.image is not None:
+                image = source.image
+                break
+    return MaterialLook(tuple(material.diffuse_color), image)
+
+
+def frame_settings(scene) -> FrameSettings:
+    props = scene.shaderdemo
+    if props.use_background_override or scene.world is None:
+        background = tuple(props.background_color)
+    else:
+        background = (*scene.world.color, 1.0)
+    if scene.render.film_transparent:
+        background = (*background[:3], 0.0)
+    return FrameSettings(
+        ambient=np.array(props.ambient_color, dtype=np.float64),
+        saturate=props.saturate,
+        background=background,
+        show_wireframe=props.show_wireframe,
+        wireframe_color=tuple(props.wireframe_color),
+        target_format=props.target_format,
+    )
+
+
+def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str) -> SceneSnapshot:
+    """Walk the evaluated depsgraph once: drawable objects (cached meshes), suns, settings.
+
+    purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
+    """
+    scene = depsgraph.scene_eval
+    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene))
+    mode = depsgraph.mode
+    # Final renders may animate geometry the handlers never see: key their entries by frame.
+    frame_key = (scene.frame_current, scene.frame_subframe) if mode == "RENDER" else ()
+    for instance in depsgraph.object_instances:
+        ob = instance.object
+        original = ob.original
+        if not _visible(original, instance, purpose):
+            continue
+        if ob.type == "LIGHT":
+            _add_light(snapshot, ob, instance)
+        elif ob.type in MESH_LIKE_TYPES:
+            _add_object(snapshot, ob, original, instance, mesh_cache, (mode, original.name), frame_key)
+    return snapshot
+
+
+def _visible(original, instance, purpose: str) -> bool:
+    if instance.is_instance:
+        return True  # the instancer decides, and it is visible or we would not see its instances
+    if purpose == "RENDER":
+        return not original.hide_render
+    return original.visible_get()
+
+
+def _add_light(snapshot: SceneSnapshot, ob, instance) -> None:
+    light = ob.data
+    if light.type != "SUN":
+        return  # spot and point lights come with their own effect
+    world = np.array(instance.matrix_world, dtype=np.float64)
+    direction = world[:3, 2]  # a sun shines along its -Z axis: +Z points towards it
+    length = np.linalg.norm(direction)
+    if not np.isfinite(length) or length < 1e-12:
+        snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
+        return
+    color = np.array(light.color, dtype=np.float64) * light.energy
+    snapshot.suns.append(SunLight(ob.name, direction / length, color))
+
+
+def _add_object(snapshot, ob, original, instance, mesh_cache: MeshCache, key, frame_key) -> None:
+    entry = mesh_cache.arrays_for(key, ob, frame_key)
+    if entry is None:
+        snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
+        return
+    arrays = entry.arrays
+    if arrays.dropped_triangles:
+        snapshot.skipped.append({"object": original.name,
+                                 "reason": f"{arrays.dropped_triangles} triangles with NaN/Inf coordinates not drawn"})
+    if arrays.triangle_count == 0 and len(arrays.edges) == 0:
+        snapshot.skipped.append({"object": original.name, "reason": "no faces or edges"})
+        return
+    if arrays.triangle_count == 0:
+        snapshot.skipped.append({"object": original.name, "reason": "no faces (edges shown in wireframe only)"})
+    model = np.array(instance.matrix_world, dtype=np.float64)
+    if not np.isfinite(model).all():
+        snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
+        return
+    materials = [material_look(slot.material) for slot in ob.material_slots]
+    settings = getattr(original, "shaderdemo", None)
+    snapshot.objects.append(DrawObject(
+        name=original.name, key=key, entry=entry, model=model, normal_matrix=normal_matrix(model),
+        materials=materials, shading_model=settings.shading_model if settings is not None else "LIT",
+    ))

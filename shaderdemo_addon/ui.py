@@ -1,0 +1,137 @@
+"""View3D > Sidebar > "Shader Demo": scene, active object, active light and last-frame stats."""
+
+from __future__ import annotations
+
+import bpy
+
+from .engine import ShaderDemoRenderEngine
+from .renderer import last_frame_stats
+
+
+class ShaderDemoPanel:
+    bl_space_type = "VIEW_3D"
+    bl_region_type = "UI"
+    bl_category = "Shader Demo"
+
+
+class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
+    bl_label = "Shader Demo"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        scene = context.scene
+        props = scene.shaderdemo
+        if scene.render.engine != ShaderDemoRenderEngine.bl_idname:
+            box = layout.box()
+            box.label(text="Render engine is not Shader Demo", icon="INFO")
+            box.prop(scene.render, "engine")
+        layout.operator_menu_enum("shaderdemo.open_demo", "demo", text="Demo", icon="SCENE_DATA")
+
+        col = layout.column(heading="Lighting")
+        col.prop(props, "ambient_color")
+        col.prop(props, "saturate")
+
+        col = layout.column(heading="Background")
+        col.prop(props, "use_background_override", text="Override")
+        sub = col.column()
+        if props.use_background_override or scene.world is None:
+            sub.prop(props, "background_color", text="Color")
+        else:
+            sub.prop(scene.world, "color", text="World Color")
+
+        col = layout.column(heading="Overlay")
+        col.prop(props, "show_wireframe")
+        sub = col.column()
+        sub.active = props.show_wireframe
+        sub.prop(props, "wireframe_color")
+
+        layout.prop(props, "target_format")
+
+
+class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
+    bl_label = "Active Object"
+    bl_parent_id = "VIEW3D_PT_shaderdemo_scene"
+
+    @classmethod
+    def poll(cls, context):
+        ob = context.active_object
+        return ob is not None and ob.type in {"MESH", "CURVE", "SURFACE", "FONT", "META"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        ob = context.active_object
+        layout.label(text=ob.name, icon="OBJECT_DATA")
+        layout.prop(ob.shaderdemo, "shading_model")
+        material = ob.active_material
+        if material is not None:
+            layout.prop(material, "diffuse_color", text="Base Color")
+        else:
+            layout.label(text="No material: default grey", icon="MATERIAL")
+
+
+class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
+    bl_label = "Active Light"
+    bl_parent_id = "VIEW3D_PT_shaderdemo_scene"
+
+    @classmethod
+    def poll(cls, context):
+        ob = context.active_object
+        return ob is not None and ob.type == "LIGHT"
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        light = context.active_object.data
+        layout.prop(light, "type", expand=True)
+        if light.type != "SUN":
+            layout.label(text="Only Sun lights are drawn so far", icon="INFO")
+        layout.prop(light, "color")
+        layout.prop(light, "energy", text="Strength")
+        layout.prop(light, "use_shadow", text="Cast Shadow")
+
+
+class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
+    bl_label = "Last Frame"
+    bl_parent_id = "VIEW3D_PT_shaderdemo_scene"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        stats = last_frame_stats()
+        if not stats:
+            layout.label(text="No frame drawn yet")
+            return
+        width, height = stats["size"]
+        col = layout.column(align=True)
+        col.label(text=f"{width} x {height}  {stats['total_ms']:.1f} ms")
+        col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws")
+        memory = sum(t["bytes"] for t in stats["textures"]) / 2**20
+        col.label(text=f"{len(stats['textures'])} targets, {memory:.1f} MiB")
+        box = layout.box()
+        for name in stats["passes"]:
+            row = box.row()
+            row.label(text=name)
+            row.label(text=f"{stats['ms'][name]:.2f} ms")
+        for note in stats.get("skipped", []):
+            layout.label(text=f"{note['object']}: {note['reason']}", icon="ERROR")
+        for warning in stats.get("warnings", []):
+            layout.label(text=warning, icon="ERROR")
+
+
+CLASSES = (VIEW3D_PT_shaderdemo_scene, VIEW3D_PT_shaderdemo_object, VIEW3D_PT_shaderdemo_light,
+           VIEW3D_PT_shaderdemo_stats)
+
+
+def register() -> None:
+    for cls in CLASSES:
+        bpy.utils.register_class(cls)
+
+
+def unregister() -> None:
+    for cls in reversed(CLASSES):
+        bpy.utils.unregister_class(cls)
