@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import gc
 
-from . import engine, handlers, operators, properties, renderer, ui
+from . import demos, engine, handlers, image_io, operators, properties, renderer, ui
 from .renderer import last_frame_stats, render_image
 from .snapshot import UserError
 

@@ -1,0 +1,139 @@
+"""Render every demo scene (or the scenes of a .blend) to PNGs, a contact sheet and a timing table.
+
+    python scripts/render_all.py [--out DIR] [--size WxH] [--blend FILE] [--demos a,b,...] [--frames N]
+    blender -b [FILE] --python scripts/render_all.py -- [same args]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    if "--" in argv:  # under `blender -b ... --python render_all.py -- args`
+        argv = argv[argv.index("--") + 1:]
+    elif argv and argv[0].endswith(".py"):
+        argv = argv[1:]
+    parser = argparse.ArgumentParser(prog="render_all.py", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(REPO / "out"), help="output folder (default: out/)")
+    parser.add_argument("--size", default="960x540", help="WxH in pixels (default: 960x540)")
+    parser.add_argument("--blend", help="render this file's Shader Demo scenes instead of the built-in demos")
+    parser.add_argument("--demos", help="comma-separated demo names (default: all)")
+    parser.add_argument("--frames", type=int, default=5, help="timed frames per demo after one warm-up (default: 5)")
+    args = parser.parse_args(argv)
+    try:
+        width, height = (int(v) for v in args.size.lower().split("x"))
+    except ValueError:
+        parser.error(f"--size must look like 960x540, got '{args.size}'")
+    args.width, args.height = width, height
+    return args
+
+
+def load_addon():
+    """The registered Shader Demo package: an installed extension if Blender has one, else this repo's."""
+    import bpy
+
+    for engine in bpy.types.RenderEngine.__subclasses__():
+        if getattr(engine, "bl_idname", "") == "SHADERDEMO":
+            return sys.modules[engine.__module__.rpartition(".")[0]]
+    sys.path.insert(0, str(REPO))
+    import shaderdemo_addon
+
+    shaderdemo_addon.register()
+    return shaderdemo_addon
+
+
+def scenes_to_render(args, addon) -> list[tuple[str, object]]:
+    import bpy
+
+    from_file = args.blend or bpy.data.filepath
+    if args.blend:
+        bpy.ops.wm.open_mainfile(filepath=args.blend)
+    if from_file:
+        scenes = [s for s in bpy.data.scenes if s.render.engine == "SHADERDEMO"] or [bpy.context.scene]
+        wanted = set(args.demos.split(",")) if args.demos else None
+        return [(s.name, s) for s in scenes if wanted is None or s.name in wanted]
+    demos = addon.demos
+    ids = [demos.demo_id_from_slug(name) for name in args.demos.split(",")] if args.demos else list(demos.DEMOS)
+    return [(demos.slug(demo_id), demos.demo_scene(demo_id)) for demo_id in ids]
+
+
+def file_name(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_" else "_" for c in name)
+
+
+def main(argv: list[str]) -> int:
+    args = parse_args(argv)
+    import bpy
+
+    addon = load_addon()
+    from_name = addon.__name__
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    print(f"render_all: Shader Demo ({from_name}) -> {out}  {args.width}x{args.height}", flush=True)
+    jobs = scenes_to_render(args, addon)
+    if not jobs:
+        raise RuntimeError("nothing to render: no demo or Shader Demo scene matched")
+    timings, tiles = {}, []
+    for index, (name, scene) in enumerate(jobs, 1):
+        print(f"[{index}/{len(jobs)}] {name} ...", end=" ", flush=True)
+        start = time.perf_counter()
+        image = addon.render_image(scene, args.width, args.height)  # warm-up: extraction, compiles
+        first_ms = (time.perf_counter() - start) * 1000.0
+        frames = []
+        for _ in range(max(1, args.frames)):
+            image = addon.render_image(scene, args.width, args.height)
+            frames.append(addon.last_frame_stats())
+        stats = frames[-1]
+        path = out / f"{file_name(name)}.png"
+        addon.image_io.save_png(image, path, scene)
+        tiles.append((name, image))
+        timings[name] = {
+            "scene": scene.name, "size": stats["size"], "passes": stats["passes"],
+            "pass_ms_median": {p: statistics.median(f["ms"][p] for f in frames) for p in stats["passes"]},
+            "frame_ms_median": statistics.median(f["total_ms"] for f in frames),
+            "first_frame_ms": first_ms, "triangles": stats["triangles"], "draw_calls": stats["draw_calls"],
+            "texture_bytes": sum(t["bytes"] for t in stats["textures"]), "frames_timed": len(frames),
+            "skipped": stats["skipped"], "warnings": stats["warnings"],
+        }
+        print(f"{timings[name]['frame_ms_median']:.1f} ms  -> {path.name}", flush=True)
+
+    sheet_scene = jobs[0][1]
+    sheet_path = out / "contact_sheet.png"
+    addon.image_io.save_png(addon.image_io.contact_sheet(tiles), sheet_path, sheet_scene)
+    import gpu
+
+    report = {"machine": {"gpu": gpu.platform.renderer_get(), "gl": gpu.platform.version_get(),
+                          "blender": bpy.app.version_string}, "demos": timings}
+    (out / "timings.json").write_text(json.dumps(report, indent=2))
+    print_table(timings)
+    print(f"render_all: wrote {len(jobs)} images, {sheet_path.name} and timings.json to {out}")
+    return 0
+
+
+def print_table(timings: dict) -> None:
+    rows = [("demo", "size", "triangles", "frame ms", "passes (median ms)")]
+    for name, t in timings.items():
+        passes = ", ".join(f"{p} {ms:.1f}" for p, ms in t["pass_ms_median"].items())
+        rows.append((name, "x".join(map(str, t["size"])), f"{t['triangles']:,}", f"{t['frame_ms_median']:.1f}", passes))
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    for i, row in enumerate(rows):
+        print("  ".join(cell.ljust(w) for cell, w in zip(row, widths)))
+        if i == 0:
+            print("  ".join("-" * w for w in widths))
+
+
+if __name__ == "__main__":
+    try:
+        code = main(sys.argv)
+    except Exception as error:  # one line for the user; the farm log keeps the exit code
+        print(f"render_all: error: {error}", file=sys.stderr)
+        code = 1
+    sys.exit(code)

@@ -1,0 +1,41 @@
+"""One Blender (bpy) process and one GPU context for the whole test session."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import bpy  # noqa: E402  (after sys.path: runs Blender in background mode)
+
+
+@pytest.fixture(scope="session")
+def addon():
+    import shaderdemo_addon
+
+    shaderdemo_addon.register()
+    shaderdemo_addon.gpu_context.ensure()
+    yield shaderdemo_addon
+    shaderdemo_addon.unregister()
+
+
+@pytest.fixture
+def scene(addon):
+    """An empty Shader Demo scene (no world: a known background), removed with its objects afterwards."""
+    scene = bpy.data.scenes.new("test_scene")
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x, scene.render.resolution_y = 96, 96
+    scene.render.resolution_percentage = 100
+    scene.shaderdemo.use_background_override = True
+    scene.shaderdemo.background_color = (0.1, 0.2, 0.3, 1.0)
+    yield scene
+    objects = list(scene.objects)
+    data = [ob.data for ob in objects if ob.data is not None]
+    bpy.data.batch_remove(objects)
+    bpy.data.batch_remove([d for d in data if d.users == 0])
+    bpy.data.scenes.remove(scene)

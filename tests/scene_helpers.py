@@ -1,0 +1,86 @@
+"""Small builders of real Blender objects for the tests."""
+
+from __future__ import annotations
+
+import bmesh
+import bpy
+import numpy as np
+from mathutils import Euler, Vector
+
+BACKGROUND = np.array([0.1, 0.2, 0.3, 1.0])
+
+
+def link(scene, name, data):
+    ob = bpy.data.objects.new(name, data)
+    scene.collection.objects.link(ob)
+    return ob
+
+
+def ortho_camera(scene, scale=2.4, location=(0.0, 0.0, 10.0), rotation=(0.0, 0.0, 0.0)):
+    """Orthographic camera; at rotation 0 it looks down world -Z with +Y up."""
+    data = bpy.data.cameras.new("TestCamera")
+    data.type = "ORTHO"
+    data.ortho_scale = scale
+    camera = link(scene, "TestCamera", data)
+    camera.location = location
+    camera.rotation_euler = rotation
+    scene.camera = camera
+    return camera
+
+
+def material(name, color):
+    mat = bpy.data.materials.new(name)
+    mat.diffuse_color = color
+    return mat
+
+
+def mesh_object(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=True):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    build(bm)
+    bm.to_mesh(mesh)
+    bm.free()
+    if smooth:
+        mesh.shade_smooth()
+    else:
+        mesh.shade_flat()
+    mesh.materials.append(material(name, color))
+    return link(scene, name, mesh)
+
+
+def sphere(scene, name="Sphere", radius=1.0, segments=128, rings=64, **kwargs):
+    return mesh_object(scene, name, lambda bm: bmesh.ops.create_uvsphere(
+        bm, u_segments=segments, v_segments=rings, radius=radius, calc_uvs=True), **kwargs)
+
+
+def cube(scene, name="Cube", size=1.0, **kwargs):
+    kwargs.setdefault("smooth", False)
+    return mesh_object(scene, name, lambda bm: bmesh.ops.create_cube(bm, size=size, calc_uvs=True), **kwargs)
+
+
+def sun(scene, name, color, direction_to_light, strength=1.0):
+    light = bpy.data.lights.new(name, "SUN")
+    light.color = color
+    light.energy = strength
+    ob = link(scene, name, light)
+    ob.rotation_euler = Vector(direction_to_light).to_track_quat("Z", "Y").to_euler()
+    return ob
+
+
+def unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v)
+
+
+def ortho_pixel_centres(width, height, scale):
+    """World x, y of each pixel centre for ortho_camera() at rotation 0 (row 0 at the top)."""
+    aspect = width / height
+    half_w = scale / 2 if aspect >= 1 else scale / 2 * aspect
+    half_h = half_w / aspect
+    xs = ((np.arange(width) + 0.5) / width * 2 - 1) * half_w
+    ys = (1 - (np.arange(height) + 0.5) / height * 2) * half_h
+    return np.meshgrid(xs, ys)
+
+
+__all__ = ["BACKGROUND", "Euler", "cube", "link", "material", "mesh_object", "ortho_camera",
+           "ortho_pixel_centres", "sphere", "sun", "unit"]
