@@ -6,26 +6,32 @@ import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatVectorProperty, PointerProperty
 
 
+def tag_owner(self, _context) -> None:
+    """Custom properties do not tag the depsgraph by themselves: do it, so evaluated copies
+    (what the renderer reads, animation included) and the viewport see the change."""
+    self.id_data.update_tag()
+
+
 class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     ambient_color: FloatVectorProperty(
-        name="Ambient", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.2, 0.2, 0.2),
+        name="Ambient", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.2, 0.2, 0.2),
         description="Light every LIT surface receives even when no light faces it (the original's 0.2 grey)")
     saturate: BoolProperty(
-        name="Saturate", default=True,
+        name="Saturate", update=tag_owner, default=True,
         description="Clamp ambient + lights to [0, 1] as the original did; off keeps HDR values")
     use_background_override: BoolProperty(
-        name="Override Background", default=False,
+        name="Override Background", update=tag_owner, default=False,
         description="Use the colour below instead of the World's viewport colour")
     background_color: FloatVectorProperty(
-        name="Background", subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.05, 0.05, 0.05, 1.0),
+        name="Background", update=tag_owner, subtype="COLOR", size=4, min=0.0, soft_max=1.0, default=(0.05, 0.05, 0.05, 1.0),
         description="Background colour when overriding the World")
     show_wireframe: BoolProperty(
-        name="Wireframe", default=False, description="Draw the meshes' real edges over the shading")
+        name="Wireframe", update=tag_owner, default=False, description="Draw the meshes' real edges over the shading")
     wireframe_color: FloatVectorProperty(
-        name="Wire Color", subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.0, 0.0, 0.0),
+        name="Wire Color", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.0, 0.0, 0.0),
         description="Colour of the wireframe lines")
     target_format: EnumProperty(
-        name="Precision",
+        name="Precision", update=tag_owner,
         items=(("RGBA32F", "Float 32", "32-bit float targets: exact read-back"),
                ("RGBA16F", "Float 16", "Half-float targets: half the memory and bandwidth")),
         default="RGBA32F", description="Format of the frame's colour targets")
@@ -33,7 +39,7 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
 
 class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
     shading_model: EnumProperty(
-        name="Shading",
+        name="Shading", update=tag_owner,
         items=(("LIT", "Lit", "Base colour x (ambient + Lambert from the scene's lights)"),
                ("UNLIT", "Unlit", "Base colour only, no lighting")),
         default="LIT", description="How Shader Demo shades this object")

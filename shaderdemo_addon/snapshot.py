@@ -8,7 +8,7 @@ import numpy as np
 
 from .mesh_cache import CacheEntry, MeshCache
 
-MESH_LIKE_TYPES = {"MESH", "CURVE", "SURFACE", "FONT", "META"}
+CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
 
 
@@ -149,15 +149,26 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     mode = depsgraph.mode
     # Final renders may animate geometry the handlers never see: key their entries by frame.
     frame_key = (scene.frame_current, scene.frame_subframe) if mode == "RENDER" else ()
+    # A curve or text object appears twice: as itself and as an instance of its evaluated
+    # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
+    curve_like, meshed = [], set()
     for instance in depsgraph.object_instances:
         ob = instance.object
         original = ob.original
         if not _visible(original, instance, purpose):
             continue
         if ob.type == "LIGHT":
-            _add_light(snapshot, ob, instance)
-        elif ob.type in MESH_LIKE_TYPES:
-            _add_object(snapshot, ob, original, instance, mesh_cache, (mode, original.name), frame_key)
+            _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64))
+        elif ob.type == "MESH":
+            if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
+                meshed.add(instance.instance_object.original.name)
+            _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
+                        mesh_cache, (mode, original.name), frame_key)
+        elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
+            curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
+    for ob, original, matrix in curve_like:
+        if original.name not in meshed:
+            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.name), frame_key)
     return snapshot
 
 
@@ -169,11 +180,10 @@ def _visible(original, instance, purpose: str) -> bool:
     return original.visible_get()
 
 
-def _add_light(snapshot: SceneSnapshot, ob, instance) -> None:
+def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray) -> None:
     light = ob.data
     if light.type != "SUN":
         return  # spot and point lights come with their own effect
-    world = np.array(instance.matrix_world, dtype=np.float64)
     direction = world[:3, 2]  # a sun shines along its -Z axis: +Z points towards it
     length = np.linalg.norm(direction)
     if not np.isfinite(length) or length < 1e-12:
@@ -183,7 +193,7 @@ def _add_light(snapshot: SceneSnapshot, ob, instance) -> None:
     snapshot.suns.append(SunLight(ob.name, direction / length, color))
 
 
-def _add_object(snapshot, ob, original, instance, mesh_cache: MeshCache, key, frame_key) -> None:
+def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, key, frame_key) -> None:
     entry = mesh_cache.arrays_for(key, ob, frame_key)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
@@ -197,7 +207,6 @@ def _add_object(snapshot, ob, original, instance, mesh_cache: MeshCache, key, fr
         return
     if arrays.triangle_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": "no faces (edges shown in wireframe only)"})
-    model = np.array(instance.matrix_world, dtype=np.float64)
     if not np.isfinite(model).all():
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return

@@ -47,7 +47,7 @@ def draw_wireframe(ctx: FrameContext) -> None:
         gpu.state.line_width_set(1.0)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
-        shader.uniform_float("wire_color", ctx.snapshot.settings.wireframe_color)
+        shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
             mesh_gpu = ctx.meshes.gpu_for(ob.key, ob.entry)
