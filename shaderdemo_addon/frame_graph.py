@@ -145,6 +145,27 @@ def _sync(texture) -> None:
             fb.read_color(0, 0, 1, 1, 4, 0, "FLOAT")
 
 
+def set_pass_state(fb, width: int, height: int, depth_test: str = "LESS_EQUAL", depth_write: bool = True,
+                   culling: str = "NONE", blend: str = "NONE") -> None:
+    """Set the GPU state a pass needs and make sure it reaches the driver.
+
+    Blender only sends state that differs from what it believes is current, and after
+    an animation render (`-a`) that belief can be stale (measured: depth testing was
+    silently off, so back faces showed through). Setting different values, applying
+    them with an empty clear, then the wanted values forces every one to be sent.
+    """
+    gpu.state.viewport_set(0, 0, width, height)
+    gpu.state.depth_test_set("ALWAYS" if depth_test == "NONE" else "NONE")
+    gpu.state.depth_mask_set(not depth_write)
+    gpu.state.face_culling_set("BACK" if culling == "NONE" else "NONE")
+    gpu.state.blend_set("ALPHA" if blend == "NONE" else "NONE")
+    fb.clear()  # clears nothing; applies the state above
+    gpu.state.depth_test_set(depth_test)
+    gpu.state.depth_mask_set(depth_write)
+    gpu.state.face_culling_set(culling)
+    gpu.state.blend_set(blend)
+
+
 def framebuffer(ctx: FrameContext, color: tuple[str, ...], depth: str | None = None):
     """A framebuffer over the named targets (made per frame: framebuffers are per GPU context)."""
     return gpu.types.GPUFrameBuffer(

@@ -16,7 +16,7 @@ def on_depsgraph_update(scene, depsgraph) -> None:
         return
     for update in depsgraph.updates:
         if update.is_updated_geometry and update.id is not None:
-            active.meshes.mark_geometry_changed(update.id.original.name)
+            active.meshes.mark_geometry_changed(update.id.original.session_uid)
 
 
 @persistent

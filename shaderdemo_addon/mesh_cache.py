@@ -141,7 +141,11 @@ class CacheEntry:
 
 
 class MeshCache:
-    """Extracted arrays and GPU buffers keyed by (depsgraph mode, object name)."""
+    """Extracted arrays and GPU buffers keyed by (depsgraph mode, object session_uid).
+
+    session_uid, unlike a name, is never reused within a session: a new object that
+    takes a deleted object's name does not inherit its cached mesh.
+    """
 
     def __init__(self) -> None:
         self._entries: dict[tuple, CacheEntry] = {}
@@ -150,9 +154,9 @@ class MeshCache:
         self.uploaded_this_frame: list[str] = []
         self._used_this_frame: set[tuple] = set()
 
-    def mark_geometry_changed(self, id_name: str) -> None:
+    def mark_geometry_changed(self, id_uid: int) -> None:
         """Called from depsgraph handlers for every object or mesh whose geometry changed."""
-        self._geometry_generation[id_name] = self._geometry_generation.get(id_name, 0) + 1
+        self._geometry_generation[id_uid] = self._geometry_generation.get(id_uid, 0) + 1
 
     def begin_frame(self) -> None:
         self.extracted_this_frame = []
@@ -162,8 +166,9 @@ class MeshCache:
     def arrays_for(self, key: tuple, object_eval, extra_signature: tuple = ()) -> CacheEntry | None:
         """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh)."""
         original = object_eval.original
-        data_name = original.data.name if original.data is not None else ""
-        generation = (self._geometry_generation.get(original.name, 0), self._geometry_generation.get(data_name, 0))
+        data_uid = original.data.session_uid if original.data is not None else 0
+        generation = (data_uid, self._geometry_generation.get(original.session_uid, 0),
+                      self._geometry_generation.get(data_uid, 0))
         self._used_this_frame.add(key)
         entry = self._entries.get(key)
         signature = (generation, extra_signature, _shape_signature(object_eval))
@@ -178,13 +183,13 @@ class MeshCache:
             object_eval.to_mesh_clear()
         entry = CacheEntry(signature=signature, arrays=arrays)
         self._entries[key] = entry
-        self.extracted_this_frame.append(key[-1])
+        self.extracted_this_frame.append(original.name)
         return entry
 
-    def gpu_for(self, key: tuple, entry: CacheEntry) -> MeshGPU:
+    def gpu_for(self, entry: CacheEntry, name: str) -> MeshGPU:
         if entry.gpu is None:
             entry.gpu = upload_mesh(entry.arrays)
-            self.uploaded_this_frame.append(key[-1])
+            self.uploaded_this_frame.append(name)
         return entry.gpu
 
     def end_frame(self, mode: str) -> None:

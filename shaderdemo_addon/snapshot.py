@@ -163,12 +163,12 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
                 meshed.add(instance.instance_object.original.name)
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, (mode, original.name), frame_key)
+                        mesh_cache, (mode, original.session_uid), frame_key)
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
     for ob, original, matrix in curve_like:
         if original.name not in meshed:
-            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.name), frame_key)
+            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.session_uid), frame_key)
     return snapshot
 
 

@@ -9,7 +9,7 @@ import gpu
 import numpy as np
 
 from ..frame_data import FRAME_DATA_GLSL
-from ..frame_graph import FrameContext, RenderPass, framebuffer
+from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
 SHADER_NAME = "lit"
@@ -52,15 +52,13 @@ def passes(snapshot) -> list[RenderPass]:
 def draw_lit_objects(ctx: FrameContext) -> None:
     shader = ctx.shaders.get(SHADER_NAME)
     white = ctx.resources["white_texture"]
-    with framebuffer(ctx, ("scene_color",), "scene_depth").bind():
-        gpu.state.viewport_set(0, 0, ctx.width, ctx.height)
-        gpu.state.depth_test_set("LESS_EQUAL")
-        gpu.state.depth_mask_set(True)
-        gpu.state.face_culling_set("NONE")
+    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    with fb.bind():
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
         for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
-            mesh_gpu = ctx.meshes.gpu_for(ob.key, ob.entry)
+            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             if not mesh_gpu.triangle_batches:
                 continue
             shader.uniform_block("object_data", object_ubo)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 
 from ..frame_data import FRAME_DATA_GLSL
-from ..frame_graph import FrameContext, RenderPass, framebuffer
+from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
 SHADER_NAME = "wireframe"
@@ -40,17 +40,16 @@ def passes(snapshot) -> list[RenderPass]:
 
 def draw_wireframe(ctx: FrameContext) -> None:
     shader = ctx.shaders.get(SHADER_NAME)
-    with framebuffer(ctx, ("scene_color",), "scene_depth").bind():
-        gpu.state.viewport_set(0, 0, ctx.width, ctx.height)
-        gpu.state.depth_test_set("LESS_EQUAL")
-        gpu.state.depth_mask_set(False)
+    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    with fb.bind():
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
         gpu.state.line_width_set(1.0)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
         shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
-            mesh_gpu = ctx.meshes.gpu_for(ob.key, ob.entry)
+            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             if mesh_gpu.edge_batch is None:
                 continue
             shader.uniform_block("object_data", object_ubo)
