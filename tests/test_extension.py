@@ -1,0 +1,91 @@
+"""The extension as a user gets it, and a clean process exit. Each case needs its own Blender
+process (a private HOME, or the exit-time leak report), so these run bpy in a subprocess."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def run_bpy(code: str, home: Path, timeout: int = 180) -> subprocess.CompletedProcess:
+    env = dict(os.environ, HOME=str(home), PYTHONPATH=str(REPO))
+    env.pop("BLENDER_USER_RESOURCES", None)
+    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], env=env, cwd=str(home),
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def last_json(stdout: str) -> dict:
+    return json.loads([line for line in stdout.splitlines() if line.startswith("{")][-1])
+
+
+def test_zip_builds_validates_installs_and_renders(tmp_path):
+    from scripts.build_extension import build
+
+    zip_path = build(tmp_path / "dist")
+    assert zip_path.name == "shaderdemo-0.1.0.zip"
+    result = run_bpy(f"""
+        import json, bpy, addon_utils
+        bpy.ops.extensions.package_install_files(filepath={str(zip_path)!r}, repo="user_default",
+                                                 enable_on_install=True)
+        import bl_ext.user_default.shaderdemo as ext
+        assert "bl_ext.user_default.shaderdemo" in bpy.context.preferences.addons
+        from bl_ext.user_default.shaderdemo import demos
+        scene = demos.demo_scene("DIRECTIONAL_LIGHTS")
+        image = ext.render_image(scene, 64, 36)
+        print(json.dumps({{"shape": list(image.shape), "max": float(image[..., :3].max()),
+                          "centre": image[18, 32, :3].tolist(), "corner": image[0, 0, :3].tolist(),
+                          "passes": ext.last_frame_stats()["passes"], "engine": ext.engine.ShaderDemoRenderEngine.is_registered,
+                          "module": ext.__name__}}))
+        bpy.ops.preferences.addon_disable(module="bl_ext.user_default.shaderdemo")
+        print("DISABLED", ext.engine.ShaderDemoRenderEngine.is_registered, hasattr(bpy.types.Scene, "shaderdemo"))
+    """, tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = last_json(result.stdout)
+    assert report["module"] == "bl_ext.user_default.shaderdemo" and report["engine"]
+    assert report["shape"] == [36, 64, 4] and report["passes"] == ["lit_objects"]
+    assert sum(report["centre"]) > sum(report["corner"]) + 0.5  # the lit sphere, not the background
+    assert "DISABLED False False" in result.stdout  # unregistered: engine and properties gone
+    assert "Not freed memory blocks" not in result.stderr
+
+
+def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
+    blend = tmp_path / "saved.blend"
+    result = run_bpy(f"""
+        import json, bpy, numpy as np
+        import shaderdemo_addon as sd
+        sd.register(); sd.register()  # a second call is a no-op
+        scene = sd.demos.demo_scene("DIRECTIONAL_LIGHTS")
+        scene.shaderdemo.ambient_color = (0.05, 0.1, 0.15)
+        scene.shaderdemo.show_wireframe = True
+        scene.objects["Sphere"].shaderdemo.shading_model = "UNLIT"
+        first = sd.render_image(scene, 32, 18)
+        bpy.ops.wm.save_as_mainfile(filepath={str(blend)!r})
+        sd.unregister(); sd.unregister()
+        sd.register()
+        bpy.ops.wm.open_mainfile(filepath={str(blend)!r})
+        scene = bpy.data.scenes["Shader Demo: Directional Lights"]
+        again = sd.render_image(scene, 32, 18)
+        print(json.dumps({{"ambient": list(scene.shaderdemo.ambient_color),
+                          "wire": scene.shaderdemo.show_wireframe,
+                          "model": scene.objects["Sphere"].shaderdemo.shading_model,
+                          "same": bool(np.array_equal(first, again)),
+                          "passes": sd.last_frame_stats()["passes"]}}))
+        sd.unregister()
+        print("SCENE_PROP_GONE", not hasattr(bpy.types.Scene, "shaderdemo"))
+    """, tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    report = last_json(result.stdout)
+    assert np.allclose(report["ambient"], (0.05, 0.1, 0.15))
+    assert report["wire"] and report["model"] == "UNLIT" and report["same"]
+    assert report["passes"] == ["lit_objects", "wireframe"]
+    assert "SCENE_PROP_GONE True" in result.stdout
+    assert "Not freed memory blocks" not in result.stderr, result.stderr[-2000:]
+
