@@ -68,11 +68,11 @@ def add_sun(scene, name, color, direction_to_light, strength=1.0):
 def build_directional_lights(scene) -> None:
     """The original's first demo: a sphere lit by four coloured directional lights."""
     add_uv_sphere(scene)
-    add_sun(scene, "Sun Red", (1.0, 0.15, 0.1), (-1.0, -0.6, 0.8), 0.8)
-    add_sun(scene, "Sun Green", (0.1, 1.0, 0.2), (1.0, -0.6, 0.8), 0.8)
-    add_sun(scene, "Sun Blue", (0.15, 0.3, 1.0), (0.0, -0.4, -1.0), 0.8)
-    add_sun(scene, "Sun White", (1.0, 1.0, 1.0), (0.0, -1.0, 1.5), 0.4)
-    add_camera(scene, (0.0, -5.5, 1.2))
+    add_sun(scene, "Sun Red", (1.0, 0.1, 0.05), (-1.0, -0.3, 0.2), 0.9)
+    add_sun(scene, "Sun Green", (0.1, 1.0, 0.15), (1.0, -0.3, 0.2), 0.9)
+    add_sun(scene, "Sun Blue", (0.1, 0.25, 1.0), (0.0, -0.3, -1.0), 0.9)
+    add_sun(scene, "Sun White", (1.0, 1.0, 1.0), (0.0, -0.2, 1.0), 0.5)
+    add_camera(scene, (0.0, -6.5, 0.8))
 
 
 # id -> (menu label, description, builder). Later effects add their demos here.

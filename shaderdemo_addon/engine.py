@@ -53,10 +53,8 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         pass  # handlers.py tracks geometry changes; Blender redraws the viewport itself
 
     def view_draw(self, context, depsgraph):
-        region, region_3d = context.region, context.region_data
-        view = np.array(region_3d.view_matrix, dtype=np.float64)
-        camera = CameraView(view=view, projection=np.array(region_3d.window_matrix, dtype=np.float64),
-                            position=np.linalg.inv(view)[:3, 3], width=region.width, height=region.height)
+        region = context.region
+        camera = viewport_camera(region, context.region_data)
         try:
             texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT")
         except UserError as error:
@@ -67,6 +65,13 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         draw_texture_2d(texture, (0, 0), region.width, region.height)
         self.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
+
+
+def viewport_camera(region, region_3d) -> CameraView:
+    """The viewport's own view and projection (camera view included: window_matrix has it)."""
+    view = np.array(region_3d.view_matrix, dtype=np.float64)
+    return CameraView(view=view, projection=np.array(region_3d.window_matrix, dtype=np.float64),
+                      position=np.linalg.inv(view)[:3, 3], width=region.width, height=region.height)
 
 
 def _stats_messages(stats: dict) -> list[str]:

@@ -155,7 +155,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     for instance in depsgraph.object_instances:
         ob = instance.object
         original = ob.original
-        if not _visible(original, instance, purpose):
+        if not _visible(original, instance, purpose, depsgraph.view_layer):
             continue
         if ob.type == "LIGHT":
             _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64))
@@ -172,12 +172,12 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     return snapshot
 
 
-def _visible(original, instance, purpose: str) -> bool:
+def _visible(original, instance, purpose: str, view_layer) -> bool:
     if instance.is_instance:
         return True  # the instancer decides, and it is visible or we would not see its instances
     if purpose == "RENDER":
         return not original.hide_render
-    return original.visible_get()
+    return original.visible_get(view_layer=view_layer)
 
 
 def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray) -> None:

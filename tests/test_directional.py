@@ -164,3 +164,25 @@ def test_text_and_curves_draw_as_their_evaluated_mesh(addon, scene):
     covered = np.any(np.abs(image[..., :3] - BACKGROUND[:3]) > 0.05, axis=-1).mean()
     assert covered > 0.02  # "Hi" at size 2 covers about 5% of the frame
     assert addon.last_frame_stats()["objects"] == 1
+
+
+def test_srgb_byte_texture_is_linearised(addon, scene):
+    ortho_camera(scene, 2.4)
+    picture = bpy.data.images.new("ByteTexture", 2, 2)  # 8-bit, sRGB colour space
+    picture.pixels.foreach_set(np.tile((0.5, 0.5, 0.5, 1.0), 4).astype(np.float32))
+    mat = material("ByteTextured", (1.0, 1.0, 1.0, 1.0))
+    if mat.node_tree is None:
+        mat.use_nodes = True
+    tex = mat.node_tree.nodes.new("ShaderNodeTexImage")
+    tex.image = picture
+    mat.node_tree.links.new(tex.outputs["Color"], mat.node_tree.nodes["Principled BSDF"].inputs["Base Color"])
+    quad = mesh_object(scene, "Quad", lambda bm: None)
+    quad.data.from_pydata([(-1, -1, 0), (1, -1, 0), (1, 1, 0), (-1, 1, 0)], [], [(0, 1, 2, 3)])
+    quad.data.uv_layers.new()
+    quad.data.materials.clear()
+    quad.data.materials.append(mat)
+    quad.shaderdemo.shading_model = "UNLIT"
+    image = addon.render_image(scene, 16, 16)
+    srgb_half = ((0.5 + 0.055) / 1.055) ** 2.4  # 8-bit 128/255 is stored; linear ~0.2158
+    assert image[8, 8, 0] == pytest.approx(srgb_half, abs=5e-3)
+    bpy.data.images.remove(picture)

@@ -160,3 +160,84 @@ def test_extreme_light_values_stay_finite(addon, scene):
     sun(scene, "Tiny", (1, 1, 1), (1, 0, 0), 1e-30)
     image = addon.render_image(scene, 16, 16)
     assert np.isfinite(image).all() and image.max() > 1e5
+
+
+def test_viewport_matrices_draw_the_same_frame(addon, scene):
+    """view_draw's camera comes from the region's view and window matrices; with the camera's
+    own matrices it must give the F12 frame (the draw to screen itself needs a window)."""
+    from types import SimpleNamespace
+
+    from shaderdemo_addon.engine import viewport_camera
+    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+
+    lit_scene(scene)
+    expected = addon.render_image(scene, 40, 30)
+    depsgraph = evaluated_depsgraph(scene)
+    camera = scene.camera.evaluated_get(depsgraph)
+    region = SimpleNamespace(width=40, height=30)
+    region_3d = SimpleNamespace(view_matrix=camera.matrix_world.inverted(),
+                                window_matrix=camera.calc_matrix_camera(depsgraph, x=40, y=30))
+    renderer = get_renderer()
+    texture, stats = renderer.render(depsgraph, viewport_camera(region, region_3d), "VIEWPORT")
+    assert stats["purpose"] == "VIEWPORT"
+    assert np.abs(renderer.read_pixels(texture)[::-1] - expected).max() <= 1e-6
+
+
+def test_collection_instances_are_drawn(addon, scene):
+    ortho_camera(scene, 4.0)
+    source = bpy.data.collections.new("Props")
+    ball = sphere(scene, name="Prop", segments=16, rings=8)
+    scene.collection.objects.unlink(ball)
+    source.objects.link(ball)
+    for x in (-1.2, 1.2):
+        empty = link(scene, f"Instance{x}", None)
+        empty.instance_type = "COLLECTION"
+        empty.instance_collection = source
+        empty.location.x = x
+    image = addon.render_image(scene, 64, 32)
+    stats = addon.last_frame_stats()
+    assert stats["objects"] == 2 and stats["extracted"] == ["Prop"]  # one mesh, two instances
+    assert image[16, 16, 0] > 0.15 and image[16, 48, 0] > 0.15 and np.allclose(image[16, 32], BACKGROUND)
+    bpy.data.objects.remove(ball)
+    bpy.data.collections.remove(source)
+
+
+def test_animated_settings_render_per_frame(addon, scene, tmp_path):
+    lit_scene(scene)
+    scene.render.resolution_x = scene.render.resolution_y = 16
+    props = scene.shaderdemo
+    props.background_color = (0.0, 0.0, 0.0, 1.0)
+    props.keyframe_insert("background_color", frame=1)
+    props.background_color = (1.0, 0.0, 0.0, 1.0)
+    props.keyframe_insert("background_color", frame=2)
+    scene.frame_start, scene.frame_end = 1, 2
+    scene.render.filepath = str(tmp_path / "bg_")
+    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
+    bpy.ops.render.render(animation=True, scene=scene.name)
+    assert load_exr(tmp_path / "bg_0001.exr")[0, 0, 0] == 0.0
+    assert load_exr(tmp_path / "bg_0002.exr")[0, 0, 0] == 1.0
+    scene.animation_data_clear()
+
+
+def test_hidden_objects_follow_blender_visibility(addon, scene):
+    from shaderdemo_addon.engine import viewport_camera
+    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+    from types import SimpleNamespace
+
+    ortho_camera(scene, 3.0)
+    shown = sphere(scene, name="Shown", segments=16, rings=8)
+    render_hidden = cube(scene, name="NotRendered")
+    render_hidden.hide_render = True
+    addon.render_image(scene, 16, 16)
+    assert addon.last_frame_stats()["objects"] == 1
+
+    depsgraph = evaluated_depsgraph(scene)
+    camera = scene.camera.evaluated_get(depsgraph)
+    region_3d = SimpleNamespace(view_matrix=camera.matrix_world.inverted(),
+                                window_matrix=camera.calc_matrix_camera(depsgraph, x=16, y=16))
+    view = viewport_camera(SimpleNamespace(width=16, height=16), region_3d)
+    get_renderer().render(depsgraph, view, "VIEWPORT")
+    assert addon.last_frame_stats()["objects"] == 2  # hide_render does not hide in the viewport
+    shown.hide_set(True, view_layer=scene.view_layers[0])
+    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    assert addon.last_frame_stats()["objects"] == 1
