@@ -1,0 +1,60 @@
+"""Demo scenes, the demo operator and the main job (render_all.py)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import bpy
+import numpy as np
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def test_open_demo_operator_builds_once(addon):
+    before = len(bpy.data.scenes)
+    assert bpy.ops.shaderdemo.open_demo(demo="DIRECTIONAL_LIGHTS") == {"FINISHED"}
+    assert bpy.ops.shaderdemo.open_demo(demo="DIRECTIONAL_LIGHTS") == {"FINISHED"}
+    demo_scenes = [s for s in bpy.data.scenes if s.get("shaderdemo_demo") == "DIRECTIONAL_LIGHTS"]
+    assert len(demo_scenes) == 1 and len(bpy.data.scenes) <= before + 1
+    scene = demo_scenes[0]
+    assert scene.render.engine == "SHADERDEMO"
+    assert sum(1 for ob in scene.objects if ob.type == "LIGHT" and ob.data.type == "SUN") == 4
+    image = addon.render_image(scene, 96, 54)
+    centre, corner = image[27, 48, :3], image[0, 0, :3]
+    assert centre.sum() > corner.sum() + 1.0
+    # four coloured suns: the left and right sides of the sphere differ in hue
+    left, right = image[27, 48 - 14, :3], image[27, 48 + 14, :3]
+    assert left[0] > left[1] and right[1] > right[0]
+
+
+def test_render_all_writes_images_sheet_and_timings(tmp_path):
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "render_all.py"), "--out", str(tmp_path),
+                             "--size", "64x36", "--frames", "2"], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert (tmp_path / "directional_lights.png").stat().st_size > 0
+    assert (tmp_path / "contact_sheet.png").stat().st_size > 0
+    timings = json.loads((tmp_path / "timings.json").read_text())
+    demo = timings["demos"]["directional_lights"]
+    assert demo["size"] == [64, 36] and demo["passes"] == ["lit_objects"] and demo["frames_timed"] == 2
+    assert "llvmpipe" in timings["machine"]["gpu"] or timings["machine"]["gpu"]
+    assert "directional_lights" in result.stdout and "frame ms" in result.stdout
+    sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
+    try:
+        assert tuple(sheet.size) == (64, 36 + 28)  # one tile and its label strip
+        pixels = np.empty(sheet.size[0] * sheet.size[1] * 4, np.float32)
+        sheet.pixels.foreach_get(pixels)
+        label = pixels.reshape(sheet.size[1], sheet.size[0], 4)[:28, :, 0]  # bottom rows (Blender is bottom-up)
+        assert label.max() > 0.5  # the label text was drawn
+    finally:
+        bpy.data.images.remove(sheet)
+
+
+def test_render_all_fails_with_one_line_reason(tmp_path):
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "render_all.py"), "--out", str(tmp_path),
+                             "--demos", "no_such_demo"], capture_output=True, text=True, timeout=300)
+    assert result.returncode == 1
+    errors = [line for line in result.stderr.splitlines() if line.startswith("render_all: error:")]
+    assert len(errors) == 1 and "unknown demo 'no_such_demo'" in errors[0]
