@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 
+import math
+
 import bmesh
 import bpy
 from mathutils import Vector
@@ -75,9 +77,61 @@ def build_directional_lights(scene) -> None:
     add_camera(scene, (0.0, -6.5, 0.8))
 
 
+def add_plane(scene, name="Plane", size=10.0, color=(0.8, 0.8, 0.8, 1.0), subdivisions=0):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_grid(bm, x_segments=subdivisions + 1, y_segments=subdivisions + 1, size=size / 2,
+                          calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = color
+    mesh.materials.append(material)
+    return _link(scene, name, mesh)
+
+
+def add_spot(scene, name, location, target, color=(1.0, 1.0, 1.0), power=1000.0, size_degrees=45.0,
+             blend=0.15, distance=None):
+    """A spot aimed by a Track To constraint at an Empty: the original's light target."""
+    light = bpy.data.lights.new(name, "SPOT")
+    light.color = color
+    light.energy = power
+    light.spot_size = math.radians(size_degrees)
+    light.spot_blend = blend
+    if distance is not None:
+        light.use_custom_distance = True
+        light.cutoff_distance = distance
+    ob = _link(scene, name, light)
+    ob.location = location
+    empty = _link(scene, f"{name} Target", None)
+    empty.empty_display_type = "SPHERE"
+    empty.empty_display_size = 0.2
+    empty.location = target
+    track = ob.constraints.new("TRACK_TO")
+    track.target = empty
+    track.track_axis = "TRACK_NEGATIVE_Z"
+    track.up_axis = "UP_Y"
+    return ob
+
+
+def build_spot_light(scene) -> None:
+    """The original's spot-light demo: a plane and a sphere under one spot aimed at a target."""
+    add_plane(scene, size=12.0)
+    ball = add_uv_sphere(scene, color=(0.9, 0.85, 0.8, 1.0))
+    ball.location = (0.0, 0.0, 1.0)
+    spot = add_spot(scene, "Spot", (3.0, -3.0, 6.0), (0.0, 0.0, 0.0), color=(1.0, 0.95, 0.8),
+                    power=50.0, size_degrees=50.0, blend=0.25, distance=14.0)
+    spot.data.shaderdemo.use_specular = True
+    scene.shaderdemo.ambient_color = (0.08, 0.08, 0.1)
+    scene.shaderdemo.widgets_in_render = True
+    add_camera(scene, (7.0, -9.0, 6.0), (0.0, 0.0, 0.5))
+
+
 # id -> (menu label, description, builder). Later effects add their demos here.
 DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
+    "SPOT_LIGHT": ("Spot Light", "A plane and a sphere under a spot aimed at a target, with its widget",
+                   build_spot_light),
 }
 
 

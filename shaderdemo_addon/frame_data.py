@@ -9,6 +9,7 @@ import numpy as np
 from .shaders import glsl_define, load_glsl
 
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
+MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
 FRAME_DATA_GLSL = load_glsl("frame_data.glsl")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
@@ -21,6 +22,10 @@ class SunLightStd140(ctypes.Structure):
     _fields_ = [("direction", Vec4), ("color", Vec4)]
 
 
+class LocalLightStd140(ctypes.Structure):
+    _fields_ = [("position", Vec4), ("direction", Vec4), ("color", Vec4), ("params", Vec4)]
+
+
 class FrameDataStd140(ctypes.Structure):
     _fields_ = [
         ("view_projection", Mat4),
@@ -28,6 +33,7 @@ class FrameDataStd140(ctypes.Structure):
         ("ambient", Vec4),
         ("counts", ctypes.c_int32 * 4),
         ("suns", SunLightStd140 * MAX_SUNS),
+        ("local_lights", LocalLightStd140 * MAX_LOCAL_LIGHTS),
     ]
 
 
@@ -46,16 +52,25 @@ def finite_color(rgb) -> np.ndarray:
     return np.clip(values, 0.0, MAX_LIGHT_VALUE)
 
 
-def pack_frame_data(view_projection, camera_position, ambient, suns, saturate: bool) -> bytes:
-    """FrameData bytes; `suns` is a list of (direction_to_light, rgb) pairs, at most MAX_SUNS."""
+def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> bytes:
+    """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)."""
     data = FrameDataStd140()
-    data.view_projection[:] = column_major(view_projection)
-    data.camera_position[:] = [*map(float, camera_position[:3]), 1.0]
+    data.view_projection[:] = column_major(camera.view_projection)
+    if camera.is_orthographic:
+        data.camera_position[:] = [*map(float, camera.towards_viewer), 0.0]
+    else:
+        data.camera_position[:] = [*map(float, camera.position[:3]), 1.0]
     data.ambient[:] = [*finite_color(ambient[:3]), 1.0]
-    data.counts[:] = [min(len(suns), MAX_SUNS), int(bool(saturate)), 0, 0]
-    for slot, (direction, rgb) in zip(data.suns, suns[:MAX_SUNS]):
-        slot.direction[:] = [*map(float, direction[:3]), 0.0]
-        slot.color[:] = [*finite_color(rgb[:3]), 1.0]
+    data.counts[:] = [min(len(suns), MAX_SUNS), int(bool(saturate)), min(len(local_lights), MAX_LOCAL_LIGHTS), 0]
+    for slot, sun in zip(data.suns, suns[:MAX_SUNS]):
+        slot.direction[:] = [*map(float, sun.direction_to_light[:3]), 0.0]
+        slot.color[:] = [*finite_color(sun.color[:3]), 1.0]
+    for slot, light in zip(data.local_lights, local_lights[:MAX_LOCAL_LIGHTS]):
+        slot.position[:] = [*map(float, light.position[:3]), float(light.radius)]
+        slot.direction[:] = [*map(float, light.axis[:3]), float(light.one_minus_cos_half)]
+        slot.color[:] = [*finite_color(light.color[:3]), float(light.blend_width)]
+        slot.params[:] = [float(light.range), float(light.falloff_code), float(light.specular_strength),
+                          float(max(light.specular_hardness, 1.0))]
     return bytes(data)
 
 

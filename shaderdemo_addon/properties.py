@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatVectorProperty, PointerProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, PointerProperty
 
 
 def tag_owner(self, _context) -> None:
@@ -30,6 +30,12 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     wireframe_color: FloatVectorProperty(
         name="Wire Color", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.0, 0.0, 0.0),
         description="Colour of the wireframe lines")
+    show_widgets: BoolProperty(
+        name="Widgets", update=tag_owner, default=True,
+        description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")
+    widgets_in_render: BoolProperty(
+        name="Widgets in Render", update=tag_owner, default=False,
+        description="Draw the light widgets in F12 and command-line renders too")
     target_format: EnumProperty(
         name="Precision", update=tag_owner,
         items=(("RGBA32F", "Float 32", "32-bit float targets: exact read-back"),
@@ -45,7 +51,24 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
         default="LIT", description="How Shader Demo shades this object")
 
 
-CLASSES = (ShaderDemoSceneSettings, ShaderDemoObjectSettings)
+class ShaderDemoLightSettings(bpy.types.PropertyGroup):
+    falloff: EnumProperty(
+        name="Fall-off", update=tag_owner,
+        items=(("ORIGINAL", "Original", "1 - smoothstep(0, range, distance), the original's fall-off (no decay "
+                                        "without a custom distance)"),
+               ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance")),
+        default="ORIGINAL", description="How a spot or point light fades with distance")
+    use_specular: BoolProperty(
+        name="Specular", update=tag_owner, default=False, description="Add a Blinn-Phong highlight from this light")
+    specular_strength: FloatProperty(
+        name="Strength", update=tag_owner, default=0.5, min=0.0, soft_max=4.0,
+        description="Brightness of the highlight")
+    specular_hardness: FloatProperty(
+        name="Hardness", update=tag_owner, default=32.0, min=1.0, soft_max=512.0,
+        description="Blinn-Phong exponent: higher is a smaller, sharper highlight")
+
+
+CLASSES = (ShaderDemoSceneSettings, ShaderDemoObjectSettings, ShaderDemoLightSettings)
 
 
 def register() -> None:
@@ -53,9 +76,11 @@ def register() -> None:
         bpy.utils.register_class(cls)
     bpy.types.Scene.shaderdemo = PointerProperty(type=ShaderDemoSceneSettings)
     bpy.types.Object.shaderdemo = PointerProperty(type=ShaderDemoObjectSettings)
+    bpy.types.Light.shaderdemo = PointerProperty(type=ShaderDemoLightSettings)
 
 
 def unregister() -> None:
+    del bpy.types.Light.shaderdemo
     del bpy.types.Object.shaderdemo
     del bpy.types.Scene.shaderdemo
     for cls in reversed(CLASSES):

@@ -13,7 +13,7 @@ import gpu
 import numpy as np
 
 from . import effects, gpu_context
-from .frame_data import pack_frame_data, pack_object_data, uniform_buffer
+from .frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import FrameContext, FrameGraph, TargetSpec, TexturePool
 from .mesh_cache import MeshCache
 from .shaders import ShaderCache
@@ -82,6 +82,7 @@ class Renderer:
             uploaded=list(self.meshes.uploaded_this_frame),
             objects=len(snapshot.objects),
             suns=len(snapshot.suns),
+            local_lights=len(snapshot.local_lights),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings,
             total_ms=(time.perf_counter() - start) * 1000.0,
@@ -92,13 +93,13 @@ class Renderer:
     def _frame_resources(self, snapshot: SceneSnapshot) -> dict:
         """Uniform buffers and textures the passes of this frame share."""
         settings = snapshot.settings
-        suns = [(s.direction_to_light, s.color) for s in snapshot.suns]
-        from .frame_data import MAX_SUNS
-
-        if len(suns) > MAX_SUNS:
-            snapshot.warnings.append(f"{len(suns)} sun lights: only the first {MAX_SUNS} are used")
-        frame_raw = pack_frame_data(snapshot.camera.view_projection, snapshot.camera.position,
-                                    settings.ambient, suns, settings.saturate)
+        if len(snapshot.suns) > MAX_SUNS:
+            snapshot.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
+        if len(snapshot.local_lights) > MAX_LOCAL_LIGHTS:
+            snapshot.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
+                                     f"{MAX_LOCAL_LIGHTS} are used")
+        frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
+                                    settings.saturate)
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:

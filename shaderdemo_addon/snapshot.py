@@ -28,12 +28,54 @@ class CameraView:
     def view_projection(self) -> np.ndarray:
         return self.projection @ self.view
 
+    @property
+    def is_orthographic(self) -> bool:
+        return abs(self.projection[3, 3] - 1.0) < 1e-9 and abs(self.projection[3, 2]) < 1e-9
+
+    @property
+    def towards_viewer(self) -> np.ndarray:
+        """World direction from the scene towards the eye (the view's +Z), for orthographic views."""
+        z = np.linalg.inv(self.view)[:3, 2]
+        return z / max(np.linalg.norm(z), 1e-30)
+
 
 @dataclass
 class SunLight:
     name: str
     direction_to_light: np.ndarray  # unit, world space
     color: np.ndarray  # rgb: colour x strength
+    position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # where its widget is drawn
+
+
+# Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
+# Blender's (Cycles/EEVEE) convention, so 1000 W at 5 m gives about 1 on a white surface.
+INTENSITY_PER_WATT = 1.0 / (4.0 * np.pi**2)
+FALLOFF_CODES = {"ORIGINAL": 0, "INVERSE_SQUARE": 1}
+POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
+
+
+@dataclass
+class LocalLight:
+    """A SPOT or POINT light in the form the shader and the float64 reference use."""
+
+    name: str
+    kind: str  # 'SPOT' or 'POINT'
+    position: np.ndarray
+    axis: np.ndarray  # unit aim: the light's -Z
+    color: np.ndarray  # rgb: colour x energy x INTENSITY_PER_WATT
+    radius: float  # inverse-square never divides by less than radius^2
+    one_minus_cos_half: float  # 1 - cos(spot_size / 2); POINT_LIGHT_CONE for points
+    blend_width: float  # one_minus_cos_half x spot_blend; 0 = hard edge
+    range: float  # cutoff_distance when use_custom_distance, else -1 (none)
+    falloff: str  # 'ORIGINAL' (1 - smoothstep(0, range, d)) or 'INVERSE_SQUARE'
+    specular_strength: float
+    specular_hardness: float
+    target: np.ndarray | None = None  # position of a Track To / Damped Track target, for the widget
+    spot_size: float = 0.0  # full cone angle, radians
+
+    @property
+    def falloff_code(self) -> int:
+        return FALLOFF_CODES[self.falloff]
 
 
 @dataclass
@@ -66,6 +108,7 @@ class FrameSettings:
     show_wireframe: bool
     wireframe_color: tuple
     target_format: str
+    show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
 
 
 @dataclass
@@ -74,6 +117,7 @@ class SceneSnapshot:
     settings: FrameSettings
     objects: list[DrawObject] = field(default_factory=list)
     suns: list[SunLight] = field(default_factory=list)
+    local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
 
@@ -121,7 +165,7 @@ def material_look(material) -> MaterialLook:
     return MaterialLook(tuple(material.diffuse_color), image)
 
 
-def frame_settings(scene) -> FrameSettings:
+def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
     props = scene.shaderdemo
     if props.use_background_override or scene.world is None:
         background = tuple(props.background_color)
@@ -136,6 +180,7 @@ def frame_settings(scene) -> FrameSettings:
         show_wireframe=props.show_wireframe,
         wireframe_color=tuple(props.wireframe_color),
         target_format=props.target_format,
+        show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
     )
 
 
@@ -145,7 +190,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
     """
     scene = depsgraph.scene_eval
-    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene))
+    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose))
     mode = depsgraph.mode
     # Final renders may animate geometry the handlers never see: key their entries by frame.
     frame_key = (scene.frame_current, scene.frame_subframe) if mode == "RENDER" else ()
@@ -158,7 +203,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if not _visible(original, instance, purpose, depsgraph.view_layer):
             continue
         if ob.type == "LIGHT":
-            _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64))
+            _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64), depsgraph)
         elif ob.type == "MESH":
             if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
                 meshed.add(instance.instance_object.original.name)
@@ -180,17 +225,44 @@ def _visible(original, instance, purpose: str, view_layer) -> bool:
     return original.visible_get(view_layer=view_layer)
 
 
-def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray) -> None:
+def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> None:
     light = ob.data
-    if light.type != "SUN":
-        return  # spot and point lights come with their own effect
-    direction = world[:3, 2]  # a sun shines along its -Z axis: +Z points towards it
-    length = np.linalg.norm(direction)
-    if not np.isfinite(length) or length < 1e-12:
+    if light.type not in {"SUN", "SPOT", "POINT"}:
+        snapshot.warnings.append(f"light '{ob.name}' is an {light.type.lower()} light, which Shader Demo ignores")
+        return
+    z_axis = world[:3, 2]  # a light shines along its -Z axis
+    length = np.linalg.norm(z_axis)
+    if not np.isfinite(world).all() or length < 1e-12:
         snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
         return
     color = np.array(light.color, dtype=np.float64) * light.energy
-    snapshot.suns.append(SunLight(ob.name, direction / length, color))
+    if light.type == "SUN":
+        snapshot.suns.append(SunLight(ob.name, z_axis / length, color, world[:3, 3].copy()))
+        return
+    settings = light.shaderdemo
+    spot = light.type == "SPOT"
+    half_angle = light.spot_size / 2.0 if spot else np.pi
+    one_minus_cos_half = 2.0 * np.sin(half_angle / 2.0) ** 2 if spot else POINT_LIGHT_CONE
+    snapshot.local_lights.append(LocalLight(
+        name=ob.name, kind=light.type, position=world[:3, 3].copy(), axis=-z_axis / length,
+        color=color * INTENSITY_PER_WATT, radius=max(float(light.shadow_soft_size), 1e-3),
+        one_minus_cos_half=one_minus_cos_half, blend_width=one_minus_cos_half * light.spot_blend if spot else 0.0,
+        range=float(light.cutoff_distance) if light.use_custom_distance else -1.0,
+        falloff=settings.falloff,
+        specular_strength=float(settings.specular_strength) if settings.use_specular else 0.0,
+        specular_hardness=float(settings.specular_hardness),
+        target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
+    ))
+
+
+def _track_target(original, depsgraph) -> np.ndarray | None:
+    """World position of the object a Track To / Damped Track / Locked Track constraint aims at."""
+    for constraint in original.constraints:
+        if constraint.type in {"TRACK_TO", "DAMPED_TRACK", "LOCKED_TRACK"} and constraint.target is not None \
+                and constraint.enabled:
+            target = constraint.target.evaluated_get(depsgraph)
+            return np.array(target.matrix_world.translation, dtype=np.float64)
+    return None
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, key, frame_key) -> None:

@@ -46,6 +46,8 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         sub = col.column()
         sub.active = props.show_wireframe
         sub.prop(props, "wireframe_color")
+        col.prop(props, "show_widgets", text="Light Widgets")
+        col.prop(props, "widgets_in_render")
 
         layout.prop(props, "target_format")
 
@@ -87,11 +89,32 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         light = context.active_object.data
-        layout.prop(light, "type", expand=True)
-        if light.type != "SUN":
-            layout.label(text="Only Sun lights are drawn so far", icon="INFO")
-        layout.prop(light, "color")
-        layout.prop(light, "energy", text="Strength")
+        layout.row().prop(light, "type", expand=True)
+        if light.type not in {"SUN", "SPOT", "POINT"}:
+            layout.label(text="Shader Demo draws Sun, Spot and Point lights", icon="INFO")
+            return
+        col = layout.column()
+        col.prop(light, "color")
+        col.prop(light, "energy", text="Strength" if light.type == "SUN" else "Power")
+        if light.type == "SPOT":
+            col = layout.column(heading="Cone")
+            col.prop(light, "spot_size", text="Size")
+            col.prop(light, "spot_blend", text="Blend")
+        if light.type in {"SPOT", "POINT"}:
+            settings = light.shaderdemo
+            col = layout.column(heading="Range")
+            col.prop(light, "use_custom_distance", text="Custom Distance")
+            sub = col.column()
+            sub.active = light.use_custom_distance
+            sub.prop(light, "cutoff_distance", text="Distance")
+            col.prop(settings, "falloff")
+            col.prop(light, "shadow_soft_size", text="Radius")
+            col = layout.column(heading="Specular")
+            col.prop(settings, "use_specular", text="")
+            sub = col.column()
+            sub.active = settings.use_specular
+            sub.prop(settings, "specular_strength")
+            sub.prop(settings, "specular_hardness")
         layout.prop(light, "use_shadow", text="Cast Shadow")
 
 

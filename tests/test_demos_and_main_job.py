@@ -34,16 +34,18 @@ def test_render_all_writes_images_sheet_and_timings(tmp_path):
     result = subprocess.run([sys.executable, str(REPO / "scripts" / "render_all.py"), "--out", str(tmp_path),
                              "--size", "64x36", "--frames", "2"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-2000:]
-    assert (tmp_path / "directional_lights.png").stat().st_size > 0
+    for demo in ("directional_lights", "spot_light"):
+        assert (tmp_path / f"{demo}.png").stat().st_size > 0
     assert (tmp_path / "contact_sheet.png").stat().st_size > 0
     timings = json.loads((tmp_path / "timings.json").read_text())
     demo = timings["demos"]["directional_lights"]
     assert demo["size"] == [64, 36] and demo["passes"] == ["lit_objects"] and demo["frames_timed"] == 2
+    assert timings["demos"]["spot_light"]["passes"] == ["lit_objects", "light_widgets"]
     assert "llvmpipe" in timings["machine"]["gpu"] or timings["machine"]["gpu"]
     assert "directional_lights" in result.stdout and "frame ms" in result.stdout
     sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
     try:
-        assert tuple(sheet.size) == (64, 36 + 28)  # one tile and its label strip
+        assert tuple(sheet.size) == (2 * 64, 36 + 28)  # two tiles side by side, label strips below
         pixels = np.empty(sheet.size[0] * sheet.size[1] * 4, np.float32)
         sheet.pixels.foreach_get(pixels)
         label = pixels.reshape(sheet.size[1], sheet.size[0], 4)[:28, :, 0]  # bottom rows (Blender is bottom-up)
@@ -58,3 +60,18 @@ def test_render_all_fails_with_one_line_reason(tmp_path):
     assert result.returncode == 1
     errors = [line for line in result.stderr.splitlines() if line.startswith("render_all: error:")]
     assert len(errors) == 1 and "unknown demo 'no_such_demo'" in errors[0]
+
+
+def test_spot_light_demo_aims_at_its_target(addon):
+    scene = addon.demos.demo_scene("SPOT_LIGHT")
+    spot = next(ob for ob in scene.objects if ob.type == "LIGHT")
+    assert spot.data.type == "SPOT" and spot.constraints[0].type == "TRACK_TO"
+    target = spot.constraints[0].target
+    depsgraph = addon.renderer.evaluated_depsgraph(scene)
+    spot_eval = spot.evaluated_get(depsgraph)
+    aim = -np.array(spot_eval.matrix_world.to_3x3().col[2])
+    to_target = np.array(target.matrix_world.translation - spot_eval.matrix_world.translation)
+    assert np.dot(aim, to_target / np.linalg.norm(to_target)) > 0.9999
+    image = addon.render_image(scene, 96, 54)
+    assert addon.last_frame_stats()["passes"] == ["lit_objects", "light_widgets"]
+    assert image[..., :3].max() > 0.8 and np.median(image[..., 0]) < 0.5  # a bright pool in a dark scene

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scene_helpers import BACKGROUND, cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 
-from shaderdemo_addon.effects.directional import shade_reference
+from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.snapshot import SunLight
 
 SIZE = 128

@@ -171,6 +171,7 @@ def test_viewport_matrices_draw_the_same_frame(addon, scene):
     from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
 
     lit_scene(scene)
+    scene.shaderdemo.show_widgets = False  # the viewport's light widgets are tested on their own
     expected = addon.render_image(scene, 40, 30)
     depsgraph = evaluated_depsgraph(scene)
     camera = scene.camera.evaluated_get(depsgraph)

@@ -1,6 +1,6 @@
 """Effects: each module declares its shaders, the passes it adds to a frame, and its reference."""
 
-from . import directional, wireframe
+from . import lit, widgets, wireframe
 
 # Order is draw order: each effect adds its passes to the frame graph in turn.
-EFFECTS = (directional, wireframe)
+EFFECTS = (lit, wireframe, widgets)

@@ -1,17 +1,28 @@
 /* Uniform blocks shared by every pass (std140; packed by frame_data.py). */
 #define MAX_SUNS 32
+#define MAX_LOCAL_LIGHTS 16
 
 struct SunLight {
   vec4 direction; /* xyz: unit vector from the surface towards the light */
   vec4 color;     /* rgb: light colour x strength */
 };
 
+/* Spot and point lights. A point light is a spot whose cone never closes. */
+struct LocalLight {
+  vec4 position;   /* xyz: world position, w: radius (inverse-square never divides by less) */
+  vec4 direction;  /* xyz: unit aim (the light's -Z), w: 1 - cos(half cone angle); > 2 for a point light */
+  vec4 color;      /* rgb: colour x intensity, w: cone blend width in (1 - cos) units; 0 = hard edge */
+  vec4 params;     /* x: range (< 0: none), y: fall-off (0 original, 1 inverse square),
+                      z: specular strength, w: specular hardness (>= 1) */
+};
+
 struct FrameData {
   mat4 view_projection;
-  vec4 camera_position;
-  vec4 ambient;        /* rgb: ambient floor */
-  ivec4 counts;        /* x: number of suns, y: saturate (1) or HDR (0) */
+  vec4 camera_position;  /* xyz: eye (perspective) or unit vector towards the viewer (ortho); w: 1 or 0 */
+  vec4 ambient;          /* rgb: ambient floor */
+  ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights */
   SunLight suns[MAX_SUNS];
+  LocalLight local_lights[MAX_LOCAL_LIGHTS];
 };
 
 struct ObjectData {

@@ -1,4 +1,4 @@
-/* Shared lighting functions. Mirrored in float64 by effects/directional.py. */
+/* Shared lighting functions. Mirrored in float64 by effects/lit.py and effects/local_lights.py. */
 
 /* Unit vector, or `fallback` when v is zero, tiny or not finite. */
 vec3 safe_normalize(vec3 v, vec3 fallback)
@@ -19,9 +19,93 @@ vec3 sun_lambert(vec3 n)
   return sum;
 }
 
-/* Ambient + lights, saturated to [0, 1] unless the scene asks for HDR. */
-vec3 light_intensity(vec3 n)
+/* 1 - smoothstep(0, range, d), the original's smoothstep(range, 0, d) written so that
+ * edge0 < edge1 as GLSL requires; range 0 lights nothing. */
+float range_falloff(float d, float range)
 {
-  vec3 light = frame.ambient.rgb + sun_lambert(n);
-  return (frame.counts.y != 0) ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
+  if (range <= 0.0) {
+    return 0.0;
+  }
+  float t = clamp(d / range, 0.0, 1.0);
+  return 1.0 - t * t * (3.0 - 2.0 * t);
+}
+
+/* Cone mask from 1 - cos of the angle off the axis (accurate for tiny cones, no acos). */
+float spot_cone(float one_minus_cos, float one_minus_cos_half, float blend_width)
+{
+  if (blend_width <= 0.0) {
+    return (one_minus_cos <= one_minus_cos_half) ? 1.0 : 0.0;
+  }
+  return smoothstep(0.0, 1.0, (one_minus_cos_half - one_minus_cos) / blend_width);
+}
+
+/* Distance attenuation of one local light at distance d. */
+float local_attenuation(LocalLight light, float d)
+{
+  float range = light.params.x;
+  if (light.params.y < 0.5) {
+    return (range < 0.0) ? 1.0 : range_falloff(d, range);
+  }
+  float radius = light.position.w;
+  float inverse_square = 1.0 / max(d * d, radius * radius);
+  if (range < 0.0) {
+    return inverse_square;
+  }
+  if (range <= 0.0) {
+    return 0.0;
+  }
+  /* Smooth window so the light ends at its range without a step. */
+  float x = clamp(d / range, 0.0, 1.0);
+  float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
+  return inverse_square * window * window;
+}
+
+/* Direction towards the viewer at a world position. */
+vec3 view_vector(vec3 world_position)
+{
+  vec3 towards = (frame.camera_position.w > 0.5) ? frame.camera_position.xyz - world_position :
+                                                    frame.camera_position.xyz;
+  return safe_normalize(towards, vec3(0.0, 0.0, 1.0));
+}
+
+/* Diffuse (rgb sum) and specular (rgb sum) of every spot and point light. */
+void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specular)
+{
+  diffuse = vec3(0.0);
+  specular = vec3(0.0);
+  int count = min(frame.counts.z, MAX_LOCAL_LIGHTS);
+  if (count == 0) {
+    return;
+  }
+  vec3 v = view_vector(world_position);
+  for (int i = 0; i < count; i++) {
+    LocalLight light = frame.local_lights[i];
+    vec3 to_light = light.position.xyz - world_position;
+    float d = length(to_light);
+    vec3 axis = light.direction.xyz;
+    vec3 l = safe_normalize(to_light, -axis);
+    /* 1 - cos(angle between -l and axis) = |(-l) - axis|^2 / 2, exact near 0. */
+    vec3 chord = -l - axis;
+    float cone = (light.direction.w > 2.0) ? 1.0 :
+                 spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w);
+    float n_dot_l = max(dot(n, l), 0.0);
+    vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d));
+    diffuse += n_dot_l * radiance;
+    if (light.params.z > 0.0 && n_dot_l > 0.0) {
+      vec3 h = safe_normalize(l + v, n);
+      specular += light.params.z * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
+    }
+  }
+}
+
+/* The LIT model: base x saturate(ambient + diffuse) + specular, saturated again unless HDR. */
+vec3 lit_color(vec3 n, vec3 world_position, vec3 base)
+{
+  vec3 diffuse, specular;
+  local_lights(n, world_position, diffuse, specular);
+  vec3 light = frame.ambient.rgb + sun_lambert(n) + diffuse;
+  bool saturate = frame.counts.y != 0;
+  light = saturate ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
+  vec3 color = light * base + specular;
+  return saturate ? clamp(color, 0.0, 1.0) : clamp(color, 0.0, 1e30);
 }

@@ -1,6 +1,6 @@
 #include "lighting_lib.glsl"
 
-/* LIT: base colour x saturate(ambient + sum of sun Lambert). UNLIT: base colour. */
+/* LIT: lit_color (suns, spots, points, ambient). UNLIT: base colour. */
 void main()
 {
   vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
@@ -11,6 +11,6 @@ void main()
   if (use_texture != 0) {
     base *= texture(base_texture, v_uv);
   }
-  vec3 light = (shading_model == 0) ? light_intensity(n) : vec3(1.0);
-  out_color = vec4(light * base.rgb, 1.0);
+  vec3 color = (shading_model == 0) ? lit_color(n, v_world_position, base.rgb) : base.rgb;
+  out_color = vec4(color, 1.0);
 }

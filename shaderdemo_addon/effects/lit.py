@@ -1,6 +1,6 @@
-"""Directional (sun) lights on LIT objects: additive Lambert + ambient, saturated.
+"""The LIT pass: every object shaded by suns (additive Lambert), spot and point lights and ambient.
 
-GLSL: glsl/lit_vert.glsl, glsl/lit_frag.glsl, glsl/lighting_lib.glsl.
+GLSL: glsl/lit_vert.glsl, glsl/lit_frag.glsl, glsl/lighting_lib.glsl (lit_color).
 """
 
 from __future__ import annotations
@@ -73,16 +73,25 @@ def draw_lit_objects(ctx: FrameContext) -> None:
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
 
 
-def shade_reference(normals: np.ndarray, base_rgb: np.ndarray, suns: list, ambient, saturate: bool = True) -> np.ndarray:
-    """float64 reference of lit_frag.glsl: base x clamp(ambient + sum max(N.L, 0) x colour).
+def shade_reference(normals, base_rgb, suns, ambient, saturate: bool = True,
+                    positions=None, local_lights=(), view_dirs=None) -> np.ndarray:
+    """float64 reference of lit_color(): base x clamp(ambient + suns + local diffuse) + specular, clamped.
 
-    normals: (..., 3) unit vectors; base_rgb: broadcastable to (..., 3); suns: SunLight list.
+    normals, positions, view_dirs: (..., 3), unit normals and directions towards the viewer;
+    base_rgb broadcastable to (..., 3); suns: SunLight list; local_lights: LocalLight list.
     """
+    from .local_lights import local_light_reference
+
     normals = np.asarray(normals, dtype=np.float64)
     light = np.broadcast_to(np.asarray(ambient, dtype=np.float64), normals.shape).copy()
     for sun in suns:
         n_dot_l = np.clip(normals @ np.asarray(sun.direction_to_light, dtype=np.float64), 0.0, None)
         light += n_dot_l[..., None] * np.asarray(sun.color, dtype=np.float64)
-    if saturate:
-        light = np.clip(light, 0.0, 1.0)
-    return light * np.asarray(base_rgb, dtype=np.float64)
+    specular = np.zeros_like(light)
+    for local in local_lights:
+        diffuse, highlight = local_light_reference(normals, positions, view_dirs, local)
+        light += diffuse
+        specular += highlight
+    light = np.clip(light, 0.0, 1.0) if saturate else np.clip(light, 0.0, 1e30)
+    color = light * np.asarray(base_rgb, dtype=np.float64) + specular
+    return np.clip(color, 0.0, 1.0) if saturate else np.clip(color, 0.0, 1e30)
