@@ -38,7 +38,7 @@ class FrameDataStd140(ctypes.Structure):
 
 
 class ObjectDataStd140(ctypes.Structure):
-    _fields_ = [("model", Mat4), ("normal_matrix", Mat4)]
+    _fields_ = [("model", Mat4), ("normal_matrix", Mat4), ("wave", Vec4)]
 
 
 def column_major(matrix) -> list[float]:
@@ -74,10 +74,12 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> byte
     return bytes(data)
 
 
-def pack_object_data(model, normal_matrix) -> bytes:
+def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0)) -> bytes:
+    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave."""
     data = ObjectDataStd140()
     data.model[:] = column_major(model)
     data.normal_matrix[:] = column_major(normal_matrix)
+    data.wave[:] = [float(v) for v in wave]
     return bytes(data)
 
 

@@ -30,6 +30,11 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     wireframe_color: FloatVectorProperty(
         name="Wire Color", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.0, 0.0, 0.0),
         description="Colour of the wireframe lines")
+    wave_clock: EnumProperty(
+        name="Wave Clock", update=tag_owner,
+        items=(("SCENE", "Scene Time", "Waves follow the frame (frame / fps): they move during playback"),
+               ("FREE", "Free Running", "Waves move in the viewport all the time; renders still use scene time")),
+        default="SCENE", description="What time drives the waves in the viewport")
     show_widgets: BoolProperty(
         name="Widgets", update=tag_owner, default=True,
         description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")
@@ -49,6 +54,25 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
         items=(("LIT", "Lit", "Base colour x (ambient + Lambert from the scene's lights)"),
                ("UNLIT", "Unlit", "Base colour only, no lighting")),
         default="LIT", description="How Shader Demo shades this object")
+    use_wave: BoolProperty(
+        name="Wave", update=tag_owner, default=False,
+        description="Displace this object along its local Z by a travelling sine wave (in the vertex shader)")
+    wave_height: FloatProperty(
+        name="Height", update=tag_owner, default=0.2, soft_min=-2.0, soft_max=2.0, subtype="DISTANCE",
+        description="Amplitude of the wave, in object units")
+    wave_length: FloatProperty(
+        name="Wavelength", update=tag_owner, default=2.0, min=1e-3, soft_max=20.0, subtype="DISTANCE",
+        description="Distance between two crests, in object units")
+    wave_speed: FloatProperty(
+        name="Speed", update=tag_owner, default=0.5, soft_min=-10.0, soft_max=10.0,
+        description="Waves per second passing a point (negative reverses the direction)")
+    wave_direction: EnumProperty(
+        name="Direction", update=tag_owner,
+        items=(("X", "Along X", "Crests parallel to local Y, travelling along X"),
+               ("Y", "Along Y", "Crests parallel to local X, travelling along Y"),
+               ("CROSSED", "Both Axes", "The average of the X and Y waves: a crossed pattern"),
+               ("RADIAL", "Radial", "Rings around the object's origin")),
+        default="X", description="Which way the wave runs, in object space")
 
 
 class ShaderDemoLightSettings(bpy.types.PropertyGroup):

@@ -13,6 +13,7 @@ import gpu
 import numpy as np
 
 from . import effects, gpu_context
+from .effects import wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import FrameContext, FrameGraph, TargetSpec, TexturePool
 from .mesh_cache import MeshCache
@@ -74,6 +75,8 @@ class Renderer:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[OUTPUT_TARGET]
         self.pool.end_frame()
+        if purpose == "VIEWPORT":
+            wave.request_free_clock(snapshot.settings.wave_clock == "FREE" and any(o.waves for o in snapshot.objects))
         stats.update(
             size=[width, height],
             purpose=purpose,
@@ -83,6 +86,7 @@ class Renderer:
             objects=len(snapshot.objects),
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
+            waves=sum(o.waves for o in snapshot.objects),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings,
             total_ms=(time.perf_counter() - start) * 1000.0,
@@ -107,7 +111,8 @@ class Renderer:
                     images[look.image.name] = self._image_texture(look.image, snapshot)
         return {
             "frame_ubo": uniform_buffer(frame_raw),
-            "object_ubos": [uniform_buffer(pack_object_data(o.model, o.normal_matrix)) for o in snapshot.objects],
+            "object_ubos": [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave))
+                            for o in snapshot.objects],
             "image_textures": {name: tex for name, tex in images.items() if tex is not None},
             "white_texture": self.white_texture(),
         }
@@ -164,6 +169,7 @@ def start() -> None:
 
 def stop() -> None:
     global _renderer
+    wave.stop_free_clock()
     if _renderer is not None:
         _renderer.free()
     _renderer = None

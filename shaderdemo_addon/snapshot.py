@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .effects import wave
 from .mesh_cache import CacheEntry, MeshCache
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
@@ -93,6 +94,21 @@ class DrawObject:
     normal_matrix: np.ndarray  # 4x4 whose 3x3 is the cofactor matrix of the model's 3x3
     materials: list[MaterialLook]
     shading_model: str  # 'LIT' or 'UNLIT'
+    wave: np.ndarray  # (height, k, phase, mode); height 0: no wave
+
+    @property
+    def waves(self) -> bool:
+        return self.wave[0] != 0.0
+
+    def world_bounds(self) -> np.ndarray:
+        """(8, 3) world corners of the object-space bounds, widened by the wave's height in Z
+        (anything that moves vertices in a shader must widen the bounds used for fitting)."""
+        low, high = self.entry.arrays.bounds.astype(np.float64)
+        reach = abs(self.wave[0])
+        low, high = low - [0.0, 0.0, reach], high + [0.0, 0.0, reach]
+        corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
+                            for z in (low[2], high[2])])
+        return corners @ self.model[:3, :3].T + self.model[:3, 3]
 
     def material(self, index: int) -> MaterialLook:
         if not self.materials:
@@ -108,6 +124,7 @@ class FrameSettings:
     show_wireframe: bool
     wireframe_color: tuple
     target_format: str
+    wave_clock: str
     show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
 
 
@@ -180,6 +197,7 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         show_wireframe=props.show_wireframe,
         wireframe_color=tuple(props.wireframe_color),
         target_format=props.target_format,
+        wave_clock=props.wave_clock,
         show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
     )
 
@@ -194,6 +212,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     mode = depsgraph.mode
     # Final renders may animate geometry the handlers never see: key their entries by frame.
     frame_key = (scene.frame_current, scene.frame_subframe) if mode == "RENDER" else ()
+    free_clock = purpose == "VIEWPORT" and snapshot.settings.wave_clock == "FREE"
+    seconds = wave.free_time() if free_clock else wave.scene_time(scene)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
     curve_like, meshed = [], set()
@@ -207,13 +227,15 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         elif ob.type == "MESH":
             if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
                 meshed.add(instance.instance_object.original.name)
+            settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, (mode, original.session_uid), frame_key)
+                        mesh_cache, (mode, original.session_uid), frame_key, settings, seconds)
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
     for ob, original, matrix in curve_like:
         if original.name not in meshed:
-            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.session_uid), frame_key)
+            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.session_uid), frame_key,
+                        ob.shaderdemo, seconds)
     return snapshot
 
 
@@ -265,7 +287,8 @@ def _track_target(original, depsgraph) -> np.ndarray | None:
     return None
 
 
-def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, key, frame_key) -> None:
+def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, key, frame_key,
+                settings, seconds: float) -> None:
     entry = mesh_cache.arrays_for(key, ob, frame_key)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
@@ -283,8 +306,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return
     materials = [material_look(slot.material) for slot in ob.material_slots]
-    settings = getattr(original, "shaderdemo", None)
     snapshot.objects.append(DrawObject(
         name=original.name, key=key, entry=entry, model=model, normal_matrix=normal_matrix(model),
-        materials=materials, shading_model=settings.shading_model if settings is not None else "LIT",
+        materials=materials, shading_model=settings.shading_model, wave=wave.wave_uniform(settings, seconds),
     ))

@@ -27,5 +27,6 @@ struct FrameData {
 
 struct ObjectData {
   mat4 model;
-  mat4 normal_matrix;  /* inverse-transpose of the model matrix (upper 3x3 used) */
+  mat4 normal_matrix;  /* cofactor of the model matrix (upper 3x3 used) */
+  vec4 wave;           /* height (0: no wave), k, phase, mode: see wave_lib.glsl */
 };

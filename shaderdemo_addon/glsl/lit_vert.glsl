@@ -1,9 +1,14 @@
-/* Object space -> world -> clip; normals by the inverse-transpose. */
+#include "wave_lib.glsl"
+
+/* Object space (waved) -> world -> clip; normals by the cofactor matrix. */
 void main()
 {
-  vec4 world = object_data.model * vec4(pos, 1.0);
+  vec3 position = pos;
+  vec3 normal = nor;
+  wave_displace(position, normal);
+  vec4 world = object_data.model * vec4(position, 1.0);
   v_world_position = world.xyz;
-  v_normal = mat3(object_data.normal_matrix) * nor;
+  v_normal = mat3(object_data.normal_matrix) * normal;
   v_uv = uv;
   gl_Position = frame.view_projection * world;
 }

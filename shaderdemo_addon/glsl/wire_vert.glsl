@@ -1,7 +1,12 @@
-/* Edges of the mesh, pulled slightly towards the camera so they win the depth test. */
+#include "wave_lib.glsl"
+
+/* Edges of the mesh (waved like its faces), pulled slightly towards the camera so they
+ * win the depth test. */
 void main()
 {
-  vec4 world = object_data.model * vec4(pos, 1.0);
-  gl_Position = frame.view_projection * world;
+  vec3 position = pos;
+  vec3 unused_normal = vec3(0.0, 0.0, 1.0);
+  wave_displace(position, unused_normal);
+  gl_Position = frame.view_projection * (object_data.model * vec4(position, 1.0));
   gl_Position.z -= depth_bias * gl_Position.w;
 }
