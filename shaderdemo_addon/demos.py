@@ -124,7 +124,28 @@ def build_spot_light(scene) -> None:
     spot.data.shaderdemo.use_specular = True
     scene.shaderdemo.ambient_color = (0.08, 0.08, 0.1)
     scene.shaderdemo.widgets_in_render = True
-    add_camera(scene, (7.0, -9.0, 6.0), (0.0, 0.0, 0.5))
+    add_camera(scene, (9.0, -11.5, 7.5), (0.0, 0.0, 0.5))
+
+
+def build_wave(scene) -> None:
+    """The original's wave demo: a finely subdivided plane waving under lights."""
+    water = add_plane(scene, "Water", size=8.0, color=(0.25, 0.55, 0.9, 1.0), subdivisions=127)
+    water.data.shade_smooth()
+    settings = water.shaderdemo
+    settings.use_wave = True
+    settings.wave_height = 0.25
+    settings.wave_length = 2.5
+    settings.wave_speed = 0.5
+    settings.wave_direction = "CROSSED"
+    add_sun(scene, "Sun Key", (1.0, 0.95, 0.85), (0.5, -0.8, 0.6), 0.9)
+    add_sun(scene, "Sun Fill", (0.4, 0.5, 1.0), (-0.8, 0.3, 0.4), 0.3)
+    spot = add_spot(scene, "Spot", (2.0, -2.0, 4.0), (0.5, 0.5, 0.0), power=40.0, size_degrees=35.0, blend=0.4,
+                    distance=10.0)
+    spot.data.shaderdemo.use_specular = True
+    spot.data.shaderdemo.specular_hardness = 64.0
+    scene.frame_start, scene.frame_end = 1, 96
+    scene.frame_set(12)
+    add_camera(scene, (0.0, -10.5, 7.0), (0.0, 0.0, -0.6))
 
 
 # id -> (menu label, description, builder). Later effects add their demos here.
@@ -132,6 +153,7 @@ DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
     "SPOT_LIGHT": ("Spot Light", "A plane and a sphere under a spot aimed at a target, with its widget",
                    build_spot_light),
+    "WAVE": ("Wave", "A finely subdivided plane waving under lights", build_wave),
 }
 
 

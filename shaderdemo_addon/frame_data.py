@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import ctypes
-
 import numpy as np
 
 from .shaders import glsl_define, load_glsl
@@ -14,73 +12,61 @@ FRAME_DATA_GLSL = load_glsl("frame_data.glsl")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
 
-Vec4 = ctypes.c_float * 4
-Mat4 = ctypes.c_float * 16
+# std140 layouts of glsl/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
+# block is a float32 array (ints written through an int32 view) filled with numpy slices.
+SUN_FLOATS = 8  # direction, color
+LOCAL_LIGHT_FLOATS = 16  # position, direction, color, params
+FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
+COUNTS_OFFSET = 24
+SUNS_OFFSET = FRAME_HEADER_FLOATS
+LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
+FRAME_DATA_FLOATS = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
+OBJECT_DATA_FLOATS = 16 + 16 + 4  # model, normal_matrix, wave
 
 
-class SunLightStd140(ctypes.Structure):
-    _fields_ = [("direction", Vec4), ("color", Vec4)]
-
-
-class LocalLightStd140(ctypes.Structure):
-    _fields_ = [("position", Vec4), ("direction", Vec4), ("color", Vec4), ("params", Vec4)]
-
-
-class FrameDataStd140(ctypes.Structure):
-    _fields_ = [
-        ("view_projection", Mat4),
-        ("camera_position", Vec4),
-        ("ambient", Vec4),
-        ("counts", ctypes.c_int32 * 4),
-        ("suns", SunLightStd140 * MAX_SUNS),
-        ("local_lights", LocalLightStd140 * MAX_LOCAL_LIGHTS),
-    ]
-
-
-class ObjectDataStd140(ctypes.Structure):
-    _fields_ = [("model", Mat4), ("normal_matrix", Mat4), ("wave", Vec4)]
-
-
-def column_major(matrix) -> list[float]:
+def column_major(matrix) -> np.ndarray:
     """A 4x4 matrix (mathutils or numpy, row-major) as GLSL's column-major floats."""
-    return np.asarray(matrix, dtype=np.float32).reshape(4, 4).T.ravel().tolist()
+    return np.asarray(matrix, dtype=np.float32).reshape(4, 4).T.ravel()
 
 
 def finite_color(rgb) -> np.ndarray:
     """Light values made safe for float32 sums: NaN -> 0, clamped to [0, MAX_LIGHT_VALUE]."""
-    values = np.nan_to_num(np.asarray(rgb, dtype=np.float64), nan=0.0, posinf=MAX_LIGHT_VALUE)
-    return np.clip(values, 0.0, MAX_LIGHT_VALUE)
+    values = np.asarray(rgb, dtype=np.float64)
+    return np.clip(np.where(values == values, values, 0.0), 0.0, MAX_LIGHT_VALUE)  # NaN != NaN
 
 
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)."""
-    data = FrameDataStd140()
-    data.view_projection[:] = column_major(camera.view_projection)
+    data = np.zeros(FRAME_DATA_FLOATS, np.float32)
+    data[0:16] = column_major(camera.view_projection)
     if camera.is_orthographic:
-        data.camera_position[:] = [*map(float, camera.towards_viewer), 0.0]
+        data[16:20] = [*camera.towards_viewer[:3], 0.0]
     else:
-        data.camera_position[:] = [*map(float, camera.position[:3]), 1.0]
-    data.ambient[:] = [*finite_color(ambient[:3]), 1.0]
-    data.counts[:] = [min(len(suns), MAX_SUNS), int(bool(saturate)), min(len(local_lights), MAX_LOCAL_LIGHTS), 0]
-    for slot, sun in zip(data.suns, suns[:MAX_SUNS]):
-        slot.direction[:] = [*map(float, sun.direction_to_light[:3]), 0.0]
-        slot.color[:] = [*finite_color(sun.color[:3]), 1.0]
-    for slot, light in zip(data.local_lights, local_lights[:MAX_LOCAL_LIGHTS]):
-        slot.position[:] = [*map(float, light.position[:3]), float(light.radius)]
-        slot.direction[:] = [*map(float, light.axis[:3]), float(light.one_minus_cos_half)]
-        slot.color[:] = [*finite_color(light.color[:3]), float(light.blend_width)]
-        slot.params[:] = [float(light.range), float(light.falloff_code), float(light.specular_strength),
-                          float(max(light.specular_hardness, 1.0))]
-    return bytes(data)
+        data[16:20] = [*camera.position[:3], 1.0]
+    data[20:24] = [*finite_color(ambient[:3]), 1.0]
+    suns, local_lights = suns[:MAX_SUNS], local_lights[:MAX_LOCAL_LIGHTS]
+    data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)), len(local_lights), 0]
+    if suns:
+        block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
+        block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
+        block[:, 4:7] = finite_color([s.color[:3] for s in suns])
+        block[:, 7] = 1.0
+    if local_lights:
+        block = data[LOCAL_LIGHTS_OFFSET:LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * len(local_lights)]
+        block = block.reshape(-1, LOCAL_LIGHT_FLOATS)
+        block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
+                     *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
+                     light.specular_strength, max(light.specular_hardness, 1.0)] for light in local_lights]
+    return data.tobytes()
 
 
 def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0)) -> bytes:
     """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave."""
-    data = ObjectDataStd140()
-    data.model[:] = column_major(model)
-    data.normal_matrix[:] = column_major(normal_matrix)
-    data.wave[:] = [float(v) for v in wave]
-    return bytes(data)
+    data = np.empty(OBJECT_DATA_FLOATS, np.float32)
+    data[0:16] = column_major(model)
+    data[16:32] = column_major(normal_matrix)
+    data[32:36] = wave
+    return data.tobytes()
 
 
 def uniform_buffer(raw: bytes):

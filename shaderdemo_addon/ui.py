@@ -66,13 +66,24 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         ob = context.active_object
+        settings = ob.shaderdemo
         layout.label(text=ob.name, icon="OBJECT_DATA")
-        layout.prop(ob.shaderdemo, "shading_model")
+        layout.prop(settings, "shading_model")
         material = ob.active_material
         if material is not None:
             layout.prop(material, "diffuse_color", text="Base Color")
         else:
             layout.label(text="No material: default grey", icon="MATERIAL")
+
+        col = layout.column(heading="Wave")
+        col.prop(settings, "use_wave", text="")
+        sub = col.column()
+        sub.active = settings.use_wave
+        sub.prop(settings, "wave_height")
+        sub.prop(settings, "wave_length")
+        sub.prop(settings, "wave_speed")
+        sub.prop(settings, "wave_direction")
+        sub.prop(context.scene.shaderdemo, "wave_clock")
 
 
 class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):

@@ -45,7 +45,7 @@ def test_render_all_writes_images_sheet_and_timings(tmp_path):
     assert "directional_lights" in result.stdout and "frame ms" in result.stdout
     sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
     try:
-        assert tuple(sheet.size) == (2 * 64, 36 + 28)  # two tiles side by side, label strips below
+        assert tuple(sheet.size) == (len(timings["demos"]) * 64, 36 + 28)  # tiles in a row, labels below
         pixels = np.empty(sheet.size[0] * sheet.size[1] * 4, np.float32)
         sheet.pixels.foreach_get(pixels)
         label = pixels.reshape(sheet.size[1], sheet.size[0], 4)[:28, :, 0]  # bottom rows (Blender is bottom-up)
