@@ -144,3 +144,28 @@ def test_wave_widens_bounds(addon, scene):
     corners = snapshot.objects[0].world_bounds()
     assert corners[:, 2].min() == pytest.approx(0.5) and corners[:, 2].max() == pytest.approx(1.5)
     assert corners[:, 0].min() == pytest.approx(-2.0) and corners[:, 0].max() == pytest.approx(2.0)
+
+
+def test_free_clock_timer_only_while_a_free_running_wave_is_shown(addon, scene):
+    from types import SimpleNamespace
+
+    from shaderdemo_addon.engine import viewport_camera
+    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+
+    ortho_camera(scene)
+    water = grid(scene)
+    depsgraph = evaluated_depsgraph(scene)
+    camera = scene.camera.evaluated_get(depsgraph)
+    region_3d = SimpleNamespace(view_matrix=camera.matrix_world.inverted(),
+                                window_matrix=camera.calc_matrix_camera(depsgraph, x=16, y=16))
+    view = viewport_camera(SimpleNamespace(width=16, height=16), region_3d)
+    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    assert not wave.free_clock_running()  # scene time: playback redraws, no timer
+    scene.shaderdemo.wave_clock = "FREE"
+    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    assert wave.free_clock_running()
+    water.shaderdemo.use_wave = False
+    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    assert wave._redraw_tick() is None  # the next tick sees no free-running wave and ends the timer
+    wave.stop_free_clock()
+    assert not wave.free_clock_running()
