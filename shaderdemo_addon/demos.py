@@ -148,12 +148,21 @@ def build_wave(scene) -> None:
     add_camera(scene, (0.0, -10.5, 7.0), (0.0, 0.0, -0.6))
 
 
+def build_blur(scene) -> None:
+    """The original's blur demo: the lit sphere scene, blurred (half resolution, 9 taps)."""
+    build_directional_lights(scene)
+    props = scene.shaderdemo
+    props.use_blur = True
+    props.blur_downscale, props.blur_taps, props.blur_sigma = "2", "9", 4.0
+
+
 # id -> (menu label, description, builder). Later effects add their demos here.
 DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
     "SPOT_LIGHT": ("Spot Light", "A plane and a sphere under a spot aimed at a target, with its widget",
                    build_spot_light),
     "WAVE": ("Wave", "A finely subdivided plane waving under lights", build_wave),
+    "BLUR": ("Blur", "The lit sphere, blurred by the downscale / horizontal / vertical / upscale chain", build_blur),
 }
 
 

@@ -13,15 +13,19 @@ from typing import Callable
 
 import gpu
 
+SCENE_COLOR = "scene_color"  # what the scene passes draw into; cleared to the background
+SCENE_DEPTH = "scene_depth"
 BYTES_PER_TEXEL = {"RGBA32F": 16, "RGBA16F": 8, "RGBA8": 4, "DEPTH_COMPONENT32F": 4, "R32F": 4, "RG32F": 8}
 
 
 @dataclass(frozen=True)
 class TargetSpec:
-    """A render target: format, size as a fraction of the frame, and what clears it."""
+    """A render target: format, size as a fraction of the frame, and whether its first write
+    needs a clear (full-screen passes overwrite every texel and need none)."""
 
     format: str
     scale: float = 1.0
+    clear: bool = True
 
     @property
     def is_depth(self) -> bool:
@@ -96,11 +100,15 @@ class FrameGraph:
                 raise KeyError(f"pass '{render_pass.name}' uses undeclared target '{name}'")
         self.passes.append(render_pass)
 
+    def declare(self, name: str, spec: TargetSpec) -> None:
+        """Add a target an effect's passes use (allocated only if a kept pass touches it)."""
+        self.targets[name] = spec
+
     def execute(self, ctx: FrameContext, pool: TexturePool, clear_color: tuple) -> dict:
         """Run the passes in order; returns the statistics of this frame."""
         stats = {"passes": [], "ms": {}, "textures": [], "draw_calls": 0, "triangles": 0}
         if not any(self.output in p.writes for p in self.passes):
-            self.passes.append(RenderPass("background", lambda c: None, writes=(self.output,)))
+            self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,)))
         for render_pass in self.passes:
             start = time.perf_counter()
             for name in (*render_pass.reads, *render_pass.writes):
@@ -125,8 +133,8 @@ class FrameGraph:
         texture = pool.acquire(width, height, spec.format)
         if spec.is_depth:
             texture.clear(format="FLOAT", value=(1.0,))
-        else:
-            texture.clear(format="FLOAT", value=tuple(clear_color) if name == self.output else (0.0, 0.0, 0.0, 0.0))
+        elif spec.clear:
+            texture.clear(format="FLOAT", value=tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
         ctx.textures[name] = texture
         stats["textures"].append({
             "name": name, "size": [width, height], "format": spec.format,

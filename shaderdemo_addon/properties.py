@@ -35,6 +35,29 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
         items=(("SCENE", "Scene Time", "Waves follow the frame (frame / fps): they move during playback"),
                ("FREE", "Free Running", "Waves move in the viewport all the time; renders still use scene time")),
         default="SCENE", description="What time drives the waves in the viewport")
+    use_blur: BoolProperty(
+        name="Blur", update=tag_owner, default=False,
+        description="Gaussian blur of the whole frame (downscale, horizontal, vertical, upscale, composite)")
+    blur_downscale: EnumProperty(
+        name="Downscale", update=tag_owner,
+        items=(("1", "Full", "Blur at full resolution"),
+               ("2", "1/2", "Blur at half resolution (the original)"),
+               ("4", "1/4", "Blur at quarter resolution")),
+        default="2", description="Resolution the blur passes run at; the result is upscaled bilinearly")
+    blur_taps: EnumProperty(
+        name="Taps", update=tag_owner,
+        items=(("5", "5", "5-tap kernel"), ("9", "9", "9-tap kernel (the original)"),
+               ("13", "13", "13-tap kernel"), ("25", "25", "25-tap kernel")),
+        default="9", description="Kernel width of each separable pass, in blur-resolution texels")
+    blur_sigma: FloatProperty(
+        name="Sigma", update=tag_owner, default=3.0, min=0.0, soft_max=20.0,
+        description="Standard deviation of the Gaussian, in full-resolution pixels")
+    blur_linear_sampling: BoolProperty(
+        name="Linear Sampling", update=tag_owner, default=True,
+        description="Let one bilinear fetch take two taps: the same kernel with about half the fetches")
+    blur_strength: FloatProperty(
+        name="Mix", update=tag_owner, default=1.0, min=0.0, max=1.0, subtype="FACTOR",
+        description="How much of the blurred frame is composited over the sharp one")
     show_widgets: BoolProperty(
         name="Widgets", update=tag_owner, default=True,
         description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")

@@ -15,17 +15,14 @@ import numpy as np
 from . import effects, gpu_context
 from .effects import wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
-from .frame_graph import FrameContext, FrameGraph, TargetSpec, TexturePool
+from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool
 from .mesh_cache import MeshCache
 from .shaders import ShaderCache
 from .snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, camera_view_from_object
 
-OUTPUT_TARGET = "scene_color"
-
-
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
-    """Every target a pass may write; only the ones a kept pass touches get allocated."""
-    return {OUTPUT_TARGET: TargetSpec(color_format), "scene_depth": TargetSpec("DEPTH_COMPONENT32F")}
+    """The scene's targets; effects declare theirs. Only targets a kept pass touches get allocated."""
+    return {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F")}
 
 
 def validate_size(width, height) -> tuple[int, int]:
@@ -52,6 +49,7 @@ class Renderer:
         self.pool = TexturePool()
         self.last_stats: dict = {}
         self._white_texture = None
+        self._fullscreen_batch = None
 
     def render(self, depsgraph, camera: CameraView, purpose: str):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input."""
@@ -64,16 +62,16 @@ class Renderer:
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height)
         ctx.resources = self._frame_resources(snapshot)
-        graph = FrameGraph(frame_targets(snapshot.settings.target_format), output=OUTPUT_TARGET)
+        graph = FrameGraph(frame_targets(snapshot.settings.target_format), output=SCENE_COLOR)
         for effect in effects.EFFECTS:
-            for render_pass in effect.passes(snapshot):
+            for render_pass in effect.passes(snapshot, graph):
                 graph.add(render_pass)
         previous_viewport = gpu.state.viewport_get()
         try:
             stats = graph.execute(ctx, self.pool, snapshot.settings.background)
         finally:
             gpu.state.viewport_set(*previous_viewport)
-        texture = ctx.textures[OUTPUT_TARGET]
+        texture = ctx.textures[graph.output]
         self.pool.end_frame()
         if purpose == "VIEWPORT":
             wave.request_free_clock(snapshot.settings.wave_clock == "FREE" and any(o.waves for o in snapshot.objects))
@@ -115,6 +113,7 @@ class Renderer:
                             for o in snapshot.objects],
             "image_textures": {name: tex for name, tex in images.items() if tex is not None},
             "white_texture": self.white_texture(),
+            "fullscreen_batch": self.fullscreen_batch(),
         }
 
     @staticmethod
@@ -135,6 +134,16 @@ class Renderer:
                 (1, 1), format="RGBA8", data=gpu.types.Buffer("FLOAT", 4, [1.0, 1.0, 1.0, 1.0]))
         return self._white_texture
 
+    def fullscreen_batch(self):
+        """One triangle covering the target, for full-screen passes (any shader with a vec2 `pos`)."""
+        if self._fullscreen_batch is None:
+            fmt = gpu.types.GPUVertFormat()
+            fmt.attr_add(id="pos", comp_type="F32", len=2, fetch_mode="FLOAT")
+            vbo = gpu.types.GPUVertBuf(fmt, 3)
+            vbo.attr_fill("pos", ((-1.0, -1.0), (3.0, -1.0), (-1.0, 3.0)))
+            self._fullscreen_batch = gpu.types.GPUBatch(type="TRIS", buf=vbo)
+        return self._fullscreen_batch
+
     @staticmethod
     def read_pixels(texture) -> np.ndarray:
         """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them."""
@@ -150,6 +159,7 @@ class Renderer:
         self.meshes.clear()
         self.pool.clear()
         self._white_texture = None
+        self._fullscreen_batch = None
         self.last_stats = {}
 
 

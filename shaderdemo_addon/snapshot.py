@@ -117,6 +117,15 @@ class DrawObject:
 
 
 @dataclass
+class BlurSettings:
+    downscale: int  # 1, 2 or 4
+    taps: int
+    sigma: float  # full-resolution pixels
+    linear_sampling: bool
+    strength: float
+
+
+@dataclass
 class FrameSettings:
     ambient: np.ndarray
     saturate: bool
@@ -126,6 +135,7 @@ class FrameSettings:
     target_format: str
     wave_clock: str
     show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
+    blur: BlurSettings | None = None  # None: no blur passes this frame
 
 
 @dataclass
@@ -191,7 +201,7 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
     else:
         background = (*scene.world.color, 1.0)
     if scene.render.film_transparent:
-        background = (*background[:3], 0.0)
+        background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     return FrameSettings(
         ambient=np.array(props.ambient_color, dtype=np.float64),
         saturate=props.saturate,
@@ -201,6 +211,8 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         target_format=props.target_format,
         wave_clock=props.wave_clock,
         show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
+        blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
+                          props.blur_linear_sampling, float(props.blur_strength)) if props.use_blur else None,
     )
 
 

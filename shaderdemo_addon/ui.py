@@ -49,6 +49,16 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         col.prop(props, "show_widgets", text="Light Widgets")
         col.prop(props, "widgets_in_render")
 
+        col = layout.column(heading="Blur")
+        col.prop(props, "use_blur", text="")
+        sub = col.column()
+        sub.active = props.use_blur
+        sub.prop(props, "blur_downscale")
+        sub.prop(props, "blur_taps")
+        sub.prop(props, "blur_sigma")
+        sub.prop(props, "blur_linear_sampling")
+        sub.prop(props, "blur_strength")
+
         layout.prop(props, "target_format")
 
 

@@ -42,7 +42,7 @@ def build_lit_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {SHADER_NAME: build_lit_shader}
 
 
-def passes(snapshot) -> list[RenderPass]:
+def passes(snapshot, graph) -> list[RenderPass]:
     """One pass that draws every LIT/UNLIT object with faces; none when there is nothing to draw."""
     if not any(o.entry.arrays.triangle_count for o in snapshot.objects):
         return []

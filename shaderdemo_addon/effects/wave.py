@@ -70,7 +70,7 @@ def wave_reference(positions: np.ndarray, normals: np.ndarray, wave) -> tuple[np
     return positions, normals
 
 
-def passes(snapshot) -> list:
+def passes(snapshot, graph) -> list:
     return []  # the wave lives in the vertex stage of other passes
 
 

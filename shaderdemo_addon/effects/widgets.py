@@ -95,13 +95,16 @@ def widget_lines(snapshot) -> list[tuple[tuple, np.ndarray]]:
     return lines
 
 
-def passes(snapshot) -> list[RenderPass]:
+def passes(snapshot, graph) -> list[RenderPass]:
+    """Widgets go into whatever the frame's output is by now: after the blur, unblurred."""
     if not snapshot.settings.show_widgets or not (snapshot.suns or snapshot.local_lights):
         return []
-    return [RenderPass("light_widgets", draw_widgets, writes=("scene_color",), reads=("scene_depth",))]
+    output = graph.output
+    return [RenderPass("light_widgets", lambda ctx: draw_widgets(ctx, output), writes=(output,),
+                       reads=("scene_depth",))]
 
 
-def draw_widgets(ctx: FrameContext) -> None:
+def draw_widgets(ctx: FrameContext, output: str) -> None:
     shader = ctx.shaders.get(wireframe.SHADER_NAME)
     identity = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
     batches = []
@@ -112,7 +115,7 @@ def draw_widgets(ctx: FrameContext) -> None:
         vbo = gpu.types.GPUVertBuf(fmt, len(points))
         vbo.attr_fill("pos", points)
         batches.append((np.array(color), gpu.types.GPUBatch(type="LINES", buf=vbo)))
-    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    fb = framebuffer(ctx, (output,), "scene_depth")
     with fb.bind():
         for depth_test, dimming in (("GREATER", HIDDEN_DIMMING), ("LESS_EQUAL", 1.0)):
             set_pass_state(fb, ctx.width, ctx.height, depth_test=depth_test, depth_write=False)

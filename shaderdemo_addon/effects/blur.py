@@ -1,0 +1,187 @@
+"""Gaussian blur post-process: the original's chain of separate passes.
+
+frame (scene_color) -> blur_downscale (factor 1, 1/2 or 1/4; skipped at 1) -> blur_horizontal
+-> blur_vertical -> blur_upscale_composite (bilinear upscale and mix over the frame). The
+upscale is done by the composite's bilinear fetch: a separate full-resolution pass would
+fill the frame once more for the same pixels. Weights come from the CPU in float64,
+normalised to sum to 1. Colours are premultiplied (Blender's convention), so blurring
+RGBA gives no dark halos at transparent edges.
+
+GLSL: glsl/blur_downscale_frag.glsl, glsl/blur_pass_frag.glsl, glsl/blur_composite_frag.glsl,
+glsl/blur_data.glsl, glsl/fullscreen_vert.glsl, glsl/copy_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gpu
+import numpy as np
+
+from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ..shaders import glsl_define, load_glsl
+
+MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
+BLUR_DATA_GLSL = load_glsl("blur_data.glsl")
+TAP_CHOICES = (5, 9, 13, 25)
+DOWNSCALE_CHOICES = (1, 2, 4)
+OUTPUT = "blur_output"
+
+
+def _fullscreen_info(fragment: str, samplers: tuple[str, ...], push_constants=(), blur_block=False):
+    info = gpu.types.GPUShaderCreateInfo()
+    if blur_block:
+        info.typedef_source(BLUR_DATA_GLSL)
+        info.uniform_buf(0, "BlurData", "blur")
+    for index, name in enumerate(samplers):
+        info.sampler(index, "FLOAT_2D", name)
+    for kind, name in push_constants:
+        info.push_constant(kind, name)
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
+    info.fragment_source(load_glsl(fragment))
+    return info
+
+
+SHADERS = {
+    "blur_downscale": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), (("INT", "factor"),)),
+    "blur_pass": lambda: _fullscreen_info("blur_pass_frag.glsl", ("source",), blur_block=True),
+    "blur_composite": lambda: _fullscreen_info("blur_composite_frag.glsl", ("sharp", "blurred_frame"),
+                                               (("FLOAT", "strength"),)),
+    "copy": lambda: _fullscreen_info("copy_frag.glsl", ("source",)),
+}
+
+
+def gaussian_weights(taps: int, sigma: float) -> np.ndarray:
+    """float64 weights for offsets -R..R (R = (taps - 1) / 2), normalised to sum to 1.
+    A sigma below 1e-3 texels is a delta: the blur leaves the image alone."""
+    radius = (taps - 1) // 2
+    offsets = np.arange(-radius, radius + 1, dtype=np.float64)
+    if not math.isfinite(sigma) or sigma < 1e-3:
+        return (offsets == 0).astype(np.float64)
+    weights = np.exp(-0.5 * (offsets / sigma) ** 2)
+    return weights / weights.sum()
+
+
+def shader_taps(taps: int, sigma: float, linear_sampling: bool) -> np.ndarray:
+    """(n, 2) rows of (offset in texels, weight) for blur_pass_frag: the centre, then one row
+    per symmetric pair. With linear sampling, neighbouring taps i, i + 1 merge into one
+    bilinear fetch at i + w(i+1) / (w(i) + w(i+1)) carrying both weights."""
+    weights = gaussian_weights(taps, sigma)
+    radius = (taps - 1) // 2
+    side = weights[radius + 1:]  # offsets 1..R
+    rows = [(0.0, weights[radius])]
+    if not linear_sampling:
+        rows += [(float(i + 1), float(w)) for i, w in enumerate(side)]
+    else:
+        for i in range(0, radius, 2):
+            w1 = side[i]
+            w2 = side[i + 1] if i + 1 < radius else 0.0
+            total = w1 + w2
+            offset = (i + 1) + (w2 / total if total > 0 else 0.0)
+            rows.append((float(offset), float(total)))
+    return np.array(rows, dtype=np.float64)
+
+
+def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int) -> float:
+    """Texture fetches per output pixel of the whole chain (downscale, H, V, composite)."""
+    pass_fetches = 1 + 2 * (len(shader_taps(taps, 1.0, linear_sampling)) - 1)
+    downscale = (factor // 2) ** 2 if factor > 1 else 0
+    return (downscale + 2 * pass_fetches) / factor**2 + 2
+
+
+def pack_blur_data(direction, rows: np.ndarray) -> bytes:
+    data = np.zeros(4 + 4 + 4 * MAX_BLUR_TAPS, np.float32)
+    data[0:2] = direction
+    data[4:8].view(np.int32)[:] = [len(rows), 0, 0, 0]
+    block = data[8:].reshape(MAX_BLUR_TAPS, 4)
+    block[:len(rows), 0:2] = rows
+    return data.tobytes()
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    settings = snapshot.settings.blur
+    if settings is None:
+        return []
+    factor = settings.downscale
+    color_format = snapshot.settings.target_format
+    source = SCENE_COLOR
+    chain = []
+    if factor > 1:
+        graph.declare("blur_down", TargetSpec(color_format, 1.0 / factor, clear=False))
+        chain.append(RenderPass("blur_downscale", lambda ctx: _downscale(ctx, factor), writes=("blur_down",),
+                                reads=(SCENE_COLOR,)))
+        source = "blur_down"
+    graph.declare("blur_h", TargetSpec(color_format, 1.0 / factor, clear=False))
+    graph.declare("blur_v", TargetSpec(color_format, 1.0 / factor, clear=False))
+    graph.declare(OUTPUT, TargetSpec(color_format, 1.0, clear=False))
+    rows = shader_taps(settings.taps, settings.sigma / factor, settings.linear_sampling)
+    chain += [
+        RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", (1.0, 0.0), rows),
+                   writes=("blur_h",), reads=(source,)),
+        RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", (0.0, 1.0), rows),
+                   writes=("blur_v",), reads=("blur_h",)),
+        RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, settings.strength),
+                   writes=(OUTPUT,), reads=(SCENE_COLOR, "blur_v")),
+    ]
+    graph.output = OUTPUT
+    return chain
+
+
+def _fullscreen(ctx: FrameContext, shader_name: str, target: str, bind) -> None:
+    """Draw the full-screen triangle into `target` with `bind(shader)` setting the inputs."""
+    texture = ctx.textures[target]
+    shader = ctx.shaders.get(shader_name)
+    fb = framebuffer(ctx, (target,))
+    with fb.bind():
+        set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False)
+        shader.bind()
+        keep_alive = bind(shader)
+        ctx.resources["fullscreen_batch"].draw(shader)
+        ctx.count_draw(1)
+    del keep_alive
+
+
+def _downscale(ctx: FrameContext, factor: int) -> None:
+    def bind(shader):
+        shader.uniform_sampler("source", ctx.textures[SCENE_COLOR])
+        shader.uniform_int("factor", factor)
+
+    _fullscreen(ctx, "blur_downscale", "blur_down", bind)
+
+
+def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarray) -> None:
+    from ..frame_data import uniform_buffer
+
+    def bind(shader):
+        ubo = uniform_buffer(pack_blur_data(direction, rows))
+        shader.uniform_block("blur", ubo)
+        shader.uniform_sampler("source", ctx.textures[source])
+        return ubo  # alive until the draw
+
+    _fullscreen(ctx, "blur_pass", target, bind)
+
+
+def _composite(ctx: FrameContext, strength: float) -> None:
+    def bind(shader):
+        shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])
+        shader.uniform_sampler("blurred_frame", ctx.textures["blur_v"])
+        shader.uniform_float("strength", float(min(max(strength, 0.0), 1.0)))
+
+    _fullscreen(ctx, "blur_composite", OUTPUT, bind)
+
+
+def gaussian_blur_reference(image: np.ndarray, sigma: float, radius: int | None = None) -> np.ndarray:
+    """float64 separable Gaussian of an (H, W, C) image with clamp-to-edge borders (the exact blur).
+    radius defaults to ceil(4 sigma): the tails beyond hold < 1e-4 of the weight."""
+    result = np.asarray(image, dtype=np.float64)
+    radius = int(math.ceil(4.0 * sigma)) if radius is None else radius
+    weights = gaussian_weights(2 * radius + 1, sigma)
+    for axis in (0, 1):
+        size = result.shape[axis]
+        blurred = np.zeros_like(result)
+        for offset, weight in zip(range(-radius, radius + 1), weights):
+            blurred += weight * np.take(result, np.clip(np.arange(size) + offset, 0, size - 1), axis=axis)
+        result = blurred
+    return result

@@ -1,0 +1,155 @@
+"""Gaussian blur: constant in, constant out; the impulse response is the discrete Gaussian."""
+
+from __future__ import annotations
+
+import itertools
+
+import bpy
+import numpy as np
+import pytest
+from scene_helpers import link, material, ortho_camera, sun
+
+from shaderdemo_addon.effects import blur
+
+SETTINGS = list(itertools.product(("1", "2", "4"), ("5", "9", "13", "25"), (False, True)))
+
+
+def use_blur(scene, downscale="2", taps="9", linear=True, sigma=3.0):
+    props = scene.shaderdemo
+    props.use_blur = True
+    props.blur_downscale, props.blur_taps = downscale, taps
+    props.blur_linear_sampling, props.blur_sigma = linear, sigma
+
+
+def unlit_square(scene, name, x0, y0, x1, y1, color=(1.0, 1.0, 1.0, 1.0)):
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata([(x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0)], [], [(0, 1, 2, 3)])
+    mesh.materials.append(material(name, color))
+    ob = link(scene, name, mesh)
+    ob.shaderdemo.shading_model = "UNLIT"
+    return ob
+
+
+@pytest.mark.parametrize("downscale, taps, linear", SETTINGS)
+def test_constant_image_stays_constant(addon, scene, downscale, taps, linear):
+    ortho_camera(scene)
+    scene.shaderdemo.background_color = (0.3, 0.6, 0.9, 1.0)
+    use_blur(scene, downscale, taps, linear, sigma=4.0)
+    image = addon.render_image(scene, 50, 30)  # sizes that do not divide by 4: borders must hold
+    assert np.abs(image - (0.3, 0.6, 0.9, 1.0)).max() < 1e-3
+
+
+@pytest.mark.parametrize("taps, linear, tolerance", [("9", False, 1e-5), ("25", False, 1e-5),
+                                                     ("9", True, 2e-3), ("25", True, 2e-3)])
+def test_impulse_response_is_the_discrete_gaussian(addon, scene, taps, linear, tolerance):
+    """Tolerance relative to the peak: exact taps are float32 rounding; linear sampling also
+    carries the GPU's bilinear weight precision (8 fractional bits on llvmpipe)."""
+    size, pixel = 33, 2.0 / 33
+    ortho_camera(scene, 2.0)
+    scene.shaderdemo.background_color = (0.0, 0.0, 0.0, 1.0)
+    unlit_square(scene, "Impulse", -pixel / 2, -pixel / 2, pixel / 2, pixel / 2)  # exactly the centre pixel
+    sigma = 1.7
+    use_blur(scene, "1", taps, linear, sigma)
+    image = addon.render_image(scene, size, size)[..., 0].astype(np.float64)
+    weights = blur.gaussian_weights(int(taps), sigma)
+    radius = len(weights) // 2
+    expected = np.zeros((size, size))
+    centre = size // 2
+    expected[centre - radius:centre + radius + 1, centre - radius:centre + radius + 1] = np.outer(weights, weights)
+    assert np.abs(image - expected).max() < tolerance * expected.max()
+    assert np.abs(image - image[::-1, ::-1]).max() < tolerance * expected.max()  # symmetric
+    assert np.abs(image - image.T).max() < tolerance * expected.max()
+    assert image.sum() == pytest.approx(1.0, abs=1e-3)  # energy preserved
+
+
+def test_weights_are_normalised_and_linear_taps_keep_the_kernel():
+    for taps in blur.TAP_CHOICES:
+        for sigma in (0.5, 1.0, 3.0, 40.0):
+            weights = blur.gaussian_weights(taps, sigma)
+            assert weights.sum() == pytest.approx(1.0, abs=1e-12) and len(weights) == taps
+            exact, merged = blur.shader_taps(taps, sigma, False), blur.shader_taps(taps, sigma, True)
+            assert exact[0, 1] + 2 * exact[1:, 1].sum() == pytest.approx(1.0, abs=1e-12)
+            assert merged[0, 1] + 2 * merged[1:, 1].sum() == pytest.approx(1.0, abs=1e-12)
+            assert len(merged) == 1 + -(-(taps // 2) // 2)  # about half the fetches
+            # each merged fetch reproduces the two taps under exact bilinear interpolation
+            for offset, weight in merged[1:]:
+                left = int(np.floor(offset))
+                frac = offset - left
+                w_left = exact[left, 1] if left >= 1 else 0.0
+                w_right = exact[left + 1, 1] if left + 1 < len(exact) else 0.0
+                assert weight * (1 - frac) == pytest.approx(w_left, abs=1e-12)
+                assert weight * frac == pytest.approx(w_right, abs=1e-12)
+    assert np.array_equal(blur.gaussian_weights(9, 0.0), np.eye(9)[4])  # sigma 0: no blur
+
+
+def test_blurred_frame_matches_float64_gaussian_at_full_resolution(addon, scene):
+    ortho_camera(scene, 2.0)
+    scene.shaderdemo.background_color = (0.0, 0.0, 0.0, 1.0)
+    unlit_square(scene, "A", -0.6, -0.5, 0.1, 0.4, (1.0, 0.5, 0.2, 1.0))
+    unlit_square(scene, "B", 0.2, -0.2, 0.7, 0.7, (0.1, 0.4, 1.0, 1.0))
+    sharp = addon.render_image(scene, 64, 64)
+    use_blur(scene, "1", "25", False, sigma=2.5)
+    blurred = addon.render_image(scene, 64, 64)
+    expected = blur.gaussian_blur_reference(sharp, 2.5, radius=12)
+    assert np.abs(blurred - expected).max() < 1e-5
+
+
+def test_transparent_edges_have_no_dark_halo(addon, scene):
+    ortho_camera(scene, 2.0)
+    scene.render.film_transparent = True
+    unlit_square(scene, "Red", -0.5, -0.5, 0.5, 0.5, (1.0, 0.2, 0.1, 1.0))
+    use_blur(scene, "2", "9", True, sigma=3.0)
+    image = addon.render_image(scene, 64, 64)
+    alpha = image[..., 3]
+    edge = (alpha > 0.05) & (alpha < 0.95)
+    assert edge.sum() > 50
+    straight = image[..., :3][edge] / alpha[edge][:, None]  # un-premultiplied colour at the soft edge
+    assert np.abs(straight - (1.0, 0.2, 0.1)).max() < 1e-3
+
+
+def test_hdr_zero_alpha_and_tiny_frames_stay_finite(addon, scene):
+    ortho_camera(scene, 2.0)
+    scene.render.film_transparent = True
+    scene.shaderdemo.saturate = False
+    unlit_square(scene, "Hot", -0.3, -0.3, 0.3, 0.3, (1.0, 1.0, 1.0, 1.0))
+    sun(scene, "Blaze", (1, 1, 1), (0, 0, 1), 1e4)
+    scene.objects["Hot"].shaderdemo.shading_model = "LIT"
+    for downscale, linear in itertools.product(("1", "2", "4"), (False, True)):
+        use_blur(scene, downscale, "25", linear, sigma=6.0)
+        for width, height in ((1, 1), (3, 2), (40, 40)):
+            image = addon.render_image(scene, width, height)
+            assert image.shape == (height, width, 4) and np.isfinite(image).all()
+        assert image.max() > 1000.0 and image[0, 0, 3] < 1.0
+
+
+def test_blur_off_runs_no_blur_pass_and_allocates_no_blur_texture(addon, scene):
+    ortho_camera(scene)
+    unlit_square(scene, "Thing", -0.5, -0.5, 0.5, 0.5)
+    addon.render_image(scene, 40, 20)
+    stats = addon.last_frame_stats()
+    assert not [p for p in stats["passes"] if p.startswith("blur")]
+    assert {t["name"] for t in stats["textures"]} == {"scene_color", "scene_depth"}
+    use_blur(scene, "2", "9", True)
+    addon.render_image(scene, 40, 20)
+    stats = addon.last_frame_stats()
+    assert stats["passes"] == ["lit_objects", "blur_downscale", "blur_horizontal", "blur_vertical",
+                               "blur_upscale_composite"]
+    sizes = {t["name"]: t["size"] for t in stats["textures"]}
+    assert sizes == {"scene_color": [40, 20], "scene_depth": [40, 20], "blur_down": [20, 10], "blur_h": [20, 10],
+                     "blur_v": [20, 10], "blur_output": [40, 20]}
+    scene.shaderdemo.blur_downscale = "1"
+    addon.render_image(scene, 40, 20)
+    assert "blur_downscale" not in addon.last_frame_stats()["passes"]
+
+
+def test_widgets_are_drawn_after_the_blur_unblurred(addon, scene):
+    ortho_camera(scene, 4.0)
+    unlit_square(scene, "Floor", -2, -2, 2, 2, (0.2, 0.2, 0.2, 1.0))
+    light = sun(scene, "Key", (1.0, 0.0, 0.0), (1.0, 0.0, 0.3), 1.0)
+    light.location = (0.0, 0.0, 1.0)
+    scene.shaderdemo.widgets_in_render = True
+    use_blur(scene, "2", "9", True, sigma=4.0)
+    image = addon.render_image(scene, 64, 64)
+    assert addon.last_frame_stats()["passes"][-1] == "light_widgets"
+    red = (image[..., 0] > 0.9) & (image[..., 1] < 0.3)
+    assert red.sum() > 5  # the arrow is crisp, full colour, on the blurred frame
