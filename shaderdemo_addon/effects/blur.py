@@ -28,8 +28,10 @@ DOWNSCALE_CHOICES = (1, 2, 4)
 OUTPUT = "blur_output"
 
 
-def _fullscreen_info(fragment: str, samplers: tuple[str, ...], push_constants=(), blur_block=False):
+def _fullscreen_info(fragment: str, samplers: tuple[str, ...], push_constants=(), blur_block=False, defines=()):
     info = gpu.types.GPUShaderCreateInfo()
+    for define in defines:
+        info.define(*define) if isinstance(define, tuple) else info.define(define)
     if blur_block:
         info.typedef_source(BLUR_DATA_GLSL)
         info.uniform_buf(0, "BlurData", "blur")
@@ -45,12 +47,31 @@ def _fullscreen_info(fragment: str, samplers: tuple[str, ...], push_constants=()
 
 
 SHADERS = {
-    "blur_downscale": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), (("INT", "factor"),)),
-    "blur_pass": lambda: _fullscreen_info("blur_pass_frag.glsl", ("source",), blur_block=True),
+    "blur_downscale_2": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "2"),)),
+    "blur_downscale_4": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "4"),)),
+    # blur_pass_<entries>[_linear] variants are declared by blur_pass_shaders() below
     "blur_composite": lambda: _fullscreen_info("blur_composite_frag.glsl", ("sharp", "blurred_frame"),
-                                               (("FLOAT", "strength"),)),
+                                               (("FLOAT", "strength"), ("VEC2", "inverse_size"))),
     "copy": lambda: _fullscreen_info("copy_frag.glsl", ("source",)),
 }
+
+
+def blur_pass_name(entries: int, linear: bool) -> str:
+    return f"blur_pass_{entries}{'_linear' if linear else ''}"
+
+
+def _blur_pass_shaders() -> dict:
+    """One variant per (centre + pairs) count and sampling mode: a compile-time loop bound
+    unrolls; each compiles on first use only."""
+    shaders = {}
+    for taps in TAP_CHOICES:
+        for linear in (False, True):
+            entries = len(shader_taps(taps, 1.0, linear))
+            defines = [("BLUR_ENTRIES", str(entries))] + (["LINEAR_SAMPLING"] if linear else [])
+            shaders[blur_pass_name(entries, linear)] = (
+                lambda d=tuple(defines): _fullscreen_info("blur_pass_frag.glsl", ("source",), blur_block=True,
+                                                          defines=d))
+    return shaders
 
 
 def gaussian_weights(taps: int, sigma: float) -> np.ndarray:
@@ -84,11 +105,11 @@ def shader_taps(taps: int, sigma: float, linear_sampling: bool) -> np.ndarray:
     return np.array(rows, dtype=np.float64)
 
 
-def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int) -> float:
+def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int, strength: float = 1.0) -> float:
     """Texture fetches per output pixel of the whole chain (downscale, H, V, composite)."""
     pass_fetches = 1 + 2 * (len(shader_taps(taps, 1.0, linear_sampling)) - 1)
-    downscale = (factor // 2) ** 2 if factor > 1 else 0
-    return (downscale + 2 * pass_fetches) / factor**2 + 2
+    downscale = factor**2 if factor > 1 else 0
+    return (downscale + 2 * pass_fetches) / factor**2 + (1 if strength >= 1.0 else 2)
 
 
 def pack_blur_data(direction, rows: np.ndarray) -> bytes:
@@ -98,6 +119,9 @@ def pack_blur_data(direction, rows: np.ndarray) -> bytes:
     block = data[8:].reshape(MAX_BLUR_TAPS, 4)
     block[:len(rows), 0:2] = rows
     return data.tobytes()
+
+
+SHADERS.update(_blur_pass_shaders())
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
@@ -116,11 +140,12 @@ def passes(snapshot, graph) -> list[RenderPass]:
     graph.declare("blur_h", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare("blur_v", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare(OUTPUT, TargetSpec(color_format, 1.0, clear=False))
-    rows = shader_taps(settings.taps, settings.sigma / factor, settings.linear_sampling)
+    linear = settings.linear_sampling
+    rows = shader_taps(settings.taps, settings.sigma / factor, linear)
     chain += [
-        RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", (1.0, 0.0), rows),
+        RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", (1.0, 0.0), rows, linear),
                    writes=("blur_h",), reads=(source,)),
-        RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", (0.0, 1.0), rows),
+        RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", (0.0, 1.0), rows, linear),
                    writes=("blur_v",), reads=("blur_h",)),
         RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, settings.strength),
                    writes=(OUTPUT,), reads=(SCENE_COLOR, "blur_v")),
@@ -146,12 +171,11 @@ def _fullscreen(ctx: FrameContext, shader_name: str, target: str, bind) -> None:
 def _downscale(ctx: FrameContext, factor: int) -> None:
     def bind(shader):
         shader.uniform_sampler("source", ctx.textures[SCENE_COLOR])
-        shader.uniform_int("factor", factor)
 
-    _fullscreen(ctx, "blur_downscale", "blur_down", bind)
+    _fullscreen(ctx, f"blur_downscale_{factor}", "blur_down", bind)
 
 
-def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarray) -> None:
+def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarray, linear: bool) -> None:
     from ..frame_data import uniform_buffer
 
     def bind(shader):
@@ -160,7 +184,7 @@ def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarr
         shader.uniform_sampler("source", ctx.textures[source])
         return ubo  # alive until the draw
 
-    _fullscreen(ctx, "blur_pass", target, bind)
+    _fullscreen(ctx, blur_pass_name(len(rows), linear), target, bind)
 
 
 def _composite(ctx: FrameContext, strength: float) -> None:
@@ -168,6 +192,8 @@ def _composite(ctx: FrameContext, strength: float) -> None:
         shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])
         shader.uniform_sampler("blurred_frame", ctx.textures["blur_v"])
         shader.uniform_float("strength", float(min(max(strength, 0.0), 1.0)))
+        output = ctx.textures[OUTPUT]
+        shader.uniform_float("inverse_size", (1.0 / output.width, 1.0 / output.height))
 
     _fullscreen(ctx, "blur_composite", OUTPUT, bind)
 

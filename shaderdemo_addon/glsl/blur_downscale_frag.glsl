@@ -1,20 +1,14 @@
-/* Box-filter `source` down by `factor` (1, 2 or 4) with (factor / 2)^2 bilinear fetches,
- * each the exact average of a 2x2 block of source texels. */
+/* Box-filter `source` down by FACTOR (2 or 4, compile-time so the loops unroll): the
+ * average of the FACTOR x FACTOR source texels under this texel (edges clamped). */
 void main()
 {
-  vec2 source_size = vec2(textureSize(source, 0));
-  vec2 centre = gl_FragCoord.xy * float(factor); /* in source texels */
-  if (factor <= 1) {
-    out_color = texture(source, centre / source_size);
-    return;
-  }
-  int fetches = factor / 2;
+  ivec2 last = textureSize(source, 0) - 1;
+  ivec2 corner = ivec2(gl_FragCoord.xy) * FACTOR;
   vec4 sum = vec4(0.0);
-  for (int j = 0; j < fetches; j++) {
-    for (int i = 0; i < fetches; i++) {
-      vec2 offset = vec2(2 * i - fetches + 1, 2 * j - fetches + 1);
-      sum += texture(source, (centre + offset) / source_size);
+  for (int j = 0; j < FACTOR; j++) {
+    for (int i = 0; i < FACTOR; i++) {
+      sum += texelFetch(source, min(corner + ivec2(i, j), last), 0);
     }
   }
-  out_color = sum / float(fetches * fetches);
+  out_color = sum / float(FACTOR * FACTOR);
 }

@@ -1,0 +1,281 @@
+"""What accuracy costs in time: every quality setting as a point of error against milliseconds.
+
+    .venv/bin/python scripts/accuracy_vs_time.py [--out report] [--size 1920x1080] [--sigma 3] [--frames 7]
+
+Blur section: one fixed test image through every downscale x taps x linear-sampling
+combination; per combination the median GPU-synced ms of the blur passes and of the whole
+frame, RMSE and PSNR against the exact float64 Gaussian of the full-resolution image (same
+sigma), and texture fetches per pixel. In the same run: a plain copy pass at each size the
+chain writes (the fill-rate floor) and Blender's compositor Blur node (Gaussian, CPU) on the
+same image. Writes OUT/blur.md, OUT/blur.json and OUT/blur_accuracy.png; prints the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import math
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "scripts"))
+
+import bpy  # noqa: E402
+import gpu  # noqa: E402
+import numpy as np  # noqa: E402
+
+import plot  # noqa: E402
+import shaderdemo_addon as sd  # noqa: E402
+from shaderdemo_addon.effects import blur  # noqa: E402
+from shaderdemo_addon.frame_graph import _sync  # noqa: E402
+from shaderdemo_addon.renderer import get_renderer  # noqa: E402
+
+DEFAULT = ("2", "9", True)  # the shipped default: 1/2 downscale, 9 taps, linear sampling
+
+
+def test_pattern(width: int, height: int) -> np.ndarray:
+    """A fixed image with every frequency: gradient, checkerboard, rings, 1-px lines, noise, HDR dots."""
+    y, x = np.mgrid[0:height, 0:width].astype(np.float64)
+    image = np.zeros((height, width, 4))
+    image[..., 0] = x / width
+    image[..., 1] = ((x // 24 + y // 24) % 2) * 0.8 * (x < width / 2)
+    r = np.hypot(x - width * 0.72, y - height * 0.5)
+    image[..., 2] = 0.5 + 0.5 * np.cos(r / 6.0)
+    image[(x.astype(int) % 97 == 0) | (y.astype(int) % 83 == 0), :3] = 1.0
+    noise = np.random.default_rng(1).random((height, width))
+    patch = (x > width * 0.1) & (x < width * 0.3) & (y > height * 0.6) & (y < height * 0.9)
+    image[patch, 1] = noise[patch]
+    image[..., 3] = 1.0
+    return image
+
+
+def test_scene(width: int, height: int):
+    """An orthographic camera looking at one UNLIT quad textured with the pattern, filling the frame."""
+    scene = bpy.data.scenes.new("accuracy_vs_time")
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
+    scene.view_settings.view_transform = "Standard"
+    image = bpy.data.images.new("accuracy_pattern", width, height, float_buffer=True, alpha=True)
+    image.pixels.foreach_set(test_pattern(width, height)[::-1].astype(np.float32).ravel())
+    material = bpy.data.materials.new("accuracy_pattern")
+    material.diffuse_color = (1.0, 1.0, 1.0, 1.0)
+    if material.node_tree is None:
+        material.use_nodes = True
+    texture = material.node_tree.nodes.new("ShaderNodeTexImage")
+    texture.image = image
+    material.node_tree.links.new(texture.outputs["Color"], material.node_tree.nodes["Principled BSDF"].inputs[0])
+    half = height / width
+    mesh = bpy.data.meshes.new("accuracy_quad")
+    mesh.from_pydata([(-1, -half, 0), (1, -half, 0), (1, half, 0), (-1, half, 0)], [], [(0, 1, 2, 3)])
+    uv = mesh.uv_layers.new()
+    uv.uv.foreach_set("vector", [0, 0, 1, 0, 1, 1, 0, 1])
+    mesh.materials.append(material)
+    quad = bpy.data.objects.new("accuracy_quad", mesh)
+    quad.shaderdemo.shading_model = "UNLIT"
+    scene.collection.objects.link(quad)
+    camera_data = bpy.data.cameras.new("accuracy_camera")
+    camera_data.type, camera_data.ortho_scale = "ORTHO", 2.0
+    camera = bpy.data.objects.new("accuracy_camera", camera_data)
+    camera.location = (0.0, 0.0, 5.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    return scene
+
+
+def median_frame(scene, frames: int, width: int, height: int):
+    sd.render_image(scene, width, height)  # warm-up
+    stats, image = [], None
+    for _ in range(frames):
+        image = sd.render_image(scene, width, height)
+        stats.append(sd.last_frame_stats())
+    blur_ms = statistics.median(sum(ms for name, ms in s["ms"].items() if name.startswith("blur_")) for s in stats)
+    return image, blur_ms, statistics.median(s["total_ms"] for s in stats), stats[-1]
+
+
+def copy_pass_ms(width: int, height: int, fmt: str, repeats: int) -> float:
+    """Median ms of one full-screen copy into a width x height target: the fill-rate floor."""
+    renderer = get_renderer()
+    shader = renderer.shaders.get("copy")
+    source = gpu.types.GPUTexture((width, height), format=fmt)
+    target = gpu.types.GPUTexture((width, height), format=fmt)
+    framebuffer = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    batch = renderer.fullscreen_batch()
+    times = []
+    for _ in range(repeats + 1):
+        start = time.perf_counter()
+        with framebuffer.bind():
+            gpu.state.viewport_set(0, 0, width, height)
+            shader.bind()
+            shader.uniform_sampler("source", source)
+            batch.draw(shader)
+        _sync(target)
+        times.append((time.perf_counter() - start) * 1000.0)
+    return statistics.median(times[1:])
+
+
+def chain_floor_ms(width: int, height: int, factor: int, fmt: str, repeats: int) -> float:
+    """Copy passes at the size of every pass the chain runs (downscale, H, V at 1/factor; composite)."""
+    small = (max(1, round(width / factor)), max(1, round(height / factor)))
+    passes = 3 if factor > 1 else 2
+    return passes * copy_pass_ms(*small, fmt, repeats) + copy_pass_ms(width, height, fmt, repeats)
+
+
+def compositor_blur(sharp: np.ndarray, sigma: float, frames: int):
+    """Blender's compositor Blur node (Gaussian, CPU) on the same image: (ms, baseline ms, image)."""
+    height, width = sharp.shape[:2]
+    scene = bpy.data.scenes.new("accuracy_compositor")
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.compositor_device = "CPU"
+    scene.render.use_compositing = True
+    image = bpy.data.images.new("accuracy_sharp", width, height, float_buffer=True, alpha=True)
+    image.pixels.foreach_set(np.ascontiguousarray(sharp[::-1], dtype=np.float32).ravel())
+    tree = bpy.data.node_groups.new("accuracy_blur", "CompositorNodeTree")
+    scene.compositing_node_group = tree
+    tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+    source = tree.nodes.new("CompositorNodeImage")
+    source.image = image
+    node = tree.nodes.new("CompositorNodeBlur")
+    node.inputs["Type"].default_value = "Gaussian"
+    size = max(1, round(3.0 * sigma))  # Blender: Size s is a (2s + 1)-tap kernel with sigma ~ s / 3
+    node.inputs["Size"].default_value = (size, size)
+    output = tree.nodes.new("NodeGroupOutput")
+    tree.links.new(source.outputs[0], node.inputs[0])
+    tree.links.new(node.outputs[0], output.inputs[0])
+
+    def timed() -> float:
+        start = time.perf_counter()
+        bpy.ops.render.render(scene=scene.name)
+        return (time.perf_counter() - start) * 1000.0
+
+    timed()
+    blurred_ms = statistics.median(timed() for _ in range(frames))
+    with tempfile.TemporaryDirectory() as folder:
+        path = str(Path(folder) / "compositor.exr")
+        scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
+        bpy.data.images["Render Result"].save_render(path, scene=scene)
+        result = bpy.data.images.load(path)
+        pixels = np.empty(width * height * 4, np.float32)
+        result.pixels.foreach_get(pixels)
+        bpy.data.images.remove(result)
+    node.mute = True
+    timed()
+    baseline_ms = statistics.median(timed() for _ in range(frames))
+    return blurred_ms, baseline_ms, pixels.reshape(height, width, 4)[::-1], size
+
+
+def error_metrics(image: np.ndarray, reference: np.ndarray) -> tuple[float, float]:
+    rmse = float(np.sqrt(np.mean((image[..., :3].astype(np.float64) - reference) ** 2)))
+    return rmse, (20.0 * math.log10(1.0 / rmse) if rmse > 0 else float("inf"))
+
+
+def blur_section(args, out: Path) -> dict:
+    width, height = args.width, args.height
+    scene = test_scene(width, height)
+    props = scene.shaderdemo
+    sharp = sd.render_image(scene, width, height)
+    print(f"reference: exact float64 Gaussian, sigma {args.sigma} px, of the {width}x{height} test image", flush=True)
+    reference = blur.gaussian_blur_reference(sharp[..., :3], args.sigma)
+    props.use_blur, props.blur_sigma = True, args.sigma
+    rows = []
+    for downscale, taps, linear in itertools.product(("1", "2", "4"), ("5", "9", "13", "25"), (False, True)):
+        props.blur_downscale, props.blur_taps, props.blur_linear_sampling = downscale, taps, linear
+        image, blur_ms, frame_ms, _stats = median_frame(scene, args.frames, width, height)
+        rmse, psnr = error_metrics(image, reference)
+        rows.append({"downscale": int(downscale), "taps": int(taps), "linear_sampling": linear, "blur_ms": blur_ms,
+                     "frame_ms": frame_ms, "rmse": rmse, "psnr_db": psnr,
+                     "fetches_per_pixel": blur.fetches_per_pixel(int(taps), linear, int(downscale)),
+                     "default": (downscale, taps, linear) == DEFAULT})
+        print(f"  1/{downscale} {taps:>2} taps {'linear' if linear else 'exact '}  {blur_ms:7.2f} ms  "
+              f"RMSE {rmse:.5f}  PSNR {psnr:5.1f} dB", flush=True)
+    floors = {f: chain_floor_ms(width, height, f, props.target_format, args.frames) for f in (1, 2, 4)}
+    comp_ms, comp_base_ms, comp_image, comp_size = compositor_blur(sharp, args.sigma, max(3, args.frames // 2))
+    comp_rmse, comp_psnr = error_metrics(comp_image, reference)
+    default = next(r for r in rows if r["default"])
+    summary = {
+        "size": [width, height], "sigma": args.sigma, "gpu": gpu.platform.renderer_get(), "rows": rows,
+        "copy_floor_ms": floors,
+        "compositor": {"size_input": comp_size, "render_ms": comp_ms, "render_ms_node_muted": comp_base_ms,
+                       "blur_node_ms": comp_ms - comp_base_ms, "rmse": comp_rmse, "psnr_db": comp_psnr},
+        "default": {**default, "speedup_vs_compositor": comp_ms / default["blur_ms"],
+                    "speedup_vs_compositor_node_only": (comp_ms - comp_base_ms) / default["blur_ms"],
+                    "times_fill_rate_floor": default["blur_ms"] / floors[default["downscale"]]},
+    }
+    (out / "blur.json").write_text(json.dumps(summary, indent=2))
+    (out / "blur.md").write_text(blur_markdown(summary))
+    write_plot(summary, out / "blur_accuracy.png", scene)
+    print(blur_markdown(summary))
+    return summary
+
+
+def blur_markdown(summary: dict) -> str:
+    width, height = summary["size"]
+    lines = [f"### Blur: {width}x{height}, sigma {summary['sigma']} px, {summary['gpu']}", "",
+             "| downscale | taps | linear sampling | blur ms | frame ms | RMSE | PSNR dB | fetches / px |",
+             "|---|---|---|---|---|---|---|---|"]
+    for r in summary["rows"]:
+        mark = " **(default)**" if r["default"] else ""
+        lines.append(f"| 1/{r['downscale']} | {r['taps']} | {'yes' if r['linear_sampling'] else 'no'}{mark} | "
+                     f"{r['blur_ms']:.2f} | {r['frame_ms']:.1f} | {r['rmse']:.5f} | {r['psnr_db']:.1f} | "
+                     f"{r['fetches_per_pixel']:.2f} |")
+    comp, default, floors = summary["compositor"], summary["default"], summary["copy_floor_ms"]
+    lines += ["", f"- Fill-rate floor (copy passes at the sizes the chain writes): full {floors[1]:.2f} ms, "
+                  f"1/2 {floors[2]:.2f} ms, 1/4 {floors[4]:.2f} ms.",
+              f"- Blender compositor, Blur node (Gaussian, CPU, Size {comp['size_input']}): "
+              f"{comp['render_ms']:.1f} ms per render ({comp['render_ms_node_muted']:.1f} ms with the node muted, so "
+              f"{comp['blur_node_ms']:.1f} ms for the blur); RMSE {comp['rmse']:.5f}, PSNR {comp['psnr_db']:.1f} dB.",
+              f"- Default (1/{default['downscale']}, {default['taps']} taps, linear sampling): "
+              f"{default['blur_ms']:.2f} ms: {default['speedup_vs_compositor']:.1f}x faster than the compositor render "
+              f"({default['speedup_vs_compositor_node_only']:.1f}x than its blur alone), "
+              f"{default['times_fill_rate_floor']:.2f}x the fill-rate floor of its passes.", ""]
+    return "\n".join(lines)
+
+
+def write_plot(summary: dict, path: Path, scene) -> None:
+    colors = {1: plot.PALETTE[0], 2: plot.PALETTE[1], 4: plot.PALETTE[2]}
+    points = [{"x": r["blur_ms"], "y": r["rmse"], "color": colors[r["downscale"]], "square": r["linear_sampling"],
+               "label": f"{r['taps']}{'*' if r['default'] else ''}"} for r in summary["rows"]]
+    comp = summary["compositor"]
+    points.append({"x": comp["render_ms"], "y": comp["rmse"], "color": plot.PALETTE[3], "label": "compositor"})
+    legend = [("full resolution", colors[1], False), ("1/2 downscale", colors[2], False),
+              ("1/4 downscale", colors[4], False), ("square: linear sampling", (0.3, 0.3, 0.3), True),
+              ("Blender compositor Blur", plot.PALETTE[3], False), ("label: taps, * default", (0.3, 0.3, 0.3), False)]
+    width, height = summary["size"]
+    canvas = plot.scatter(points, "milliseconds per frame (blur passes, GPU-synced)",
+                          "RMSE vs exact float64 Gaussian", f"Blur: error against time ({width}x{height}, "
+                          f"sigma {summary['sigma']} px, {summary['gpu'].split(' (')[0]})",
+                          sd.image_io.text_mask, legend=legend)
+    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
+    sd.image_io.save_png(rgba, path, scene)
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(REPO / "report"))
+    parser.add_argument("--size", default="1920x1080")
+    parser.add_argument("--sigma", type=float, default=3.0)
+    parser.add_argument("--frames", type=int, default=7)
+    args = parser.parse_args(argv)
+    args.width, args.height = (int(v) for v in args.size.lower().split("x"))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    sd.register()
+    sd.gpu_context.ensure()
+    blur_section(args, out)
+    print(f"wrote {out / 'blur.md'}, {out / 'blur.json'} and {out / 'blur_accuracy.png'}")
+    sd.unregister()
+    return 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except Exception as error:
+        print(f"accuracy_vs_time: error: {error}", file=sys.stderr)
+        raise
