@@ -27,9 +27,35 @@ class MeshArrays:
     dropped_edges: int
     bounds: np.ndarray  # (2, 3) object-space min/max of finite positions (zeros when empty)
 
+    _smooth_normals: np.ndarray | None = None
+
     @property
     def triangle_count(self) -> int:
         return sum(len(t) for t in self.triangles_by_material.values())
+
+    def smooth_corner_normals(self) -> np.ndarray:
+        """(corners, 3) unit normals averaged over every corner at the same position, so a
+        hull pushed out along them has no gaps at hard edges (a cube's corners). Computed on
+        first use only: just outlined objects pay for it."""
+        if self._smooth_normals is None:
+            self._smooth_normals = _smooth_normals(self.corner_positions, self.corner_normals, self.bounds)
+        return self._smooth_normals
+
+
+def _smooth_normals(positions: np.ndarray, normals: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    if len(positions) == 0:
+        return np.zeros((0, 3), np.float32)
+    # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
+    scale = max(float(np.abs(bounds).max()), 1e-12) * 1e-6
+    keys = np.round(positions.astype(np.float64) / scale).astype(np.int64)
+    _, group = np.unique(keys, axis=0, return_inverse=True)
+    group = group.reshape(-1)
+    unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-20)
+    sums = np.zeros((group.max() + 1, 3))
+    np.add.at(sums, group, unit)
+    smooth = sums[group]
+    length = np.linalg.norm(smooth, axis=1, keepdims=True)
+    return np.where(length > 1e-6, smooth / np.maximum(length, 1e-20), unit).astype(np.float32)
 
 
 def extract_mesh(mesh) -> MeshArrays:
@@ -110,19 +136,37 @@ def _vertex_buffer(attributes: dict[str, np.ndarray]) -> gpu.types.GPUVertBuf:
 
 @dataclass
 class MeshGPU:
-    """GPU buffers of one mesh: one vertex buffer, one batch per material, one edge batch."""
+    """GPU buffers of one mesh: one vertex buffer, one batch per material, one edge batch, and
+    (for outlined objects) hull batches over the same vertex and index buffers."""
 
     triangle_batches: dict[int, gpu.types.GPUBatch] = field(default_factory=dict)
     edge_batch: gpu.types.GPUBatch | None = None
     bytes_uploaded: int = 0
+    vertex_buffer: gpu.types.GPUVertBuf | None = None
+    index_buffers: dict[int, gpu.types.GPUIndexBuf] = field(default_factory=dict)
+    hull_batches: dict[int, gpu.types.GPUBatch] | None = None
+
+    def outline_batches(self, arrays: MeshArrays) -> dict[int, gpu.types.GPUBatch]:
+        """The same vertex and index buffers plus one buffer of smoothed normals (`hull`)."""
+        if self.hull_batches is None:
+            hull = _vertex_buffer({"hull": arrays.smooth_corner_normals()})
+            self.hull_batches = {}
+            for material, ibo in self.index_buffers.items():
+                batch = gpu.types.GPUBatch(type="TRIS", buf=self.vertex_buffer, elem=ibo)
+                batch.vertbuf_add(hull)
+                self.hull_batches[material] = batch
+            self.bytes_uploaded += len(arrays.corner_positions) * 12
+        return self.hull_batches
 
 
 def upload_mesh(arrays: MeshArrays) -> MeshGPU:
     result = MeshGPU()
     if arrays.triangle_count:
         vbo = _vertex_buffer({"pos": arrays.corner_positions, "nor": arrays.corner_normals, "uv": arrays.corner_uvs})
+        result.vertex_buffer = vbo
         for material, tris in arrays.triangles_by_material.items():
             ibo = gpu.types.GPUIndexBuf(type="TRIS", seq=tris)
+            result.index_buffers[material] = ibo
             result.triangle_batches[material] = gpu.types.GPUBatch(type="TRIS", buf=vbo, elem=ibo)
         result.bytes_uploaded += len(arrays.corner_positions) * 32 + arrays.triangle_count * 12
     if len(arrays.edges):

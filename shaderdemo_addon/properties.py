@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, PointerProperty
+from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty
 
 
 def tag_owner(self, _context) -> None:
@@ -75,8 +75,43 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
     shading_model: EnumProperty(
         name="Shading", update=tag_owner,
         items=(("LIT", "Lit", "Base colour x (ambient + Lambert from the scene's lights)"),
+               ("CEL", "Cel", "Toon shading: the Lambert light quantised into bands"),
                ("UNLIT", "Unlit", "Base colour only, no lighting")),
         default="LIT", description="How Shader Demo shades this object")
+    cel_band_count: IntProperty(
+        name="Bands", update=tag_owner, default=4, min=1, max=8,
+        description="Number of cel bands (one more than the thresholds used)")
+    cel_thresholds: FloatVectorProperty(
+        name="Thresholds", update=tag_owner, size=7, min=0.0, max=1.0,
+        default=(0.95, 0.5, 0.05, 0.0, 0.0, 0.0, 0.0),
+        description="Light intensity a texel must exceed (>) for each band, from the top band down")
+    cel_factors: FloatVectorProperty(
+        name="Factors", update=tag_owner, size=8, min=0.0, soft_max=1.0,
+        default=(1.0, 0.7, 0.35, 0.2, 0.2, 0.2, 0.2, 0.2),
+        description="Brightness of each band, top band first; the last used one is below every threshold")
+    cel_soft_edges: BoolProperty(
+        name="Soft Edges", update=tag_owner, default=False,
+        description="Blend band edges over about a pixel (screen-space derivative) to remove stair-steps")
+    use_outline: BoolProperty(
+        name="Outline", update=tag_owner, default=False, description="Draw a coloured outline around this object")
+    outline_color: FloatVectorProperty(
+        name="Color", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.02, 0.02, 0.02),
+        description="Colour of the outline")
+    outline_width: FloatProperty(
+        name="Width", update=tag_owner, default=0.03, min=0.0, soft_max=10.0,
+        description="Outline width: world units or pixels, as Width Mode says")
+    outline_width_mode: EnumProperty(
+        name="Width Mode", update=tag_owner,
+        items=(("WORLD", "World", "Width in world units: thinner with distance, like a shell"),
+               ("PIXELS", "Pixels", "Width in screen pixels, the same at any distance")),
+        default="WORLD", description="What the outline width is measured in")
+    outline_mode: EnumProperty(
+        name="Method", update=tag_owner,
+        items=(("HULL", "Inverted Hull", "The original's hull: vertices pushed out along smoothed normals, "
+                                         "front faces culled; one extra draw of the same buffers"),
+               ("SCREEN", "Screen Space", "A post pass on depth and normal discontinuities of the frame; "
+                                          "also outlines inner creases")),
+        default="HULL", description="How the outline is made")
     use_wave: BoolProperty(
         name="Wave", update=tag_owner, default=False,
         description="Displace this object along its local Z by a travelling sine wave (in the vertex shader)")

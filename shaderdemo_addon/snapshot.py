@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -53,6 +54,7 @@ class SunLight:
 INTENSITY_PER_WATT = 1.0 / (4.0 * np.pi**2)
 FALLOFF_CODES = {"ORIGINAL": 0, "INVERSE_SQUARE": 1}
 POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
+MAX_SCREEN_OUTLINES = 15  # palette slots of the screen-space outline pass
 
 
 @dataclass
@@ -95,6 +97,8 @@ class DrawObject:
     materials: list[MaterialLook]
     shading_model: str  # 'LIT' or 'UNLIT'
     wave: np.ndarray  # (height, k, phase, mode); height 0: no wave
+    settings: object = None  # the object's Object.shaderdemo (cel bands, outline) for effects
+    index: int = 0  # position in snapshot.objects: the frame's per-object uniform block
 
     @property
     def waves(self) -> bool:
@@ -147,6 +151,20 @@ class SceneSnapshot:
     local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
+
+    @cached_property
+    def outline_ids(self) -> dict[int, int]:
+        """Object index -> 1-based palette slot, for objects with a screen-space outline."""
+        ids = {}
+        for ob in self.objects:
+            settings = ob.settings
+            if settings is not None and settings.use_outline and settings.outline_mode == "SCREEN":
+                ids[ob.index] = min(len(ids) + 1, MAX_SCREEN_OUTLINES)
+        return ids
+
+    @property
+    def needs_normals(self) -> bool:
+        return bool(self.outline_ids)
 
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:
@@ -323,4 +341,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     snapshot.objects.append(DrawObject(
         name=original.name, key=key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=settings.shading_model, wave=wave.wave_uniform(settings, seconds),
+        settings=settings, index=len(snapshot.objects),
     ))

@@ -16,53 +16,90 @@ SHADER_NAME = "lit"
 SHADING_MODELS = {"LIT": 0, "UNLIT": 1}
 
 
-def build_lit_shader() -> gpu.types.GPUShaderCreateInfo:
-    interface = gpu.types.GPUStageInterfaceInfo("lit_interface")
+def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.types.GPUShaderCreateInfo:
+    """A shader drawing mesh surfaces: lit_vert.glsl (wave, transforms) + the given fragment body.
+
+    push_constants: extra (type, name) or (type, name, array_size) beyond the material's."""
+    interface = gpu.types.GPUStageInterfaceInfo("surface_interface")
     interface.smooth("VEC3", "v_world_position")
     interface.smooth("VEC3", "v_normal")
     interface.smooth("VEC2", "v_uv")
     info = gpu.types.GPUShaderCreateInfo()
+    for define in defines:
+        info.define(*define) if isinstance(define, tuple) else info.define(define)
     info.typedef_source(FRAME_DATA_GLSL)
     info.uniform_buf(0, "FrameData", "frame")
     info.uniform_buf(1, "ObjectData", "object_data")
     info.push_constant("VEC4", "base_color")
     info.push_constant("INT", "use_texture")
-    info.push_constant("INT", "shading_model")
+    for constant in push_constants:
+        info.push_constant(*constant)
     info.sampler(0, "FLOAT_2D", "base_texture")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
     info.vertex_in(2, "VEC2", "uv")
     info.vertex_out(interface)
     info.fragment_out(0, "VEC4", "out_color")
+    if "WRITE_NORMALS" in defines:
+        info.fragment_out(1, "VEC4", "out_normal")
+        info.push_constant("FLOAT", "outline_id")
     info.vertex_source(load_glsl("lit_vert.glsl"))
-    info.fragment_source(load_glsl("lit_frag.glsl"))
+    info.fragment_source(load_glsl(fragment))
     return info
 
 
-SHADERS = {SHADER_NAME: build_lit_shader}
+NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
+
+
+def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
+    """A surface shader and its variant that also writes normals (for screen-space outlines)."""
+    return {name: lambda: build_surface_shader(fragment, push_constants, defines),
+            f"{name}+normals": lambda: build_surface_shader(fragment, push_constants, (*defines, "WRITE_NORMALS"))}
+
+
+SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
+
+
+def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
+    """A pass drawing `objects`; it also writes the normals target when a screen outline needs it."""
+    if snapshot.needs_normals:
+        return RenderPass(name, lambda ctx: draw_surfaces(ctx, f"{shader_name}+normals", objects, object_uniforms,
+                                                          NORMALS_TARGET),
+                          writes=("scene_color", "scene_depth", NORMALS_TARGET))
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, shader_name, objects, object_uniforms),
+                      writes=("scene_color", "scene_depth"))
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
     """One pass that draws every LIT/UNLIT object with faces; none when there is nothing to draw."""
-    if not any(o.entry.arrays.triangle_count for o in snapshot.objects):
+    objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
+    if not objects:
         return []
-    return [RenderPass("lit_objects", draw_lit_objects, writes=("scene_color", "scene_depth"))]
+    return [surface_pass("lit_objects", SHADER_NAME, objects, _lit_uniforms, snapshot)]
 
 
-def draw_lit_objects(ctx: FrameContext) -> None:
-    shader = ctx.shaders.get(SHADER_NAME)
+def _lit_uniforms(shader, ob) -> None:
+    shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
+
+
+def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms, normals_target=None) -> None:
+    """Draw `objects` with a surface shader, one draw per material; object_uniforms(shader, ob)
+    sets what the shading model needs per object."""
+    shader = ctx.shaders.get(shader_name)
     white = ctx.resources["white_texture"]
-    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    object_ubos = ctx.resources["object_ubos"]
+    color_targets = ("scene_color", normals_target) if normals_target else ("scene_color",)
+    fb = framebuffer(ctx, color_targets, "scene_depth")
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
-        for ob, object_ubo in zip(ctx.snapshot.objects, ctx.resources["object_ubos"]):
+        for ob in objects:
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
-            if not mesh_gpu.triangle_batches:
-                continue
-            shader.uniform_block("object_data", object_ubo)
-            shader.uniform_int("shading_model", SHADING_MODELS.get(ob.shading_model, 0))
+            shader.uniform_block("object_data", object_ubos[ob.index])
+            object_uniforms(shader, ob)
+            if normals_target:
+                shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))
             for material_index, batch in mesh_gpu.triangle_batches.items():
                 look = ob.material(material_index)
                 texture = ctx.resources["image_textures"].get(look.image.name) if look.image else None

@@ -13,4 +13,7 @@ void main()
   }
   vec3 color = (shading_model == 0) ? lit_color(n, v_world_position, base.rgb) : base.rgb;
   out_color = vec4(color, 1.0);
+#ifdef WRITE_NORMALS
+  out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
+#endif
 }

@@ -1,0 +1,73 @@
+"""Outlines: the original's inverted hull, drawn as one extra draw of the object's own vertex
+and index buffers (plus a buffer of smoothed normals), front faces culled.
+
+Works on low-poly meshes with hard edges (a cube): the hull is pushed out along normals
+averaged over corners at the same position, so it has no gaps at the corners. Width is in
+world units or constant in screen pixels. The screen-space alternative lives in
+effects/edge_outline.py. GLSL: glsl/outline_vert.glsl, glsl/outline_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from ..frame_data import FRAME_DATA_GLSL
+from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ..shaders import load_glsl
+
+
+def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = gpu.types.GPUShaderCreateInfo()
+    info.typedef_source(FRAME_DATA_GLSL)
+    info.uniform_buf(0, "FrameData", "frame")
+    info.uniform_buf(1, "ObjectData", "object_data")
+    info.push_constant("VEC4", "outline_color")
+    info.push_constant("VEC2", "viewport_size")
+    info.push_constant("FLOAT", "outline_width")
+    info.push_constant("FLOAT", "outline_normal_sign")
+    info.push_constant("INT", "outline_in_pixels")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC3", "hull")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("outline_vert.glsl"))
+    info.fragment_source(load_glsl("outline_frag.glsl"))
+    return info
+
+
+SHADERS = {"outline_hull": _build_outline_shader}
+
+
+def hull_objects(snapshot) -> list:
+    return [o for o in snapshot.objects if o.settings is not None and o.settings.use_outline
+            and o.settings.outline_mode == "HULL" and o.entry.arrays.triangle_count]
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    objects = hull_objects(snapshot)
+    if not objects:
+        return []
+    return [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=("scene_color", "scene_depth"))]
+
+
+def draw_hulls(ctx: FrameContext, objects) -> None:
+    shader = ctx.shaders.get("outline_hull")
+    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    with fb.bind():
+        for ob in objects:
+            mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back
+            set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True,
+                           culling="BACK" if mirrored else "FRONT")
+            shader.bind()
+            shader.uniform_block("frame", ctx.resources["frame_ubo"])
+            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+            settings = ob.settings
+            shader.uniform_float("outline_color", (*settings.outline_color[:3], 1.0))
+            shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
+            shader.uniform_float("outline_width", max(float(settings.outline_width), 0.0))
+            shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
+            shader.uniform_int("outline_in_pixels", int(settings.outline_width_mode == "PIXELS"))
+            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
+            for material, batch in mesh_gpu.outline_batches(ob.entry.arrays).items():
+                batch.draw(shader)
+                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))

@@ -1,0 +1,50 @@
+#include "lighting_lib.glsl"
+
+/* CEL: the Lambert light of every sun, spot and point light, summed and clamped, then
+ * quantised into bands (the original: > 0.95 -> 1.0, > 0.5 -> 0.7, > 0.05 -> 0.35, else
+ * 0.2). Thresholds arrive sorted from high to low; an intensity exactly at a threshold
+ * falls in the band below it (`>`, as in the original). Coloured light keeps its hue: the
+ * band factor scales base x (light / intensity). */
+
+float cel_factor(float intensity, float soft_width)
+{
+  int count = clamp(cel_band_count, 1, MAX_CEL_BANDS);
+  if (soft_width <= 1e-6) {
+    for (int i = 0; i < count - 1; i++) {
+      if (intensity > cel_thresholds[i]) {
+        return cel_factors[i];
+      }
+    }
+    return cel_factors[count - 1];
+  }
+  /* Soft edges: climb from the lowest band, blending across each threshold over ~1 pixel. */
+  float factor = cel_factors[count - 1];
+  for (int i = count - 2; i >= 0; i--) {
+    float t = cel_thresholds[i];
+    factor = mix(factor, cel_factors[i], smoothstep(t - soft_width, t + soft_width, intensity));
+  }
+  return factor;
+}
+
+void main()
+{
+  vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
+  if (!gl_FrontFacing) {
+    n = -n;
+  }
+  vec4 base = base_color;
+  if (use_texture != 0) {
+    base *= texture(base_texture, v_uv);
+  }
+  vec3 diffuse, specular;
+  local_lights(n, v_world_position, diffuse, specular);
+  vec3 light = clamp(sun_lambert(n) + diffuse, 0.0, 1.0);
+  float intensity = max(light.r, max(light.g, light.b));
+  vec3 hue = (intensity > 1e-6) ? light / intensity : vec3(1.0);
+  /* fwidth in uniform control flow; a width of 0 (flat surfaces) gives the hard rule. */
+  float soft_width = (cel_soft != 0) ? 0.75 * fwidth(intensity) : 0.0;
+  out_color = vec4(base.rgb * hue * cel_factor(intensity, soft_width), 1.0);
+#ifdef WRITE_NORMALS
+  out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
+#endif
+}
