@@ -156,6 +156,38 @@ def build_blur(scene) -> None:
     props.blur_downscale, props.blur_taps, props.blur_sigma = "2", "9", 4.0
 
 
+def add_cube(scene, name="Cube", size=1.5, color=(0.8, 0.8, 0.8, 1.0)):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_cube(bm, size=size, calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = color
+    mesh.materials.append(material)
+    return _link(scene, name, mesh)
+
+
+def build_cel(scene) -> None:
+    """The original's cel demo: a high-poly sphere and a cube, toon-shaded with a coloured outline
+    (the cube's hard edges are what the original's outline could not handle)."""
+    ball = add_uv_sphere(scene, "Sphere", segments=96, rings=48, color=(0.95, 0.45, 0.2, 1.0))
+    ball.location = (-1.4, 0.0, 0.0)
+    box = add_cube(scene, "Cube", size=1.5, color=(0.3, 0.6, 0.95, 1.0))
+    box.location = (1.5, 0.0, 0.0)
+    box.rotation_euler = (0.45, 0.3, 0.6)
+    for ob, outline in ((ball, (0.15, 0.05, 0.0)), (box, (0.0, 0.05, 0.2))):
+        settings = ob.shaderdemo
+        settings.shading_model = "CEL"
+        settings.use_outline = True
+        settings.outline_color = outline
+        settings.outline_width = 3.0
+        settings.outline_width_mode = "PIXELS"
+    add_sun(scene, "Sun", (1.0, 1.0, 1.0), (-0.4, -0.6, 0.7), 1.0)
+    scene.world.color = (0.85, 0.85, 0.8)
+    add_camera(scene, (0.0, -9.5, 1.8), (0.0, 0.0, 0.0))
+
+
 # id -> (menu label, description, builder). Later effects add their demos here.
 DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
@@ -163,6 +195,7 @@ DEMOS = {
                    build_spot_light),
     "WAVE": ("Wave", "A finely subdivided plane waving under lights", build_wave),
     "BLUR": ("Blur", "The lit sphere, blurred by the downscale / horizontal / vertical / upscale chain", build_blur),
+    "CEL": ("Cel", "A sphere and a cube, toon-shaded with a coloured outline", build_cel),
 }
 
 

@@ -85,6 +85,32 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         else:
             layout.label(text="No material: default grey", icon="MATERIAL")
 
+        if settings.shading_model == "CEL":
+            box = layout.box()
+            box.label(text="Cel Bands", icon="SHADING_RENDERED")
+            col = box.column(align=True)
+            col.prop(settings, "cel_band_count")
+            count = settings.cel_band_count
+            for index in range(count):
+                row = col.row(align=True)
+                if index < count - 1:
+                    row.prop(settings, "cel_thresholds", index=index, text="Above")
+                else:
+                    row.label(text="Below all")
+                row.prop(settings, "cel_factors", index=index, text="Factor")
+            box.prop(settings, "cel_soft_edges")
+
+        col = layout.column(heading="Outline")
+        col.prop(settings, "use_outline", text="")
+        sub = col.column()
+        sub.active = settings.use_outline
+        sub.prop(settings, "outline_mode")
+        sub.prop(settings, "outline_color")
+        sub.prop(settings, "outline_width")
+        row = sub.row()
+        row.active = settings.outline_mode == "HULL"
+        row.prop(settings, "outline_width_mode", expand=True)
+
         col = layout.column(heading="Wave")
         col.prop(settings, "use_wave", text="")
         sub = col.column()
