@@ -26,6 +26,7 @@ class MeshArrays:
     dropped_triangles: int  # triangles with a non-finite corner
     dropped_edges: int
     bounds: np.ndarray  # (2, 3) object-space min/max of finite positions (zeros when empty)
+    corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
 
     _smooth_normals: np.ndarray | None = None
 
@@ -120,6 +121,7 @@ def extract_mesh(mesh) -> MeshArrays:
         dropped_triangles=int(n_tris - keep_tri.sum()),
         dropped_edges=int(n_edges - keep_edge.sum()),
         bounds=bounds.astype(np.float32),
+        corner_vertices=corner_verts,
     )
 
 
@@ -182,6 +184,25 @@ class CacheEntry:
     signature: tuple
     arrays: MeshArrays
     gpu: MeshGPU | None = None
+    tessellated: dict = field(default_factory=dict)  # settings -> CacheEntry of the subdivided mesh
+
+
+def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
+    """The subdivided mesh as drawable arrays (its own corners; every triangle edge for the wireframe)."""
+    from .tessellation import tessellate
+
+    result = tessellate(arrays, *settings)
+    by_material = {int(m): np.ascontiguousarray(result.triangles[result.triangle_materials == m], dtype=np.int32)
+                   for m in np.unique(result.triangle_materials)}
+    edges = np.concatenate([result.triangles[:, [0, 1]], result.triangles[:, [1, 2]], result.triangles[:, [2, 0]]])
+    positions = result.positions
+    bounds = np.stack([positions.min(axis=0), positions.max(axis=0)]) if len(positions) else np.zeros((2, 3))
+    return MeshArrays(
+        corner_positions=positions, corner_normals=result.normals, corner_uvs=result.uvs,
+        triangles_by_material=by_material, vertex_positions=positions, edges=np.ascontiguousarray(edges, dtype=np.int32),
+        dropped_triangles=0, dropped_edges=0, bounds=bounds.astype(np.float32),
+        corner_vertices=np.arange(len(positions)),
+    )
 
 
 class MeshCache:
@@ -196,6 +217,7 @@ class MeshCache:
         self._geometry_generation: dict[str, int] = {}
         self.extracted_this_frame: list[str] = []
         self.uploaded_this_frame: list[str] = []
+        self.tessellated_this_frame: list[str] = []
         self._used_this_frame: set[tuple] = set()
 
     def mark_geometry_changed(self, id_uid: int) -> None:
@@ -203,6 +225,7 @@ class MeshCache:
         self._geometry_generation[id_uid] = self._geometry_generation.get(id_uid, 0) + 1
 
     def begin_frame(self) -> None:
+        self.tessellated_this_frame = []
         self.extracted_this_frame = []
         self.uploaded_this_frame = []
         self._used_this_frame = set()
@@ -229,6 +252,16 @@ class MeshCache:
         self._entries[key] = entry
         self.extracted_this_frame.append(original.name)
         return entry
+
+    def tessellated(self, entry: CacheEntry, settings: tuple, name: str) -> CacheEntry:
+        """The entry's mesh subdivided with `settings` (edge, inside, partitioning, surface):
+        re-used while neither the mesh nor the settings change; only the latest is kept."""
+        result = entry.tessellated.get(settings)
+        if result is None:
+            result = CacheEntry(signature=entry.signature + (settings,), arrays=tessellated_arrays(entry.arrays, settings))
+            entry.tessellated = {settings: result}
+            self.tessellated_this_frame.append(name)
+        return result
 
     def gpu_for(self, entry: CacheEntry, name: str) -> MeshGPU:
         if entry.gpu is None:

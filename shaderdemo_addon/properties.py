@@ -58,6 +58,9 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     blur_strength: FloatProperty(
         name="Mix", update=tag_owner, default=1.0, min=0.0, max=1.0, subtype="FACTOR",
         description="How much of the blurred frame is composited over the sharp one")
+    triangle_budget: IntProperty(
+        name="Triangle Budget", update=tag_owner, default=20_000_000, min=1000,
+        description="Most triangles tessellation may produce for the scene; larger requests are scaled down")
     show_widgets: BoolProperty(
         name="Widgets", update=tag_owner, default=True,
         description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")
@@ -112,6 +115,28 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
                ("SCREEN", "Screen Space", "A post pass on depth and normal discontinuities of the frame; "
                                           "also outlines inner creases")),
         default="HULL", description="How the outline is made")
+    use_tessellation: BoolProperty(
+        name="Tessellation", update=tag_owner, default=False,
+        description="Subdivide this object's triangles on the CPU before drawing (cached until it changes)")
+    tess_edge_factor: FloatProperty(
+        name="Edge Factor", update=tag_owner, default=4.0, min=1.0, max=64.0,
+        description="Segments along each triangle edge (the original used a fixed 4); fractional allowed")
+    tess_inside_factor: FloatProperty(
+        name="Inside Factor", update=tag_owner, default=4.0, min=1.0, max=64.0,
+        description="Density inside each triangle; equal to the edge factor gives a regular grid")
+    tess_partitioning: EnumProperty(
+        name="Partitioning", update=tag_owner,
+        items=(("INTEGER", "Integer", "Round factors up to whole segments (the original)"),
+               ("FRACTIONAL_ODD", "Fractional Odd", "Odd segment counts; new vertices grow in smoothly"),
+               ("FRACTIONAL_EVEN", "Fractional Even", "Even segment counts; new vertices grow in smoothly"),
+               ("POW2", "Power of 2", "Round factors up to a power of two")),
+        default="INTEGER", description="How factors become segment counts (as Direct3D 11's tessellator)")
+    tess_surface: EnumProperty(
+        name="Surface", update=tag_owner,
+        items=(("FLAT", "Flat", "New vertices on the flat triangle (the original)"),
+               ("PHONG", "Phong", "Phong tessellation: vertices pulled onto the tangent planes of the corners"),
+               ("PN", "PN Triangles", "Curved PN triangles (cubic Bezier patches from positions and normals)")),
+        default="FLAT", description="Where the new vertices go: a low-poly sphere becomes round with Phong or PN")
     use_wave: BoolProperty(
         name="Wave", update=tag_owner, default=False,
         description="Displace this object along its local Z by a travelling sine wave (in the vertex shader)")

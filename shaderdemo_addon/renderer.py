@@ -81,6 +81,7 @@ class Renderer:
             purpose=purpose,
             shaders_compiled=list(self.shaders.compiled_this_frame),
             extracted=list(self.meshes.extracted_this_frame),
+            tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
             objects=len(snapshot.objects),
             suns=len(snapshot.suns),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -137,6 +138,7 @@ class FrameSettings:
     show_wireframe: bool
     wireframe_color: tuple
     target_format: str
+    triangle_budget: int
     wave_clock: str
     show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
     blur: BlurSettings | None = None  # None: no blur passes this frame
@@ -227,6 +229,7 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         show_wireframe=props.show_wireframe,
         wireframe_color=tuple(props.wireframe_color),
         target_format=props.target_format,
+        triangle_budget=props.triangle_budget,
         wave_clock=props.wave_clock,
         show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
         blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
@@ -268,7 +271,40 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.session_uid), frame_key,
                         ob.shaderdemo, seconds)
+    apply_tessellation(snapshot, mesh_cache)
     return snapshot
+
+
+def apply_tessellation(snapshot: SceneSnapshot, mesh_cache: MeshCache) -> None:
+    """Swap in the subdivided mesh of every object that asks, within the scene's triangle budget:
+    a request over it is scaled down (factors x sqrt(budget / request)) with a warning."""
+    from .tessellation import triangles_per_input
+
+    wanted = [o for o in snapshot.objects if o.settings is not None and o.settings.use_tessellation
+              and o.entry.arrays.triangle_count]
+    if not wanted:
+        return
+    plain = sum(o.entry.arrays.triangle_count for o in snapshot.objects if o not in wanted)
+    budget = max(snapshot.settings.triangle_budget - plain, len(wanted))
+    factors = {o.index: [o.settings.tess_edge_factor, o.settings.tess_inside_factor] for o in wanted}
+
+    def requested() -> int:
+        return sum(o.entry.arrays.triangle_count * triangles_per_input(*factors[o.index], o.settings.tess_partitioning)
+                   for o in wanted)
+
+    asked = requested()
+    while requested() > budget and any(max(f) > 1.0 for f in factors.values()):
+        scale = max(math.sqrt(budget / requested()), 0.5) * 0.999
+        for f in factors.values():
+            f[0], f[1] = max(1.0, f[0] * scale), max(1.0, f[1] * scale)
+    if asked > budget:
+        snapshot.warnings.append(f"tessellation asked for {asked:,} triangles, over the budget of "
+                                 f"{snapshot.settings.triangle_budget:,}: factors scaled down to {requested():,}")
+    for ob in wanted:
+        settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.settings.tess_partitioning,
+                    ob.settings.tess_surface)
+        ob.entry = mesh_cache.tessellated(ob.entry, settings, ob.name)
+
 
 
 def _visible(original, instance, purpose: str, view_layer) -> bool:

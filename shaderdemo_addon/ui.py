@@ -60,6 +60,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         sub.prop(props, "blur_strength")
 
         layout.prop(props, "target_format")
+        layout.prop(props, "triangle_budget")
 
 
 class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
@@ -110,6 +111,15 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         row = sub.row()
         row.active = settings.outline_mode == "HULL"
         row.prop(settings, "outline_width_mode", expand=True)
+
+        col = layout.column(heading="Tessellation")
+        col.prop(settings, "use_tessellation", text="")
+        sub = col.column()
+        sub.active = settings.use_tessellation
+        sub.prop(settings, "tess_edge_factor")
+        sub.prop(settings, "tess_inside_factor")
+        sub.prop(settings, "tess_partitioning")
+        sub.prop(settings, "tess_surface")
 
         col = layout.column(heading="Wave")
         col.prop(settings, "use_wave", text="")
