@@ -2,6 +2,10 @@
 
     .venv/bin/python scripts/accuracy_vs_time.py [--out report] [--size 1920x1080] [--sigma 3] [--frames 7]
 
+Tessellation section: an icosphere of subdivision 1 through every factor and surface mode
+(triangles, CPU ms to subdivide, upload ms, frame ms, distance from the true sphere), and
+throughput against Subdivision Surface (Simple, Catmull-Clark) and bmesh.ops.subdivide_edges.
+
 Blur section: one fixed test image through every downscale x taps x linear-sampling
 combination; per combination the median GPU-synced ms of the blur passes and of the whole
 frame, RMSE and PSNR against the exact float64 Gaussian of the full-resolution image (same
@@ -255,20 +259,189 @@ def write_plot(summary: dict, path: Path, scene) -> None:
     sd.image_io.save_png(rgba, path, scene)
 
 
+# ---------------------------------------------------------------------------------------------
+# Tessellation
+
+
+def icosphere(subdivisions: int):
+    import bmesh
+
+    mesh = bpy.data.meshes.new(f"accuracy_ico_{subdivisions}")
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=1.0, calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.shade_smooth()
+    return mesh
+
+
+def timed_median(function, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append((time.perf_counter() - start) * 1000.0)
+    return statistics.median(times)
+
+
+def sphere_errors(positions: np.ndarray, triangles: np.ndarray) -> dict:
+    """Distances from the unit sphere of the vertices and of the triangle centroids."""
+    vertex = np.abs(np.linalg.norm(positions, axis=1) - 1.0)
+    centroid = np.abs(np.linalg.norm(positions[triangles].mean(axis=1), axis=1) - 1.0)
+    return {"vertex_max": float(vertex.max()), "vertex_mean": float(vertex.mean()),
+            "centroid_max": float(centroid.max()), "centroid_mean": float(centroid.mean())}
+
+
+def tessellation_section(args, out: Path) -> dict:
+    from shaderdemo_addon import mesh_cache, tessellation
+
+    repeats = max(3, args.frames)
+    mesh = icosphere(1)
+    arrays = mesh_cache.extract_mesh(mesh)
+    scene = bpy.data.scenes.new("accuracy_tessellation")
+    scene.render.engine = "SHADERDEMO"
+    ob = bpy.data.objects.new("accuracy_ico", mesh)
+    scene.collection.objects.link(ob)
+    camera = bpy.data.objects.new("accuracy_tess_camera", bpy.data.cameras.new("accuracy_tess_camera"))
+    camera.location = (0.0, -4.0, 0.0)
+    camera.rotation_euler = (math.pi / 2, 0.0, 0.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    rows = []
+    for surface in tessellation.SURFACES:
+        for factor in (1, 2, 4, 8, 16, 32):
+            settings = (float(factor), float(factor), "INTEGER", surface)
+            cpu_ms = timed_median(lambda: mesh_cache.tessellated_arrays(arrays, settings), repeats)
+            result = mesh_cache.tessellated_arrays(arrays, settings)
+            upload_ms = timed_median(lambda: mesh_cache.upload_mesh(result), repeats)
+            ob.shaderdemo.use_tessellation = True
+            ob.shaderdemo.tess_edge_factor = ob.shaderdemo.tess_inside_factor = float(factor)
+            ob.shaderdemo.tess_surface = surface
+            sd.render_image(scene, 512, 512)
+            frame_ms = statistics.median(
+                (sd.render_image(scene, 512, 512), sd.last_frame_stats()["total_ms"])[1] for _ in range(repeats))
+            triangles = result.triangle_count
+            tris = np.concatenate(list(result.triangles_by_material.values()))
+            rows.append({"surface": surface, "factor": factor, "triangles": triangles, "cpu_ms": cpu_ms,
+                         "upload_ms": upload_ms, "frame_ms": frame_ms,
+                         **sphere_errors(result.corner_positions.astype(np.float64), tris)})
+            print(f"  {surface:5} factor {factor:2}: {triangles:>7,} triangles  {cpu_ms:7.2f} ms  "
+                  f"centroid error {rows[-1]['centroid_max']:.5f}", flush=True)
+    throughput = tessellation_throughput(repeats)
+    summary = {"input": "icosphere, subdivision 1 (20 triangles)", "rows": rows, "throughput": throughput,
+               "gpu": gpu.platform.renderer_get()}
+    (out / "tessellation.json").write_text(json.dumps(summary, indent=2))
+    (out / "tessellation.md").write_text(tessellation_markdown(summary))
+    write_tessellation_plot(summary, out / "tessellation_accuracy.png", scene)
+    print(tessellation_markdown(summary))
+    return summary
+
+
+def tessellation_throughput(repeats: int) -> list[dict]:
+    """Output triangles per second at comparable counts: ours, Subdivision Surface (Simple and
+    Catmull-Clark, through the depsgraph) and bmesh.ops.subdivide_edges, on an icosphere of
+    subdivision 4 (5120 triangles). Ours includes normals and UVs; so does the modifier's mesh."""
+    import bmesh
+
+    from shaderdemo_addon import mesh_cache
+
+    mesh = icosphere(4)
+    arrays = mesh_cache.extract_mesh(mesh)
+    results = []
+    for factor in (4, 8):
+        settings = (float(factor), float(factor), "INTEGER", "FLAT")
+        ms = timed_median(lambda: mesh_cache.tessellated_arrays(arrays, settings), repeats)
+        triangles = len(arrays.triangles_by_material[0]) * factor * factor
+        results.append({"method": f"Shader Demo, factor {factor}, flat", "triangles": triangles, "ms": ms})
+    scene = bpy.data.scenes.new("accuracy_subsurf")
+    ob = bpy.data.objects.new("accuracy_subsurf", mesh)
+    scene.collection.objects.link(ob)
+    modifier = ob.modifiers.new("Subdivision", "SUBSURF")
+    for subdivision_type in ("SIMPLE", "CATMULL_CLARK"):
+        modifier.subdivision_type = subdivision_type
+        for level in (2, 3):
+            modifier.levels = level
+            modifier.use_limit_surface = False
+            depsgraph = sd.renderer.evaluated_depsgraph(scene)
+
+            def evaluate():
+                ob.update_tag(refresh={"DATA"})
+                graph = sd.renderer.evaluated_depsgraph(scene)
+                evaluated = ob.evaluated_get(graph).data
+                evaluated.calc_loop_triangles()
+                return len(evaluated.loop_triangles)
+
+            triangles = evaluate()
+            ms = timed_median(evaluate, repeats)
+            results.append({"method": f"Subdivision Surface {subdivision_type.title()}, level {level}",
+                            "triangles": triangles, "ms": ms})
+            del depsgraph
+    for cuts in (3, 7):
+        def subdivide():
+            bm = bmesh.new()
+            bm.from_mesh(mesh)
+            bmesh.ops.subdivide_edges(bm, edges=bm.edges[:], cuts=cuts, use_grid_fill=True)
+            bmesh.ops.triangulate(bm, faces=bm.faces[:])
+            count = len(bm.faces)
+            bm.free()
+            return count
+
+        triangles = subdivide()
+        results.append({"method": f"bmesh.ops.subdivide_edges, {cuts} cuts", "triangles": triangles,
+                        "ms": timed_median(subdivide, repeats)})
+    for r in results:
+        r["triangles_per_second"] = r["triangles"] / (r["ms"] / 1000.0)
+    return results
+
+
+def tessellation_markdown(summary: dict) -> str:
+    lines = [f"### Tessellation: {summary['input']}, {summary['gpu']}", "",
+             "| surface | factor | triangles | CPU ms | upload ms | frame ms (512²) | vertex err max | "
+             "vertex err mean | centroid err max | centroid err mean |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in summary["rows"]:
+        lines.append(f"| {r['surface']} | {r['factor']} | {r['triangles']:,} | {r['cpu_ms']:.2f} | {r['upload_ms']:.2f} | "
+                     f"{r['frame_ms']:.1f} | {r['vertex_max']:.5f} | {r['vertex_mean']:.5f} | "
+                     f"{r['centroid_max']:.5f} | {r['centroid_mean']:.5f} |")
+    lines += ["", "Throughput on an icosphere of subdivision 4 (5120 triangles):", "",
+              "| method | output triangles | ms | triangles / s |", "|---|---|---|---|"]
+    for r in summary["throughput"]:
+        lines.append(f"| {r['method']} | {r['triangles']:,} | {r['ms']:.1f} | {r['triangles_per_second'] / 1e6:.2f} M |")
+    ours = max(r["triangles_per_second"] for r in summary["throughput"] if r["method"].startswith("Shader Demo"))
+    simple = max(r["triangles_per_second"] for r in summary["throughput"] if "Simple" in r["method"])
+    lines += ["", f"Ours vs Subdivision Surface (Simple): {ours / simple:.1f}x the triangles per second.", ""]
+    return "\n".join(lines)
+
+
+def write_tessellation_plot(summary: dict, path: Path, scene) -> None:
+    colors = {"FLAT": plot.PALETTE[0], "PHONG": plot.PALETTE[1], "PN": plot.PALETTE[2]}
+    points = [{"x": max(r["cpu_ms"], 1e-3), "y": max(r["centroid_max"], 1e-6), "color": colors[r["surface"]],
+               "label": str(r["factor"])} for r in summary["rows"]]
+    legend = [(name.title() if name != "PN" else "PN triangles", color, False) for name, color in colors.items()]
+    legend.append(("label: factor", (0.3, 0.3, 0.3), False))
+    canvas = plot.scatter(points, "CPU milliseconds to tessellate (median)", "max centroid distance from the sphere",
+                          f"Tessellation: error against time ({summary['input']})", sd.image_io.text_mask,
+                          legend=legend)
+    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
+    sd.image_io.save_png(rgba, path, scene)
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(REPO / "report"))
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--frames", type=int, default=7)
+    parser.add_argument("--sections", default="blur,tessellation", help="comma-separated: blur, tessellation")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sd.register()
     sd.gpu_context.ensure()
-    blur_section(args, out)
-    print(f"wrote {out / 'blur.md'}, {out / 'blur.json'} and {out / 'blur_accuracy.png'}")
+    sections = {"blur": blur_section, "tessellation": tessellation_section}
+    for name in args.sections.split(","):
+        sections[name.strip()](args, out)
+    print(f"wrote the report to {out}")
     sd.unregister()
     return 0
 

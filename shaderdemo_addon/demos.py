@@ -188,6 +188,42 @@ def build_cel(scene) -> None:
     add_camera(scene, (0.0, -9.5, 1.8), (0.0, 0.0, 0.0))
 
 
+def add_icosphere(scene, name="Icosphere", subdivisions=1, color=(0.8, 0.8, 0.8, 1.0)):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=1.0, calc_uvs=True)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.shade_smooth()
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = color
+    mesh.materials.append(material)
+    return _link(scene, name, mesh)
+
+
+def build_tessellation(scene) -> None:
+    """The original's tessellation demo: a coarse sphere and a single triangle, tessellated (factor 4,
+    the original's), in wireframe over shading; the sphere as PN triangles, so it becomes round."""
+    ball = add_icosphere(scene, "Coarse Sphere", subdivisions=1, color=(0.85, 0.7, 0.5, 1.0))
+    ball.location = (-1.4, 0.0, 0.0)
+    mesh = bpy.data.meshes.new("Triangle")
+    mesh.from_pydata([(-1.0, 0.0, -0.9), (1.0, 0.0, -0.9), (0.0, 0.0, 1.0)], [], [(0, 1, 2)])
+    material = bpy.data.materials.new("Triangle")
+    material.diffuse_color = (0.5, 0.7, 0.9, 1.0)
+    mesh.materials.append(material)
+    triangle = _link(scene, "Triangle", mesh)
+    triangle.location = (1.4, 0.0, 0.0)
+    for ob, surface in ((ball, "PN"), (triangle, "FLAT")):
+        settings = ob.shaderdemo
+        settings.use_tessellation = True
+        settings.tess_edge_factor = settings.tess_inside_factor = 4.0
+        settings.tess_surface = surface
+    scene.shaderdemo.show_wireframe = True
+    scene.shaderdemo.wireframe_color = (0.05, 0.05, 0.05)
+    add_sun(scene, "Sun", (1.0, 1.0, 1.0), (-0.3, -1.0, 0.6), 0.8)
+    add_camera(scene, (0.0, -7.0, 0.3), (0.0, 0.0, 0.0))
+
+
 # id -> (menu label, description, builder). Later effects add their demos here.
 DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
@@ -196,6 +232,8 @@ DEMOS = {
     "WAVE": ("Wave", "A finely subdivided plane waving under lights", build_wave),
     "BLUR": ("Blur", "The lit sphere, blurred by the downscale / horizontal / vertical / upscale chain", build_blur),
     "CEL": ("Cel", "A sphere and a cube, toon-shaded with a coloured outline", build_cel),
+    "TESSELLATION": ("Tessellation", "A coarse sphere and a triangle, subdivided, in wireframe over shading",
+                     build_tessellation),
 }
 
 

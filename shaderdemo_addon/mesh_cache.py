@@ -192,9 +192,8 @@ def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
     from .tessellation import tessellate
 
     result = tessellate(arrays, *settings)
-    by_material = {int(m): np.ascontiguousarray(result.triangles[result.triangle_materials == m], dtype=np.int32)
-                   for m in np.unique(result.triangle_materials)}
-    edges = np.concatenate([result.triangles[:, [0, 1]], result.triangles[:, [1, 2]], result.triangles[:, [2, 0]]])
+    by_material = {int(m): result.triangles[start:end] for m, start, end in result.material_ranges}
+    edges = result.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
     positions = result.positions
     bounds = np.stack([positions.min(axis=0), positions.max(axis=0)]) if len(positions) else np.zeros((2, 3))
     return MeshArrays(

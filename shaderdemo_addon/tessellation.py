@@ -196,8 +196,8 @@ class Tessellated:
     positions: np.ndarray  # (triangles x points, 3) float32
     normals: np.ndarray
     uvs: np.ndarray
-    triangles: np.ndarray  # (n, 3) indices into the arrays above
-    triangle_materials: np.ndarray  # (n,) material index of each output triangle
+    triangles: np.ndarray  # (n, 3) int32 indices into the arrays above, grouped by material
+    material_ranges: list  # (material index, first triangle, end) of each group
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -205,19 +205,15 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return np.where(length > 1e-20, v / np.maximum(length, 1e-30), 0.0)
 
 
-def _surface_points(bary, p, n, surface):
-    """Positions at barycentric `bary` (m, 3) on triangles with corner positions p and geometry
-    normals n, both (t, 3, 3): (t, m, 3)."""
-    flat = np.einsum("mk,tkc->tmc", bary, p)
-    if surface == "FLAT":
-        return flat
-    if surface == "PHONG":
-        # p* = sum_i b_i (p - ((p - P_i) . N_i) N_i), blended with the flat point by alpha
-        offsets = flat[:, :, None, :] - p[:, None, :, :]  # (t, m, 3 corners, 3)
-        projected = flat[:, :, None, :] - np.sum(offsets * n[:, None], axis=-1, keepdims=True) * n[:, None]
-        phong = np.einsum("mk,tmkc->tmc", bary, projected)
-        return (1.0 - PHONG_SHAPE) * flat + PHONG_SHAPE * phong
-    # PN triangles (Vlachos et al.): a cubic Bezier triangle from positions and normals
+def _pn_basis(bary: np.ndarray) -> np.ndarray:
+    """(m, 10) cubic Bernstein weights of a PN triangle's control points, in _pn_controls order."""
+    u, v, w = bary[:, 0], bary[:, 1], bary[:, 2]
+    return np.stack([u**3, v**3, w**3, 3 * u * u * v, 3 * u * v * v, 3 * u * u * w, 3 * v * v * w,
+                     3 * u * w * w, 3 * v * w * w, 6 * u * v * w], axis=1)
+
+
+def _pn_controls(p, n):
+    """(t, 10, 3) control points of PN triangles (Vlachos et al.) from positions and normals."""
     p1, p2, p3 = p[:, 0], p[:, 1], p[:, 2]
     n1, n2, n3 = n[:, 0], n[:, 1], n[:, 2]
 
@@ -230,11 +226,21 @@ def _surface_points(bary, p, n, surface):
     b102, b201 = control(p3, p1, n3), control(p1, p3, n1)
     e = (b210 + b120 + b021 + b012 + b102 + b201) / 6.0
     b111 = e + (e - (p1 + p2 + p3) / 3.0) / 2.0
-    u, v, w = bary[:, 0][None, :, None], bary[:, 1][None, :, None], bary[:, 2][None, :, None]
-    return (p1[:, None] * u**3 + p2[:, None] * v**3 + p3[:, None] * w**3
-            + 3 * (b210[:, None] * u * u * v + b120[:, None] * u * v * v + b201[:, None] * u * u * w
-                   + b021[:, None] * v * v * w + b102[:, None] * u * w * w + b012[:, None] * v * w * w)
-            + 6 * b111[:, None] * u * v * w)
+    return np.stack([p1, p2, p3, b210, b120, b201, b021, b102, b012, b111], axis=1)
+
+
+def _surface_points(bary, p, n, surface):
+    """Positions at barycentric `bary` (m, 3) on triangles with corner positions p and geometry
+    normals n, both (t, 3, 3): (t, m, 3). Batched matrix products, no per-point Python."""
+    flat = bary @ p  # (m, 3) @ (t, 3, 3) -> (t, m, 3)
+    if surface == "FLAT":
+        return flat
+    if surface == "PHONG":
+        # p* = sum_k b_k (p - ((p - P_k) . N_k) N_k) = p - sum_k b_k ((p - P_k) . N_k) N_k
+        heights = flat @ n.transpose(0, 2, 1) - np.sum(p * n, axis=-1)[:, None, :]  # (t, m, 3 corners)
+        phong = flat - (heights * bary[None]) @ n
+        return (1.0 - PHONG_SHAPE) * flat + PHONG_SHAPE * phong
+    return _pn_basis(bary) @ _pn_controls(p, n)
 
 
 def _pn_normals(bary, p, n):
@@ -249,9 +255,9 @@ def _pn_normals(bary, p, n):
         return _unit(na + nb - v * d)
 
     n110, n011, n101 = mid(p1, p2, n1, n2), mid(p2, p3, n2, n3), mid(p3, p1, n3, n1)
-    u, v, w = bary[:, 0][None, :, None], bary[:, 1][None, :, None], bary[:, 2][None, :, None]
-    return _unit(n1[:, None] * u * u + n2[:, None] * v * v + n3[:, None] * w * w
-                 + n110[:, None] * u * v + n011[:, None] * v * w + n101[:, None] * u * w)
+    u, v, w = bary[:, 0], bary[:, 1], bary[:, 2]
+    basis = np.stack([u * u, v * v, w * w, u * v, v * w, u * w], axis=1)  # (m, 6)
+    return _unit(basis @ np.stack([n1, n2, n3, n110, n011, n101], axis=1))
 
 
 CHUNK_POINTS = 2_000_000  # output points per numpy batch: bounds the temporary memory
@@ -262,46 +268,47 @@ def tessellate(arrays, edge_factor: float, inside_factor: float, partitioning: s
     tpl = template(float(edge_factor), float(inside_factor), partitioning)
     if not arrays.triangles_by_material:
         empty = np.zeros((0, 3), np.float32)
-        return Tessellated(empty, empty, np.zeros((0, 2), np.float32), np.zeros((0, 3), np.int64), np.zeros(0, int))
+        return Tessellated(empty, empty, np.zeros((0, 2), np.float32), np.zeros((0, 3), np.int32), [])
     tri_corners = np.concatenate(list(arrays.triangles_by_material.values()))
-    materials = np.concatenate([np.full(len(t), m) for m, t in arrays.triangles_by_material.items()])
+    per_input = len(tpl.triangles)
+    ranges, start = [], 0
+    for material, tris in arrays.triangles_by_material.items():
+        ranges.append((material, start * per_input, (start + len(tris)) * per_input))
+        start += len(tris)
     step = max(1, CHUNK_POINTS // len(tpl.bary))
     parts = [_tessellate_chunk(arrays, tri_corners[i:i + step], tpl, surface) for i in range(0, len(tri_corners), step)]
     m_count = len(tpl.bary)
-    offsets = (np.arange(len(tri_corners)) * m_count)[:, None, None]
+    offsets = (np.arange(len(tri_corners), dtype=np.int32) * m_count)[:, None, None]
     return Tessellated(
         positions=np.concatenate([q[0] for q in parts]),
         normals=np.concatenate([q[1] for q in parts]),
         uvs=np.concatenate([q[2] for q in parts]),
-        triangles=(tpl.triangles[None] + offsets).reshape(-1, 3),
-        triangle_materials=np.repeat(materials, len(tpl.triangles)),
+        triangles=(tpl.triangles.astype(np.int32)[None] + offsets).reshape(-1, 3),
+        material_ranges=ranges,
     )
 
 
 def _tessellate_chunk(arrays, tri_corners: np.ndarray, tpl: Template, surface: str):
     corner_vertices = arrays.corner_vertices
     t_count, m_count = len(tri_corners), len(tpl.bary)
-    p = arrays.corner_positions[tri_corners].astype(np.float64)  # (t, 3, 3)
-    shape_normals = _unit(arrays.smooth_corner_normals()[tri_corners].astype(np.float64))
-    corner_normals = arrays.corner_normals[tri_corners].astype(np.float64)
-    uv = arrays.corner_uvs[tri_corners].astype(np.float64)
+    bary = tpl.bary.astype(np.float32)
+    p = arrays.corner_positions[tri_corners]  # (t, 3, 3) float32
+    shape_normals = arrays.smooth_corner_normals()[tri_corners]
+    corner_normals = arrays.corner_normals[tri_corners]
+    uv = arrays.corner_uvs[tri_corners]
 
-    positions = np.empty((t_count, m_count, 3))
+    positions = np.empty((t_count, m_count, 3), np.float32)
     corner_points = tpl.source[:, 0] == CORNER
     positions[:, corner_points] = p[:, tpl.source[corner_points, 1]]
     interior = tpl.interior_points
     if len(interior):
-        positions[:, interior] = _surface_points(tpl.bary[interior], p, shape_normals, surface)
+        positions[:, interior] = _surface_points(bary[interior], p, shape_normals, surface)
     _edge_points(positions, tpl, p, shape_normals, tri_corners, corner_vertices, surface)
 
-    normals = np.einsum("mk,tkc->tmc", tpl.bary, corner_normals)
-    if surface == "PN":
-        normals = _pn_normals(tpl.bary, p, _unit(corner_normals))
-    uvs = np.einsum("mk,tkc->tmc", tpl.bary, uv)
-    # degenerate (zero-area, NaN-free) input stays finite; non-finite never reaches the GPU
-    return (np.nan_to_num(positions.reshape(-1, 3)).astype(np.float32),
-            np.nan_to_num(normals.reshape(-1, 3)).astype(np.float32),
-            np.nan_to_num(uvs.reshape(-1, 2)).astype(np.float32))
+    normals = _pn_normals(bary, p, _unit(corner_normals)) if surface == "PN" else bary @ corner_normals
+    uvs = bary @ uv
+    # zero-area input gives no NaN here (every division is guarded); none may reach the GPU anyway
+    return tuple(np.nan_to_num(a.reshape(-1, a.shape[-1]), copy=False) for a in (positions, normals, uvs))
 
 
 def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner_vertices, surface) -> None:
@@ -325,7 +332,7 @@ def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner
         pe = p[rows, two]  # (t, 2, 3)
         ne = shape_normals[rows, two]
         # evaluate as a degenerate triangle (third weight 0): the third corner cannot change bits
-        bary = np.zeros((inner, 3))
+        bary = np.zeros((inner, 3), np.float32)
         bary[:, 0], bary[:, 1] = 1.0 - params, params
         tri = np.concatenate([pe, pe[:, :1]], axis=1)
         tri_n = np.concatenate([ne, ne[:, :1]], axis=1)

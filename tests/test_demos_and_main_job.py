@@ -45,11 +45,13 @@ def test_render_all_writes_images_sheet_and_timings(tmp_path):
     assert "directional_lights" in result.stdout and "frame ms" in result.stdout
     sheet = bpy.data.images.load(str(tmp_path / "contact_sheet.png"))
     try:
-        assert tuple(sheet.size) == (len(timings["demos"]) * 64, 36 + 28)  # tiles in a row, labels below
+        count = len(timings["demos"])
+        columns, rows = min(count, 4), -(-count // 4)
+        assert tuple(sheet.size) == (columns * 64, rows * (36 + 28))  # up to 4 tiles a row, labels below
         pixels = np.empty(sheet.size[0] * sheet.size[1] * 4, np.float32)
         sheet.pixels.foreach_get(pixels)
-        label = pixels.reshape(sheet.size[1], sheet.size[0], 4)[:28, :, 0]  # bottom rows (Blender is bottom-up)
-        assert label.max() > 0.5  # the label text was drawn
+        top_down = pixels.reshape(sheet.size[1], sheet.size[0], 4)[::-1]
+        assert top_down[36:64, :64, 0].max() > 0.5  # the first tile's label text was drawn
     finally:
         bpy.data.images.remove(sheet)
 

@@ -99,6 +99,7 @@ def test_degenerate_input_triangles_give_no_nan():
     bpy.data.meshes.remove(mesh)
     for surface, partitioning in itertools.product(tessellation.SURFACES, tessellation.PARTITIONING):
         out = tessellation.tessellate(arrays, 6.0, 3.0, partitioning, surface)
+        assert out.material_ranges[-1][2] == len(out.triangles)
         assert all(np.isfinite(a).all() for a in (out.positions, out.normals, out.uvs))
 
 
