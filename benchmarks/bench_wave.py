@@ -54,7 +54,9 @@ def build_scene(cuts: int, use_modifier: bool):
     camera.location = (0.0, -4.0, 4.0)
     camera.rotation_euler = (0.785, 0.0, 0.0)
     scene.camera = camera
-    sun = bpy.data.objects.new("sun", bpy.data.lights.new("sun", "SUN"))
+    sun_data = bpy.data.lights.new("sun", "SUN")
+    sun_data.use_shadow = False  # the wave alone is measured
+    sun = bpy.data.objects.new("sun", sun_data)
     scene.collection.objects.link(sun)
     return scene, grid
 

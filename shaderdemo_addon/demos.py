@@ -57,10 +57,11 @@ def add_uv_sphere(scene, name="Sphere", radius=1.0, segments=64, rings=32, color
     return _link(scene, name, mesh)
 
 
-def add_sun(scene, name, color, direction_to_light, strength=1.0):
+def add_sun(scene, name, color, direction_to_light, strength=1.0, shadow=False):
     light = bpy.data.lights.new(name, "SUN")
     light.color = color
     light.energy = strength
+    light.use_shadow = shadow
     ob = _link(scene, name, light)
     # A sun shines along its -Z axis: aim +Z at the light's direction.
     ob.rotation_euler = Vector(direction_to_light).to_track_quat("Z", "Y").to_euler()
@@ -91,9 +92,10 @@ def add_plane(scene, name="Plane", size=10.0, color=(0.8, 0.8, 0.8, 1.0), subdiv
 
 
 def add_spot(scene, name, location, target, color=(1.0, 1.0, 1.0), power=1000.0, size_degrees=45.0,
-             blend=0.15, distance=None):
+             blend=0.15, distance=None, shadow=False):
     """A spot aimed by a Track To constraint at an Empty: the original's light target."""
     light = bpy.data.lights.new(name, "SPOT")
+    light.use_shadow = shadow
     light.color = color
     light.energy = power
     light.spot_size = math.radians(size_degrees)

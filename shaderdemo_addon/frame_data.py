@@ -8,6 +8,7 @@ from .shaders import glsl_define, load_glsl
 
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
+MAX_SHADOWS = glsl_define("frame_data.glsl", "MAX_SHADOWS")
 FRAME_DATA_GLSL = load_glsl("frame_data.glsl")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
@@ -15,12 +16,14 @@ MAX_LIGHT_VALUE = 1.0e6
 # std140 layouts of glsl/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 8  # direction, color
-LOCAL_LIGHT_FLOATS = 16  # position, direction, color, params
+LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
+SHADOW_FLOATS = 16 + 4 + 4 + 4  # light_view_projection, depth, bias, texel
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
 SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
-FRAME_DATA_FLOATS = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
+SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
+FRAME_DATA_FLOATS = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
 OBJECT_DATA_FLOATS = 16 + 16 + 4  # model, normal_matrix, wave
 
 
@@ -35,8 +38,9 @@ def finite_color(rgb) -> np.ndarray:
     return np.clip(np.where(values == values, values, 0.0), 0.0, MAX_LIGHT_VALUE)  # NaN != NaN
 
 
-def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> bytes:
-    """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)."""
+def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=()) -> bytes:
+    """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
+    and the frame's shadow maps (effects/shadows.py ShadowMap, each with its slot)."""
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
     data[0:16] = column_major(camera.view_projection)
     if camera.is_orthographic:
@@ -49,6 +53,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> byte
     if suns:
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
         block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
+        block[:, 3] = [s.shadow_slot for s in suns]
         block[:, 4:7] = finite_color([s.color[:3] for s in suns])
         block[:, 7] = 1.0
     if local_lights:
@@ -56,7 +61,14 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool) -> byte
         block = block.reshape(-1, LOCAL_LIGHT_FLOATS)
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
-                     light.specular_strength, max(light.specular_hardness, 1.0)] for light in local_lights]
+                     light.specular_strength, max(light.specular_hardness, 1.0), light.shadow_slot, 0.0, 0.0,
+                     0.0] for light in local_lights]
+    for shadow in shadows:
+        offset = SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot
+        data[offset:offset + 16] = column_major(shadow.view_projection)
+        data[offset + 16:offset + SHADOW_FLOATS] = [shadow.near, shadow.far, float(shadow.perspective),
+                                                    shadow.resolution, *shadow.bias, shadow.filter_code,
+                                                    shadow.texel_world, 0.0, 0.0, 0.0]
     return data.tobytes()
 
 

@@ -93,6 +93,7 @@ class FrameGraph:
         self.targets = targets
         self.output = output
         self.passes: list[RenderPass] = []
+        self.provided: dict[str, object] = {}
 
     def add(self, render_pass: RenderPass) -> None:
         for name in (*render_pass.writes, *render_pass.reads):
@@ -104,9 +105,19 @@ class FrameGraph:
         """Add a target an effect's passes use (allocated only if a kept pass touches it)."""
         self.targets[name] = spec
 
+    def provide(self, name: str, texture, spec: TargetSpec) -> None:
+        """A target that lives across frames (a shadow map): used as is, neither pooled nor cleared."""
+        self.targets[name] = spec
+        self.provided[name] = texture
+
     def execute(self, ctx: FrameContext, pool: TexturePool, clear_color: tuple) -> dict:
         """Run the passes in order; returns the statistics of this frame."""
         stats = {"passes": [], "ms": {}, "textures": [], "draw_calls": 0, "triangles": 0}
+        for name, texture in self.provided.items():
+            ctx.textures[name] = texture
+            stats["textures"].append({"name": name, "size": [texture.width, texture.height],
+                                      "format": self.targets[name].format,
+                                      "bytes": texture.width * texture.height * BYTES_PER_TEXEL.get(texture.format, 4)})
         if not any(self.output in p.writes for p in self.passes):
             self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,)))
         for render_pass in self.passes:

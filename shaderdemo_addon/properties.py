@@ -61,6 +61,26 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     triangle_budget: IntProperty(
         name="Triangle Budget", update=tag_owner, default=20_000_000, min=1000,
         description="Most triangles tessellation may produce for the scene; larger requests are scaled down")
+    shadow_resolution: EnumProperty(
+        name="Shadow Map", update=tag_owner,
+        items=(("512", "512", ""), ("1024", "1024", ""), ("2048", "2048", ""), ("4096", "4096", "")),
+        default="2048", description="Resolution of each light's shadow map")
+    shadow_filter: EnumProperty(
+        name="Filter", update=tag_owner,
+        items=(("NONE", "None", "One comparison: hard, aliased edges (the original)"),
+               ("PCF3", "PCF 3x3", "Percentage-closer filtering over 3x3 texels"),
+               ("PCF5", "PCF 5x5", "Percentage-closer filtering over 5x5 texels: softer"),
+               ("POISSON", "Poisson Disc", "12 comparisons on a Poisson disc")),
+        default="PCF3", description="How shadow edges are filtered")
+    shadow_bias_constant: FloatProperty(
+        name="Constant Bias", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
+        description="Depth bias in shadow-map texels (against acne on surfaces facing the light)")
+    shadow_bias_slope: FloatProperty(
+        name="Slope Bias", update=tag_owner, default=1.5, min=0.0, soft_max=10.0,
+        description="Extra depth bias in texels per unit of tan(angle to the light) (against acne at grazing angles)")
+    shadow_normal_offset: FloatProperty(
+        name="Normal Offset", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
+        description="Look shadows up this many texels off the surface along its normal, more at grazing angles")
     show_widgets: BoolProperty(
         name="Widgets", update=tag_owner, default=True,
         description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")
@@ -95,6 +115,10 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
     cel_soft_edges: BoolProperty(
         name="Soft Edges", update=tag_owner, default=False,
         description="Blend band edges over about a pixel (screen-space derivative) to remove stair-steps")
+    cast_shadows: BoolProperty(
+        name="Cast Shadows", update=tag_owner, default=True, description="This object casts shadows")
+    receive_shadows: BoolProperty(
+        name="Receive Shadows", update=tag_owner, default=True, description="Shadows fall on this object")
     use_outline: BoolProperty(
         name="Outline", update=tag_owner, default=False, description="Draw a coloured outline around this object")
     outline_color: FloatVectorProperty(
@@ -165,6 +189,11 @@ class ShaderDemoLightSettings(bpy.types.PropertyGroup):
                                         "without a custom distance)"),
                ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance")),
         default="ORIGINAL", description="How a spot or point light fades with distance")
+    shadow_resolution: EnumProperty(
+        name="Shadow Map", update=tag_owner,
+        items=(("0", "Scene", "The scene's shadow-map resolution"), ("512", "512", ""), ("1024", "1024", ""),
+               ("2048", "2048", ""), ("4096", "4096", "")),
+        default="0", description="This light's shadow-map resolution")
     use_specular: BoolProperty(
         name="Specular", update=tag_owner, default=False, description="Add a Blinn-Phong highlight from this light")
     specular_strength: FloatProperty(

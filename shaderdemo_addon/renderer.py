@@ -13,8 +13,8 @@ import gpu
 import numpy as np
 
 from . import effects, gpu_context
-from .effects import wave
-from .frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
+from .effects import shadows, wave
+from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool
 from .mesh_cache import MeshCache
 from .shaders import ShaderCache
@@ -51,6 +51,8 @@ class Renderer:
         self.last_stats: dict = {}
         self._white_texture = None
         self._fullscreen_batch = None
+        self._no_shadow = None
+        self.shadow_cache: dict = {}  # light name -> (key, depth texture), kept across frames
 
     def render(self, depsgraph, camera: CameraView, purpose: str):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input."""
@@ -60,6 +62,7 @@ class Renderer:
         self.meshes.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose)
         self.meshes.end_frame(depsgraph.mode)
+        snapshot.shadow_maps = shadows.plan(snapshot, self.shadow_cache)
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height)
         ctx.resources = self._frame_resources(snapshot)
@@ -87,6 +90,8 @@ class Renderer:
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
             waves=sum(o.waves for o in snapshot.objects),
+            shadow_maps=[{"light": m.light, "rendered": m.needs_render, "resolution": m.resolution}
+                         for m in snapshot.shadow_maps],
             skipped=snapshot.skipped,
             warnings=snapshot.warnings,
             total_ms=(time.perf_counter() - start) * 1000.0,
@@ -103,7 +108,7 @@ class Renderer:
             snapshot.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
                                      f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
-                                    settings.saturate)
+                                    settings.saturate, snapshot.shadow_maps)
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:
@@ -116,6 +121,7 @@ class Renderer:
             "image_textures": {name: tex for name, tex in images.items() if tex is not None},
             "white_texture": self.white_texture(),
             "fullscreen_batch": self.fullscreen_batch(),
+            "shadow_textures": self.shadow_textures(snapshot.shadow_maps),
         }
 
     @staticmethod
@@ -135,6 +141,16 @@ class Renderer:
             self._white_texture = gpu.types.GPUTexture(
                 (1, 1), format="RGBA8", data=gpu.types.Buffer("FLOAT", 4, [1.0, 1.0, 1.0, 1.0]))
         return self._white_texture
+
+    def shadow_textures(self, maps) -> list:
+        """The four shadow-map sampler slots: this frame's maps, a 1x1 depth texture elsewhere."""
+        if self._no_shadow is None:
+            self._no_shadow = gpu.types.GPUTexture((1, 1), format="DEPTH_COMPONENT32F")
+            self._no_shadow.clear(format="FLOAT", value=(1.0,))
+        slots = [self._no_shadow] * MAX_SHADOWS
+        for shadow in maps:
+            slots[shadow.slot] = shadow.texture
+        return slots
 
     def fullscreen_batch(self):
         """One triangle covering the target, for full-screen passes (any shader with a vec2 `pos`)."""
@@ -162,6 +178,8 @@ class Renderer:
         self.pool.clear()
         self._white_texture = None
         self._fullscreen_batch = None
+        self._no_shadow = None
+        self.shadow_cache.clear()
         self.last_stats = {}
 
 

@@ -48,6 +48,9 @@ class SunLight:
     direction_to_light: np.ndarray  # unit, world space
     color: np.ndarray  # rgb: colour x strength
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # where its widget is drawn
+    casts_shadow: bool = False  # Blender's use_shadow
+    shadow_slot: int = -1  # its shadow map this frame, or -1
+    shadow_resolution: int = 0  # per-light override, 0: the scene's
 
 
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
@@ -76,6 +79,9 @@ class LocalLight:
     specular_hardness: float
     target: np.ndarray | None = None  # position of a Track To / Damped Track target, for the widget
     spot_size: float = 0.0  # full cone angle, radians
+    casts_shadow: bool = False
+    shadow_slot: int = -1
+    shadow_resolution: int = 0
 
     @property
     def falloff_code(self) -> int:
@@ -141,6 +147,9 @@ class FrameSettings:
     triangle_budget: int
     wave_clock: str
     show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
+    shadow_resolution: int = 2048
+    shadow_filter: str = "PCF3"
+    shadow_bias: tuple = (1.0, 1.0, 1.0)  # constant, slope-scaled, normal offset, in shadow-map texels
     blur: BlurSettings | None = None  # None: no blur passes this frame
 
 
@@ -153,6 +162,7 @@ class SceneSnapshot:
     local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
+    shadow_maps: list = field(default_factory=list)  # effects/shadows.py ShadowMap, set by the renderer
 
     @cached_property
     def outline_ids(self) -> dict[int, int]:
@@ -232,6 +242,9 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         triangle_budget=props.triangle_budget,
         wave_clock=props.wave_clock,
         show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
+        shadow_resolution=int(props.shadow_resolution), shadow_filter=props.shadow_filter,
+        shadow_bias=(float(props.shadow_bias_constant), float(props.shadow_bias_slope),
+                     float(props.shadow_normal_offset)),
         blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
                           props.blur_linear_sampling, float(props.blur_strength)) if props.use_blur else None,
     )
@@ -327,7 +340,9 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         return
     color = np.array(light.color, dtype=np.float64) * light.energy
     if light.type == "SUN":
-        snapshot.suns.append(SunLight(ob.name, z_axis / length, color, world[:3, 3].copy()))
+        snapshot.suns.append(SunLight(ob.name, z_axis / length, color, world[:3, 3].copy(),
+                                      casts_shadow=bool(light.use_shadow),
+                                      shadow_resolution=int(light.shaderdemo.shadow_resolution)))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"
@@ -342,6 +357,7 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         specular_strength=float(settings.specular_strength) if settings.use_specular else 0.0,
         specular_hardness=float(settings.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
+        casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadow_resolution),
     ))
 
 

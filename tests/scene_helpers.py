@@ -58,10 +58,12 @@ def cube(scene, name="Cube", size=1.0, **kwargs):
     return mesh_object(scene, name, lambda bm: bmesh.ops.create_cube(bm, size=size, calc_uvs=True), **kwargs)
 
 
-def sun(scene, name, color, direction_to_light, strength=1.0):
+def sun(scene, name, color, direction_to_light, strength=1.0, shadow=False):
+    """A sun; shadows off unless asked (Blender's default is on), so tests run only what they test."""
     light = bpy.data.lights.new(name, "SUN")
     light.color = color
     light.energy = strength
+    light.use_shadow = shadow
     ob = link(scene, name, light)
     ob.rotation_euler = Vector(direction_to_light).to_track_quat("Z", "Y").to_euler()
     return ob

@@ -33,6 +33,7 @@ def floor(scene, size=SCALE):
 def local_light(scene, kind="SPOT", location=(0.5, 0.3, 3.0), aim_at=(0.2, 0.0, 0.0), power=200.0,
                 size_degrees=60.0, blend=0.3, distance=None, falloff="ORIGINAL", specular=0.0, color=(1, 0.9, 0.8)):
     data = bpy.data.lights.new(f"Test{kind}", kind)
+    data.use_shadow = False
     data.energy = power
     data.color = color
     if kind == "SPOT":

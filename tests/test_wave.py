@@ -106,6 +106,7 @@ def test_wave_composes_with_wireframe_and_spot_light(addon, scene):
     scene.shaderdemo.show_wireframe = True
     spot = bpy.data.lights.new("WaveSpot", "SPOT")
     spot.energy = 300.0
+    spot.use_shadow = False
     spot_ob = bpy.data.objects.new("WaveSpot", spot)
     scene.collection.objects.link(spot_ob)
     spot_ob.location = (0.0, 0.0, 3.0)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL
+from ..frame_data import FRAME_DATA_GLSL, MAX_SHADOWS
 from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
@@ -32,9 +32,12 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     info.uniform_buf(1, "ObjectData", "object_data")
     info.push_constant("VEC4", "base_color")
     info.push_constant("INT", "use_texture")
+    info.push_constant("INT", "receive_shadows")
     for constant in push_constants:
         info.push_constant(*constant)
     info.sampler(0, "FLOAT_2D", "base_texture")
+    for slot in range(MAX_SHADOWS):
+        info.sampler(1 + slot, "DEPTH_2D", f"shadow_map_{slot}")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
     info.vertex_in(2, "VEC2", "uv")
@@ -94,9 +97,12 @@ def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms,
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        for slot, texture in enumerate(ctx.resources["shadow_textures"]):
+            shader.uniform_sampler(f"shadow_map_{slot}", texture)
         for ob in objects:
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             shader.uniform_block("object_data", object_ubos[ob.index])
+            shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
             object_uniforms(shader, ob)
             if normals_target:
                 shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))

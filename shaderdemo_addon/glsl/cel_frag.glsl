@@ -38,7 +38,7 @@ void main()
   }
   vec3 diffuse, specular;
   local_lights(n, v_world_position, diffuse, specular);
-  vec3 light = clamp(sun_lambert(n) + diffuse, 0.0, 1.0);
+  vec3 light = clamp(sun_lambert(n, v_world_position) + diffuse, 0.0, 1.0);
   float intensity = max(light.r, max(light.g, light.b));
   vec3 hue = (intensity > 1e-6) ? light / intensity : vec3(1.0);
   /* fwidth in uniform control flow; a width of 0 (flat surfaces) gives the hard rule. */

@@ -1,9 +1,10 @@
 /* Uniform blocks shared by every pass (std140; packed by frame_data.py). */
 #define MAX_SUNS 32
 #define MAX_LOCAL_LIGHTS 16
+#define MAX_SHADOWS 4
 
 struct SunLight {
-  vec4 direction; /* xyz: unit vector from the surface towards the light */
+  vec4 direction; /* xyz: unit vector from the surface towards the light, w: shadow slot (-1 none) */
   vec4 color;     /* rgb: light colour x strength */
 };
 
@@ -14,6 +15,15 @@ struct LocalLight {
   vec4 color;      /* rgb: colour x intensity, w: cone blend width in (1 - cos) units; 0 = hard edge */
   vec4 params;     /* x: range (< 0: none), y: fall-off (0 original, 1 inverse square),
                       z: specular strength, w: specular hardness (>= 1) */
+  vec4 extra;      /* x: shadow slot (-1 none) */
+};
+
+/* One shadow map: the light's view-projection and how to compare depths (effects/shadows.py). */
+struct ShadowData {
+  mat4 light_view_projection;
+  vec4 depth;      /* x: near, y: far, z: 1 perspective / 0 orthographic, w: map resolution */
+  vec4 bias;       /* x: constant, y: slope-scaled, z: normal offset (world units), w: filter */
+  vec4 texel;      /* x: world size of a texel at unit distance (perspective) or anywhere (ortho) */
 };
 
 struct FrameData {
@@ -23,6 +33,7 @@ struct FrameData {
   ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights */
   SunLight suns[MAX_SUNS];
   LocalLight local_lights[MAX_LOCAL_LIGHTS];
+  ShadowData shadows[MAX_SHADOWS];
 };
 
 struct ObjectData {

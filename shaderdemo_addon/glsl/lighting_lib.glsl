@@ -1,20 +1,20 @@
 /* Shared lighting functions. Mirrored in float64 by effects/lit.py and effects/local_lights.py. */
 
-/* Unit vector, or `fallback` when v is zero, tiny or not finite. */
-vec3 safe_normalize(vec3 v, vec3 fallback)
-{
-  float len2 = dot(v, v);
-  /* NaN compares false, so a NaN vector also takes the fallback. */
-  return (len2 > 1e-24 && len2 < 1e30) ? v * inversesqrt(len2) : fallback;
-}
+#include "common_lib.glsl"
+#include "shadow_lib.glsl"
 
-/* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert). */
-vec3 sun_lambert(vec3 n)
+/* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert), times the
+ * fraction of each sun that its shadow map says reaches the point. */
+vec3 sun_lambert(vec3 n, vec3 world_position)
 {
   vec3 sum = vec3(0.0);
   int count = min(frame.counts.x, MAX_SUNS);
   for (int i = 0; i < count; i++) {
-    sum += max(dot(n, frame.suns[i].direction.xyz), 0.0) * frame.suns[i].color.rgb;
+    vec3 l = frame.suns[i].direction.xyz;
+    float n_dot_l = max(dot(n, l), 0.0);
+    if (n_dot_l > 0.0) {
+      sum += n_dot_l * frame.suns[i].color.rgb * shadow_visibility(int(frame.suns[i].direction.w), world_position, n, l);
+    }
   }
   return sum;
 }
@@ -89,7 +89,8 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
     float cone = (light.direction.w > 2.0) ? 1.0 :
                  spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w);
     float n_dot_l = max(dot(n, l), 0.0);
-    vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d));
+    float visible = (n_dot_l > 0.0 && cone > 0.0) ? shadow_visibility(int(light.extra.x), world_position, n, l) : 1.0;
+    vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d) * visible);
     diffuse += n_dot_l * radiance;
     if (light.params.z > 0.0 && n_dot_l > 0.0) {
       vec3 h = safe_normalize(l + v, n);
@@ -103,7 +104,7 @@ vec3 lit_color(vec3 n, vec3 world_position, vec3 base)
 {
   vec3 diffuse, specular;
   local_lights(n, world_position, diffuse, specular);
-  vec3 light = frame.ambient.rgb + sun_lambert(n) + diffuse;
+  vec3 light = frame.ambient.rgb + sun_lambert(n, world_position) + diffuse;
   bool saturate = frame.counts.y != 0;
   light = saturate ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
   vec3 color = light * base + specular;

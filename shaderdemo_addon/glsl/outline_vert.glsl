@@ -1,5 +1,5 @@
 #include "wave_lib.glsl"
-#include "lighting_lib.glsl"
+#include "common_lib.glsl"
 
 /* Inverted hull: the object's own vertices (waved like its surface) pushed out along the
  * normal smoothed over coincident corners (`hull`), so hard edges leave no gaps. Width in

@@ -1,0 +1,4 @@
+/* Depth only: the rasteriser writes gl_FragCoord.z into the shadow map. */
+void main()
+{
+}
