@@ -122,7 +122,7 @@ def build_spot_light(scene) -> None:
     ball = add_uv_sphere(scene, color=(0.9, 0.85, 0.8, 1.0))
     ball.location = (0.0, 0.0, 1.0)
     spot = add_spot(scene, "Spot", (3.0, -3.0, 6.0), (0.0, 0.0, 0.0), color=(1.0, 0.95, 0.8),
-                    power=50.0, size_degrees=50.0, blend=0.25, distance=14.0)
+                    power=50.0, size_degrees=50.0, blend=0.25, distance=14.0, shadow=True)
     spot.data.shaderdemo.use_specular = True
     scene.shaderdemo.ambient_color = (0.08, 0.08, 0.1)
     scene.shaderdemo.widgets_in_render = True
@@ -226,6 +226,23 @@ def build_tessellation(scene) -> None:
     add_camera(scene, (0.0, -7.0, 0.3), (0.0, 0.0, 0.0))
 
 
+def build_shadows(scene) -> None:
+    """The original's shadow demo: a floor, a sphere on it and a second object above it, under a
+    sun and a spot, both casting."""
+    add_plane(scene, "Floor", size=14.0, color=(0.85, 0.85, 0.8, 1.0))
+    ball = add_uv_sphere(scene, "Sphere", color=(0.9, 0.5, 0.3, 1.0))
+    ball.location = (-1.2, 0.3, 1.0)
+    drone = add_cube(scene, "Drone", size=1.0, color=(0.3, 0.55, 0.9, 1.0))
+    drone.location = (1.6, -0.4, 2.2)
+    drone.scale = (1.4, 0.9, 0.25)
+    drone.rotation_euler = (0.0, 0.2, 0.6)
+    add_sun(scene, "Sun", (1.0, 0.97, 0.9), (0.5, -0.35, 0.8), 0.75, shadow=True)
+    add_spot(scene, "Spot", (-3.5, -4.0, 6.0), (0.5, 0.5, 0.0), color=(0.7, 0.8, 1.0), power=60.0, size_degrees=40.0,
+             blend=0.3, distance=16.0, shadow=True)
+    scene.shaderdemo.ambient_color = (0.15, 0.15, 0.17)
+    add_camera(scene, (6.5, -10.0, 7.0), (0.0, 0.0, 0.8))
+
+
 # id -> (menu label, description, builder). Later effects add their demos here.
 DEMOS = {
     "DIRECTIONAL_LIGHTS": ("Directional Lights", "A sphere lit by four coloured sun lights", build_directional_lights),
@@ -236,6 +253,7 @@ DEMOS = {
     "CEL": ("Cel", "A sphere and a cube, toon-shaded with a coloured outline", build_cel),
     "TESSELLATION": ("Tessellation", "A coarse sphere and a triangle, subdivided, in wireframe over shading",
                      build_tessellation),
+    "SHADOWS": ("Shadows", "A floor, a sphere and an object above it, shadowed by a sun and a spot", build_shadows),
 }
 
 

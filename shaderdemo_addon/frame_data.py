@@ -17,7 +17,7 @@ MAX_LIGHT_VALUE = 1.0e6
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 8  # direction, color
 LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
-SHADOW_FLOATS = 16 + 4 + 4 + 4  # light_view_projection, depth, bias, texel
+SHADOW_FLOATS = 16 + 4 + 4 + 4 + 4  # light_view_projection, depth, bias, texel, light
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
 SUNS_OFFSET = FRAME_HEADER_FLOATS
@@ -68,7 +68,8 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         data[offset:offset + 16] = column_major(shadow.view_projection)
         data[offset + 16:offset + SHADOW_FLOATS] = [shadow.near, shadow.far, float(shadow.perspective),
                                                     shadow.resolution, *shadow.bias, shadow.filter_code,
-                                                    shadow.texel_world, 0.0, 0.0, 0.0]
+                                                    shadow.texel_world, 0.0, 0.0, 0.0,
+                                                    *shadow.light_vector, float(shadow.perspective)]
     return data.tobytes()
 
 

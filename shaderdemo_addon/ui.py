@@ -49,6 +49,13 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         col.prop(props, "show_widgets", text="Light Widgets")
         col.prop(props, "widgets_in_render")
 
+        col = layout.column(heading="Shadows")
+        col.prop(props, "shadow_resolution")
+        col.prop(props, "shadow_filter")
+        col.prop(props, "shadow_bias_constant")
+        col.prop(props, "shadow_bias_slope")
+        col.prop(props, "shadow_normal_offset")
+
         col = layout.column(heading="Blur")
         col.prop(props, "use_blur", text="")
         sub = col.column()
@@ -112,6 +119,10 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         row.active = settings.outline_mode == "HULL"
         row.prop(settings, "outline_width_mode", expand=True)
 
+        col = layout.column(heading="Shadows")
+        col.prop(settings, "cast_shadows", text="Cast")
+        col.prop(settings, "receive_shadows", text="Receive")
+
         col = layout.column(heading="Tessellation")
         col.prop(settings, "use_tessellation", text="")
         sub = col.column()
@@ -172,7 +183,14 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
             sub.active = settings.use_specular
             sub.prop(settings, "specular_strength")
             sub.prop(settings, "specular_hardness")
-        layout.prop(light, "use_shadow", text="Cast Shadow")
+        col = layout.column(heading="Shadow")
+        col.prop(light, "use_shadow", text="Cast")
+        if light.type in {"SUN", "SPOT"}:
+            sub = col.column()
+            sub.active = light.use_shadow
+            sub.prop(light.shaderdemo, "shadow_resolution")
+        else:
+            col.label(text="Point lights cast no shadow map here", icon="INFO")
 
 
 class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):

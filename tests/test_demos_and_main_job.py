@@ -75,5 +75,5 @@ def test_spot_light_demo_aims_at_its_target(addon):
     to_target = np.array(target.matrix_world.translation - spot_eval.matrix_world.translation)
     assert np.dot(aim, to_target / np.linalg.norm(to_target)) > 0.9999
     image = addon.render_image(scene, 96, 54)
-    assert addon.last_frame_stats()["passes"] == ["lit_objects", "light_widgets"]
+    assert addon.last_frame_stats()["passes"][-2:] == ["lit_objects", "light_widgets"]
     assert image[..., :3].max() > 0.8 and np.median(image[..., 0]) < 0.5  # a bright pool in a dark scene

@@ -36,7 +36,8 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     for constant in push_constants:
         info.push_constant(*constant)
     info.sampler(0, "FLOAT_2D", "base_texture")
-    for slot in range(MAX_SHADOWS):
+    shadow_count = next((int(d[1]) for d in defines if isinstance(d, tuple) and d[0] == "SHADOW_COUNT"), 0)
+    for slot in range(shadow_count):
         info.sampler(1 + slot, "DEPTH_2D", f"shadow_map_{slot}")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
@@ -55,22 +56,34 @@ NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
-    """A surface shader and its variant that also writes normals (for screen-space outlines)."""
-    return {name: lambda: build_surface_shader(fragment, push_constants, defines),
-            f"{name}+normals": lambda: build_surface_shader(fragment, push_constants, (*defines, "WRITE_NORMALS"))}
+    """A surface shader and its variants: +normals (for screen-space outlines) and +shadowsN (N
+    shadow maps); each compiles only when a frame first needs it."""
+    variants = {}
+    for normals in (False, True):
+        for shadow_count in range(MAX_SHADOWS + 1):
+            extra = (("WRITE_NORMALS",) if normals else ()) + ((("SHADOW_COUNT", str(shadow_count)),)
+                                                               if shadow_count else ())
+            variants[variant_name(name, normals, shadow_count)] = (
+                lambda d=(*defines, *extra): build_surface_shader(fragment, push_constants, d))
+    return variants
+
+
+def variant_name(name: str, normals: bool, shadow_count: int) -> str:
+    return name + ("+normals" if normals else "") + (f"+shadows{shadow_count}" if shadow_count else "")
 
 
 SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
 
 
 def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
-    """A pass drawing `objects`; it also writes the normals target when a screen outline needs it."""
-    if snapshot.needs_normals:
-        return RenderPass(name, lambda ctx: draw_surfaces(ctx, f"{shader_name}+normals", objects, object_uniforms,
-                                                          NORMALS_TARGET),
-                          writes=("scene_color", "scene_depth", NORMALS_TARGET))
-    return RenderPass(name, lambda ctx: draw_surfaces(ctx, shader_name, objects, object_uniforms),
-                      writes=("scene_color", "scene_depth"))
+    """A pass drawing `objects`; it also writes the normals target when a screen outline needs it
+    and reads the frame's shadow maps when there are any."""
+    variant = variant_name(shader_name, snapshot.needs_normals, len(snapshot.shadow_maps))
+    normals = NORMALS_TARGET if snapshot.needs_normals else None
+    reads = tuple(f"shadow_map:{m.light}" for m in snapshot.shadow_maps)
+    writes = ("scene_color", "scene_depth", NORMALS_TARGET) if normals else ("scene_color", "scene_depth")
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, normals,
+                                                      len(snapshot.shadow_maps)), writes=writes, reads=reads)
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
@@ -85,7 +98,8 @@ def _lit_uniforms(shader, ob) -> None:
     shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
 
 
-def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms, normals_target=None) -> None:
+def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms, normals_target=None,
+                  shadow_count: int = 0) -> None:
     """Draw `objects` with a surface shader, one draw per material; object_uniforms(shader, ob)
     sets what the shading model needs per object."""
     shader = ctx.shaders.get(shader_name)
@@ -97,12 +111,13 @@ def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms,
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
         shader.uniform_block("frame", ctx.resources["frame_ubo"])
-        for slot, texture in enumerate(ctx.resources["shadow_textures"]):
+        for slot, texture in enumerate(ctx.resources["shadow_textures"][:shadow_count]):
             shader.uniform_sampler(f"shadow_map_{slot}", texture)
         for ob in objects:
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             shader.uniform_block("object_data", object_ubos[ob.index])
-            shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
+            if shadow_count:
+                shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
             object_uniforms(shader, ob)
             if normals_target:
                 shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))

@@ -54,6 +54,7 @@ class ShadowMap:
     bias: tuple  # constant, slope, normal offset (texels)
     filter_code: int
     key: tuple  # what the map's content depends on
+    light_vector: tuple = (0.0, 0.0, 1.0)  # direction towards a sun, or a spot's position
     texture: object = None
     needs_render: bool = True
     casters: tuple = ()
@@ -152,7 +153,9 @@ def plan(snapshot, cache: dict) -> list[ShadowMap]:
         shadow = ShadowMap(light=light.name, slot=slot, view_projection=matrix, near=near, far=far,
                            perspective=perspective, resolution=resolution, texel_world=texel_span / resolution,
                            bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
-                           casters=tuple(casters))
+                           casters=tuple(casters),
+                           light_vector=tuple(float(v) for v in (light.position if perspective
+                                                                 else light.direction_to_light)[:3]))
         cached = cache.get(light.name)
         if cached is not None and cached[0] == key:
             shadow.texture, shadow.needs_render = cached[1], False

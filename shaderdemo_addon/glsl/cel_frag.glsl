@@ -36,6 +36,7 @@ void main()
   if (use_texture != 0) {
     base *= texture(base_texture, v_uv);
   }
+  compute_shadows(v_world_position, n);
   vec3 diffuse, specular;
   local_lights(n, v_world_position, diffuse, specular);
   vec3 light = clamp(sun_lambert(n, v_world_position) + diffuse, 0.0, 1.0);

@@ -24,6 +24,7 @@ struct ShadowData {
   vec4 depth;      /* x: near, y: far, z: 1 perspective / 0 orthographic, w: map resolution */
   vec4 bias;       /* x: constant, y: slope-scaled, z: normal offset (world units), w: filter */
   vec4 texel;      /* x: world size of a texel at unit distance (perspective) or anywhere (ortho) */
+  vec4 light;      /* xyz: direction towards a sun (w 0) or a spot's position (w 1) */
 };
 
 struct FrameData {

@@ -13,7 +13,7 @@ vec3 sun_lambert(vec3 n, vec3 world_position)
     vec3 l = frame.suns[i].direction.xyz;
     float n_dot_l = max(dot(n, l), 0.0);
     if (n_dot_l > 0.0) {
-      sum += n_dot_l * frame.suns[i].color.rgb * shadow_visibility(int(frame.suns[i].direction.w), world_position, n, l);
+      sum += n_dot_l * frame.suns[i].color.rgb * shadow_visibility(int(frame.suns[i].direction.w));
     }
   }
   return sum;
@@ -89,7 +89,7 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
     float cone = (light.direction.w > 2.0) ? 1.0 :
                  spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w);
     float n_dot_l = max(dot(n, l), 0.0);
-    float visible = (n_dot_l > 0.0 && cone > 0.0) ? shadow_visibility(int(light.extra.x), world_position, n, l) : 1.0;
+    float visible = shadow_visibility(int(light.extra.x));
     vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d) * visible);
     diffuse += n_dot_l * radiance;
     if (light.params.z > 0.0 && n_dot_l > 0.0) {
@@ -102,6 +102,7 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
 /* The LIT model: base x saturate(ambient + diffuse) + specular, saturated again unless HDR. */
 vec3 lit_color(vec3 n, vec3 world_position, vec3 base)
 {
+  compute_shadows(world_position, n);
   vec3 diffuse, specular;
   local_lights(n, world_position, diffuse, specular);
   vec3 light = frame.ambient.rgb + sun_lambert(n, world_position) + diffuse;
