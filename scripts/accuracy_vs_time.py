@@ -6,6 +6,11 @@ Tessellation section: an icosphere of subdivision 1 through every factor and sur
 (triangles, CPU ms to subdivide, upload ms, frame ms, distance from the true sphere), and
 throughput against Subdivision Surface (Simple, Catmull-Clark) and bmesh.ops.subdivide_edges.
 
+Shadow section: every map resolution x filter x bias setting on a floor with a resting cube:
+ms per frame, the share of floor pixels misclassified against BVH ray casts towards the
+sun, acne (false shadow on a floor lit at 80 degrees) and peter-panning (lit gap at the
+cube's foot, in pixels).
+
 Blur section: one fixed test image through every downscale x taps x linear-sampling
 combination; per combination the median GPU-synced ms of the blur passes and of the whole
 frame, RMSE and PSNR against the exact float64 Gaussian of the full-resolution image (same
@@ -425,20 +430,177 @@ def write_tessellation_plot(summary: dict, path: Path, scene) -> None:
     sd.image_io.save_png(rgba, path, scene)
 
 
+# ---------------------------------------------------------------------------------------------
+# Shadows
+
+
+def shadow_scene(size: int, zenith_degrees: float, with_cube: bool):
+    """Floor (white, 12 x 12) seen from above by an orthographic camera; a unit cube resting on it."""
+    import bmesh
+
+    scene = bpy.data.scenes.new(f"accuracy_shadow_{zenith_degrees}_{with_cube}")
+    scene.render.engine = "SHADERDEMO"
+    mesh = bpy.data.meshes.new("accuracy_floor")
+    bm = bmesh.new()
+    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=6.0)
+    bm.to_mesh(mesh)
+    bm.free()
+    scene.collection.objects.link(bpy.data.objects.new("accuracy_floor", mesh))
+    box = None
+    if with_cube:
+        cube_mesh = bpy.data.meshes.new("accuracy_cube")
+        bm = bmesh.new()
+        bmesh.ops.create_cube(bm, size=1.0)
+        bm.to_mesh(cube_mesh)
+        bm.free()
+        box = bpy.data.objects.new("accuracy_cube", cube_mesh)
+        box.location = (0.0, 0.0, 0.5)
+        scene.collection.objects.link(box)
+    data = bpy.data.cameras.new("accuracy_shadow_camera")
+    data.type, data.ortho_scale = "ORTHO", 8.0
+    camera = bpy.data.objects.new("accuracy_shadow_camera", data)
+    camera.location = (0.0, 0.0, 20.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    light = bpy.data.lights.new("accuracy_sun", "SUN")
+    light.energy, light.use_shadow = 0.8, True
+    sun_ob = bpy.data.objects.new("accuracy_sun", light)
+    angle = math.radians(zenith_degrees)
+    from mathutils import Vector
+
+    sun_ob.rotation_euler = Vector((math.sin(angle) * 0.8, math.sin(angle) * 0.6, math.cos(angle))).to_track_quat(
+        "Z", "Y").to_euler()
+    scene.collection.objects.link(sun_ob)
+    return scene, box, sun_ob
+
+
+def ray_cast_truth(scene, box, sun_ob, size: int, scale: float):
+    """(shadowed, floor) masks from BVH ray casts: floor pixels whose ray towards the sun hits the cube."""
+    from mathutils import Vector
+    from mathutils.bvhtree import BVHTree
+
+    depsgraph = sd.renderer.evaluated_depsgraph(scene)  # evaluated transforms of this (inactive) scene
+    box, sun_ob = box.evaluated_get(depsgraph), sun_ob.evaluated_get(depsgraph)
+    world = box.matrix_world
+    tree = BVHTree.FromPolygons([world @ v.co for v in box.data.vertices], [p.vertices[:] for p in box.data.polygons])
+    to_light = (sun_ob.matrix_world.to_3x3() @ Vector((0.0, 0.0, 1.0))).normalized()
+    centres = (np.arange(size) + 0.5) / size * scale - scale / 2
+    shadowed = np.zeros((size, size), bool)
+    floor = np.zeros((size, size), bool)
+    down = Vector((0.0, 0.0, -1.0))
+    for row in range(size):
+        y = -centres[row]
+        for col in range(size):
+            x = centres[col]
+            if tree.ray_cast(Vector((x, y, 10.0)), down)[0] is not None:
+                continue
+            floor[row, col] = True
+            shadowed[row, col] = tree.ray_cast(Vector((x, y, 1e-4)), to_light)[0] is not None
+    return shadowed, floor
+
+
+BIAS_SETTINGS = {"none": (0.0, 0.0, 0.0), "default": (1.0, 1.5, 1.0), "high": (4.0, 6.0, 4.0)}
+
+
+def shadow_section(args, out: Path) -> dict:
+    size, scale, repeats = 256, 8.0, max(3, args.frames // 2)
+    scene, box, sun_ob = shadow_scene(size, 45.0, True)
+    print("shadows: ray-casting the truth ...", flush=True)
+    truth, floor = ray_cast_truth(scene, box, sun_ob, size, scale)
+    sun_ob.data.use_shadow = False
+    unshadowed = sd.render_image(scene, size, size)
+    sun_ob.data.use_shadow = True
+    acne_scene, _, acne_sun = shadow_scene(size, 80.0, False)
+    acne_sun.data.use_shadow = False
+    acne_plain = sd.render_image(acne_scene, size, size)
+    acne_sun.data.use_shadow = True
+    footprint = ~floor
+    near_cube = np.zeros_like(footprint)
+    for shift in range(1, 4):
+        for axis in (0, 1):
+            near_cube |= np.roll(footprint, shift, axis) | np.roll(footprint, -shift, axis)
+    near_cube &= floor & truth
+    rows = []
+    for resolution in ("512", "1024", "2048", "4096"):
+        for filter_mode in ("NONE", "PCF3", "PCF5", "POISSON"):
+            for bias_name, bias in BIAS_SETTINGS.items():
+                for target in (scene, acne_scene):
+                    props = target.shaderdemo
+                    props.shadow_resolution, props.shadow_filter = resolution, filter_mode
+                    props.shadow_bias_constant, props.shadow_bias_slope, props.shadow_normal_offset = bias
+                sd.render_image(scene, size, size)  # renders the map
+                times = []
+                for _ in range(repeats):  # the map is re-used: the cost of shading with it
+                    image = sd.render_image(scene, size, size)
+                    times.append(sd.last_frame_stats()["total_ms"])
+                get_renderer().shadow_cache.clear()  # force the depth pass once more: its cost
+                sd.render_image(scene, size, size)
+                depth_ms = sum(ms for name, ms in sd.last_frame_stats()["ms"].items() if name.startswith("shadow_"))
+                measured = (unshadowed[..., 0] - image[..., 0] > 0.05) & floor
+                acne_image = sd.render_image(acne_scene, size, size)
+                rows.append({
+                    "resolution": int(resolution), "filter": filter_mode, "bias": bias_name,
+                    "frame_ms": statistics.median(times), "depth_pass_ms": depth_ms,
+                    "misclassified": float((measured != truth)[floor].mean()),
+                    "iou": float((measured & truth).sum() / max((measured | truth).sum(), 1)),
+                    "acne_pixels": int((acne_plain[..., 0] - acne_image[..., 0] > 0.05).sum()),
+                    "peter_panning_pixels": float((near_cube & ~measured).sum() / max(near_cube.sum(), 1) * 3.0),
+                })
+                r = rows[-1]
+                print(f"  {resolution:>4} {filter_mode:7} bias {bias_name:7}: {r['frame_ms']:6.1f} ms  "
+                      f"misclassified {r['misclassified']:.4f}  acne {r['acne_pixels']:5}  "
+                      f"peter-panning {r['peter_panning_pixels']:.2f} px", flush=True)
+    summary = {"size": [size, size], "gpu": gpu.platform.renderer_get(), "rows": rows,
+               "scene": "12 x 12 floor, unit cube resting on it, sun 45 degrees from the zenith (acne: 80 degrees, "
+                        "floor only), orthographic camera from above"}
+    (out / "shadows.json").write_text(json.dumps(summary, indent=2))
+    (out / "shadows.md").write_text(shadow_markdown(summary))
+    write_shadow_plot(summary, out / "shadows_accuracy.png", scene)
+    print(shadow_markdown(summary))
+    return summary
+
+
+def shadow_markdown(summary: dict) -> str:
+    lines = [f"### Shadows: {summary['scene']}; {summary['size'][0]}x{summary['size'][1]}, {summary['gpu']}", "",
+             "| map | filter | bias | frame ms | depth pass ms | misclassified | IoU | acne px (80°) | "
+             "peter-panning px |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in summary["rows"]:
+        lines.append(f"| {r['resolution']} | {r['filter']} | {r['bias']} | {r['frame_ms']:.1f} | "
+                     f"{r['depth_pass_ms']:.1f} | {r['misclassified']:.4f} | {r['iou']:.3f} | {r['acne_pixels']} | "
+                     f"{r['peter_panning_pixels']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_shadow_plot(summary: dict, path: Path, scene) -> None:
+    colors = {"NONE": plot.PALETTE[0], "PCF3": plot.PALETTE[1], "PCF5": plot.PALETTE[2], "POISSON": plot.PALETTE[3]}
+    points = [{"x": r["frame_ms"], "y": max(r["misclassified"], 1e-5), "color": colors[r["filter"]],
+               "square": r["bias"] != "default", "label": str(r["resolution"]) + ("*" if r["bias"] == "default"
+                                                                                  and r["filter"] == "PCF3"
+                                                                                  and r["resolution"] == 2048 else "")}
+              for r in summary["rows"] if r["bias"] != "none"]
+    legend = [(name, color, False) for name, color in colors.items()]
+    legend += [("square: high bias", (0.3, 0.3, 0.3), True), ("label: map size, * default", (0.3, 0.3, 0.3), False)]
+    canvas = plot.scatter(points, "milliseconds per frame (map re-used)", "share of misclassified floor pixels",
+                          "Shadows: error against time (default and high bias)", sd.image_io.text_mask, legend=legend)
+    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
+    sd.image_io.save_png(rgba, path, scene)
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(REPO / "report"))
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--frames", type=int, default=7)
-    parser.add_argument("--sections", default="blur,tessellation", help="comma-separated: blur, tessellation")
+    parser.add_argument("--sections", default="blur,tessellation,shadows",
+                        help="comma-separated: blur, tessellation, shadows")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sd.register()
     sd.gpu_context.ensure()
-    sections = {"blur": blur_section, "tessellation": tessellation_section}
+    sections = {"blur": blur_section, "tessellation": tessellation_section, "shadows": shadow_section}
     for name in args.sections.split(","):
         sections[name.strip()](args, out)
     print(f"wrote the report to {out}")

@@ -236,11 +236,11 @@ def build_shadows(scene) -> None:
     drone.location = (1.6, -0.4, 2.2)
     drone.scale = (1.4, 0.9, 0.25)
     drone.rotation_euler = (0.0, 0.2, 0.6)
-    add_sun(scene, "Sun", (1.0, 0.97, 0.9), (0.5, -0.35, 0.8), 0.75, shadow=True)
+    add_sun(scene, "Sun", (1.0, 0.97, 0.9), (0.5, -0.35, 0.8), 0.55, shadow=True)
     add_spot(scene, "Spot", (-3.5, -4.0, 6.0), (0.5, 0.5, 0.0), color=(0.7, 0.8, 1.0), power=60.0, size_degrees=40.0,
              blend=0.3, distance=16.0, shadow=True)
     scene.shaderdemo.ambient_color = (0.15, 0.15, 0.17)
-    add_camera(scene, (6.5, -10.0, 7.0), (0.0, 0.0, 0.8))
+    add_camera(scene, (8.0, -12.5, 8.5), (0.0, 0.0, 0.8))
 
 
 # id -> (menu label, description, builder). Later effects add their demos here.
