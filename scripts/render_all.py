@@ -1,6 +1,6 @@
 """Render every demo scene (or the scenes of a .blend) to PNGs, a contact sheet and a timing table.
 
-    python scripts/render_all.py [--out DIR] [--size WxH] [--blend FILE] [--demos a,b,...] [--frames N]
+    python scripts/render_all.py [--out DIR] [--size WxH] [--blend FILE] [--demos a,b,...] [--frames N] [--stages]
     blender -b [FILE] --python scripts/render_all.py -- [same args]
 """
 
@@ -27,6 +27,8 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--blend", help="render this file's Shader Demo scenes instead of the built-in demos")
     parser.add_argument("--demos", help="comma-separated demo names (default: all)")
     parser.add_argument("--frames", type=int, default=5, help="timed frames per demo after one warm-up (default: 5)")
+    parser.add_argument("--stages", action="store_true",
+                        help="also write every intermediate stage of each demo (pass inspector) and a sheet per demo")
     args = parser.parse_args(argv)
     try:
         width, height = (int(v) for v in args.size.lower().split("x"))
@@ -104,6 +106,8 @@ def main(argv: list[str]) -> int:
             "skipped": stats["skipped"], "warnings": stats["warnings"],
         }
         print(f"{timings[name]['frame_ms_median']:.1f} ms  -> {path.name}", flush=True)
+        if args.stages:
+            write_stages(addon, scene, name, out, args.width, args.height, image)
 
     sheet_scene = jobs[0][1]
     sheet_path = out / "contact_sheet.png"
@@ -116,6 +120,28 @@ def main(argv: list[str]) -> int:
     print_table(timings)
     print(f"render_all: wrote {len(jobs)} images, {sheet_path.name} and timings.json to {out}")
     return 0
+
+
+def write_stages(addon, scene, name: str, out: Path, width: int, height: int, final) -> None:
+    """Every stage the frame produced, as DIR/<demo>/<stage>.png, and DIR/<demo>/contact_sheet.png."""
+    from shaderdemo_addon.effects.inspector import STAGES
+
+    folder = out / file_name(name)
+    folder.mkdir(parents=True, exist_ok=True)
+    props = scene.shaderdemo
+    previous = props.inspect_stage
+    tiles = [("final", final)]
+    try:
+        for stage in addon.last_frame_stats()["stages"][1:]:
+            props.inspect_stage = stage
+            image = addon.render_image(scene, width, height)
+            addon.image_io.save_png(image, folder / f"{stage.lower()}.png", scene)
+            tiles.append((STAGES[stage][0], image))
+    finally:
+        props.inspect_stage = previous
+    addon.image_io.save_png(final, folder / "final.png", scene)
+    addon.image_io.save_png(addon.image_io.contact_sheet(tiles), folder / "contact_sheet.png", scene)
+    print(f"      stages: {', '.join(label for label, _ in tiles)} -> {folder.name}/", flush=True)
 
 
 def print_table(timings: dict) -> None:

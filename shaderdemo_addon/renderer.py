@@ -92,6 +92,7 @@ class Renderer:
             waves=sum(o.waves for o in snapshot.objects),
             shadow_maps=[{"light": m.light, "rendered": m.needs_render, "resolution": m.resolution}
                          for m in snapshot.shadow_maps],
+            stages=list(snapshot.stages),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings,
             total_ms=(time.perf_counter() - start) * 1000.0,

@@ -147,6 +147,7 @@ class FrameSettings:
     triangle_budget: int
     wave_clock: str
     show_widgets: bool  # light widgets in this frame (viewport setting or "widgets in render")
+    inspect_stage: str = "FINAL"
     shadow_resolution: int = 2048
     shadow_filter: str = "PCF3"
     shadow_bias: tuple = (1.0, 1.0, 1.0)  # constant, slope-scaled, normal offset, in shadow-map texels
@@ -163,6 +164,7 @@ class SceneSnapshot:
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
     shadow_maps: list = field(default_factory=list)  # effects/shadows.py ShadowMap, set by the renderer
+    stages: list = field(default_factory=list)  # what the pass inspector can show this frame
 
     @cached_property
     def outline_ids(self) -> dict[int, int]:
@@ -176,7 +178,7 @@ class SceneSnapshot:
 
     @property
     def needs_normals(self) -> bool:
-        return bool(self.outline_ids)
+        return bool(self.outline_ids) or self.settings.inspect_stage == "NORMALS"
 
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:
@@ -242,6 +244,7 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         triangle_budget=props.triangle_budget,
         wave_clock=props.wave_clock,
         show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
+        inspect_stage=props.inspect_stage,
         shadow_resolution=int(props.shadow_resolution), shadow_filter=props.shadow_filter,
         shadow_bias=(float(props.shadow_bias_constant), float(props.shadow_bias_slope),
                      float(props.shadow_normal_offset)),

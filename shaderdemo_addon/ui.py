@@ -68,6 +68,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
 
         layout.prop(props, "target_format")
         layout.prop(props, "triangle_budget")
+        layout.prop(props, "inspect_stage")
 
 
 class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
@@ -210,6 +211,7 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
         col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws")
         memory = sum(t["bytes"] for t in stats["textures"]) / 2**20
         col.label(text=f"{len(stats['textures'])} targets, {memory:.1f} MiB")
+        col.label(text="Can show: " + ", ".join(s.replace("_", " ").title() for s in stats.get("stages", [])))
         box = layout.box()
         for name in stats["passes"]:
             row = box.row()

@@ -77,3 +77,15 @@ def test_spot_light_demo_aims_at_its_target(addon):
     image = addon.render_image(scene, 96, 54)
     assert addon.last_frame_stats()["passes"][-2:] == ["lit_objects", "light_widgets"]
     assert image[..., :3].max() > 0.8 and np.median(image[..., 0]) < 0.5  # a bright pool in a dark scene
+
+
+def test_render_all_stages_writes_each_stage_and_a_sheet(tmp_path):
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "render_all.py"), "--out", str(tmp_path),
+                             "--size", "48x27", "--frames", "1", "--demos", "shadows,blur", "--stages"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    shadows = {p.name for p in (tmp_path / "shadows").iterdir()}
+    assert {"final.png", "scene_depth.png", "shadow_map.png", "contact_sheet.png"} <= shadows
+    blur = {p.name for p in (tmp_path / "blur").iterdir()}
+    assert {"blur_downscale.png", "blur_horizontal.png", "blur_vertical.png"} <= blur
+    assert "shadow_map.png" not in blur  # only stages the frame produced

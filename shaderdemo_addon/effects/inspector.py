@@ -1,0 +1,88 @@
+"""Pass inspector: show an intermediate target of this frame full-frame (in the viewport and F12),
+remapped for display: depth to grey, normals to colour. Students see how each effect is built,
+as the original's "first pass / second pass / final render" pictures did.
+GLSL: glsl/inspect_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from ..frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ..shaders import load_glsl
+
+# stage id -> (label, how to find its target, display mode)
+STAGES = {
+    "FINAL": ("Final Image", None, 0),
+    "SCENE_DEPTH": ("Scene Depth", lambda snapshot: "scene_depth", 2),
+    "NORMALS": ("Normals", lambda snapshot: "scene_normal", 3),
+    "SHADOW_MAP": ("Shadow Map", lambda snapshot: f"shadow_map:{snapshot.shadow_maps[0].light}"
+                   if snapshot.shadow_maps else None, 1),
+    "BLUR_DOWNSCALE": ("Blur: Downscaled", lambda snapshot: "blur_down", 0),
+    "BLUR_HORIZONTAL": ("Blur: Horizontal", lambda snapshot: "blur_h", 0),
+    "BLUR_VERTICAL": ("Blur: Vertical", lambda snapshot: "blur_v", 0),
+}
+OUTPUT = "inspect_output"
+
+
+def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = gpu.types.GPUShaderCreateInfo()
+    info.sampler(0, "FLOAT_2D", "source")
+    info.push_constant("INT", "mode")
+    info.push_constant("VEC2", "inverse_size")
+    info.push_constant("VEC4", "inverse_projection_z")
+    info.push_constant("VEC4", "inverse_projection_w")
+    info.push_constant("FLOAT", "far_distance")
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
+    info.fragment_source(load_glsl("inspect_frag.glsl"))
+    return info
+
+
+SHADERS = {"inspect": _build_inspect_shader}
+
+
+def produced_stages(graph, snapshot) -> list[str]:
+    """Stages whose target a kept pass of this frame writes (or that the frame was given)."""
+    written = {name for p in graph.passes for name in p.writes} | set(graph.provided)
+    stages = ["FINAL"]
+    for stage, (_label, find, _mode) in STAGES.items():
+        if find is not None and find(snapshot) in written:
+            stages.append(stage)
+    return stages
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    snapshot.stages = produced_stages(graph, snapshot)
+    stage = snapshot.settings.inspect_stage
+    if stage == "FINAL":
+        return []
+    if stage not in snapshot.stages:
+        snapshot.warnings.append(f"inspector: '{STAGES[stage][0]}' was not produced this frame; showing the final image")
+        return []
+    source, mode = STAGES[stage][1](snapshot), STAGES[stage][2]
+    graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
+    graph.output = OUTPUT
+    return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]
+
+
+def draw_inspect(ctx: FrameContext, source: str, mode: int) -> None:
+    shader = ctx.shaders.get("inspect")
+    inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
+    corners = [o.world_bounds() for o in ctx.snapshot.objects]
+    eye = ctx.snapshot.camera.position
+    far = max((float(np.linalg.norm(c - eye, axis=1).max()) for c in corners), default=1.0)
+    fb = framebuffer(ctx, (OUTPUT,))
+    with fb.bind():
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="NONE", depth_write=False)
+        shader.bind()
+        shader.uniform_sampler("source", ctx.textures[source])
+        shader.uniform_int("mode", mode)
+        shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
+        shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
+        shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
+        shader.uniform_float("far_distance", far)
+        ctx.resources["fullscreen_batch"].draw(shader)
+        ctx.count_draw(1)

@@ -1,0 +1,24 @@
+/* Pass inspector: show one of the frame's targets full-frame, remapped for display.
+ * mode 0: colour as is; 1: shadow-map depth as grey (near bright); 2: scene depth as grey
+ * from its view distance; 3: normals as colour (n * 0.5 + 0.5). */
+void main()
+{
+  vec2 uv = gl_FragCoord.xy * inverse_size;
+  vec4 value = texture(source, uv);
+  if (mode == 0) {
+    out_color = value;
+  }
+  else if (mode == 1) {
+    out_color = vec4(vec3(1.0 - value.r), 1.0);
+  }
+  else if (mode == 2) {
+    float ndc = value.r * 2.0 - 1.0;
+    float z = inverse_projection_z.z * ndc + inverse_projection_z.w;
+    float w = inverse_projection_w.z * ndc + inverse_projection_w.w;
+    float distance = abs(w) > 1e-30 ? abs(z / w) : 0.0;
+    out_color = vec4(vec3(value.r >= 1.0 ? 0.0 : 1.0 - clamp(distance / max(far_distance, 1e-6), 0.0, 1.0)), 1.0);
+  }
+  else {
+    out_color = vec4((value.a > 0.0) ? value.rgb * 0.5 + 0.5 : vec3(0.0), 1.0);
+  }
+}
