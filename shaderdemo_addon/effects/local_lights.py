@@ -34,11 +34,11 @@ def spot_cone(one_minus_cos: np.ndarray, one_minus_cos_half: float, blend_width:
 
 def attenuation(d: np.ndarray, light) -> np.ndarray:
     if light.falloff == "ORIGINAL":
-        return np.ones_like(d) if light.range < 0 else range_falloff(d, light.range)
+        return np.ones_like(d) if light.range < -0.5 else range_falloff(d, light.range)
     inverse_square = 1.0 / np.maximum(d * d, light.radius**2)
-    if light.range < 0:
+    if light.range < -0.5:  # -1: no custom distance
         return inverse_square
-    if light.range == 0:
+    if light.range <= 0:
         return np.zeros_like(d)
     x = np.clip(d / light.range, 0.0, 1.0)
     window = np.clip(1.0 - x**4, 0.0, 1.0)

@@ -168,6 +168,14 @@ def plan(snapshot, cache: dict) -> list[ShadowMap]:
     return maps
 
 
+def linear_depth_reference(window_depth, near, far, perspective: bool) -> np.ndarray:
+    """float64 mirror of shadow_lib.glsl's shadow_linear_depth: window depth -> distance from the light."""
+    window_depth, near, far = (np.asarray(v, dtype=np.float64) for v in (window_depth, near, far))
+    if not perspective:
+        return near + window_depth * (far - near)
+    return near * far / np.maximum((1.0 - window_depth) * far + window_depth * near, 1e-30)
+
+
 def target_name(shadow: ShadowMap) -> str:
     return f"shadow_map:{shadow.light}"
 

@@ -1,30 +1,11 @@
 #include "lighting_lib.glsl"
+#include "cel_lib.glsl"
 
 /* CEL: the Lambert light of every sun, spot and point light, summed and clamped, then
  * quantised into bands (the original: > 0.95 -> 1.0, > 0.5 -> 0.7, > 0.05 -> 0.35, else
  * 0.2). Thresholds arrive sorted from high to low; an intensity exactly at a threshold
  * falls in the band below it (`>`, as in the original). Coloured light keeps its hue: the
  * band factor scales base x (light / intensity). */
-
-float cel_factor(float intensity, float soft_width)
-{
-  int count = clamp(cel_band_count, 1, MAX_CEL_BANDS);
-  if (soft_width <= 1e-6) {
-    for (int i = 0; i < count - 1; i++) {
-      if (intensity > cel_thresholds[i]) {
-        return cel_factors[i];
-      }
-    }
-    return cel_factors[count - 1];
-  }
-  /* Soft edges: climb from the lowest band, blending across each threshold over ~1 pixel. */
-  float factor = cel_factors[count - 1];
-  for (int i = count - 2; i >= 0; i--) {
-    float t = cel_thresholds[i];
-    factor = mix(factor, cel_factors[i], smoothstep(t - soft_width, t + soft_width, intensity));
-  }
-  return factor;
-}
 
 void main()
 {

@@ -42,13 +42,13 @@ float spot_cone(float one_minus_cos, float one_minus_cos_half, float blend_width
 /* Distance attenuation of one local light at distance d. */
 float local_attenuation(LocalLight light, float d)
 {
-  float range = light.params.x;
+  float range = light.params.x; /* -1: no custom distance (compare with -0.5: denormals flush to 0) */
   if (light.params.y < 0.5) {
-    return (range < 0.0) ? 1.0 : range_falloff(d, range);
+    return (range < -0.5) ? 1.0 : range_falloff(d, range);
   }
   float radius = light.position.w;
   float inverse_square = 1.0 / max(d * d, radius * radius);
-  if (range < 0.0) {
+  if (range < -0.5) {
     return inverse_square;
   }
   if (range <= 0.0) {

@@ -19,8 +19,8 @@ float shadow_linear_depth(ShadowData s, float window_depth)
   if (s.depth.z < 0.5) {
     return near + window_depth * (far - near);
   }
-  float ndc = window_depth * 2.0 - 1.0;
-  return 2.0 * near * far / max(far + near - ndc * (far - near), 1e-30);
+  /* n f / ((1 - w) f + w n): the usual 2nf / (f + n - ndc (f - n)) without its cancellation */
+  return near * far / max((1.0 - window_depth) * far + window_depth * near, 1e-30);
 }
 
 #ifdef SHADOW_COUNT

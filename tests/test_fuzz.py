@@ -1,0 +1,132 @@
+"""Stability fuzzing: the shared GLSL functions on hypothesis-made inputs (zeros, denormals, huge
+and tiny magnitudes, values on thresholds, UI limits) against the float64 references.
+
+No NaN or Inf ever; agreement within 1e-4 (absolute, or relative to the reference's magnitude)
+wherever the reference is finite and the input is not within float32 rounding of a hard edge.
+CI runs a bounded profile; `HYPOTHESIS_PROFILE=long` runs 20x more examples locally.
+"""
+
+from __future__ import annotations
+
+import os
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+import gpu_probe
+from shaderdemo_addon.effects import cel, local_lights
+from shaderdemo_addon.effects.shadows import linear_depth_reference
+
+settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("long", max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+SPECIAL = [0.0, -0.0, 1e-45, -1e-45, 1e-38, 1e-30, 1e-6, 0.05, 0.5, 0.95, 1.0, 2.0, 3.0, 1e6, 1e30, 3e38, -1.0, -1e30]
+ROWS = 128
+
+
+def f32(value: float) -> float:
+    return float(np.float32(value))
+
+
+def values(low=-3.4e38, high=3.4e38):
+    """Finite float32 values in [low, high], often one of the special ones."""
+    low, high = f32(low), f32(high)
+    special = sorted({f32(v) for v in SPECIAL if low <= f32(v) <= high})
+    return st.one_of(st.sampled_from(special), st.floats(low, high, width=32, allow_nan=False, allow_infinity=False))
+
+
+def column(low=-3.4e38, high=3.4e38):
+    return arrays(np.float32, ROWS, elements=values(low, high))
+
+
+def flush_denormals(x: np.ndarray) -> np.ndarray:
+    return np.where(np.abs(x) < np.finfo(np.float32).tiny, 0.0, x)
+
+
+@pytest.fixture(scope="module")
+def gpu_ready(addon):
+    return addon
+
+
+@given(d=column(0.0), light_range=st.one_of(column(0.0, 1e30), st.just(np.full(ROWS, -1.0, np.float32))), one_minus_cos=column(0.0, 2.0), half=column(0.0, 2.0),
+       blend=column(0.0, 2.0), falloff=st.sampled_from([0.0, 1.0]), radius=column(1e-3, 1e6),
+       normal=arrays(np.float32, (ROWS, 3), elements=values(-1e30, 1e30)),
+       near=column(1e-5, 1e4), depth_window=column(0.0, 1.0))
+@settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+def test_shared_glsl_functions_stay_finite_and_match_float64(gpu_ready, d, light_range, one_minus_cos, half, blend,
+                                                              falloff, radius, normal, near, depth_window):
+    far = (near.astype(np.float64) * 1e3 + 1.0).astype(np.float32)
+    for perspective in (0.0, 1.0):
+        a = np.column_stack([d, light_range, one_minus_cos, half])
+        b = np.column_stack([blend, np.full(ROWS, falloff, np.float32), radius, normal[:, 0]])
+        c = np.column_stack([near, far, np.full(ROWS, perspective, np.float32), depth_window])
+        c[:, 0], c[:, 1] = near, far
+        b[:, 3] = normal[:, 0]
+        thresholds, factors = np.array(cel.ORIGINAL_THRESHOLDS), np.array(cel.ORIGINAL_FACTORS)
+        # the probe's safe_normalize input is (b.w, c.x, c.y): reuse columns as the "normal"
+        first, second = gpu_probe.run(a, b, c, thresholds, factors)
+        assert np.isfinite(first).all() and np.isfinite(second).all()
+
+        # GPUs may flush denormal inputs to zero (llvmpipe does): so does the reference
+        a64, b64, c64 = (flush_denormals(x.astype(np.float64)) for x in (a, b, c))
+        expected_range = np.array([local_lights.range_falloff(np.array([x]), r)[0] for x, r in zip(a64[:, 0], a64[:, 1])])
+        expected_cone = np.array([local_lights.spot_cone(np.array([x]), h, w)[0]
+                                  for x, h, w in zip(a64[:, 2], a64[:, 3], b64[:, 0])])
+        expected_attenuation = np.array([local_lights.attenuation(np.array([x]), SimpleNamespace(
+            falloff="ORIGINAL" if b64[i, 1] < 0.5 else "INVERSE_SQUARE", range=a64[i, 1], radius=b64[i, 2]))[0]
+            for i, x in enumerate(a64[:, 0])])
+        expected_depth = linear_depth_reference(c64[:, 3], c64[:, 0], c64[:, 1], perspective > 0.5)
+        expected_cel = cel.cel_reference(a64[:, 0], thresholds, factors)
+        vector = np.column_stack([b64[:, 3], c64[:, 0], c64[:, 1]])
+        expected_unit = local_lights._normalize(vector, np.array([0.0, 0.0, 1.0]))
+
+        # hard edges: inputs within float32 rounding of a threshold may land on either side
+        near_cone_edge = (np.abs(a64[:, 2] - a64[:, 3]) <= 1e-6 * np.maximum(a64[:, 3], 1e-30)) | (b64[:, 0] < 1e-6)
+        near_cel_edge = np.min(np.abs(a64[:, [0]] - thresholds[None]), axis=1) < 1e-6
+        checks = [
+            ("range_falloff", first[:, 0], expected_range, np.zeros(ROWS, bool)),
+            ("spot_cone", first[:, 1], expected_cone, near_cone_edge),
+            ("local_attenuation", first[:, 2], expected_attenuation, np.zeros(ROWS, bool)),
+            ("shadow_linear_depth", first[:, 3], expected_depth, np.zeros(ROWS, bool)),
+            ("safe_normalize", second[:, :3], expected_unit, np.zeros(ROWS, bool)),
+            ("cel_factor", second[:, 3], expected_cel, near_cel_edge),
+        ]
+        for name, got, expected, skip in checks:
+            finite = np.isfinite(expected).reshape(len(expected), -1).all(axis=1) & ~skip
+            scale = np.maximum(np.abs(expected), 1.0)
+            error = (np.abs(got - expected) / scale).reshape(len(expected), -1).max(axis=1)
+            bad = finite & (error > 1e-4)
+            assert not bad.any(), f"{name}: inputs {a[bad][:3]}, {b[bad][:3]}, {c[bad][:3]}: got {got[bad][:3]}, " \
+                                  f"expected {expected[bad][:3]}"
+
+
+@given(weights_sigma=st.one_of(st.sampled_from([0.0, 1e-45, 1e-3, 0.5, 3.0, 1e6, 3e38]),
+                               st.floats(0.0, 1e30, allow_nan=False)),
+       taps=st.sampled_from([5, 9, 13, 25]), linear=st.booleans())
+def test_blur_weights_are_finite_and_normalised(weights_sigma, taps, linear):
+    from shaderdemo_addon.effects import blur
+
+    rows = blur.shader_taps(taps, weights_sigma, linear)
+    assert np.isfinite(rows).all()
+    assert rows[0, 1] + 2 * rows[1:, 1].sum() == pytest.approx(1.0, abs=1e-9)
+
+
+@given(height=values(-10.0, 10.0), wavelength=values(1e-3, 1e6), phase=values(0.0, 6.2832),
+       mode=st.sampled_from([0, 1, 2, 3]),
+       points=arrays(np.float32, (64, 3), elements=values(-1e4, 1e4)))
+@settings(suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+def test_wave_stays_finite(gpu_ready, height, wavelength, phase, mode, points):
+    from shaderdemo_addon.effects import wave
+
+    params = np.array([height, 2 * np.pi / wavelength, phase, mode])
+    normals = np.tile([0.0, 0.0, 1.0], (len(points), 1))
+    got_positions, got_normals = wave.probe_on_gpu(points, normals, params)
+    assert np.isfinite(got_positions).all() and np.isfinite(got_normals).all()
+    ref_positions, _ = wave.wave_reference(points.astype(np.float64), normals, params)
+    small = np.abs(params[1] * points[:, :2].astype(np.float64)).max(axis=1) < 100  # float32 sin is exact enough there
+    assert np.abs(got_positions - ref_positions)[small].max(initial=0.0) < 1e-3 * max(1.0, abs(height))
