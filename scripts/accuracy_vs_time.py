@@ -193,7 +193,8 @@ def blur_section(args, out: Path) -> dict:
     reference = blur.gaussian_blur_reference(sharp[..., :3], args.sigma)
     props.use_blur, props.blur_sigma = True, args.sigma
     rows = []
-    for downscale, taps, linear in itertools.product(("1", "2", "4"), ("5", "9", "13", "25"), (False, True)):
+    grid = ((("2",), ("9",), (True,)) if args.quick else (("1", "2", "4"), ("5", "9", "13", "25"), (False, True)))
+    for downscale, taps, linear in itertools.product(*grid):
         props.blur_downscale, props.blur_taps, props.blur_linear_sampling = downscale, taps, linear
         image, blur_ms, frame_ms, _stats = median_frame(scene, args.frames, width, height)
         rmse, psnr = error_metrics(image, reference)
@@ -206,7 +207,7 @@ def blur_section(args, out: Path) -> dict:
     floors = {f: chain_floor_ms(width, height, f, props.target_format, args.frames) for f in (1, 2, 4)}
     comp_ms, comp_base_ms, comp_image, comp_size = compositor_blur(sharp, args.sigma, max(3, args.frames // 2))
     comp_rmse, comp_psnr = error_metrics(comp_image, reference)
-    default = next(r for r in rows if r["default"])
+    default = next((r for r in rows if r["default"]), rows[0])
     summary = {
         "size": [width, height], "sigma": args.sigma, "gpu": gpu.platform.renderer_get(), "rows": rows,
         "copy_floor_ms": floors,
@@ -314,7 +315,7 @@ def tessellation_section(args, out: Path) -> dict:
     scene.camera = camera
     rows = []
     for surface in tessellation.SURFACES:
-        for factor in (1, 2, 4, 8, 16, 32):
+        for factor in ((1, 4) if args.quick else (1, 2, 4, 8, 16, 32)):
             settings = (float(factor), float(factor), "INTEGER", surface)
             cpu_ms = timed_median(lambda: mesh_cache.tessellated_arrays(arrays, settings), repeats)
             result = mesh_cache.tessellated_arrays(arrays, settings)
@@ -332,7 +333,7 @@ def tessellation_section(args, out: Path) -> dict:
                          **sphere_errors(result.corner_positions.astype(np.float64), tris)})
             print(f"  {surface:5} factor {factor:2}: {triangles:>7,} triangles  {cpu_ms:7.2f} ms  "
                   f"centroid error {rows[-1]['centroid_max']:.5f}", flush=True)
-    throughput = tessellation_throughput(repeats)
+    throughput = tessellation_throughput(repeats, 2 if args.quick else 4)
     summary = {"input": "icosphere, subdivision 1 (20 triangles)", "rows": rows, "throughput": throughput,
                "gpu": gpu.platform.renderer_get()}
     (out / "tessellation.json").write_text(json.dumps(summary, indent=2))
@@ -342,7 +343,7 @@ def tessellation_section(args, out: Path) -> dict:
     return summary
 
 
-def tessellation_throughput(repeats: int) -> list[dict]:
+def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
     """Output triangles per second at comparable counts: ours, Subdivision Surface (Simple and
     Catmull-Clark, through the depsgraph) and bmesh.ops.subdivide_edges, on an icosphere of
     subdivision 4 (5120 triangles). Ours includes normals and UVs; so does the modifier's mesh."""
@@ -350,7 +351,7 @@ def tessellation_throughput(repeats: int) -> list[dict]:
 
     from shaderdemo_addon import mesh_cache
 
-    mesh = icosphere(4)
+    mesh = icosphere(subdivisions)
     arrays = mesh_cache.extract_mesh(mesh)
     results = []
     for factor in (4, 8):
@@ -503,7 +504,7 @@ BIAS_SETTINGS = {"none": (0.0, 0.0, 0.0), "default": (1.0, 1.5, 1.0), "high": (4
 
 
 def shadow_section(args, out: Path) -> dict:
-    size, scale, repeats = 256, 8.0, max(3, args.frames // 2)
+    size, scale, repeats = (48 if args.quick else 256), 8.0, max(3, args.frames // 2)
     scene, box, sun_ob = shadow_scene(size, 45.0, True)
     print("shadows: ray-casting the truth ...", flush=True)
     truth, floor = ray_cast_truth(scene, box, sun_ob, size, scale)
@@ -521,8 +522,10 @@ def shadow_section(args, out: Path) -> dict:
             near_cube |= np.roll(footprint, shift, axis) | np.roll(footprint, -shift, axis)
     near_cube &= floor & truth
     rows = []
-    for resolution in ("512", "1024", "2048", "4096"):
-        for filter_mode in ("NONE", "PCF3", "PCF5", "POISSON"):
+    resolutions = ("512", "2048") if args.quick else ("512", "1024", "2048", "4096")
+    filters = ("PCF3",) if args.quick else ("NONE", "PCF3", "PCF5", "POISSON")
+    for resolution in resolutions:
+        for filter_mode in filters:
             for bias_name, bias in BIAS_SETTINGS.items():
                 for target in (scene, acne_scene):
                     props = target.shaderdemo
@@ -586,24 +589,121 @@ def write_shadow_plot(summary: dict, path: Path, scene) -> None:
     sd.image_io.save_png(rgba, path, scene)
 
 
+# ---------------------------------------------------------------------------------------------
+# Lighting precision and the index page
+
+
+def lighting_section(args, out: Path) -> dict:
+    """float16 and float32 colour targets against the float64 reference of the lighting equation, on
+    a sphere under an orthographic camera (every pixel's normal known analytically)."""
+    from shaderdemo_addon.effects.lit import shade_reference
+    from shaderdemo_addon.snapshot import SunLight
+
+    size = 96 if args.quick else 512
+    scene = bpy.data.scenes.new("accuracy_lighting")
+    scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.use_background_override = True
+    mesh = icosphere(6)
+    ball = bpy.data.objects.new("accuracy_ball", mesh)
+    scene.collection.objects.link(ball)
+    data = bpy.data.cameras.new("accuracy_light_camera")
+    data.type, data.ortho_scale = "ORTHO", 2.4
+    camera = bpy.data.objects.new("accuracy_light_camera", data)
+    camera.location = (0.0, 0.0, 10.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    suns = []
+    for index, (color, direction, strength) in enumerate((((1.0, 0.3, 0.2), (1.0, 0.4, 0.8), 0.9),
+                                                          ((0.2, 0.5, 1.0), (-0.7, 0.3, 0.6), 0.7))):
+        light = bpy.data.lights.new(f"accuracy_sun_{index}", "SUN")
+        light.color, light.energy, light.use_shadow = color, strength, False
+        ob = bpy.data.objects.new(f"accuracy_sun_{index}", light)
+        d = np.array(direction) / np.linalg.norm(direction)
+        from mathutils import Vector
+
+        ob.rotation_euler = Vector(d).to_track_quat("Z", "Y").to_euler()
+        scene.collection.objects.link(ob)
+        suns.append(SunLight(ob.name, d, np.array(color) * strength))
+    centres = (np.arange(size) + 0.5) / size * 2.4 - 1.2
+    x, y = np.meshgrid(centres, -centres)
+    r2 = x * x + y * y
+    normals = np.stack([x, y, np.sqrt(np.clip(1 - r2, 0, None))], axis=-1)
+    reference = shade_reference(normals, np.array([0.8, 0.8, 0.8]), suns, [0.2] * 3)
+    inside = r2 < 0.9**2
+    rows = []
+    for fmt in ("RGBA16F", "RGBA32F"):
+        scene.shaderdemo.target_format = fmt
+        sd.render_image(scene, size, size)
+        times = [(sd.render_image(scene, size, size), sd.last_frame_stats()["total_ms"]) for _ in range(3)]
+        image = times[-1][0]
+        error = np.abs(image[..., :3].astype(np.float64) - reference)[inside]
+        rows.append({"format": fmt, "frame_ms": statistics.median(t[1] for t in times), "max_error": float(error.max()),
+                     "mean_error": float(error.mean()), "default": fmt == "RGBA32F"})
+        print(f"  lighting {fmt}: max error {error.max():.2e}, mean {error.mean():.2e}", flush=True)
+    summary = {"size": size, "rows": rows, "gpu": gpu.platform.renderer_get()}
+    lines = [f"### Lighting precision: {size}x{size} sphere (icosphere of subdivision 6) under two suns, "
+             "against the float64 reference", "", "| target | frame ms | max error | mean error |", "|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['format']}{' **(default)**' if r['default'] else ''} | {r['frame_ms']:.1f} | "
+                     f"{r['max_error']:.2e} | {r['mean_error']:.2e} |")
+    lines.append("\nThe remaining error of RGBA32F is the faceted sphere's interpolated normals; RGBA16F adds "
+                 "its 11-bit mantissa (about 5e-4 near 1).\n")
+    (out / "lighting.md").write_text("\n".join(lines))
+    (out / "lighting.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def machine_description() -> str:
+    import os
+    import platform
+
+    cpu = platform.processor() or "unknown CPU"
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as info:
+            cpu = next((line.split(":", 1)[1].strip() for line in info if line.startswith("model name")), cpu)
+    except OSError:
+        pass
+    return (f"{gpu.platform.renderer_get()} ({gpu.platform.version_get()}), {cpu}, {os.cpu_count()} cores, "
+            f"Blender {bpy.app.version_string}")
+
+
+def write_index(out: Path, sections: list[str], args) -> None:
+    """report/index.md: the machine, then every section's table, with links to the plots."""
+    names = {"lighting": "lighting.md", "blur": "blur.md", "tessellation": "tessellation.md", "shadows": "shadows.md"}
+    plots = {"blur": "blur_accuracy.png", "tessellation": "tessellation_accuracy.png", "shadows": "shadows_accuracy.png"}
+    lines = ["# What accuracy costs in time", "",
+             f"Measured on: {machine_description()}{' (quick configuration)' if args.quick else ''}.",
+             "The numbers are for this machine; run `scripts/accuracy_vs_time.py` on yours.", ""]
+    for section in sections:
+        lines.append((out / names[section]).read_text())
+        if section in plots:
+            lines += [f"![{section}]({plots[section]})", ""]
+    (out / "index.md").write_text("\n".join(lines))
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(REPO / "report"))
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--frames", type=int, default=7)
-    parser.add_argument("--sections", default="blur,tessellation,shadows",
-                        help="comma-separated: blur, tessellation, shadows")
+    parser.add_argument("--sections", default="lighting,blur,tessellation,shadows",
+                        help="comma-separated: lighting, blur, tessellation, shadows")
+    parser.add_argument("--quick", action="store_true", help="a small configuration (CI): few settings, small images")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sd.register()
     sd.gpu_context.ensure()
-    sections = {"blur": blur_section, "tessellation": tessellation_section, "shadows": shadow_section}
+    sections = {"lighting": lighting_section, "blur": blur_section, "tessellation": tessellation_section,
+                "shadows": shadow_section}
+    done = []
     for name in args.sections.split(","):
         sections[name.strip()](args, out)
-    print(f"wrote the report to {out}")
+        done.append(name.strip())
+    write_index(out, done, args)
+    print(f"wrote the report to {out} (index.md)")
     sd.unregister()
     return 0
 

@@ -89,3 +89,15 @@ def test_render_all_stages_writes_each_stage_and_a_sheet(tmp_path):
     blur = {p.name for p in (tmp_path / "blur").iterdir()}
     assert {"blur_downscale.png", "blur_horizontal.png", "blur_vertical.png"} <= blur
     assert "shadow_map.png" not in blur  # only stages the frame produced
+
+
+def test_accuracy_report_runs_in_a_small_configuration(tmp_path):
+    """The report command end to end, small: the Markdown index and the plots exist (no timing asserted)."""
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "accuracy_vs_time.py"), "--out", str(tmp_path),
+                             "--quick", "--frames", "1", "--size", "96x54"], capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-3000:]
+    index = (tmp_path / "index.md").read_text()
+    for heading in ("Lighting precision", "### Blur", "### Tessellation", "### Shadows", "Measured on:"):
+        assert heading in index
+    for plot_file in ("blur_accuracy.png", "tessellation_accuracy.png", "shadows_accuracy.png"):
+        assert (tmp_path / plot_file).stat().st_size > 1000
