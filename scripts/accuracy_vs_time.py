@@ -45,7 +45,7 @@ from shaderdemo_addon.effects import blur  # noqa: E402
 from shaderdemo_addon.frame_graph import _sync  # noqa: E402
 from shaderdemo_addon.renderer import get_renderer  # noqa: E402
 
-DEFAULT = ("2", "9", True)  # the shipped default: 1/2 downscale, 9 taps, linear sampling
+DEFAULT = ("2", "9", False)  # the shipped default: 1/2 downscale, 9 whole-texel taps
 
 
 def test_pattern(width: int, height: int) -> np.ndarray:
@@ -193,7 +193,7 @@ def blur_section(args, out: Path) -> dict:
     reference = blur.gaussian_blur_reference(sharp[..., :3], args.sigma)
     props.use_blur, props.blur_sigma = True, args.sigma
     rows = []
-    grid = ((("2",), ("9",), (True,)) if args.quick else (("1", "2", "4"), ("5", "9", "13", "25"), (False, True)))
+    grid = ((("2",), ("9",), (False,)) if args.quick else (("1", "2", "4"), ("5", "9", "13", "25"), (False, True)))
     for downscale, taps, linear in itertools.product(*grid):
         props.blur_downscale, props.blur_taps, props.blur_linear_sampling = downscale, taps, linear
         image, blur_ms, frame_ms, _stats = median_frame(scene, args.frames, width, height)
@@ -240,7 +240,8 @@ def blur_markdown(summary: dict) -> str:
               f"- Blender compositor, Blur node (Gaussian, CPU, Size {comp['size_input']}): "
               f"{comp['render_ms']:.1f} ms per render ({comp['render_ms_node_muted']:.1f} ms with the node muted, so "
               f"{comp['blur_node_ms']:.1f} ms for the blur); RMSE {comp['rmse']:.5f}, PSNR {comp['psnr_db']:.1f} dB.",
-              f"- Default (1/{default['downscale']}, {default['taps']} taps, linear sampling): "
+              f"- Default (1/{default['downscale']}, {default['taps']} taps, "
+              f"{'linear sampling' if default['linear_sampling'] else 'whole-texel taps'}): "
               f"{default['blur_ms']:.2f} ms: {default['speedup_vs_compositor']:.1f}x faster than the compositor render "
               f"({default['speedup_vs_compositor_node_only']:.1f}x than its blur alone), "
               f"{default['times_fill_rate_floor']:.2f}x the fill-rate floor of its passes.", ""]
@@ -261,8 +262,7 @@ def write_plot(summary: dict, path: Path, scene) -> None:
                           "RMSE vs exact float64 Gaussian", f"Blur: error against time ({width}x{height}, "
                           f"sigma {summary['sigma']} px, {summary['gpu'].split(' (')[0]})",
                           sd.image_io.text_mask, legend=legend)
-    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
-    sd.image_io.save_png(rgba, path, scene)
+    save_plot(canvas, path, scene)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -427,8 +427,7 @@ def write_tessellation_plot(summary: dict, path: Path, scene) -> None:
     canvas = plot.scatter(points, "CPU milliseconds to tessellate (median)", "max centroid distance from the sphere",
                           f"Tessellation: error against time ({summary['input']})", sd.image_io.text_mask,
                           legend=legend)
-    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
-    sd.image_io.save_png(rgba, path, scene)
+    save_plot(canvas, path, scene)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -585,8 +584,7 @@ def write_shadow_plot(summary: dict, path: Path, scene) -> None:
     legend += [("square: high bias", (0.3, 0.3, 0.3), True), ("label: map size, * default", (0.3, 0.3, 0.3), False)]
     canvas = plot.scatter(points, "milliseconds per frame (map re-used)", "share of misclassified floor pixels",
                           "Shadows: error against time (default and high bias)", sd.image_io.text_mask, legend=legend)
-    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
-    sd.image_io.save_png(rgba, path, scene)
+    save_plot(canvas, path, scene)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -679,6 +677,17 @@ def write_index(out: Path, sections: list[str], args) -> None:
         if section in plots:
             lines += [f"![{section}]({plots[section]})", ""]
     (out / "index.md").write_text("\n".join(lines))
+
+
+def save_plot(canvas: np.ndarray, path: Path, scene) -> None:
+    """A display-referred plot saved through the Standard view transform, so its colours are kept."""
+    rgba = np.concatenate([plot.display_to_linear(canvas), np.ones(canvas.shape[:2] + (1,))], axis=-1)
+    previous = scene.view_settings.view_transform, scene.view_settings.look
+    scene.view_settings.view_transform, scene.view_settings.look = "Standard", "None"
+    try:
+        sd.image_io.save_png(rgba, path, scene)
+    finally:
+        scene.view_settings.view_transform, scene.view_settings.look = previous
 
 
 def main(argv: list[str]) -> int:

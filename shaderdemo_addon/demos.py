@@ -44,17 +44,24 @@ def add_camera(scene, location, target=(0.0, 0.0, 0.0)):
     return camera
 
 
-def add_uv_sphere(scene, name="Sphere", radius=1.0, segments=64, rings=32, color=(0.8, 0.8, 0.8, 1.0)):
+def add_mesh(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=False):
+    """A mesh object built by build(bmesh) with one material of `color`, linked to the scene."""
     mesh = bpy.data.meshes.new(name)
     bm = bmesh.new()
-    bmesh.ops.create_uvsphere(bm, u_segments=segments, v_segments=rings, radius=radius, calc_uvs=True)
+    build(bm)
     bm.to_mesh(mesh)
     bm.free()
-    mesh.shade_smooth()
+    if smooth:
+        mesh.shade_smooth()
     material = bpy.data.materials.new(name)
     material.diffuse_color = color
     mesh.materials.append(material)
     return _link(scene, name, mesh)
+
+
+def add_uv_sphere(scene, name="Sphere", radius=1.0, segments=64, rings=32, color=(0.8, 0.8, 0.8, 1.0)):
+    return add_mesh(scene, name, lambda bm: bmesh.ops.create_uvsphere(
+        bm, u_segments=segments, v_segments=rings, radius=radius, calc_uvs=True), color, smooth=True)
 
 
 def add_sun(scene, name, color, direction_to_light, strength=1.0, shadow=False):
@@ -79,16 +86,8 @@ def build_directional_lights(scene) -> None:
 
 
 def add_plane(scene, name="Plane", size=10.0, color=(0.8, 0.8, 0.8, 1.0), subdivisions=0):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=subdivisions + 1, y_segments=subdivisions + 1, size=size / 2,
-                          calc_uvs=True)
-    bm.to_mesh(mesh)
-    bm.free()
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = color
-    mesh.materials.append(material)
-    return _link(scene, name, mesh)
+    return add_mesh(scene, name, lambda bm: bmesh.ops.create_grid(
+        bm, x_segments=subdivisions + 1, y_segments=subdivisions + 1, size=size / 2, calc_uvs=True), color)
 
 
 def add_spot(scene, name, location, target, color=(1.0, 1.0, 1.0), power=1000.0, size_degrees=45.0,
@@ -159,15 +158,7 @@ def build_blur(scene) -> None:
 
 
 def add_cube(scene, name="Cube", size=1.5, color=(0.8, 0.8, 0.8, 1.0)):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_cube(bm, size=size, calc_uvs=True)
-    bm.to_mesh(mesh)
-    bm.free()
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = color
-    mesh.materials.append(material)
-    return _link(scene, name, mesh)
+    return add_mesh(scene, name, lambda bm: bmesh.ops.create_cube(bm, size=size, calc_uvs=True), color)
 
 
 def build_cel(scene) -> None:
@@ -191,16 +182,8 @@ def build_cel(scene) -> None:
 
 
 def add_icosphere(scene, name="Icosphere", subdivisions=1, color=(0.8, 0.8, 0.8, 1.0)):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=1.0, calc_uvs=True)
-    bm.to_mesh(mesh)
-    bm.free()
-    mesh.shade_smooth()
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = color
-    mesh.materials.append(material)
-    return _link(scene, name, mesh)
+    return add_mesh(scene, name, lambda bm: bmesh.ops.create_icosphere(
+        bm, subdivisions=subdivisions, radius=1.0, calc_uvs=True), color, smooth=True)
 
 
 def build_tessellation(scene) -> None:

@@ -53,7 +53,7 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
         name="Sigma", update=tag_owner, default=3.0, min=0.0, soft_max=20.0,
         description="Standard deviation of the Gaussian, in full-resolution pixels")
     blur_linear_sampling: BoolProperty(
-        name="Linear Sampling", update=tag_owner, default=True,
+        name="Linear Sampling", update=tag_owner, default=False,
         description="Let one bilinear fetch take two taps: the same kernel with about half the fetches")
     blur_strength: FloatProperty(
         name="Mix", update=tag_owner, default=1.0, min=0.0, max=1.0, subtype="FACTOR",

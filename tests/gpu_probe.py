@@ -1,4 +1,4 @@
-"""Run glsl/fuzz_probe_vert.glsl on many inputs at once and read the results back."""
+"""The fuzz probe: glsl/fuzz_probe_vert.glsl run on many inputs at once (shaderdemo_addon.probe)."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
 from shaderdemo_addon.frame_data import FRAME_DATA_GLSL, pack_frame_data, pack_object_data, uniform_buffer
+from shaderdemo_addon.probe import run_point_probe
 from shaderdemo_addon.shaders import load_glsl
 
 _shader = None
@@ -39,46 +40,23 @@ def probe_shader():
 
 
 def run(a: np.ndarray, b: np.ndarray, c: np.ndarray, thresholds, factors) -> tuple[np.ndarray, np.ndarray]:
-    count = len(a)
-    width = min(count, 256)
-    height = -(-count // width)
-    fmt = gpu.types.GPUVertFormat()
-    for name in ("a", "b", "c"):
-        fmt.attr_add(id=name, comp_type="F32", len=4, fetch_mode="FLOAT")
-    vbo = gpu.types.GPUVertBuf(fmt, count)
-    for name, values in (("a", a), ("b", b), ("c", c)):
-        vbo.attr_fill(name, np.ascontiguousarray(values, dtype=np.float32))
-    targets = [gpu.types.GPUTexture((width, height), format="RGBA32F") for _ in range(2)]
-    fb = gpu.types.GPUFrameBuffer(color_slots=targets)
-    shader = probe_shader()
-
     class NoCamera:  # FrameData is declared by the probe but nothing in it is read
         view_projection = np.eye(4)
         position = np.zeros(3)
         is_orthographic = False
 
-    frame_ubo = uniform_buffer(pack_frame_data(NoCamera, [0.0] * 3, [], [], True))
-    object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
-    results = []
-    with fb.bind():
-        gpu.state.viewport_set(0, 0, width, height)
-        gpu.state.depth_test_set("NONE")
-        gpu.state.blend_set("NONE")
-        fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-        shader.bind()
+    def bind(shader):
+        frame_ubo = uniform_buffer(pack_frame_data(NoCamera, [0.0] * 3, [], [], True))
+        object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
         shader.uniform_block("frame", frame_ubo)
         shader.uniform_block("object_data", object_ubo)
-        shader.uniform_int("width", width)
-        shader.uniform_int("height", height)
         shader.uniform_int("cel_band_count", len(factors))
         for name, values in (("cel_thresholds", thresholds), ("cel_factors", factors)):
             padded = np.zeros(MAX_CEL_BANDS)
             padded[:len(values)] = values
             shader.uniform_vector_float(shader.uniform_from_name(name),
                                         gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, padded.tolist()), 1, MAX_CEL_BANDS)
-        gpu.types.GPUBatch(type="POINTS", buf=vbo).draw(shader)
-        for slot in range(2):
-            buffer = gpu.types.Buffer("FLOAT", width * height * 4)
-            fb.read_color(0, 0, width, height, 4, slot, "FLOAT", data=buffer)
-            results.append(np.frombuffer(buffer, dtype=np.float32).reshape(-1, 4)[:count].copy())
-    return results[0], results[1]
+        return frame_ubo, object_ubo
+
+    first, second = run_point_probe(probe_shader(), {"a": a, "b": b, "c": c}, 2, bind)
+    return first, second

@@ -139,36 +139,13 @@ def probe_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tup
 
     For tests and accuracy reports: the GLSL itself, not a copy of it, against wave_reference().
     """
-    import gpu
-
     from ..frame_data import pack_object_data, uniform_buffer
+    from ..probe import run_point_probe
 
-    count = len(positions)
-    width = min(count, 1024)
-    height = -(-count // width)
-    fmt = gpu.types.GPUVertFormat()
-    fmt.attr_add(id="pos", comp_type="F32", len=3, fetch_mode="FLOAT")
-    fmt.attr_add(id="nor", comp_type="F32", len=3, fetch_mode="FLOAT")
-    vbo = gpu.types.GPUVertBuf(fmt, count)
-    vbo.attr_fill("pos", np.ascontiguousarray(positions, dtype=np.float32))
-    vbo.attr_fill("nor", np.ascontiguousarray(normals, dtype=np.float32))
-    targets = [gpu.types.GPUTexture((width, height), format="RGBA32F") for _ in range(2)]
-    fb = gpu.types.GPUFrameBuffer(color_slots=targets)
-    shader = build_probe_shader()
-    object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), wave_params))  # alive until drawn
-    results = []
-    with fb.bind():
-        gpu.state.viewport_set(0, 0, width, height)
-        gpu.state.depth_test_set("NONE")
-        gpu.state.blend_set("NONE")
-        fb.clear(color=(0.0, 0.0, 0.0, 0.0))
-        shader.bind()
-        shader.uniform_block("object_data", object_ubo)
-        shader.uniform_int("width", width)
-        shader.uniform_int("height", height)
-        gpu.types.GPUBatch(type="POINTS", buf=vbo).draw(shader)
-        for slot in range(2):
-            buffer = gpu.types.Buffer("FLOAT", width * height * 4)
-            fb.read_color(0, 0, width, height, 4, slot, "FLOAT", data=buffer)
-            results.append(np.frombuffer(buffer, dtype=np.float32).reshape(-1, 4)[:count, :3].copy())
-    return results[0], results[1]
+    def bind(shader):
+        ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), wave_params))
+        shader.uniform_block("object_data", ubo)
+        return ubo
+
+    moved, normal = run_point_probe(build_probe_shader(), {"pos": positions, "nor": normals}, 2, bind)
+    return moved[:, :3], normal[:, :3]
