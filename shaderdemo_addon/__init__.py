@@ -5,6 +5,7 @@ Public API (stable): `render_image`, `last_frame_stats`, `register`, `unregister
 
 from __future__ import annotations
 
+import atexit
 import gc
 
 from . import demos, engine, handlers, image_io, operators, properties, renderer, ui
@@ -26,6 +27,7 @@ def register() -> None:
     for module in _MODULES:
         module.register()
     renderer.start()
+    atexit.register(_free_gpu_at_exit)
     _registered = True
 
 
@@ -35,7 +37,15 @@ def unregister() -> None:
     if not _registered:
         return
     renderer.stop()
+    atexit.unregister(_free_gpu_at_exit)
     for module in reversed(_MODULES):
         module.unregister()
     _registered = False
     gc.collect()  # GPU objects are freed when their Python wrappers go
+
+
+def _free_gpu_at_exit() -> None:
+    """A script that exits without unregister(): free our GPU objects while the GPU context
+    still exists (left to interpreter shutdown, they crash Blender's exit)."""
+    renderer.stop()
+    gc.collect()

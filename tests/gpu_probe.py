@@ -39,6 +39,13 @@ def probe_shader():
     return _shader
 
 
+def release() -> None:
+    """Free the cached shader while the GPU context still exists (a GPU object left for
+    interpreter shutdown crashes Blender's exit)."""
+    global _shader
+    _shader = None
+
+
 def run(a: np.ndarray, b: np.ndarray, c: np.ndarray, thresholds, factors) -> tuple[np.ndarray, np.ndarray]:
     class NoCamera:  # FrameData is declared by the probe but nothing in it is read
         view_projection = np.eye(4)

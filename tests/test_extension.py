@@ -89,3 +89,16 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
     assert "SCENE_PROP_GONE True" in result.stdout
     assert "Not freed memory blocks" not in result.stderr, result.stderr[-2000:]
 
+
+
+def test_exiting_without_unregister_is_clean(tmp_path):
+    result = run_bpy("""
+        import bpy
+        import shaderdemo_addon as sd
+        sd.register()
+        scene = sd.demos.demo_scene("SHADOWS")
+        sd.render_image(scene, 32, 18)
+        print("RENDERED", sd.last_frame_stats()["passes"])
+    """, tmp_path)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "RENDERED" in result.stdout and "Not freed memory blocks" not in result.stderr

@@ -50,7 +50,8 @@ def flush_denormals(x: np.ndarray) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def gpu_ready(addon):
-    return addon
+    yield addon
+    gpu_probe.release()
 
 
 @given(d=column(0.0), light_range=st.one_of(column(0.0, 1e30), st.just(np.full(ROWS, -1.0, np.float32))), one_minus_cos=column(0.0, 2.0), half=column(0.0, 2.0),
