@@ -46,10 +46,11 @@ class ShaderCache:
         """Register how to build a shader; nothing compiles until `get`."""
         self._builders[name] = builder
 
-    def get(self, name: str) -> gpu.types.GPUShader:
+    def get(self, name: str, builder: Callable[[], gpu.types.GPUShaderCreateInfo] | None = None) -> gpu.types.GPUShader:
+        """The compiled shader `name`; `builder` makes one of a family of variants on first use."""
         shader = self._shaders.get(name)
         if shader is None:
-            shader = gpu.shader.create_from_info(self._builders[name]())
+            shader = gpu.shader.create_from_info((builder or self._builders[name])())
             self._shaders[name] = shader
             self.compiled_this_frame.append(name)
         return shader

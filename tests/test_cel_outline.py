@@ -181,11 +181,11 @@ def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene):
     stats = addon.last_frame_stats()
     assert stats["passes"] == ["lit_objects"] and stats["draw_calls"] == 1
     assert {t["name"] for t in stats["textures"]} == {"scene_color", "scene_depth"}
-    assert stats["shaders_compiled"] == ["lit"]
+    assert [name.split("[")[0] for name in stats["shaders_compiled"]] == ["lit"]  # one variant of the lit shader
     assert not [name for name in get_renderer().shaders.compiled_names if "cel" in name or "outline" in name]
     ball.shaderdemo.shading_model = "CEL"
     addon.render_image(scene, 32, 32)
-    assert addon.last_frame_stats()["shaders_compiled"] == ["cel"]
+    assert [name.split("[")[0] for name in addon.last_frame_stats()["shaders_compiled"]] == ["cel"]
     ball.shaderdemo.use_outline = True
     addon.render_image(scene, 32, 32)
     assert addon.last_frame_stats()["passes"] == ["cel_objects", "outline_hulls"]

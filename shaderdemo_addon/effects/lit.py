@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL, MAX_SHADOWS
+from ..frame_data import FRAME_DATA_GLSL, MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
 from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
@@ -56,20 +56,30 @@ NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
-    """A surface shader and its variants: +normals (for screen-space outlines) and +shadowsN (N
-    shadow maps); each compiles only when a frame first needs it."""
-    variants = {}
-    for normals in (False, True):
-        for shadow_count in range(MAX_SHADOWS + 1):
-            extra = (("WRITE_NORMALS",) if normals else ()) + ((("SHADOW_COUNT", str(shadow_count)),)
-                                                               if shadow_count else ())
-            variants[variant_name(name, normals, shadow_count)] = (
-                lambda d=(*defines, *extra): build_surface_shader(fragment, push_constants, d))
-    return variants
+    """A surface shader family: `name` itself (counts read at run time) and, through
+    surface_variant(), variants compiled for a frame's light counts, normals and shadow maps."""
+    SURFACE_FAMILIES[name] = (fragment, tuple(push_constants), tuple(defines))
+    return {name: lambda: build_surface_shader(fragment, push_constants, defines)}
 
 
-def variant_name(name: str, normals: bool, shadow_count: int) -> str:
-    return name + ("+normals" if normals else "") + (f"+shadows{shadow_count}" if shadow_count else "")
+SURFACE_FAMILIES: dict[str, tuple] = {}
+
+
+def surface_variant(name: str, snapshot) -> tuple[str, callable]:
+    """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts
+    (llvmpipe runs both sides of every branch and unrolls only constant loops: 2-6x faster),
+    plus the normals output when a screen-space outline or the inspector needs it."""
+    fragment, push_constants, defines = SURFACE_FAMILIES[name]
+    suns = min(len(snapshot.suns), MAX_SUNS)
+    local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    shadows = len(snapshot.shadow_maps)
+    extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
+    if snapshot.needs_normals:
+        extra.append("WRITE_NORMALS")
+    if shadows:
+        extra.append(("SHADOW_COUNT", str(shadows)))
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{',normals' if snapshot.needs_normals else ''}]"
+    return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 
 SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
@@ -78,7 +88,7 @@ SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"
 def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals target when a screen outline needs it
     and reads the frame's shadow maps when there are any."""
-    variant = variant_name(shader_name, snapshot.needs_normals, len(snapshot.shadow_maps))
+    variant = surface_variant(shader_name, snapshot)
     normals = NORMALS_TARGET if snapshot.needs_normals else None
     reads = tuple(f"shadow_map:{m.light}" for m in snapshot.shadow_maps)
     writes = ("scene_color", "scene_depth", NORMALS_TARGET) if normals else ("scene_color", "scene_depth")
@@ -98,11 +108,11 @@ def _lit_uniforms(shader, ob) -> None:
     shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
 
 
-def draw_surfaces(ctx: FrameContext, shader_name: str, objects, object_uniforms, normals_target=None,
+def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, normals_target=None,
                   shadow_count: int = 0) -> None:
-    """Draw `objects` with a surface shader, one draw per material; object_uniforms(shader, ob)
-    sets what the shading model needs per object."""
-    shader = ctx.shaders.get(shader_name)
+    """Draw `objects` with a surface shader variant (name, builder), one draw per material;
+    object_uniforms(shader, ob) sets what the shading model needs per object."""
+    shader = ctx.shaders.get(*variant)
     white = ctx.resources["white_texture"]
     object_ubos = ctx.resources["object_ubos"]
     color_targets = ("scene_color", normals_target) if normals_target else ("scene_color",)
