@@ -23,6 +23,17 @@ float shadow_linear_depth(ShadowData s, float window_depth)
   return near * far / max((1.0 - window_depth) * far + window_depth * near, 1e-30);
 }
 
+/* Distance along the light's axis -> window depth: the inverse of shadow_linear_depth, so a
+ * biased receiver is compared with the stored depths directly (no division per tap). */
+float shadow_window_depth(ShadowData s, float linear_depth)
+{
+  float near = s.depth.x, far = s.depth.y;
+  if (s.depth.z < 0.5) {
+    return (linear_depth - near) / max(far - near, 1e-30);
+  }
+  return far * (linear_depth - near) / max(linear_depth * (far - near), 1e-30);
+}
+
 #ifdef SHADOW_COUNT
 /* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
 float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal)
@@ -47,7 +58,8 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
     return 1.0;
   }
-  float receiver = shadow_linear_depth(s, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world;
+  float receiver = shadow_window_depth(
+      s, shadow_linear_depth(s, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
   int resolution = int(s.depth.w);
   vec2 texel_position = uv * float(resolution);
   ivec2 last = ivec2(resolution - 1);
@@ -60,7 +72,7 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
                                    vec2(0.896, 0.412), vec2(-0.322, -0.933), vec2(-0.792, -0.598));
     for (int i = 0; i < 12; i++) {
       ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), ivec2(0), last);
-      lit += (receiver <= shadow_linear_depth(s, texelFetch(map, t, 0).r)) ? 1.0 : 0.0;
+      lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
     }
     return lit / 12.0;
   }
@@ -69,7 +81,7 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   for (int y = -radius; y <= radius; y++) {
     for (int x = -radius; x <= radius; x++) {
       ivec2 t = clamp(centre + ivec2(x, y), ivec2(0), last);
-      lit += (receiver <= shadow_linear_depth(s, texelFetch(map, t, 0).r)) ? 1.0 : 0.0;
+      lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
       taps += 1.0;
     }
   }
