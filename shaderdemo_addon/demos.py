@@ -146,7 +146,7 @@ def build_wave(scene) -> None:
     spot.data.shaderdemo.specular_hardness = 64.0
     scene.frame_start, scene.frame_end = 1, 96
     scene.frame_set(12)
-    add_camera(scene, (0.0, -10.5, 7.0), (0.0, 0.0, -0.6))
+    add_camera(scene, (0.0, -13.0, 8.5), (0.0, 0.0, -0.8))
 
 
 def build_blur(scene) -> None:

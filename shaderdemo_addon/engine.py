@@ -60,11 +60,21 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return
+        except Exception as error:  # a redraw must not spam tracebacks: say it once per message
+            message = f"Shader Demo failed: {error} (details on the console)"
+            if message not in _reported_viewport_errors:
+                _reported_viewport_errors.add(message)
+                traceback.print_exc(file=sys.stderr)
+            self.report({"ERROR"}, message)
+            return
         gpu.state.blend_set("ALPHA_PREMULT")
         self.bind_display_space_shader(depsgraph.scene)
         draw_texture_2d(texture, (0, 0), region.width, region.height)
         self.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
+
+
+_reported_viewport_errors: set[str] = set()
 
 
 def viewport_camera(region, region_3d) -> CameraView:
