@@ -101,3 +101,25 @@ def test_accuracy_report_runs_in_a_small_configuration(tmp_path):
         assert heading in index
     for plot_file in ("blur_accuracy.png", "tessellation_accuracy.png", "shadows_accuracy.png"):
         assert (tmp_path / plot_file).stat().st_size > 1000
+
+
+def test_every_demo_renders_the_same_through_f12(addon, tmp_path):
+    """F12 (the render depsgraph: modifiers at render levels, a fresh evaluation) and render_image
+    agree for every demo, with all its effects (shadows, blur, outlines, tessellation, widgets)."""
+    for demo_id in addon.demos.DEMOS:
+        scene = addon.demos.demo_scene(demo_id)
+        scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 64, 36, 100
+        scene.render.filepath = str(tmp_path / f"{demo_id}.exr")
+        settings = scene.render.image_settings
+        settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
+        bpy.ops.render.render(write_still=True, scene=scene.name)
+        f12_passes = addon.last_frame_stats()["passes"]
+        image = bpy.data.images.load(str(tmp_path / f"{demo_id}.exr"))
+        pixels = np.empty(64 * 36 * 4, np.float32)
+        image.pixels.foreach_get(pixels)
+        bpy.data.images.remove(image)
+        direct = addon.render_image(scene)
+        assert np.isfinite(direct).all(), demo_id
+        assert np.abs(pixels.reshape(36, 64, 4)[::-1] - direct).max() < 1e-5, demo_id
+        assert [p for p in f12_passes if not p.startswith("shadow_depth")] == \
+            [p for p in addon.last_frame_stats()["passes"] if not p.startswith("shadow_depth")], demo_id
