@@ -111,9 +111,9 @@ def test_hdr_zero_alpha_and_tiny_frames_stay_finite(addon, scene):
     ortho_camera(scene, 2.0)
     scene.render.film_transparent = True
     scene.shaderdemo.saturate = False
-    unlit_square(scene, "Hot", -0.3, -0.3, 0.3, 0.3, (1.0, 1.0, 1.0, 1.0))
+    hot = unlit_square(scene, "Hot", -0.3, -0.3, 0.3, 0.3, (1.0, 1.0, 1.0, 1.0))
     sun(scene, "Blaze", (1, 1, 1), (0, 0, 1), 1e4)
-    scene.objects["Hot"].shaderdemo.shading_model = "LIT"
+    hot.shaderdemo.shading_model = "LIT"
     for downscale, linear in itertools.product(("1", "2", "4"), (False, True)):
         use_blur(scene, downscale, "25", linear, sigma=6.0)
         for width, height in ((1, 1), (3, 2), (40, 40)):

@@ -30,6 +30,10 @@ def floor_and_cube(scene, direction=(0.6, 0.3, 1.0)):
     return box, key
 
 
+def floor_of(scene):
+    return next(ob for ob in scene.objects if ob.name.startswith("Floor"))
+
+
 def render_pair(addon, scene, light):
     shadowed = addon.render_image(scene, SIZE, SIZE)
     stats = addon.last_frame_stats()
@@ -161,7 +165,7 @@ def test_extreme_near_and_far_stay_finite(addon, scene):
 
 def test_shadows_compose_with_cel_and_wave(addon, scene):
     box, key = floor_and_cube(scene)
-    floor_ob = scene.objects["Floor"]
+    floor_ob = floor_of(scene)
     floor_ob.shaderdemo.shading_model = "CEL"
     shadowed, _, _ = render_pair(addon, scene, key)
     truth, on_floor = ray_cast_mask(box, key)
