@@ -10,6 +10,7 @@ import numpy as np
 
 from .effects import wave
 from .mesh_cache import CacheEntry, MeshCache
+from .shaders import glsl_define
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
@@ -58,7 +59,7 @@ class SunLight:
 INTENSITY_PER_WATT = 1.0 / (4.0 * np.pi**2)
 FALLOFF_CODES = {"ORIGINAL": 0, "INVERSE_SQUARE": 1}
 POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
-MAX_SCREEN_OUTLINES = 15  # palette slots of the screen-space outline pass
+MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")  # palette slots
 
 
 @dataclass

@@ -12,10 +12,10 @@ import numpy as np
 
 from ..frame_data import uniform_buffer
 from ..frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
-from ..shaders import glsl_define, load_glsl
+from ..shaders import load_glsl
+from ..snapshot import MAX_SCREEN_OUTLINES
 from .lit import NORMALS_TARGET
 
-MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")
 DEPTH_THRESHOLD = 0.05  # a 5 % jump in view depth is an edge
 CREASE_ANGLE = math.radians(40.0)  # normals further apart than this are a crease
 
