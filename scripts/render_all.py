@@ -43,7 +43,7 @@ def load_addon():
     import bpy
 
     for engine in bpy.types.RenderEngine.__subclasses__():
-        if getattr(engine, "bl_idname", "") == "SHADERDEMO":
+        if getattr(engine, "bl_idname", "") == "SHADERDEMO" and getattr(engine, "is_registered", False):
             return sys.modules[engine.__module__.rpartition(".")[0]]
     sys.path.insert(0, str(REPO))
     import shaderdemo_addon
