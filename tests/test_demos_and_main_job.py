@@ -123,3 +123,16 @@ def test_every_demo_renders_the_same_through_f12(addon, tmp_path):
         assert np.abs(pixels.reshape(36, 64, 4)[::-1] - direct).max() < 1e-5, demo_id
         assert [p for p in f12_passes if not p.startswith("shadow_depth")] == \
             [p for p in addon.last_frame_stats()["passes"] if not p.startswith("shadow_depth")], demo_id
+
+
+def test_render_all_renders_the_shader_demo_scenes_of_a_blend_file(addon, tmp_path):
+    blend = tmp_path / "cel.blend"
+    scene = addon.demos.demo_scene("CEL")
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend), copy=True)
+    result = subprocess.run([sys.executable, str(REPO / "scripts" / "render_all.py"), "--blend", str(blend),
+                             "--out", str(tmp_path / "out"), "--size", "48x27", "--frames", "1"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr[-2000:]
+    timings = json.loads((tmp_path / "out" / "timings.json").read_text())["demos"]
+    assert scene.name in timings  # every Shader Demo scene of the file, by its name
+    assert timings[scene.name]["passes"] == ["cel_objects", "outline_hulls"]  # settings came through the file
