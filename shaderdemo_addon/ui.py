@@ -223,8 +223,50 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
             layout.label(text=warning, icon="ERROR")
 
 
+class PropertiesPanel:
+    """The same settings in the Properties editor, where Blender users look for an engine's options."""
+
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    COMPAT_ENGINES = {ShaderDemoRenderEngine.bl_idname}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES and cls.poll_data(context)
+
+    @classmethod
+    def poll_data(cls, context):
+        return True
+
+
+class RENDER_PT_shaderdemo(PropertiesPanel, bpy.types.Panel):
+    bl_label = "Shader Demo"
+    bl_context = "render"
+    draw = VIEW3D_PT_shaderdemo_scene.draw
+
+
+class OBJECT_PT_shaderdemo(PropertiesPanel, bpy.types.Panel):
+    bl_label = "Shader Demo"
+    bl_context = "object"
+    draw = VIEW3D_PT_shaderdemo_object.draw
+
+    @classmethod
+    def poll_data(cls, context):
+        return VIEW3D_PT_shaderdemo_object.poll(context)
+
+
+class DATA_PT_shaderdemo_light(PropertiesPanel, bpy.types.Panel):
+    bl_label = "Shader Demo"
+    bl_context = "data"
+    draw = VIEW3D_PT_shaderdemo_light.draw
+
+    @classmethod
+    def poll_data(cls, context):
+        return VIEW3D_PT_shaderdemo_light.poll(context)
+
+
 CLASSES = (VIEW3D_PT_shaderdemo_scene, VIEW3D_PT_shaderdemo_object, VIEW3D_PT_shaderdemo_light,
-           VIEW3D_PT_shaderdemo_stats)
+           VIEW3D_PT_shaderdemo_stats, RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light)
 
 
 def register() -> None:

@@ -136,3 +136,12 @@ def test_render_all_renders_the_shader_demo_scenes_of_a_blend_file(addon, tmp_pa
     timings = json.loads((tmp_path / "out" / "timings.json").read_text())["demos"]
     assert scene.name in timings  # every Shader Demo scene of the file, by its name
     assert timings[scene.name]["passes"] == ["cel_objects", "outline_hulls"]  # settings came through the file
+
+
+def test_panels_and_operators_are_registered(addon):
+    for name in ("VIEW3D_PT_shaderdemo_scene", "VIEW3D_PT_shaderdemo_object", "VIEW3D_PT_shaderdemo_light",
+                 "VIEW3D_PT_shaderdemo_stats", "RENDER_PT_shaderdemo", "OBJECT_PT_shaderdemo",
+                 "DATA_PT_shaderdemo_light"):
+        assert hasattr(bpy.types, name), name
+    assert "SHADERDEMO" in bpy.types.DATA_PT_light.COMPAT_ENGINES  # Blender's own light panel is shown
+    assert hasattr(bpy.ops.shaderdemo, "open_demo")
