@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import bmesh
 import bpy
+
+from shaderdemo_addon.demos import add_mesh
 import numpy as np
 from mathutils import Euler, Vector
 
@@ -35,17 +37,8 @@ def material(name, color):
 
 
 def mesh_object(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=True):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    build(bm)
-    bm.to_mesh(mesh)
-    bm.free()
-    if smooth:
-        mesh.shade_smooth()
-    else:
-        mesh.shade_flat()
-    mesh.materials.append(material(name, color))
-    return link(scene, name, mesh)
+    """The add-on's own demo builder, smooth-shaded unless asked otherwise."""
+    return add_mesh(scene, name, build, color, smooth)
 
 
 def sphere(scene, name="Sphere", radius=1.0, segments=128, rings=64, **kwargs):

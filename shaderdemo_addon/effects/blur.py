@@ -15,44 +15,25 @@ from __future__ import annotations
 
 import math
 
-import gpu
 import numpy as np
 
-from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec
+from ..fullscreen import draw_fullscreen, fullscreen_shader_info
 from ..shaders import glsl_define, load_glsl
 
 MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
-BLUR_DATA_GLSL = load_glsl("blur_data.glsl")
+BLUR_BLOCK = (load_glsl("blur_data.glsl"), "BlurData", "blur")
 TAP_CHOICES = (5, 9, 13, 25)
-DOWNSCALE_CHOICES = (1, 2, 4)
 OUTPUT = "blur_output"
 
 
-def _fullscreen_info(fragment: str, samplers: tuple[str, ...], push_constants=(), blur_block=False, defines=()):
-    info = gpu.types.GPUShaderCreateInfo()
-    for define in defines:
-        info.define(*define) if isinstance(define, tuple) else info.define(define)
-    if blur_block:
-        info.typedef_source(BLUR_DATA_GLSL)
-        info.uniform_buf(0, "BlurData", "blur")
-    for index, name in enumerate(samplers):
-        info.sampler(index, "FLOAT_2D", name)
-    for kind, name in push_constants:
-        info.push_constant(kind, name)
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "out_color")
-    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
-    info.fragment_source(load_glsl(fragment))
-    return info
-
-
 SHADERS = {
-    "blur_downscale_2": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "2"),)),
-    "blur_downscale_4": lambda: _fullscreen_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "4"),)),
+    "blur_downscale_2": lambda: fullscreen_shader_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "2"),)),
+    "blur_downscale_4": lambda: fullscreen_shader_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "4"),)),
     # blur_pass_<entries>[_linear] variants are declared by blur_pass_shaders() below
-    "blur_composite": lambda: _fullscreen_info("blur_composite_frag.glsl", ("sharp", "blurred_frame"),
+    "blur_composite": lambda: fullscreen_shader_info("blur_composite_frag.glsl", ("sharp", "blurred_frame"),
                                                (("FLOAT", "strength"), ("VEC2", "inverse_size"))),
-    "copy": lambda: _fullscreen_info("copy_frag.glsl", ("source",)),
+    "copy": lambda: fullscreen_shader_info("copy_frag.glsl", ("source",)),
 }
 
 
@@ -69,8 +50,8 @@ def _blur_pass_shaders() -> dict:
             entries = len(shader_taps(taps, 1.0, linear))
             defines = [("BLUR_ENTRIES", str(entries))] + (["LINEAR_SAMPLING"] if linear else [])
             shaders[blur_pass_name(entries, linear)] = (
-                lambda d=tuple(defines): _fullscreen_info("blur_pass_frag.glsl", ("source",), blur_block=True,
-                                                          defines=d))
+                lambda d=tuple(defines): fullscreen_shader_info("blur_pass_frag.glsl", ("source",), defines=d,
+                                                                uniform_block=BLUR_BLOCK))
     return shaders
 
 
@@ -154,25 +135,11 @@ def passes(snapshot, graph) -> list[RenderPass]:
     return chain
 
 
-def _fullscreen(ctx: FrameContext, shader_name: str, target: str, bind) -> None:
-    """Draw the full-screen triangle into `target` with `bind(shader)` setting the inputs."""
-    texture = ctx.textures[target]
-    shader = ctx.shaders.get(shader_name)
-    fb = framebuffer(ctx, (target,))
-    with fb.bind():
-        set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False)
-        shader.bind()
-        keep_alive = bind(shader)
-        ctx.resources["fullscreen_batch"].draw(shader)
-        ctx.count_draw(1)
-    del keep_alive
-
-
 def _downscale(ctx: FrameContext, factor: int) -> None:
     def bind(shader):
         shader.uniform_sampler("source", ctx.textures[SCENE_COLOR])
 
-    _fullscreen(ctx, f"blur_downscale_{factor}", "blur_down", bind)
+    draw_fullscreen(ctx, f"blur_downscale_{factor}", "blur_down", bind)
 
 
 def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarray, linear: bool) -> None:
@@ -184,7 +151,7 @@ def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarr
         shader.uniform_sampler("source", ctx.textures[source])
         return ubo  # alive until the draw
 
-    _fullscreen(ctx, blur_pass_name(len(rows), linear), target, bind)
+    draw_fullscreen(ctx, blur_pass_name(len(rows), linear), target, bind)
 
 
 def _composite(ctx: FrameContext, strength: float) -> None:
@@ -195,7 +162,7 @@ def _composite(ctx: FrameContext, strength: float) -> None:
         output = ctx.textures[OUTPUT]
         shader.uniform_float("inverse_size", (1.0 / output.width, 1.0 / output.height))
 
-    _fullscreen(ctx, "blur_composite", OUTPUT, bind)
+    draw_fullscreen(ctx, "blur_composite", OUTPUT, bind)
 
 
 def gaussian_blur_reference(image: np.ndarray, sigma: float, radius: int | None = None) -> np.ndarray:

@@ -11,7 +11,8 @@ import gpu
 import numpy as np
 
 from ..frame_data import uniform_buffer
-from ..frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ..frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
+from ..fullscreen import draw_fullscreen, fullscreen_shader_info
 from ..shaders import load_glsl
 from ..snapshot import MAX_SCREEN_OUTLINES
 from .lit import NORMALS_TARGET
@@ -21,20 +22,11 @@ CREASE_ANGLE = math.radians(40.0)  # normals further apart than this are a creas
 
 
 def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(load_glsl("outline_palette.glsl"))
-    info.uniform_buf(0, "OutlinePalette", "palette")
-    info.sampler(0, "FLOAT_2D", "normal_texture")
-    info.sampler(1, "FLOAT_2D", "depth_texture")
-    info.push_constant("VEC4", "inverse_projection_z")
-    info.push_constant("VEC4", "inverse_projection_w")
-    info.push_constant("FLOAT", "depth_threshold")
-    info.push_constant("FLOAT", "crease_cosine")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "out_color")
-    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
-    info.fragment_source(load_glsl("outline_edges_frag.glsl"))
-    return info
+    return fullscreen_shader_info(
+        "outline_edges_frag.glsl", ("normal_texture", "depth_texture"),
+        (("VEC4", "inverse_projection_z"), ("VEC4", "inverse_projection_w"), ("FLOAT", "depth_threshold"),
+         ("FLOAT", "crease_cosine")),
+        uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"))
 
 
 SHADERS = {"outline_edges": _build_edge_shader}
@@ -57,13 +49,10 @@ def pack_palette(snapshot) -> bytes:
 
 
 def draw_edges(ctx: FrameContext) -> None:
-    shader = ctx.shaders.get("outline_edges")
     inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
-    palette = uniform_buffer(pack_palette(ctx.snapshot))
-    fb = framebuffer(ctx, (SCENE_COLOR,))
-    with fb.bind():
-        set_pass_state(fb, ctx.width, ctx.height, depth_test="NONE", depth_write=False)
-        shader.bind()
+
+    def bind(shader):
+        palette = uniform_buffer(pack_palette(ctx.snapshot))
         shader.uniform_block("palette", palette)
         shader.uniform_sampler("normal_texture", ctx.textures[NORMALS_TARGET])
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
@@ -71,5 +60,6 @@ def draw_edges(ctx: FrameContext) -> None:
         shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
         shader.uniform_float("depth_threshold", DEPTH_THRESHOLD)
         shader.uniform_float("crease_cosine", math.cos(CREASE_ANGLE))
-        ctx.resources["fullscreen_batch"].draw(shader)
-        ctx.count_draw(1)
+        return palette
+
+    draw_fullscreen(ctx, "outline_edges", SCENE_COLOR, bind)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
-from ..shaders import load_glsl
+from ..frame_graph import FrameContext, RenderPass, TargetSpec
+from ..fullscreen import draw_fullscreen, fullscreen_shader_info
 
 # stage id -> (label, how to find its target, display mode)
 STAGES = {
@@ -27,18 +27,10 @@ OUTPUT = "inspect_output"
 
 
 def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.sampler(0, "FLOAT_2D", "source")
-    info.push_constant("INT", "mode")
-    info.push_constant("VEC2", "inverse_size")
-    info.push_constant("VEC4", "inverse_projection_z")
-    info.push_constant("VEC4", "inverse_projection_w")
-    info.push_constant("FLOAT", "far_distance")
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "out_color")
-    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
-    info.fragment_source(load_glsl("inspect_frag.glsl"))
-    return info
+    return fullscreen_shader_info(
+        "inspect_frag.glsl", ("source",),
+        (("INT", "mode"), ("VEC2", "inverse_size"), ("VEC4", "inverse_projection_z"),
+         ("VEC4", "inverse_projection_w"), ("FLOAT", "far_distance")))
 
 
 SHADERS = {"inspect": _build_inspect_shader}
@@ -69,20 +61,17 @@ def passes(snapshot, graph) -> list[RenderPass]:
 
 
 def draw_inspect(ctx: FrameContext, source: str, mode: int) -> None:
-    shader = ctx.shaders.get("inspect")
     inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
     corners = [o.world_bounds() for o in ctx.snapshot.objects]
     eye = ctx.snapshot.camera.position
     far = max((float(np.linalg.norm(c - eye, axis=1).max()) for c in corners), default=1.0)
-    fb = framebuffer(ctx, (OUTPUT,))
-    with fb.bind():
-        set_pass_state(fb, ctx.width, ctx.height, depth_test="NONE", depth_write=False)
-        shader.bind()
+
+    def bind(shader):
         shader.uniform_sampler("source", ctx.textures[source])
         shader.uniform_int("mode", mode)
         shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
         shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
         shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
         shader.uniform_float("far_distance", far)
-        ctx.resources["fullscreen_batch"].draw(shader)
-        ctx.count_draw(1)
+
+    draw_fullscreen(ctx, "inspect", OUTPUT, bind)

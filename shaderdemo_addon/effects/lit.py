@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL, MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
+from ..frame_data import FRAME_DATA_GLSL, MAX_LOCAL_LIGHTS, MAX_SUNS
 from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 

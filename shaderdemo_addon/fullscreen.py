@@ -1,0 +1,51 @@
+"""Full-screen passes: one triangle covering the target, drawn with a fragment body from glsl/.
+
+Shared by the blur chain, the screen-space outline and the pass inspector.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import gpu
+
+from .frame_graph import FrameContext, framebuffer, set_pass_state
+from .shaders import load_glsl
+
+
+def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_constants=(), defines=(),
+                           uniform_block: tuple[str, str, str] | None = None) -> gpu.types.GPUShaderCreateInfo:
+    """glsl/fullscreen_vert.glsl + `fragment`, FLOAT_2D samplers at slots 0.., push constants as
+    (type, name), defines as NAME or (NAME, value), and an optional (typedef source, struct,
+    instance name) uniform block at slot 0."""
+    info = gpu.types.GPUShaderCreateInfo()
+    for define in defines:
+        info.define(*define) if isinstance(define, tuple) else info.define(define)
+    if uniform_block is not None:
+        typedef, struct, instance = uniform_block
+        info.typedef_source(typedef)
+        info.uniform_buf(0, struct, instance)
+    for index, name in enumerate(samplers):
+        info.sampler(index, "FLOAT_2D", name)
+    for kind, name in push_constants:
+        info.push_constant(kind, name)
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("fullscreen_vert.glsl"))
+    info.fragment_source(load_glsl(fragment))
+    return info
+
+
+def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Callable) -> None:
+    """Draw the full-screen triangle into `target`; bind(shader) sets the inputs and returns
+    whatever must stay alive until the draw (uniform buffers)."""
+    texture = ctx.textures[target]
+    shader = ctx.shaders.get(shader_name)
+    fb = framebuffer(ctx, (target,))
+    with fb.bind():
+        set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False)
+        shader.bind()
+        keep_alive = bind(shader)
+        ctx.resources["fullscreen_batch"].draw(shader)
+        ctx.count_draw(1)
+    del keep_alive
