@@ -8,6 +8,18 @@ from .engine import ShaderDemoRenderEngine
 from .renderer import last_frame_stats
 
 
+def toggled_section(layout, heading: str, owner, toggle: str, names=()):
+    """A headed column: the on/off toggle, then settings greyed out while it is off.
+    Returns the settings column for anything more."""
+    col = layout.column(heading=heading)
+    col.prop(owner, toggle, text="")
+    sub = col.column()
+    sub.active = getattr(owner, toggle)
+    for name in names:
+        sub.prop(owner, name)
+    return sub
+
+
 class ShaderDemoPanel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -56,15 +68,8 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         col.prop(props, "shadow_bias_slope")
         col.prop(props, "shadow_normal_offset")
 
-        col = layout.column(heading="Blur")
-        col.prop(props, "use_blur", text="")
-        sub = col.column()
-        sub.active = props.use_blur
-        sub.prop(props, "blur_downscale")
-        sub.prop(props, "blur_taps")
-        sub.prop(props, "blur_sigma")
-        sub.prop(props, "blur_linear_sampling")
-        sub.prop(props, "blur_strength")
+        toggled_section(layout, "Blur", props, "use_blur",
+                        ("blur_downscale", "blur_taps", "blur_sigma", "blur_linear_sampling", "blur_strength"))
 
         layout.prop(props, "target_format")
         layout.prop(props, "triangle_budget")
@@ -109,13 +114,8 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
                 row.prop(settings, "cel_factors", index=index, text="Factor")
             box.prop(settings, "cel_soft_edges")
 
-        col = layout.column(heading="Outline")
-        col.prop(settings, "use_outline", text="")
-        sub = col.column()
-        sub.active = settings.use_outline
-        sub.prop(settings, "outline_mode")
-        sub.prop(settings, "outline_color")
-        sub.prop(settings, "outline_width")
+        sub = toggled_section(layout, "Outline", settings, "use_outline",
+                              ("outline_mode", "outline_color", "outline_width"))
         row = sub.row()
         row.active = settings.outline_mode == "HULL"
         row.prop(settings, "outline_width_mode", expand=True)
@@ -124,23 +124,11 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         col.prop(settings, "cast_shadows", text="Cast")
         col.prop(settings, "receive_shadows", text="Receive")
 
-        col = layout.column(heading="Tessellation")
-        col.prop(settings, "use_tessellation", text="")
-        sub = col.column()
-        sub.active = settings.use_tessellation
-        sub.prop(settings, "tess_edge_factor")
-        sub.prop(settings, "tess_inside_factor")
-        sub.prop(settings, "tess_partitioning")
-        sub.prop(settings, "tess_surface")
+        toggled_section(layout, "Tessellation", settings, "use_tessellation",
+                        ("tess_edge_factor", "tess_inside_factor", "tess_partitioning", "tess_surface"))
 
-        col = layout.column(heading="Wave")
-        col.prop(settings, "use_wave", text="")
-        sub = col.column()
-        sub.active = settings.use_wave
-        sub.prop(settings, "wave_height")
-        sub.prop(settings, "wave_length")
-        sub.prop(settings, "wave_speed")
-        sub.prop(settings, "wave_direction")
+        sub = toggled_section(layout, "Wave", settings, "use_wave",
+                              ("wave_height", "wave_length", "wave_speed", "wave_direction"))
         sub.prop(context.scene.shaderdemo, "wave_clock")
 
 
@@ -178,12 +166,7 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
             sub.prop(light, "cutoff_distance", text="Distance")
             col.prop(settings, "falloff")
             col.prop(light, "shadow_soft_size", text="Radius")
-            col = layout.column(heading="Specular")
-            col.prop(settings, "use_specular", text="")
-            sub = col.column()
-            sub.active = settings.use_specular
-            sub.prop(settings, "specular_strength")
-            sub.prop(settings, "specular_hardness")
+            toggled_section(layout, "Specular", settings, "use_specular", ("specular_strength", "specular_hardness"))
         col = layout.column(heading="Shadow")
         col.prop(light, "use_shadow", text="Cast")
         if light.type in {"SUN", "SPOT"}:
