@@ -56,10 +56,10 @@ NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
-    """A surface shader family: `name` itself (counts read at run time) and, through
-    surface_variant(), variants compiled for a frame's light counts, normals and shadow maps."""
+    """Register a surface shader family; surface_variant() compiles its members per frame (light
+    counts, normals, shadow maps). Returns no fixed shaders for the effect's SHADERS."""
     SURFACE_FAMILIES[name] = (fragment, tuple(push_constants), tuple(defines))
-    return {name: lambda: build_surface_shader(fragment, push_constants, defines)}
+    return {}
 
 
 SURFACE_FAMILIES: dict[str, tuple] = {}
