@@ -5,9 +5,9 @@ from __future__ import annotations
 import bmesh
 import bpy
 
-from shaderdemo_addon.demos import add_mesh
+from shaderdemo_addon.demos import add_mesh, add_sun
 import numpy as np
-from mathutils import Euler, Vector
+from mathutils import Euler
 
 BACKGROUND = np.array([0.1, 0.2, 0.3, 1.0])
 
@@ -53,13 +53,7 @@ def cube(scene, name="Cube", size=1.0, **kwargs):
 
 def sun(scene, name, color, direction_to_light, strength=1.0, shadow=False):
     """A sun; shadows off unless asked (Blender's default is on), so tests run only what they test."""
-    light = bpy.data.lights.new(name, "SUN")
-    light.color = color
-    light.energy = strength
-    light.use_shadow = shadow
-    ob = link(scene, name, light)
-    ob.rotation_euler = Vector(direction_to_light).to_track_quat("Z", "Y").to_euler()
-    return ob
+    return add_sun(scene, name, color, direction_to_light, strength, shadow)
 
 
 def unit(v):
