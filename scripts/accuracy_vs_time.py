@@ -217,10 +217,7 @@ def blur_section(args, out: Path) -> dict:
                     "speedup_vs_compositor_node_only": (comp_ms - comp_base_ms) / default["blur_ms"],
                     "times_fill_rate_floor": default["blur_ms"] / floors[default["downscale"]]},
     }
-    (out / "blur.json").write_text(json.dumps(summary, indent=2))
-    (out / "blur.md").write_text(blur_markdown(summary))
-    write_plot(summary, out / "blur_accuracy.png", scene)
-    print(blur_markdown(summary))
+    write_section(out, "blur", summary, blur_markdown(summary), lambda: write_plot(summary, out / "blur_accuracy.png", scene))
     return summary
 
 
@@ -336,10 +333,7 @@ def tessellation_section(args, out: Path) -> dict:
     throughput = tessellation_throughput(repeats, 2 if args.quick else 4)
     summary = {"input": "icosphere, subdivision 1 (20 triangles)", "rows": rows, "throughput": throughput,
                "gpu": gpu.platform.renderer_get()}
-    (out / "tessellation.json").write_text(json.dumps(summary, indent=2))
-    (out / "tessellation.md").write_text(tessellation_markdown(summary))
-    write_tessellation_plot(summary, out / "tessellation_accuracy.png", scene)
-    print(tessellation_markdown(summary))
+    write_section(out, "tessellation", summary, tessellation_markdown(summary), lambda: write_tessellation_plot(summary, out / "tessellation_accuracy.png", scene))
     return summary
 
 
@@ -555,10 +549,7 @@ def shadow_section(args, out: Path) -> dict:
     summary = {"size": [size, size], "gpu": gpu.platform.renderer_get(), "rows": rows,
                "scene": "12 x 12 floor, unit cube resting on it, sun 45 degrees from the zenith (acne: 80 degrees, "
                         "floor only), orthographic camera from above"}
-    (out / "shadows.json").write_text(json.dumps(summary, indent=2))
-    (out / "shadows.md").write_text(shadow_markdown(summary))
-    write_shadow_plot(summary, out / "shadows_accuracy.png", scene)
-    print(shadow_markdown(summary))
+    write_section(out, "shadows", summary, shadow_markdown(summary), lambda: write_shadow_plot(summary, out / "shadows_accuracy.png", scene))
     return summary
 
 
@@ -646,8 +637,7 @@ def lighting_section(args, out: Path) -> dict:
                      f"{r['max_error']:.2e} | {r['mean_error']:.2e} |")
     lines.append("\nThe remaining error of RGBA32F is the faceted sphere's interpolated normals; RGBA16F adds "
                  "its 11-bit mantissa (about 5e-4 near 1).\n")
-    (out / "lighting.md").write_text("\n".join(lines))
-    (out / "lighting.json").write_text(json.dumps(summary, indent=2))
+    write_section(out, "lighting", summary, "\n".join(lines))
     return summary
 
 
@@ -677,6 +667,15 @@ def write_index(out: Path, sections: list[str], args) -> None:
         if section in plots:
             lines += [f"![{section}]({plots[section]})", ""]
     (out / "index.md").write_text("\n".join(lines))
+
+
+def write_section(out: Path, stem: str, summary: dict, markdown: str, plot_section=None) -> None:
+    """OUT/<stem>.json and OUT/<stem>.md, the section's plot if it has one, and the table on stdout."""
+    (out / f"{stem}.json").write_text(json.dumps(summary, indent=2))
+    (out / f"{stem}.md").write_text(markdown)
+    if plot_section is not None:
+        plot_section()
+    print(markdown)
 
 
 def save_plot(canvas: np.ndarray, path: Path, scene) -> None:
