@@ -9,6 +9,8 @@ import bmesh
 import bpy
 from mathutils import Vector
 
+from . import teapot
+
 DEMO_KEY = "shaderdemo_demo"  # custom property marking a scene as a built demo
 
 
@@ -209,12 +211,22 @@ def build_tessellation(scene) -> None:
     add_camera(scene, (0.0, -7.0, 0.3), (0.0, 0.0, 0.0))
 
 
+def add_teapot(scene, name="Teapot", resolution=8, height=2.0, color=(0.8, 0.8, 0.8, 1.0)):
+    """The Utah teapot (teapot.py), standing on its bottom at the object's origin."""
+    mesh = teapot.teapot_mesh(name, resolution, height)
+    material = bpy.data.materials.new(name)
+    material.diffuse_color = color
+    mesh.materials.append(material)
+    return _link(scene, name, mesh)
+
+
 def build_shadows(scene) -> None:
-    """The original's shadow demo: a floor, a sphere on it and a second object above it, under a
+    """The original's shadow demo: a floor, the teapot on it and a second object above it, under a
     sun and a spot, both casting."""
     add_plane(scene, "Floor", size=14.0, color=(0.85, 0.85, 0.8, 1.0))
-    ball = add_uv_sphere(scene, "Sphere", color=(0.9, 0.5, 0.3, 1.0))
-    ball.location = (-1.2, 0.3, 1.0)
+    pot = add_teapot(scene, "Teapot", resolution=10, height=1.8, color=(0.9, 0.5, 0.3, 1.0))
+    pot.location = (-1.2, 0.3, 0.0)
+    pot.rotation_euler = (0.0, 0.0, 0.55)  # profile to the camera: spout right, handle left
     drone = add_cube(scene, "Drone", size=1.0, color=(0.3, 0.55, 0.9, 1.0))
     drone.location = (1.6, -0.4, 2.2)
     drone.scale = (1.4, 0.9, 0.25)
@@ -236,7 +248,7 @@ DEMOS = {
     "CEL": ("Cel", "A sphere and a cube, toon-shaded with a coloured outline", build_cel),
     "TESSELLATION": ("Tessellation", "A coarse sphere and a triangle, subdivided, in wireframe over shading",
                      build_tessellation),
-    "SHADOWS": ("Shadows", "A floor, a sphere and an object above it, shadowed by a sun and a spot", build_shadows),
+    "SHADOWS": ("Shadows", "A floor, the teapot and an object above it, shadowed by a sun and a spot", build_shadows),
 }
 
 

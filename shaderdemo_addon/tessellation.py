@@ -341,3 +341,22 @@ def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner
         ks = tpl.source[ids, 2]
         order = np.where(forward[:, None], ks[None, :], inner - 1 - ks[None, :])
         positions[:, ids] = values[rows, order]
+
+
+def cubic_bernstein(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(m,) parameters -> (m, 4) cubic Bernstein weights and their derivatives, in float64."""
+    t = np.asarray(t, np.float64)[:, None]
+    s = 1.0 - t
+    weights = np.concatenate([s**3, 3.0 * t * s * s, 3.0 * t * t * s, t**3], axis=1)
+    slopes = np.concatenate([-3.0 * s * s, 3.0 * s * s - 6.0 * t * s, 6.0 * t * s - 3.0 * t * t, 3.0 * t * t], axis=1)
+    return weights, slopes
+
+
+def bicubic_patches(control: np.ndarray, params: np.ndarray):
+    """Bicubic Bezier patches `control` (P, 4 rows, 4 columns, 3) on the grid params x params:
+    positions and the derivatives along rows (u) and columns (v), each (P, m, m, 3)."""
+    weights, slopes = cubic_bernstein(params)
+    positions = np.einsum("ui,pijc,vj->puvc", weights, control, weights)
+    along_u = np.einsum("ui,pijc,vj->puvc", slopes, control, weights)
+    along_v = np.einsum("ui,pijc,vj->puvc", weights, control, slopes)
+    return positions, along_u, along_v

@@ -40,7 +40,8 @@ def test_zip_builds_validates_installs_and_renders(tmp_path):
         from bl_ext.user_default.shaderdemo import demos
         scene = demos.demo_scene("DIRECTIONAL_LIGHTS")
         image = ext.render_image(scene, 64, 36)
-        print(json.dumps({{"shape": list(image.shape), "max": float(image[..., :3].max()),
+        bpy.ops.mesh.shaderdemo_teapot_add(resolution=4)  # its patch data shipped in the zip
+        print(json.dumps({{"teapot_faces": len(bpy.context.active_object.data.polygons), "shape": list(image.shape), "max": float(image[..., :3].max()),
                           "centre": image[18, 32, :3].tolist(), "corner": image[0, 0, :3].tolist(),
                           "passes": ext.last_frame_stats()["passes"], "engine": ext.engine.ShaderDemoRenderEngine.is_registered,
                           "module": ext.__name__}}))
@@ -51,6 +52,7 @@ def test_zip_builds_validates_installs_and_renders(tmp_path):
     report = last_json(result.stdout)
     assert report["module"] == "bl_ext.user_default.shaderdemo" and report["engine"]
     assert report["shape"] == [36, 64, 4] and report["passes"] == ["lit_objects"]
+    assert report["teapot_faces"] == 32 * 4 * 4
     assert sum(report["centre"]) > sum(report["corner"]) + 0.5  # the lit sphere, not the background
     assert "DISABLED False False" in result.stdout  # unregistered: engine and properties gone
     assert "Not freed memory blocks" not in result.stderr
@@ -80,6 +82,8 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
                           "passes": sd.last_frame_stats()["passes"]}}))
         sd.unregister()
         print("SCENE_PROP_GONE", not hasattr(bpy.types.Scene, "shaderdemo"))
+        menu = [f.__module__ for f in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()]
+        print("ADD_MENU_CLEAN", "shaderdemo_addon.operators" not in menu, hasattr(bpy.types, "MESH_OT_shaderdemo_teapot_add"))
     """, tmp_path)
     assert result.returncode == 0, result.stderr[-2000:]
     report = last_json(result.stdout)
@@ -87,6 +91,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
     assert report["wire"] and report["model"] == "UNLIT" and report["same"]
     assert report["passes"] == ["lit_objects", "wireframe"]
     assert "SCENE_PROP_GONE True" in result.stdout
+    assert "ADD_MENU_CLEAN True False" in result.stdout
     assert "Not freed memory blocks" not in result.stderr, result.stderr[-2000:]
 
 
