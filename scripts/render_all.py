@@ -136,7 +136,7 @@ def write_stages(addon, scene, name: str, out: Path, width: int, height: int, fi
             props.inspect_stage = stage
             image = addon.render_image(scene, width, height)
             addon.image_io.save_png(image, folder / f"{stage.lower()}.png", scene)
-            tiles.append((STAGES[stage][0], image))
+            tiles.append((STAGES[stage].label, image))
     finally:
         props.inspect_stage = previous
     addon.image_io.save_png(final, folder / "final.png", scene)

@@ -5,6 +5,8 @@ from __future__ import annotations
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty
 
+from .effects.inspector import STAGES
+
 
 def tag_owner(self, _context) -> None:
     """Custom properties do not tag the depsgraph by themselves: do it, so evaluated copies
@@ -82,15 +84,9 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
         name="Normal Offset", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
         description="Look shadows up this many texels off the surface along its normal, more at grazing angles")
     inspect_stage: EnumProperty(
-        name="Show", update=tag_owner,
-        items=(("FINAL", "Final Image", "The finished frame"),
-               ("SCENE_DEPTH", "Scene Depth", "The camera's depth buffer as grey (near bright)"),
-               ("NORMALS", "Normals", "World normals as colour (the surface passes write them for this)"),
-               ("SHADOW_MAP", "Shadow Map", "The first shadow-casting light's depth map as grey"),
-               ("BLUR_DOWNSCALE", "Blur: Downscaled", "The frame after the blur's downscale pass"),
-               ("BLUR_HORIZONTAL", "Blur: Horizontal", "After the horizontal blur pass"),
-               ("BLUR_VERTICAL", "Blur: Vertical", "After the vertical blur pass")),
-        default="FINAL", description="Show the final image or one intermediate target of the frame (pass inspector)")
+        name="Show", update=tag_owner, default="FINAL",
+        items=[(stage, info.label, info.description) for stage, info in STAGES.items()],
+        description="Show the final image or one intermediate target of the frame (pass inspector)")
     show_widgets: BoolProperty(
         name="Widgets", update=tag_owner, default=True,
         description="Draw light widgets in the viewport: spot aim with marks and cone rim, sun arrows")

@@ -23,7 +23,7 @@ from .snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, came
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets; effects declare theirs. Only targets a kept pass touches get allocated."""
     return {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F"),
-            "scene_normal": TargetSpec("RGBA16F")}
+            "scene_normal": TargetSpec("RGBA16F"), "scene_light": TargetSpec("RGBA16F")}
 
 
 def validate_size(width, height) -> tuple[int, int]:

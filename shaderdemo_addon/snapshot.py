@@ -181,6 +181,10 @@ class SceneSnapshot:
     def needs_normals(self) -> bool:
         return bool(self.outline_ids) or self.settings.inspect_stage == "NORMALS"
 
+    @property
+    def needs_light(self) -> bool:
+        return self.settings.inspect_stage == "LIGHT_INTENSITY"
+
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:
     """Cofactor matrix of the model's 3x3: det x inverse-transpose, defined even when singular.

@@ -1,5 +1,5 @@
 """Pass inspector: show an intermediate target of this frame full-frame (in the viewport and F12),
-remapped for display: depth to grey, normals to colour. Students see how each effect is built,
+remapped for display: depth to grey, normals to colour, the outline hulls over white. Students see how each effect is built,
 as the original's "first pass / second pass / final render" pictures did.
 GLSL: glsl/inspect_frag.glsl.
 """
@@ -9,19 +9,39 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
+from typing import Callable, NamedTuple
+
 from ..frame_graph import FrameContext, RenderPass, TargetSpec
 from ..fullscreen import draw_fullscreen, fullscreen_shader_info
+from .lit import LIGHT_TARGET, NORMALS_TARGET
+from .outline import HULL_TARGET
 
-# stage id -> (label, how to find its target, display mode)
+SURFACE_PASSES = ("lit_objects", "cel_objects")
+
+
+class Stage(NamedTuple):
+    label: str
+    description: str
+    target: Callable | None  # snapshot -> the target's name (None: the final image)
+    mode: int  # inspect_frag.glsl's display mode
+    on_demand: tuple = ()  # passes that write the target only when it is shown: its stage exists if they ran
+
+
 STAGES = {
-    "FINAL": ("Final Image", None, 0),
-    "SCENE_DEPTH": ("Scene Depth", lambda snapshot: "scene_depth", 2),
-    "NORMALS": ("Normals", lambda snapshot: "scene_normal", 3),
-    "SHADOW_MAP": ("Shadow Map", lambda snapshot: f"shadow_map:{snapshot.shadow_maps[0].light}"
-                   if snapshot.shadow_maps else None, 1),
-    "BLUR_DOWNSCALE": ("Blur: Downscaled", lambda snapshot: "blur_down", 0),
-    "BLUR_HORIZONTAL": ("Blur: Horizontal", lambda snapshot: "blur_h", 0),
-    "BLUR_VERTICAL": ("Blur: Vertical", lambda snapshot: "blur_v", 0),
+    "FINAL": Stage("Final Image", "The finished frame", None, 0),
+    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth", 2),
+    "NORMALS": Stage("Normals", "World normals as colour (the surface passes write them for this)",
+                     lambda s: NORMALS_TARGET, 3, SURFACE_PASSES),
+    "LIGHT_INTENSITY": Stage("Light Intensity", "The light reaching each surface: ambient + lights with their "
+                             "shadows, before the base colour and the cel bands", lambda s: LIGHT_TARGET, 0,
+                             SURFACE_PASSES),
+    "OUTLINE_HULL": Stage("Outline Hull", "The inverted hulls drawn alone over white (the outline's first pass)",
+                          lambda s: HULL_TARGET, 4, ("outline_hulls",)),
+    "SHADOW_MAP": Stage("Shadow Map", "The first shadow-casting light's depth map as grey",
+                        lambda s: f"shadow_map:{s.shadow_maps[0].light}" if s.shadow_maps else None, 1),
+    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down", 0),
+    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", 0),
+    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", 0),
 }
 OUTPUT = "inspect_output"
 
@@ -37,11 +57,13 @@ SHADERS = {"inspect": _build_inspect_shader}
 
 
 def produced_stages(graph, snapshot) -> list[str]:
-    """Stages whose target a kept pass of this frame writes (or that the frame was given)."""
+    """Stages whose target a kept pass of this frame writes (or that the frame was given), and
+    those a pass that ran writes when asked."""
     written = {name for p in graph.passes for name in p.writes} | set(graph.provided)
+    ran = {p.name for p in graph.passes}
     stages = ["FINAL"]
-    for stage, (_label, find, _mode) in STAGES.items():
-        if find is not None and find(snapshot) in written:
+    for stage, info in STAGES.items():
+        if info.target is not None and (info.target(snapshot) in written or ran.intersection(info.on_demand)):
             stages.append(stage)
     return stages
 
@@ -52,9 +74,9 @@ def passes(snapshot, graph) -> list[RenderPass]:
     if stage == "FINAL":
         return []
     if stage not in snapshot.stages:
-        snapshot.warnings.append(f"inspector: '{STAGES[stage][0]}' was not produced this frame; showing the final image")
+        snapshot.warnings.append(f"inspector: '{STAGES[stage].label}' was not produced this frame; showing the final image")
         return []
-    source, mode = STAGES[stage][1](snapshot), STAGES[stage][2]
+    source, mode = STAGES[stage].target(snapshot), STAGES[stage].mode
     graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
     graph.output = OUTPUT
     return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]

@@ -47,12 +47,20 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     if "WRITE_NORMALS" in defines:
         info.fragment_out(1, "VEC4", "out_normal")
         info.push_constant("FLOAT", "outline_id")
+    if "WRITE_LIGHT" in defines:
+        info.fragment_out(2 if "WRITE_NORMALS" in defines else 1, "VEC4", "out_light")
     info.vertex_source(load_glsl("lit_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info
 
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
+LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
+
+
+def extra_targets(snapshot) -> tuple[str, ...]:
+    """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
+    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ())
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
@@ -68,17 +76,17 @@ SURFACE_FAMILIES: dict[str, tuple] = {}
 def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts
     (llvmpipe runs both sides of every branch and unrolls only constant loops: 2-6x faster),
-    plus the normals output when a screen-space outline or the inspector needs it."""
+    plus the normals and light outputs when a screen-space outline or the inspector needs them."""
     fragment, push_constants, defines = SURFACE_FAMILIES[name]
     suns = min(len(snapshot.suns), MAX_SUNS)
     local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
     shadows = len(snapshot.shadow_maps)
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
-    if snapshot.needs_normals:
-        extra.append("WRITE_NORMALS")
+    outputs = extra_targets(snapshot)
+    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
     if shadows:
         extra.append(("SHADOW_COUNT", str(shadows)))
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{',normals' if snapshot.needs_normals else ''}]"
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{''.join(',' + t for t in outputs)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 
@@ -86,14 +94,14 @@ SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"
 
 
 def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
-    """A pass drawing `objects`; it also writes the normals target when a screen outline needs it
-    and reads the frame's shadow maps when there are any."""
+    """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
+    or the inspector needs them, and reads the frame's shadow maps when there are any."""
     variant = surface_variant(shader_name, snapshot)
-    normals = NORMALS_TARGET if snapshot.needs_normals else None
+    extra = extra_targets(snapshot)
     reads = tuple(f"shadow_map:{m.light}" for m in snapshot.shadow_maps)
-    writes = ("scene_color", "scene_depth", NORMALS_TARGET) if normals else ("scene_color", "scene_depth")
-    return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, normals,
-                                                      len(snapshot.shadow_maps)), writes=writes, reads=reads)
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
+                                                      len(snapshot.shadow_maps)),
+                      writes=("scene_color", "scene_depth", *extra), reads=reads)
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
@@ -108,15 +116,14 @@ def _lit_uniforms(shader, ob) -> None:
     shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
 
 
-def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, normals_target=None,
+def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),
                   shadow_count: int = 0) -> None:
     """Draw `objects` with a surface shader variant (name, builder), one draw per material;
     object_uniforms(shader, ob) sets what the shading model needs per object."""
     shader = ctx.shaders.get(*variant)
     white = ctx.resources["white_texture"]
     object_ubos = ctx.resources["object_ubos"]
-    color_targets = ("scene_color", normals_target) if normals_target else ("scene_color",)
-    fb = framebuffer(ctx, color_targets, "scene_depth")
+    fb = framebuffer(ctx, ("scene_color", *extra), "scene_depth")
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
@@ -129,7 +136,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, n
             if shadow_count:
                 shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
             object_uniforms(shader, ob)
-            if normals_target:
+            if NORMALS_TARGET in extra:
                 shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))
             for material_index, batch in mesh_gpu.triangle_batches.items():
                 look = ob.material(material_index)

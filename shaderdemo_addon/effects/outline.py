@@ -13,8 +13,11 @@ import gpu
 import numpy as np
 
 from ..frame_data import FRAME_DATA_GLSL
-from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ..frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ..shaders import load_glsl
+
+HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
+HULL_DEPTH = "outline_hull_depth"
 
 
 def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
@@ -47,12 +50,18 @@ def passes(snapshot, graph) -> list[RenderPass]:
     objects = hull_objects(snapshot)
     if not objects:
         return []
-    return [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=("scene_color", "scene_depth"))]
+    hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=("scene_color", "scene_depth"))]
+    if snapshot.settings.inspect_stage == "OUTLINE_HULL":  # the original's "first pass" picture
+        graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
+        graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
+        hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, objects, HULL_TARGET, HULL_DEPTH),
+                                writes=(HULL_TARGET, HULL_DEPTH)))
+    return hulls
 
 
-def draw_hulls(ctx: FrameContext, objects) -> None:
+def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: str = "scene_depth") -> None:
     shader = ctx.shaders.get("outline_hull")
-    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    fb = framebuffer(ctx, (color,), depth)
     with fb.bind():
         for ob in objects:
             mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back

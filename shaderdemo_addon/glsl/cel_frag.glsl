@@ -29,4 +29,7 @@ void main()
 #ifdef WRITE_NORMALS
   out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
 #endif
+#ifdef WRITE_LIGHT
+  out_light = vec4(light, 1.0); /* for the pass inspector: before the bands */
+#endif
 }

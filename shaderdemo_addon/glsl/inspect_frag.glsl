@@ -1,6 +1,6 @@
 /* Pass inspector: show one of the frame's targets full-frame, remapped for display.
  * mode 0: colour as is; 1: shadow-map depth as grey (near bright); 2: scene depth as grey
- * from its view distance; 3: normals as colour (n * 0.5 + 0.5). */
+ * from its view distance; 3: normals as colour (n * 0.5 + 0.5); 4: coverage over white. */
 void main()
 {
   vec2 uv = gl_FragCoord.xy * inverse_size;
@@ -18,7 +18,11 @@ void main()
     float distance = abs(w) > 1e-30 ? abs(z / w) : 0.0;
     out_color = vec4(vec3(value.r >= 1.0 ? 0.0 : 1.0 - clamp(distance / max(far_distance, 1e-6), 0.0, 1.0)), 1.0);
   }
+  else if (mode == 3) {
+    /* alpha holds the screen-outline id; a unit normal, unlike the cleared 0, marks a surface */
+    out_color = vec4((dot(value.rgb, value.rgb) > 0.25) ? value.rgb * 0.5 + 0.5 : vec3(0.0), 1.0);
+  }
   else {
-    out_color = vec4((value.a > 0.0) ? value.rgb * 0.5 + 0.5 : vec3(0.0), 1.0);
+    out_color = vec4(mix(vec3(1.0), value.rgb, clamp(value.a, 0.0, 1.0)), 1.0);
   }
 }

@@ -111,15 +111,19 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
   }
 }
 
-/* The LIT model: base x saturate(ambient + diffuse) + specular, saturated again unless HDR. */
-vec3 lit_color(vec3 n, vec3 world_position, vec3 base)
+/* The LIT model's light: saturate(ambient + diffuse), not saturated when HDR; and the specular. */
+vec3 lit_light(vec3 n, vec3 world_position, out vec3 specular)
 {
   compute_shadows(world_position, n);
-  vec3 diffuse, specular;
+  vec3 diffuse;
   local_lights(n, world_position, diffuse, specular);
   vec3 light = frame.ambient.rgb + sun_lambert(n, world_position) + diffuse;
-  bool saturate = frame.counts.y != 0;
-  light = saturate ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
+  return (frame.counts.y != 0) ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
+}
+
+/* The LIT model: base x light + specular, saturated again unless HDR. */
+vec3 lit_color(vec3 light, vec3 specular, vec3 base)
+{
   vec3 color = light * base + specular;
-  return saturate ? clamp(color, 0.0, 1.0) : clamp(color, 0.0, 1e30);
+  return (frame.counts.y != 0) ? clamp(color, 0.0, 1.0) : clamp(color, 0.0, 1e30);
 }

@@ -11,9 +11,14 @@ void main()
   if (use_texture != 0) {
     base *= texture(base_texture, v_uv);
   }
-  vec3 color = (shading_model == 0) ? lit_color(n, v_world_position, base.rgb) : base.rgb;
+  vec3 specular;
+  vec3 light = lit_light(n, v_world_position, specular);
+  vec3 color = (shading_model == 0) ? lit_color(light, specular, base.rgb) : base.rgb;
   out_color = vec4(color, 1.0);
 #ifdef WRITE_NORMALS
   out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
+#endif
+#ifdef WRITE_LIGHT
+  out_light = vec4((shading_model == 0) ? light : vec3(1.0), 1.0); /* for the pass inspector */
 #endif
 }
