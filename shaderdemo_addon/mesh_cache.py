@@ -108,9 +108,7 @@ def extract_mesh(mesh) -> MeshArrays:
     kept_materials = tri_materials[keep_tri]
     by_material = {int(m): np.ascontiguousarray(kept[kept_materials == m]) for m in np.unique(kept_materials)}
 
-    finite_positions = positions[finite_vertex]
-    bounds = (np.stack([finite_positions.min(axis=0), finite_positions.max(axis=0)])
-              if len(finite_positions) else np.zeros((2, 3), np.float32))
+    bounds = bounds_of(positions[finite_vertex])
     return MeshArrays(
         corner_positions=corner_positions,
         corner_normals=normals,
@@ -123,6 +121,15 @@ def extract_mesh(mesh) -> MeshArrays:
         bounds=bounds.astype(np.float32),
         corner_vertices=corner_verts,
     )
+
+
+def bounds_of(points: np.ndarray) -> np.ndarray:
+    """(2, 3) min and max of (n, 3) points, zeros when empty. Reduced along contiguous rows:
+    numpy's min(axis=0) over an (n, 3) float32 array is ~10x slower (measured 2 ms for 58k points)."""
+    if len(points) == 0:
+        return np.zeros((2, 3), np.float32)
+    columns = np.ascontiguousarray(points.T)
+    return np.stack([columns.min(axis=1), columns.max(axis=1)]).astype(np.float32)
 
 
 def _vertex_buffer(attributes: dict[str, np.ndarray]) -> gpu.types.GPUVertBuf:
@@ -138,15 +145,25 @@ def _vertex_buffer(attributes: dict[str, np.ndarray]) -> gpu.types.GPUVertBuf:
 
 @dataclass
 class MeshGPU:
-    """GPU buffers of one mesh: one vertex buffer, one batch per material, one edge batch, and
-    (for outlined objects) hull batches over the same vertex and index buffers."""
+    """GPU buffers of one mesh: one vertex buffer, one batch per material, and, made on first
+    use, an edge batch (wireframe) and hull batches over the same vertex and index buffers
+    (outlined objects)."""
 
     triangle_batches: dict[int, gpu.types.GPUBatch] = field(default_factory=dict)
-    edge_batch: gpu.types.GPUBatch | None = None
     bytes_uploaded: int = 0
     vertex_buffer: gpu.types.GPUVertBuf | None = None
     index_buffers: dict[int, gpu.types.GPUIndexBuf] = field(default_factory=dict)
     hull_batches: dict[int, gpu.types.GPUBatch] | None = None
+    _edge_batch: gpu.types.GPUBatch | None = None
+
+    def edge_batch(self, arrays: MeshArrays) -> gpu.types.GPUBatch | None:
+        """Lines over the mesh's vertices (None without edges); uploaded when first drawn."""
+        if self._edge_batch is None and len(arrays.edges):
+            vbo = _vertex_buffer({"pos": arrays.vertex_positions})
+            ibo = gpu.types.GPUIndexBuf(type="LINES", seq=arrays.edges)
+            self._edge_batch = gpu.types.GPUBatch(type="LINES", buf=vbo, elem=ibo)
+            self.bytes_uploaded += len(arrays.vertex_positions) * 12 + len(arrays.edges) * 8
+        return self._edge_batch
 
     def outline_batches(self, arrays: MeshArrays) -> dict[int, gpu.types.GPUBatch]:
         """The same vertex and index buffers plus one buffer of smoothed normals (`hull`)."""
@@ -171,11 +188,6 @@ def upload_mesh(arrays: MeshArrays) -> MeshGPU:
             result.index_buffers[material] = ibo
             result.triangle_batches[material] = gpu.types.GPUBatch(type="TRIS", buf=vbo, elem=ibo)
         result.bytes_uploaded += len(arrays.corner_positions) * 32 + arrays.triangle_count * 12
-    if len(arrays.edges):
-        vbo = _vertex_buffer({"pos": arrays.vertex_positions})
-        ibo = gpu.types.GPUIndexBuf(type="LINES", seq=arrays.edges)
-        result.edge_batch = gpu.types.GPUBatch(type="LINES", buf=vbo, elem=ibo)
-        result.bytes_uploaded += len(arrays.vertex_positions) * 12 + len(arrays.edges) * 8
     return result
 
 
@@ -193,13 +205,12 @@ def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
 
     result = tessellate(arrays, *settings)
     by_material = {int(m): result.triangles[start:end] for m, start, end in result.material_ranges}
-    edges = result.triangles[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
+    edges = np.take(result.triangles, [0, 1, 1, 2, 2, 0], axis=1).reshape(-1, 2)
     positions = result.positions
-    bounds = np.stack([positions.min(axis=0), positions.max(axis=0)]) if len(positions) else np.zeros((2, 3))
     return MeshArrays(
         corner_positions=positions, corner_normals=result.normals, corner_uvs=result.uvs,
-        triangles_by_material=by_material, vertex_positions=positions, edges=np.ascontiguousarray(edges, dtype=np.int32),
-        dropped_triangles=0, dropped_edges=0, bounds=bounds.astype(np.float32),
+        triangles_by_material=by_material, vertex_positions=positions, edges=edges,
+        dropped_triangles=0, dropped_edges=0, bounds=bounds_of(positions),
         corner_vertices=np.arange(len(positions)),
     )
 

@@ -293,7 +293,7 @@ def _tessellate_chunk(arrays, tri_corners: np.ndarray, tpl: Template, surface: s
     t_count, m_count = len(tri_corners), len(tpl.bary)
     bary = tpl.bary.astype(np.float32)
     p = arrays.corner_positions[tri_corners]  # (t, 3, 3) float32
-    shape_normals = arrays.smooth_corner_normals()[tri_corners]
+    shape_normals = None if surface == "FLAT" else arrays.smooth_corner_normals()[tri_corners]
     corner_normals = arrays.corner_normals[tri_corners]
     uv = arrays.corner_uvs[tri_corners]
 
@@ -308,7 +308,12 @@ def _tessellate_chunk(arrays, tri_corners: np.ndarray, tpl: Template, surface: s
     normals = _pn_normals(bary, p, _unit(corner_normals)) if surface == "PN" else bary @ corner_normals
     uvs = bary @ uv
     # zero-area input gives no NaN here (every division is guarded); none may reach the GPU anyway
-    return tuple(np.nan_to_num(a.reshape(-1, a.shape[-1]), copy=False) for a in (positions, normals, uvs))
+    return tuple(_finite(a.reshape(-1, a.shape[-1])) for a in (positions, normals, uvs))
+
+
+def _finite(a: np.ndarray) -> np.ndarray:
+    """a with NaN/Inf replaced; one cheap pass (a sum) when, as always expected, there are none."""
+    return a if np.isfinite(a.sum(dtype=np.float64)) else np.nan_to_num(a, copy=False)
 
 
 def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner_vertices, surface) -> None:
@@ -330,7 +335,7 @@ def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner
         rows = np.arange(t_count)[:, None]
         two = np.stack([start[:, 0], end[:, 0]], axis=1)  # (t, 2) local corners, canonical order
         pe = p[rows, two]  # (t, 2, 3)
-        ne = shape_normals[rows, two]
+        ne = pe if shape_normals is None else shape_normals[rows, two]  # FLAT reads no normals
         # evaluate as a degenerate triangle (third weight 0): the third corner cannot change bits
         bary = np.zeros((inner, 3), np.float32)
         bary[:, 0], bary[:, 1] = 1.0 - params, params
@@ -339,8 +344,8 @@ def _edge_points(positions, tpl: Template, p, shape_normals, tri_corners, corner
         values = _surface_points(bary, tri, tri_n, surface)  # (t, inner, 3), canonical order
         ids = np.flatnonzero((tpl.source[:, 0] == EDGE) & (tpl.source[:, 1] == e))
         ks = tpl.source[ids, 2]
-        order = np.where(forward[:, None], ks[None, :], inner - 1 - ks[None, :])
-        positions[:, ids] = values[rows, order]
+        # k-th point from the local first corner: values[k] forward, values[inner - 1 - k] backward
+        positions[:, ids] = np.where(forward[:, None, None], values, values[:, ::-1])[:, ks]
 
 
 def cubic_bernstein(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -49,9 +49,9 @@ def draw_wireframe(ctx: FrameContext) -> None:
         shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob in ctx.snapshot.objects:
-            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
-            if mesh_gpu.edge_batch is None:
+            batch = ctx.meshes.gpu_for(ob.entry, ob.name).edge_batch(ob.entry.arrays)
+            if batch is None:
                 continue
             shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
-            mesh_gpu.edge_batch.draw(shader)
+            batch.draw(shader)
             ctx.count_draw(0)
