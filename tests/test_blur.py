@@ -153,3 +153,57 @@ def test_widgets_are_drawn_after_the_blur_unblurred(addon, scene):
     assert addon.last_frame_stats()["passes"][-1] == "light_widgets"
     red = (image[..., 0] > 0.9) & (image[..., 1] < 0.3)
     assert red.sum() > 5  # the arrow is crisp, full colour, on the blurred frame
+
+
+def _box_reference(image: np.ndarray, factor: int) -> np.ndarray:
+    """float64 mean of each factor x factor block, the last row and column repeated where a block overhangs."""
+    height, width = image.shape[:2]
+    out_h, out_w = round(height / factor), round(width / factor)
+    rows = np.minimum(np.arange(out_h)[:, None] * factor + np.arange(factor)[None], height - 1)
+    cols = np.minimum(np.arange(out_w)[:, None] * factor + np.arange(factor)[None], width - 1)
+    blocks = image.astype(np.float64)[rows[:, :, None, None], cols[None, None, :, :]]  # (oh, f, ow, f, 4)
+    return blocks.mean(axis=(1, 3))
+
+
+@pytest.mark.parametrize("factor", [2, 4])
+@pytest.mark.parametrize("size", [(48, 32), (37, 21)])
+def test_downscale_pass_is_the_box_filter(addon, factor, size):
+    """The downscale shader's bilinear fetches at 2x2-block corners against a float64 box filter,
+    on random HDR data, at sizes that do and do not divide. Tolerance: float32 rounding of the
+    GPU's filter (measured 1.3e-6 of the largest value); a wrong block or weight is O(1)."""
+    import gpu
+
+    from shaderdemo_addon.frame_graph import _sync
+
+    width, height = size
+    rng = np.random.default_rng(factor * 100 + width)
+    image = (rng.random((height, width, 4)) * np.array([1.0, 10.0, 1000.0, 1.0])).astype(np.float32)
+    source = gpu.types.GPUTexture((width, height), format="RGBA32F",
+                                  data=gpu.types.Buffer("FLOAT", image.size, image.ravel().tolist()))
+    out_w, out_h = max(1, round(width / factor)), max(1, round(height / factor))
+    target = gpu.types.GPUTexture((out_w, out_h), format="RGBA32F")
+    renderer = addon.renderer.get_renderer()
+    shader = renderer.shaders.get(f"blur_downscale_{factor}")
+    framebuffer = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    with framebuffer.bind():
+        gpu.state.viewport_set(0, 0, out_w, out_h)
+        shader.bind()
+        shader.uniform_sampler("source", source)
+        renderer.fullscreen_batch().draw(shader)
+    _sync(target)
+    result = np.array(target.read().to_list(), np.float32).reshape(out_h, out_w, 4)
+    expected = _box_reference(image, factor)
+    assert np.abs(result - expected).max() <= 1e-5 * np.abs(expected).max()
+
+
+def test_strength_mixes_the_sharp_and_the_blurred_frame(addon, scene):
+    ortho_camera(scene, 2.0)
+    scene.shaderdemo.background_color = (0.0, 0.0, 0.0, 1.0)
+    unlit_square(scene, "A", -0.6, -0.5, 0.1, 0.4, (1.0, 0.5, 0.2, 1.0))
+    sharp = addon.render_image(scene, 48, 48)
+    use_blur(scene, "2", "9", False, sigma=3.0)
+    full = addon.render_image(scene, 48, 48)
+    scene.shaderdemo.blur_strength = 0.25
+    quarter = addon.render_image(scene, 48, 48)
+    assert np.abs(full - sharp).max() > 0.1
+    assert np.abs(quarter - (0.75 * sharp + 0.25 * full)).max() < 1e-5

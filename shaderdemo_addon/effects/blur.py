@@ -32,7 +32,9 @@ SHADERS = {
     "blur_downscale_4": lambda: fullscreen_shader_info("blur_downscale_frag.glsl", ("source",), defines=(("FACTOR", "4"),)),
     # blur_pass_<entries>[_linear] variants are declared by blur_pass_shaders() below
     "blur_composite": lambda: fullscreen_shader_info("blur_composite_frag.glsl", ("sharp", "blurred_frame"),
-                                               (("FLOAT", "strength"), ("VEC2", "inverse_size"))),
+                                                     (("FLOAT", "strength"), ("VEC2", "inverse_size"))),
+    "blur_composite_full": lambda: fullscreen_shader_info("blur_composite_frag.glsl", ("blurred_frame",),
+                                                          (("VEC2", "inverse_size"),), defines=("FULL_STRENGTH",)),
     "copy": lambda: fullscreen_shader_info("copy_frag.glsl", ("source",)),
 }
 
@@ -89,7 +91,7 @@ def shader_taps(taps: int, sigma: float, linear_sampling: bool) -> np.ndarray:
 def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int, strength: float = 1.0) -> float:
     """Texture fetches per output pixel of the whole chain (downscale, H, V, composite)."""
     pass_fetches = 1 + 2 * (len(shader_taps(taps, 1.0, linear_sampling)) - 1)
-    downscale = factor**2 if factor > 1 else 0
+    downscale = (factor // 2) ** 2 if factor > 1 else 0  # one bilinear fetch per 2x2 block
     return (downscale + 2 * pass_fetches) / factor**2 + (1 if strength >= 1.0 else 2)
 
 
@@ -155,14 +157,17 @@ def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarr
 
 
 def _composite(ctx: FrameContext, strength: float) -> None:
+    strength = float(min(max(strength, 0.0), 1.0)) if math.isfinite(strength) else 1.0
+
     def bind(shader):
-        shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])
+        if strength < 1.0:
+            shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])
+            shader.uniform_float("strength", strength)
         shader.uniform_sampler("blurred_frame", ctx.textures["blur_v"])
-        shader.uniform_float("strength", float(min(max(strength, 0.0), 1.0)))
         output = ctx.textures[OUTPUT]
         shader.uniform_float("inverse_size", (1.0 / output.width, 1.0 / output.height))
 
-    draw_fullscreen(ctx, "blur_composite", OUTPUT, bind)
+    draw_fullscreen(ctx, "blur_composite_full" if strength >= 1.0 else "blur_composite", OUTPUT, bind)
 
 
 def gaussian_blur_reference(image: np.ndarray, sigma: float, radius: int | None = None) -> np.ndarray:
