@@ -46,6 +46,7 @@ from shaderdemo_addon.frame_graph import _sync  # noqa: E402
 from shaderdemo_addon.renderer import get_renderer  # noqa: E402
 
 DEFAULT = ("2", "9", False)  # the shipped default: 1/2 downscale, 9 whole-texel taps
+PAIRED_ROUNDS = 7
 
 
 def test_pattern(width: int, height: int) -> np.ndarray:
@@ -135,48 +136,71 @@ def chain_floor_ms(width: int, height: int, factor: int, fmt: str, repeats: int)
     return passes * copy_pass_ms(*small, fmt, repeats) + copy_pass_ms(width, height, fmt, repeats)
 
 
-def compositor_blur(sharp: np.ndarray, sigma: float, frames: int):
-    """Blender's compositor Blur node (Gaussian, CPU) on the same image: (ms, baseline ms, image)."""
-    height, width = sharp.shape[:2]
-    scene = bpy.data.scenes.new("accuracy_compositor")
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
-    scene.render.engine = "BLENDER_WORKBENCH"
-    scene.render.compositor_device = "CPU"
-    scene.render.use_compositing = True
-    image = bpy.data.images.new("accuracy_sharp", width, height, float_buffer=True, alpha=True)
-    image.pixels.foreach_set(np.ascontiguousarray(sharp[::-1], dtype=np.float32).ravel())
-    tree = bpy.data.node_groups.new("accuracy_blur", "CompositorNodeTree")
-    scene.compositing_node_group = tree
-    tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
-    source = tree.nodes.new("CompositorNodeImage")
-    source.image = image
-    node = tree.nodes.new("CompositorNodeBlur")
-    node.inputs["Type"].default_value = "Gaussian"
-    size = max(1, round(3.0 * sigma))  # Blender: Size s is a (2s + 1)-tap kernel with sigma ~ s / 3
-    node.inputs["Size"].default_value = (size, size)
-    output = tree.nodes.new("NodeGroupOutput")
-    tree.links.new(source.outputs[0], node.inputs[0])
-    tree.links.new(node.outputs[0], output.inputs[0])
+class CompositorBlur:
+    """Blender's compositor Blur node (Gaussian, CPU) on the same image, in a scene of its own."""
 
-    def timed() -> float:
+    def __init__(self, sharp: np.ndarray, sigma: float) -> None:
+        self.height, self.width = sharp.shape[:2]
+        scene = self.scene = bpy.data.scenes.new("accuracy_compositor")
+        scene.render.resolution_x, scene.render.resolution_y = self.width, self.height
+        scene.render.resolution_percentage = 100
+        scene.render.engine = "BLENDER_WORKBENCH"
+        scene.render.compositor_device = "CPU"
+        scene.render.use_compositing = True
+        image = bpy.data.images.new("accuracy_sharp", self.width, self.height, float_buffer=True, alpha=True)
+        image.pixels.foreach_set(np.ascontiguousarray(sharp[::-1], dtype=np.float32).ravel())
+        tree = bpy.data.node_groups.new("accuracy_blur", "CompositorNodeTree")
+        scene.compositing_node_group = tree
+        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        source = tree.nodes.new("CompositorNodeImage")
+        source.image = image
+        self.node = tree.nodes.new("CompositorNodeBlur")
+        self.node.inputs["Type"].default_value = "Gaussian"
+        self.size = max(1, round(3.0 * sigma))  # Blender: Size s is a (2s + 1)-tap kernel with sigma ~ s / 3
+        self.node.inputs["Size"].default_value = (self.size, self.size)
+        output = tree.nodes.new("NodeGroupOutput")
+        tree.links.new(source.outputs[0], self.node.inputs[0])
+        tree.links.new(self.node.outputs[0], output.inputs[0])
+        self.render_ms()  # warm-up
+
+    def render_ms(self) -> float:
         start = time.perf_counter()
-        bpy.ops.render.render(scene=scene.name)
+        bpy.ops.render.render(scene=self.scene.name)
         return (time.perf_counter() - start) * 1000.0
 
-    timed()
-    blurred_ms = statistics.median(timed() for _ in range(frames))
-    with tempfile.TemporaryDirectory() as folder:
-        path = str(Path(folder) / "compositor.exr")
-        scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
-        bpy.data.images["Render Result"].save_render(path, scene=scene)
-        result = bpy.data.images.load(path)
-        pixels = np.empty(width * height * 4, np.float32)
-        result.pixels.foreach_get(pixels)
-        bpy.data.images.remove(result)
-    node.mute = True
-    timed()
-    baseline_ms = statistics.median(timed() for _ in range(frames))
-    return blurred_ms, baseline_ms, pixels.reshape(height, width, 4)[::-1], size
+    def image(self) -> np.ndarray:
+        """The last render's result, (H, W, 4) float32, row 0 at the top."""
+        with tempfile.TemporaryDirectory() as folder:
+            path = str(Path(folder) / "compositor.exr")
+            settings = self.scene.render.image_settings
+            settings.file_format, settings.color_depth = "OPEN_EXR", "32"
+            bpy.data.images["Render Result"].save_render(path, scene=self.scene)
+            result = bpy.data.images.load(path)
+            pixels = np.empty(self.width * self.height * 4, np.float32)
+            result.pixels.foreach_get(pixels)
+            bpy.data.images.remove(result)
+        return pixels.reshape(self.height, self.width, 4)[::-1]
+
+    def muted_ms(self, frames: int) -> float:
+        """A render with the Blur node muted: what the compositor costs without blurring."""
+        self.node.mute = True
+        self.render_ms()
+        ms = statistics.median(self.render_ms() for _ in range(frames))
+        self.node.mute = False
+        return ms
+
+
+def paired_rounds(scene, compositor: CompositorBlur, width: int, height: int, fmt: str, rounds: int) -> list[dict]:
+    """The default chain, the compositor render and the chain's copy floor measured in turn, `rounds`
+    times: a slow spell of this machine then slows all three, so each round's ratios compare like
+    with like (separate medians drifted by +-30 % between runs)."""
+    factor = int(DEFAULT[0])
+    result = []
+    for _ in range(rounds):
+        _image, blur_ms, _frame_ms, _stats = median_frame(scene, 3, width, height)
+        result.append({"blur_ms": blur_ms, "compositor_ms": compositor.render_ms(),
+                       "floor_ms": chain_floor_ms(width, height, factor, fmt, 3)})
+    return result
 
 
 def error_metrics(image: np.ndarray, reference: np.ndarray) -> tuple[float, float]:
@@ -205,17 +229,28 @@ def blur_section(args, out: Path) -> dict:
         print(f"  1/{downscale} {taps:>2} taps {'linear' if linear else 'exact '}  {blur_ms:7.2f} ms  "
               f"RMSE {rmse:.5f}  PSNR {psnr:5.1f} dB", flush=True)
     floors = {f: chain_floor_ms(width, height, f, props.target_format, args.frames) for f in (1, 2, 4)}
-    comp_ms, comp_base_ms, comp_image, comp_size = compositor_blur(sharp, args.sigma, max(3, args.frames // 2))
-    comp_rmse, comp_psnr = error_metrics(comp_image, reference)
+    compositor = CompositorBlur(sharp, args.sigma)
+    comp_rmse, comp_psnr = error_metrics(compositor.image(), reference)
+    props.blur_downscale, props.blur_taps, props.blur_linear_sampling = DEFAULT
+    rounds = paired_rounds(scene, compositor, width, height, props.target_format, 2 if args.quick else PAIRED_ROUNDS)
+    comp_ms = statistics.median(r["compositor_ms"] for r in rounds)
+    comp_base_ms = compositor.muted_ms(3)
+    speedups = [r["compositor_ms"] / r["blur_ms"] for r in rounds]
+    floor_ratios = [r["blur_ms"] / r["floor_ms"] for r in rounds]
     default = next((r for r in rows if r["default"]), rows[0])
     summary = {
         "size": [width, height], "sigma": args.sigma, "gpu": gpu.platform.renderer_get(), "rows": rows,
         "copy_floor_ms": floors,
-        "compositor": {"size_input": comp_size, "render_ms": comp_ms, "render_ms_node_muted": comp_base_ms,
+        "compositor": {"size_input": compositor.size, "render_ms": comp_ms, "render_ms_node_muted": comp_base_ms,
                        "blur_node_ms": comp_ms - comp_base_ms, "rmse": comp_rmse, "psnr_db": comp_psnr},
-        "default": {**default, "speedup_vs_compositor": comp_ms / default["blur_ms"],
-                    "speedup_vs_compositor_node_only": (comp_ms - comp_base_ms) / default["blur_ms"],
-                    "times_fill_rate_floor": default["blur_ms"] / floors[default["downscale"]]},
+        "paired_rounds": rounds,
+        "default": {**default, "blur_ms_paired": statistics.median(r["blur_ms"] for r in rounds),
+                    "speedup_vs_compositor": statistics.median(speedups),
+                    "speedup_vs_compositor_range": [min(speedups), max(speedups)],
+                    "speedup_vs_compositor_node_only": (comp_ms - comp_base_ms) / statistics.median(
+                        r["blur_ms"] for r in rounds),
+                    "times_fill_rate_floor": statistics.median(floor_ratios),
+                    "times_fill_rate_floor_range": [min(floor_ratios), max(floor_ratios)]},
     }
     write_section(out, "blur", summary, blur_markdown(summary), lambda: write_plot(summary, out / "blur_accuracy.png", scene))
     return summary
@@ -238,10 +273,14 @@ def blur_markdown(summary: dict) -> str:
               f"{comp['render_ms']:.1f} ms per render ({comp['render_ms_node_muted']:.1f} ms with the node muted, so "
               f"{comp['blur_node_ms']:.1f} ms for the blur); RMSE {comp['rmse']:.5f}, PSNR {comp['psnr_db']:.1f} dB.",
               f"- Default (1/{default['downscale']}, {default['taps']} taps, "
-              f"{'linear sampling' if default['linear_sampling'] else 'whole-texel taps'}): "
-              f"{default['blur_ms']:.2f} ms: {default['speedup_vs_compositor']:.1f}x faster than the compositor render "
-              f"({default['speedup_vs_compositor_node_only']:.1f}x than its blur alone), "
-              f"{default['times_fill_rate_floor']:.2f}x the fill-rate floor of its passes.", ""]
+              f"{'linear sampling' if default['linear_sampling'] else 'whole-texel taps'}), measured in "
+              f"{len(summary['paired_rounds'])} rounds that each time the chain, the compositor render and the "
+              f"copy floor in turn: {default['blur_ms_paired']:.2f} ms; {default['speedup_vs_compositor']:.1f}x "
+              f"faster than the compositor render (rounds {default['speedup_vs_compositor_range'][0]:.1f}-"
+              f"{default['speedup_vs_compositor_range'][1]:.1f}x; {default['speedup_vs_compositor_node_only']:.1f}x "
+              f"than its blur alone), {default['times_fill_rate_floor']:.2f}x the fill-rate floor of its passes "
+              f"(rounds {default['times_fill_rate_floor_range'][0]:.2f}-{default['times_fill_rate_floor_range'][1]:.2f}x).",
+              ""]
     return "\n".join(lines)
 
 
@@ -340,7 +379,7 @@ def tessellation_section(args, out: Path) -> dict:
 def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
     """Output triangles per second at comparable counts: ours, Subdivision Surface (Simple and
     Catmull-Clark, through the depsgraph) and bmesh.ops.subdivide_edges, on an icosphere of
-    subdivision 4 (5120 triangles). Ours includes normals and UVs; so does the modifier's mesh."""
+    subdivision 4 (bmesh's: 1280 triangles). Ours includes normals and UVs; so does the modifier's mesh."""
     import bmesh
 
     from shaderdemo_addon import mesh_cache
@@ -402,7 +441,7 @@ def tessellation_markdown(summary: dict) -> str:
         lines.append(f"| {r['surface']} | {r['factor']} | {r['triangles']:,} | {r['cpu_ms']:.2f} | {r['upload_ms']:.2f} | "
                      f"{r['frame_ms']:.1f} | {r['vertex_max']:.5f} | {r['vertex_mean']:.5f} | "
                      f"{r['centroid_max']:.5f} | {r['centroid_mean']:.5f} |")
-    lines += ["", "Throughput on an icosphere of subdivision 4 (5120 triangles):", "",
+    lines += ["", "Throughput on an icosphere of subdivision 4 (1280 triangles):", "",
               "| method | output triangles | ms | triangles / s |", "|---|---|---|---|"]
     for r in summary["throughput"]:
         lines.append(f"| {r['method']} | {r['triangles']:,} | {r['ms']:.1f} | {r['triangles_per_second'] / 1e6:.2f} M |")
