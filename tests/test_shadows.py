@@ -179,3 +179,23 @@ def test_shadows_compose_with_cel_and_wave(addon, scene):
     assert "shadow_depth:Key" in addon.last_frame_stats()["passes"]  # the waving caster re-renders its map
     assert np.abs(a - b)[on_floor].max() > 0.1  # and its shadow moves
     scene.frame_set(1)
+
+
+def test_each_filter_is_compiled_in_and_matches_its_mask(addon, scene):
+    """The filter is compile-time (only its fetches are in the shader): each one compiles its own
+    surface variant, keeps the shadow where the ray casts put it, and softer filters leave more
+    partly lit pixels at the edge than NONE."""
+    box, key = floor_and_cube(scene)
+    partial, truth = {}, None
+    for name, code in (("NONE", 0), ("PCF3", 1), ("PCF5", 2), ("POISSON", 3)):
+        scene.shaderdemo.shadow_filter = name
+        shadowed, plain, stats = render_pair(addon, scene, key)
+        if truth is None:  # after the first render has evaluated the cube's transform
+            truth, on_floor = ray_cast_mask(box, key)
+        assert f"lit[suns=1,local=0,shadows=1,filter={code}]" in addon.renderer.get_renderer().shaders.compiled_names
+        ratio = shadowed[..., 0][on_floor] / plain[..., 0][on_floor]
+        measured = (plain[..., 0] - shadowed[..., 0] > 0.05) & on_floor
+        iou = (measured & truth).sum() / (measured | truth).sum()
+        assert iou >= 0.85, (name, iou)
+        partial[name] = np.count_nonzero((ratio > 0.3) & (ratio < 0.95))
+    assert partial["PCF5"] > partial["NONE"] and partial["POISSON"] > partial["NONE"]

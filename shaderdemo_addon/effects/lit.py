@@ -75,7 +75,8 @@ SURFACE_FAMILIES: dict[str, tuple] = {}
 
 def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts
-    (llvmpipe runs both sides of every branch and unrolls only constant loops: 2-6x faster),
+    and shadow filter (llvmpipe runs both sides of every branch and unrolls only constant loops:
+    2-6x faster),
     plus the normals and light outputs when a screen-space outline or the inspector needs them."""
     fragment, push_constants, defines = SURFACE_FAMILIES[name]
     suns = min(len(snapshot.suns), MAX_SUNS)
@@ -84,9 +85,11 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
     outputs = extra_targets(snapshot)
     extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
+    shadow_filter = snapshot.shadow_maps[0].filter_code if shadows else 0  # one scene setting for every map
     if shadows:
-        extra.append(("SHADOW_COUNT", str(shadows)))
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{''.join(',' + t for t in outputs)}]"
+        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(shadow_filter))]
+    variant = (f"{name}[suns={suns},local={local},shadows={shadows},filter={shadow_filter}"
+               f"{''.join(',' + t for t in outputs)}]")
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 

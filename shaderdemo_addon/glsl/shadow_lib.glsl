@@ -63,29 +63,36 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   int resolution = int(s.depth.w);
   vec2 texel_position = uv * float(resolution);
   ivec2 last = ivec2(resolution - 1);
-  int filter_mode = int(s.bias.w + 0.5);
-  float lit = 0.0, taps = 0.0;
-  if (filter_mode == SHADOW_FILTER_POISSON) {
-    const vec2 disc[12] = vec2[12](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
-                                   vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480),
-                                   vec2(0.519, 0.767), vec2(0.185, -0.893), vec2(0.507, 0.064),
-                                   vec2(0.896, 0.412), vec2(-0.322, -0.933), vec2(-0.792, -0.598));
-    for (int i = 0; i < 12; i++) {
-      ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), ivec2(0), last);
-      lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
-    }
-    return lit / 12.0;
+  float lit = 0.0;
+  /* SHADOW_FILTER is compile-time: only the chosen filter's fetches are in the shader, and its
+   * loops unroll (a run-time choice made llvmpipe run Poisson and PCF for every pixel) */
+#  if SHADOW_FILTER == SHADOW_FILTER_POISSON
+  const vec2 disc[12] = vec2[12](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
+                                 vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480),
+                                 vec2(0.519, 0.767), vec2(0.185, -0.893), vec2(0.507, 0.064),
+                                 vec2(0.896, 0.412), vec2(-0.322, -0.933), vec2(-0.792, -0.598));
+  for (int i = 0; i < 12; i++) {
+    ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), ivec2(0), last);
+    lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
   }
-  int radius = (filter_mode == SHADOW_FILTER_PCF3) ? 1 : (filter_mode == SHADOW_FILTER_PCF5) ? 2 : 0;
+  return lit / 12.0;
+#  else
+#    if SHADOW_FILTER == SHADOW_FILTER_PCF5
+  const int radius = 2;
+#    elif SHADOW_FILTER == SHADOW_FILTER_PCF3
+  const int radius = 1;
+#    else
+  const int radius = 0;
+#    endif
   ivec2 centre = ivec2(texel_position);
   for (int y = -radius; y <= radius; y++) {
     for (int x = -radius; x <= radius; x++) {
       ivec2 t = clamp(centre + ivec2(x, y), ivec2(0), last);
       lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
-      taps += 1.0;
     }
   }
-  return lit / taps;
+  return lit / float((2 * radius + 1) * (2 * radius + 1));
+#  endif
 }
 #endif
 
