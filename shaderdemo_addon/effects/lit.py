@@ -76,8 +76,8 @@ SURFACE_FAMILIES: dict[str, tuple] = {}
 def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts
     and shadow filter (llvmpipe runs both sides of every branch and unrolls only constant loops:
-    2-6x faster),
-    plus the normals and light outputs when a screen-space outline or the inspector needs them."""
+    2-6x faster), plus the normals and light outputs when a screen-space outline or the inspector
+    needs them."""
     fragment, push_constants, defines = SURFACE_FAMILIES[name]
     suns = min(len(snapshot.suns), MAX_SUNS)
     local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
@@ -85,11 +85,12 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
     outputs = extra_targets(snapshot)
     extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
-    shadow_filter = snapshot.shadow_maps[0].filter_code if shadows else 0  # one scene setting for every map
+    shadow_filter = ""
     if shadows:
-        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(shadow_filter))]
-    variant = (f"{name}[suns={suns},local={local},shadows={shadows},filter={shadow_filter}"
-               f"{''.join(',' + t for t in outputs)}]")
+        code = snapshot.shadow_maps[0].filter_code  # one scene setting for every map
+        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(code))]
+        shadow_filter = f",filter={code}"
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in outputs)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 
