@@ -30,6 +30,6 @@ void main()
   out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
 #endif
 #ifdef WRITE_LIGHT
-  out_light = vec4(light, 1.0); /* for the pass inspector: before the bands */
+  out_light = vec4(light, 1.0); /* for the pass inspector: before the bands (clamped to [0, 1]) */
 #endif
 }

@@ -19,6 +19,7 @@ void main()
   out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
 #endif
 #ifdef WRITE_LIGHT
-  out_light = vec4((shading_model == 0) ? light : vec3(1.0), 1.0); /* for the pass inspector */
+  /* for the pass inspector; its target is RGBA16F, whose largest finite value is 65504 */
+  out_light = vec4((shading_model == 0) ? min(light, vec3(65504.0)) : vec3(1.0), 1.0);
 #endif
 }
