@@ -8,6 +8,7 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
+from mathutils.kdtree import KDTree
 
 HEIGHT = 2.0
 
@@ -73,11 +74,14 @@ def test_teapot_is_closed_where_the_patches_are(teapot_object):
                 seen.add(edge.index)
                 stack += [o for v in edge.verts for o in adjacent[v.index] if o.index not in seen]
         assert loops == 6
-        positions = np.array([v.co for v in bm.verts])
-        distance = np.linalg.norm(positions[:, None] - positions[None], axis=-1) + np.eye(len(positions))
+        tree = KDTree(len(bm.verts))
+        for v in bm.verts:
+            tree.insert(v.co, v.index)
+        tree.balance()
+        close = [v.index for v in bm.verts if tree.find_n(v.co, 2)[1][2] < 1e-4 * HEIGHT]
         # no unwelded duplicates along a seam; one coincident pair: the handle's lower end touches
         # the body at a control point both name, and is kept apart (its own normal)
-        assert np.count_nonzero(distance < 1e-4 * HEIGHT) == 2
+        assert len(close) == 2
     finally:
         bm.free()
 
