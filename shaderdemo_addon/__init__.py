@@ -8,7 +8,7 @@ from __future__ import annotations
 import atexit
 import gc
 
-from . import demos, engine, handlers, image_io, operators, properties, renderer, ui  # noqa: F401 (demos, image_io: API)
+from . import demos, engine, handlers, image_io, operators, properties, renderer, teapot, ui  # noqa: F401 (demos, image_io, teapot: API)
 from .renderer import last_frame_stats, render_image
 from .snapshot import UserError
 
