@@ -258,14 +258,12 @@ def blur_section(args, out: Path) -> dict:
 
 def blur_markdown(summary: dict) -> str:
     width, height = summary["size"]
-    lines = [f"### Blur: {width}x{height}, sigma {summary['sigma']} px, {summary['gpu']}", "",
-             "| downscale | taps | linear sampling | blur ms | frame ms | RMSE | PSNR dB | fetches / px |",
-             "|---|---|---|---|---|---|---|---|"]
-    for r in summary["rows"]:
-        mark = " **(default)**" if r["default"] else ""
-        lines.append(f"| 1/{r['downscale']} | {r['taps']} | {'yes' if r['linear_sampling'] else 'no'}{mark} | "
-                     f"{r['blur_ms']:.2f} | {r['frame_ms']:.1f} | {r['rmse']:.5f} | {r['psnr_db']:.1f} | "
-                     f"{r['fetches_per_pixel']:.2f} |")
+    lines = [f"### Blur: {width}x{height}, sigma {summary['sigma']} px, {summary['gpu']}", ""]
+    lines += markdown_table(
+        ("downscale", "taps", "linear sampling", "blur ms", "frame ms", "RMSE", "PSNR dB", "fetches / px"),
+        [(f"1/{r['downscale']}", r["taps"], f"{'yes' if r['linear_sampling'] else 'no'}{default_mark(r)}",
+          f"{r['blur_ms']:.2f}", f"{r['frame_ms']:.1f}", f"{r['rmse']:.5f}", f"{r['psnr_db']:.1f}",
+          f"{r['fetches_per_pixel']:.2f}") for r in summary["rows"]])
     comp, default, floors = summary["compositor"], summary["default"], summary["copy_floor_ms"]
     lines += ["", f"- Fill-rate floor (copy passes at the sizes the chain writes): full {floors[1]:.2f} ms, "
                   f"1/2 {floors[2]:.2f} ms, 1/4 {floors[4]:.2f} ms.",
@@ -434,17 +432,18 @@ def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
 
 
 def tessellation_markdown(summary: dict) -> str:
-    lines = [f"### Tessellation: {summary['input']}, {summary['gpu']}", "",
-             "| surface | factor | triangles | CPU ms | upload ms | frame ms (512²) | vertex err max | "
-             "vertex err mean | centroid err max | centroid err mean |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for r in summary["rows"]:
-        lines.append(f"| {r['surface']} | {r['factor']} | {r['triangles']:,} | {r['cpu_ms']:.2f} | {r['upload_ms']:.2f} | "
-                     f"{r['frame_ms']:.1f} | {r['vertex_max']:.5f} | {r['vertex_mean']:.5f} | "
-                     f"{r['centroid_max']:.5f} | {r['centroid_mean']:.5f} |")
-    lines += ["", "Throughput on an icosphere of subdivision 4 (1280 triangles):", "",
-              "| method | output triangles | ms | triangles / s |", "|---|---|---|---|"]
-    for r in summary["throughput"]:
-        lines.append(f"| {r['method']} | {r['triangles']:,} | {r['ms']:.1f} | {r['triangles_per_second'] / 1e6:.2f} M |")
+    lines = [f"### Tessellation: {summary['input']}, {summary['gpu']}", ""]
+    lines += markdown_table(
+        ("surface", "factor", "triangles", "CPU ms", "upload ms", "frame ms (512²)", "vertex err max",
+         "vertex err mean", "centroid err max", "centroid err mean"),
+        [(r["surface"], r["factor"], f"{r['triangles']:,}", f"{r['cpu_ms']:.2f}", f"{r['upload_ms']:.2f}",
+          f"{r['frame_ms']:.1f}", f"{r['vertex_max']:.5f}", f"{r['vertex_mean']:.5f}", f"{r['centroid_max']:.5f}",
+          f"{r['centroid_mean']:.5f}") for r in summary["rows"]])
+    lines += ["", "Throughput on an icosphere of subdivision 4 (1280 triangles):", ""]
+    lines += markdown_table(
+        ("method", "output triangles", "ms", "triangles / s"),
+        [(r["method"], f"{r['triangles']:,}", f"{r['ms']:.1f}", f"{r['triangles_per_second'] / 1e6:.2f} M")
+         for r in summary["throughput"]])
     ours = max(r["triangles_per_second"] for r in summary["throughput"] if r["method"].startswith("Shader Demo"))
     simple = max(r["triangles_per_second"] for r in summary["throughput"] if "Simple" in r["method"])
     lines += ["", f"Ours vs Subdivision Surface (Simple): {ours / simple:.1f}x the triangles per second.", ""]
@@ -593,13 +592,13 @@ def shadow_section(args, out: Path) -> dict:
 
 
 def shadow_markdown(summary: dict) -> str:
-    lines = [f"### Shadows: {summary['scene']}; {summary['size'][0]}x{summary['size'][1]}, {summary['gpu']}", "",
-             "| map | filter | bias | frame ms | depth pass ms | misclassified | IoU | acne px (80°) | "
-             "peter-panning px |", "|---|---|---|---|---|---|---|---|---|"]
-    for r in summary["rows"]:
-        lines.append(f"| {r['resolution']} | {r['filter']} | {r['bias']} | {r['frame_ms']:.1f} | "
-                     f"{r['depth_pass_ms']:.1f} | {r['misclassified']:.4f} | {r['iou']:.3f} | {r['acne_pixels']} | "
-                     f"{r['peter_panning_pixels']:.2f} |")
+    lines = [f"### Shadows: {summary['scene']}; {summary['size'][0]}x{summary['size'][1]}, {summary['gpu']}", ""]
+    lines += markdown_table(
+        ("map", "filter", "bias", "frame ms", "depth pass ms", "misclassified", "IoU", "acne px (80°)",
+         "peter-panning px"),
+        [(r["resolution"], r["filter"], r["bias"], f"{r['frame_ms']:.1f}", f"{r['depth_pass_ms']:.1f}",
+          f"{r['misclassified']:.4f}", f"{r['iou']:.3f}", r["acne_pixels"], f"{r['peter_panning_pixels']:.2f}")
+         for r in summary["rows"]])
     return "\n".join(lines) + "\n"
 
 
@@ -670,10 +669,10 @@ def lighting_section(args, out: Path) -> dict:
         print(f"  lighting {fmt}: max error {error.max():.2e}, mean {error.mean():.2e}", flush=True)
     summary = {"size": size, "rows": rows, "gpu": gpu.platform.renderer_get()}
     lines = [f"### Lighting precision: {size}x{size} sphere (icosphere of subdivision 6) under two suns, "
-             "against the float64 reference", "", "| target | frame ms | max error | mean error |", "|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['format']}{' **(default)**' if r['default'] else ''} | {r['frame_ms']:.1f} | "
-                     f"{r['max_error']:.2e} | {r['mean_error']:.2e} |")
+             "against the float64 reference", ""]
+    lines += markdown_table(("target", "frame ms", "max error", "mean error"),
+                            [(f"{r['format']}{default_mark(r)}", f"{r['frame_ms']:.1f}", f"{r['max_error']:.2e}",
+                              f"{r['mean_error']:.2e}") for r in rows])
     lines.append("\nThe remaining error of RGBA32F is the faceted sphere's interpolated normals; RGBA16F adds "
                  "its 11-bit mantissa (about 5e-4 near 1).\n")
     write_section(out, "lighting", summary, "\n".join(lines))
@@ -706,6 +705,16 @@ def write_index(out: Path, sections: list[str], args) -> None:
         if section in plots:
             lines += [f"![{section}]({plots[section]})", ""]
     (out / "index.md").write_text("\n".join(lines))
+
+
+def markdown_table(header, rows) -> list[str]:
+    """A Markdown table's lines: the header, its rule, one line per row of cells."""
+    return [f"| {' | '.join(header)} |", "|" + "---|" * len(header)] + [
+        f"| {' | '.join(str(cell) for cell in row)} |" for row in rows]
+
+
+def default_mark(row: dict) -> str:
+    return " **(default)**" if row["default"] else ""
 
 
 def write_section(out: Path, stem: str, summary: dict, markdown: str, plot_section=None) -> None:
