@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .shaders import glsl_define, load_glsl
+from .shaders import glsl_define, load_glsl, shader_info
 
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
@@ -80,6 +80,17 @@ def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0)) -> bytes:
     data[16:32] = column_major(normal_matrix)
     data[32:36] = wave
     return data.tobytes()
+
+
+def scene_shader_info(defines=(), frame: bool = True):
+    """shader_info(defines) with the scene's uniform blocks: FrameData `frame` at slot 0 (frame=False:
+    its types only, for shaders that read no frame data) and ObjectData `object_data` at slot 1."""
+    info = shader_info(defines)
+    info.typedef_source(FRAME_DATA_GLSL)
+    if frame:
+        info.uniform_buf(0, "FrameData", "frame")
+    info.uniform_buf(1, "ObjectData", "object_data")
+    return info
 
 
 def uniform_buffer(raw: bytes):

@@ -10,7 +10,7 @@ from typing import Callable
 import gpu
 
 from .frame_graph import FrameContext, framebuffer, set_pass_state
-from .shaders import load_glsl
+from .shaders import load_glsl, shader_info
 
 
 def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_constants=(), defines=(),
@@ -18,9 +18,7 @@ def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_c
     """glsl/fullscreen_vert.glsl + `fragment`, FLOAT_2D samplers at slots 0.., push constants as
     (type, name), defines as NAME or (NAME, value), and an optional (typedef source, struct,
     instance name) uniform block at slot 0."""
-    info = gpu.types.GPUShaderCreateInfo()
-    for define in defines:
-        info.define(*define) if isinstance(define, tuple) else info.define(define)
+    info = shader_info(defines)
     if uniform_block is not None:
         typedef, struct, instance = uniform_block
         info.typedef_source(typedef)

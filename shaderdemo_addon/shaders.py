@@ -12,6 +12,14 @@ GLSL_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
 
 
+def shader_info(defines=()) -> gpu.types.GPUShaderCreateInfo:
+    """A new create-info with `defines`, each NAME or (NAME, value)."""
+    info = gpu.types.GPUShaderCreateInfo()
+    for define in defines:
+        info.define(*define) if isinstance(define, tuple) else info.define(define)
+    return info
+
+
 def load_glsl(name: str) -> str:
     """Source of a .glsl file with its `#include "file"` lines expanded (once each)."""
     seen: set[str] = set()

@@ -6,7 +6,7 @@ import gpu
 import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
-from shaderdemo_addon.frame_data import FRAME_DATA_GLSL, pack_frame_data, pack_object_data, uniform_buffer
+from shaderdemo_addon.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
 from shaderdemo_addon.probe import run_point_probe
 from shaderdemo_addon.shaders import load_glsl
 
@@ -19,11 +19,7 @@ def probe_shader():
         interface = gpu.types.GPUStageInterfaceInfo("fuzz_probe_interface")
         interface.flat("VEC4", "probe_first")
         interface.flat("VEC4", "probe_second")
-        info = gpu.types.GPUShaderCreateInfo()
-        info.define("MAX_CEL_BANDS", str(MAX_CEL_BANDS))
-        info.typedef_source(FRAME_DATA_GLSL)
-        info.uniform_buf(0, "FrameData", "frame")
-        info.uniform_buf(1, "ObjectData", "object_data")
+        info = scene_shader_info((("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),))
         for name in ("width", "height", "cel_band_count"):
             info.push_constant("INT", name)
         info.push_constant("FLOAT", "cel_thresholds", MAX_CEL_BANDS)

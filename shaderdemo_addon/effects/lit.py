@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL, MAX_LOCAL_LIGHTS, MAX_SUNS
+from ..frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
 from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
@@ -24,12 +24,7 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     interface.smooth("VEC3", "v_world_position")
     interface.smooth("VEC3", "v_normal")
     interface.smooth("VEC2", "v_uv")
-    info = gpu.types.GPUShaderCreateInfo()
-    for define in defines:
-        info.define(*define) if isinstance(define, tuple) else info.define(define)
-    info.typedef_source(FRAME_DATA_GLSL)
-    info.uniform_buf(0, "FrameData", "frame")
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info = scene_shader_info(defines)
     info.push_constant("VEC4", "base_color")
     info.push_constant("INT", "use_texture")
     info.push_constant("INT", "receive_shadows")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL
+from ..frame_data import scene_shader_info
 from ..frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
@@ -21,10 +21,7 @@ HULL_DEPTH = "outline_hull_depth"
 
 
 def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(FRAME_DATA_GLSL)
-    info.uniform_buf(0, "FrameData", "frame")
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info = scene_shader_info()
     info.push_constant("VEC4", "outline_color")
     info.push_constant("VEC2", "viewport_size")
     info.push_constant("FLOAT", "outline_width")

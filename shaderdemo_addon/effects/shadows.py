@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import gpu
 import numpy as np
 
-from ..frame_data import FRAME_DATA_GLSL, MAX_SHADOWS
+from ..frame_data import MAX_SHADOWS, scene_shader_info
 from ..frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
 from ..shaders import load_glsl
 
@@ -26,9 +26,7 @@ DEPTH_FORMAT = "DEPTH_COMPONENT32F"
 
 
 def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(FRAME_DATA_GLSL)
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info = scene_shader_info(frame=False)
     info.push_constant("MAT4", "light_view_projection")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_source(load_glsl("shadow_depth_vert.glsl"))

@@ -113,15 +113,13 @@ def stop_free_clock() -> None:
 def build_probe_shader():
     import gpu
 
-    from ..frame_data import FRAME_DATA_GLSL
+    from ..frame_data import scene_shader_info
     from ..shaders import load_glsl
 
     interface = gpu.types.GPUStageInterfaceInfo("wave_probe_interface")
     interface.flat("VEC3", "probe_position")
     interface.flat("VEC3", "probe_normal")
-    info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(FRAME_DATA_GLSL)
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info = scene_shader_info(frame=False)
     info.push_constant("INT", "width")
     info.push_constant("INT", "height")
     info.vertex_in(0, "VEC3", "pos")

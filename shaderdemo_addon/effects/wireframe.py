@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import gpu
 
-from ..frame_data import FRAME_DATA_GLSL
+from ..frame_data import scene_shader_info
 from ..frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from ..shaders import load_glsl
 
@@ -16,10 +16,7 @@ DEPTH_BIAS = 2.0e-4  # clip-space pull towards the camera so edges win over thei
 
 
 def build_wire_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.typedef_source(FRAME_DATA_GLSL)
-    info.uniform_buf(0, "FrameData", "frame")
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info = scene_shader_info()
     info.push_constant("VEC4", "wire_color")
     info.push_constant("FLOAT", "depth_bias")
     info.vertex_in(0, "VEC3", "pos")
