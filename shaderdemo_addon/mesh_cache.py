@@ -43,14 +43,21 @@ class MeshArrays:
         return self._smooth_normals
 
 
+def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.ndarray, np.ndarray]:
+    """(first point of each group, group of each point): points that round to the same cell of a
+    grid of `step` are one; integer `labels` keep points with different labels apart."""
+    keys = np.round(points.astype(np.float64) / step).astype(np.int64)
+    if labels is not None:
+        keys = np.column_stack([labels, keys])
+    _, first, group = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    return first, group.reshape(-1)
+
+
 def _smooth_normals(positions: np.ndarray, normals: np.ndarray, bounds: np.ndarray) -> np.ndarray:
     if len(positions) == 0:
         return np.zeros((0, 3), np.float32)
     # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
-    scale = max(float(np.abs(bounds).max()), 1e-12) * 1e-6
-    keys = np.round(positions.astype(np.float64) / scale).astype(np.int64)
-    _, group = np.unique(keys, axis=0, return_inverse=True)
-    group = group.reshape(-1)
+    _, group = coincident_groups(positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
     unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-20)
     sums = np.zeros((group.max() + 1, 3))
     np.add.at(sums, group, unit)

@@ -11,11 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .tessellation import bicubic_patches
+from .mesh_cache import coincident_groups
+from .tessellation import bicubic_patches, unit_vectors
 
 DATA = Path(__file__).resolve().parent / "data" / "utah_teapot.json"
 DATA_HEIGHT = 3.15  # the data's z extent (bottom at 0, lid knob at 3.15)
-WELD_DIGITS = 6  # patch seams evaluate equal to ~1e-15; points closer than 1e-6 are one vertex
+WELD_STEP = 1e-6  # of the height: patch seams evaluate equal to ~1e-15, so such points are one vertex
 POLE_NUDGE = 1e-3  # where a patch row collapses to a point, take the normal this far inside
 MAX_RESOLUTION = 64
 # Welded separately: the handle's lower end names one of the body's control points (68), and a
@@ -61,12 +62,9 @@ def teapot_geometry(resolution: int = 8, height: float = 2.0) -> TeapotGeometry:
     normals = np.where(length > 1e-9 * height * height, normals, np.cross(nudged[2], nudged[1]))
 
     grid_points = positions.reshape(-1, 3)
-    part = np.repeat(PARTS, (n + 1) ** 2)[:, None].astype(np.float64)
-    keys = np.hstack([part, np.round(grid_points / height, WELD_DIGITS)])
-    _, first, welded = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    welded = welded.reshape(-1)
+    first, welded = coincident_groups(grid_points, height * WELD_STEP, labels=np.repeat(PARTS, (n + 1) ** 2))
     vertex_normals = np.zeros((len(first), 3))
-    np.add.at(vertex_normals, welded, _unit(normals.reshape(-1, 3)))
+    np.add.at(vertex_normals, welded, unit_vectors(normals.reshape(-1, 3)))
 
     # one quad per grid cell, corners (u, v), (u, v+1), (u+1, v+1), (u+1, v): counter-clockwise from outside
     grid = np.arange(32 * (n + 1) ** 2).reshape(32, n + 1, n + 1)
@@ -80,16 +78,11 @@ def teapot_geometry(resolution: int = 8, height: float = 2.0) -> TeapotGeometry:
     sizes = keep.sum(axis=1)[faces]
     return TeapotGeometry(
         positions=grid_points[first],
-        normals=_unit(vertex_normals),
+        normals=unit_vectors(vertex_normals),
         loop_vertices=quads[keep],
         loop_starts=np.concatenate([[0], np.cumsum(sizes)[:-1]]),
         loop_uvs=cell_uvs[keep],
     )
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return v / np.maximum(length, 1e-300)
 
 
 def teapot_mesh(name: str = "Teapot", resolution: int = 8, height: float = 2.0):

@@ -200,7 +200,7 @@ class Tessellated:
     material_ranges: list  # (material index, first triangle, end) of each group
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
+def unit_vectors(v: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(v, axis=-1, keepdims=True)
     return np.where(length > 1e-20, v / np.maximum(length, 1e-30), 0.0)
 
@@ -252,12 +252,12 @@ def _pn_normals(bary, p, n):
         d = pb - pa
         length2 = np.sum(d * d, axis=-1, keepdims=True)
         v = np.where(length2 > 1e-30, 2.0 * np.sum(d * (na + nb), axis=-1, keepdims=True) / np.maximum(length2, 1e-30), 0.0)
-        return _unit(na + nb - v * d)
+        return unit_vectors(na + nb - v * d)
 
     n110, n011, n101 = mid(p1, p2, n1, n2), mid(p2, p3, n2, n3), mid(p3, p1, n3, n1)
     u, v, w = bary[:, 0], bary[:, 1], bary[:, 2]
     basis = np.stack([u * u, v * v, w * w, u * v, v * w, u * w], axis=1)  # (m, 6)
-    return _unit(basis @ np.stack([n1, n2, n3, n110, n011, n101], axis=1))
+    return unit_vectors(basis @ np.stack([n1, n2, n3, n110, n011, n101], axis=1))
 
 
 CHUNK_POINTS = 2_000_000  # output points per numpy batch: bounds the temporary memory
@@ -305,7 +305,7 @@ def _tessellate_chunk(arrays, tri_corners: np.ndarray, tpl: Template, surface: s
         positions[:, interior] = _surface_points(bary[interior], p, shape_normals, surface)
     _edge_points(positions, tpl, p, shape_normals, tri_corners, corner_vertices, surface)
 
-    normals = _pn_normals(bary, p, _unit(corner_normals)) if surface == "PN" else bary @ corner_normals
+    normals = _pn_normals(bary, p, unit_vectors(corner_normals)) if surface == "PN" else bary @ corner_normals
     uvs = bary @ uv
     # zero-area input gives no NaN here (every division is guarded); none may reach the GPU anyway
     return tuple(_finite(a.reshape(-1, a.shape[-1])) for a in (positions, normals, uvs))
