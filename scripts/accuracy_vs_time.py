@@ -89,13 +89,19 @@ def test_scene(width: int, height: int):
     quad = bpy.data.objects.new("accuracy_quad", mesh)
     quad.shaderdemo.shading_model = "UNLIT"
     scene.collection.objects.link(quad)
-    camera_data = bpy.data.cameras.new("accuracy_camera")
-    camera_data.type, camera_data.ortho_scale = "ORTHO", 2.0
-    camera = bpy.data.objects.new("accuracy_camera", camera_data)
-    camera.location = (0.0, 0.0, 5.0)
+    top_camera(scene, "accuracy_camera", 2.0, 5.0)
+    return scene
+
+
+def top_camera(scene, name: str, ortho_scale: float, height: float):
+    """The scene's camera: orthographic, `height` above the origin, looking straight down."""
+    data = bpy.data.cameras.new(name)
+    data.type, data.ortho_scale = "ORTHO", ortho_scale
+    camera = bpy.data.objects.new(name, data)
+    camera.location = (0.0, 0.0, height)
     scene.collection.objects.link(camera)
     scene.camera = camera
-    return scene
+    return camera
 
 
 def median_frame(scene, frames: int, width: int, height: int):
@@ -488,12 +494,7 @@ def shadow_scene(size: int, zenith_degrees: float, with_cube: bool):
         box = bpy.data.objects.new("accuracy_cube", cube_mesh)
         box.location = (0.0, 0.0, 0.5)
         scene.collection.objects.link(box)
-    data = bpy.data.cameras.new("accuracy_shadow_camera")
-    data.type, data.ortho_scale = "ORTHO", 8.0
-    camera = bpy.data.objects.new("accuracy_shadow_camera", data)
-    camera.location = (0.0, 0.0, 20.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    top_camera(scene, "accuracy_shadow_camera", 8.0, 20.0)
     light = bpy.data.lights.new("accuracy_sun", "SUN")
     light.energy, light.use_shadow = 0.8, True
     sun_ob = bpy.data.objects.new("accuracy_sun", light)
@@ -633,12 +634,7 @@ def lighting_section(args, out: Path) -> dict:
     mesh = icosphere(6)
     ball = bpy.data.objects.new("accuracy_ball", mesh)
     scene.collection.objects.link(ball)
-    data = bpy.data.cameras.new("accuracy_light_camera")
-    data.type, data.ortho_scale = "ORTHO", 2.4
-    camera = bpy.data.objects.new("accuracy_light_camera", data)
-    camera.location = (0.0, 0.0, 10.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    top_camera(scene, "accuracy_light_camera", 2.4, 10.0)
     suns = []
     for index, (color, direction, strength) in enumerate((((1.0, 0.3, 0.2), (1.0, 0.4, 0.8), 0.9),
                                                           ((0.2, 0.5, 1.0), (-0.7, 0.3, 0.6), 0.7))):
