@@ -197,14 +197,20 @@ class CompositorBlur:
 
 
 def paired_rounds(scene, compositor: CompositorBlur, width: int, height: int, fmt: str, rounds: int) -> list[dict]:
-    """The default chain, the compositor render and the chain's copy floor measured in turn, `rounds`
-    times: a slow spell of this machine then slows all three, so each round's ratios compare like
-    with like (separate medians drifted by +-30 % between runs)."""
+    """The default chain, the same chain with per-pixel taps (no quad sharing: what it buys), the
+    compositor render and the chain's copy floor measured in turn, `rounds` times: a slow spell of
+    this machine then slows all of them, so each round's ratios compare like with like (separate
+    medians drifted by +-30 % between runs)."""
     factor = int(DEFAULT[0])
     result = []
     for _ in range(rounds):
         _image, blur_ms, _frame_ms, _stats = median_frame(scene, 3, width, height)
-        result.append({"blur_ms": blur_ms, "compositor_ms": compositor.render_ms(),
+        blur.quad_sharing_enabled = False
+        try:
+            _image, per_pixel_ms, _frame_ms, _stats = median_frame(scene, 3, width, height)
+        finally:
+            blur.quad_sharing_enabled = True
+        result.append({"blur_ms": blur_ms, "per_pixel_taps_ms": per_pixel_ms, "compositor_ms": compositor.render_ms(),
                        "floor_ms": chain_floor_ms(width, height, factor, fmt, 3)})
     return result
 
@@ -230,7 +236,8 @@ def blur_section(args, out: Path) -> dict:
         rmse, psnr = error_metrics(image, reference)
         rows.append({"downscale": int(downscale), "taps": int(taps), "linear_sampling": linear, "blur_ms": blur_ms,
                      "frame_ms": frame_ms, "rmse": rmse, "psnr_db": psnr,
-                     "fetches_per_pixel": blur.fetches_per_pixel(int(taps), linear, int(downscale)),
+                     "fetches_per_pixel": blur.fetches_per_pixel(int(taps), linear, int(downscale),
+                                                                 quad_shared=bool(blur.quad_sharing_verified)),
                      "default": (downscale, taps, linear) == DEFAULT})
         print(f"  1/{downscale} {taps:>2} taps {'linear' if linear else 'exact '}  {blur_ms:7.2f} ms  "
               f"RMSE {rmse:.5f}  PSNR {psnr:5.1f} dB", flush=True)
@@ -243,9 +250,11 @@ def blur_section(args, out: Path) -> dict:
     comp_base_ms = compositor.muted_ms(3)
     speedups = [r["compositor_ms"] / r["blur_ms"] for r in rounds]
     floor_ratios = [r["blur_ms"] / r["floor_ms"] for r in rounds]
+    quad_gains = [r["per_pixel_taps_ms"] / r["blur_ms"] for r in rounds]
     default = next((r for r in rows if r["default"]), rows[0])
     summary = {
         "size": [width, height], "sigma": args.sigma, "gpu": gpu.platform.renderer_get(), "rows": rows,
+        "quad_sharing": bool(blur.quad_sharing_verified),
         "copy_floor_ms": floors,
         "compositor": {"size_input": compositor.size, "render_ms": comp_ms, "render_ms_node_muted": comp_base_ms,
                        "blur_node_ms": comp_ms - comp_base_ms, "rmse": comp_rmse, "psnr_db": comp_psnr},
@@ -255,6 +264,9 @@ def blur_section(args, out: Path) -> dict:
                     "speedup_vs_compositor_range": [min(speedups), max(speedups)],
                     "speedup_vs_compositor_node_only": (comp_ms - comp_base_ms) / statistics.median(
                         r["blur_ms"] for r in rounds),
+                    "per_pixel_taps_ms_paired": statistics.median(r["per_pixel_taps_ms"] for r in rounds),
+                    "quad_sharing_speedup": statistics.median(quad_gains),
+                    "quad_sharing_speedup_range": [min(quad_gains), max(quad_gains)],
                     "times_fill_rate_floor": statistics.median(floor_ratios),
                     "times_fill_rate_floor_range": [min(floor_ratios), max(floor_ratios)]},
     }
@@ -278,12 +290,17 @@ def blur_markdown(summary: dict) -> str:
               f"{comp['blur_node_ms']:.1f} ms for the blur); RMSE {comp['rmse']:.5f}, PSNR {comp['psnr_db']:.1f} dB.",
               f"- Default (1/{default['downscale']}, {default['taps']} taps, "
               f"{'linear sampling' if default['linear_sampling'] else 'whole-texel taps'}), measured in "
-              f"{len(summary['paired_rounds'])} rounds that each time the chain, the compositor render and the "
-              f"copy floor in turn: {default['blur_ms_paired']:.2f} ms; {default['speedup_vs_compositor']:.1f}x "
+              f"{len(summary['paired_rounds'])} rounds that each time the chain, the chain with per-pixel taps, the "
+              f"compositor render and the copy floor in turn: {default['blur_ms_paired']:.2f} ms; "
+              f"{default['speedup_vs_compositor']:.1f}x "
               f"faster than the compositor render (rounds {default['speedup_vs_compositor_range'][0]:.1f}-"
               f"{default['speedup_vs_compositor_range'][1]:.1f}x; {default['speedup_vs_compositor_node_only']:.1f}x "
               f"than its blur alone), {default['times_fill_rate_floor']:.2f}x the fill-rate floor of its passes "
               f"(rounds {default['times_fill_rate_floor_range'][0]:.2f}-{default['times_fill_rate_floor_range'][1]:.2f}x).",
+              f"- Quad sharing of whole-texel taps ({'on' if summary['quad_sharing'] else 'off: this GPU failed the check'}"
+              f"): the same chain with per-pixel taps took {default['per_pixel_taps_ms_paired']:.2f} ms, "
+              f"{default['quad_sharing_speedup']:.2f}x the time (rounds {default['quad_sharing_speedup_range'][0]:.2f}-"
+              f"{default['quad_sharing_speedup_range'][1]:.2f}x).",
               ""]
     return "\n".join(lines)
 

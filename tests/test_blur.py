@@ -94,6 +94,48 @@ def test_blurred_frame_matches_float64_gaussian_at_full_resolution(addon, scene)
     assert np.abs(blurred - expected).max() < 1e-5
 
 
+@pytest.mark.parametrize("taps", [5, 9, 13, 25])
+def test_quad_taps_rebuild_the_kernel_for_both_pixels_of_a_pair(taps):
+    """Each pixel's own fetches (even offsets) plus what its partner hands over (the partner's even
+    offsets, one texel to the side) must be the whole discrete Gaussian, for the first and the second
+    pixel of a pair."""
+    sigma, radius = 0.37 * taps, (taps - 1) // 2
+    rows = blur.quad_taps(taps, sigma)
+    expected = blur.gaussian_weights(taps, sigma)
+    offsets = np.arange(-radius, radius + 1, 2)
+    for side in (1, -1):
+        kernel = np.zeros(taps + 2)  # offsets -R-1 .. R+1
+        kernel[offsets + radius + 1] += rows[:, 0]
+        partner_weights = rows[:, 1] - side * rows[:, 2]  # the partner's side is -side
+        kernel[offsets + side + radius + 1] += partner_weights
+        assert kernel[0] == kernel[-1] == 0.0
+        assert np.abs(kernel[1:-1] - expected).max() < 1e-15
+
+
+def test_quad_shared_passes_match_the_per_pixel_passes_and_float64(addon, scene):
+    """The default whole-texel passes share fetches within 2x2 quads (llvmpipe's derivatives are
+    per row and column, which the first blur checks). At odd sizes (pairs cut by the edge), every
+    tap count: equal to the per-pixel passes and to the float64 Gaussian."""
+    ortho_camera(scene, 2.0)
+    scene.shaderdemo.background_color = (0.05, 0.0, 0.1, 1.0)
+    unlit_square(scene, "A", -0.7, -0.45, 0.05, 0.35, (1.0, 0.5, 0.2, 1.0))
+    unlit_square(scene, "B", 0.15, -0.25, 0.65, 0.75, (0.1, 0.4, 1.0, 1.0))
+    width, height = 37, 23
+    sharp = addon.render_image(scene, width, height)
+    for taps in blur.TAP_CHOICES:
+        use_blur(scene, "1", str(taps), False, sigma=taps / 5)
+        shared = addon.render_image(scene, width, height)
+        assert blur.quad_sharing_verified is True, "llvmpipe's dFdx/dFdy should pass the quad-sharing check"
+        blur.quad_sharing_enabled = False
+        try:
+            per_pixel = addon.render_image(scene, width, height)
+        finally:
+            blur.quad_sharing_enabled = True
+        expected = blur.gaussian_blur_reference(sharp, taps / 5, radius=(taps - 1) // 2)
+        assert np.abs(shared - expected).max() < 1e-5, taps
+        assert np.abs(shared - per_pixel).max() < 1e-5, taps
+
+
 def test_transparent_edges_have_no_dark_halo(addon, scene):
     ortho_camera(scene, 2.0)
     scene.render.film_transparent = True

@@ -5,7 +5,9 @@ frame (scene_color) -> blur_downscale (factor 1, 1/2 or 1/4; skipped at 1) -> bl
 upscale is done by the composite's bilinear fetch: a separate full-resolution pass would
 fill the frame once more for the same pixels. Weights come from the CPU in float64,
 normalised to sum to 1. Colours are premultiplied (Blender's convention), so blurring
-RGBA gives no dark halos at transparent edges.
+RGBA gives no dark halos at transparent edges. With whole-texel taps the two pixels of a 2x2
+quad along the pass share their fetches (R + 1 instead of 2R + 1 each), where this GPU's
+derivatives allow it exactly (checked once per process).
 
 GLSL: glsl/blur_downscale_frag.glsl, glsl/blur_pass_frag.glsl, glsl/blur_composite_frag.glsl,
 glsl/blur_data.glsl, glsl/fullscreen_vert.glsl, glsl/copy_frag.glsl.
@@ -17,7 +19,7 @@ import math
 
 import numpy as np
 
-from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec
+from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ..fullscreen import draw_fullscreen, fullscreen_shader_info
 from ..shaders import glsl_define, load_glsl
 
@@ -39,21 +41,23 @@ SHADERS = {
 }
 
 
-def blur_pass_name(entries: int, linear: bool) -> str:
-    return f"blur_pass_{entries}{'_linear' if linear else ''}"
+def blur_pass_name(entries: int, variant: str = "") -> str:
+    """variant: "" (whole-texel taps per pixel), "linear", "quad_x" or "quad_y" (quad-shared)."""
+    return f"blur_pass_{entries}{'_' + variant if variant else ''}"
 
 
 def _blur_pass_shaders() -> dict:
-    """One variant per (centre + pairs) count and sampling mode: a compile-time loop bound
-    unrolls; each compiles on first use only."""
+    """One variant per tap-row count and sampling mode: a compile-time loop bound unrolls; each
+    compiles on first use only."""
     shaders = {}
+    modes = {"": (), "linear": ("LINEAR_SAMPLING",), "quad_x": ("QUAD_SHARED",), "quad_y": ("QUAD_SHARED", "AXIS_Y")}
     for taps in TAP_CHOICES:
-        for linear in (False, True):
-            entries = len(shader_taps(taps, 1.0, linear))
-            defines = [("BLUR_ENTRIES", str(entries))] + (["LINEAR_SAMPLING"] if linear else [])
-            shaders[blur_pass_name(entries, linear)] = (
-                lambda d=tuple(defines): fullscreen_shader_info("blur_pass_frag.glsl", ("source",), defines=d,
-                                                                uniform_block=BLUR_BLOCK))
+        for variant, flags in modes.items():
+            entries = len(shader_taps(taps, 1.0, variant == "linear"))
+            defines = (("BLUR_ENTRIES", str(entries)),) + flags
+            shaders[blur_pass_name(entries, variant)] = (
+                lambda d=defines: fullscreen_shader_info("blur_pass_frag.glsl", ("source",), defines=d,
+                                                         uniform_block=BLUR_BLOCK))
     return shaders
 
 
@@ -88,9 +92,23 @@ def shader_taps(taps: int, sigma: float, linear_sampling: bool) -> np.ndarray:
     return np.array(rows, dtype=np.float64)
 
 
-def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int, strength: float = 1.0) -> float:
+def quad_taps(taps: int, sigma: float) -> np.ndarray:
+    """(R + 1, 3) rows for the QUAD_SHARED pass, one per offset k = -R, -R + 2, ..., R that a pixel
+    fetches itself: w(k) for its own result, then (w(k - 1) + w(k + 1)) / 2 and (w(k - 1) - w(k + 1)) / 2,
+    from which each pixel of a quad pair makes its partner's weight for that texel (w = 0 beyond R)."""
+    weights = gaussian_weights(taps, sigma)
+    radius = (taps - 1) // 2
+    w = np.concatenate([weights[radius:], [0.0, 0.0]])  # w[|k|] for |k| = 0..R + 1
+    k = np.arange(-radius, radius + 1, 2)
+    before, after = w[np.abs(k - 1)], w[np.abs(k + 1)]
+    return np.stack([w[np.abs(k)], 0.5 * (before + after), 0.5 * (before - after)], axis=1)
+
+
+def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int, strength: float = 1.0,
+                      quad_shared: bool = False) -> float:
     """Texture fetches per output pixel of the whole chain (downscale, H, V, composite)."""
-    pass_fetches = 1 + 2 * (len(shader_taps(taps, 1.0, linear_sampling)) - 1)
+    entries = len(shader_taps(taps, 1.0, linear_sampling))
+    pass_fetches = entries if quad_shared and not linear_sampling else 1 + 2 * (entries - 1)
     downscale = (factor // 2) ** 2 if factor > 1 else 0  # one bilinear fetch per 2x2 block
     return (downscale + 2 * pass_fetches) / factor**2 + (1 if strength >= 1.0 else 2)
 
@@ -100,7 +118,7 @@ def pack_blur_data(direction, rows: np.ndarray) -> bytes:
     data[0:2] = direction
     data[4:8].view(np.int32)[:] = [len(rows), 0, 0, 0]
     block = data[8:].reshape(MAX_BLUR_TAPS, 4)
-    block[:len(rows), 0:2] = rows
+    block[:len(rows), :rows.shape[1]] = rows
     return data.tobytes()
 
 
@@ -123,12 +141,11 @@ def passes(snapshot, graph) -> list[RenderPass]:
     graph.declare("blur_h", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare("blur_v", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare(OUTPUT, TargetSpec(color_format, 1.0, clear=False))
-    linear = settings.linear_sampling
-    rows = shader_taps(settings.taps, settings.sigma / factor, linear)
+    taps, sigma, linear = settings.taps, settings.sigma / factor, settings.linear_sampling
     chain += [
-        RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", (1.0, 0.0), rows, linear),
+        RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", "x", taps, sigma, linear),
                    writes=("blur_h",), reads=(source,)),
-        RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", (0.0, 1.0), rows, linear),
+        RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", "y", taps, sigma, linear),
                    writes=("blur_v",), reads=("blur_h",)),
         RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, settings.strength),
                    writes=(OUTPUT,), reads=(SCENE_COLOR, "blur_v")),
@@ -144,16 +161,63 @@ def _downscale(ctx: FrameContext, factor: int) -> None:
     draw_fullscreen(ctx, f"blur_downscale_{factor}", "blur_down", bind)
 
 
-def _blur(ctx: FrameContext, source: str, target: str, direction, rows: np.ndarray, linear: bool) -> None:
+def _blur(ctx: FrameContext, source: str, target: str, axis: str, taps: int, sigma: float, linear: bool) -> None:
+    if linear:
+        variant, rows = "linear", shader_taps(taps, sigma, True)
+    elif quad_sharing_enabled and quad_sharing_exact(ctx):
+        variant, rows = f"quad_{axis}", quad_taps(taps, sigma)
+    else:
+        variant, rows = "", shader_taps(taps, sigma, False)
+    direction = (1.0, 0.0) if axis == "x" else (0.0, 1.0)
+    _draw_pass(ctx.shaders.get(blur_pass_name(len(rows), variant)), ctx.resources["fullscreen_batch"],
+               ctx.textures[source], framebuffer(ctx, (target,)), ctx.textures[target], direction, rows)
+    ctx.count_draw(1)
+
+
+def _draw_pass(shader, batch, source, fb, target, direction, rows: np.ndarray) -> None:
     from ..frame_data import uniform_buffer
 
-    def bind(shader):
-        ubo = uniform_buffer(pack_blur_data(direction, rows))
+    ubo = uniform_buffer(pack_blur_data(direction, rows))  # alive until the draw
+    with fb.bind():
+        set_pass_state(fb, target.width, target.height, depth_test="NONE", depth_write=False)
+        shader.bind()
         shader.uniform_block("blur", ubo)
-        shader.uniform_sampler("source", ctx.textures[source])
-        return ubo  # alive until the draw
+        shader.uniform_sampler("source", source)
+        batch.draw(shader)
 
-    draw_fullscreen(ctx, blur_pass_name(len(rows), linear), target, bind)
+
+quad_sharing_enabled = True  # the benchmark switches it off to measure what it buys
+quad_sharing_verified: bool | None = None  # set by the first check: None until then
+
+
+def quad_sharing_exact(ctx: FrameContext) -> bool:
+    """Whether QUAD_SHARED passes equal the per-pixel ones on this GPU: they need fine derivatives
+    (per row and per column of a quad), which GLSL leaves to the driver. Checked once per process on
+    a 7 x 5 random image (odd sizes: the last pair is cut by the edge), both axes, 5 taps."""
+    global quad_sharing_verified
+    if quad_sharing_verified is None:
+        quad_sharing_verified = _quad_sharing_matches(ctx.shaders, ctx.resources["fullscreen_batch"])
+    return quad_sharing_verified
+
+
+def _quad_sharing_matches(shaders, batch) -> bool:
+    import gpu
+
+    width, height = 7, 5
+    image = np.random.default_rng(0).random((height, width, 4), dtype=np.float32)
+    source = gpu.types.GPUTexture((width, height), format="RGBA32F",
+                                  data=gpu.types.Buffer("FLOAT", image.size, image.ravel()))
+    target = gpu.types.GPUTexture((width, height), format="RGBA32F")
+    fb = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    for axis, direction in (("x", (1.0, 0.0)), ("y", (0.0, 1.0))):
+        results = []
+        for variant, rows in (("", shader_taps(5, 1.0, False)), (f"quad_{axis}", quad_taps(5, 1.0))):
+            _draw_pass(shaders.get(blur_pass_name(len(rows), variant)), batch, source, fb, target, direction, rows)
+            with fb.bind():
+                results.append(np.array(fb.read_color(0, 0, width, height, 4, 0, "FLOAT").to_list()))
+        if not (np.isfinite(results[1]).all() and np.abs(results[0] - results[1]).max() < 1e-5):
+            return False
+    return True
 
 
 def _composite(ctx: FrameContext, strength: float) -> None:

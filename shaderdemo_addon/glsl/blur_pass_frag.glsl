@@ -1,9 +1,19 @@
-/* One separable Gaussian pass along `blur.direction`: a centre fetch plus symmetric pairs at
- * blur.taps[i].x texels with weight blur.taps[i].y (weights from the CPU, summing to 1).
+/* One separable Gaussian pass along `blur.direction`: weights from the CPU, summing to 1.
  *
- * LINEAR_SAMPLING: offsets fall between texels and one bilinear fetch takes two taps (half
- * the fetches; the win on GPUs with hardware filtering). Otherwise whole-texel texelFetch
- * with the edge clamped by hand, which is much cheaper than a filtered fetch on llvmpipe. */
+ * Whole-texel taps (default): a centre fetch plus symmetric pairs at blur.taps[i].x texels with
+ * weight blur.taps[i].y, texelFetch with the edge clamped by hand (much cheaper than a filtered
+ * fetch on llvmpipe).
+ *
+ * QUAD_SHARED (whole-texel taps, AXIS_Y for the vertical pass): the two pixels of a 2x2 quad
+ * along the axis need the same 2R + 2 texels, so each fetches only the offsets of its own parity
+ * (-R, -R + 2, ..., R: R + 1 fetches instead of 2R + 1) and hands its partner the partial sum
+ * those make towards the partner's result through the quad derivative. blur.taps[j] holds, for
+ * offset k = 2j - R: x = w(k), y = (w(k - 1) + w(k + 1)) / 2, z = (w(k - 1) - w(k + 1)) / 2, so
+ * y + side * z is the partner's weight for this texel (side +1 for the first pixel of the pair).
+ * It needs fine derivatives: effects/blur.py checks them against the per-pixel pass on first use.
+ *
+ * LINEAR_SAMPLING: offsets fall between texels and one bilinear fetch takes two taps (half the
+ * fetches; the win on GPUs with hardware filtering). */
 #ifdef BLUR_ENTRIES
 #  define TAP_COUNT BLUR_ENTRIES /* compile-time: the loop unrolls (3x faster on llvmpipe) */
 #else
@@ -12,7 +22,7 @@
 
 void main()
 {
-#ifdef LINEAR_SAMPLING
+#if defined(LINEAR_SAMPLING)
   vec2 size = vec2(textureSize(source, 0));
   vec2 uv = gl_FragCoord.xy / size;
   vec2 step = blur.direction.xy / size;
@@ -21,6 +31,35 @@ void main()
     vec2 offset = blur.taps[i].x * step;
     sum += blur.taps[i].y * (texture(source, uv + offset) + texture(source, uv - offset));
   }
+  out_color = sum;
+#elif defined(QUAD_SHARED)
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  ivec2 last = textureSize(source, 0) - 1;
+#  ifdef AXIS_Y
+  int along = texel.y, last_along = last.y;
+#  else
+  int along = texel.x, last_along = last.x;
+#  endif
+  float side = float(1 - 2 * (along & 1)); /* +1: the first pixel of its pair, -1: the second */
+  vec4 own = vec4(0.0), partner_even = vec4(0.0), partner_odd = vec4(0.0);
+  for (int j = 0; j < TAP_COUNT; j++) {
+    int at = clamp(along + 2 * j - (TAP_COUNT - 1), 0, last_along);
+#  ifdef AXIS_Y
+    vec4 value = texelFetch(source, ivec2(texel.x, at), 0);
+#  else
+    vec4 value = texelFetch(source, ivec2(at, texel.y), 0);
+#  endif
+    own += blur.taps[j].x * value;
+    partner_even += blur.taps[j].y * value;
+    partner_odd += blur.taps[j].z * value;
+  }
+  vec4 for_partner = partner_even + side * partner_odd;
+#  ifdef AXIS_Y
+  vec4 difference = dFdy(for_partner); /* second pixel's value - first pixel's */
+#  else
+  vec4 difference = dFdx(for_partner);
+#  endif
+  out_color = own + for_partner + side * difference; /* own + what the partner computed for us */
 #else
   ivec2 last = textureSize(source, 0) - 1;
   ivec2 texel = ivec2(gl_FragCoord.xy);
@@ -31,6 +70,6 @@ void main()
     sum += blur.taps[i].y * (texelFetch(source, clamp(texel + offset, ivec2(0), last), 0) +
                              texelFetch(source, clamp(texel - offset, ivec2(0), last), 0));
   }
-#endif
   out_color = sum;
+#endif
 }
