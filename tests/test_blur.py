@@ -96,18 +96,17 @@ def test_blurred_frame_matches_float64_gaussian_at_full_resolution(addon, scene)
 
 @pytest.mark.parametrize("taps", [5, 9, 13, 25])
 def test_quad_taps_rebuild_the_kernel_for_both_pixels_of_a_pair(taps):
-    """Each pixel's own fetches (even offsets) plus what its partner hands over (the partner's even
-    offsets, one texel to the side) must be the whole discrete Gaussian, for the first and the second
-    pixel of a pair."""
+    """A pixel's own fetches (offsets k of its parity, the second pixel of a pair mirrored to -k)
+    plus what its partner hands over (the partner's fetches, one texel to the side) must be the
+    whole discrete Gaussian, for the first and the second pixel of a pair."""
     sigma, radius = 0.37 * taps, (taps - 1) // 2
     rows = blur.quad_taps(taps, sigma)
     expected = blur.gaussian_weights(taps, sigma)
-    offsets = np.arange(-radius, radius + 1, 2)
-    for side in (1, -1):
-        kernel = np.zeros(taps + 2)  # offsets -R-1 .. R+1
-        kernel[offsets + radius + 1] += rows[:, 0]
-        partner_weights = rows[:, 1] - side * rows[:, 2]  # the partner's side is -side
-        kernel[offsets + side + radius + 1] += partner_weights
+    k = np.arange(-radius, radius + 1, 2)
+    for side in (1, -1):  # this pixel's; the partner sits at +side and has side -side
+        kernel = np.zeros(taps + 2)  # offsets -R-1 .. R+1 from this pixel
+        np.add.at(kernel, side * k + radius + 1, rows[:, 0])
+        np.add.at(kernel, side + (-side) * k + radius + 1, rows[:, 1])
         assert kernel[0] == kernel[-1] == 0.0
         assert np.abs(kernel[1:-1] - expected).max() < 1e-15
 

@@ -93,15 +93,15 @@ def shader_taps(taps: int, sigma: float, linear_sampling: bool) -> np.ndarray:
 
 
 def quad_taps(taps: int, sigma: float) -> np.ndarray:
-    """(R + 1, 3) rows for the QUAD_SHARED pass, one per offset k = -R, -R + 2, ..., R that a pixel
-    fetches itself: w(k) for its own result, then (w(k - 1) + w(k + 1)) / 2 and (w(k - 1) - w(k + 1)) / 2,
-    from which each pixel of a quad pair makes its partner's weight for that texel (w = 0 beyond R)."""
+    """(R + 1, 2) rows for the QUAD_SHARED pass, one per offset k = -R, -R + 2, ..., R that a pixel
+    fetches itself (the second pixel of a pair mirrored, -k): w(k) for its own result and w(k - 1),
+    the weight its partner (one texel towards +k) gives that texel (w = 0 beyond R). The kernel
+    is symmetric, so the mirrored pixel uses the same rows."""
     weights = gaussian_weights(taps, sigma)
     radius = (taps - 1) // 2
-    w = np.concatenate([weights[radius:], [0.0, 0.0]])  # w[|k|] for |k| = 0..R + 1
+    w = np.concatenate([weights[radius:], [0.0]])  # w[|k|] for |k| = 0..R + 1
     k = np.arange(-radius, radius + 1, 2)
-    before, after = w[np.abs(k - 1)], w[np.abs(k + 1)]
-    return np.stack([w[np.abs(k)], 0.5 * (before + after), 0.5 * (before - after)], axis=1)
+    return np.stack([w[np.abs(k)], w[np.abs(k - 1)]], axis=1)
 
 
 def fetches_per_pixel(taps: int, linear_sampling: bool, factor: int, strength: float = 1.0,

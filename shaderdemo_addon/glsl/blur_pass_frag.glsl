@@ -5,12 +5,12 @@
  * fetch on llvmpipe).
  *
  * QUAD_SHARED (whole-texel taps, AXIS_Y for the vertical pass): the two pixels of a 2x2 quad
- * along the axis need the same 2R + 2 texels, so each fetches only the offsets of its own parity
- * (-R, -R + 2, ..., R: R + 1 fetches instead of 2R + 1) and hands its partner the partial sum
- * those make towards the partner's result through the quad derivative. blur.taps[j] holds, for
- * offset k = 2j - R: x = w(k), y = (w(k - 1) + w(k + 1)) / 2, z = (w(k - 1) - w(k + 1)) / 2, so
- * y + side * z is the partner's weight for this texel (side +1 for the first pixel of the pair).
- * It needs fine derivatives: effects/blur.py checks them against the per-pixel pass on first use.
+ * along the axis need the same 2R + 2 texels, so each fetches only R + 1 of them (offsets
+ * k = -R, -R + 2, ..., R; the second pixel of the pair mirrored, -k) instead of 2R + 1, and hands
+ * its partner the partial sum those make towards the partner's result through the quad
+ * derivative. blur.taps[j] holds, for k = 2j - R: x = w(k) for this pixel, y = w(k - 1) for the
+ * partner; the kernel is symmetric, so the mirrored pixel uses the same rows. It needs fine
+ * derivatives: effects/blur.py checks them against the per-pixel pass on first use.
  *
  * LINEAR_SAMPLING: offsets fall between texels and one bilinear fetch takes two taps (half the
  * fetches; the win on GPUs with hardware filtering). */
@@ -40,26 +40,24 @@ void main()
 #  else
   int along = texel.x, last_along = last.x;
 #  endif
-  float side = float(1 - 2 * (along & 1)); /* +1: the first pixel of its pair, -1: the second */
-  vec4 own = vec4(0.0), partner_even = vec4(0.0), partner_odd = vec4(0.0);
+  int side = 1 - 2 * (along & 1); /* +1: the first pixel of its pair, -1: the second (mirrored) */
+  vec4 own = vec4(0.0), for_partner = vec4(0.0);
   for (int j = 0; j < TAP_COUNT; j++) {
-    int at = clamp(along + 2 * j - (TAP_COUNT - 1), 0, last_along);
+    int at = clamp(along + side * (2 * j - (TAP_COUNT - 1)), 0, last_along);
 #  ifdef AXIS_Y
     vec4 value = texelFetch(source, ivec2(texel.x, at), 0);
 #  else
     vec4 value = texelFetch(source, ivec2(at, texel.y), 0);
 #  endif
     own += blur.taps[j].x * value;
-    partner_even += blur.taps[j].y * value;
-    partner_odd += blur.taps[j].z * value;
+    for_partner += blur.taps[j].y * value;
   }
-  vec4 for_partner = partner_even + side * partner_odd;
 #  ifdef AXIS_Y
   vec4 difference = dFdy(for_partner); /* second pixel's value - first pixel's */
 #  else
   vec4 difference = dFdx(for_partner);
 #  endif
-  out_color = own + for_partner + side * difference; /* own + what the partner computed for us */
+  out_color = own + for_partner + float(side) * difference; /* own + what the partner made for us */
 #else
   ivec2 last = textureSize(source, 0) - 1;
   ivec2 texel = ivec2(gl_FragCoord.xy);
