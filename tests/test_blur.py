@@ -135,6 +135,26 @@ def test_quad_shared_passes_match_the_per_pixel_passes_and_float64(addon, scene)
         assert np.abs(shared - per_pixel).max() < 1e-5, taps
 
 
+def test_quad_shared_passes_stay_exact_with_hdr_contrast(addon, scene):
+    """A pixel's result passes through its partner's partial sum, so rounding is relative to the
+    brightest texel of the pair's window: with a 1e4 square on a dark frame the quad-shared blur
+    still matches the float64 Gaussian to float32 rounding of the peak."""
+    ortho_camera(scene, 2.0)
+    scene.shaderdemo.background_color = (0.01, 0.02, 0.03, 1.0)
+    scene.shaderdemo.saturate = False
+    hot = unlit_square(scene, "Hot", -0.2, -0.3, 0.25, 0.1)
+    hot.shaderdemo.shading_model = "LIT"
+    sun(scene, "Blaze", (1, 1, 1), (0, 0, 1), 1e4)
+    sharp = addon.render_image(scene, 31, 21)
+    assert sharp.max() > 1000.0
+    use_blur(scene, "1", "9", False, sigma=1.8)
+    shared = addon.render_image(scene, 31, 21)
+    assert blur.quad_sharing_verified is True
+    expected = blur.gaussian_blur_reference(sharp, 1.8, radius=4)
+    assert np.isfinite(shared).all()
+    assert np.abs(shared - expected).max() < 1e-6 * sharp.max()
+
+
 def test_transparent_edges_have_no_dark_halo(addon, scene):
     ortho_camera(scene, 2.0)
     scene.render.film_transparent = True
