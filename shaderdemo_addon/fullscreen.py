@@ -37,13 +37,16 @@ def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_c
 def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Callable) -> None:
     """Draw the full-screen triangle into `target`; bind(shader) sets the inputs and returns
     whatever must stay alive until the draw (uniform buffers)."""
-    texture = ctx.textures[target]
-    shader = ctx.shaders.get(shader_name)
-    fb = framebuffer(ctx, (target,))
+    draw_fullscreen_into(framebuffer(ctx, (target,)), ctx.textures[target], ctx.shaders.get(shader_name),
+                         ctx.resources["fullscreen_batch"], bind)
+    ctx.count_draw(1)
+
+
+def draw_fullscreen_into(fb, texture, shader, batch, bind: Callable) -> None:
+    """draw_fullscreen outside a frame: into framebuffer `fb` whose colour target is `texture`."""
     with fb.bind():
         set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False)
         shader.bind()
         keep_alive = bind(shader)
-        ctx.resources["fullscreen_batch"].draw(shader)
-        ctx.count_draw(1)
+        batch.draw(shader)
     del keep_alive

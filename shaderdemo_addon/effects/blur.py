@@ -19,8 +19,8 @@ import math
 
 import numpy as np
 
-from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
-from ..fullscreen import draw_fullscreen, fullscreen_shader_info
+from ..frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec
+from ..fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ..shaders import glsl_define, load_glsl
 
 MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
@@ -168,22 +168,20 @@ def _blur(ctx: FrameContext, source: str, target: str, axis: str, taps: int, sig
         variant, rows = f"quad_{axis}", quad_taps(taps, sigma)
     else:
         variant, rows = "", shader_taps(taps, sigma, False)
-    direction = (1.0, 0.0) if axis == "x" else (0.0, 1.0)
-    _draw_pass(ctx.shaders.get(blur_pass_name(len(rows), variant)), ctx.resources["fullscreen_batch"],
-               ctx.textures[source], framebuffer(ctx, (target,)), ctx.textures[target], direction, rows)
-    ctx.count_draw(1)
+    draw_fullscreen(ctx, blur_pass_name(len(rows), variant), target, _pass_inputs(ctx.textures[source], axis, rows))
 
 
-def _draw_pass(shader, batch, source, fb, target, direction, rows: np.ndarray) -> None:
+def _pass_inputs(source, axis: str, rows: np.ndarray):
+    """The bind(shader) of a blur pass: its weights and the texture it blurs."""
     from ..frame_data import uniform_buffer
 
-    ubo = uniform_buffer(pack_blur_data(direction, rows))  # alive until the draw
-    with fb.bind():
-        set_pass_state(fb, target.width, target.height, depth_test="NONE", depth_write=False)
-        shader.bind()
+    def bind(shader):
+        ubo = uniform_buffer(pack_blur_data((1.0, 0.0) if axis == "x" else (0.0, 1.0), rows))
         shader.uniform_block("blur", ubo)
         shader.uniform_sampler("source", source)
-        batch.draw(shader)
+        return ubo  # alive until the draw
+
+    return bind
 
 
 quad_sharing_enabled = True  # the benchmark switches it off to measure what it buys
@@ -203,18 +201,20 @@ def quad_sharing_exact(ctx: FrameContext) -> bool:
 def _quad_sharing_matches(shaders, batch) -> bool:
     import gpu
 
+    from ..renderer import Renderer
+
     width, height = 7, 5
     image = np.random.default_rng(0).random((height, width, 4), dtype=np.float32)
     source = gpu.types.GPUTexture((width, height), format="RGBA32F",
                                   data=gpu.types.Buffer("FLOAT", image.size, image.ravel()))
     target = gpu.types.GPUTexture((width, height), format="RGBA32F")
     fb = gpu.types.GPUFrameBuffer(color_slots=(target,))
-    for axis, direction in (("x", (1.0, 0.0)), ("y", (0.0, 1.0))):
+    for axis in ("x", "y"):
         results = []
         for variant, rows in (("", shader_taps(5, 1.0, False)), (f"quad_{axis}", quad_taps(5, 1.0))):
-            _draw_pass(shaders.get(blur_pass_name(len(rows), variant)), batch, source, fb, target, direction, rows)
-            with fb.bind():
-                results.append(np.array(fb.read_color(0, 0, width, height, 4, 0, "FLOAT").to_list()))
+            draw_fullscreen_into(fb, target, shaders.get(blur_pass_name(len(rows), variant)), batch,
+                                 _pass_inputs(source, axis, rows))
+            results.append(Renderer.read_pixels(target))
         if not (np.isfinite(results[1]).all() and np.abs(results[0] - results[1]).max() < 1e-5):
             return False
     return True

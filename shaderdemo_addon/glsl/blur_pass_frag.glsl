@@ -34,31 +34,25 @@ void main()
   }
   out_color = sum;
 #elif defined(QUAD_SHARED)
-  ivec2 texel = ivec2(gl_FragCoord.xy);
-  ivec2 last = textureSize(source, 0) - 1;
 #  ifdef AXIS_Y
-  int along = texel.y, last_along = last.y;
+#    define AXIS 1
+#    define PAIR_DIFFERENCE dFdy /* second pixel's value - first pixel's */
 #  else
-  int along = texel.x, last_along = last.x;
+#    define AXIS 0
+#    define PAIR_DIFFERENCE dFdx
 #  endif
-  int side = 1 - 2 * (along & 1); /* +1: the first pixel of its pair, -1: the second (mirrored) */
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  int last_along = textureSize(source, 0)[AXIS] - 1;
+  int side = 1 - 2 * (texel[AXIS] & 1); /* +1: the first pixel of its pair, -1: the second (mirrored) */
   vec4 own = vec4(0.0), for_partner = vec4(0.0);
   for (int j = 0; j < TAP_COUNT; j++) {
-    int at = clamp(along + side * (2 * j - (TAP_COUNT - 1)), 0, last_along);
-#  ifdef AXIS_Y
-    vec4 value = texelFetch(source, ivec2(texel.x, at), 0);
-#  else
-    vec4 value = texelFetch(source, ivec2(at, texel.y), 0);
-#  endif
+    ivec2 at = texel;
+    at[AXIS] = clamp(texel[AXIS] + side * (2 * j - (TAP_COUNT - 1)), 0, last_along);
+    vec4 value = texelFetch(source, at, 0);
     own += blur.taps[j].x * value;
     for_partner += blur.taps[j].y * value;
   }
-#  ifdef AXIS_Y
-  vec4 difference = dFdy(for_partner); /* second pixel's value - first pixel's */
-#  else
-  vec4 difference = dFdx(for_partner);
-#  endif
-  out_color = own + for_partner + float(side) * difference; /* own + what the partner made for us */
+  out_color = own + for_partner + float(side) * PAIR_DIFFERENCE(for_partner); /* + the partner's for us */
 #else
   ivec2 last = textureSize(source, 0) - 1;
   ivec2 texel = ivec2(gl_FragCoord.xy);
