@@ -11,7 +11,7 @@ import numpy as np
 from gpu_extras.presets import draw_texture_2d
 
 from . import gpu_context
-from .renderer import get_renderer
+from .renderer import get_renderer, take_request
 from .snapshot import CameraView, UserError, camera_view_from_object
 
 
@@ -23,31 +23,64 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
     bl_use_shading_nodes_custom = False
 
     def render(self, depsgraph):
+        """F12, `blender -b -f/-a` and render_image (which asks for its own size and camera)."""
         if gpu_context.bootstrapping:
             return
         gpu_context.mark_ready()
         scene = depsgraph.scene
-        width, height = self.resolution_x, self.resolution_y
-        camera = self.camera_override or scene.camera
+        request = take_request(scene)
         try:
-            if camera is None:
-                raise UserError("no camera: set Scene > Camera")
-            view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
-            renderer = get_renderer()
-            texture, stats = renderer.render(depsgraph, view, "RENDER")
-            pixels = renderer.read_pixels(texture)  # bottom-up, as the Render Result wants
+            pixels = self._draw(depsgraph, request)
         except UserError as error:
+            if request is not None:
+                request.error = error
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return
         except Exception as error:  # never a bare traceback in the user's face
+            if request is not None:
+                request.error = error
             traceback.print_exc(file=sys.stderr)
             self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
             return
+        if request is not None:
+            request.pixels = pixels
+            if (request.width, request.height) != (self.resolution_x, self.resolution_y) or scene.render.use_border:
+                return  # not the scene's frame: the Render Result stays empty
+        self._write_result(scene.render, pixels)
+
+    def _draw(self, depsgraph, request) -> np.ndarray:
+        """The full frame, bottom-up as the Render Result wants (warnings reported)."""
+        scene = depsgraph.scene
+        if request is not None:
+            width, height, camera = request.width, request.height, request.camera
+        else:
+            width, height = self.resolution_x, self.resolution_y
+            camera = self.camera_override or scene.camera
+        if camera is None:
+            raise UserError("no camera: set Scene > Camera")
+        view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
+        renderer = get_renderer()
+        texture, stats = renderer.render(depsgraph, view, "RENDER")
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
-        result = self.begin_result(0, 0, width, height)
-        result.layers[0].passes["Combined"].rect.foreach_set(pixels.ravel())
-        self.end_result(result)
+        return renderer.read_pixels(texture)
+
+    def _write_result(self, render_settings, pixels: np.ndarray) -> None:
+        """Write the frame, or with a border its part inside the border, to the Render Result.
+        The result is always ended: one left open makes Blender's next render crash."""
+        x0, y0, x1, y1 = border_pixels(render_settings, pixels.shape[1], pixels.shape[0])
+        result = self.begin_result(0, 0, x1 - x0, y1 - y0)  # relative to the border Blender set up
+        try:
+            rect = result.layers[0].passes["Combined"].rect
+            region = np.ascontiguousarray(pixels[y0:y1, x0:x1])
+            if len(rect) != region.shape[0] * region.shape[1]:
+                raise UserError(f"the Render Result holds {len(rect)} pixels where the border has "
+                                f"{region.shape[0] * region.shape[1]}")
+            rect.foreach_set(region.ravel())
+        except UserError as error:
+            self.report({"ERROR"}, f"Shader Demo: {error}")
+        finally:
+            self.end_result(result)
 
     def view_update(self, context, depsgraph):
         pass  # handlers.py tracks geometry changes; Blender redraws the viewport itself
@@ -56,7 +89,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         region = context.region
         camera = viewport_camera(region, context.region_data)
         try:
-            texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT")
+            texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return
@@ -75,6 +108,18 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
 
 
 _reported_viewport_errors: set[str] = set()
+
+
+def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, int, int]:
+    """(x0, y0, x1, y1) of the part of a width x height frame that Blender renders, bottom-up:
+    the whole frame, or with use_border the border rounded down as Blender does."""
+    if not render_settings.use_border:
+        return 0, 0, width, height
+    x0, x1 = int(render_settings.border_min_x * width), int(render_settings.border_max_x * width)
+    y0, y1 = int(render_settings.border_min_y * height), int(render_settings.border_max_y * height)
+    if x1 <= x0 or y1 <= y0:
+        return 0, 0, width, height  # Blender renders the whole frame for an empty border
+    return x0, y0, x1, y1
 
 
 def viewport_camera(region, region_3d) -> CameraView:

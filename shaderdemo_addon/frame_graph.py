@@ -142,15 +142,30 @@ class FrameGraph:
         width = max(1, round(ctx.width * spec.scale))
         height = max(1, round(ctx.height * spec.scale))
         texture = pool.acquire(width, height, spec.format)
-        if spec.is_depth:
-            texture.clear(format="FLOAT", value=(1.0,))
-        elif spec.clear:
-            texture.clear(format="FLOAT", value=tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
+        if spec.is_depth or spec.clear:
+            clear_texture(texture, tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
         ctx.textures[name] = texture
         stats["textures"].append({
             "name": name, "size": [width, height], "format": spec.format,
             "bytes": width * height * BYTES_PER_TEXEL.get(spec.format, 16),
         })
+
+
+def clear_texture(texture, color: tuple = (0.0, 0.0, 0.0, 0.0)) -> None:
+    """Clear a colour target to `color`, a depth target to 1, through a framebuffer.
+
+    Not GPUTexture.clear: it goes through a framebuffer the texture keeps from the GPU
+    context that first used it, and in another context (F12 and the viewport each have
+    their own) it silently clears nothing (measured on 5.0.1: a pooled target kept the
+    previous frame, so F12 after render_image returned that frame's image)."""
+    if texture.format.startswith("DEPTH"):
+        fb = gpu.types.GPUFrameBuffer(depth_slot=texture)
+        with fb.bind():
+            fb.clear(depth=1.0)
+    else:
+        fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
+        with fb.bind():
+            fb.clear(color=color)
 
 
 def _sync(texture) -> None:

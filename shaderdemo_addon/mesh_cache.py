@@ -1,12 +1,23 @@
-"""Mesh extraction (foreach_get + numpy) and GPU upload, cached per object.
+"""Mesh extraction (foreach_get + numpy) and GPU upload, cached by what the mesh is.
 
-An entry is re-extracted only when its geometry generation (bumped by the
-depsgraph handlers in `handlers.py`) or its shape signature changed, so a static
-scene is extracted and uploaded once.
+Identity and invalidation (README: How it works):
+- An entry is keyed by `MeshSource.key`: (depsgraph mode, or "ANY" when the object's
+  mesh cannot differ between viewport and render; the original object; the index of the
+  geometry among that object's distinct evaluated meshes this frame: 0 for an object's own
+  mesh, 1, 2, ... for each Geometry Nodes instance geometry it generates, in the depsgraph's
+  deterministic order).
+- It is valid while no geometry *edit* of the IDs it depends on was reported (depsgraph
+  updates: `mark_edited`) and, for geometry that changes with time, while the frame is the
+  one it was extracted at. Time dependence is learned from frame changes (`frame_changed`):
+  what a frame change reports as a geometry update is time-dependent; everything else in
+  that scene is not, so static meshes are reused at every frame.
+- Entries unused for a while (a deleted object, a scene no longer rendered) are freed.
 """
 
 from __future__ import annotations
 
+import itertools
+import time
 from dataclasses import dataclass, field
 
 import gpu
@@ -45,22 +56,32 @@ class MeshArrays:
 
 def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.ndarray, np.ndarray]:
     """(first point of each group, group of each point): points that round to the same cell of a
-    grid of `step` are one; integer `labels` keep points with different labels apart."""
+    grid of `step` are one; integer `labels` keep points with different labels apart.
+
+    Groups are numbered in lexicographic order of (label, x, y, z) cell, as np.unique(axis=0)
+    would, but found with one stable lexsort and a diff (np.unique over rows is ~10x slower)."""
     keys = np.round(points.astype(np.float64) / step).astype(np.int64)
     if labels is not None:
-        keys = np.column_stack([labels, keys])
-    _, first, group = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    return first, group.reshape(-1)
+        keys = np.column_stack([np.asarray(labels, dtype=np.int64), keys])
+    if len(keys) == 0:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    order = np.lexsort(keys.T[::-1])  # the last key given is the primary one
+    ordered = keys[order]
+    starts = np.empty(len(keys), bool)
+    starts[0] = True
+    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    group = np.empty(len(keys), np.int64)
+    group[order] = np.cumsum(starts) - 1
+    return order[starts], group  # lexsort is stable: each group's first index is its smallest
 
 
 def _smooth_normals(positions: np.ndarray, normals: np.ndarray, bounds: np.ndarray) -> np.ndarray:
     if len(positions) == 0:
         return np.zeros((0, 3), np.float32)
     # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
-    _, group = coincident_groups(positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
+    first, group = coincident_groups(positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
     unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-20)
-    sums = np.zeros((group.max() + 1, 3))
-    np.add.at(sums, group, unit)
+    sums = np.stack([np.bincount(group, weights=unit[:, axis], minlength=len(first)) for axis in range(3)], axis=1)
     smooth = sums[group]
     length = np.linalg.norm(smooth, axis=1, keepdims=True)
     return np.where(length > 1e-6, smooth / np.maximum(length, 1e-20), unit).astype(np.float32)
@@ -198,12 +219,32 @@ def upload_mesh(arrays: MeshArrays) -> MeshGPU:
     return result
 
 
+_versions = itertools.count(1)
+
+
 @dataclass
 class CacheEntry:
-    signature: tuple
+    signature: tuple  # edit generations of the IDs it depends on, and its shape counts
     arrays: MeshArrays
     gpu: MeshGPU | None = None
     tessellated: dict = field(default_factory=dict)  # settings -> CacheEntry of the subdivided mesh
+    version: int = field(default_factory=lambda: next(_versions))  # unique per extraction: what shadow keys use
+    frame: tuple = ()  # (frame, subframe) it was extracted at
+    scene: int = 0  # session_uid of the scene it was extracted for
+    epoch: int = 0  # that scene's frame-change count at extraction
+    name: str = ""
+    last_used: tuple = (0, 0.0)  # (frame number of the cache, monotonic seconds)
+
+
+@dataclass(frozen=True)
+class MeshSource:
+    """Which evaluated mesh an object instance draws, and what its content depends on."""
+
+    key: tuple  # (mode or "ANY", original object session_uid, geometry index)
+    depends_on: tuple  # session_uids (object, its data) whose geometry edits invalidate the mesh
+    frame: tuple  # (frame, subframe) of the depsgraph
+    scene: int  # session_uid of the depsgraph's scene
+    name: str  # for statistics
 
 
 def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
@@ -223,51 +264,72 @@ def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
 
 
 class MeshCache:
-    """Extracted arrays and GPU buffers keyed by (depsgraph mode, object session_uid).
+    """Extracted arrays and GPU buffers keyed by MeshSource.key (see the module docstring).
 
     session_uid, unlike a name, is never reused within a session: a new object that
     takes a deleted object's name does not inherit its cached mesh.
     """
 
+    keep_frames = 8  # an unused entry survives at least this many frames of the cache ...
+    keep_seconds = 30.0  # ... and this long; an entry of a deleted object goes at once
+
     def __init__(self) -> None:
         self._entries: dict[tuple, CacheEntry] = {}
-        self._geometry_generation: dict[str, int] = {}
+        self._edit_generation: dict[int, int] = {}
+        self._time_dependent: dict[int, set[int]] = {}  # scene -> ids a frame change updates
+        self._frame_epoch: dict[int, int] = {}  # scene -> frame changes seen
+        self._frame_number = 0
         self.extracted_this_frame: list[str] = []
         self.uploaded_this_frame: list[str] = []
         self.tessellated_this_frame: list[str] = []
-        self._used_this_frame: set[tuple] = set()
+        self.freed_this_frame: list[str] = []
 
-    def mark_geometry_changed(self, id_uid: int) -> None:
-        """Called from depsgraph handlers for every object or mesh whose geometry changed."""
-        self._geometry_generation[id_uid] = self._geometry_generation.get(id_uid, 0) + 1
+    def mark_edited(self, id_uid: int) -> None:
+        """A depsgraph reported a geometry edit of this object or mesh (not a frame change)."""
+        self._edit_generation[id_uid] = self._edit_generation.get(id_uid, 0) + 1
+
+    def frame_changed(self, scene_uid: int, updated_uids) -> None:
+        """A frame change of an existing depsgraph updated these IDs' geometry: they are the
+        scene's time-dependent geometry; all its other meshes are the same at every frame."""
+        self._frame_epoch[scene_uid] = self._frame_epoch.get(scene_uid, 0) + 1
+        self._time_dependent[scene_uid] = set(updated_uids)
 
     def begin_frame(self) -> None:
+        self._frame_number += 1
         self.tessellated_this_frame = []
         self.extracted_this_frame = []
         self.uploaded_this_frame = []
-        self._used_this_frame = set()
+        self.freed_this_frame = []
 
-    def arrays_for(self, key: tuple, object_eval, extra_signature: tuple = ()) -> CacheEntry | None:
+    def _valid(self, entry: CacheEntry, source: MeshSource, signature: tuple) -> bool:
+        if entry.signature != signature:
+            return False
+        if entry.frame == source.frame:
+            return True
+        # Another frame: reusable if a frame change of this scene was seen since the
+        # extraction and did not report this geometry as changing with time.
+        time_dependent = self._time_dependent.get(source.scene, ())
+        return (entry.scene == source.scene and self._frame_epoch.get(source.scene, 0) > entry.epoch
+                and not any(uid in time_dependent for uid in source.depends_on))
+
+    def arrays_for(self, source: MeshSource, object_eval) -> CacheEntry | None:
         """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh)."""
-        original = object_eval.original
-        data_uid = original.data.session_uid if original.data is not None else 0
-        generation = (data_uid, self._geometry_generation.get(original.session_uid, 0),
-                      self._geometry_generation.get(data_uid, 0))
-        self._used_this_frame.add(key)
-        entry = self._entries.get(key)
-        signature = (generation, extra_signature, _shape_signature(object_eval))
-        if entry is not None and entry.signature == signature:
-            return entry
-        mesh = object_eval.to_mesh()
-        if mesh is None:
-            return None
-        try:
-            arrays = extract_mesh(mesh)
-        finally:
-            object_eval.to_mesh_clear()
-        entry = CacheEntry(signature=signature, arrays=arrays)
-        self._entries[key] = entry
-        self.extracted_this_frame.append(original.name)
+        signature = (tuple(self._edit_generation.get(uid, 0) for uid in source.depends_on),
+                     _shape_signature(object_eval))
+        entry = self._entries.get(source.key)
+        if entry is None or not self._valid(entry, source, signature):
+            mesh = object_eval.to_mesh()
+            if mesh is None:
+                return None
+            try:
+                arrays = extract_mesh(mesh)
+            finally:
+                object_eval.to_mesh_clear()
+            entry = CacheEntry(signature=signature, arrays=arrays, frame=source.frame, scene=source.scene,
+                               epoch=self._frame_epoch.get(source.scene, 0), name=source.name)
+            self._entries[source.key] = entry
+            self.extracted_this_frame.append(source.name)
+        entry.last_used = (self._frame_number, time.monotonic())
         return entry
 
     def tessellated(self, entry: CacheEntry, settings: tuple, name: str) -> CacheEntry:
@@ -275,7 +337,8 @@ class MeshCache:
         re-used while neither the mesh nor the settings change; only the latest is kept."""
         result = entry.tessellated.get(settings)
         if result is None:
-            result = CacheEntry(signature=entry.signature + (settings,), arrays=tessellated_arrays(entry.arrays, settings))
+            result = CacheEntry(signature=entry.signature + (settings,), arrays=tessellated_arrays(entry.arrays, settings),
+                                name=name)
             entry.tessellated = {settings: result}
             self.tessellated_this_frame.append(name)
         return result
@@ -286,14 +349,29 @@ class MeshCache:
             self.uploaded_this_frame.append(name)
         return entry.gpu
 
-    def end_frame(self, mode: str) -> None:
-        """Drop entries of this depsgraph mode that the frame did not use (deleted or hidden objects)."""
-        for key in [k for k in self._entries if k[0] == mode and k not in self._used_this_frame]:
-            del self._entries[key]
+    def end_frame(self, live_object_uids) -> None:
+        """Free entries unused for `keep_frames` frames and `keep_seconds`, and at once those
+        whose object was deleted (`live_object_uids()`: the session_uids that still exist)."""
+        unused = [k for k, e in self._entries.items() if e.last_used[0] != self._frame_number]
+        if not unused:
+            return
+        live = live_object_uids()
+        now = time.monotonic()
+        for key in unused:
+            entry = self._entries[key]
+            frames, seconds = self._frame_number - entry.last_used[0], now - entry.last_used[1]
+            if key[1] not in live or (frames >= self.keep_frames and seconds >= self.keep_seconds):
+                del self._entries[key]
+                self.freed_this_frame.append(entry.name)
+
+    def __len__(self) -> int:
+        return len(self._entries)
 
     def clear(self) -> None:
         self._entries.clear()
-        self._geometry_generation.clear()
+        self._edit_generation.clear()
+        self._time_dependent.clear()
+        self._frame_epoch.clear()
 
 
 def _shape_signature(object_eval) -> tuple:

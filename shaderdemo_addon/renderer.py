@@ -7,6 +7,7 @@ F12 and `blender -b` (engine.render), the viewport (engine.view_draw) and script
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 
 import bpy
 import gpu
@@ -15,7 +16,7 @@ import numpy as np
 from . import effects, gpu_context
 from .effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
-from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool
+from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool, clear_texture
 from .mesh_cache import MeshCache
 from .shaders import ShaderCache
 from .snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, camera_view_from_object
@@ -47,22 +48,27 @@ class Renderer:
             for name, builder in effect.SHADERS.items():
                 self.shaders.declare(name, builder)
         self.meshes = MeshCache()
+        self.shadow_cache = shadows.ShadowCache()
         self.pool = TexturePool()
         self.last_stats: dict = {}
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
-        self.shadow_cache: dict = {}  # light name -> (key, depth texture), kept across frames
 
-    def render(self, depsgraph, camera: CameraView, purpose: str):
-        """Draw one frame; returns (colour texture, stats). Raises UserError for bad input."""
+    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False):
+        """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
+
+        purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
+        a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
         self.shaders.compiled_this_frame = []
         self.meshes.begin_frame()
-        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose)
-        self.meshes.end_frame(depsgraph.mode)
+        self.shadow_cache.begin_frame()
+        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, interactive)
+        self.meshes.end_frame(_live_object_uids)
         snapshot.shadow_maps = shadows.plan(snapshot, self.shadow_cache)
+        self.shadow_cache.end_frame()
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height)
         ctx.resources = self._frame_resources(snapshot)
@@ -77,7 +83,7 @@ class Renderer:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
         self.pool.end_frame()
-        if purpose == "VIEWPORT":
+        if interactive:
             wave.request_free_clock(snapshot.settings.wave_clock == "FREE" and any(o.waves for o in snapshot.objects))
         stats.update(
             size=[width, height],
@@ -86,6 +92,8 @@ class Renderer:
             extracted=list(self.meshes.extracted_this_frame),
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
+            freed=self.meshes.freed_this_frame + self.shadow_cache.freed_this_frame,
+            cached={"meshes": len(self.meshes), "shadow_maps": len(self.shadow_cache)},
             objects=len(snapshot.objects),
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
@@ -147,7 +155,7 @@ class Renderer:
         """The four shadow-map sampler slots: this frame's maps, a 1x1 depth texture elsewhere."""
         if self._no_shadow is None:
             self._no_shadow = gpu.types.GPUTexture((1, 1), format="DEPTH_COMPONENT32F")
-            self._no_shadow.clear(format="FLOAT", value=(1.0,))
+            clear_texture(self._no_shadow)
         slots = [self._no_shadow] * MAX_SHADOWS
         for shadow in maps:
             slots[shadow.slot] = shadow.texture
@@ -173,15 +181,23 @@ class Renderer:
             fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
         return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4).copy()
 
+    def forget_scene_data(self) -> None:
+        """Drop everything derived from the scene (undo and file loads replace the data)."""
+        self.meshes.clear()
+        self.shadow_cache.clear()
+
     def free(self) -> None:
         self.shaders.clear()
-        self.meshes.clear()
+        self.forget_scene_data()
         self.pool.clear()
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
-        self.shadow_cache.clear()
         self.last_stats = {}
+
+
+def _live_object_uids() -> set[int]:
+    return {ob.session_uid for ob in bpy.data.objects}
 
 
 _renderer: Renderer | None = None
@@ -222,9 +238,41 @@ def output_size(scene) -> tuple[int, int]:
             render.resolution_y * render.resolution_percentage // 100)
 
 
-def render_image(scene, width: int | None = None, height: int | None = None, camera=None) -> np.ndarray:
-    """Render `scene` through the scene camera (or `camera`) to an (H, W, 4) float32 linear image, row 0 at the top."""
-    renderer = get_renderer()
+@dataclass
+class RenderRequest:
+    """What render_image asks of the engine's next render of `scene` (size, camera), and what
+    the engine hands back (bottom-up pixels, or the error it met)."""
+
+    scene: str
+    width: int
+    height: int
+    camera: object  # a camera object
+    pixels: np.ndarray | None = None
+    error: Exception | None = None
+
+
+_request: RenderRequest | None = None
+
+
+def take_request(scene) -> RenderRequest | None:
+    """The pending render_image request for `scene` (engine.render calls this once per render)."""
+    global _request
+    if _request is None or _request.scene != scene.original.name:
+        return None
+    request, _request = _request, None
+    return request
+
+
+def render_image(scene, width: int | None = None, height: int | None = None, camera=None,
+                 viewport: bool = False) -> np.ndarray:
+    """Render `scene` through the scene camera (or `camera`) to an (H, W, 4) float32 linear image, row 0 at the top.
+
+    The image is the F12 image: it goes through Blender's render pipeline (the render
+    depsgraph: render visibility, render modifier levels), only at the size asked and
+    without a border. `viewport=True` draws what the viewport would show through the camera
+    instead (viewport visibility and modifier levels, the viewport's widget setting).
+    """
+    get_renderer()
     default_width, default_height = output_size(scene)
     width = default_width if width is None else width
     height = default_height if height is None else height
@@ -235,12 +283,49 @@ def render_image(scene, width: int | None = None, height: int | None = None, cam
         raise UserError(f"object '{camera.name}' is a {camera.type.lower()}, not a camera")
     gpu_context.ensure()
     width, height = validate_size(width, height)
+    if viewport:
+        return _render_viewport_image(scene, width, height, camera)
+    return _render_through_pipeline(scene, width, height, camera)
+
+
+def _render_viewport_image(scene, width: int, height: int, camera) -> np.ndarray:
+    renderer = get_renderer()
     depsgraph = evaluated_depsgraph(scene)
     view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
-    texture, _stats = renderer.render(depsgraph, view, "RENDER")
+    texture, _stats = renderer.render(depsgraph, view, "VIEWPORT")
     return np.ascontiguousarray(renderer.read_pixels(texture)[::-1])
 
 
+def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarray:
+    global _request
+    from .engine import ShaderDemoRenderEngine
+
+    render = scene.render
+    engine = render.engine
+    view_layer = bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
+    request = RenderRequest(scene.name, width, height, camera)
+    _request = request
+    try:
+        if engine != ShaderDemoRenderEngine.bl_idname:
+            render.engine = ShaderDemoRenderEngine.bl_idname
+        # As the context scene: the operator's scene= argument alone renders (and moves the
+        # scene to) the *active* scene's frame (measured on 5.0.1), and the context scene's
+        # view-layer depsgraph is brought up to date first, which reports the scene's edits.
+        with bpy.context.temp_override(scene=scene, view_layer=view_layer):
+            bpy.ops.render.render(layer=view_layer.name)
+    except RuntimeError:
+        if request.error is None:
+            raise
+    finally:
+        _request = None
+        if render.engine != engine:
+            render.engine = engine
+    if request.error is not None:
+        raise request.error
+    if request.pixels is None:
+        raise UserError(f"scene '{scene.name}' was not rendered (is its view layer '{view_layer.name}' "
+                        f"excluded from rendering?)")
+    return np.ascontiguousarray(request.pixels[::-1])
 def last_frame_stats() -> dict:
     """Statistics of the last frame drawn by any caller (see README: Python API)."""
     return dict(_renderer.last_stats) if _renderer is not None else {}

@@ -9,7 +9,7 @@ from functools import cached_property
 import numpy as np
 
 from .effects import wave
-from .mesh_cache import CacheEntry, MeshCache
+from .mesh_cache import CacheEntry, MeshCache, MeshSource
 from .shaders import glsl_define
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
@@ -52,6 +52,7 @@ class SunLight:
     casts_shadow: bool = False  # Blender's use_shadow
     shadow_slot: int = -1  # its shadow map this frame, or -1
     shadow_resolution: int = 0  # per-light override, 0: the scene's
+    uid: int = 0  # the light object's session_uid: what its cached shadow map is keyed by
 
 
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
@@ -83,6 +84,7 @@ class LocalLight:
     casts_shadow: bool = False
     shadow_slot: int = -1
     shadow_resolution: int = 0
+    uid: int = 0
 
     @property
     def falloff_code(self) -> int:
@@ -159,6 +161,7 @@ class FrameSettings:
 class SceneSnapshot:
     camera: CameraView
     settings: FrameSettings
+    scene_uid: int = 0  # session_uid of the scene drawn
     objects: list[DrawObject] = field(default_factory=list)
     suns: list[SunLight] = field(default_factory=list)
     local_lights: list[LocalLight] = field(default_factory=list)
@@ -258,26 +261,74 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
     )
 
 
-def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str) -> SceneSnapshot:
+# Modifiers whose result cannot differ between the viewport and a render when shown in both:
+# an object with only these shares one cached mesh between F12 and the viewport.
+MODE_INDEPENDENT_MODIFIERS = frozenset({
+    "ARMATURE", "ARRAY", "BEVEL", "BOOLEAN", "CAST", "CORRECTIVE_SMOOTH", "CURVE", "DATA_TRANSFER", "DECIMATE",
+    "DISPLACE", "EDGE_SPLIT", "HOOK", "LAPLACIANSMOOTH", "LATTICE", "MASK", "MESH_DEFORM", "MIRROR",
+    "NORMAL_EDIT", "SCREW", "SHRINKWRAP", "SIMPLE_DEFORM", "SMOOTH", "SOLIDIFY", "SURFACE_DEFORM",
+    "TRIANGULATE", "UV_PROJECT", "UV_WARP", "WARP", "WAVE", "WEIGHTED_NORMAL", "WELD", "WIREFRAME",
+})
+
+
+def cache_mode(original, mode: str) -> str:
+    """"ANY" when the object's evaluated mesh is the same in viewport and render depsgraphs."""
+    if original.type != "MESH":
+        return mode  # curves and text have separate viewport and render resolutions
+    for modifier in original.modifiers:
+        if modifier.type not in MODE_INDEPENDENT_MODIFIERS or modifier.show_viewport != modifier.show_render:
+            return mode
+    return "ANY"
+
+
+class MeshSources:
+    """Names the evaluated meshes of one depsgraph walk (see mesh_cache's docstring)."""
+
+    def __init__(self, depsgraph) -> None:
+        scene = depsgraph.scene_eval
+        self.mode = depsgraph.mode
+        self.frame = (scene.frame_current, scene.frame_subframe)
+        self.scene = scene.original.session_uid
+        self._indices: dict[int, dict[int, int]] = {}  # object -> {evaluated mesh pointer: index}
+        self._modes: dict[int, str] = {}
+
+    def source(self, ob, original) -> MeshSource:
+        uid = original.session_uid
+        meshes = self._indices.setdefault(uid, {})
+        data = ob.data
+        index = meshes.setdefault(data.as_pointer() if data is not None else 0, len(meshes))
+        mode = self._modes.get(uid)
+        if mode is None:
+            mode = self._modes[uid] = cache_mode(original, self.mode)
+        data_uid = original.data.session_uid if original.data is not None else 0
+        name = original.name if index == 0 else f"{original.name} [instance geometry {index}]"
+        return MeshSource(key=(mode, uid, index), depends_on=(uid, data_uid), frame=self.frame, scene=self.scene,
+                          name=name)
+
+
+def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str,
+                   interactive: bool = False) -> SceneSnapshot:
     """Walk the evaluated depsgraph once: drawable objects (cached meshes), suns, settings.
 
     purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
+    Waves follow the free-running clock only in an interactive viewport redraw.
     """
     scene = depsgraph.scene_eval
-    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose))
-    mode = depsgraph.mode
-    # Final renders may animate geometry the handlers never see: key their entries by frame.
-    frame_key = (scene.frame_current, scene.frame_subframe) if mode == "RENDER" else ()
-    free_clock = purpose == "VIEWPORT" and snapshot.settings.wave_clock == "FREE"
+    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose),
+                             scene_uid=scene.original.session_uid)
+    sources = MeshSources(depsgraph)
+    free_clock = interactive and snapshot.settings.wave_clock == "FREE"
     seconds = wave.free_time() if free_clock else wave.scene_time(scene)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
-    curve_like, meshed = [], set()
+    curve_like, meshed, instancers = [], set(), set()
     for instance in depsgraph.object_instances:
         ob = instance.object
         original = ob.original
         if not _visible(original, instance, purpose, depsgraph.view_layer):
             continue
+        if instance.is_instance:
+            instancers.add(instance.parent.original.name)
         if ob.type == "LIGHT":
             _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64), depsgraph)
         elif ob.type == "MESH":
@@ -285,13 +336,15 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, (mode, original.session_uid), frame_key, settings, seconds)
+                        mesh_cache, sources.source(ob, original), settings, seconds)
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
     for ob, original, matrix in curve_like:
         if original.name not in meshed:
-            _add_object(snapshot, ob, original, matrix, mesh_cache, (mode, original.session_uid), frame_key,
-                        ob.shaderdemo, seconds)
+            _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
+                        seconds)
+    # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
+    snapshot.skipped = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
     apply_tessellation(snapshot, mesh_cache)
     return snapshot
 
@@ -350,7 +403,8 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
     if light.type == "SUN":
         snapshot.suns.append(SunLight(ob.name, z_axis / length, color, world[:3, 3].copy(),
                                       casts_shadow=bool(light.use_shadow),
-                                      shadow_resolution=int(light.shaderdemo.shadow_resolution)))
+                                      shadow_resolution=int(light.shaderdemo.shadow_resolution),
+                                      uid=ob.original.session_uid))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"
@@ -366,6 +420,7 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         specular_hardness=float(settings.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
         casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadow_resolution),
+        uid=ob.original.session_uid,
     ))
 
 
@@ -379,9 +434,12 @@ def _track_target(original, depsgraph) -> np.ndarray | None:
     return None
 
 
-def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, key, frame_key,
+NO_GEOMETRY = "no faces or edges"
+
+
+def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source: MeshSource,
                 settings, seconds: float) -> None:
-    entry = mesh_cache.arrays_for(key, ob, frame_key)
+    entry = mesh_cache.arrays_for(source, ob)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
         return
@@ -390,7 +448,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         snapshot.skipped.append({"object": original.name,
                                  "reason": f"{arrays.dropped_triangles} triangles with NaN/Inf coordinates not drawn"})
     if arrays.triangle_count == 0 and len(arrays.edges) == 0:
-        snapshot.skipped.append({"object": original.name, "reason": "no faces or edges"})
+        snapshot.skipped.append({"object": original.name, "reason": NO_GEOMETRY})
         return
     if arrays.triangle_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": "no faces (edges shown in wireframe only)"})
@@ -399,7 +457,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         return
     materials = [material_look(slot.material) for slot in ob.material_slots]
     snapshot.objects.append(DrawObject(
-        name=original.name, key=key, entry=entry, model=model, normal_matrix=normal_matrix(model),
+        name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=settings.shading_model, wave=wave.wave_uniform(settings, seconds),
         settings=settings, index=len(snapshot.objects),
     ))

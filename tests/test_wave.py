@@ -148,25 +148,21 @@ def test_wave_widens_bounds(addon, scene):
 
 
 def test_free_clock_timer_only_while_a_free_running_wave_is_shown(addon, scene):
-    from types import SimpleNamespace
-
-    from shaderdemo_addon.engine import viewport_camera
-    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+    from viewport_harness import Viewport
 
     ortho_camera(scene)
     water = grid(scene)
-    depsgraph = evaluated_depsgraph(scene)
-    camera = scene.camera.evaluated_get(depsgraph)
-    region_3d = SimpleNamespace(view_matrix=camera.matrix_world.inverted(),
-                                window_matrix=camera.calc_matrix_camera(depsgraph, x=16, y=16))
-    view = viewport_camera(SimpleNamespace(width=16, height=16), region_3d)
-    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    viewport = Viewport(scene, 16, 16)
+    viewport.draw()
     assert not wave.free_clock_running()  # scene time: playback redraws, no timer
     scene.shaderdemo.wave_clock = "FREE"
-    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    addon.render_image(scene, 16, 16)
+    assert not wave.free_clock_running()  # a render uses scene time and starts no timer
+    viewport.draw()
     assert wave.free_clock_running()
     water.shaderdemo.use_wave = False
-    get_renderer().render(evaluated_depsgraph(scene), view, "VIEWPORT")
+    viewport.draw()
     assert wave._redraw_tick() is None  # the next tick sees no free-running wave and ends the timer
     wave.stop_free_clock()
     assert not wave.free_clock_running()
+    viewport.free()

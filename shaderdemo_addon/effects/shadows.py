@@ -11,6 +11,7 @@ changed (a static scene re-uses it across frames).
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import gpu
@@ -120,20 +121,61 @@ def fit_spot(light, receiver_corners, caster_corners):
     return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
 
 
-def plan(snapshot, cache: dict) -> list[ShadowMap]:
+class ShadowCache:
+    """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
+    re-rendered only when what it shows changed. Maps unused for `keep_frames` frames and
+    `keep_seconds` (a deleted light, a scene no longer rendered) are freed."""
+
+    keep_frames = 8
+    keep_seconds = 30.0
+
+    def __init__(self) -> None:
+        self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, frame, seconds, name]
+        self._frame = 0
+        self.freed_this_frame: list[str] = []
+
+    def begin_frame(self) -> None:
+        self._frame += 1
+        self.freed_this_frame = []
+
+    def texture(self, key: tuple, content: tuple, resolution: int, name: str):
+        """(depth texture, whether it must be rendered this frame)."""
+        cached = self._maps.get(key)
+        now = (self._frame, time.monotonic())
+        if cached is not None and cached[0] == content:
+            cached[2:4] = now
+            return cached[1], False
+        texture = gpu.types.GPUTexture((resolution, resolution), format=DEPTH_FORMAT)
+        self._maps[key] = [content, texture, *now, name]
+        return texture, True
+
+    def end_frame(self) -> None:
+        now = time.monotonic()
+        for key, (_content, _texture, frame, seconds, name) in list(self._maps.items()):
+            if self._frame - frame >= self.keep_frames and now - seconds >= self.keep_seconds:
+                del self._maps[key]
+                self.freed_this_frame.append(f"shadow map of {name}")
+
+    def __len__(self) -> int:
+        return len(self._maps)
+
+    def clear(self) -> None:
+        self._maps.clear()
+
+
+def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot."""
     receivers = [o for o in snapshot.objects if o.settings.receive_shadows and o.entry.arrays.triangle_count]
     casters = [o for o in snapshot.objects if o.settings.cast_shadows and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
     if not receivers or not casters or not lights:
-        cache.clear()
         return []
     if len(lights) > MAX_SHADOWS:
         snapshot.warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
     receiver_corners = np.concatenate([o.world_bounds() for o in receivers])
     caster_corners = np.concatenate([o.world_bounds() for o in casters])
     settings = snapshot.settings
-    caster_key = tuple((o.entry.signature, o.model.tobytes(), o.wave.tobytes()) for o in casters)
+    caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
     maps = []
     for slot, light in enumerate(lights[:MAX_SHADOWS]):
         resolution = light.shadow_resolution or settings.shadow_resolution
@@ -154,15 +196,9 @@ def plan(snapshot, cache: dict) -> list[ShadowMap]:
                            casters=tuple(casters),
                            light_vector=tuple(float(v) for v in (light.position if perspective
                                                                  else light.direction_to_light)[:3]))
-        cached = cache.get(light.name)
-        if cached is not None and cached[0] == key:
-            shadow.texture, shadow.needs_render = cached[1], False
-        else:
-            shadow.texture = gpu.types.GPUTexture((resolution, resolution), format=DEPTH_FORMAT)
-            cache[light.name] = (key, shadow.texture)
+        shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, resolution,
+                                                             light.name)
         maps.append(shadow)
-    for name in [n for n in cache if n not in {m.light for m in maps}]:
-        del cache[name]
     return maps
 
 
