@@ -112,11 +112,13 @@ _reported_viewport_errors: set[str] = set()
 
 def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, int, int]:
     """(x0, y0, x1, y1) of the part of a width x height frame that Blender renders, bottom-up:
-    the whole frame, or with use_border the border rounded down as Blender does."""
+    the whole frame, or with use_border the border as Blender computes it, in float32 and
+    rounded down (in float64, 0.9 x 60 rounds down to 53 where Blender has 54)."""
     if not render_settings.use_border:
         return 0, 0, width, height
-    x0, x1 = int(render_settings.border_min_x * width), int(render_settings.border_max_x * width)
-    y0, y1 = int(render_settings.border_min_y * height), int(render_settings.border_max_y * height)
+    f = np.float32
+    x0, x1 = (int(f(v) * f(width)) for v in (render_settings.border_min_x, render_settings.border_max_x))
+    y0, y1 = (int(f(v) * f(height)) for v in (render_settings.border_min_y, render_settings.border_max_y))
     if x1 <= x0 or y1 <= y0:
         return 0, 0, width, height  # Blender renders the whole frame for an empty border
     return x0, y0, x1, y1

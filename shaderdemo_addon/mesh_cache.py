@@ -16,6 +16,7 @@ Identity and invalidation (README: How it works):
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import time
 from dataclasses import dataclass, field
@@ -87,38 +88,85 @@ def _smooth_normals(positions: np.ndarray, normals: np.ndarray, bounds: np.ndarr
     return np.where(length > 1e-6, smooth / np.maximum(length, 1e-20), unit).astype(np.float32)
 
 
-def extract_mesh(mesh) -> MeshArrays:
-    """Read a mesh with foreach_get; never a Python loop per vertex."""
+@dataclass
+class RawMesh:
+    """What Blender's mesh holds, read with foreach_get: the input of a MeshArrays, and of the
+    fingerprint that tells whether a mesh reported as changed really is."""
+
+    positions: np.ndarray  # (verts, 3) float32
+    corner_verts: np.ndarray  # (corners,) int32
+    normals: np.ndarray  # (corners, 3) float32
+    uvs: np.ndarray  # (corners, 2) float32
+    tri_corners: np.ndarray  # (tris, 3) int32
+    tri_materials: np.ndarray  # (tris,) int32
+    edges: np.ndarray  # (edges, 2) int32
+
+    def fingerprint(self) -> bytes:
+        """A 128-bit digest of everything a MeshArrays is made of (triangles by the faces they
+        split, which is what they depend on besides the positions)."""
+        digest = hashlib.blake2b(digest_size=16)
+        for part in (self.positions, self.corner_verts, self.normals, self.uvs, self._tri_faces, self.tri_materials,
+                     self.edges):
+            digest.update(np.ascontiguousarray(part).data)
+            digest.update(len(part).to_bytes(8, "little"))
+        return digest.digest()
+
+    _tri_faces: np.ndarray | None = None
+
+
+def _read(collection_or_attribute, prop: str, count: int, dtype) -> np.ndarray:
+    values = np.empty(count, dtype)
+    if count:
+        collection_or_attribute.foreach_get(prop, values)
+    return values
+
+
+def read_mesh(mesh, triangles: bool = True) -> RawMesh:
+    """Read a mesh with foreach_get, through the attribute API where Blender has one (15-600x
+    faster than the per-element RNA collections: 0.03 vs 12.6 ms for 246k corner vertices).
+    triangles=False skips the loop-triangle corners, which only extraction needs."""
     mesh.calc_loop_triangles()
     n_verts, n_corners, n_tris, n_edges = len(mesh.vertices), len(mesh.loops), len(mesh.loop_triangles), len(mesh.edges)
-
-    positions = np.empty(n_verts * 3, np.float32)
-    if n_verts:
-        mesh.attributes["position"].data.foreach_get("vector", positions)
-    positions = positions.reshape(-1, 3)
-
-    corner_verts = np.empty(n_corners, np.int32)
-    mesh.loops.foreach_get("vertex_index", corner_verts)
-    normals = np.empty(n_corners * 3, np.float32)
-    if n_corners:
-        mesh.corner_normals.foreach_get("vector", normals)
-    normals = normals.reshape(-1, 3)
-
-    uvs = np.zeros(n_corners * 2, np.float32)
+    attributes = mesh.attributes
+    position = attributes.get("position")  # absent from a mesh with no vertices
+    positions = (_read(position.data, "vector", n_verts * 3, np.float32) if position is not None
+                 else np.zeros(0, np.float32)).reshape(-1, 3)
+    corner_vert = attributes.get(".corner_vert")
+    corner_verts = (_read(corner_vert.data, "value", n_corners, np.int32) if corner_vert is not None
+                    else _read(mesh.loops, "vertex_index", n_corners, np.int32))
+    edge_verts = attributes.get(".edge_verts")
+    edges = (_read(edge_verts.data, "value", n_edges * 2, np.int32) if edge_verts is not None
+             else _read(mesh.edges, "vertices", n_edges * 2, np.int32)).reshape(-1, 2)
+    normals = _read(mesh.corner_normals, "vector", n_corners * 3, np.float32).reshape(-1, 3)
     uv_layer = mesh.uv_layers.active
-    if uv_layer is not None and n_corners:
-        uv_layer.uv.foreach_get("vector", uvs)
-    uvs = uvs.reshape(-1, 2)
+    uvs = (_read(uv_layer.uv, "vector", n_corners * 2, np.float32) if uv_layer is not None
+           else np.zeros(n_corners * 2, np.float32)).reshape(-1, 2)
+    tri_faces = _read(mesh.loop_triangle_polygons, "value", n_tris, np.int32)
+    face_material = attributes.get("material_index")
+    tri_materials = (_read(face_material.data, "value", len(mesh.polygons), np.int32)[tri_faces]
+                     if face_material is not None and face_material.domain == "FACE" else np.zeros(n_tris, np.int32))
+    raw = RawMesh(positions, corner_verts, normals, uvs, np.zeros((0, 3), np.int32), tri_materials, edges,
+                  _tri_faces=tri_faces)
+    if triangles:
+        read_triangles(mesh, raw)
+    return raw
 
-    tri_corners = np.empty(n_tris * 3, np.int32)
-    mesh.loop_triangles.foreach_get("loops", tri_corners)
-    tri_corners = tri_corners.reshape(-1, 3)
-    tri_materials = np.empty(n_tris, np.int32)
-    mesh.loop_triangles.foreach_get("material_index", tri_materials)
 
-    edges = np.empty(n_edges * 2, np.int32)
-    mesh.edges.foreach_get("vertices", edges)
-    edges = edges.reshape(-1, 2)
+def read_triangles(mesh, raw: RawMesh) -> None:
+    """The loop triangles' corners (the slowest read: no attribute API for them)."""
+    raw.tri_corners = _read(mesh.loop_triangles, "loops", len(raw._tri_faces) * 3, np.int32).reshape(-1, 3)
+
+
+def extract_mesh(mesh) -> MeshArrays:
+    """Read a mesh with foreach_get; never a Python loop per vertex."""
+    return arrays_from_raw(read_mesh(mesh))
+
+
+def arrays_from_raw(raw: RawMesh) -> MeshArrays:
+    """Drawable arrays: per-corner data, triangles by material, NaN/Inf kept out of shaders."""
+    positions, corner_verts, normals, uvs = raw.positions, raw.corner_verts, raw.normals, raw.uvs
+    tri_corners, tri_materials, edges = raw.tri_corners, raw.tri_materials, raw.edges
+    n_corners, n_tris, n_edges = len(corner_verts), len(tri_corners), len(edges)
 
     finite_vertex = np.isfinite(positions).all(axis=1)
     corner_positions = positions[corner_verts] if n_corners else np.zeros((0, 3), np.float32)
@@ -226,6 +274,7 @@ _versions = itertools.count(1)
 class CacheEntry:
     signature: tuple  # edit generations of the IDs it depends on, and its shape counts
     arrays: MeshArrays
+    fingerprint: bytes = b""  # RawMesh.fingerprint of what it was made from
     gpu: MeshGPU | None = None
     tessellated: dict = field(default_factory=dict)  # settings -> CacheEntry of the subdivided mesh
     version: int = field(default_factory=lambda: next(_versions))  # unique per extraction: what shadow keys use
@@ -283,6 +332,7 @@ class MeshCache:
         self.uploaded_this_frame: list[str] = []
         self.tessellated_this_frame: list[str] = []
         self.freed_this_frame: list[str] = []
+        self.verified_this_frame: list[str] = []
 
     def mark_edited(self, id_uid: int) -> None:
         """A depsgraph reported a geometry edit of this object or mesh (not a frame change)."""
@@ -300,6 +350,7 @@ class MeshCache:
         self.extracted_this_frame = []
         self.uploaded_this_frame = []
         self.freed_this_frame = []
+        self.verified_this_frame = []
 
     def _valid(self, entry: CacheEntry, source: MeshSource, signature: tuple) -> bool:
         if entry.signature != signature:
@@ -313,7 +364,11 @@ class MeshCache:
                 and not any(uid in time_dependent for uid in source.depends_on))
 
     def arrays_for(self, source: MeshSource, object_eval) -> CacheEntry | None:
-        """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh)."""
+        """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh).
+
+        An entry in doubt (an edit was reported, or another frame of time-dependent geometry)
+        is compared by fingerprint first: Blender reports a geometry update for every property
+        change of an object with modifiers, ours included, and most of those change nothing."""
         signature = (tuple(self._edit_generation.get(uid, 0) for uid in source.depends_on),
                      _shape_signature(object_eval))
         entry = self._entries.get(source.key)
@@ -322,13 +377,20 @@ class MeshCache:
             if mesh is None:
                 return None
             try:
-                arrays = extract_mesh(mesh)
+                raw = read_mesh(mesh, triangles=False)
+                fingerprint = raw.fingerprint()
+                if entry is not None and entry.fingerprint == fingerprint:
+                    self.verified_this_frame.append(source.name)
+                else:
+                    read_triangles(mesh, raw)
+                    entry = CacheEntry(signature=signature, arrays=arrays_from_raw(raw), fingerprint=fingerprint,
+                                       name=source.name)
+                    self._entries[source.key] = entry
+                    self.extracted_this_frame.append(source.name)
             finally:
                 object_eval.to_mesh_clear()
-            entry = CacheEntry(signature=signature, arrays=arrays, frame=source.frame, scene=source.scene,
-                               epoch=self._frame_epoch.get(source.scene, 0), name=source.name)
-            self._entries[source.key] = entry
-            self.extracted_this_frame.append(source.name)
+            entry.signature, entry.frame, entry.scene = signature, source.frame, source.scene
+            entry.epoch = self._frame_epoch.get(source.scene, 0)
         entry.last_used = (self._frame_number, time.monotonic())
         return entry
 

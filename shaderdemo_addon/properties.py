@@ -10,8 +10,17 @@ from .effects.inspector import STAGES
 
 def tag_owner(self, _context) -> None:
     """Custom properties do not tag the depsgraph by themselves: do it, so evaluated copies
-    (what the renderer reads, animation included) and the viewport see the change."""
-    self.id_data.update_tag()
+    (what the renderer reads, animation included) and the viewport see the change.
+
+    No setting of ours changes Blender's geometry (tessellation, hulls and waves are ours and
+    keyed by their settings), so an object is tagged as a transform update, which re-copies it
+    without reporting a geometry change (a bare update_tag() is reported as one, and would
+    re-extract the mesh and re-render its shadows)."""
+    owner = self.id_data
+    if isinstance(owner, bpy.types.Object):
+        owner.update_tag(refresh={"OBJECT"})
+    else:
+        owner.update_tag()
 
 
 class ShaderDemoSceneSettings(bpy.types.PropertyGroup):

@@ -92,6 +92,7 @@ class Renderer:
             extracted=list(self.meshes.extracted_this_frame),
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
+            verified=list(self.meshes.verified_this_frame),
             freed=self.meshes.freed_this_frame + self.shadow_cache.freed_this_frame,
             cached={"meshes": len(self.meshes), "shadow_maps": len(self.shadow_cache)},
             objects=len(snapshot.objects),

@@ -38,4 +38,5 @@ def scene(addon):
     data = [ob.data for ob in objects if ob.data is not None]
     bpy.data.batch_remove(objects)
     bpy.data.batch_remove([d for d in data if d.users == 0])
+    bpy.data.batch_remove([tree for tree in bpy.data.node_groups if tree.users == 0])
     bpy.data.scenes.remove(scene)
