@@ -51,7 +51,8 @@ class MeshArrays:
         hull pushed out along them has no gaps at hard edges (a cube's corners). Computed on
         first use only: just outlined objects pay for it."""
         if self._smooth_normals is None:
-            self._smooth_normals = _smooth_normals(self.corner_positions, self.corner_normals, self.bounds)
+            self._smooth_normals = _smooth_normals(self.corner_normals, self.bounds, self.vertex_positions,
+                                                   self.corner_vertices)
         return self._smooth_normals
 
 
@@ -60,32 +61,48 @@ def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.
     grid of `step` are one; integer `labels` keep points with different labels apart.
 
     Groups are numbered in lexicographic order of (label, x, y, z) cell, as np.unique(axis=0)
-    would, but found with one stable lexsort and a diff (np.unique over rows is ~10x slower)."""
+    would, but sorted as one int64 per point when the cells span under 2^21 per axis (the
+    usual case: a 1e-6 step of the object's size), else with one stable lexsort."""
     keys = np.round(points.astype(np.float64) / step).astype(np.int64)
     if labels is not None:
         keys = np.column_stack([np.asarray(labels, dtype=np.int64), keys])
     if len(keys) == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
-    order = np.lexsort(keys.T[::-1])  # the last key given is the primary one
-    ordered = keys[order]
-    starts = np.empty(len(keys), bool)
-    starts[0] = True
-    starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
+    keys -= keys.min(axis=0)
+    if keys.shape[1] == 3 and keys.max() < 1 << 21:
+        packed = (keys[:, 0] << 42) | (keys[:, 1] << 21) | keys[:, 2]
+        order = np.argsort(packed, kind="stable")
+        ordered = packed[order]
+        starts = np.empty(len(keys), bool)
+        starts[0] = True
+        starts[1:] = ordered[1:] != ordered[:-1]
+    else:
+        order = np.lexsort(keys.T[::-1])  # the last key given is the primary one
+        ordered = keys[order]
+        starts = np.empty(len(keys), bool)
+        starts[0] = True
+        starts[1:] = (ordered[1:] != ordered[:-1]).any(axis=1)
     group = np.empty(len(keys), np.int64)
     group[order] = np.cumsum(starts) - 1
-    return order[starts], group  # lexsort is stable: each group's first index is its smallest
+    return order[starts], group  # a stable sort: each group's first index is its smallest
 
 
-def _smooth_normals(positions: np.ndarray, normals: np.ndarray, bounds: np.ndarray) -> np.ndarray:
-    if len(positions) == 0:
+def _smooth_normals(normals: np.ndarray, bounds: np.ndarray, vertex_positions: np.ndarray,
+                    corner_vertices: np.ndarray) -> np.ndarray:
+    """Corners are welded through their vertices: the vertices (6x fewer than corners on a
+    triangle mesh) are grouped by position, and each corner takes its vertex's group."""
+    if len(normals) == 0:
         return np.zeros((0, 3), np.float32)
     # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
-    first, group = coincident_groups(positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
-    unit = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-20)
+    first, vertex_group = coincident_groups(vertex_positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
+    group = vertex_group[corner_vertices]
+    unit = normals / np.maximum(np.sqrt(np.einsum("ij,ij->i", normals, normals)), 1e-20)[:, None]
     sums = np.stack([np.bincount(group, weights=unit[:, axis], minlength=len(first)) for axis in range(3)], axis=1)
-    smooth = sums[group]
-    length = np.linalg.norm(smooth, axis=1, keepdims=True)
-    return np.where(length > 1e-6, smooth / np.maximum(length, 1e-20), unit).astype(np.float32)
+    length = np.sqrt(np.einsum("ij,ij->i", sums, sums))
+    smooth = (sums / np.maximum(length, 1e-20)[:, None]).astype(np.float32)[group]  # normalised per group
+    cancelled = (length <= 1e-6)[group]  # opposite normals (a sheet's two sides): keep the corner's own
+    smooth[cancelled] = unit[cancelled]
+    return smooth
 
 
 @dataclass
