@@ -1,6 +1,6 @@
 """Shader Demo: classic real-time shader effects drawn by our own GLSL through Blender's gpu module.
 
-Public API (stable): `render_image`, `last_frame_stats`, `register`, `unregister`.
+Public API (stable): `render_image`, `last_frame_stats`, `reload_shaders`, `register`, `unregister`.
 """
 
 from __future__ import annotations
@@ -8,14 +8,15 @@ from __future__ import annotations
 import atexit
 import gc
 
-from . import demos, engine, handlers, image_io, operators, properties, renderer, teapot, ui  # noqa: F401 (demos, image_io, teapot: API)
+from . import demos, engine, handlers, image_io, operators, properties, renderer, shader_reload, teapot, ui  # noqa: F401 (demos, image_io, teapot: API)
 from .renderer import last_frame_stats, render_image
+from .shader_reload import reload_shaders
 from .snapshot import UserError
 
-__all__ = ["render_image", "last_frame_stats", "register", "unregister", "UserError"]
+__all__ = ["render_image", "last_frame_stats", "reload_shaders", "register", "unregister", "UserError"]
 
 # Registration order; unregister runs it backwards.
-_MODULES = (properties, engine, operators, ui, handlers)
+_MODULES = (properties, engine, operators, ui, handlers, shader_reload)
 _registered = False
 
 

@@ -9,7 +9,6 @@ from .shaders import glsl_define, load_glsl, shader_info
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
 MAX_SHADOWS = glsl_define("frame_data.glsl", "MAX_SHADOWS")
-FRAME_DATA_GLSL = load_glsl("frame_data.glsl")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
 
@@ -86,7 +85,7 @@ def scene_shader_info(defines=(), frame: bool = True):
     """shader_info(defines) with the scene's uniform blocks: FrameData `frame` at slot 0 (frame=False:
     its types only, for shaders that read no frame data) and ObjectData `object_data` at slot 1."""
     info = shader_info(defines)
-    info.typedef_source(FRAME_DATA_GLSL)
+    info.typedef_source(load_glsl("frame_data.glsl"))  # read per build: live editing
     if frame:
         info.uniform_buf(0, "FrameData", "frame")
     info.uniform_buf(1, "ObjectData", "object_data")

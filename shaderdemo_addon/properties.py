@@ -1,9 +1,12 @@
-"""Settings saved with the .blend: Scene.shaderdemo and Object.shaderdemo."""
+"""Settings saved with the .blend (Scene, Object and Light .shaderdemo) and the add-on preferences."""
 
 from __future__ import annotations
 
+import os
+
 import bpy
-from bpy.props import BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty
+from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty,
+                       StringProperty)
 
 from .effects.inspector import STAGES
 
@@ -210,7 +213,36 @@ class ShaderDemoLightSettings(bpy.types.PropertyGroup):
         description="Blinn-Phong exponent: higher is a smaller, sharper highlight")
 
 
-CLASSES = (ShaderDemoSceneSettings, ShaderDemoObjectSettings, ShaderDemoLightSettings)
+def _shader_folder_changed(_self, _context) -> None:
+    from . import shader_reload
+
+    shader_reload.tag_viewports()  # the next frame reads the new folder's files
+
+
+class ShaderDemoPreferences(bpy.types.AddonPreferences):
+    """Preferences > Add-ons > Shader Demo (only when it is enabled as an add-on or extension; scripts
+    and `blender -b` can set SHADERDEMO_SHADER_DIR instead)."""
+
+    bl_idname = __package__
+
+    shader_dir: StringProperty(
+        name="Shader Folder", subtype="DIR_PATH", update=_shader_folder_changed,
+        description="A folder of .glsl files that override the add-on's by name, reloaded while Blender runs "
+                    "(Copy Shaders for Editing fills it)")
+
+    def draw(self, _context):
+        from .shader_reload import ENV_VAR
+
+        layout = self.layout
+        layout.prop(self, "shader_dir")
+        if not self.shader_dir and os.environ.get(ENV_VAR):
+            layout.label(text=f"Empty: {ENV_VAR} is used ({os.environ[ENV_VAR]})", icon="INFO")
+        row = layout.row()
+        row.operator("shaderdemo.copy_shaders", icon="DUPLICATE")
+        row.operator("shaderdemo.reload_shaders", icon="FILE_REFRESH")
+
+
+CLASSES = (ShaderDemoSceneSettings, ShaderDemoObjectSettings, ShaderDemoLightSettings, ShaderDemoPreferences)
 
 
 def register() -> None:

@@ -12,7 +12,7 @@ import bpy
 import gpu
 import numpy as np
 
-from . import effects, gpu_context
+from . import effects, gpu_context, shader_reload
 from .effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool
@@ -58,7 +58,7 @@ class Renderer:
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
-        self.shaders.compiled_this_frame = []
+        shader_reload.begin_frame(self.shaders, purpose)  # changed GLSL files: their shaders rebuild
         self.meshes.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose)
         self.meshes.end_frame(depsgraph.mode)
@@ -82,7 +82,7 @@ class Renderer:
         stats.update(
             size=[width, height],
             purpose=purpose,
-            shaders_compiled=list(self.shaders.compiled_this_frame),
+            **self.shaders.frame_stats(),  # shaders_compiled, shaders_reloaded, shader_files_changed, ...
             extracted=list(self.meshes.extracted_this_frame),
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
@@ -94,7 +94,7 @@ class Renderer:
                          for m in snapshot.shadow_maps],
             stages=list(snapshot.stages),
             skipped=snapshot.skipped,
-            warnings=snapshot.warnings,
+            warnings=snapshot.warnings + self.shaders.frame_warnings(),
             total_ms=(time.perf_counter() - start) * 1000.0,
         )
         self.last_stats = stats

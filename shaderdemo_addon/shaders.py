@@ -1,72 +1,440 @@
-"""GLSL loading and the shader cache: shaders compile on first use, once per process."""
+"""GLSL loading and the shader cache: shaders compile on first use and rebuild when a file they
+were built from changes (live editing); a failed rebuild keeps the last good build.
+
+Where files come from: a user shader folder (shader_reload.py sets it from the add-on preference
+or SHADERDEMO_SHADER_DIR), whose files override the packaged ones (glsl/) by name; and, as the
+last resort for a shader that never compiled from the current files, the packaged files as they
+were when the add-on was loaded (`_SHIPPED`), which are known to work.
+"""
 
 from __future__ import annotations
 
+import os
 import re
+import sys
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
 import gpu
 
+from .shader_log import GlslProblem, StageText, console_capture, locate_problems
+
 GLSL_DIR = Path(__file__).parent / "glsl"
-_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.MULTILINE)
+_INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
+# Blender counts log rows from the last #line before an error (and hides the directive from the
+# driver), so every text we hand over starts with one: log rows are then rows of our text.
+LINE_MARKER = "#line 1\n"
 
 
-def shader_info(defines=()) -> gpu.types.GPUShaderCreateInfo:
+def _read_shipped() -> dict[str, str]:
+    return {path.name: path.read_text(encoding="utf-8") for path in sorted(GLSL_DIR.glob("*.glsl"))}
+
+
+_SHIPPED = _read_shipped()  # the packaged GLSL as loaded: the fallback that always compiles
+_user_folder: str | None = None
+_use_shipped = False
+_recording: list | None = None  # (file name, signature) of every file read while a shader builds
+_SHARED_CONSTANTS: dict[str, dict[str, int]] = {}  # file -> define -> value Python uses (glsl_define)
+
+
+class GlslError(Exception):
+    """A GLSL file could not be read or included; `problem` says where."""
+
+    def __init__(self, problem: GlslProblem) -> None:
+        super().__init__(problem.describe())
+        self.problem = problem
+
+
+class GlslText(str):
+    """Expanded GLSL that knows, for each of its lines, the (file name, path, line) it came from."""
+
+    origins: tuple
+
+    def __new__(cls, text: str, origins=()):
+        value = super().__new__(cls, text)
+        value.origins = tuple(origins)
+        return value
+
+
+def set_user_folder(folder: str | os.PathLike | None) -> None:
+    """Files in `folder` override the packaged ones by name (None: the packaged files only)."""
+    global _user_folder
+    _user_folder = os.fspath(folder) if folder is not None else None
+
+
+def user_folder() -> str | None:
+    return _user_folder
+
+
+@contextmanager
+def shipped_sources(enabled: bool = True):
+    """Within the block, load_glsl reads the packaged files as they were when the add-on loaded."""
+    global _use_shipped
+    previous, _use_shipped = _use_shipped, enabled
+    try:
+        yield
+    finally:
+        _use_shipped = previous
+
+
+def file_signature(name: str):
+    """(path, mtime, size, inode) of the file `name` resolves to now, None if there is none: one
+    stat when the user folder has the file or there is no user folder."""
+    if _user_folder is not None:
+        path = os.path.join(_user_folder, name)
+        try:
+            st = os.stat(path)
+            return (path, st.st_mtime_ns, st.st_size, st.st_ino)
+        except OSError:
+            pass
+    path = os.path.join(GLSL_DIR, name)
+    try:
+        st = os.stat(path)
+        return (path, st.st_mtime_ns, st.st_size, st.st_ino)
+    except OSError:
+        return None
+
+
+def _read(name: str, included_from) -> tuple[str, str]:
+    """(text, path) of GLSL file `name`; records it for the shader being built."""
+    if _use_shipped:
+        if _recording is not None:
+            _recording.append((name, "shipped"))
+        if name in _SHIPPED:
+            return _SHIPPED[name], os.path.join(GLSL_DIR, name)
+        signature = None
+    else:
+        signature = file_signature(name)
+        if _recording is not None:
+            _recording.append((name, signature))
+        if signature is not None:
+            try:
+                with open(signature[0], encoding="utf-8") as file:
+                    text = file.read()
+                _check_shared_constants(name, signature[0], text)
+                return text, signature[0]
+            except UnicodeDecodeError as error:
+                raise GlslError(GlslProblem(f"not UTF-8 text ({error.reason} at byte {error.start})", name,
+                                            stage="include", path=signature[0])) from None
+            except OSError as error:
+                raise GlslError(GlslProblem(f"cannot be read: {error.strerror}", name, stage="include",
+                                            path=signature[0])) from None
+    places = f"{_user_folder} or the add-on" if _user_folder else "the add-on's glsl folder"
+    if included_from is None:
+        raise GlslError(GlslProblem(f'no GLSL file "{name}" in {places}', name, stage="include"))
+    parent, parent_path, line = included_from
+    raise GlslError(GlslProblem(f'#include "{name}": no such file in {places}', parent, line, None,
+                                "include", parent_path))
+
+
+def load_glsl(name: str) -> GlslText:
+    """Source of a .glsl file with its `#include "file"` lines expanded (once each), knowing the
+    file and line of every line. Reads the user folder's copy of each file when it has one."""
+    seen: set[str] = set()
+    lines: list[str] = []
+    origins: list[tuple] = []
+
+    def expand(file_name: str, included_from) -> None:
+        if file_name in seen:
+            return
+        seen.add(file_name)
+        text, path = _read(file_name, included_from)
+        for number, line in enumerate(text.splitlines(), start=1):
+            include = _INCLUDE.match(line)
+            if include:
+                expand(include.group(1), (file_name, path, number))
+            else:
+                lines.append(line)
+                origins.append((file_name, path, number))
+
+    expand(name, None)
+    return GlslText("\n".join(lines) + "\n", origins)
+
+
+def glsl_define(file_name: str, define: str) -> int:
+    """Integer value of a `#define NAME value` in a packaged GLSL file, so Python and GLSL share one
+    constant. Always the packaged file: Python sizes its buffers by it, and a user copy that
+    changes the value is reported when a shader is built from it."""
+    with shipped_sources():
+        text = load_glsl(file_name)
+    match = re.search(rf"#define\s+{define}\s+(\d+)", text)
+    if match is None:
+        raise KeyError(f"{define} is not defined in {file_name}")
+    value = int(match.group(1))
+    _SHARED_CONSTANTS.setdefault(file_name, {})[define] = value
+    return value
+
+
+def _check_shared_constants(name: str, path: str, text: str) -> None:
+    for define, value in _SHARED_CONSTANTS.get(name, {}).items():
+        match = re.search(rf"#define\s+{define}\s+(\d+)", text)
+        if match is not None and int(match.group(1)) != value and _recording is not None:
+            line = text.count("\n", 0, match.start()) + 1
+            _recording.append(("note", GlslProblem(
+                f"{define} is {match.group(1)} here but the add-on's Python side uses {value} (read from the "
+                f"packaged file): keep {value}", name, line, None, "include", path, "warning")))
+
+
+class ShaderInfo:
+    """A GPUShaderCreateInfo (which cannot be subclassed) that also keeps the GLSL texts handed to
+    each stage, so compile errors can be mapped back to our files. Every other method is the
+    create-info's own; `info` is the create-info itself."""
+
+    def __init__(self) -> None:
+        self.info = gpu.types.GPUShaderCreateInfo()
+        self.texts: list[StageText] = []
+
+    def __getattr__(self, name):
+        if name == "info":
+            raise AttributeError(name)
+        return getattr(self.info, name)
+
+    def typedef_source(self, text: str) -> None:
+        self._source("typedef", text, self.info.typedef_source)
+
+    def vertex_source(self, text: str) -> None:
+        self._source("vertex", text, self.info.vertex_source)
+
+    def fragment_source(self, text: str) -> None:
+        self._source("fragment", text, self.info.fragment_source)
+
+    def compute_source(self, text: str) -> None:
+        self._source("compute", text, self.info.compute_source)
+
+    def _source(self, stage: str, text: str, setter) -> None:
+        origins = getattr(text, "origins", None) or ((None,) * (text.count("\n") + 1))
+        self.texts.append(StageText(stage, str(text), origins))
+        setter(LINE_MARKER + text)
+
+
+def shader_info(defines=()) -> ShaderInfo:
     """A new create-info with `defines`, each NAME or (NAME, value)."""
-    info = gpu.types.GPUShaderCreateInfo()
+    info = ShaderInfo()
     for define in defines:
         info.define(*define) if isinstance(define, tuple) else info.define(define)
     return info
 
 
-def load_glsl(name: str) -> str:
-    """Source of a .glsl file with its `#include "file"` lines expanded (once each)."""
-    seen: set[str] = set()
+class ShaderCompileError(Exception):
+    """A shader failed to compile or link; `problems` locate the errors in our files."""
 
-    def expand(file_name: str) -> str:
-        if file_name in seen:
-            return ""
-        seen.add(file_name)
-        text = (GLSL_DIR / file_name).read_text(encoding="utf-8")
-        return _INCLUDE.sub(lambda m: expand(m.group(1)), text)
-
-    return expand(name)
+    def __init__(self, problems: list[GlslProblem], log: str = "") -> None:
+        super().__init__("; ".join(p.describe() for p in problems))
+        self.problems = problems
+        self.log = log
 
 
-def glsl_define(file_name: str, define: str) -> int:
-    """Integer value of a `#define NAME value` in a GLSL file, so Python and GLSL share one constant."""
-    match = re.search(rf"#define\s+{define}\s+(\d+)", load_glsl(file_name))
-    if match is None:
-        raise KeyError(f"{define} is not defined in {file_name}")
-    return int(match.group(1))
+def compile_shader(info) -> gpu.types.GPUShader:
+    """gpu.shader.create_from_info, raising ShaderCompileError with the errors located in our files
+    (a ShaderInfo from shader_info(); a plain create-info works too, with unlocated errors)."""
+    texts = getattr(info, "texts", [])
+    with console_capture() as console:
+        try:
+            return gpu.shader.create_from_info(getattr(info, "info", info))
+        except Exception as error:  # Blender raises a bare Exception for compile errors
+            failure = error
+    problems = locate_problems(console.text, texts)
+    if not problems:
+        main = next((t.origins[0] for t in texts if t.stage != "typedef" and t.origins and t.origins[0]), None)
+        problems = [GlslProblem(f"{failure} (no driver log was captured)", main[0] if main else None,
+                                path=main[1] if main else None, stage="link")]
+    raise ShaderCompileError(problems, console.text)
+
+
+class _BuildFailed(Exception):
+    def __init__(self, problems, files) -> None:
+        super().__init__("; ".join(p.describe() for p in problems))
+        self.problems, self.files = problems, files
+
+
+@dataclass
+class _Entry:
+    shader: gpu.types.GPUShader
+    builder: Callable
+    files: dict = field(default_factory=dict)  # file name -> signature when built
+    problems: list = field(default_factory=list)  # of the last attempt (errors keep the old shader)
+    fallback: bool = False  # drawing the packaged sources: the current files never compiled
 
 
 class ShaderCache:
-    """Compiled shaders by name; `compiled_this_frame` feeds the frame statistics."""
+    """Compiled shaders by name, each with the files it was built from. `check_files` marks the
+    shaders of changed files stale; `get` rebuilds a stale shader and keeps its last good build
+    when the rebuild fails. The per-frame lists feed the frame statistics."""
 
     def __init__(self) -> None:
-        self._shaders: dict[str, gpu.types.GPUShader] = {}
-        self._builders: dict[str, Callable[[], gpu.types.GPUShaderCreateInfo]] = {}
+        self._entries: dict[str, _Entry] = {}
+        self._builders: dict[str, Callable[[], ShaderInfo]] = {}
+        self._files: dict[str, object] = {}  # every file a shader was built from -> signature last seen
+        self._dependents: dict[str, set[str]] = {}
+        self._stale: set[str] = set()
+        self._pending_changes: list[str] = []
+        self.last_check = float("-inf")
+        self.frame_notes: list[str] = []
         self.compiled_this_frame: list[str] = []
+        self.reloaded_this_frame: list[str] = []
+        self.files_changed_this_frame: list[str] = []
+        self._used_this_frame: dict[str, None] = {}
 
-    def declare(self, name: str, builder: Callable[[], gpu.types.GPUShaderCreateInfo]) -> None:
+    def declare(self, name: str, builder: Callable[[], ShaderInfo]) -> None:
         """Register how to build a shader; nothing compiles until `get`."""
         self._builders[name] = builder
 
-    def get(self, name: str, builder: Callable[[], gpu.types.GPUShaderCreateInfo] | None = None) -> gpu.types.GPUShader:
+    def get(self, name: str, builder: Callable[[], ShaderInfo] | None = None) -> gpu.types.GPUShader:
         """The compiled shader `name`; `builder` makes one of a family of variants on first use."""
-        shader = self._shaders.get(name)
-        if shader is None:
-            shader = gpu.shader.create_from_info((builder or self._builders[name])())
-            self._shaders[name] = shader
+        entry = self._entries.get(name)
+        if entry is None or name in self._stale:
+            entry = self._build(name, builder or (entry.builder if entry else self._builders[name]), entry)
+        self._used_this_frame[name] = None
+        return entry.shader
+
+    def begin_frame(self) -> None:
+        """Start a frame's lists; file changes found since the last frame count for this one."""
+        self.compiled_this_frame = []
+        self.reloaded_this_frame = []
+        self.files_changed_this_frame = list(dict.fromkeys(self._pending_changes))
+        self._pending_changes = []
+        self._used_this_frame = {}
+        self.frame_notes = []
+
+    def check_files(self) -> list[str]:
+        """Names of the files that changed since the last check (one stat each); the shaders built
+        from them rebuild on their next use."""
+        changed = []
+        for name, signature in self._files.items():
+            now = file_signature(name)
+            if now != signature:
+                changed.append(name)
+        for name in changed:
+            self._files[name] = file_signature(name)
+            self._stale.update(self._dependents.get(name, ()))
+        self._pending_changes.extend(changed)
+        return changed
+
+    def reload_all(self) -> None:
+        """Rebuild every shader from the current files on its next use."""
+        self._stale.update(self._entries)
+
+    def _build(self, name: str, builder: Callable, previous: _Entry | None) -> _Entry:
+        self._stale.discard(name)
+        if previous is not None:
+            self.reloaded_this_frame.append(name)
+        fallback = False
+        try:
+            shader, files, problems = _compile(builder, shipped=False)
             self.compiled_this_frame.append(name)
-        return shader
+        except _BuildFailed as failure:
+            files, problems = failure.files, failure.problems
+            if previous is not None:
+                shader, fallback = previous.shader, previous.fallback
+            else:
+                try:
+                    shader, _files, _notes = _compile(builder, shipped=True)
+                except _BuildFailed as shipped_failure:  # the add-on's own GLSL: a bug, not a user edit
+                    raise ShaderCompileError(shipped_failure.problems) from None
+                fallback = True
+            print(f"Shader Demo: {name} did not compile; drawing "
+                  f"{'the add-on' + chr(39) + 's own version' if fallback else 'its last good build'}:\n  "
+                  + "\n  ".join(p.describe() for p in problems), file=sys.stderr)
+        entry = _Entry(shader, builder, files, problems, fallback)
+        self._track(name, previous, files)
+        self._entries[name] = entry
+        return entry
+
+    def _track(self, name: str, previous: _Entry | None, files: dict) -> None:
+        for file_name in previous.files if previous is not None else ():
+            self._dependents.get(file_name, set()).discard(name)
+        for file_name, signature in files.items():
+            self._dependents.setdefault(file_name, set()).add(name)
+            seen = self._files.get(file_name, signature)
+            if seen != signature:  # changed after the last check: shaders built from the old file are stale
+                self._stale.update(self._dependents[file_name] - {name})
+                self._pending_changes.append(file_name)
+            self._files[file_name] = signature
+
+    def frame_problems(self) -> list[tuple[str, GlslProblem, bool]]:
+        """(shader, problem, drawing the packaged fallback) for the shaders this frame used."""
+        return [(name, problem, self._entries[name].fallback) for name in self._used_this_frame
+                for problem in self._entries[name].problems]
+
+    def frame_warnings(self) -> list[str]:
+        """One line per distinct problem of this frame's shaders, naming file and line first."""
+        grouped: dict[GlslProblem, list] = {}
+        for name, problem, fallback in self.frame_problems():
+            grouped.setdefault(problem, []).append((name, fallback))
+        lines = list(self.frame_notes)
+        for problem, users in grouped.items():
+            names = ", ".join(name for name, _ in users)
+            if problem.severity != "error":
+                keeps = "built anyway"
+            elif all(fallback for _, fallback in users):
+                keeps = "drawing the add-on's own version"
+            else:
+                keeps = "drawing the last good build"
+            stage = f", {problem.stage} stage" if problem.stage in ("vertex", "fragment", "compute") else ""
+            lines.append(f"{problem.describe()} ({names}{stage}; {keeps})")
+        return lines
+
+    def frame_stats(self) -> dict:
+        """Statistics keys of this frame's shader work."""
+        warnings = self.frame_warnings()
+        grouped = {}
+        for name, problem, fallback in self.frame_problems():
+            grouped.setdefault(problem, []).append(name)
+        errors = [{"file": p.file, "line": p.line, "column": p.column, "message": p.message, "stage": p.stage,
+                   "severity": p.severity, "path": p.path, "shaders": names,
+                   "warning": next(w for w in warnings if w.startswith(p.describe()))}
+                  for p, names in grouped.items()]
+        return {
+            "shaders_compiled": list(self.compiled_this_frame),
+            "shaders_reloaded": list(self.reloaded_this_frame),
+            "shader_files_changed": list(self.files_changed_this_frame),
+            "shader_errors": errors,
+            "shader_folder": _user_folder,
+        }
 
     @property
     def compiled_names(self) -> list[str]:
-        return sorted(self._shaders)
+        return sorted(self._entries)
+
+    @property
+    def watched_files(self) -> list[str]:
+        return sorted(self._files)
 
     def clear(self) -> None:
-        self._shaders.clear()
+        self._entries.clear()
+        self._files.clear()
+        self._dependents.clear()
+        self._stale.clear()
+        self._pending_changes.clear()
         self.compiled_this_frame.clear()
+
+
+def _compile(builder: Callable, shipped: bool):
+    """(shader, files read, warnings) of one build; raises _BuildFailed with the errors located."""
+    global _recording
+    previous, _recording = _recording, []
+    try:
+        with shipped_sources(shipped):
+            info = builder()
+        shader = compile_shader(info)
+    except GlslError as error:
+        raise _BuildFailed([error.problem], _read_files(_recording)) from None
+    except ShaderCompileError as error:
+        raise _BuildFailed(error.problems, _read_files(_recording)) from None
+    finally:
+        recorded, _recording = _recording, previous
+    notes = [problem for kind, problem in recorded if kind == "note"]
+    return shader, _read_files(recorded), notes
+
+
+def _read_files(recorded) -> dict:
+    """file name -> signature from a build's record (the shipped fallback records no signature:
+    its files are watched as they are now)."""
+    files = {}
+    for name, signature in recorded:
+        if name == "note":
+            continue
+        files[name] = file_signature(name) if signature == "shipped" else signature
+    return files

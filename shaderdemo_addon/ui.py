@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import bpy
 
+from . import shader_reload
 from .engine import ShaderDemoRenderEngine
 from .renderer import last_frame_stats
 
@@ -39,6 +40,13 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
             box = layout.box()
             box.label(text="Render engine is not Shader Demo", icon="INFO")
             box.prop(scene.render, "engine")
+        errors = last_frame_stats().get("shader_errors", [])
+        if errors:  # where a shader edit broke, at a glance; the Last Frame panel has the messages
+            box = layout.box()
+            first = errors[0]
+            where = f"{first['file']}:{first['line']}" if first["line"] else str(first["file"])
+            more = f" (+{len(errors) - 1} more)" if len(errors) > 1 else ""
+            box.label(text=f"GLSL error at {where}{more}: see Last Frame", icon="ERROR")
         layout.operator_menu_enum("shaderdemo.open_demo", "demo", text="Demo", icon="SCENE_DATA")
 
         col = layout.column(heading="Lighting")
@@ -202,8 +210,50 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
             row.label(text=f"{stats['ms'][name]:.2f} ms")
         for note in stats.get("skipped", []):
             layout.label(text=f"{note['object']}: {note['reason']}", icon="ERROR")
+        shader_warnings = draw_shader_errors(layout, stats.get("shader_errors", []))
         for warning in stats.get("warnings", []):
-            layout.label(text=warning, icon="ERROR")
+            if warning not in shader_warnings:
+                layout.label(text=warning, icon="ERROR")
+
+
+def draw_shader_errors(layout, errors) -> set[str]:
+    """A box per GLSL problem: file and line, the driver's message, which shaders keep what.
+    Returns the warning lines it showed (the stats' `warnings` repeat them)."""
+    for error in errors:
+        box = layout.box()
+        col = box.column(align=True)
+        where = error["file"] or "(unknown file)"
+        if error["line"]:
+            where += f", line {error['line']}" + (f", column {error['column']}" if error["column"] else "")
+        col.label(text=where, icon="ERROR" if error["severity"] == "error" else "INFO")
+        col.label(text=error["message"])
+        keeps = error["warning"][error["warning"].rfind("(") + 1:].rstrip(")")
+        col.label(text=keeps)
+    return {error["warning"] for error in errors}
+
+
+class VIEW3D_PT_shaderdemo_shaders(ShaderDemoPanel, bpy.types.Panel):
+    """Where the GLSL comes from, and live editing."""
+
+    bl_label = "Shaders"
+    bl_parent_id = "VIEW3D_PT_shaderdemo_scene"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        folder, source = shader_reload.configured_folder()
+        col = layout.column(align=True)
+        if folder:
+            col.label(text=f"Folder ({source}):", icon="FILE_FOLDER")
+            col.label(text=folder)
+        else:
+            col.label(text="The add-on's own shaders", icon="FILE_FOLDER")
+            col.label(text="Set Preferences > Add-ons > Shader Demo > Shader Folder")
+            col.label(text=f"(or {shader_reload.ENV_VAR}) to edit copies")
+        row = layout.row(align=True)
+        row.operator("shaderdemo.copy_shaders", icon="DUPLICATE")
+        row.operator("shaderdemo.reload_shaders", text="Reload", icon="FILE_REFRESH")
+        layout.label(text="Saved files reload on the next frame", icon="INFO")
 
 
 class PropertiesPanel:
@@ -249,7 +299,7 @@ class DATA_PT_shaderdemo_light(PropertiesPanel, bpy.types.Panel):
 
 
 CLASSES = (VIEW3D_PT_shaderdemo_scene, VIEW3D_PT_shaderdemo_object, VIEW3D_PT_shaderdemo_light,
-           VIEW3D_PT_shaderdemo_stats, RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light)
+           VIEW3D_PT_shaderdemo_stats, VIEW3D_PT_shaderdemo_shaders, RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light)
 
 
 def register() -> None:

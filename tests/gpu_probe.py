@@ -8,7 +8,7 @@ import numpy as np
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
 from shaderdemo_addon.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
 from shaderdemo_addon.probe import run_point_probe
-from shaderdemo_addon.shaders import load_glsl
+from shaderdemo_addon.shaders import compile_shader, load_glsl
 
 _shader = None
 
@@ -31,7 +31,7 @@ def probe_shader():
         info.fragment_out(1, "VEC4", "out_second")
         info.vertex_source(load_glsl("fuzz_probe_vert.glsl"))
         info.fragment_source(load_glsl("fuzz_probe_frag.glsl"))
-        _shader = gpu.shader.create_from_info(info)
+        _shader = compile_shader(info)
     return _shader
 
 

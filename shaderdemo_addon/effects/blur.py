@@ -24,7 +24,6 @@ from ..fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shade
 from ..shaders import glsl_define, load_glsl
 
 MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
-BLUR_BLOCK = (load_glsl("blur_data.glsl"), "BlurData", "blur")
 TAP_CHOICES = (5, 9, 13, 25)
 OUTPUT = "blur_output"
 
@@ -39,6 +38,11 @@ SHADERS = {
                                                           (("VEC2", "inverse_size"),), defines=("FULL_STRENGTH",)),
     "copy": lambda: fullscreen_shader_info("copy_frag.glsl", ("source",)),
 }
+
+
+def blur_block() -> tuple[str, str, str]:
+    """The BlurData uniform block for fullscreen_shader_info, read when a shader is built."""
+    return (load_glsl("blur_data.glsl"), "BlurData", "blur")
 
 
 def blur_pass_name(entries: int, variant: str = "") -> str:
@@ -57,7 +61,7 @@ def _blur_pass_shaders() -> dict:
             defines = (("BLUR_ENTRIES", str(entries)),) + flags
             shaders[blur_pass_name(entries, variant)] = (
                 lambda d=defines: fullscreen_shader_info("blur_pass_frag.glsl", ("source",), defines=d,
-                                                         uniform_block=BLUR_BLOCK))
+                                                         uniform_block=blur_block()))
     return shaders
 
 

@@ -114,7 +114,7 @@ def build_probe_shader():
     import gpu
 
     from ..frame_data import scene_shader_info
-    from ..shaders import load_glsl
+    from ..shaders import compile_shader, load_glsl
 
     interface = gpu.types.GPUStageInterfaceInfo("wave_probe_interface")
     interface.flat("VEC3", "probe_position")
@@ -129,7 +129,7 @@ def build_probe_shader():
     info.fragment_out(1, "VEC4", "out_normal")
     info.vertex_source(load_glsl("wave_probe_vert.glsl"))
     info.fragment_source(load_glsl("wave_probe_frag.glsl"))
-    return gpu.shader.create_from_info(info)
+    return compile_shader(info)
 
 
 def probe_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tuple[np.ndarray, np.ndarray]:
