@@ -41,7 +41,19 @@ def test_zip_builds_validates_installs_and_renders(tmp_path):
         scene = demos.demo_scene("DIRECTIONAL_LIGHTS")
         image = ext.render_image(scene, 64, 36)
         bpy.ops.mesh.shaderdemo_teapot_add(resolution=4)  # its patch data shipped in the zip
-        print(json.dumps({{"teapot_faces": len(bpy.context.active_object.data.polygons), "shape": list(image.shape), "max": float(image[..., :3].max()),
+        # Live editing through the add-on preference: the operator copies the GLSL and, with no folder
+        # set yet, makes its folder the Shader Folder; an edit there shows in the next render.
+        import os
+        folder = os.path.join(os.getcwd(), "my_shaders")
+        bpy.ops.shaderdemo.copy_shaders(directory=folder)
+        prefs = bpy.context.preferences.addons["bl_ext.user_default.shaderdemo"].preferences
+        lit_frag = os.path.join(folder, "lit_frag.glsl")
+        text = open(lit_frag).read()
+        open(lit_frag, "w").write(text.replace("out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);"))
+        edited = ext.render_image(scene, 64, 36)
+        live = {{"pref": prefs.shader_dir == folder, "alpha": [float(image[18, 32, 3]), float(edited[18, 32, 3])],
+                "folder": ext.last_frame_stats()["shader_folder"] == folder}}
+        print(json.dumps({{"live": live, "teapot_faces": len(bpy.context.active_object.data.polygons), "shape": list(image.shape), "max": float(image[..., :3].max()),
                           "centre": image[18, 32, :3].tolist(), "corner": image[0, 0, :3].tolist(),
                           "passes": ext.last_frame_stats()["passes"], "engine": ext.engine.ShaderDemoRenderEngine.is_registered,
                           "module": ext.__name__}}))
@@ -53,6 +65,7 @@ def test_zip_builds_validates_installs_and_renders(tmp_path):
     assert report["module"] == "bl_ext.user_default.shaderdemo" and report["engine"]
     assert report["shape"] == [36, 64, 4] and report["passes"] == ["lit_objects"]
     assert report["teapot_faces"] == 32 * 4 * 4
+    assert report["live"] == {"pref": True, "alpha": [1.0, 0.5], "folder": True}
     assert sum(report["centre"]) > sum(report["corner"]) + 0.5  # the lit sphere, not the background
     assert "DISABLED False False" in result.stdout  # unregistered: engine and properties gone
     assert "Not freed memory blocks" not in result.stderr

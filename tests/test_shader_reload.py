@@ -121,6 +121,20 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
     assert np.array_equal(fixed, edited)
 
 
+def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere, shader_folder, tmp_path):
+    from test_render_paths import render_to_exr
+
+    lit_sphere.render.resolution_x = lit_sphere.render.resolution_y = SIZE
+    before = render_to_exr(lit_sphere, tmp_path / "before.exr")
+    edit(shader_folder / "lit_frag.glsl", "out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);")
+    after = render_to_exr(lit_sphere, tmp_path / "after.exr")
+    assert before[CENTRE][3] == 1.0 and after[CENTRE][3] == 0.5
+    insert_line(shader_folder / "lighting_lib.glsl", 2, "float broken = ;")
+    kept = render_to_exr(lit_sphere, tmp_path / "kept.exr")
+    assert np.array_equal(kept, after)
+    assert addon.last_frame_stats()["warnings"][0].startswith("lighting_lib.glsl:2:")
+
+
 @pytest.mark.parametrize("file_name, line, code, stage, message", [
     ("wave_lib.glsl", 3, "float wave_oops = undeclared_thing;", "vertex", "undeclared_thing"),
     ("lighting_lib.glsl", 2, "vec3 broken_call() { return sun_lambert(); }", "fragment", "sun_lambert"),
