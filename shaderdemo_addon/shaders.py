@@ -34,6 +34,8 @@ def _read_shipped() -> dict[str, str]:
 
 _SHIPPED = _read_shipped()  # the packaged GLSL as loaded: the fallback that always compiles
 _user_folder: str | None = None
+_packaged_folder = os.fspath(GLSL_DIR)
+_paths: dict[str, tuple[str | None, str]] = {}  # file name -> (user-folder path, packaged path)
 _use_shipped = False
 _recording: list | None = None  # (file name, signature) of every file read while a shader builds
 _SHARED_CONSTANTS: dict[str, dict[str, int]] = {}  # file -> define -> value Python uses (glsl_define)
@@ -61,7 +63,18 @@ class GlslText(str):
 def set_user_folder(folder: str | os.PathLike | None) -> None:
     """Files in `folder` override the packaged ones by name (None: the packaged files only)."""
     global _user_folder
-    _user_folder = os.fspath(folder) if folder is not None else None
+    folder = os.fspath(folder) if folder is not None else None
+    if folder != _user_folder:
+        _user_folder = folder
+        _paths.clear()
+
+
+def set_packaged_folder(folder: str | os.PathLike) -> None:
+    """Read "packaged" files from `folder` instead of glsl/ (for benchmarks; the fallback to the
+    shipped sources still uses glsl/ as loaded)."""
+    global _packaged_folder
+    _packaged_folder = os.fspath(folder)
+    _paths.clear()
 
 
 def user_folder() -> str | None:
@@ -82,17 +95,20 @@ def shipped_sources(enabled: bool = True):
 def file_signature(name: str):
     """(path, mtime, size, inode) of the file `name` resolves to now, None if there is none: one
     stat when the user folder has the file or there is no user folder."""
-    if _user_folder is not None:
-        path = os.path.join(_user_folder, name)
+    paths = _paths.get(name)
+    if paths is None:
+        user = os.path.join(_user_folder, name) if _user_folder is not None else None
+        paths = _paths[name] = (user, os.path.join(_packaged_folder, name))
+    user, packaged = paths
+    if user is not None:
         try:
-            st = os.stat(path)
-            return (path, st.st_mtime_ns, st.st_size, st.st_ino)
+            st = os.stat(user)
+            return (user, st.st_mtime_ns, st.st_size, st.st_ino)
         except OSError:
             pass
-    path = os.path.join(GLSL_DIR, name)
     try:
-        st = os.stat(path)
-        return (path, st.st_mtime_ns, st.st_size, st.st_ino)
+        st = os.stat(packaged)
+        return (packaged, st.st_mtime_ns, st.st_size, st.st_ino)
     except OSError:
         return None
 
@@ -301,16 +317,12 @@ class ShaderCache:
     def check_files(self) -> list[str]:
         """Names of the files that changed since the last check (one stat each); the shaders built
         from them rebuild on their next use."""
-        changed = []
-        for name, signature in self._files.items():
-            now = file_signature(name)
-            if now != signature:
-                changed.append(name)
-        for name in changed:
-            self._files[name] = file_signature(name)
+        changed = {name: now for name, seen in self._files.items() if (now := file_signature(name)) != seen}
+        for name, now in changed.items():
+            self._files[name] = now
             self._stale.update(self._dependents.get(name, ()))
         self._pending_changes.extend(changed)
-        return changed
+        return list(changed)
 
     def reload_all(self) -> None:
         """Rebuild every shader from the current files on its next use."""
