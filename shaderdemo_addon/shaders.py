@@ -346,9 +346,9 @@ class ShaderCache:
                 except _BuildFailed as shipped_failure:  # the add-on's own GLSL: a bug, not a user edit
                     raise ShaderCompileError(shipped_failure.problems) from None
                 fallback = True
-            print(f"Shader Demo: {name} did not compile; drawing "
-                  f"{'the add-on' + chr(39) + 's own version' if fallback else 'its last good build'}:\n  "
-                  + "\n  ".join(p.describe() for p in problems), file=sys.stderr)
+            keeps = "the add-on's own version" if fallback else "its last good build"
+            details = "\n  ".join(p.describe() for p in problems)
+            print(f"Shader Demo: {name} did not compile; drawing {keeps}:\n  {details}", file=sys.stderr)
         entry = _Entry(shader, builder, files, problems, fallback)
         self._track(name, previous, files)
         self._entries[name] = entry
@@ -365,44 +365,41 @@ class ShaderCache:
                 self._pending_changes.append(file_name)
             self._files[file_name] = signature
 
-    def frame_problems(self) -> list[tuple[str, GlslProblem, bool]]:
-        """(shader, problem, drawing the packaged fallback) for the shaders this frame used."""
-        return [(name, problem, self._entries[name].fallback) for name in self._used_this_frame
-                for problem in self._entries[name].problems]
-
-    def frame_warnings(self) -> list[str]:
-        """One line per distinct problem of this frame's shaders, naming file and line first."""
+    def frame_problems(self) -> list[dict]:
+        """The distinct problems of the shaders this frame used, each with the shaders it affects
+        and what they draw meanwhile (`keeps`), and its warning line (file and line first)."""
         grouped: dict[GlslProblem, list] = {}
-        for name, problem, fallback in self.frame_problems():
-            grouped.setdefault(problem, []).append((name, fallback))
-        lines = list(self.frame_notes)
+        for name in self._used_this_frame:
+            entry = self._entries[name]
+            for problem in entry.problems:
+                grouped.setdefault(problem, []).append((name, entry.fallback))
+        problems = []
         for problem, users in grouped.items():
-            names = ", ".join(name for name, _ in users)
             if problem.severity != "error":
                 keeps = "built anyway"
             elif all(fallback for _, fallback in users):
                 keeps = "drawing the add-on's own version"
             else:
                 keeps = "drawing the last good build"
+            names = [name for name, _ in users]
             stage = f", {problem.stage} stage" if problem.stage in ("vertex", "fragment", "compute") else ""
-            lines.append(f"{problem.describe()} ({names}{stage}; {keeps})")
-        return lines
+            problems.append({"file": problem.file, "line": problem.line, "column": problem.column,
+                             "message": problem.message, "stage": problem.stage, "severity": problem.severity,
+                             "path": problem.path, "shaders": names, "keeps": keeps,
+                             "warning": f"{problem.describe()} ({', '.join(names)}{stage}; {keeps})"})
+        return problems
+
+    def frame_warnings(self) -> list[str]:
+        """This frame's notes (e.g. a missing shader folder) and one line per distinct problem."""
+        return list(self.frame_notes) + [problem["warning"] for problem in self.frame_problems()]
 
     def frame_stats(self) -> dict:
         """Statistics keys of this frame's shader work."""
-        warnings = self.frame_warnings()
-        grouped = {}
-        for name, problem, fallback in self.frame_problems():
-            grouped.setdefault(problem, []).append(name)
-        errors = [{"file": p.file, "line": p.line, "column": p.column, "message": p.message, "stage": p.stage,
-                   "severity": p.severity, "path": p.path, "shaders": names,
-                   "warning": next(w for w in warnings if w.startswith(p.describe()))}
-                  for p, names in grouped.items()]
         return {
             "shaders_compiled": list(self.compiled_this_frame),
             "shaders_reloaded": list(self.reloaded_this_frame),
             "shader_files_changed": list(self.files_changed_this_frame),
-            "shader_errors": errors,
+            "shader_errors": self.frame_problems(),
             "shader_folder": _user_folder,
         }
 

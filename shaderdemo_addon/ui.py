@@ -227,8 +227,7 @@ def draw_shader_errors(layout, errors) -> set[str]:
             where += f", line {error['line']}" + (f", column {error['column']}" if error["column"] else "")
         col.label(text=where, icon="ERROR" if error["severity"] == "error" else "INFO")
         col.label(text=error["message"])
-        keeps = error["warning"][error["warning"].rfind("(") + 1:].rstrip(")")
-        col.label(text=keeps)
+        col.label(text=f"{', '.join(error['shaders'])}: {error['keeps']}")
     return {error["warning"] for error in errors}
 
 

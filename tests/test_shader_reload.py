@@ -68,6 +68,28 @@ def insert_line(path: Path, line: int, code: str) -> str:
     return text
 
 
+class LabelRecorder:
+    """Stands in for a panel's UILayout (there is no window headless): every sub-layout is itself,
+    and label texts are kept."""
+
+    def __init__(self) -> None:
+        self.labels: list[str] = []
+
+    def label(self, text="", **_kwargs):
+        self.labels.append(text)
+
+    def __getattr__(self, _name):
+        return lambda *args, **kwargs: self
+
+
+def drawn_labels(panel, scene=None) -> list[str]:
+    from types import SimpleNamespace
+
+    layout = LabelRecorder()
+    panel.draw(SimpleNamespace(layout=layout), SimpleNamespace(scene=scene))
+    return layout.labels
+
+
 def frame(addon, scene):
     return addon.render_image(scene, SIZE, SIZE), addon.last_frame_stats()
 
@@ -109,6 +131,14 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
     [warning] = stats["warnings"]
     assert warning.startswith("common_lib.glsl:7:") and "syntax error" in warning
     assert "drawing the last good build" in warning
+
+    # The panels say it: the main panel names the place, Last Frame has the driver's message.
+    from shaderdemo_addon import ui
+
+    shown = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats) + drawn_labels(ui.VIEW3D_PT_shaderdemo_scene, scene)
+    assert "common_lib.glsl, line 7, column 18" in shown and error["message"] in shown
+    assert "GLSL error at common_lib.glsl:7: see Last Frame" in shown
+    assert f"{LIT}: drawing the last good build" in shown
 
     # Until the file changes again, the broken shader is not retried, and the warning stays.
     still, stats = frame(addon, scene)
