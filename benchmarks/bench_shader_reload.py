@@ -32,7 +32,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-import bpy  # noqa: E402
+import bpy  # noqa: E402,F401  (bpy first: starts Blender, makes gpu importable)
 import gpu  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402

@@ -356,7 +356,12 @@ class ShaderCache:
 
     def _track(self, name: str, previous: _Entry | None, files: dict) -> None:
         for file_name in previous.files if previous is not None else ():
-            self._dependents.get(file_name, set()).discard(name)
+            users = self._dependents.get(file_name)
+            if users is not None:
+                users.discard(name)
+                if not users and file_name not in files:  # no shader reads it any more: stop watching
+                    del self._dependents[file_name]
+                    self._files.pop(file_name, None)
         for file_name, signature in files.items():
             self._dependents.setdefault(file_name, set()).add(name)
             seen = self._files.get(file_name, signature)
@@ -417,7 +422,7 @@ class ShaderCache:
         self._dependents.clear()
         self._stale.clear()
         self._pending_changes.clear()
-        self.compiled_this_frame.clear()
+        self.begin_frame()
 
 
 def _compile(builder: Callable, shipped: bool):

@@ -193,6 +193,11 @@ def test_missing_include_is_reported_at_the_include_line(addon, lit_sphere, shad
     image, stats = frame(addon, lit_sphere)
     assert "no_such_lib.glsl" in stats["shader_files_changed"] and stats["shaders_compiled"] == [LIT]
     assert stats["warnings"] == [] and np.array_equal(image, good)
+    # A file no shader includes any more is no longer watched.
+    assert "no_such_lib.glsl" in get_renderer().shaders.watched_files
+    edit(shader_folder / "lit_frag.glsl", '#include "no_such_lib.glsl"\n', "")
+    _image, stats = frame(addon, lit_sphere)
+    assert stats["shaders_compiled"] == [LIT] and "no_such_lib.glsl" not in get_renderer().shaders.watched_files
 
 
 def test_a_shader_that_never_compiled_draws_the_packaged_version(addon, lit_sphere, shader_folder, monkeypatch):
