@@ -28,6 +28,7 @@ import os
 import re
 import sys
 import tempfile
+import threading
 from contextlib import contextmanager
 from dataclasses import dataclass
 
@@ -204,17 +205,32 @@ class ConsoleCapture:
     text: str = ""
 
 
+# File descriptors are per process: two threads capturing at once would restore each other's sinks.
+_capture_lock = threading.RLock()
+
+
 @contextmanager
 def console_capture():
     """Collect what native code writes to stdout and stderr while the block runs (Blender logs
     shader errors there), then pass it on to where it was going. Yields an object whose `.text`
     holds it after the block. Without usable file descriptors, captures nothing."""
+    with _capture_lock:
+        with _redirected_console() as capture:
+            yield capture
+
+
+@contextmanager
+def _redirected_console():
     capture = ConsoleCapture()
+    saved: list[int] = []
     try:
         sys.stdout.flush()
         sys.stderr.flush()
-        saved = [os.dup(1), os.dup(2)]
-    except (OSError, ValueError, AttributeError):
+        saved.append(os.dup(1))
+        saved.append(os.dup(2))
+    except (OSError, ValueError, AttributeError):  # no console to capture (e.g. closed descriptors)
+        for fd in saved:
+            os.close(fd)
         yield capture
         return
     sinks = [tempfile.TemporaryFile(), tempfile.TemporaryFile()]
