@@ -13,7 +13,7 @@ import bpy
 import gpu
 import numpy as np
 
-from . import effects, gpu_context
+from . import effects, gpu_context, shader_reload
 from .effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool, clear_texture
@@ -62,7 +62,7 @@ class Renderer:
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
-        self.shaders.compiled_this_frame = []
+        shader_reload.begin_frame(self.shaders, purpose)  # changed GLSL files: their shaders rebuild
         self.meshes.begin_frame()
         self.shadow_cache.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, interactive)
@@ -88,7 +88,7 @@ class Renderer:
         stats.update(
             size=[width, height],
             purpose=purpose,
-            shaders_compiled=list(self.shaders.compiled_this_frame),
+            **self.shaders.frame_stats(),  # shaders_compiled, shaders_reloaded, shader_files_changed, ...
             extracted=list(self.meshes.extracted_this_frame),
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
@@ -103,7 +103,7 @@ class Renderer:
                          for m in snapshot.shadow_maps],
             stages=list(snapshot.stages),
             skipped=snapshot.skipped,
-            warnings=snapshot.warnings,
+            warnings=snapshot.warnings + self.shaders.frame_warnings(),
             total_ms=(time.perf_counter() - start) * 1000.0,
         )
         self.last_stats = stats
