@@ -62,7 +62,7 @@ class Renderer:
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
-        shader_reload.begin_frame(self.shaders, purpose)  # changed GLSL files: their shaders rebuild
+        shader_reload.begin_frame(self.shaders, interactive)  # changed GLSL files: their shaders rebuild
         self.meshes.begin_frame()
         self.shadow_cache.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, interactive)

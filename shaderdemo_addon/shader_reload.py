@@ -69,18 +69,18 @@ def apply_folder_setting() -> str | None:
     return None
 
 
-def begin_frame(cache: shaders.ShaderCache, purpose: str) -> None:
+def begin_frame(cache: shaders.ShaderCache, interactive: bool) -> None:
     """Called once at the start of every frame: find changed shader files (the shaders built from
-    them rebuild on use) and keep the viewport's file watch alive."""
+    them rebuild on use) and, in an interactive viewport redraw, keep the file watch alive."""
     note = apply_folder_setting()
     now = time.monotonic()
-    if purpose != "VIEWPORT" or now - cache.last_check >= CHECK_INTERVAL:
+    if not interactive or now - cache.last_check >= CHECK_INTERVAL:
         cache.last_check = now
         cache.check_files()
     cache.begin_frame()
     if note:
         cache.frame_notes.append(note)
-    if purpose == "VIEWPORT":
+    if interactive:
         request_watch()
 
 

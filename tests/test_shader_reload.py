@@ -266,15 +266,15 @@ def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(add
     renderer = get_renderer()
     for _settle in range(2):  # the first frame checks (and builds from the copies), the second sees no change
         renderer.shaders.last_check = float("-inf")
-        _texture, stats = renderer.render(depsgraph, view, "VIEWPORT")
+        _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == [] and stats["shaders_compiled"] == []
     assert shader_reload.watch_running()  # a Shader Demo viewport frame starts the file watch
     edit(shader_folder / "lit_frag.glsl", "out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);")
     renderer.shaders.last_check = time.monotonic()  # as if checked a moment ago
-    _texture, stats = renderer.render(depsgraph, view, "VIEWPORT")
+    _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == []  # not yet: at most every CHECK_INTERVAL
     renderer.shaders.last_check -= shader_reload.CHECK_INTERVAL
-    _texture, stats = renderer.render(depsgraph, view, "VIEWPORT")
+    _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == ["lit_frag.glsl"] and stats["shaders_compiled"] == [LIT]
     assert shader_reload._watch_tick() is None  # no window shows a Rendered viewport: the timer ends
     shader_reload.stop_watch()
