@@ -202,6 +202,11 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
         col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws")
         memory = sum(t["bytes"] for t in stats["textures"]) / 2**20
         col.label(text=f"{len(stats['textures'])} targets, {memory:.1f} MiB")
+        cached = stats.get("cached", {})
+        redone = ", ".join(f"{kind} {len(stats[kind])}" for kind in ("extracted", "uploaded", "tessellated")
+                           if stats.get(kind))
+        col.label(text=f"Cache: {cached.get('meshes', 0)} meshes, {cached.get('shadow_maps', 0)} shadow maps; "
+                       f"{redone or 'no static work'}")
         col.label(text="Can show: " + ", ".join(s.replace("_", " ").title() for s in stats.get("stages", [])))
         box = layout.box()
         for name in stats["passes"]:

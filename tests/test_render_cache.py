@@ -219,8 +219,10 @@ def test_equal_topology_instances_keep_their_own_size(addon, scene):
     assert np.array_equal(again, image) and did_no_static_work(addon.last_frame_stats())
 
 
-def test_second_f12_of_an_unchanged_scene_does_no_static_work(addon, scene, tmp_path):
+@pytest.mark.parametrize("persistent_data", [False, True])
+def test_second_f12_of_an_unchanged_scene_does_no_static_work(addon, scene, tmp_path, persistent_data):
     user_scene(scene)
+    scene.render.use_persistent_data = persistent_data  # Blender's own render-data reuse: ours needs neither
     scene.objects["Prop"].shaderdemo.use_tessellation = True
     first = f12(scene, tmp_path, "first")
     stats = addon.last_frame_stats()
@@ -230,6 +232,8 @@ def test_second_f12_of_an_unchanged_scene_does_no_static_work(addon, scene, tmp_
     assert np.array_equal(first, second)
     addon.render_image(scene)  # and render_image after F12 reuses it all
     assert did_no_static_work(addon.last_frame_stats())
+    scene.objects["Prop"].location.x += 0.5  # and an edit still shows
+    assert np.abs(f12(scene, tmp_path, "moved") - cold_render(addon, scene)).max() <= 1e-6
 
 
 def test_animation_frames_whose_only_motion_is_a_wave_do_no_static_work(addon, scene, tmp_path):
@@ -450,3 +454,18 @@ def test_hull_smoothing_matches_the_unique_rows_grouping(addon):
         _, first_ref, group_ref = np.unique(keys, axis=0, return_index=True, return_inverse=True)
         first, group = coincident_groups(points, 0.25, labels=lab)
         assert np.array_equal(first, first_ref) and np.array_equal(group, group_ref.reshape(-1))
+
+
+def test_last_frame_panel_says_what_the_cache_did(addon, scene):
+    from test_shader_reload import drawn_labels
+
+    from shaderdemo_addon import ui
+
+    user_scene(scene)
+    addon.render_image(scene)
+    first = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
+    addon.render_image(scene)
+    second = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
+    meshes = addon.last_frame_stats()["cached"]["meshes"]
+    assert any(label.startswith("Cache: ") and "extracted" in label for label in first)
+    assert f"Cache: {meshes} meshes, 1 shadow maps; no static work" in second
