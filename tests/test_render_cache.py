@@ -466,6 +466,6 @@ def test_last_frame_panel_says_what_the_cache_did(addon, scene):
     first = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
     addon.render_image(scene)
     second = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
-    meshes = addon.last_frame_stats()["cached"]["meshes"]
+    cached = addon.last_frame_stats()["cached"]  # earlier tests' scenes may still be held
     assert any(label.startswith("Cache: ") and "extracted" in label for label in first)
-    assert f"Cache: {meshes} meshes, 1 shadow maps; no static work" in second
+    assert f"Cache: {cached['meshes']} meshes, {cached['shadow_maps']} shadow maps; no static work" in second
