@@ -40,7 +40,8 @@ class MeshArrays:
     bounds: np.ndarray  # (2, 3) object-space min/max of finite positions (zeros when empty)
     corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
 
-    _smooth_normals: np.ndarray | None = None
+    _smooth_normals: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    _hull: np.ndarray | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -49,7 +50,19 @@ class MeshArrays:
     def smooth_corner_normals(self) -> np.ndarray:
         """(corners, 3) unit normals averaged over every corner at the same position, so a
         hull pushed out along them has no gaps at hard edges (a cube's corners). Computed on
-        first use only: just outlined objects pay for it."""
+        first use only: just outlined (and smoothly tessellated) objects pay for it."""
+        return self._welded()[1]
+
+    def hull_push(self) -> np.ndarray:
+        """(corners, 4): the direction to push a hull corner and how far, in widths, so that every
+        face meeting at its position is offset by one width (see hull_push)."""
+        if self._hull is None:
+            group, _smooth, unit = self._welded()
+            self._hull = hull_push(group, unit)
+        return self._hull
+
+    def _welded(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(group of each corner, smoothed normals, unit corner normals)."""
         if self._smooth_normals is None:
             self._smooth_normals = _smooth_normals(self.corner_normals, self.bounds, self.vertex_positions,
                                                    self.corner_vertices)
@@ -87,22 +100,55 @@ def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.
     return order[starts], group  # a stable sort: each group's first index is its smallest
 
 
+HULL_PUSH_CAP = 4.0  # most widths a hull corner moves: faces at 75.5 degrees or more to its push fold back
+
+
 def _smooth_normals(normals: np.ndarray, bounds: np.ndarray, vertex_positions: np.ndarray,
-                    corner_vertices: np.ndarray) -> np.ndarray:
-    """Corners are welded through their vertices: the vertices (6x fewer than corners on a
-    triangle mesh) are grouped by position, and each corner takes its vertex's group."""
+                    corner_vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(group of each corner, unit smoothed normal, unit corner normal). Corners are welded
+    through their vertices: the vertices (6x fewer than corners on a triangle mesh) are grouped
+    by position, and each corner takes its vertex's group."""
     if len(normals) == 0:
-        return np.zeros((0, 3), np.float32)
+        return np.zeros(0, np.int64), np.zeros((0, 3), np.float32), np.zeros((0, 3), np.float32)
     # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
-    first, vertex_group = coincident_groups(vertex_positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
+    _first, vertex_group = coincident_groups(vertex_positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
     group = vertex_group[corner_vertices]
-    unit = normals / np.maximum(np.sqrt(np.einsum("ij,ij->i", normals, normals)), 1e-20)[:, None]
-    sums = np.stack([np.bincount(group, weights=unit[:, axis], minlength=len(first)) for axis in range(3)], axis=1)
+    unit = (normals / np.maximum(np.sqrt(np.einsum("ij,ij->i", normals, normals)), 1e-20)[:, None]).astype(np.float32)
+    return group, _normalised_group_sums(group, unit, unit), unit
+
+
+def _normalised_group_sums(group: np.ndarray, vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """Per corner: the unit sum of `vectors` over its group, or `fallback` where they cancel
+    (opposite normals: a sheet's two sides)."""
+    count = int(group.max()) + 1
+    sums = np.stack([np.bincount(group, weights=vectors[:, axis], minlength=count) for axis in range(3)], axis=1)
     length = np.sqrt(np.einsum("ij,ij->i", sums, sums))
-    smooth = (sums / np.maximum(length, 1e-20)[:, None]).astype(np.float32)[group]  # normalised per group
-    cancelled = (length <= 1e-6)[group]  # opposite normals (a sheet's two sides): keep the corner's own
-    smooth[cancelled] = unit[cancelled]
-    return smooth
+    result = (sums / np.maximum(length, 1e-20)[:, None]).astype(np.float32)[group]  # normalised per group
+    cancelled = (length <= 1e-6)[group]
+    result[cancelled] = fallback[cancelled]
+    return result
+
+
+def hull_push(group: np.ndarray, unit: np.ndarray) -> np.ndarray:
+    """(corners, 4): push direction and widths for an inverted hull with no gaps and an even width.
+
+    The direction averages each *distinct* normal at a position once (averaging every corner
+    would lean towards the side with more corners: a cylinder's rim has two side corners per
+    cap corner), and the push is 1 / the smallest cosine between it and those normals, so the
+    face at the largest angle is offset by exactly one width: both faces at an edge and all
+    three at a cube's corner are (push sqrt(2), sqrt(3)); a smooth surface keeps 1."""
+    if len(unit) == 0:
+        return np.zeros((0, 4), np.float32)
+    quantised = np.round((unit.astype(np.float64) + 1.0) * 1000.0).astype(np.int64)  # 0..2000: 11 bits each
+    keys = (group << 33) | (quantised[:, 0] << 22) | (quantised[:, 1] << 11) | quantised[:, 2]
+    _, distinct = np.unique(keys, return_index=True)
+    weights = np.zeros(len(unit), np.float32)
+    weights[distinct] = 1.0
+    direction = _normalised_group_sums(group, unit * weights[:, None], unit)
+    lowest = np.ones(int(group.max()) + 1)
+    np.minimum.at(lowest, group, np.einsum("ij,ij->i", direction, unit))
+    push = (1.0 / np.clip(lowest, 1.0 / HULL_PUSH_CAP, 1.0))[group]
+    return np.column_stack([direction, push]).astype(np.float32)
 
 
 @dataclass
@@ -259,15 +305,15 @@ class MeshGPU:
         return self._edge_batch
 
     def outline_batches(self, arrays: MeshArrays) -> dict[int, gpu.types.GPUBatch]:
-        """The same vertex and index buffers plus one buffer of smoothed normals (`hull`)."""
+        """The same vertex and index buffers plus one buffer of hull pushes (`hull`: direction, widths)."""
         if self.hull_batches is None:
-            hull = _vertex_buffer({"hull": arrays.smooth_corner_normals()})
+            hull = _vertex_buffer({"hull": arrays.hull_push()})
             self.hull_batches = {}
             for material, ibo in self.index_buffers.items():
                 batch = gpu.types.GPUBatch(type="TRIS", buf=self.vertex_buffer, elem=ibo)
                 batch.vertbuf_add(hull)
                 self.hull_batches[material] = batch
-            self.bytes_uploaded += len(arrays.corner_positions) * 12
+            self.bytes_uploaded += len(arrays.corner_positions) * 16
         return self.hull_batches
 
 
