@@ -413,8 +413,9 @@ def test_viewport_redraws_show_each_edit_and_do_only_its_work(addon, scene):
          passes=("outline_hulls",))
     edit(lambda: setattr(prop.shaderdemo, "outline_color", (1.0, 0.0, 1.0)))
     edit(lambda: setattr(prop.shaderdemo, "shading_model", "CEL"), passes=("cel_objects",))
-    edit(lambda: setattr(prop.shaderdemo, "use_tessellation", True), work=("tessellated", "uploaded"), shadow=True)
-    edit(lambda: setattr(prop.shaderdemo, "tess_surface", "PN"), work=("tessellated", "uploaded"), shadow=True)
+    edit(lambda: (setattr(prop.shaderdemo, "tess_surface", "PN"), setattr(prop.shaderdemo, "use_tessellation", True)),
+         work=("tessellated", "uploaded"), shadow=True)
+    edit(lambda: setattr(prop.shaderdemo, "tess_edge_factor", 2.0), work=("tessellated", "uploaded"), shadow=True)
     edit(lambda: setattr(morph.shaderdemo, "use_wave", True), shadow=True)
     edit(lambda: setattr(boxed, "location", (-1.2, 1.2, 0.5)), shadow=True)
     edit(lambda: scene.frame_set(4), work=("extracted", "uploaded"), shadow=True)  # the shape key moves
