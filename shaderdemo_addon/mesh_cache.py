@@ -41,7 +41,7 @@ class MeshArrays:
     corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
 
     _smooth_normals: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-    _hull: np.ndarray | None = None
+    _hull: dict | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -53,12 +53,11 @@ class MeshArrays:
         first use only: just outlined (and smoothly tessellated) objects pay for it."""
         return self._welded()[1]
 
-    def hull_push(self) -> np.ndarray:
-        """(corners, 4): the direction to push a hull corner and how far, in widths, so that every
-        face meeting at its position is offset by one width (see hull_push)."""
+    def hull_attributes(self) -> dict[str, np.ndarray]:
+        """The outline hull's per-corner vertex attributes (see hull_attributes)."""
         if self._hull is None:
             group, _smooth, unit = self._welded()
-            self._hull = hull_push(group, unit)
+            self._hull = hull_attributes(group, unit)
         return self._hull
 
     def _welded(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -129,26 +128,49 @@ def _normalised_group_sums(group: np.ndarray, vectors: np.ndarray, fallback: np.
     return result
 
 
-def hull_push(group: np.ndarray, unit: np.ndarray) -> np.ndarray:
-    """(corners, 4): push direction and widths for an inverted hull with no gaps and an even width.
+HULL_FACE_SLOTS = 3  # distinct normals a hull corner carries for the screen-space mitre
 
-    The direction averages each *distinct* normal at a position once (averaging every corner
-    would lean towards the side with more corners: a cylinder's rim has two side corners per
-    cap corner), and the push is 1 / the smallest cosine between it and those normals, so the
-    face at the largest angle is offset by exactly one width: both faces at an edge and all
-    three at a cube's corner are (push sqrt(2), sqrt(3)); a smooth surface keeps 1."""
-    if len(unit) == 0:
-        return np.zeros((0, 4), np.float32)
+
+def hull_attributes(group: np.ndarray, unit: np.ndarray) -> dict[str, np.ndarray]:
+    """Per corner, what glsl/outline_vert.glsl needs to push an inverted hull out by the width
+    asked on every silhouette edge, with no gaps (every corner at a position gets the same):
+
+    - `hull` (xyz, w): the average of the *distinct* normals at the position (each once: averaging
+      every corner leans towards the side with more corners, as at a cylinder's rim) and 1 / the
+      smallest cosine between it and them (capped at HULL_PUSH_CAP), so pushing by that many
+      widths offsets every face there by one width: the push off the silhouette.
+    - `hull_a` (xyz: first distinct normal, w: how many there are, 0 when over HULL_FACE_SLOTS),
+      `hull_b`, `hull_c`: the distinct normals, from which the shader finds the silhouette edges
+      through the corner (a front and a back face: the edge runs along their cross product) and
+      mitres their screen-space offsets, so the outline is the width asked in pixels whatever
+      the angle between the faces and the view (a 3D mitre alone is up to sqrt(2) wider on a cube).
+    """
+    corners = len(unit)
+    if corners == 0:
+        empty4, empty3 = np.zeros((0, 4), np.float32), np.zeros((0, 3), np.float32)
+        return {"hull": empty4, "hull_a": empty4, "hull_b": empty3, "hull_c": empty3}
+    groups = int(group.max()) + 1
     quantised = np.round((unit.astype(np.float64) + 1.0) * 1000.0).astype(np.int64)  # 0..2000: 11 bits each
     keys = (group << 33) | (quantised[:, 0] << 22) | (quantised[:, 1] << 11) | quantised[:, 2]
-    _, distinct = np.unique(keys, return_index=True)
-    weights = np.zeros(len(unit), np.float32)
+    _, distinct = np.unique(keys, return_index=True)  # sorted by key: by group first
+    weights = np.zeros(corners, np.float32)
     weights[distinct] = 1.0
     direction = _normalised_group_sums(group, unit * weights[:, None], unit)
-    lowest = np.ones(int(group.max()) + 1)
+    lowest = np.ones(groups)
     np.minimum.at(lowest, group, np.einsum("ij,ij->i", direction, unit))
     push = (1.0 / np.clip(lowest, 1.0 / HULL_PUSH_CAP, 1.0))[group]
-    return np.column_stack([direction, push]).astype(np.float32)
+
+    distinct_groups = group[distinct]
+    count = np.bincount(distinct_groups, minlength=groups)
+    rank = np.arange(len(distinct)) - np.concatenate([[0], np.cumsum(count)[:-1]])[distinct_groups]
+    slots = np.zeros((groups, HULL_FACE_SLOTS, 3), np.float32)
+    kept = rank < HULL_FACE_SLOTS
+    slots[distinct_groups[kept], rank[kept]] = unit[distinct[kept]]
+    usable = np.where(count <= HULL_FACE_SLOTS, count, 0).astype(np.float32)
+    per_corner = slots[group]
+    return {"hull": np.column_stack([direction, push]).astype(np.float32),
+            "hull_a": np.column_stack([per_corner[:, 0], usable[group]]).astype(np.float32),
+            "hull_b": per_corner[:, 1], "hull_c": per_corner[:, 2]}
 
 
 @dataclass
@@ -305,15 +327,15 @@ class MeshGPU:
         return self._edge_batch
 
     def outline_batches(self, arrays: MeshArrays) -> dict[int, gpu.types.GPUBatch]:
-        """The same vertex and index buffers plus one buffer of hull pushes (`hull`: direction, widths)."""
+        """The same vertex and index buffers plus one buffer of hull attributes (hull_attributes)."""
         if self.hull_batches is None:
-            hull = _vertex_buffer({"hull": arrays.hull_push()})
+            hull = _vertex_buffer(arrays.hull_attributes())
             self.hull_batches = {}
             for material, ibo in self.index_buffers.items():
                 batch = gpu.types.GPUBatch(type="TRIS", buf=self.vertex_buffer, elem=ibo)
                 batch.vertbuf_add(hull)
                 self.hull_batches[material] = batch
-            self.bytes_uploaded += len(arrays.corner_positions) * 16
+            self.bytes_uploaded += len(arrays.corner_positions) * 56
         return self.hull_batches
 
 

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import math
 
+import bmesh
 import bpy
 import numpy as np
 import pytest
 from mathutils import Euler
-from scene_helpers import cube, link, material, ortho_camera, ortho_pixel_centres, sphere, sun, unit
+from scene_helpers import cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 
 from shaderdemo_addon.effects import cel
 
@@ -109,6 +110,60 @@ def test_cube_outline_ring_is_closed(addon, scene, rotation):
     padded = np.pad(background, 1)
     touches_background = padded[:-2, 1:-1] | padded[2:, 1:-1] | padded[1:-1, :-2] | padded[1:-1, 2:]
     assert not (surface & touches_background).any(), "a background pixel touches the cube: the ring has a gap"
+
+
+def outline_widths(outlined, plain) -> np.ndarray:
+    """Width in pixels at each pixel of the silhouette's edge: the distance from it to the nearest
+    background pixel of the outlined image, less half a pixel (a gap gives 0.5 at most)."""
+    outline, _, _ = classify(outlined)
+    silhouette = ~np.all(np.abs(plain[..., :3] - BLUE_BACKGROUND[:3]) < 1e-3, axis=-1)
+    padded = np.pad(silhouette, 1)
+    inner = padded[:-2, 1:-1] & padded[2:, 1:-1] & padded[1:-1, :-2] & padded[1:-1, 2:]
+    edge_y, edge_x = np.nonzero(silhouette & ~inner)
+    rows, cols = np.nonzero(silhouette | outline)
+    box = (slice(max(rows.min() - 2, 0), rows.max() + 3), slice(max(cols.min() - 2, 0), cols.max() + 3))
+    free = np.zeros_like(silhouette)
+    free[box] = ~(silhouette | outline)[box]
+    background_y, background_x = np.nonzero(free)
+    return np.min(np.hypot(background_y[:, None] - edge_y[None], background_x[:, None] - edge_x[None]), axis=0) - 0.5
+
+
+def hard_and_smooth_cylinder(scene):
+    """Flat caps on a smooth side: creases between smooth and flat patches, as on the fandisk."""
+    ob = mesh_object(scene, "Cylinder", lambda bm: bmesh.ops.create_cone(
+        bm, cap_ends=True, segments=32, radius1=0.6, radius2=0.6, depth=1.4), (1.0, 1.0, 1.0, 1.0))
+    for polygon in ob.data.polygons:
+        polygon.use_smooth = len(polygon.vertices) == 4
+    return ob
+
+
+OUTLINED_MESHES = {
+    "cube": lambda scene: cube(scene, size=1.4, color=(1.0, 1.0, 1.0, 1.0)),
+    "hard_and_smooth": hard_and_smooth_cylinder,
+    "sphere": lambda scene: sphere(scene, radius=0.8, segments=64, rings=32, color=(1.0, 1.0, 1.0, 1.0)),
+}
+
+
+@pytest.mark.parametrize("kind", OUTLINED_MESHES)
+def test_hull_outline_is_the_width_asked_on_hard_edges_too(addon, scene, kind):
+    """Mean and minimum width along the whole silhouette within 15 % of the width asked, in pixel
+    and world modes, at three angles (before: a cube's faces were offset by 0.58-0.71 widths)."""
+    size, asked = 128, 8.0
+    scene.shaderdemo.background_color = BLUE_BACKGROUND
+    ortho_camera(scene, 3.0)
+    ob = OUTLINED_MESHES[kind](scene)
+    ob.shaderdemo.shading_model, ob.shaderdemo.outline_color = "CEL", tuple(MAGENTA)
+    sun(scene, "Key", (1, 1, 1), (0.5, 0.3, 1.0), 0.8)
+    for rotation in ((0.3, 0.2, 0.1), (0.6, 0.4, 0.9), (1.0, 0.5, 0.3)):
+        ob.rotation_euler = rotation
+        ob.shaderdemo.use_outline = False
+        plain = addon.render_image(scene, size, size)
+        ob.shaderdemo.use_outline = True
+        for mode, width in (("PIXELS", asked), ("WORLD", asked * 3.0 / size)):
+            ob.shaderdemo.outline_width, ob.shaderdemo.outline_width_mode = width, mode
+            widths = outline_widths(addon.render_image(scene, size, size), plain) / asked
+            assert abs(widths.mean() - 1.0) <= 0.15 and widths.min() >= 0.85, (rotation, mode, widths.mean(),
+                                                                                  widths.min())
 
 
 def test_pixel_width_outline_is_the_same_at_two_distances(addon, scene):

@@ -2,10 +2,10 @@
 and index buffers (plus a buffer of smoothed normals), front faces culled.
 
 Works on low-poly meshes with hard edges (a cube): the hull is pushed out along normals
-averaged over corners at the same position, so it has no gaps at the corners, and by as many
-widths as makes every face meeting there move out by exactly one width (mesh_cache.hull_push:
-a cube's outline is as wide as asked, not 0.58-0.71 of it). Width is in world units or in
-screen pixels, converted to world units at each vertex's depth so both modes offset the same. The screen-space alternative lives in
+averaged over corners at the same position, so it has no gaps at the corners; on a silhouette
+edge the push is mitred in screen space from the faces meeting there, so the outline is as
+wide as asked on hard edges too (mesh_cache.hull_attributes; a cube's was 0.58-0.71 of it).
+Width is in world units or in screen pixels (converted at each vertex's depth). The screen-space alternative lives in
 effects/edge_outline.py. GLSL: glsl/outline_vert.glsl, glsl/outline_frag.glsl.
 """
 
@@ -31,6 +31,9 @@ def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
     info.push_constant("INT", "outline_in_pixels")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC4", "hull")
+    info.vertex_in(2, "VEC4", "hull_a")
+    info.vertex_in(3, "VEC3", "hull_b")
+    info.vertex_in(4, "VEC3", "hull_c")
     info.fragment_out(0, "VEC4", "out_color")
     info.vertex_source(load_glsl("outline_vert.glsl"))
     info.fragment_source(load_glsl("outline_frag.glsl"))
