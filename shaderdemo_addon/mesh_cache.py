@@ -40,7 +40,8 @@ class MeshArrays:
     bounds: np.ndarray  # (2, 3) object-space min/max of finite positions (zeros when empty)
     corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
 
-    _smooth_normals: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+    _weld: tuple[np.ndarray, np.ndarray] | None = None
+    _smooth_normals: np.ndarray | None = None
     _hull: dict | None = None
 
     @property
@@ -48,24 +49,25 @@ class MeshArrays:
         return sum(len(t) for t in self.triangles_by_material.values())
 
     def smooth_corner_normals(self) -> np.ndarray:
-        """(corners, 3) unit normals averaged over every corner at the same position, so a
-        hull pushed out along them has no gaps at hard edges (a cube's corners). Computed on
-        first use only: just outlined (and smoothly tessellated) objects pay for it."""
-        return self._welded()[1]
+        """(corners, 3) unit normals averaged over every corner at the same position (the shape
+        normals of smooth tessellation). Computed on first use only."""
+        if self._smooth_normals is None:
+            group, unit = self._welded()
+            self._smooth_normals = _normalised_group_sums(group, unit, unit)
+        return self._smooth_normals
 
     def hull_attributes(self) -> dict[str, np.ndarray]:
-        """The outline hull's per-corner vertex attributes (see hull_attributes)."""
+        """The outline hull's per-corner vertex attributes (see hull_attributes); only outlined
+        objects pay for them, once."""
         if self._hull is None:
-            group, _smooth, unit = self._welded()
-            self._hull = hull_attributes(group, unit)
+            self._hull = hull_attributes(*self._welded())
         return self._hull
 
-    def _welded(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(group of each corner, smoothed normals, unit corner normals)."""
-        if self._smooth_normals is None:
-            self._smooth_normals = _smooth_normals(self.corner_normals, self.bounds, self.vertex_positions,
-                                                   self.corner_vertices)
-        return self._smooth_normals
+    def _welded(self) -> tuple[np.ndarray, np.ndarray]:
+        """(group of each corner: corners at one position, unit corner normals)."""
+        if self._weld is None:
+            self._weld = weld_corners(self.corner_normals, self.bounds, self.vertex_positions, self.corner_vertices)
+        return self._weld
 
 
 def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.ndarray, np.ndarray]:
@@ -102,32 +104,37 @@ def coincident_groups(points: np.ndarray, step: float, labels=None) -> tuple[np.
 HULL_PUSH_CAP = 4.0  # most widths a hull corner moves: faces at 75.5 degrees or more to its push fold back
 
 
-def _smooth_normals(normals: np.ndarray, bounds: np.ndarray, vertex_positions: np.ndarray,
-                    corner_vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(group of each corner, unit smoothed normal, unit corner normal). Corners are welded
-    through their vertices: the vertices (6x fewer than corners on a triangle mesh) are grouped
-    by position, and each corner takes its vertex's group."""
+def weld_corners(normals: np.ndarray, bounds: np.ndarray, vertex_positions: np.ndarray,
+                 corner_vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(group of each corner, unit corner normals). Corners are welded through their vertices:
+    the vertices (6x fewer than corners on a triangle mesh) are grouped by position, and each
+    corner takes its vertex's group."""
     if len(normals) == 0:
-        return np.zeros(0, np.int64), np.zeros((0, 3), np.float32), np.zeros((0, 3), np.float32)
+        return np.zeros(0, np.int64), np.zeros((0, 3), np.float32)
     # Positions closer than 1e-6 of the object's size are "the same" (split vertices, seams).
     _first, vertex_group = coincident_groups(vertex_positions, max(float(np.abs(bounds).max()), 1e-12) * 1e-6)
-    group = vertex_group[corner_vertices]
     unit = (normals / np.maximum(np.sqrt(np.einsum("ij,ij->i", normals, normals)), 1e-20)[:, None]).astype(np.float32)
-    return group, _normalised_group_sums(group, unit, unit), unit
+    return vertex_group[corner_vertices], unit
+
+
+def _group_sums(group: np.ndarray, vectors: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """(unit sum of `vectors` per group, whether they cancel: opposite normals, a sheet's two sides)."""
+    sums = np.stack([np.bincount(group, weights=vectors[:, axis], minlength=count) for axis in range(3)], axis=1)
+    length = np.sqrt(np.einsum("ij,ij->i", sums, sums))
+    return (sums / np.maximum(length, 1e-20)[:, None]).astype(np.float32), length <= 1e-6
 
 
 def _normalised_group_sums(group: np.ndarray, vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
-    """Per corner: the unit sum of `vectors` over its group, or `fallback` where they cancel
-    (opposite normals: a sheet's two sides)."""
-    count = int(group.max()) + 1
-    sums = np.stack([np.bincount(group, weights=vectors[:, axis], minlength=count) for axis in range(3)], axis=1)
-    length = np.sqrt(np.einsum("ij,ij->i", sums, sums))
-    result = (sums / np.maximum(length, 1e-20)[:, None]).astype(np.float32)[group]  # normalised per group
-    cancelled = (length <= 1e-6)[group]
+    """Per corner: the unit sum of `vectors` over its group, or `fallback` where they cancel."""
+    if len(group) == 0:
+        return np.zeros((0, 3), np.float32)
+    sums, cancelled = _group_sums(group, vectors, int(group.max()) + 1)
+    result, cancelled = sums[group], cancelled[group]
     result[cancelled] = fallback[cancelled]
     return result
 
 
+HULL_PUSH_CAP = 4.0  # most widths a hull corner moves: faces at 75.5 degrees or more to its push fold back
 HULL_FACE_SLOTS = 3  # distinct normals a hull corner carries for the screen-space mitre
 
 
@@ -144,33 +151,35 @@ def hull_attributes(group: np.ndarray, unit: np.ndarray) -> dict[str, np.ndarray
       through the corner (a front and a back face: the edge runs along their cross product) and
       mitres their screen-space offsets, so the outline is the width asked in pixels whatever
       the angle between the faces and the view (a 3D mitre alone is up to sqrt(2) wider on a cube).
+
+    Everything is computed per group over the distinct normals, then gathered once per corner.
     """
-    corners = len(unit)
-    if corners == 0:
+    if len(unit) == 0:
         empty4, empty3 = np.zeros((0, 4), np.float32), np.zeros((0, 3), np.float32)
         return {"hull": empty4, "hull_a": empty4, "hull_b": empty3, "hull_c": empty3}
     groups = int(group.max()) + 1
     quantised = np.round((unit.astype(np.float64) + 1.0) * 1000.0).astype(np.int64)  # 0..2000: 11 bits each
     keys = (group << 33) | (quantised[:, 0] << 22) | (quantised[:, 1] << 11) | quantised[:, 2]
     _, distinct = np.unique(keys, return_index=True)  # sorted by key: by group first
-    weights = np.zeros(corners, np.float32)
-    weights[distinct] = 1.0
-    direction = _normalised_group_sums(group, unit * weights[:, None], unit)
-    lowest = np.ones(groups)
-    np.minimum.at(lowest, group, np.einsum("ij,ij->i", direction, unit))
-    push = (1.0 / np.clip(lowest, 1.0 / HULL_PUSH_CAP, 1.0))[group]
-
-    distinct_groups = group[distinct]
-    count = np.bincount(distinct_groups, minlength=groups)
-    rank = np.arange(len(distinct)) - np.concatenate([[0], np.cumsum(count)[:-1]])[distinct_groups]
-    slots = np.zeros((groups, HULL_FACE_SLOTS, 3), np.float32)
-    kept = rank < HULL_FACE_SLOTS
-    slots[distinct_groups[kept], rank[kept]] = unit[distinct[kept]]
-    usable = np.where(count <= HULL_FACE_SLOTS, count, 0).astype(np.float32)
-    per_corner = slots[group]
-    return {"hull": np.column_stack([direction, push]).astype(np.float32),
-            "hull_a": np.column_stack([per_corner[:, 0], usable[group]]).astype(np.float32),
-            "hull_b": per_corner[:, 1], "hull_c": per_corner[:, 2]}
+    owner, normal = group[distinct], unit[distinct]
+    direction, cancelled = _group_sums(owner, normal, groups)
+    count = np.bincount(owner, minlength=groups)
+    starts = np.concatenate([[0], np.cumsum(count)[:-1]])
+    lowest = np.minimum.reduceat(np.einsum("ij,ij->i", direction[owner], normal), starts)  # every group has one
+    table = np.zeros((groups, 14), np.float32)  # direction, push, three normals with the count after the first
+    table[:, :3] = direction
+    table[:, 3] = 1.0 / np.clip(lowest, 1.0 / HULL_PUSH_CAP, 1.0)
+    table[:, 7] = np.where(count <= HULL_FACE_SLOTS, count, 0)
+    rank = np.arange(len(distinct)) - starts[owner]
+    for slot, columns in enumerate((slice(4, 7), slice(8, 11), slice(11, 14))):
+        chosen = rank == slot
+        table[owner[chosen], columns] = normal[chosen]
+    per_corner = table[group]
+    lost = cancelled[group]  # two-sided sheets: each corner keeps its own normal, pushed one width
+    if lost.any():
+        per_corner[lost, :3], per_corner[lost, 3], per_corner[lost, 7] = unit[lost], 1.0, 0.0
+    return {"hull": per_corner[:, 0:4], "hull_a": per_corner[:, 4:8], "hull_b": per_corner[:, 8:11],
+            "hull_c": per_corner[:, 11:14]}
 
 
 @dataclass
