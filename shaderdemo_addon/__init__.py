@@ -27,7 +27,7 @@ def register() -> None:
     for module in _MODULES:
         module.register()
     renderer.start()
-    atexit.register(_free_gpu_at_exit)
+    atexit.register(_unregister_at_exit)
     _registered = True
 
 
@@ -37,15 +37,21 @@ def unregister() -> None:
     if not _registered:
         return
     renderer.stop()
-    atexit.unregister(_free_gpu_at_exit)
+    atexit.unregister(_unregister_at_exit)
     for module in reversed(_MODULES):
         module.unregister()
     _registered = False
     gc.collect()  # GPU objects are freed when their Python wrappers go
 
 
-def _free_gpu_at_exit() -> None:
-    """A script that exits without unregister(): free our GPU objects while the GPU context
-    still exists (left to interpreter shutdown, they crash Blender's exit)."""
-    renderer.stop()
-    gc.collect()
+def _unregister_at_exit() -> None:
+    """A script that exits without unregister(): unregister here, while Blender is still whole.
+
+    Left registered, our classes, handlers and timers keep Python functions alive from C, and
+    through their globals the `bpy` module. On Blender 4.2 and 4.5 (the `bpy` module builds)
+    Blender shuts itself down only when the `bpy` module object is freed, so it never does:
+    4.2 then segfaults in C++ static destructors that free Python classes after the
+    interpreter is gone, 4.5 reports `Not freed memory blocks` and hangs (README: Tests).
+    Blender 5.0 detects exit another way, but freeing our GPU objects while the GPU context
+    exists is right on every version."""
+    unregister()
