@@ -25,6 +25,7 @@ sys.path.insert(0, str(REPO))
 import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
+from shaderdemo_addon import compat  # noqa: E402
 
 
 def timed_render(scene, frames: int) -> float:
@@ -68,20 +69,16 @@ def peer_setup(scene) -> list:
             undo.append(lambda o=ob, m=modifier, mat=outline: (o.modifiers.remove(m), o.data.materials.pop(),
                                                                 bpy.data.materials.remove(mat)))
     if scene.shaderdemo.use_blur:
-        tree = bpy.data.node_groups.new("PeerBlur", "CompositorNodeTree")
-        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        tree, output, restore = compat.compositor_tree(scene, "PeerBlur")
         layers = tree.nodes.new("CompositorNodeRLayers")
         layers.scene = scene
         blur = tree.nodes.new("CompositorNodeBlur")
-        size = max(1, round(3 * scene.shaderdemo.blur_sigma))
-        blur.inputs["Size"].default_value = (size, size)
-        output = tree.nodes.new("NodeGroupOutput")
+        compat.set_gaussian_blur(blur, max(1, round(3 * scene.shaderdemo.blur_sigma)))
         tree.links.new(layers.outputs[0], blur.inputs[0])
-        tree.links.new(blur.outputs[0], output.inputs[0])
-        previous = scene.compositing_node_group
-        scene.compositing_node_group = tree
+        tree.links.new(blur.outputs[0], output)
+        previous_compositing = scene.render.use_compositing
         scene.render.use_compositing = True
-        undo.append(lambda: (setattr(scene, "compositing_node_group", previous), bpy.data.node_groups.remove(tree)))
+        undo.append(lambda: (setattr(scene.render, "use_compositing", previous_compositing), restore()))
     return undo
 
 
@@ -105,9 +102,9 @@ def main(argv: list[str]) -> int:
         row = {"demo": sd.demos.slug(demo_id), "ours_ms": ours(scene, width, height, args.frames)}
         undo = peer_setup(scene)
         try:
-            for engine, key in (("BLENDER_EEVEE", "eevee_ms"), ("BLENDER_WORKBENCH", "workbench_ms")):
+            for engine, key in ((compat.EEVEE_ENGINE, "eevee_ms"), ("BLENDER_WORKBENCH", "workbench_ms")):
                 scene.render.engine = engine
-                if engine == "BLENDER_EEVEE":
+                if engine == compat.EEVEE_ENGINE:
                     scene.eevee.taa_render_samples = 1
                 row[key] = timed_render(scene, args.frames)
         finally:

@@ -41,6 +41,7 @@ import numpy as np  # noqa: E402
 
 import plot  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
+from shaderdemo_addon import compat  # noqa: E402
 from shaderdemo_addon.effects import blur  # noqa: E402
 from shaderdemo_addon.frame_graph import _sync  # noqa: E402
 from shaderdemo_addon.renderer import get_renderer  # noqa: E402
@@ -155,18 +156,14 @@ class CompositorBlur:
         scene.render.use_compositing = True
         image = bpy.data.images.new("accuracy_sharp", self.width, self.height, float_buffer=True, alpha=True)
         image.pixels.foreach_set(np.ascontiguousarray(sharp[::-1], dtype=np.float32).ravel())
-        tree = bpy.data.node_groups.new("accuracy_blur", "CompositorNodeTree")
-        scene.compositing_node_group = tree
-        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        tree, output, _restore = compat.compositor_tree(scene, "accuracy_blur")  # the scene is ours alone
         source = tree.nodes.new("CompositorNodeImage")
         source.image = image
         self.node = tree.nodes.new("CompositorNodeBlur")
-        self.node.inputs["Type"].default_value = "Gaussian"
         self.size = max(1, round(3.0 * sigma))  # Blender: Size s is a (2s + 1)-tap kernel with sigma ~ s / 3
-        self.node.inputs["Size"].default_value = (self.size, self.size)
-        output = tree.nodes.new("NodeGroupOutput")
+        compat.set_gaussian_blur(self.node, self.size)
         tree.links.new(source.outputs[0], self.node.inputs[0])
-        tree.links.new(self.node.outputs[0], output.inputs[0])
+        tree.links.new(self.node.outputs[0], output)
         self.render_ms()  # warm-up
 
     def render_ms(self) -> float:

@@ -8,6 +8,7 @@ the process (measured: 0.07 s), see DESIGN.md.
 from __future__ import annotations
 
 import bpy
+import gpu
 
 _ready = False
 bootstrapping = False  # read by the engine: render nothing during the bootstrap render
@@ -15,7 +16,7 @@ bootstrapping = False  # read by the engine: render nothing during the bootstrap
 
 def ensure() -> None:
     global _ready, bootstrapping
-    if _ready or not bpy.app.background:
+    if not bpy.app.background or (_ready and _context_active()):
         _ready = True
         return
     from .engine import ShaderDemoRenderEngine
@@ -37,6 +38,17 @@ def ensure() -> None:
         bpy.data.cameras.remove(camera_data)
         bpy.data.scenes.remove(scene)
     _ready = True
+
+
+def _context_active() -> bool:
+    """Whether Python's gpu calls have a context now. Blender 4.5 drops it after a render job
+    that renders a second scene (a compositor Render Layers node of another scene); a
+    GPUUniformBuf raises then (most other gpu calls crash), and one bootstrap render restores it."""
+    try:
+        gpu.types.GPUUniformBuf(gpu.types.Buffer("UBYTE", 16, bytes(16)))
+    except (RuntimeError, SystemError):
+        return False
+    return True
 
 
 def mark_ready() -> None:

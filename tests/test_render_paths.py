@@ -53,6 +53,37 @@ def test_f12_equals_render_image(addon, scene, tmp_path):
     assert np.abs(direct[..., :3] - BACKGROUND[:3]).max() > 0.2  # not a blank frame
 
 
+def test_render_image_after_a_render_job_that_renders_a_second_scene(addon, scene):
+    """A compositor Render Layers node of another scene makes one render job render two scenes;
+    Blender 4.5 leaves Python without a GPU context after it. render_image must notice and get
+    one again, with its cached shaders and meshes still good (same image)."""
+    from shaderdemo_addon import compat
+
+    lit_scene(scene)
+    first = addon.render_image(scene, 32, 32)
+    second = bpy.data.scenes.new("second_scene")
+    job = bpy.data.scenes.new("compositing_job")
+    try:
+        for s in (second, job):
+            s.render.engine = "BLENDER_WORKBENCH"
+            s.render.resolution_x = s.render.resolution_y = 8
+            s.camera = link(s, f"{s.name}_camera", bpy.data.cameras.new(f"{s.name}_camera"))
+        job.render.use_compositing = True
+        tree, output, restore = compat.compositor_tree(job, "two_scene_job")
+        layers = tree.nodes.new("CompositorNodeRLayers")
+        layers.scene = second
+        tree.links.new(layers.outputs[0], output)
+        bpy.ops.render.render(scene=job.name)
+        again = addon.render_image(scene, 32, 32)
+        restore()
+    finally:
+        for s in (second, job):
+            camera = s.camera
+            bpy.data.scenes.remove(s)
+            bpy.data.cameras.remove(camera.data)
+    assert np.array_equal(first, again)
+
+
 def test_resolution_percentage_is_honoured(addon, scene, tmp_path):
     lit_scene(scene)
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 120, 80, 50

@@ -41,7 +41,8 @@ def test_counts_match_the_documented_formulas(partitioning):
         # a valid triangulation of the triangle: every triangle counter-clockwise, areas sum to the whole
         b = tpl.bary[:, 1:]
         t = tpl.triangles
-        cross = np.cross(b[t[:, 1]] - b[t[:, 0]], b[t[:, 2]] - b[t[:, 0]])
+        u, v = b[t[:, 1]] - b[t[:, 0]], b[t[:, 2]] - b[t[:, 0]]
+        cross = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]  # 2-D cross (np.cross of 2-vectors is deprecated in numpy 2)
         assert cross.min() > 0 and cross.sum() / 2 == pytest.approx(0.5, abs=1e-12)
     assert tessellation.segment_count(4.0, "INTEGER") == 4 and tessellation.segment_count(4.2, "INTEGER") == 5
     assert tessellation.segment_count(5.0, "POW2") == 8 and tessellation.segment_count(4.0, "FRACTIONAL_ODD") == 5

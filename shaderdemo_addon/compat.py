@@ -1,0 +1,79 @@
+"""Differences between the supported Blender versions (4.2 LTS, 4.5 LTS, 5.0), in one place.
+
+Everything here is keyed on `bpy.app.version`; the rest of the code calls these and never
+checks a version itself. What differs (measured with the `bpy` wheels 4.2.23, 4.5.17, 5.0.1):
+
+- EEVEE's engine id is `BLENDER_EEVEE_NEXT` in 4.2-4.5 and `BLENDER_EEVEE` from 5.0.
+- The compositor: 5.0 renders `scene.compositing_node_group` (a node group whose output is a
+  `NodeGroupOutput` socket; there is no Composite node); 4.x renders the scene's own
+  `scene.node_tree` (after `scene.use_nodes = True`) through a `CompositorNodeComposite`.
+- The Blur node: 5.0 takes its type and size as input sockets (`Type`, `Size` in pixels);
+  4.5 takes the size as a socket and the type as `filter_type`; 4.2 has both as properties
+  (`filter_type`, `size_x`/`size_y`; its `Size` socket is a 0-1 factor on them).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import bpy
+
+VERSION: tuple[int, int, int] = tuple(bpy.app.version)  # type: ignore[assignment]
+
+EEVEE_ENGINE = "BLENDER_EEVEE" if VERSION >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+
+
+def compositor_tree(scene, name: str) -> tuple[object, object, Callable[[], None]]:
+    """A compositor node tree that `scene` renders: (tree, the input socket the final image goes
+    to, a function that removes what the caller added and puts the previous set-up back).
+    On 4.x a tree the scene did not use (`use_nodes` off) is emptied first."""
+    if VERSION >= (5, 0, 0):
+        tree = bpy.data.node_groups.new(name, "CompositorNodeTree")
+        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        output = tree.nodes.new("NodeGroupOutput")
+        previous = scene.compositing_node_group
+        scene.compositing_node_group = tree
+
+        def restore() -> None:
+            scene.compositing_node_group = previous
+            bpy.data.node_groups.remove(tree)
+
+        return tree, output.inputs[0], restore
+    previous_use_nodes = scene.use_nodes
+    scene.use_nodes = True  # creates scene.node_tree (owned by the scene) on first use
+    tree = scene.node_tree
+    if not previous_use_nodes:
+        # Nothing rendered this tree: drop what is in it (a new tree's Render Layers node would
+        # render the window's scene through its own engine, e.g. 64 EEVEE samples).
+        tree.nodes.clear()
+    kept = {node.name for node in tree.nodes}
+    # One Composite node is the output: reuse the scene's (re-linked on restore), else add one.
+    composite = next((n for n in tree.nodes if n.bl_idname == "CompositorNodeComposite"), None)
+    if composite is None:
+        composite = tree.nodes.new("CompositorNodeComposite")
+    image_input = composite.inputs["Image"]
+    previous_source = image_input.links[0].from_socket if image_input.is_linked else None
+
+    def restore() -> None:
+        for node in [n for n in tree.nodes if n.name not in kept]:
+            tree.nodes.remove(node)
+        if previous_source is not None:
+            tree.links.new(previous_source, image_input)
+        scene.use_nodes = previous_use_nodes
+
+    return tree, image_input, restore
+
+
+def set_gaussian_blur(node, size_px: int) -> None:
+    """Make a compositor Blur node a Gaussian of `size_px` pixels (both axes, not relative)."""
+    if VERSION >= (5, 0, 0):
+        node.inputs["Type"].default_value = "Gaussian"
+        node.inputs["Size"].default_value = (size_px, size_px)
+        return
+    node.filter_type = "GAUSS"
+    node.use_relative = False
+    if VERSION >= (4, 5, 0):
+        node.inputs["Size"].default_value = (size_px, size_px)
+    else:
+        node.size_x = node.size_y = size_px
+        node.inputs["Size"].default_value = 1.0  # a factor on size_x/size_y in 4.2
