@@ -32,6 +32,7 @@ def run_point_probe(shader, inputs: dict[str, np.ndarray], outputs: int, bind: C
         gpu.state.viewport_set(0, 0, width, height)
         gpu.state.depth_test_set("NONE")
         gpu.state.blend_set("NONE")
+        gpu.state.point_size_set(1.0)  # one texel per point: a Workbench render on Blender 4.2 leaves larger points set
         fb.clear(color=(0.0, 0.0, 0.0, 0.0))
         shader.bind()
         shader.uniform_int("width", width)
