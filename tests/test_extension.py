@@ -107,3 +107,23 @@ def test_exiting_without_unregister_is_clean(tmp_path):
     """, tmp_path)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "RENDERED" in result.stdout and "Not freed memory blocks" not in result.stderr
+    assert "Freeing memory after the leak detector" not in result.stderr
+
+
+def test_exiting_with_the_free_clock_timer_running_is_clean(tmp_path):
+    """Everything C holds of ours at exit (classes, handlers, the wave's redraw timer) is let go first:
+    on Blender 4.2 and 4.5 one left behind keeps `bpy` alive, and Blender never shuts down (4.2
+    segfaults, 4.5 leaks and hangs; see README: Tests)."""
+    result = run_bpy("""
+        import bpy
+        import shaderdemo_addon as sd
+        sd.register()
+        scene = sd.demos.demo_scene("WAVE")
+        sd.render_image(scene, 32, 18)
+        sd.effects.wave.request_free_clock(True)  # what a viewport frame of a free-running wave does
+        print("TIMER", sd.effects.wave.free_clock_running())
+    """, tmp_path, timeout=90)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "TIMER True" in result.stdout
+    assert "Not freed memory blocks" not in result.stderr
+    assert "Freeing memory after the leak detector" not in result.stderr
