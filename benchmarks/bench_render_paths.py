@@ -31,8 +31,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-import bpy  # noqa: E402  (bpy first: it makes bmesh importable)
-import bmesh  # noqa: E402
+import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon import demos, mesh_cache  # noqa: E402
@@ -69,13 +68,7 @@ def waving_grid_scene(width: int, height: int, cuts: int = 1000):
     """A 1M-vertex grid waving in our vertex shader: the only motion is a uniform."""
     scene = new_scene("bench_paths_wave", width, height)
     demos.add_camera(scene, (0.0, -4.0, 4.0))
-    mesh = bpy.data.meshes.new("grid")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=cuts - 1, y_segments=cuts - 1, size=2.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    grid = bpy.data.objects.new("grid", mesh)
-    scene.collection.objects.link(grid)
+    grid = demos.add_plane(scene, "grid", size=4.0, subdivisions=cuts - 2)  # cuts x cuts vertices
     grid.shaderdemo.use_wave = True
     demos.add_sun(scene, "Sun", (1.0, 1.0, 1.0), (0.3, -0.2, 1.0), 1.0, shadow=False)
     return scene

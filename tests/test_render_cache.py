@@ -13,6 +13,7 @@ import bpy
 import numpy as np
 import pytest
 from scene_helpers import cube, link, ortho_camera, sphere, sun
+from test_render_paths import load_exr
 from viewport_harness import Viewport
 
 from shaderdemo_addon.renderer import get_renderer
@@ -32,15 +33,18 @@ def f12(scene, tmp_path, name="f12") -> np.ndarray:
     return load_exr(path)
 
 
-def load_exr(path) -> np.ndarray:
-    image = bpy.data.images.load(str(path))
+def render_animation(addon, scene, tmp_path) -> list[dict]:
+    """`bpy.ops.render.render(animation=True)` to 32-bit EXRs frame_NNNN.exr; each frame's stats."""
+    scene.render.filepath = str(tmp_path / "frame_")
+    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
+    frames = []
+    bpy.app.handlers.render_post.append(record := lambda *_: frames.append(addon.last_frame_stats()))
     try:
-        width, height = image.size
-        pixels = np.empty(width * height * 4, np.float32)
-        image.pixels.foreach_get(pixels)
+        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+            bpy.ops.render.render(animation=True)
     finally:
-        bpy.data.images.remove(image)
-    return pixels.reshape(height, width, 4)[::-1]
+        bpy.app.handlers.render_post.remove(record)
+    return frames
 
 
 def cold_render(addon, scene, **kwargs) -> np.ndarray:
@@ -240,15 +244,7 @@ def test_animation_frames_whose_only_motion_is_a_wave_do_no_static_work(addon, s
     user_scene(scene)
     scene.objects["Morph"].data.shape_keys.animation_data_clear()
     scene.frame_start, scene.frame_end = 1, 4
-    scene.render.filepath = str(tmp_path / "frame_")
-    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
-    frames = []
-    bpy.app.handlers.render_post.append(record := lambda *_: frames.append(addon.last_frame_stats()))
-    try:
-        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
-            bpy.ops.render.render(animation=True)
-    finally:
-        bpy.app.handlers.render_post.remove(record)
+    frames = render_animation(addon, scene, tmp_path)
     assert len(frames) == 4 and all(f["waves"] == 1 for f in frames)
     assert all(did_no_static_work(f) for f in frames[1:])
     images = [load_exr(tmp_path / f"frame_{n:04d}.exr") for n in range(1, 5)]
@@ -261,15 +257,7 @@ def test_animation_frames_whose_only_motion_is_a_wave_do_no_static_work(addon, s
 def test_animated_geometry_is_extracted_per_frame_and_nothing_else(addon, scene, tmp_path):
     user_scene(scene)
     scene.frame_start, scene.frame_end = 1, 3
-    scene.render.filepath = str(tmp_path / "frame_")
-    scene.render.image_settings.file_format, scene.render.image_settings.color_depth = "OPEN_EXR", "32"
-    frames = []
-    bpy.app.handlers.render_post.append(record := lambda *_: frames.append(addon.last_frame_stats()))
-    try:
-        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
-            bpy.ops.render.render(animation=True)
-    finally:
-        bpy.app.handlers.render_post.remove(record)
+    frames = render_animation(addon, scene, tmp_path)
     assert [f["extracted"] for f in frames[1:]] == [["Morph"], ["Morph"]]
     for n in (2, 3):
         scene.frame_set(n)
