@@ -48,8 +48,9 @@ def render_animation(addon, scene, tmp_path) -> list[dict]:
 
 
 def cold_render(addon, scene, **kwargs) -> np.ndarray:
-    """The truth: the same path with every cache of scene data dropped first."""
+    """The truth: the same path with every cache of scene data, and the pooled targets, dropped first."""
     get_renderer().forget_scene_data()
+    get_renderer().pool.clear()
     return addon.render_image(scene, **kwargs)
 
 
@@ -458,3 +459,48 @@ def test_last_frame_panel_says_what_the_cache_did(addon, scene):
     cached = addon.last_frame_stats()["cached"]  # earlier tests' scenes may still be held
     assert any(label.startswith("Cache: ") and "extracted" in label for label in first)
     assert f"Cache: {cached['meshes']} meshes, {cached['shadow_maps']} shadow maps; no static work" in second
+
+
+FRESH_PROCESS_CONTEXTS = """
+import sys
+sys.path[:0] = [{repo!r}, {tests!r}]
+import bpy, numpy as np
+import shaderdemo_addon as sd
+from scene_helpers import cube, ortho_camera, sphere, sun
+from test_render_paths import render_to_exr
+from pathlib import Path
+load_exr_after_f12 = lambda scene, tmp: render_to_exr(scene, tmp / "f12.exr")  # F12 with scene=, as a script does
+sd.register()
+sd.gpu_context.ensure()
+scene = bpy.data.scenes.new("contexts")
+scene.render.engine = "SHADERDEMO"
+scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 40, 30, 100
+ortho_camera(scene, 3.0)
+sphere(scene, segments=16, rings=8)
+cube(scene, size=0.6).location = (0.8, 0.5, 1.2)
+sun(scene, "Key", (1, 1, 1), (0.3, 0.2, 1.0))
+before = sd.render_image(scene, viewport=True)  # drawn in the process's own GPU context
+scene.objects["Sphere"].hide_render = True
+after = load_exr_after_f12(scene, Path({tmp!r}))  # the render's context: the pooled targets are reused there
+sd.renderer.get_renderer().forget_scene_data()
+truth = sd.render_image(scene)  # (the pool kept: the check above is what catches a stale frame)
+print("DIFF", float(np.abs(after - truth).max()), float(np.abs(after - before).max()))
+sd.unregister()
+"""
+
+
+def test_targets_cleared_in_another_gpu_context_are_cleared_again(tmp_path):
+    """The viewport and F12 draw in different GPU contexts and share pooled targets; GPUTexture.clear
+    on a texture used first in another context clears nothing there, so F12 after a viewport-context
+    frame returned that frame bit for bit. A fresh process, as the first frames of a session are."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    tests = Path(__file__).resolve().parent
+    code = FRESH_PROCESS_CONTEXTS.format(repo=str(tests.parent), tests=str(tests), tmp=str(tmp_path))
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=240)
+    diff = [line for line in result.stdout.splitlines() if line.startswith("DIFF")]
+    assert result.returncode == 0 and diff, result.stdout[-2000:] + result.stderr[-2000:]
+    to_truth, to_before = (float(v) for v in diff[0].split()[1:])
+    assert to_truth <= 1e-6 and to_before > 0.1  # the hidden sphere is gone, not the last frame again
