@@ -8,6 +8,7 @@ import bpy
 from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty,
                        StringProperty)
 
+from .boundary import MIN_WAVELENGTH
 from .effects.inspector import STAGES
 
 
@@ -186,7 +187,7 @@ class ShaderDemoObjectSettings(bpy.types.PropertyGroup):
         name="Height", update=tag_owner, default=0.2, soft_min=-2.0, soft_max=2.0, subtype="DISTANCE",
         description="Amplitude of the wave, in object units")
     wave_length: FloatProperty(
-        name="Wavelength", update=tag_owner, default=2.0, min=1e-3, soft_max=20.0, subtype="DISTANCE",
+        name="Wavelength", update=tag_owner, default=2.0, min=MIN_WAVELENGTH, soft_max=20.0, subtype="DISTANCE",
         description="Distance between two crests, in object units")
     wave_speed: FloatProperty(
         name="Speed", update=tag_owner, default=0.5, soft_min=-10.0, soft_max=10.0,

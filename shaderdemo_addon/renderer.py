@@ -104,6 +104,7 @@ class Renderer:
             stages=list(snapshot.stages),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings + self.shaders.frame_warnings(),
+            invalid_values=list(snapshot.report.issues),  # what the boundary replaced (also in warnings)
             total_ms=(time.perf_counter() - start) * 1000.0,
         )
         self.last_stats = stats

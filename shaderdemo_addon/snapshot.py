@@ -8,6 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
+from . import boundary
 from .effects import wave
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
 from .shaders import glsl_define
@@ -169,6 +170,7 @@ class SceneSnapshot:
     warnings: list[str] = field(default_factory=list)
     shadow_maps: list = field(default_factory=list)  # effects/shadows.py ShadowMap, set by the renderer
     stages: list = field(default_factory=list)  # what the pass inspector can show this frame
+    report: boundary.Report = field(default_factory=boundary.Report)  # values the boundary replaced
 
     @cached_property
     def outline_ids(self) -> dict[int, int]:
@@ -206,17 +208,20 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
 
 def camera_view_from_object(depsgraph, camera_eval, width: int, height: int) -> CameraView:
     render = depsgraph.scene_eval.render
+    boundary.camera_values(camera_eval, render)  # UserError for a camera that cannot make an image
     projection = camera_eval.calc_matrix_camera(
         depsgraph, x=width, y=height, scale_x=render.pixel_aspect_x, scale_y=render.pixel_aspect_y
     )
     world = np.array(camera_eval.matrix_world, dtype=np.float64)
-    return CameraView(
+    view = CameraView(
         view=np.linalg.inv(world), projection=np.array(projection, dtype=np.float64),
         position=world[:3, 3].copy(), width=width, height=height,
     )
+    boundary.check_view(view.view, view.projection, f"camera '{camera_eval.name}'")
+    return view
 
 
-def material_look(material) -> MaterialLook:
+def material_look(material, report: boundary.Report | None = None) -> MaterialLook:
     """Viewport display colour x the image of an Image Texture feeding a Base Color input."""
     if material is None:
         return MaterialLook(DEFAULT_BASE_COLOR, None)
@@ -231,16 +236,17 @@ def material_look(material) -> MaterialLook:
             if source.type == "TEX_IMAGE" and source.image is not None:
                 image = source.image
                 break
-    return MaterialLook(tuple(material.diffuse_color), image)
+    return MaterialLook(boundary.material_color(material, report or boundary.Report()), image)
 
 
-def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
-    props = scene.shaderdemo
+def frame_settings(scene, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameSettings:
+    report = report or boundary.Report()
+    props = boundary.scene_settings(scene, report)
     if props.use_background_override or scene.world is None:
         background = tuple(props.background_color)
     else:
-        background = (*scene.world.color, 1.0)
-    if scene.render.film_transparent:
+        background = (*boundary.world_color(scene.world, report), 1.0)
+    if boundary.render_settings(scene, report).film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     return FrameSettings(
         ambient=np.array(props.ambient_color, dtype=np.float64),
@@ -314,11 +320,12 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     Waves follow the free-running clock only in an interactive viewport redraw.
     """
     scene = depsgraph.scene_eval
-    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose),
-                             scene_uid=scene.original.session_uid)
+    report = boundary.Report()  # every value read from Blender goes through the boundary
+    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose, report),
+                             scene_uid=scene.original.session_uid, warnings=report.warnings, report=report)
     sources = MeshSources(depsgraph)
     free_clock = interactive and snapshot.settings.wave_clock == "FREE"
-    seconds = wave.free_time() if free_clock else wave.scene_time(scene)
+    seconds = wave.free_time() if free_clock else boundary.scene_seconds(scene, report)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
     curve_like, meshed, instancers = [], set(), set()
@@ -390,7 +397,9 @@ def _visible(original, instance, purpose: str, view_layer) -> bool:
 
 
 def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> None:
-    light = ob.data
+    light = boundary.light_values(ob, snapshot.report)  # its values checked; None: not usable
+    if light is None:
+        return
     if light.type not in {"SUN", "SPOT", "POINT"}:
         snapshot.warnings.append(f"light '{ob.name}' is an {light.type.lower()} light, which Shader Demo ignores")
         return
@@ -439,6 +448,7 @@ NO_GEOMETRY = "no faces or edges"
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source: MeshSource,
                 settings, seconds: float) -> None:
+    settings = boundary.object_settings(settings, original.name, snapshot.report)
     entry = mesh_cache.arrays_for(source, ob)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
@@ -455,7 +465,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     if not np.isfinite(model).all():
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return
-    materials = [material_look(slot.material) for slot in ob.material_slots]
+    materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=settings.shading_model, wave=wave.wave_uniform(settings, seconds),

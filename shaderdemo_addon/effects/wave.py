@@ -34,7 +34,7 @@ def wave_uniform(settings, seconds: float) -> np.ndarray:
     """(height, k, phase, mode) for an object's wave settings; zeros when it does not wave."""
     if not settings.use_wave or settings.wave_height == 0.0:
         return NO_WAVE
-    k = 2.0 * math.pi / max(settings.wave_length, 1e-6)
+    k = 2.0 * math.pi / settings.wave_length  # the boundary keeps it >= MIN_WAVELENGTH
     cycles = math.fmod(settings.wave_speed * seconds, 1.0)  # float64: exact periodicity
     phase = 2.0 * math.pi * (cycles + 1.0 if cycles < 0.0 else cycles)
     return np.array([settings.wave_height, k, phase, MODES[settings.wave_direction]], dtype=np.float64)

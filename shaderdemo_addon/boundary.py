@@ -1,0 +1,398 @@
+"""The boundary: every value a frame reads from Blender is checked here, once, by a rule per field.
+
+Values set as ID properties (scripts, drivers, old files, other add-ons) skip Blender's RNA
+clamping, and RNA itself lets NaN through its setters. So the snapshot reads Blender's settings,
+lights, cameras, materials and world through this module only: each number is checked for
+finiteness and range by the rule of its field (RULES below), and a value outside its rule is
+clamped, replaced by the property's default, skips its light, or (cameras) raises a UserError.
+Each replacement is recorded once per frame as an issue naming the owner, the property and the
+value; the frame stats (`warnings`, `invalid_values`) and the Last Frame panel show it. Code past
+the boundary (snapshot dataclasses, effects, packing) can take every value as valid.
+
+A field read that the table does not list is still checked, by the rule Blender declares for it
+(finite, within the property's hard minimum and maximum, else its default).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+CLAMP = "clamp"  # a finite value outside the range: the nearest bound
+DEFAULT = "default"  # the property's default (RNA's) instead
+SKIP = "skip"  # the light (or object) is not drawn this frame
+FAIL = "fail"  # raise UserError: the frame cannot be made (cameras)
+
+INF = math.inf
+MAX_COLOR = 1.0e4  # colour components: far over any display value, far under half-float's 65504
+MAX_LIGHT_POWER = 1.0e15  # W (spot/point) or strength (sun); packing saturates light values at 1e6
+MAX_DISTANCE = 1.0e9  # distances and sizes in scene units
+MAX_BIAS = 1.0e3  # shadow-map texels
+MIN_WAVELENGTH = 0.01  # object units: the property's minimum too (shorter waves are noise on any mesh)
+MAX_WAVE = 1.0e4  # height (object units) and speed (waves per second)
+MAX_SPECULAR = 1.0e4
+
+
+@dataclass(frozen=True)
+class Rule:
+    """How one field is checked: a finite value in [low, high] passes (low/high None: Blender's hard
+    limits of the property; a tuple: per component); out of range -> `out_of_range`; NaN or Inf ->
+    `not_finite`. Enum values must be one of the items, else the default (booleans always pass)."""
+
+    low: float | tuple | None = None
+    high: float | tuple | None = None
+    out_of_range: str = CLAMP
+    not_finite: str = DEFAULT
+
+
+def number(low=None, high=None, out_of_range=CLAMP, not_finite=DEFAULT) -> Rule:
+    return Rule(low, high, out_of_range, not_finite)
+
+
+ANY = Rule()  # enums, booleans, or a number within Blender's own hard limits
+LIGHT_VALUE = number(0.0, MAX_COLOR, CLAMP, SKIP)
+
+# The rule table: every field the snapshot reads, by the kind of thing it is read from.
+RULES: dict[str, dict[str, Rule]] = {
+    "scene": {  # Scene.shaderdemo
+        "ambient_color": number(0.0, MAX_COLOR),
+        "saturate": ANY,
+        "use_background_override": ANY,
+        "background_color": number(0.0, (MAX_COLOR, MAX_COLOR, MAX_COLOR, 1.0)),
+        "show_wireframe": ANY,
+        "wireframe_color": number(0.0, MAX_COLOR),
+        "wave_clock": ANY,
+        "use_blur": ANY,
+        "blur_downscale": ANY,
+        "blur_taps": ANY,
+        "blur_sigma": number(0.0, 1.0e3),
+        "blur_linear_sampling": ANY,
+        "blur_strength": number(0.0, 1.0),
+        "triangle_budget": ANY,  # Blender's 1000 .. 2^31 - 1
+        "shadow_resolution": ANY,
+        "shadow_filter": ANY,
+        "shadow_bias_constant": number(0.0, MAX_BIAS),
+        "shadow_bias_slope": number(0.0, MAX_BIAS),
+        "shadow_normal_offset": number(0.0, MAX_BIAS),
+        "inspect_stage": ANY,
+        "show_widgets": ANY,
+        "widgets_in_render": ANY,
+        "target_format": ANY,
+    },
+    "render": {  # Scene.render
+        "film_transparent": ANY,
+        "fps": ANY,
+        "fps_base": number(1.0e-5, 1.0e6, DEFAULT),
+    },
+    "time": {  # Scene
+        "frame_current": ANY,
+        "frame_subframe": number(0.0, 1.0, DEFAULT),
+    },
+    "world": {
+        "color": number(0.0, MAX_COLOR),
+    },
+    "object": {  # Object.shaderdemo
+        "shading_model": ANY,
+        "cel_band_count": ANY,  # Blender's 1 .. 8
+        "cel_thresholds": number(0.0, 1.0),
+        "cel_factors": number(0.0, MAX_COLOR),
+        "cel_soft_edges": ANY,
+        "cast_shadows": ANY,
+        "receive_shadows": ANY,
+        "use_outline": ANY,
+        "outline_color": number(0.0, MAX_COLOR),
+        "outline_width": number(0.0, 1.0e3),
+        "outline_width_mode": ANY,
+        "outline_mode": ANY,
+        "use_tessellation": ANY,
+        "tess_edge_factor": ANY,  # Blender's 1 .. 64
+        "tess_inside_factor": ANY,
+        "tess_partitioning": ANY,
+        "tess_surface": ANY,
+        "use_wave": ANY,
+        "wave_height": number(-MAX_WAVE, MAX_WAVE),
+        "wave_length": number(MIN_WAVELENGTH, 1.0e6, DEFAULT),  # a negative one is no wavelength
+        "wave_speed": number(-MAX_WAVE, MAX_WAVE),
+        "wave_direction": ANY,
+    },
+    "material": {
+        "diffuse_color": number(0.0, (MAX_COLOR, MAX_COLOR, MAX_COLOR, 1.0)),
+    },
+    "light": {  # Light datablock (Blender's own properties)
+        "type": ANY,
+        "color": LIGHT_VALUE,
+        "energy": number(-MAX_LIGHT_POWER, MAX_LIGHT_POWER, CLAMP, SKIP),
+        "use_shadow": ANY,
+        "spot_size": number(None, None, CLAMP, SKIP),  # Blender's 1 .. 180 degrees
+        "spot_blend": number(0.0, 1.0),
+        "shadow_soft_size": number(0.0, MAX_DISTANCE),
+        "use_custom_distance": ANY,
+        "cutoff_distance": number(0.0, MAX_DISTANCE),
+    },
+    "light_settings": {  # Light.shaderdemo
+        "falloff": ANY,
+        "shadow_resolution": ANY,
+        "use_specular": ANY,
+        "specular_strength": number(0.0, MAX_SPECULAR),
+        "specular_hardness": number(1.0, MAX_SPECULAR),
+    },
+    "camera": {  # a camera that breaks one of these cannot make an image: UserError
+        "type": ANY,
+        "lens": number(1.0, 1.0e6, FAIL, FAIL),
+        "sensor_width": number(1.0, 1.0e6, FAIL, FAIL),
+        "sensor_height": number(1.0, 1.0e6, FAIL, FAIL),
+        "clip_start": number(1.0e-6, MAX_DISTANCE, FAIL, FAIL),
+        "clip_end": number(1.0e-6, MAX_DISTANCE, FAIL, FAIL),
+        "ortho_scale": number(1.0e-6, MAX_DISTANCE, FAIL, FAIL),
+        "shift_x": number(-1.0e3, 1.0e3, FAIL, FAIL),
+        "shift_y": number(-1.0e3, 1.0e3, FAIL, FAIL),
+    },
+    "camera_render": {  # Scene.render, for the projection
+        "pixel_aspect_x": number(None, None, FAIL, FAIL),
+        "pixel_aspect_y": number(None, None, FAIL, FAIL),
+    },
+}
+# The camera fields each projection type uses (the others are not read).
+CAMERA_FIELDS = {"PERSP": ("lens", "sensor_width", "sensor_height"), "ORTHO": ("ortho_scale",),
+                 "PANO": ("lens", "sensor_width", "sensor_height")}
+CAMERA_COMMON = ("clip_start", "clip_end", "shift_x", "shift_y")
+
+
+def _user_error(message: str) -> Exception:
+    from .snapshot import UserError
+
+    return UserError(message)
+
+
+@dataclass(frozen=True)
+class _Field:
+    """What Blender declares about one property (cached per struct type and name)."""
+
+    kind: str  # FLOAT, INT, BOOLEAN, ENUM, other
+    default: object
+    low: float
+    high: float
+    items: tuple
+    length: int  # 0 for a scalar
+
+
+_FIELDS: dict[tuple[str, str], _Field | None] = {}
+
+
+def _field(struct, name: str) -> _Field | None:
+    key = (struct.bl_rna.identifier, name)
+    if key not in _FIELDS:
+        prop = struct.bl_rna.properties.get(name)
+        if prop is None:
+            _FIELDS[key] = None
+        else:
+            kind = prop.type if prop.type in {"FLOAT", "INT", "BOOLEAN", "ENUM"} else "other"
+            length = getattr(prop, "array_length", 0) if kind in {"FLOAT", "INT", "BOOLEAN"} else 0
+            if kind == "ENUM":
+                default, low, high, items = prop.default, -INF, INF, tuple(i.identifier for i in prop.enum_items)
+            elif kind in {"FLOAT", "INT"}:
+                default = tuple(prop.default_array) if length else prop.default
+                low, high, items = float(prop.hard_min), float(prop.hard_max), ()
+            else:
+                default, low, high, items = getattr(prop, "default", None), -INF, INF, ()
+            _FIELDS[key] = _Field(kind, default, low, high, items, length)
+    return _FIELDS[key]
+
+
+def _format(value) -> str:
+    if isinstance(value, (tuple, list)):
+        return "(" + ", ".join(_format(v) for v in value) + ")"
+    if isinstance(value, float):
+        return f"{value:g}"
+    return repr(value) if isinstance(value, str) else str(value)
+
+
+class Skip(Exception):
+    """A value whose rule skips its owner (a light): the owner is not drawn this frame."""
+
+
+class Report:
+    """The issues found while reading one frame; `warnings` is the snapshot's list of warnings."""
+
+    def __init__(self, warnings: list | None = None) -> None:
+        self.warnings: list[str] = warnings if warnings is not None else []
+        self.issues: list[dict] = []
+        self._seen: set[tuple[str, str]] = set()
+        self._cache: dict[tuple, object] = {}
+
+    def add(self, owner: str, name: str, value, problem: str, outcome: str, used=None) -> None:
+        if (owner, name) in self._seen:
+            return
+        self._seen.add((owner, name))
+        self.issues.append({"owner": owner, "property": name, "value": _format(value), "problem": problem,
+                            "used": None if used is None else _format(used), "outcome": outcome})
+        self.warnings.append(f"{owner}: {name} = {_format(value)} {problem}: {outcome}")
+
+    def cached(self, key: tuple, make):
+        """One check per thing per frame (instances share their original's settings)."""
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+
+def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report | None, subject: str = ""):
+    """The value of `struct.name` that passes `rule` (None: Blender's own limits). Records what was
+    replaced; raises Skip for a SKIP rule and UserError for a FAIL rule."""
+    info = _field(struct, name)
+    raw = getattr(struct, name)
+    if info is None or info.kind in {"BOOLEAN", "other"}:
+        return tuple(raw) if info is not None and info.length else raw
+    rule = rule or ANY
+    if info.kind == "ENUM":
+        if raw in info.items:
+            return raw
+        stored = struct.get(name) if hasattr(struct, "get") else None  # the ID property behind it
+        shown = stored if isinstance(stored, (int, float, str)) else raw
+        _replace(report, owner, name, shown, f"is not one of {', '.join(info.items)}", DEFAULT, info.default,
+                 subject)
+        return info.default
+    values = [float(v) for v in raw] if info.length else [float(raw)]
+    lows = _per_component(rule.low, info.low, len(values))
+    highs = _per_component(rule.high, info.high, len(values))
+    defaults = list(info.default) if info.length else [info.default]
+    result, problem, action = [], None, None
+    for value, low, high, default in zip(values, lows, highs, defaults):
+        if not math.isfinite(value):
+            problem, action = "is not a finite number", rule.not_finite
+            result.append(default)
+        elif value < low or value > high:
+            if problem is None:
+                problem, action = f"is outside [{_format(min(lows))}, {_format(max(highs))}]", rule.out_of_range
+            result.append(min(max(value, low), high) if rule.out_of_range == CLAMP else default)
+        else:
+            result.append(value)
+    if problem is None:
+        return tuple(raw) if info.length else raw
+    if info.kind == "INT":
+        result = [int(v) for v in result]
+    used = tuple(result) if info.length else result[0]
+    _replace(report, owner, name, tuple(raw) if info.length else raw, problem, action, used, subject)
+    return used
+
+
+def _per_component(value, fallback: float, count: int) -> list[float]:
+    if value is None:
+        return [fallback] * count
+    if isinstance(value, tuple):
+        return [float(v) for v in value][:count]
+    return [float(value)] * count
+
+
+def _replace(report, owner, name, value, problem, action, used, subject) -> None:
+    if action == FAIL:
+        raise _user_error(f"{owner}: {name} = {_format(value)} {problem}: the camera cannot make an image")
+    if action == SKIP:
+        outcome = f"the {subject or 'owner'} is not used"
+    elif action == DEFAULT:
+        outcome = f"{_format(used)} (the default) used"
+    else:
+        outcome = f"{_format(used)} used"
+    if report is not None:
+        report.add(owner, name, value, problem, outcome, None if action == SKIP else used)
+    if action == SKIP:
+        raise Skip(f"{owner}: {name}")
+
+
+class Checked:
+    """A struct's values after the boundary: the table's fields checked eagerly, any other field
+    checked on first read by Blender's own limits. Attribute names are the struct's."""
+
+    def __init__(self, struct, kind: str, owner: str, report: Report | None, subject: str = "",
+                 fields=None) -> None:
+        self._struct, self._owner, self._report, self._subject = struct, owner, report, subject
+        rules = RULES[kind]
+        for name in (fields if fields is not None else rules):
+            if _field(struct, name) is not None:
+                setattr(self, name, check_value(struct, name, rules.get(name), owner, report, subject))
+
+    def __getattr__(self, name: str):  # a field outside the table: Blender's own limits
+        if name.startswith("_"):
+            raise AttributeError(name)
+        value = check_value(self._struct, name, None, self._owner, self._report, self._subject)
+        setattr(self, name, value)
+        return value
+
+
+# One function per kind of thing read -------------------------------------------------------------
+
+def scene_settings(scene, report: Report) -> Checked:
+    return report.cached(("scene", scene.as_pointer()),
+                         lambda: Checked(scene.shaderdemo, "scene", f"scene '{scene.name}'", report))
+
+
+def render_settings(scene, report: Report) -> Checked:
+    return report.cached(("render", scene.as_pointer()),
+                         lambda: Checked(scene.render, "render", f"scene '{scene.name}' render", report))
+
+
+def world_color(world, report: Report) -> tuple:
+    return check_value(world, "color", RULES["world"]["color"], f"world '{world.name}'", report)
+
+
+def scene_seconds(scene, report: Report) -> float:
+    """Seconds at the scene's current frame, subframe included (as effects/wave.py's scene_time)."""
+    render = render_settings(scene, report)
+    time = Checked(scene, "time", f"scene '{scene.name}'", report)
+    return (time.frame_current + time.frame_subframe) / (render.fps / render.fps_base)
+
+
+def object_settings(settings, owner_name: str, report: Report) -> Checked:
+    """An object's Object.shaderdemo, checked once per frame (its instances share it)."""
+    return report.cached(("object", settings.as_pointer()),
+                         lambda: Checked(settings, "object", f"object '{owner_name}'", report))
+
+
+def light_values(ob, report: Report) -> Checked | None:
+    """The light datablock of light object `ob` with its .shaderdemo, checked; None when a value
+    whose rule is SKIP is bad (the light is not used this frame, with a warning)."""
+    light = ob.data
+    owner = f"light '{ob.name}'"
+
+    def make():
+        try:
+            values = Checked(light, "light", owner, report, "light")
+            values.shaderdemo = Checked(light.shaderdemo, "light_settings", owner, report, "light")
+        except Skip:
+            return None
+        return values
+
+    return report.cached(("light", ob.as_pointer(), light.as_pointer()), make)
+
+
+def material_color(material, report: Report) -> tuple:
+    return report.cached(("material", material.as_pointer()), lambda: check_value(
+        material, "diffuse_color", RULES["material"]["diffuse_color"], f"material '{material.name}'", report))
+
+
+def camera_values(camera_eval, render) -> Checked:
+    """The camera's projection settings; raises UserError for one that cannot make an image."""
+    data = camera_eval.data
+    owner = f"camera '{camera_eval.name}'"
+    kind = data.type if data.type in CAMERA_FIELDS else "PERSP"
+    values = Checked(data, "camera", owner, None, fields=("type", *CAMERA_FIELDS[kind], *CAMERA_COMMON))
+    if values.clip_end <= values.clip_start:
+        raise _user_error(f"{owner}: clip_end = {_format(values.clip_end)} is not beyond clip_start = "
+                          f"{_format(values.clip_start)}: the camera cannot make an image")
+    Checked(render, "camera_render", f"{owner} (scene render settings)", None)
+    matrix = np.array(camera_eval.matrix_world, dtype=np.float64)
+    if not np.isfinite(matrix).all() or abs(np.linalg.det(matrix[:3, :3])) < 1e-30:
+        raise _user_error(f"{owner}: matrix_world = {_format(tuple(matrix[:3, 3].tolist()))} (location) with a "
+                          f"{'non-finite' if not np.isfinite(matrix).all() else 'singular'} transform: the camera "
+                          f"cannot make an image")
+    return values
+
+
+def check_view(view: np.ndarray, projection: np.ndarray, name: str) -> None:
+    """The last check of a camera view (F12's or the viewport's): matrices finite and invertible."""
+    for label, matrix in (("view matrix", view), ("projection", projection)):
+        if not np.isfinite(matrix).all():
+            raise _user_error(f"{name}: its {label} is not finite: the camera cannot make an image")
+        if abs(np.linalg.det(matrix)) < 1e-300:
+            raise _user_error(f"{name}: its {label} is singular: the camera cannot make an image")
