@@ -12,6 +12,7 @@ from gpu_extras.presets import draw_texture_2d
 
 from . import gpu_context
 from .renderer import get_renderer, take_request
+from .boundary import check_view
 from .snapshot import CameraView, UserError, camera_view_from_object
 
 
@@ -87,8 +88,8 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
 
     def view_draw(self, context, depsgraph):
         region = context.region
-        camera = viewport_camera(region, context.region_data)
         try:
+            camera = viewport_camera(region, context.region_data)
             texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
@@ -127,8 +128,10 @@ def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, i
 def viewport_camera(region, region_3d) -> CameraView:
     """The viewport's own view and projection (camera view included: window_matrix has it)."""
     view = np.array(region_3d.view_matrix, dtype=np.float64)
-    return CameraView(view=view, projection=np.array(region_3d.window_matrix, dtype=np.float64),
-                      position=np.linalg.inv(view)[:3, 3], width=region.width, height=region.height)
+    projection = np.array(region_3d.window_matrix, dtype=np.float64)
+    check_view(view, projection, "the viewport's view")  # e.g. looking through a camera with a NaN lens
+    return CameraView(view=view, projection=projection, position=np.linalg.inv(view)[:3, 3], width=region.width,
+                      height=region.height)
 
 
 def _stats_messages(stats: dict) -> list[str]:

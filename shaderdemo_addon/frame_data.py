@@ -32,9 +32,9 @@ def column_major(matrix) -> np.ndarray:
 
 
 def finite_color(rgb) -> np.ndarray:
-    """Light values made safe for float32 sums: NaN -> 0, clamped to [0, MAX_LIGHT_VALUE]."""
-    values = np.asarray(rgb, dtype=np.float64)
-    return np.clip(np.where(values == values, values, 0.0), 0.0, MAX_LIGHT_VALUE)  # NaN != NaN
+    """Light values (finite: the boundary checked them) clamped to [0, MAX_LIGHT_VALUE], which keeps
+    float32 sums finite; negative light is none."""
+    return np.clip(np.asarray(rgb, dtype=np.float64), 0.0, MAX_LIGHT_VALUE)
 
 
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=()) -> bytes:
@@ -60,7 +60,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block = block.reshape(-1, LOCAL_LIGHT_FLOATS)
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
-                     light.specular_strength, max(light.specular_hardness, 1.0), light.shadow_slot, 0.0, 0.0,
+                     light.specular_strength, light.specular_hardness, light.shadow_slot, 0.0, 0.0,
                      0.0] for light in local_lights]
     for shadow in shadows:
         offset = SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot

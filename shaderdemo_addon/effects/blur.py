@@ -225,8 +225,6 @@ def _quad_sharing_matches(shaders, batch) -> bool:
 
 
 def _composite(ctx: FrameContext, strength: float) -> None:
-    strength = float(min(max(strength, 0.0), 1.0)) if math.isfinite(strength) else 1.0
-
     def bind(shader):
         if strength < 1.0:
             shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])

@@ -27,7 +27,7 @@ SHADERS = surface_shaders(
 def bands(settings) -> tuple[np.ndarray, np.ndarray]:
     """(thresholds, factors) of an object's bands: count - 1 thresholds sorted high to low,
     each with the factor of the band above it, and the factor of the lowest band last."""
-    count = max(1, min(settings.cel_band_count, MAX_CEL_BANDS))
+    count = settings.cel_band_count  # 1..MAX_CEL_BANDS (the property's limits, kept by the boundary)
     thresholds = np.array(settings.cel_thresholds[:count - 1], dtype=np.float64)
     factors = np.array(settings.cel_factors[:count], dtype=np.float64)
     order = np.argsort(-thresholds, kind="stable")

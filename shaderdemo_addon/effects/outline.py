@@ -70,7 +70,7 @@ def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: st
             settings = ob.settings
             shader.uniform_float("outline_color", (*settings.outline_color[:3], 1.0))
             shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
-            shader.uniform_float("outline_width", max(float(settings.outline_width), 0.0))
+            shader.uniform_float("outline_width", float(settings.outline_width))
             shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
             shader.uniform_int("outline_in_pixels", int(settings.outline_width_mode == "PIXELS"))
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)

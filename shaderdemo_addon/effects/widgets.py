@@ -81,7 +81,7 @@ def sun_widget(sun) -> np.ndarray:
 
 
 def widget_color(rgb) -> tuple:
-    rgb = np.nan_to_num(np.asarray(rgb, dtype=np.float64), nan=0.0, posinf=1.0)
+    rgb = np.asarray(rgb, dtype=np.float64)  # finite: the boundary checked the light's values
     peak = rgb.max()
     return tuple((rgb / peak) if peak > 1e-12 else np.ones(3))
 

@@ -1,0 +1,308 @@
+"""Nothing a scene holds can break a frame: every setting the snapshot reads, set through ID properties
+(as scripts, drivers, old files and other add-ons do, skipping Blender's clamping) or through RNA (which
+lets NaN in) to NaN, +-inf, 0, negative and 1e30, still renders a finite frame, and every value outside
+its rule is named (owner, property, value) in the frame's warnings and `invalid_values`."""
+
+from __future__ import annotations
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+from scene_helpers import cube, link, ortho_camera, sphere, sun
+
+from shaderdemo_addon import boundary
+from shaderdemo_addon.demos import add_spot
+from shaderdemo_addon.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
+
+SIZE = 20
+FLOATS = (math.nan, math.inf, -math.inf, 0.0, -1.0, 1e30)
+INTS = (0, -1, 2**31 - 1, -(2**31))
+BAD_ENUMS = (99, -1)  # stored as ints behind an enum: Blender reads them as no choice ("")
+
+
+def names(cls) -> list[str]:
+    """Every property the class declares (read from its annotations: tests are collected before
+    register() gives the class its RNA)."""
+    return list(cls.__annotations__)
+
+
+@pytest.fixture(scope="module")
+def everything(addon):
+    """One scene that reads every setting: blur, wireframe, widgets, a waving, tessellated, hull-outlined
+    sphere, a cel cube with a screen outline and soft edges, a floor, shadowed sun and spot, a point light
+    with a highlight."""
+    scene = bpy.data.scenes.new("boundary")
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x = scene.render.resolution_y = SIZE
+    props = scene.shaderdemo
+    props.use_background_override = props.use_blur = props.show_wireframe = props.widgets_in_render = True
+    ortho_camera(scene, 4.0, location=(0.0, -6.0, 6.0), rotation=(math.radians(45), 0.0, 0.0))
+    floor = cube(scene, "Floor", size=1.0)
+    floor.scale = (4.0, 4.0, 0.05)
+    ball = sphere(scene, "Ball", segments=12, rings=6)
+    ball.location.z = 1.0
+    s = ball.shaderdemo
+    s.use_wave = s.use_tessellation = s.use_outline = True
+    s.tess_edge_factor = s.tess_inside_factor = 2.0
+    box = cube(scene, "Box", size=0.8)
+    box.location = (1.4, 0.0, 0.6)
+    b = box.shaderdemo
+    b.shading_model, b.use_outline, b.outline_mode, b.cel_soft_edges = "CEL", True, "SCREEN", True
+    sun(scene, "Sun", (1.0, 0.9, 0.8), (0.3, -0.4, 1.0), 1.0, shadow=True)
+    spot = add_spot(scene, "Spot", (-2.0, -2.0, 4.0), (0.0, 0.0, 0.0), power=400.0, distance=12.0, shadow=True)
+    spot.data.shaderdemo.use_specular = True
+    point = link(scene, "Point", bpy.data.lights.new("Point", "POINT"))
+    point.location = (1.0, -2.0, 2.0)
+    point.data.energy = 200.0
+    point.data.shaderdemo.use_specular = True
+    point.data.shaderdemo.falloff = "INVERSE_SQUARE"
+    yield scene
+    objects = list(scene.objects)
+    data = [ob.data for ob in objects if ob.data is not None]
+    bpy.data.batch_remove(objects)
+    bpy.data.batch_remove([d for d in data if d.users == 0])
+    bpy.data.scenes.remove(scene)
+
+
+def sweep_values(struct, name) -> tuple:
+    prop = struct.bl_rna.properties[name]
+    if prop.type == "FLOAT":
+        return FLOATS
+    if prop.type == "INT":
+        return INTS
+    if prop.type == "ENUM":
+        return BAD_ENUMS
+    return (2, -1, 0)  # booleans: any int is a valid truth value
+
+
+def set_value(struct, name, value, through_id_property: bool) -> None:
+    prop = struct.bl_rna.properties[name]
+    length = getattr(prop, "array_length", 0)
+    stored = [value] * length if length else value
+    if through_id_property:
+        struct[name] = stored
+    else:
+        setattr(struct, name, stored)
+
+
+def breaks_rule(struct, name, kind) -> bool:
+    """Whether the value Blender now returns is outside the field's rule (what the boundary must flag)."""
+    info = boundary._field(struct, name)
+    read = getattr(struct, name)
+    if info.kind == "ENUM":
+        return read not in info.items
+    if info.kind not in {"FLOAT", "INT"}:
+        return False
+    rule = boundary.RULES[kind].get(name) or boundary.ANY
+    values = [float(v) for v in read] if info.length else [float(read)]
+    lows = boundary._per_component(rule.low, info.low, len(values))
+    highs = boundary._per_component(rule.high, info.high, len(values))
+    return any(not math.isfinite(v) or v < lo or v > hi for v, lo, hi in zip(values, lows, highs))
+
+
+def render_and_check(addon, scene, struct, name, kind, owner):
+    expect_warning = breaks_rule(struct, name, kind)
+    shown = boundary._format(tuple(getattr(struct, name)) if boundary._field(struct, name).length
+                             else getattr(struct, name))
+    image = addon.render_image(scene, SIZE, SIZE)
+    stats = addon.last_frame_stats()
+    assert np.isfinite(image).all(), (owner, name, shown)
+    flagged = [i for i in stats["invalid_values"] if i["property"] == name and i["owner"] == owner]
+    if expect_warning:
+        assert flagged, (owner, name, shown, stats["warnings"])
+        line = next(w for w in stats["warnings"] if w.startswith(f"{owner}: {name} = "))
+        if boundary._field(struct, name).kind != "ENUM":
+            assert shown in line, (line, shown)
+    else:
+        assert not flagged, (owner, name, shown, flagged)
+    return image
+
+
+def restore(struct, name, value) -> None:
+    if name in struct.keys():
+        del struct[name]
+    setattr(struct, name, value)
+
+
+@pytest.mark.parametrize("name", names(ShaderDemoSceneSettings))
+def test_every_scene_setting(addon, everything, name):
+    props = everything.shaderdemo
+    saved = getattr(props, name)
+    saved = tuple(saved) if boundary._field(props, name).length else saved
+    try:
+        for value in sweep_values(props, name):
+            set_value(props, name, value, through_id_property=True)
+            render_and_check(addon, everything, props, name, "scene", f"scene '{everything.name}'")
+    finally:
+        restore(props, name, saved)
+
+
+@pytest.mark.parametrize("name", names(ShaderDemoObjectSettings))
+@pytest.mark.parametrize("object_name", ["Ball", "Box"])
+def test_every_object_setting(addon, everything, name, object_name):
+    settings = everything.objects[object_name].shaderdemo
+    saved = getattr(settings, name)
+    saved = tuple(saved) if boundary._field(settings, name).length else saved
+    try:
+        for value in sweep_values(settings, name):
+            set_value(settings, name, value, through_id_property=True)
+            render_and_check(addon, everything, settings, name, "object", f"object '{object_name}'")
+    finally:
+        restore(settings, name, saved)
+
+
+@pytest.mark.parametrize("name", names(ShaderDemoLightSettings))
+@pytest.mark.parametrize("light_name", ["Spot", "Point"])
+def test_every_light_setting(addon, everything, name, light_name):
+    settings = everything.objects[light_name].data.shaderdemo
+    saved = getattr(settings, name)
+    try:
+        for value in sweep_values(settings, name):
+            set_value(settings, name, value, through_id_property=True)
+            render_and_check(addon, everything, settings, name, "light_settings", f"light '{light_name}'")
+    finally:
+        restore(settings, name, saved)
+
+
+BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
+
+
+@pytest.mark.parametrize("name", BLENDER_LIGHT_VALUES)
+@pytest.mark.parametrize("light_name", ["Sun", "Spot", "Point"])
+def test_every_blender_light_value(addon, everything, name, light_name):
+    """Blender's own light properties take no ID properties, but RNA lets NaN through their setters."""
+    light = everything.objects[light_name].data
+    if name not in light.bl_rna.properties:
+        pytest.skip(f"a {light.type.lower()} light has no {name}")
+    saved = getattr(light, name)
+    saved = tuple(saved) if boundary._field(light, name).length else saved
+    try:
+        for value in FLOATS:
+            set_value(light, name, value, through_id_property=False)
+            skipped = boundary.RULES["light"][name].not_finite == boundary.SKIP and not all(
+                map(math.isfinite, np.atleast_1d(getattr(light, name))))
+            render_and_check(addon, everything, light, name, "light", f"light '{light_name}'")
+            stats = addon.last_frame_stats()
+            used = stats["suns"] + stats["local_lights"]
+            assert used == (2 if skipped else 3), (name, value, stats["warnings"])
+            if skipped:
+                assert any(w.startswith(f"light '{light_name}': {name} = ") and w.endswith("the light is not used")
+                           for w in stats["warnings"])
+    finally:
+        setattr(light, name, saved)
+
+
+def test_material_and_world_colours(addon, everything):
+    material = everything.objects["Ball"].active_material
+    saved = tuple(material.diffuse_color)
+    world = bpy.data.worlds.new("Boundary World")
+    everything.world, everything.shaderdemo.use_background_override = world, False
+    try:
+        for value in FLOATS:
+            material.diffuse_color = (value,) * 4
+            world.color = (value,) * 3
+            render_and_check(addon, everything, material, "diffuse_color", "material", f"material '{material.name}'")
+            render_and_check(addon, everything, world, "color", "world", f"world '{world.name}'")
+    finally:
+        material.diffuse_color = saved
+        everything.world, everything.shaderdemo.use_background_override = None, True
+        bpy.data.worlds.remove(world)
+
+
+def test_the_issue_cases(addon, everything):
+    """The reports: an infinite wave speed stopped the frame with `math domain error`, a negative
+    wavelength became 1e-6 (noise), NaN colours made NaN pixels."""
+    ball = everything.objects["Ball"].shaderdemo
+    good = addon.render_image(everything, SIZE, SIZE)
+    try:
+        ball["wave_speed"] = math.inf
+        ball["wave_length"] = -2.0
+        ball["outline_color"] = [math.nan] * 3
+        everything.objects["Box"].shaderdemo["cel_factors"] = [math.nan] * 8
+        everything.shaderdemo["background_color"] = [math.nan] * 4
+        image = addon.render_image(everything, SIZE, SIZE)
+        stats = addon.last_frame_stats()
+    finally:
+        for key in ("wave_speed", "wave_length", "outline_color"):
+            del ball[key]
+        del everything.objects["Box"].shaderdemo["cel_factors"]
+        del everything.shaderdemo["background_color"]
+    assert np.isfinite(image).all()
+    warnings = "\n".join(stats["warnings"])
+    for expected in ("object 'Ball': wave_speed = inf is not a finite number: 0.5 (the default) used",
+                     "object 'Ball': wave_length = -2 is outside [0.01, 1e+06]: 2 (the default) used",
+                     "object 'Ball': outline_color = (nan, nan, nan)", "object 'Box': cel_factors = (nan,",
+                     f"scene '{everything.name}': background_color = (nan, nan, nan, nan)"):
+        assert expected in warnings
+    # every bad value fell back to its default, and the defaults are what the scene had: the same frame
+    assert np.array_equal(image, good)
+
+
+CAMERA_VALUES = {"PERSP": ["lens", "sensor_width", "sensor_height", "clip_start", "clip_end", "shift_x", "shift_y"],
+                 "ORTHO": ["ortho_scale", "clip_start", "clip_end", "shift_x", "shift_y"]}
+
+
+@pytest.mark.parametrize("kind,name", [(k, n) for k, values in CAMERA_VALUES.items() for n in values])
+def test_a_camera_that_cannot_make_an_image_is_a_user_error(addon, everything, kind, name):
+    camera = everything.camera.data
+    saved_type, saved = camera.type, getattr(camera, name)
+    camera.type = kind
+    try:
+        for value in FLOATS:
+            setattr(camera, name, value)
+            read = getattr(camera, name)
+            rule = boundary.RULES["camera"][name]
+            bad = not math.isfinite(read) or not rule.low <= read <= rule.high
+            if name == "clip_end":
+                bad = bad or read <= camera.clip_start
+            if name == "clip_start":
+                bad = bad or read >= camera.clip_end
+            if bad:
+                with pytest.raises(addon.UserError, match=rf"camera '{everything.camera.name}'.*cannot make an image"):
+                    addon.render_image(everything, SIZE, SIZE)
+            else:
+                assert np.isfinite(addon.render_image(everything, SIZE, SIZE)).all()
+    finally:
+        setattr(camera, name, saved)
+        camera.type = saved_type
+
+
+def test_nan_lens_in_the_viewport_is_reported_not_raised(addon, everything):
+    from viewport_harness import Viewport
+
+    camera = everything.camera.data
+    camera.type, camera.lens = "PERSP", math.nan
+    viewport = Viewport(everything, SIZE, SIZE)
+    try:
+        viewport.draw()
+    finally:
+        viewport.free()
+        camera.type, camera.lens = "ORTHO", 50.0
+    assert any("cannot make an image" in message for _kind, message in viewport.engine.reports), \
+        viewport.engine.reports
+
+
+def test_an_unlisted_field_is_checked_by_blenders_own_limits(addon, everything):
+    """A field read that the rule table does not list still passes through the boundary."""
+    report = boundary.Report()
+    settings = everything.objects["Ball"].shaderdemo
+    settings["tess_edge_factor"] = 1e9
+    try:
+        checked = boundary.Checked(settings, "object", "object 'Ball'", report, fields=())
+        assert checked.tess_edge_factor == 64.0  # Blender's hard maximum
+    finally:
+        del settings["tess_edge_factor"]
+    assert report.issues[0]["property"] == "tess_edge_factor" and report.issues[0]["value"] == "1e+09"
+
+
+def test_the_sweep_scene_runs_every_pass(addon, everything):
+    """The sweep means something only if every effect reads its settings in that scene."""
+    addon.render_image(everything, SIZE, SIZE)
+    stats = addon.last_frame_stats()
+    assert {"lit_objects", "cel_objects", "outline_hulls", "outline_edges", "wireframe", "blur_horizontal",
+            "light_widgets"} <= set(stats["passes"]), stats["passes"]
+    assert {m["light"] for m in stats["shadow_maps"]} == {"Sun", "Spot"}  # rendered once, then re-used
+    assert stats["waves"] == 1 and stats["tessellated"] in ([], ["Ball"]) and stats["local_lights"] == 2
+    assert stats["warnings"] == [] and stats["invalid_values"] == []
