@@ -13,18 +13,50 @@ from .renderer import last_frame_stats, render_image
 from .shader_reload import reload_shaders
 from .snapshot import UserError
 
-__all__ = ["render_image", "last_frame_stats", "reload_shaders", "register", "unregister", "UserError"]
+__all__ = ["render_image", "last_frame_stats", "reload_shaders", "register", "unregister", "UserError",
+           "AlreadyRegistered"]
 
 # Registration order; unregister runs it backwards.
 _MODULES = (properties, engine, operators, ui, handlers, shader_reload)
 _registered = False
 
 
+class AlreadyRegistered(RuntimeError):
+    """Another copy of Shader Demo (the installed extension, or the repository package) is registered."""
+
+
+def registered_copy() -> str | None:
+    """The package of another registered copy of Shader Demo, or None: one that owns the SHADERDEMO
+    render engine or the `Scene.shaderdemo` settings (two copies would replace each other's classes,
+    and unregistering one would break the other)."""
+    import bpy
+
+    ours = __name__ + "."
+    for base, name in ((bpy.types.RenderEngine, "bl_idname"), (bpy.types.PropertyGroup, "__name__")):
+        for cls in base.__subclasses__():
+            wanted = "SHADERDEMO" if name == "bl_idname" else "ShaderDemoSceneSettings"
+            if getattr(cls, name, None) == wanted and cls.is_registered and not cls.__module__.startswith(ours):
+                return cls.__module__.rpartition(".")[0] or cls.__module__
+    if "shaderdemo" in bpy.types.Scene.bl_rna.properties:
+        return "another add-on (it defines bpy.types.Scene.shaderdemo)"
+    return None
+
+
 def register() -> None:
-    """Register properties, the engine, operators, panels and handlers (a no-op when registered)."""
+    """Register properties, the engine, operators, panels and handlers (a no-op when registered).
+
+    Refuses (AlreadyRegistered, naming both) while another copy of the add-on is registered, and
+    leaves that copy as it was."""
     global _registered
     if _registered:
         return
+    other = registered_copy()
+    if other is not None:
+        raise AlreadyRegistered(
+            f"Shader Demo is already registered from '{other}', so this copy ('{__name__}') was not registered. "
+            f"Disable that one first (Edit > Preferences > Add-ons, or bpy.ops.preferences.addon_disable(module="
+            f"'{other}') for the installed extension), then register this one; see the README, 'Developing "
+            f"with the extension installed'.")
     for module in _MODULES:
         module.register()
     renderer.start()

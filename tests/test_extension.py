@@ -120,3 +120,56 @@ def test_exiting_without_unregister_is_clean(tmp_path):
     """, tmp_path)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "RENDERED" in result.stdout and "Not freed memory blocks" not in result.stderr
+
+
+def test_one_copy_registered_at_a_time(tmp_path):
+    """With the installed extension enabled, registering the repository package refuses (naming both)
+    and leaves the extension working; unregistering the refused copy changes nothing; with the
+    extension disabled the repository copy registers, and enabling the extension then refuses in turn.
+    Blender's disable at exit raises nothing."""
+    from scripts.build_extension import build
+
+    zip_path = build(tmp_path / "dist")
+    result = run_bpy(f"""
+        import json, bpy, addon_utils
+        bpy.ops.extensions.package_install_files(filepath={str(zip_path)!r}, repo="user_default",
+                                                 enable_on_install=True)
+        import bl_ext.user_default.shaderdemo as ext
+        import shaderdemo_addon as repo
+        report = {{}}
+        try:
+            repo.register()
+            report["refused"] = None
+        except repo.AlreadyRegistered as error:
+            report["refused"] = str(error)
+        repo.unregister()  # never registered: nothing to undo
+        scene = ext.demos.demo_scene("DIRECTIONAL_LIGHTS")
+        report["ext_renders"] = float(ext.render_image(scene, 16, 16)[..., :3].max())
+        report["ext_engine"] = ext.engine.ShaderDemoRenderEngine.is_registered
+        report["repo_engine"] = repo.engine.ShaderDemoRenderEngine.is_registered
+        report["scene_props"] = hasattr(bpy.types.Scene, "shaderdemo")
+
+        bpy.ops.preferences.addon_disable(module="bl_ext.user_default.shaderdemo")
+        repo.register()
+        report["repo_renders"] = float(repo.render_image(scene, 16, 16)[..., :3].max())
+        try:
+            ext.register()
+            report["ext_refused"] = None
+        except ext.AlreadyRegistered as error:
+            report["ext_refused"] = str(error)
+        report["repo_still_renders"] = float(repo.render_image(scene, 16, 16)[..., :3].max())
+        report["repo_engine_after"] = repo.engine.ShaderDemoRenderEngine.is_registered
+        repo.unregister()
+        bpy.ops.preferences.addon_enable(module="bl_ext.user_default.shaderdemo")
+        report["ext_back"] = float(ext.render_image(scene, 16, 16)[..., :3].max())
+        print(json.dumps(report))
+    """, tmp_path)
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = last_json(result.stdout)
+    assert "'bl_ext.user_default.shaderdemo'" in report["refused"] and "'shaderdemo_addon'" in report["refused"]
+    assert "addon_disable" in report["refused"]
+    assert report["ext_engine"] and not report["repo_engine"] and report["scene_props"]
+    assert report["ext_renders"] > 0.3 and report["repo_renders"] > 0.3 and report["repo_still_renders"] > 0.3
+    assert "'shaderdemo_addon'" in report["ext_refused"] and "'bl_ext.user_default.shaderdemo'" in report["ext_refused"]
+    assert report["repo_engine_after"] and report["ext_back"] > 0.3
+    assert "Traceback" not in result.stderr and "Not freed memory blocks" not in result.stderr, result.stderr[-3000:]
