@@ -40,3 +40,43 @@ def scene(addon):
     bpy.data.batch_remove([d for d in data if d.users == 0])
     bpy.data.batch_remove([tree for tree in bpy.data.node_groups if tree.users == 0])
     bpy.data.scenes.remove(scene)
+
+
+def _install_glslang() -> str:
+    """Debian's glslang-tools through apt-get, as CI has no other way to get it: '' when it worked,
+    else why not (the caller skips with that reason)."""
+    import os
+    import shutil
+    import subprocess
+
+    if shutil.which("apt-get") is None:
+        return "apt-get is not available"
+    if hasattr(os, "geteuid") and os.geteuid() != 0:
+        return "apt-get needs root here"
+    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+    install = ["apt-get", "install", "-y", "--no-install-recommends", "glslang-tools"]
+    result = None
+    for commands in ([install], [["apt-get", "update"], install]):  # the package lists may be missing
+        try:
+            for command in commands:
+                result = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+        except (OSError, subprocess.TimeoutExpired) as error:
+            return f"apt-get failed: {error}"
+        if shutil.which("glslangValidator") is not None:
+            return ""
+    return f"apt-get install glslang-tools failed: {(result.stderr or result.stdout).strip()[-300:]}"
+
+
+@pytest.fixture(scope="session")
+def glslang_validator() -> str:
+    """Path of Khronos' reference GLSL compiler (glslangValidator), installed when missing (CI
+    installs it itself this way); the test skips, saying why, where it cannot be had."""
+    import shutil
+
+    path = shutil.which("glslangValidator")
+    if path is None:
+        reason = _install_glslang()
+        path = shutil.which("glslangValidator")
+        if path is None:
+            pytest.skip(f"glslangValidator (Debian package glslang-tools) is not installed and could not be: {reason}")
+    return path

@@ -10,6 +10,7 @@ import math
 import bpy
 import numpy as np
 import pytest
+from boundary_helpers import breaks_rule
 from scene_helpers import cube, link, ortho_camera, sphere, sun
 
 from shaderdemo_addon import boundary
@@ -85,21 +86,6 @@ def set_value(struct, name, value, through_id_property: bool) -> None:
         struct[name] = stored
     else:
         setattr(struct, name, stored)
-
-
-def breaks_rule(struct, name, kind) -> bool:
-    """Whether the value Blender now returns is outside the field's rule (what the boundary must flag)."""
-    info = boundary._field(struct, name)
-    read = getattr(struct, name)
-    if info.kind == "ENUM":
-        return read not in info.items
-    if info.kind not in {"FLOAT", "INT"}:
-        return False
-    rule = boundary.RULES[kind].get(name) or boundary.ANY
-    values = [float(v) for v in read] if info.length else [float(read)]
-    lows = boundary._per_component(rule.low, info.low, len(values))
-    highs = boundary._per_component(rule.high, info.high, len(values))
-    return any(not math.isfinite(v) or v < lo or v > hi for v, lo, hi in zip(values, lows, highs))
 
 
 def render_and_check(addon, scene, struct, name, kind, owner):

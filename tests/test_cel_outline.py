@@ -206,3 +206,13 @@ def test_outline_composes_with_wave_and_blur(addon, scene):
     addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"][:3] == ["cel_objects", "outline_hulls", "blur_downscale"]
     scene.frame_set(1)
+
+
+def test_cel_object_without_any_light_draws_its_lowest_band(addon, scene):
+    """Found by the whole-scene fuzz: with no light the cel shader's soft-edge switch is compiled
+    out, and setting it stopped the frame ('uniform cel_soft not found')."""
+    ortho_camera(scene)
+    ob = cube(scene, size=1.0)
+    ob.shaderdemo.shading_model = "CEL"
+    image = addon.render_image(scene, 16, 16)
+    assert image[8, 8, :3] == pytest.approx([0.8 * 0.2] * 3, abs=1e-6)  # grey x the lowest factor

@@ -48,7 +48,10 @@ def _cel_uniforms(shader, ob) -> None:
     padded_factors = np.zeros(MAX_CEL_BANDS)
     padded_factors[:len(factors)] = factors
     shader.uniform_int("cel_band_count", len(factors))
-    shader.uniform_int("cel_soft", int(ob.settings.cel_soft_edges))
+    try:
+        shader.uniform_int("cel_soft", int(ob.settings.cel_soft_edges))
+    except ValueError:  # compiled out where the light is constant (no lights): nothing to set
+        pass
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
         # uniform_float takes at most 16 values of fixed shapes: arrays go through uniform_vector_float
         buffer = gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, values.tolist())

@@ -73,20 +73,44 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     and shadow filter (llvmpipe runs both sides of every branch and unrolls only constant loops:
     2-6x faster), plus the normals and light outputs when a screen-space outline or the inspector
     needs them."""
-    fragment, push_constants, defines = SURFACE_FAMILIES[name]
-    suns = min(len(snapshot.suns), MAX_SUNS)
-    local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
     shadows = len(snapshot.shadow_maps)
+    return surface_variant_for(name, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+                               shadows, snapshot.shadow_maps[0].filter_code if shadows else 0,  # one scene setting
+                               extra_targets(snapshot))
+
+
+def surface_variant_for(name: str, suns: int, local: int, shadows: int, shadow_filter: int,
+                        outputs: tuple[str, ...] = ()) -> tuple[str, callable]:
+    """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives them."""
+    fragment, push_constants, defines = SURFACE_FAMILIES[name]
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
-    outputs = extra_targets(snapshot)
     extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
-    shadow_filter = ""
+    filter_name = ""
     if shadows:
-        code = snapshot.shadow_maps[0].filter_code  # one scene setting for every map
-        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(code))]
-        shadow_filter = f",filter={code}"
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in outputs)}]"
+        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(shadow_filter))]
+        filter_name = f",filter={shadow_filter}"
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in outputs)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
+
+
+def every_surface_variant(name: str, light_counts, shadow_counts, shadow_filters) -> dict[str, callable]:
+    """Variant name -> builder for the members of a surface family that cover every light count class,
+    every shadow count with every filter, and every extra output, each against the others' extremes
+    (for validating the GLSL on other compilers: the full product is thousands of shaders)."""
+    output_sets = [(), (NORMALS_TARGET,), (LIGHT_TARGET,), (NORMALS_TARGET, LIGHT_TARGET)]
+    combos = set()
+    for suns in light_counts[0]:
+        for local in light_counts[1]:
+            combos.add((suns, local, 0, 0, ()))
+            combos.add((suns, local, max(shadow_counts), shadow_filters[-1], output_sets[-1]))
+    for shadows in shadow_counts:
+        for shadow_filter in shadow_filters:
+            combos.add((1, 1, shadows, shadow_filter, ()))
+            combos.add((max(light_counts[0]), max(light_counts[1]), shadows, shadow_filter, output_sets[-1]))
+    for outputs in output_sets:
+        for shadows in (0, max(shadow_counts)):
+            combos.add((1, 1, shadows, shadow_filters[0] if shadows else 0, outputs))
+    return dict(surface_variant_for(name, *combo) for combo in sorted(combos))
 
 
 SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
