@@ -153,15 +153,14 @@ def test_every_light_setting(addon, everything, name, light_name):
 
 
 BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
+SPOT_ONLY = {"spot_size", "spot_blend"}
 
 
-@pytest.mark.parametrize("name", BLENDER_LIGHT_VALUES)
-@pytest.mark.parametrize("light_name", ["Sun", "Spot", "Point"])
+@pytest.mark.parametrize("light_name,name", [(light, name) for light in ("Sun", "Spot", "Point")
+                                             for name in BLENDER_LIGHT_VALUES if light == "Spot" or name not in SPOT_ONLY])
 def test_every_blender_light_value(addon, everything, name, light_name):
     """Blender's own light properties take no ID properties, but RNA lets NaN through their setters."""
     light = everything.objects[light_name].data
-    if name not in light.bl_rna.properties:
-        pytest.skip(f"a {light.type.lower()} light has no {name}")
     saved = getattr(light, name)
     saved = tuple(saved) if boundary._field(light, name).length else saved
     try:
@@ -224,6 +223,13 @@ def test_the_issue_cases(addon, everything):
         assert expected in warnings
     # every bad value fell back to its default, and the defaults are what the scene had: the same frame
     assert np.array_equal(image, good)
+    # and the Last Frame panel lists them (drawn headless, as in test_shader_reload)
+    from test_shader_reload import drawn_labels
+
+    from shaderdemo_addon import ui
+
+    shown = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
+    assert "object 'Ball': wave_speed = inf is not a finite number: 0.5 (the default) used" in shown
 
 
 CAMERA_VALUES = {"PERSP": ["lens", "sensor_width", "sensor_height", "clip_start", "clip_end", "shift_x", "shift_y"],
