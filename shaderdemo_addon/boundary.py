@@ -181,8 +181,8 @@ class _Field:
 _FIELDS: dict[tuple[str, str], _Field | None] = {}
 
 
-def _field(struct, name: str) -> _Field | None:
-    key = (struct.bl_rna.identifier, name)
+def _field(struct, name: str, identifier: str | None = None) -> _Field | None:
+    key = (identifier or struct.bl_rna.identifier, name)
     if key not in _FIELDS:
         prop = struct.bl_rna.properties.get(name)
         if prop is None:
@@ -237,14 +237,30 @@ class Report:
         return self._cache[key]
 
 
-def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report | None, subject: str = ""):
+_BOUNDS: dict[tuple, tuple] = {}
+
+
+def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report | None, subject: str = "",
+                identifier: str | None = None):
     """The value of `struct.name` that passes `rule` (None: Blender's own limits). Records what was
     replaced; raises Skip for a SKIP rule and UserError for a FAIL rule."""
-    info = _field(struct, name)
+    info = _field(struct, name, identifier)
     raw = getattr(struct, name)
     if info is None or info.kind in {"BOOLEAN", "other"}:
         return tuple(raw) if info is not None and info.length else raw
     rule = rule or ANY
+    if info.kind != "ENUM":  # the common case first: every component within its bounds (NaN never is)
+        bounds = _BOUNDS.get((info, rule))
+        if bounds is None:
+            count = info.length or 1
+            bounds = _BOUNDS[(info, rule)] = (_per_component(rule.low, info.low, count),
+                                               _per_component(rule.high, info.high, count))
+        if info.length:
+            raw = tuple(raw)
+            if all(low <= v <= high for v, low, high in zip(raw, *bounds)):
+                return raw
+        elif bounds[0][0] <= raw <= bounds[1][0]:
+            return raw
     if info.kind == "ENUM":
         if raw in info.items:
             return raw
@@ -308,9 +324,10 @@ class Checked:
                  fields=None) -> None:
         self._struct, self._owner, self._report, self._subject = struct, owner, report, subject
         rules = RULES[kind]
+        identifier = struct.bl_rna.identifier
         for name in (fields if fields is not None else rules):
-            if _field(struct, name) is not None:
-                setattr(self, name, check_value(struct, name, rules.get(name), owner, report, subject))
+            if _field(struct, name, identifier) is not None:
+                setattr(self, name, check_value(struct, name, rules.get(name), owner, report, subject, identifier))
 
     def __getattr__(self, name: str):  # a field outside the table: Blender's own limits
         if name.startswith("_"):
