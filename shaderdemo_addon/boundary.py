@@ -354,7 +354,8 @@ def world_color(world, report: Report) -> tuple:
 
 
 def scene_seconds(scene, report: Report) -> float:
-    """Seconds at the scene's current frame, subframe included (as effects/wave.py's scene_time)."""
+    """Seconds at the scene's current frame, subframe included, (frame + subframe) / fps: what drives the
+    waves, so a render of frame N repeats exactly."""
     render = render_settings(scene, report)
     time = Checked(scene, "time", f"scene '{scene.name}'", report)
     return (time.frame_current + time.frame_subframe) / (render.fps / render.fps_base)

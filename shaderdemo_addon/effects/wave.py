@@ -20,12 +20,6 @@ FREE_CLOCK_HZ = 30.0
 _clock_start = time.monotonic()
 
 
-def scene_time(scene) -> float:
-    """Seconds at the scene's current frame, subframe included: renders of frame N repeat exactly."""
-    fps = scene.render.fps / scene.render.fps_base
-    return (scene.frame_current + scene.frame_subframe) / fps
-
-
 def free_time() -> float:
     return time.monotonic() - _clock_start
 
