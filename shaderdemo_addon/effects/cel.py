@@ -27,7 +27,7 @@ SHADERS = surface_shaders(
 def bands(settings) -> tuple[np.ndarray, np.ndarray]:
     """(thresholds, factors) of an object's bands: count - 1 thresholds sorted high to low,
     each with the factor of the band above it, and the factor of the lowest band last."""
-    count = max(1, min(settings.cel_band_count, MAX_CEL_BANDS))
+    count = settings.cel_band_count  # 1..MAX_CEL_BANDS (the property's limits, kept by the boundary)
     thresholds = np.array(settings.cel_thresholds[:count - 1], dtype=np.float64)
     factors = np.array(settings.cel_factors[:count], dtype=np.float64)
     order = np.argsort(-thresholds, kind="stable")
@@ -48,7 +48,10 @@ def _cel_uniforms(shader, ob) -> None:
     padded_factors = np.zeros(MAX_CEL_BANDS)
     padded_factors[:len(factors)] = factors
     shader.uniform_int("cel_band_count", len(factors))
-    shader.uniform_int("cel_soft", int(ob.settings.cel_soft_edges))
+    try:
+        shader.uniform_int("cel_soft", int(ob.settings.cel_soft_edges))
+    except ValueError:  # compiled out where the light is constant (no lights): nothing to set
+        pass
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
         # uniform_float takes at most 16 values of fixed shapes: arrays go through uniform_vector_float
         buffer = gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, values.tolist())
