@@ -10,6 +10,8 @@ checks a version itself. What differs (measured with the `bpy` wheels 4.2.23, 4.
 - The Blur node: 5.0 takes its type and size as input sockets (`Type`, `Size` in pixels);
   4.5 takes the size as a socket and the type as `filter_type`; 4.2 has both as properties
   (`filter_type`, `size_x`/`size_y`; its `Size` socket is a 0-1 factor on them).
+- Where a GLSL compile error is (SHADER_LOG_ROWS; shaders.py numbers its texts to suit, and
+  shader_log.py reads the log): see below.
 """
 
 from __future__ import annotations
@@ -21,6 +23,19 @@ import bpy
 VERSION: tuple[int, int, int] = tuple(bpy.app.version)  # type: ignore[assignment]
 
 EEVEE_ENGINE = "BLENDER_EEVEE" if VERSION >= (5, 0, 0) else "BLENDER_EEVEE_NEXT"
+
+# How Blender's shader log says where an error is (measured on llvmpipe, whose own message reads
+# `SOURCE:ROW(COLUMN): error: ...`, ROW counted from the last `#line ROW SOURCE` the driver saw):
+# - "message" (5.0): Blender turns every `#line` into a `//ine` comment the driver never sees and
+#   prints `:ROW:COLUMN: Error: ...`, ROW counted from the last one (as the driver would have), and
+#   echoes the offending line.
+# - "needle" (4.5): the driver sees `#line`; Blender prints only a row of the whole generated source:
+#   ROW plus the lines before the first `#line 1 SOURCE` in it (no row when there is none), with the
+#   line there. Mesa gives SOURCE 0, not the one in force, for some semantic errors (an undeclared
+#   name, an unknown function), so no SOURCE number can tell our texts apart.
+# - "driver" (4.2): the driver sees `#line`; Blender prints ROW as if it counted the whole generated
+#   source, with that line of it (unrelated to the error).
+SHADER_LOG_ROWS = "message" if VERSION >= (5, 0, 0) else "needle" if VERSION >= (4, 5, 0) else "driver"
 
 
 def compositor_tree(scene, name: str) -> tuple[object, object, Callable[[], None]]:

@@ -19,13 +19,11 @@ from typing import Callable
 
 import gpu
 
-from .shader_log import GlslProblem, StageText, console_capture, locate_problems
+from . import compat
+from .shader_log import RULER_WORD, GlslProblem, StageText, console_capture, locate_problems
 
 GLSL_DIR = Path(__file__).parent / "glsl"
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$')
-# Blender counts log rows from the last #line before an error (and hides the directive from the
-# driver), so every text we hand over starts with one: log rows are then rows of our text.
-LINE_MARKER = "#line 1\n"
 
 
 def _read_shipped() -> dict[str, str]:
@@ -196,11 +194,13 @@ def _check_shared_constants(name: str, path: str, text: str) -> None:
 class ShaderInfo:
     """A GPUShaderCreateInfo (which cannot be subclassed) that also keeps the GLSL texts handed to
     each stage, so compile errors can be mapped back to our files. Every other method is the
-    create-info's own; `info` is the create-info itself."""
+    create-info's own; `info` is the create-info itself. The texts reach it, each behind a `#line`
+    directive (numbered_sources), when `create_info()` is called."""
 
     def __init__(self) -> None:
         self.info = gpu.types.GPUShaderCreateInfo()
         self.texts: list[StageText] = []
+        self._applied = False
 
     def __getattr__(self, name):
         if name == "info":
@@ -208,21 +208,74 @@ class ShaderInfo:
         return getattr(self.info, name)
 
     def typedef_source(self, text: str) -> None:
-        self._source("typedef", text, self.info.typedef_source)
+        self._source("typedef", text)
 
     def vertex_source(self, text: str) -> None:
-        self._source("vertex", text, self.info.vertex_source)
+        self._source("vertex", text)
 
     def fragment_source(self, text: str) -> None:
-        self._source("fragment", text, self.info.fragment_source)
+        self._source("fragment", text)
 
     def compute_source(self, text: str) -> None:
-        self._source("compute", text, self.info.compute_source)
+        self._source("compute", text)
 
-    def _source(self, stage: str, text: str, setter) -> None:
+    def _source(self, stage: str, text: str) -> None:
         origins = getattr(text, "origins", None) or ((None,) * (text.count("\n") + 1))
+        self.texts = [t for t in self.texts if t.stage != stage]  # a stage has one source, as in Blender
         self.texts.append(StageText(stage, str(text), origins))
-        setter(LINE_MARKER + text)
+        self._applied = False
+
+    def create_info(self) -> gpu.types.GPUShaderCreateInfo:
+        """The create-info, with every text set."""
+        if not self._applied:
+            for text, source in zip(self.texts, numbered_sources(self.texts)):
+                getattr(self.info, f"{text.stage}_source")(source)
+            self._applied = True
+        return self.info
+
+
+def numbered_sources(texts: list[StageText], style: str | None = None) -> list[str]:
+    """What to hand Blender for each text: the text behind a `#line` directive, so that the rows
+    Blender's log gives (compat.SHADER_LOG_ROWS, `style`) are rows of our texts. Sets each text's
+    `first_row`, the row its first line has in the log.
+
+    - "message" (5.0): `#line 1` before each text; the log's echo of the line tells a stage text
+      from the typedef one where their rows coincide.
+    - "driver" (4.2): the log gives the driver's row and nothing to check it by, so the rows are
+      consecutive over a stage's texts: the typedef's are 1..T, the stage texts' from T + 1.
+    - "needle" (4.5): rows as for "driver", directives `#line ROW 0`; the log gives a row of the
+      whole source counted from its first `#line 1 0`, which is a ruler's: lines `shaderdemo_row 1`,
+      `shaderdemo_row 2`, ... inside `#if 0`, placed before the first of our texts the stage
+      compiles (the typedef, else each stage text), so the line the log echoes names the row.
+    """
+    style = style or compat.SHADER_LOG_ROWS
+    if style == "message":
+        for text in texts:
+            text.first_row = 1
+        return ["#line 1\n" + text.text for text in texts]
+    typedefs = [t for t in texts if t.stage == "typedef"]
+    row = 1
+    for text in typedefs:
+        text.first_row, row = row, row + len(text.code)
+    for text in texts:
+        if text.stage != "typedef":
+            text.first_row = row
+    if style != "needle":
+        return [f"#line {text.first_row}\n" + text.text for text in texts]
+
+    def last_row(among) -> int:
+        return max(t.first_row + len(t.code) - 1 for t in among)
+
+    # The ruler goes where every stage has it: in the typedef (before the stage texts), else in each stage text.
+    rulers = {id(typedefs[0]): last_row(texts)} if typedefs else {id(t): last_row([t]) for t in texts}
+    sources = []
+    for text in texts:
+        ruler = ""
+        if id(text) in rulers:
+            lines = "".join(f"{RULER_WORD} {n}\n" for n in range(1, rulers[id(text)] + 1))
+            ruler = f"#if 0\n#line 1 0\n{lines}#endif\n"
+        sources.append(f"{ruler}#line {text.first_row} 0\n" + text.text)
+    return sources
 
 
 def shader_info(defines=()) -> ShaderInfo:
@@ -248,10 +301,10 @@ def compile_shader(info) -> gpu.types.GPUShader:
     texts = getattr(info, "texts", [])
     with console_capture() as console:
         try:
-            return gpu.shader.create_from_info(getattr(info, "info", info))
+            return gpu.shader.create_from_info(info.create_info() if isinstance(info, ShaderInfo) else info)
         except Exception as error:  # Blender raises a bare Exception for compile errors
             failure = error
-    problems = locate_problems(console.text, texts)
+    problems = locate_problems(console.text, texts, compat.SHADER_LOG_ROWS)
     if not problems:
         main = next((t.origins[0] for t in texts if t.stage != "typedef" and t.origins and t.origins[0]), None)
         problems = [GlslProblem(f"{failure} (no driver log was captured)", main[0] if main else None,

@@ -169,6 +169,7 @@ def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere,
     ("wave_lib.glsl", 3, "float wave_oops = undeclared_thing;", "vertex", "undeclared_thing"),
     ("lighting_lib.glsl", 2, "vec3 broken_call() { return sun_lambert(); }", "fragment", "sun_lambert"),
     ("frame_data.glsl", 2, "struct Broken { float x }; ", "typedef", "syntax error"),
+    ("lit_frag.glsl", 3, "#error oops here", "fragment", "#error oops here"),  # Mesa: "preprocessor error: ..."
 ])
 def test_errors_are_located_in_every_kind_of_file(addon, lit_sphere, shader_folder, file_name, line, code, stage,
                                                   message):
@@ -179,6 +180,18 @@ def test_errors_are_located_in_every_kind_of_file(addon, lit_sphere, shader_fold
     located = [(e["file"], e["line"], e["stage"]) for e in stats["shader_errors"]]
     assert (file_name, line, stage) in located, stats["shader_errors"]
     assert any(message in e["message"] for e in stats["shader_errors"])
+
+
+def test_an_error_on_a_line_that_appears_many_times_is_located(addon, lit_sphere, shader_folder):
+    # A missing ';' at the end of common_lib.glsl line 8 is reported on line 9, "}", a line the
+    # lit fragment text has dozens of: the log's text cannot place it, its row must.
+    good, _stats = frame(addon, lit_sphere)
+    edit(shader_folder / "common_lib.glsl", ": fallback;", ": fallback")
+    image, stats = frame(addon, lit_sphere)
+    assert np.array_equal(image, good)
+    [error] = stats["shader_errors"]
+    assert (error["file"], error["line"], error["column"], error["stage"]) == ("common_lib.glsl", 9, 2, "fragment")
+    assert "unexpected '}'" in error["message"]
 
 
 def test_missing_include_is_reported_at_the_include_line(addon, lit_sphere, shader_folder):
@@ -316,6 +329,78 @@ def test_log_parser_reads_blenders_format():
         ("fragment", 8, 15, "operands to arithmetic operators must be numeric"),
         ("link", None, None, "unresolved reference to function `g'")]
     assert items[0].absolute_row == 282 and items[0].source_line.strip().startswith("out_color")
+
+
+# The same kind of log from Blender 4.5.17 (rows of the whole source, counted from the ruler's
+# `#line 1 0`, whose lines name our rows; two errors on one row, the second at another column) and
+# 4.2.23 (the driver's row printed as a row of the whole source, with an unrelated line and, here,
+# one of Blender's files named from it; two messages at one place). Captured from real compiles.
+LOG_4_5 = """\
+ERROR (gpu.shader): pyGPU_Shader FragShader: 
+      | 
+  372 | shaderdemo_row 47
+      |                              ^
+      | Error: no function with name 'sun_lambert'
+      | 
+      | shaderdemo_row 47
+      |                       ^
+      | Error: could not implicitly convert return value to vec3, in function `broken_call'
+
+ERROR (gpu.shader): pyGPU_Shader Linking: 
+      | Error: unresolved reference to function `g'
+"""
+LOG_4_2 = """\
+ERROR (gpu.shader): pyGPU_Shader FragShader: 
+      | 
+  313 |   /* Un-pre-multiply if stored multiplied, since straight alpha is expected by shaders. */
+      |   ^
+      | common_colormanagement_lib.glsl:20:3: Error: illegal use of reserved word `this'
+      | common_colormanagement_lib.glsl:20:3: Error: syntax error, unexpected ERROR_TOK, expecting ';' or '{'
+      | 
+      | Error: `undeclared_thing' undeclared
+"""
+
+
+def test_log_parser_reads_the_4x_formats():
+    items = parse_blender_log(LOG_4_5, "needle")
+    assert [(i.stage, i.row, i.column, i.source_line, i.message) for i in items] == [
+        ("fragment", 47, 30, None, "no function with name 'sun_lambert'"),
+        ("fragment", 47, 23, None, "could not implicitly convert return value to vec3, in function `broken_call'"),
+        ("link", None, None, None, "unresolved reference to function `g'")]
+    items = parse_blender_log(LOG_4_2, "driver")
+    assert [(i.stage, i.row, i.column, i.source_line, i.message) for i in items] == [
+        ("fragment", 313, 3, None, "illegal use of reserved word `this'"),
+        ("fragment", 313, 3, None, "syntax error, unexpected ERROR_TOK, expecting ';' or '{'"),
+        ("fragment", None, None, None, "`undeclared_thing' undeclared")]
+    # 4.5 echoing a line that is no ruler's (an error in Blender's own code): no row of ours.
+    [item] = parse_blender_log(
+        "ERROR (gpu.shader): pyGPU_Shader FragShader: \n      | \n  201 | float4 x = y;\n"
+        "      |            ^\n      | GPU_shader_shared_utils.hh:2:12: Error: `y' undeclared\n", "needle")
+    assert (item.row, item.column, item.source_line) == (None, 12, "float4 x = y;")
+
+
+def test_numbered_sources_number_rows_as_each_version_reports_them():
+    typedef = StageText("typedef", "struct A { float x; };\n", (("t.glsl", "t", 1), None))
+    fragment = StageText("fragment", "void main()\n{\n}\n", (("f.glsl", "f", 1), ("f.glsl", "f", 2), ("f.glsl", "f", 3), None))
+    texts = [typedef, fragment]
+    assert shaders.numbered_sources(texts, "message") == ["#line 1\n" + typedef.text, "#line 1\n" + fragment.text]
+    assert (typedef.first_row, fragment.first_row) == (1, 1)
+    assert shaders.numbered_sources(texts, "driver") == ["#line 1\n" + typedef.text, "#line 3\n" + fragment.text]
+    assert (typedef.first_row, fragment.first_row) == (1, 3)
+    ruled, plain = shaders.numbered_sources(texts, "needle")
+    ruler = "".join(f"shaderdemo_row {n}\n" for n in range(1, 7))  # every row of both texts
+    assert ruled == f"#if 0\n#line 1 0\n{ruler}#endif\n#line 1 0\n" + typedef.text
+    assert plain == "#line 3 0\n" + fragment.text
+    # The ruler's `#line 1 0` is the first in the source (Blender 4.5 counts from the first one).
+    assert (ruled + plain).find("#line 1 0") == ruled.find("#line 1 0") == len("#if 0\n")
+    # Located: row 4 of the 4.x numbering is the fragment's second line.
+    log = ("ERROR (gpu.shader): pyGPU_Shader FragShader: \n      | \n  372 | shaderdemo_row 4\n"
+           "      | ^\n      | Error: syntax error, unexpected '{'\n")
+    [problem] = locate_problems(log, texts, "needle")
+    assert (problem.file, problem.line, problem.column, problem.stage) == ("f.glsl", 2, 1, "fragment")
+    # Without a typedef, each stage text carries its own ruler.
+    [alone] = shaders.numbered_sources([fragment], "needle")
+    assert alone.startswith("#if 0\n#line 1 0\nshaderdemo_row 1\n") and "#line 1 0\nvoid main()" in alone
 
 
 def test_rows_map_through_the_include_expansion(addon):
