@@ -495,6 +495,7 @@ def shadow_scene(size: int, zenith_degrees: float, with_cube: bool):
 
     scene = bpy.data.scenes.new(f"accuracy_shadow_{zenith_degrees}_{with_cube}")
     scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.light_units = "ORIGINAL"  # the 0.2 ambient the thresholds below assume
     mesh = bpy.data.meshes.new("accuracy_floor")
     bm = bmesh.new()
     bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=6.0)
@@ -647,6 +648,7 @@ def lighting_section(args, out: Path) -> dict:
     size = 96 if args.quick else 512
     scene = bpy.data.scenes.new("accuracy_lighting")
     scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.light_units = "ORIGINAL"  # the reference below: colour x strength suns, 0.2 ambient
     scene.shaderdemo.use_background_override = True
     mesh = icosphere(6)
     ball = bpy.data.objects.new("accuracy_ball", mesh)

@@ -18,6 +18,7 @@ def _new_scene(title: str, demo_id: str):
     scene = bpy.data.scenes.new(f"Shader Demo: {title}")
     scene[DEMO_KEY] = demo_id
     scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.light_units = "ORIGINAL"  # the demo program's units: its look (light_units.py)
     scene.render.resolution_x, scene.render.resolution_y = 960, 540
     scene.render.resolution_percentage = 100
     scene.view_settings.view_transform = "Standard"  # the original showed shaded values directly

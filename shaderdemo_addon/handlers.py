@@ -13,6 +13,7 @@ What Blender reports, and what it means for cached meshes (mesh_cache.py):
   (A render job started from the UI runs on its own thread; there the edited scene is the
   one on screen, evaluated by Blender after every edit.)
 - Undo, redo and file loads replace data wholesale: every cache is dropped.
+- A loaded file's demo scenes saved before the Light Units setting get the Original units.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ import bpy
 from bpy.app.handlers import persistent
 
 from . import renderer
+from .demos import DEMO_KEY
+from .light_units import ORIGINAL
 
 _fresh_render_depsgraph = False  # a render job began: its first frame change is a new depsgraph
 
@@ -73,6 +76,15 @@ def on_data_replaced(*_args) -> None:
         renderer._renderer.forget_scene_data()
 
 
+@persistent
+def on_load(*_args) -> None:
+    """A demo scene saved before Light Units existed was built for the Original units: say so in its
+    settings (the renderer reads it that way regardless; this makes the panel show it)."""
+    for scene in bpy.data.scenes:
+        if scene.get(DEMO_KEY) is not None and scene.shaderdemo.get("light_units") is None:
+            scene.shaderdemo.light_units = ORIGINAL
+
+
 _HANDLERS = (
     (bpy.app.handlers.depsgraph_update_post, on_depsgraph_update),
     (bpy.app.handlers.frame_change_post, on_frame_change),
@@ -82,6 +94,7 @@ _HANDLERS = (
     (bpy.app.handlers.undo_post, on_data_replaced),
     (bpy.app.handlers.redo_post, on_data_replaced),
     (bpy.app.handlers.load_post, on_data_replaced),
+    (bpy.app.handlers.load_post, on_load),
 )
 
 

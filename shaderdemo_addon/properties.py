@@ -27,12 +27,22 @@ def tag_owner(self, _context) -> None:
 
 
 class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
+    light_units: EnumProperty(
+        name="Light Units", update=tag_owner,
+        items=(("BLENDER", "Blender", "As EEVEE and Cycles: a sun gives colour x strength / pi, spot and point lights "
+                                      "fall off by the inverse square, the ambient is the World's colour, values "
+                                      "stay HDR for the view transform", 0),
+               ("ORIGINAL", "Original", "The demo program's: a sun gives colour x strength, spot and point lights the "
+                                        "original fall-off, the Ambient colour below, clamped when Saturate is on", 1)),
+        default="BLENDER", description="What light strengths, powers and the World mean (the demo scenes use Original)")
     ambient_color: FloatVectorProperty(
         name="Ambient", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.2, 0.2, 0.2),
-        description="Light every LIT surface receives even when no light faces it (the original's 0.2 grey)")
+        description="Original units: light every LIT surface receives even when no light faces it (the original's "
+                    "0.2 grey); Blender units take the World's colour instead")
     saturate: BoolProperty(
         name="Saturate", update=tag_owner, default=True,
-        description="Clamp ambient + lights to [0, 1] as the original did; off keeps HDR values")
+        description="Original units: clamp ambient + lights to [0, 1] as the original did; off keeps HDR values "
+                    "(Blender units always keep them)")
     use_background_override: BoolProperty(
         name="Override Background", update=tag_owner, default=False,
         description="Use the colour below instead of the World's viewport colour")
@@ -204,9 +214,12 @@ class ShaderDemoLightSettings(bpy.types.PropertyGroup):
     falloff: EnumProperty(
         name="Fall-off", update=tag_owner,
         items=(("ORIGINAL", "Original", "1 - smoothstep(0, range, distance), the original's fall-off (no decay "
-                                        "without a custom distance)"),
-               ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance")),
-        default="ORIGINAL", description="How a spot or point light fades with distance")
+                                        "without a custom distance)", 0),
+               ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance",
+                1),
+               ("UNITS", "Light Units", "The scene's Light Units decide: Inverse Square in Blender units, Original "
+                                        "in Original units", 2)),
+        default="UNITS", description="How a spot or point light fades with distance")
     shadow_resolution: EnumProperty(
         name="Shadow Map", update=tag_owner,
         items=(("0", "Scene", "The scene's shadow-map resolution"), ("512", "512", ""), ("1024", "1024", ""),

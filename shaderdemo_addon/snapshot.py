@@ -8,6 +8,7 @@ from functools import cached_property
 
 import numpy as np
 
+from . import light_units
 from .effects import wave
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
 from .shaders import glsl_define
@@ -47,7 +48,7 @@ class CameraView:
 class SunLight:
     name: str
     direction_to_light: np.ndarray  # unit, world space
-    color: np.ndarray  # rgb: colour x strength
+    color: np.ndarray  # rgb: colour x strength (/ pi in Blender light units)
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # where its widget is drawn
     casts_shadow: bool = False  # Blender's use_shadow
     shadow_slot: int = -1  # its shadow map this frame, or -1
@@ -155,6 +156,8 @@ class FrameSettings:
     shadow_filter: str = "PCF3"
     shadow_bias: tuple = (1.0, 1.0, 1.0)  # constant, slope-scaled, normal offset, in shadow-map texels
     blur: BlurSettings | None = None  # None: no blur passes this frame
+    light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
+    notes: tuple = ()  # warnings about the settings (a World that is not one colour)
 
 
 @dataclass
@@ -236,15 +239,24 @@ def material_look(material) -> MaterialLook:
 
 def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
     props = scene.shaderdemo
-    if props.use_background_override or scene.world is None:
+    units = light_units.scene_light_units(scene)
+    notes = ()
+    if units == light_units.BLENDER:  # the World as EEVEE lights and shows it; HDR
+        world, note = light_units.world_color(scene.world)
+        ambient, saturate, notes = world, False, (note,) if note else ()
+        world_background = (*world, 1.0)
+    else:
+        ambient, saturate = np.array(props.ambient_color, dtype=np.float64), props.saturate
+        world_background = (*scene.world.color, 1.0) if scene.world is not None else None
+    if props.use_background_override or world_background is None:
         background = tuple(props.background_color)
     else:
-        background = (*scene.world.color, 1.0)
+        background = world_background
     if scene.render.film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     return FrameSettings(
-        ambient=np.array(props.ambient_color, dtype=np.float64),
-        saturate=props.saturate,
+        ambient=ambient,
+        saturate=saturate,
         background=background,
         show_wireframe=props.show_wireframe,
         wireframe_color=tuple(props.wireframe_color),
@@ -258,6 +270,7 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
                      float(props.shadow_normal_offset)),
         blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
                           props.blur_linear_sampling, float(props.blur_strength)) if props.use_blur else None,
+        light_units=units, notes=notes,
     )
 
 
@@ -316,6 +329,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     scene = depsgraph.scene_eval
     snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose),
                              scene_uid=scene.original.session_uid)
+    snapshot.warnings.extend(snapshot.settings.notes)
     sources = MeshSources(depsgraph)
     free_clock = interactive and snapshot.settings.wave_clock == "FREE"
     seconds = wave.free_time() if free_clock else wave.scene_time(scene)
@@ -400,8 +414,10 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
         return
     color = np.array(light.color, dtype=np.float64) * light.energy
+    units = snapshot.settings.light_units
     if light.type == "SUN":
-        snapshot.suns.append(SunLight(ob.name, z_axis / length, color, world[:3, 3].copy(),
+        snapshot.suns.append(SunLight(ob.name, z_axis / length, color * light_units.SUN_SCALE[units],
+                                      world[:3, 3].copy(),
                                       casts_shadow=bool(light.use_shadow),
                                       shadow_resolution=int(light.shaderdemo.shadow_resolution),
                                       uid=ob.original.session_uid))
@@ -415,7 +431,7 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         color=color * INTENSITY_PER_WATT, radius=max(float(light.shadow_soft_size), 1e-3),
         one_minus_cos_half=one_minus_cos_half, blend_width=one_minus_cos_half * light.spot_blend if spot else 0.0,
         range=float(light.cutoff_distance) if light.use_custom_distance else -1.0,
-        falloff=settings.falloff,
+        falloff=light_units.light_falloff(settings, units),
         specular_strength=float(settings.specular_strength) if settings.use_specular else 0.0,
         specular_hardness=float(settings.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import shader_reload
+from . import light_units, shader_reload
 from .engine import ShaderDemoRenderEngine
 from .renderer import last_frame_stats
 
@@ -50,8 +50,14 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         layout.operator_menu_enum("shaderdemo.open_demo", "demo", text="Demo", icon="SCENE_DATA")
 
         col = layout.column(heading="Lighting")
-        col.prop(props, "ambient_color")
-        col.prop(props, "saturate")
+        col.prop(props, "light_units")
+        if light_units.scene_light_units(scene) == light_units.ORIGINAL:
+            col.prop(props, "ambient_color")
+            col.prop(props, "saturate")
+        else:
+            rgb, note = light_units.world_color(scene.world)
+            col.label(text=f"Ambient from the World: {rgb[0]:.3g}, {rgb[1]:.3g}, {rgb[2]:.3g}",
+                      icon="ERROR" if note else "WORLD")
 
         col = layout.column(heading="Background")
         col.prop(props, "use_background_override", text="Override")

@@ -26,9 +26,12 @@ def addon():
 
 @pytest.fixture
 def scene(addon):
-    """An empty Shader Demo scene (no world: a known background), removed with its objects afterwards."""
+    """An empty Shader Demo scene (no world: a known background), removed with its objects afterwards.
+    In the Original light units (sun colour x strength x N.L, 0.2 ambient, Saturate), which most tests'
+    references assume; tests of the Blender units (test_light_units.py) switch them."""
     scene = bpy.data.scenes.new("test_scene")
     scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.light_units = "ORIGINAL"
     scene.render.resolution_x, scene.render.resolution_y = 96, 96
     scene.render.resolution_percentage = 100
     scene.shaderdemo.use_background_override = True
