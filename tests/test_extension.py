@@ -82,6 +82,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
         scene.shaderdemo.show_wireframe = True
         scene.objects["Sphere"].shaderdemo.shading_model = "UNLIT"
         first = sd.render_image(scene, 32, 18)
+        scene.shaderdemo.property_unset("light_units")  # as a demo scene saved before Light Units existed
         bpy.ops.wm.save_as_mainfile(filepath={str(blend)!r})
         sd.unregister(); sd.unregister()
         sd.register()
@@ -91,6 +92,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
         print(json.dumps({{"ambient": list(scene.shaderdemo.ambient_color),
                           "wire": scene.shaderdemo.show_wireframe,
                           "model": scene.objects["Sphere"].shaderdemo.shading_model,
+                          "units": [scene.shaderdemo.light_units, scene.shaderdemo.is_property_set("light_units")],
                           "same": bool(np.array_equal(first, again)),
                           "passes": sd.last_frame_stats()["passes"]}}))
         sd.unregister()
@@ -102,6 +104,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
     report = last_json(result.stdout)
     assert np.allclose(report["ambient"], (0.05, 0.1, 0.15))
     assert report["wire"] and report["model"] == "UNLIT" and report["same"]
+    assert report["units"] == ["ORIGINAL", True]  # an old demo scene keeps its units, written on load
     assert report["passes"] == ["lit_objects", "wireframe"]
     assert "SCENE_PROP_GONE True" in result.stdout
     assert "ADD_MENU_CLEAN True False" in result.stdout
