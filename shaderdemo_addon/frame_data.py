@@ -9,6 +9,7 @@ from .shaders import glsl_define, load_glsl, shader_info
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
 MAX_SHADOWS = glsl_define("frame_data.glsl", "MAX_SHADOWS")
+MAX_CASCADES = glsl_define("frame_data.glsl", "MAX_CASCADES")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
 
@@ -16,7 +17,9 @@ MAX_LIGHT_VALUE = 1.0e6
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 8  # direction, color
 LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
-SHADOW_FLOATS = 16 + 4 + 4 + 4 + 4  # light_view_projection, depth, bias, texel, light
+# light_view_projection[], depth[], tile[], then splits, blend, view, bias, light, info
+SHADOW_FLOATS = (16 + 4 + 4) * MAX_CASCADES + 6 * 4
+NO_SPLIT = 3.0e38  # a cascade slot that ends nowhere (unused)
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
 SUNS_OFFSET = FRAME_HEADER_FLOATS
@@ -63,12 +66,17 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
                      light.specular_strength, max(light.specular_hardness, 1.0), light.shadow_slot, 0.0, 0.0,
                      0.0] for light in local_lights]
     for shadow in shadows:
-        offset = SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot
-        data[offset:offset + 16] = column_major(shadow.view_projection)
-        data[offset + 16:offset + SHADOW_FLOATS] = [shadow.near, shadow.far, float(shadow.perspective),
-                                                    shadow.resolution, *shadow.bias, shadow.filter_code,
-                                                    shadow.texel_world, 0.0, 0.0, 0.0,
-                                                    *shadow.light_vector, float(shadow.perspective)]
+        block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]
+        depth, tile, tail = 16 * MAX_CASCADES, 20 * MAX_CASCADES, 24 * MAX_CASCADES
+        splits, blends = [NO_SPLIT] * MAX_CASCADES, [0.0] * MAX_CASCADES
+        for i, cascade in enumerate(shadow.cascades[:MAX_CASCADES]):
+            block[16 * i:16 * i + 16] = column_major(cascade.view_projection)
+            block[depth + 4 * i:depth + 4 * i + 3] = [cascade.near, cascade.far, cascade.texel_world]
+            block[tile + 4 * i:tile + 4 * i + 3] = [*shadow.tile_origin(i), shadow.resolution]
+            splits[i], blends[i] = cascade.end, cascade.blend
+        block[tail:tail + 24] = [*splits, *blends, *shadow.view_distance, *shadow.bias, shadow.filter_code,
+                                 *shadow.light_vector, float(shadow.perspective),
+                                 float(shadow.perspective), len(shadow.cascades), *shadow.size]
     return data.tobytes()
 
 

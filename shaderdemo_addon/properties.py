@@ -96,6 +96,21 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
                ("PCF5", "PCF 5x5", "Percentage-closer filtering over 5x5 texels: softer"),
                ("POISSON", "Poisson Disc", "12 comparisons on a Poisson disc")),
         default="PCF3", description="How shadow edges are filtered")
+    shadow_cascade_count: IntProperty(
+        name="Cascades", update=tag_owner, default=4, min=1, max=4,
+        description="Shadow maps per sun, each covering a range of distances from the camera (nearer ones "
+                    "finer), all fitted to what the camera sees")
+    shadow_cascade_lambda: FloatProperty(
+        name="Split Lambda", update=tag_owner, default=0.75, min=0.0, max=1.0, subtype="FACTOR",
+        description="Where the cascades split: 0 evenly in distance, 1 logarithmically (more texels near the "
+                    "camera); the practical split scheme mixes the two")
+    shadow_cascade_blend: FloatProperty(
+        name="Cascade Blend", update=tag_owner, default=0.1, min=0.0, max=0.5, subtype="FACTOR",
+        description="Share of each cascade's range, at its far end, over which it fades into the next one")
+    shadow_max_distance: FloatProperty(
+        name="Max Distance", update=tag_owner, default=0.0, min=0.0, soft_max=1000.0, subtype="DISTANCE",
+        description="Farthest a sun's shadows reach from the camera (0: the camera's clip end); surfaces beyond "
+                    "are lit")
     shadow_bias_constant: FloatProperty(
         name="Constant Bias", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
         description="Depth bias in shadow-map texels (against acne on surfaces facing the light)")
@@ -105,6 +120,9 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     shadow_normal_offset: FloatProperty(
         name="Normal Offset", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
         description="Look shadows up this many texels off the surface along its normal, more at grazing angles")
+    inspect_shadow_map: IntProperty(
+        name="Map", update=tag_owner, default=1, min=1, max=4,
+        description="Which shadow-casting light's map the Shadow Map stage shows (in the order of the stats)")
     inspect_stage: EnumProperty(
         name="Show", update=tag_owner, default="FINAL",
         items=[(stage, info.label, info.description) for stage, info in STAGES.items()],

@@ -24,7 +24,8 @@ from .snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, came
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets; effects declare theirs. Only targets a kept pass touches get allocated."""
     return {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F"),
-            "scene_normal": TargetSpec("RGBA16F"), "scene_light": TargetSpec("RGBA16F")}
+            "scene_normal": TargetSpec("RGBA16F"), "scene_light": TargetSpec("RGBA16F"),
+            "scene_cascade": TargetSpec("RGBA16F")}
 
 
 def validate_size(width, height) -> tuple[int, int]:
@@ -99,8 +100,7 @@ class Renderer:
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
             waves=sum(o.waves for o in snapshot.objects),
-            shadow_maps=[{"light": m.light, "rendered": m.needs_render, "resolution": m.resolution}
-                         for m in snapshot.shadow_maps],
+            shadow_maps=[m.describe() for m in snapshot.shadow_maps],
             stages=list(snapshot.stages),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings + self.shaders.frame_warnings(),

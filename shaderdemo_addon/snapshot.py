@@ -155,6 +155,8 @@ class FrameSettings:
     shadow_resolution: int = 2048
     shadow_filter: str = "PCF3"
     shadow_bias: tuple = (1.0, 1.0, 1.0)  # constant, slope-scaled, normal offset, in shadow-map texels
+    shadow_cascades: tuple = (1, 0.75, 0.1, 0.0)  # a sun's cascades: count, split lambda, blend, max distance
+    inspect_shadow_map: int = 0  # which map the Shadow Map stage shows
     blur: BlurSettings | None = None  # None: no blur passes this frame
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
@@ -268,6 +270,9 @@ def frame_settings(scene, purpose: str = "RENDER") -> FrameSettings:
         shadow_resolution=int(props.shadow_resolution), shadow_filter=props.shadow_filter,
         shadow_bias=(float(props.shadow_bias_constant), float(props.shadow_bias_slope),
                      float(props.shadow_normal_offset)),
+        shadow_cascades=(int(props.shadow_cascade_count), float(props.shadow_cascade_lambda),
+                         float(props.shadow_cascade_blend), float(props.shadow_max_distance)),
+        inspect_shadow_map=int(props.inspect_shadow_map) - 1,
         blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
                           props.blur_linear_sampling, float(props.blur_strength)) if props.use_blur else None,
         light_units=units, notes=notes,

@@ -149,7 +149,8 @@ def test_points_outside_a_spot_frustum_are_lit(addon, scene):
 
 
 def test_extreme_near_and_far_stay_finite(addon, scene):
-    ortho_camera(scene, 20000.0, location=(0.0, 0.0, 20000.0))
+    camera = ortho_camera(scene, 20000.0, location=(0.0, 0.0, 20000.0))
+    camera.data.clip_end = 40000.0  # the floor in view (a sun's cascades are fitted to what the camera sees)
     floor(scene, half=10000.0)
     grain = cube(scene, size=0.001)
     grain.location = (0.0, 0.0, 0.0005)
@@ -161,6 +162,10 @@ def test_extreme_near_and_far_stay_finite(addon, scene):
     spot.location = (0.0, 0.0, 0.01)
     image = addon.render_image(scene, 32, 32)
     assert np.isfinite(image).all() and len(addon.last_frame_stats()["shadow_maps"]) == 2
+    assert np.abs(image[..., :3] - (0.1, 0.2, 0.3)).max() > 0.1  # the lit floor, not the background
+    camera.data.clip_end = 100.0  # the camera sees no receiver: the sun needs no map
+    addon.render_image(scene, 32, 32)
+    assert [m["light"] for m in addon.last_frame_stats()["shadow_maps"]] == [spot.name]
 
 
 def test_shadows_compose_with_cel_and_wave(addon, scene):

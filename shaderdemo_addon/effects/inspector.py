@@ -13,7 +13,7 @@ from typing import Callable, NamedTuple
 
 from ..frame_graph import FrameContext, RenderPass, TargetSpec
 from ..fullscreen import draw_fullscreen, fullscreen_shader_info
-from .lit import LIGHT_TARGET, NORMALS_TARGET
+from .lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from .outline import HULL_TARGET
 
 SURFACE_PASSES = ("lit_objects", "cel_objects")
@@ -27,6 +27,14 @@ class Stage(NamedTuple):
     on_demand: tuple = ()  # passes that write the target only when it is shown: its stage exists if they ran
 
 
+def _shown_shadow_map(snapshot) -> str | None:
+    """The target of the map the Shadow Map stage shows: the Map setting's, or the last one there is."""
+    if not snapshot.shadow_maps:
+        return None
+    index = min(max(snapshot.settings.inspect_shadow_map, 0), len(snapshot.shadow_maps) - 1)
+    return f"shadow_map:{snapshot.shadow_maps[index].light}"
+
+
 STAGES = {
     "FINAL": Stage("Final Image", "The finished frame", None, 0),
     "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth", 2),
@@ -37,8 +45,11 @@ STAGES = {
                              SURFACE_PASSES),
     "OUTLINE_HULL": Stage("Outline Hull", "The inverted hulls drawn alone over white (the outline's first pass)",
                           lambda s: HULL_TARGET, 4, ("outline_hulls",)),
-    "SHADOW_MAP": Stage("Shadow Map", "The first shadow-casting light's depth map as grey",
-                        lambda s: f"shadow_map:{s.shadow_maps[0].light}" if s.shadow_maps else None, 1),
+    "SHADOW_MAP": Stage("Shadow Map", "A shadow-casting light's depth map as grey (Map picks the light): a sun's "
+                        "cascades side by side, 2 x 2 for 3-4", _shown_shadow_map, 1),
+    "SHADOW_CASCADES": Stage("Shadow Cascades", "The image tinted by the first sun's cascade at each point: red, "
+                             "green, blue, yellow from near to far; mixed in the blend bands; white where none",
+                             lambda s: CASCADE_TARGET if cascade_slot(s) >= 0 else None, 0, SURFACE_PASSES),
     "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down", 0),
     "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", 0),
     "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", 0),
@@ -63,7 +74,8 @@ def produced_stages(graph, snapshot) -> list[str]:
     ran = {p.name for p in graph.passes}
     stages = ["FINAL"]
     for stage, info in STAGES.items():
-        if info.target is not None and (info.target(snapshot) in written or ran.intersection(info.on_demand)):
+        target = info.target(snapshot) if info.target is not None else None
+        if target is not None and (target in written or ran.intersection(info.on_demand)):
             stages.append(stage)
     return stages
 

@@ -44,6 +44,8 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
         info.push_constant("FLOAT", "outline_id")
     if "WRITE_LIGHT" in defines:
         info.fragment_out(2 if "WRITE_NORMALS" in defines else 1, "VEC4", "out_light")
+    if "WRITE_CASCADE" in defines:
+        info.fragment_out(1 + ("WRITE_NORMALS" in defines) + ("WRITE_LIGHT" in defines), "VEC4", "out_cascade")
     info.vertex_source(load_glsl("lit_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info
@@ -51,11 +53,19 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
 LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
+CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascades, for the inspector
+
+
+def cascade_slot(snapshot) -> int:
+    """The slot of the first sun's map, whose cascades the inspector's cascade view shows; -1: none."""
+    return next((m.slot for m in snapshot.shadow_maps if m.is_sun), -1)
 
 
 def extra_targets(snapshot) -> tuple[str, ...]:
     """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
-    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ())
+    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(snapshot) >= 0
+    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ()) \
+        + ((CASCADE_TARGET,) if cascades else ())
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
@@ -79,13 +89,17 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     shadows = len(snapshot.shadow_maps)
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
     outputs = extra_targets(snapshot)
-    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
+    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}[target]
+              for target in outputs]
+    if CASCADE_TARGET in outputs:
+        extra.append(("SHADOW_CASCADE_SLOT", str(cascade_slot(snapshot))))
     shadow_filter = ""
     if shadows:
         code = snapshot.shadow_maps[0].filter_code  # one scene setting for every map
         extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(code))]
         shadow_filter = f",filter={code}"
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in outputs)}]"
+    named = [t if t != CASCADE_TARGET else f"{t}={cascade_slot(snapshot)}" for t in outputs]
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in named)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 

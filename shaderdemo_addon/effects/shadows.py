@@ -12,14 +12,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import gpu
 import numpy as np
 
-from ..frame_data import MAX_SHADOWS, scene_shader_info
+from ..frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
 from ..frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
 from ..shaders import load_glsl
+from . import cascades
 
 FILTER_CODES = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3}
 MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
@@ -40,23 +41,52 @@ SHADERS = {"shadow_depth": _build_depth_shader}
 
 @dataclass
 class ShadowMap:
-    """One light's shadow map this frame: how it was fitted and where it lives."""
+    """One light's shadow map this frame: a spot's single view, or a sun's cascades (cascades.py),
+    each drawn into its own tile of the map (1 cascade: the whole map; 2: side by side; 3-4: 2 x 2)."""
 
     light: str
     slot: int
-    view_projection: np.ndarray
-    near: float
-    far: float
     perspective: bool
-    resolution: int
-    texel_world: float  # world size of a texel (at unit distance for a spot)
+    resolution: int  # side of one cascade's tile, texels
+    cascades: list  # cascades.CascadeFit (a spot: one, covering every distance)
     bias: tuple  # constant, slope, normal offset (texels)
     filter_code: int
     key: tuple  # what the map's content depends on
     light_vector: tuple = (0.0, 0.0, 1.0)  # direction towards a sun, or a spot's position
+    view_distance: tuple = (0.0, 0.0, 0.0, 0.0)  # a point's view distance: dot(xyz, p) + w (the camera's)
     texture: object = None
     needs_render: bool = True
-    casters: tuple = ()
+    casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
+    is_sun: bool = False
+    cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """The map's (width, height) in texels: the cascades' tiles."""
+        columns = min(len(self.cascades), 2)
+        rows = 2 if len(self.cascades) > 2 else 1
+        return self.resolution * columns, self.resolution * rows
+
+    def tile_origin(self, index: int) -> tuple[int, int]:
+        return (index % 2) * self.resolution, (index // 2) * self.resolution
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.cascades[0].view_projection
+
+    @property
+    def texel_world(self) -> float:
+        return self.cascades[0].texel_world
+
+    def describe(self) -> dict:
+        """What the stats say of this map."""
+        return {"light": self.light, "rendered": self.needs_render, "resolution": self.resolution,
+                "size": list(self.size),
+                "cascades": [{"index": c.index, "from": c.start, "to": c.end, "blend": c.blend,
+                              "world_size": c.world_size, "texel_world": c.texel_world,
+                              "casters": len(self.casters[c.index]),
+                              "ms": self.cascade_ms[c.index] if c.index < len(self.cascade_ms) else None}
+                             for c in self.cascades] if self.is_sun else []}
 
 
 def _basis(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -76,14 +106,6 @@ def _look_along(eye: np.ndarray, forward: np.ndarray) -> np.ndarray:
     return view
 
 
-def _orthographic(left, right, bottom, top, near, far) -> np.ndarray:
-    m = np.eye(4)
-    m[0, 0], m[1, 1], m[2, 2] = 2 / (right - left), 2 / (top - bottom), -2 / (far - near)
-    m[0, 3], m[1, 3], m[2, 3] = -(right + left) / (right - left), -(top + bottom) / (top - bottom), \
-        -(far + near) / (far - near)
-    return m
-
-
 def _perspective(fov: float, near: float, far: float) -> np.ndarray:
     f = 1.0 / math.tan(fov / 2)
     m = np.zeros((4, 4))
@@ -93,18 +115,22 @@ def _perspective(fov: float, near: float, far: float) -> np.ndarray:
     return m
 
 
-def fit_sun(direction_to_light, receiver_corners, caster_corners):
-    """Orthographic light view fitted to the receivers (x, y) and casters + receivers (depth)."""
-    view = _look_along(np.zeros(3), -np.asarray(direction_to_light, dtype=np.float64))
-    rec = receiver_corners @ view[:3, :3].T + view[:3, 3]
-    both = np.concatenate([rec, caster_corners @ view[:3, :3].T + view[:3, 3]])
-    low, high = rec[:, :2].min(axis=0), rec[:, :2].max(axis=0)
-    centre, half = (low + high) / 2, max(float((high - low).max()) / 2, 1e-6) * 1.02
-    distance = -both[:, 2]  # along the light's travel
-    span = max(float(distance.max() - distance.min()), 1e-6)
-    near, far = float(distance.min()) - 0.01 * span, float(-rec[:, 2].min()) + 0.01 * span
-    projection = _orthographic(centre[0] - half, centre[0] + half, centre[1] - half, centre[1] + half, near, far)
-    return projection @ view, near, far, 2 * half
+def sun_view(direction_to_light) -> np.ndarray:
+    """World -> light space of a sun: a rotation only (looking along the light from the origin), so a
+    cascade's texel grid is anchored to the world and does not move with the camera."""
+    return _look_along(np.zeros(3), -np.asarray(direction_to_light, dtype=np.float64))
+
+
+FILTER_RADIUS = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 2}  # texels a lookup reaches around its texel
+
+
+def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
+    """The sun's cascades for this frame's camera (cascades.fit_cascades with the scene's settings)."""
+    settings = snapshot.settings
+    count, weight, blend, max_distance = settings.shadow_cascades
+    pad = FILTER_RADIUS[settings.shadow_filter] + settings.shadow_bias[2] + 2.0
+    return cascades.fit_cascades(snapshot.camera, sun_view(light.direction_to_light), receiver_boxes, caster_boxes,
+                                 int(count), float(weight), float(blend), resolution, pad, float(max_distance))
 
 
 def fit_spot(light, receiver_corners, caster_corners):
@@ -138,14 +164,17 @@ class ShadowCache:
         self._frame += 1
         self.freed_this_frame = []
 
-    def texture(self, key: tuple, content: tuple, resolution: int, name: str):
-        """(depth texture, whether it must be rendered this frame)."""
+    def texture(self, key: tuple, content: tuple, size: tuple[int, int], name: str):
+        """(depth texture of `size`, whether it must be rendered this frame)."""
         cached = self._maps.get(key)
         now = (self._frame, time.monotonic())
         if cached is not None and cached[0] == content:
             cached[2:4] = now
             return cached[1], False
-        texture = gpu.types.GPUTexture((resolution, resolution), format=DEPTH_FORMAT)
+        if cached is not None and (cached[1].width, cached[1].height) == tuple(size):
+            texture = cached[1]  # same size, new content: draw into it again
+        else:
+            texture = gpu.types.GPUTexture(tuple(size), format=DEPTH_FORMAT)
         self._maps[key] = [content, texture, *now, name]
         return texture, True
 
@@ -164,7 +193,8 @@ class ShadowCache:
 
 
 def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
-    """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot."""
+    """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot: a sun's
+    cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
     receivers = [o for o in snapshot.objects if o.settings.receive_shadows and o.entry.arrays.triangle_count]
     casters = [o for o in snapshot.objects if o.settings.cast_shadows and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
@@ -172,31 +202,47 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         return []
     if len(lights) > MAX_SHADOWS:
         snapshot.warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
-    receiver_corners = np.concatenate([o.world_bounds() for o in receivers])
-    caster_corners = np.concatenate([o.world_bounds() for o in casters])
+    receiver_boxes = cascades.solid_boxes(np.stack([o.world_bounds() for o in receivers]))
+    caster_boxes = np.stack([o.world_bounds() for o in casters])
+    receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
     settings = snapshot.settings
     caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
+    view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
+    limit = gpu.capabilities.max_texture_size_get()
     maps = []
-    for slot, light in enumerate(lights[:MAX_SHADOWS]):
+    for light in lights[:MAX_SHADOWS]:
         resolution = light.shadow_resolution or settings.shadow_resolution
-        if hasattr(light, "direction_to_light"):  # a SunLight
-            matrix, near, far, texel_span = fit_sun(light.direction_to_light, receiver_corners, caster_corners)
-            perspective = False
+        is_sun = hasattr(light, "direction_to_light")  # a SunLight
+        if is_sun:
+            count = int(settings.shadow_cascades[0])
+            resolution = min(resolution, limit // (2 if count > 1 else 1))
+            fits = fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution)
+            if not fits:
+                continue  # the camera sees nothing that receives: no map needed
+            light_view = sun_view(light.direction_to_light)
+            local = caster_boxes @ light_view[:3, :3].T + light_view[:3, 3]
+            low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
+            members = [np.nonzero(np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1))[0] for c in fits]
         else:
             matrix, near, far, texel_span = fit_spot(light, receiver_corners, caster_corners)
-            perspective = True
-        if not np.isfinite(matrix).all():
+            fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
+                                        texel_world=texel_span / resolution, start=0.0, end=NO_SPLIT, blend=0.0,
+                                        rect=())]
+            members = [np.arange(len(casters))]
+        if not all(np.isfinite(c.view_projection).all() for c in fits):
             snapshot.warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
             continue
+        slot = len(maps)
         light.shadow_slot = slot
-        key = (resolution, matrix.round(9).tobytes(), caster_key)
-        shadow = ShadowMap(light=light.name, slot=slot, view_projection=matrix, near=near, far=far,
-                           perspective=perspective, resolution=resolution, texel_world=texel_span / resolution,
+        key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
+               tuple(m.tobytes() for m in members), caster_key)
+        shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
-                           casters=tuple(casters),
-                           light_vector=tuple(float(v) for v in (light.position if perspective
-                                                                 else light.direction_to_light)[:3]))
-        shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, resolution,
+                           casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
+                           view_distance=view_distance,
+                           light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
+                                                                 else light.position)[:3]))
+        shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, shadow.size,
                                                              light.name)
         maps.append(shadow)
     return maps
@@ -227,15 +273,26 @@ def passes(snapshot, graph) -> list[RenderPass]:
 
 
 def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
+    """Every cascade into its tile of the map (the viewport picks the tile; clipping keeps each
+    cascade inside it), each drawing only the casters that reach it; a sun's cascades are timed."""
     shader = ctx.shaders.get("shadow_depth")
     fb = gpu.types.GPUFrameBuffer(depth_slot=shadow.texture)
+    width, height = shadow.size
+    shadow.cascade_ms = []
     with fb.bind():
-        set_pass_state(fb, shadow.resolution, shadow.resolution, depth_test="LESS_EQUAL", depth_write=True)
+        set_pass_state(fb, width, height, depth_test="LESS_EQUAL", depth_write=True)
         fb.clear(depth=1.0)
         shader.bind()
-        shader.uniform_float("light_view_projection", shadow.view_projection.T.ravel().tolist())
-        for ob in shadow.casters:
-            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
-            for material, batch in ctx.meshes.gpu_for(ob.entry, ob.name).triangle_batches.items():
-                batch.draw(shader)
-                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+        for cascade in shadow.cascades:
+            start = time.perf_counter()
+            x, y = shadow.tile_origin(cascade.index)
+            gpu.state.viewport_set(x, y, shadow.resolution, shadow.resolution)
+            shader.uniform_float("light_view_projection", cascade.view_projection.T.ravel().tolist())
+            for ob in shadow.casters[cascade.index]:
+                shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+                for material, batch in ctx.meshes.gpu_for(ob.entry, ob.name).triangle_batches.items():
+                    batch.draw(shader)
+                    ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+            if shadow.is_sun:
+                fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
+                shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)

@@ -32,4 +32,7 @@ void main()
 #ifdef WRITE_LIGHT
   out_light = vec4(light, 1.0); /* for the pass inspector: before the bands (clamped to [0, 1]) */
 #endif
+#ifdef WRITE_CASCADE
+  out_cascade = vec4(shadow_cascade_tint(v_world_position, out_color.rgb), 1.0); /* for the pass inspector */
+#endif
 }

@@ -2,6 +2,7 @@
 #define MAX_SUNS 32
 #define MAX_LOCAL_LIGHTS 16
 #define MAX_SHADOWS 4
+#define MAX_CASCADES 4
 
 struct SunLight {
   vec4 direction; /* xyz: unit vector from the surface towards the light, w: shadow slot (-1 none) */
@@ -18,13 +19,19 @@ struct LocalLight {
   vec4 extra;      /* x: shadow slot (-1 none) */
 };
 
-/* One shadow map: the light's view-projection and how to compare depths (effects/shadows.py). */
+/* One light's shadow map (effects/shadows.py): a spot's single perspective map, or a sun's
+ * cascades (effects/cascades.py), each an orthographic view drawn into its own tile of the map. */
 struct ShadowData {
-  mat4 light_view_projection;
-  vec4 depth;      /* x: near, y: far, z: 1 perspective / 0 orthographic, w: map resolution */
-  vec4 bias;       /* x: constant, y: slope-scaled, z: normal offset (world units), w: filter */
-  vec4 texel;      /* x: world size of a texel at unit distance (perspective) or anywhere (ortho) */
+  mat4 light_view_projection[MAX_CASCADES]; /* world -> clip of each cascade (a spot: [0] only) */
+  vec4 depth[MAX_CASCADES];  /* x: near, y: far (along the light), z: world size of a texel (at unit
+                                distance for a spot), w: unused */
+  vec4 tile[MAX_CASCADES];   /* xy: first texel of the cascade's tile in the map, z: tile side in texels */
+  vec4 splits;     /* view distance where cascade i ends (unused cascades: 3e38) */
+  vec4 blend;      /* width of the band before splits[i] in which cascade i fades into cascade i + 1 */
+  vec4 view;       /* a world point's view distance is dot(view.xyz, p) + view.w (the camera's) */
+  vec4 bias;       /* x: constant, y: slope-scaled, z: normal offset (texels of each cascade), w: filter */
   vec4 light;      /* xyz: direction towards a sun (w 0) or a spot's position (w 1) */
+  vec4 info;       /* x: 1 perspective / 0 orthographic, y: cascade count, zw: map size in texels */
 };
 
 struct FrameData {

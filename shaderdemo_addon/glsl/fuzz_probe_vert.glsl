@@ -12,10 +12,8 @@ void main()
   light.color = vec4(1.0, 1.0, 1.0, b.x);         /* blend width */
   light.params = vec4(a.y, b.y, 0.0, 1.0);        /* range, fall-off */
   light.extra = vec4(-1.0);
-  ShadowData s;
-  s.depth = vec4(c.x, c.y, c.z, 1024.0);
   probe_first = vec4(range_falloff(a.x, a.y), spot_cone(a.z, a.w, b.x), local_attenuation(light, a.x),
-                     shadow_linear_depth(s, c.w));
+                     shadow_linear_depth(c.x, c.y, c.z, c.w)); /* near, far, perspective, window depth */
   vec3 unit = safe_normalize(vec3(b.w, c.x, c.y), vec3(0.0, 0.0, 1.0));
   probe_second = vec4(unit, cel_factor(a.x, 0.0));
   int x = gl_VertexID % width, y = gl_VertexID / width;

@@ -22,4 +22,7 @@ void main()
   /* for the pass inspector; its target is RGBA16F, whose largest finite value is 65504 */
   out_light = vec4((shading_model == 0) ? min(light, vec3(65504.0)) : vec3(1.0), 1.0);
 #endif
+#ifdef WRITE_CASCADE
+  out_cascade = vec4(shadow_cascade_tint(v_world_position, color), 1.0); /* for the pass inspector */
+#endif
 }

@@ -1,7 +1,8 @@
 /* Shadow-map lookups, compared in GLSL (a SHADOW_2D sampler does not compare on llvmpipe).
  * Compiled in only when the frame has shadow maps: SHADOW_COUNT (1..MAX_SHADOWS) maps, each
  * read through its own sampler with a compile-time index (llvmpipe runs every branch, so a
- * run-time choice of sampler would read all four). A point outside a light's frustum is lit. */
+ * run-time choice of sampler would read all four). A sun's cascades share its map (tiles), so
+ * the cascade is a run-time index into the same sampler. A point outside a light's frustum is lit. */
 
 #define SHADOW_FILTER_NONE 0
 #define SHADOW_FILTER_PCF3 1
@@ -13,10 +14,9 @@ float shadow_visible[MAX_SHADOWS];
 #endif
 
 /* Window depth [0, 1] -> distance along the light's axis, in world units. */
-float shadow_linear_depth(ShadowData s, float window_depth)
+float shadow_linear_depth(float near, float far, float perspective, float window_depth)
 {
-  float near = s.depth.x, far = s.depth.y;
-  if (s.depth.z < 0.5) {
+  if (perspective < 0.5) {
     return near + window_depth * (far - near);
   }
   /* n f / ((1 - w) f + w n): the usual 2nf / (f + n - ndc (f - n)) without its cancellation */
@@ -25,30 +25,61 @@ float shadow_linear_depth(ShadowData s, float window_depth)
 
 /* Distance along the light's axis -> window depth: the inverse of shadow_linear_depth, so a
  * biased receiver is compared with the stored depths directly (no division per tap). */
-float shadow_window_depth(ShadowData s, float linear_depth)
+float shadow_window_depth(float near, float far, float perspective, float linear_depth)
 {
-  float near = s.depth.x, far = s.depth.y;
-  if (s.depth.z < 0.5) {
+  if (perspective < 0.5) {
     return (linear_depth - near) / max(far - near, 1e-30);
   }
   return far * (linear_depth - near) / max(linear_depth * (far - near), 1e-30);
 }
 
-#ifdef SHADOW_COUNT
-/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
-float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal)
+/* Which of a sun's cascades a point at this view distance belongs to (0 for a single map). */
+int shadow_cascade_index(ShadowData s, float view_distance)
 {
-  vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
-  float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
-  if (cos_theta <= 0.0) {
-    return 1.0; /* facing away: the light adds nothing anyway */
+  return int(view_distance > s.splits.x) + int(view_distance > s.splits.y) + int(view_distance > s.splits.z);
+}
+
+/* The view distance of a world point, as the cascades are split. */
+float shadow_view_distance(ShadowData s, vec3 world_position)
+{
+  return dot(s.view.xyz, world_position) + s.view.w;
+}
+
+/* How much of each cascade (x..w: 0..3) a point's shadow comes from: one, or two in a blend band;
+ * none beyond the last one. A spot's single map is cascade 0. */
+vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
+{
+  vec4 weights = vec4(0.0);
+  if (s.info.y < 1.5) {
+    weights.x = 1.0;
+    return weights;
   }
-  float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
-  float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
-  vec4 probe = s.light_view_projection * vec4(world_position, 1.0);
-  float texel_world = s.texel.x * ((s.depth.z > 0.5) ? max(probe.w, 0.0) : 1.0);
+  float distance = shadow_view_distance(s, world_position);
+  int c = shadow_cascade_index(s, distance);
+  if (distance > s.splits[c]) {
+    return weights;
+  }
+  float band = s.blend[c];
+  float t = (band > 0.0) ? clamp((distance - (s.splits[c] - band)) / band, 0.0, 1.0) : 0.0;
+  weights[c] = 1.0 - t;
+  if (t > 0.0) {
+    weights[c + 1] = t;
+  }
+  return weights;
+}
+
+#ifdef SHADOW_COUNT
+/* One lookup in cascade c (its tile of the map): 1 lit, 0 in shadow, between at filtered edges.
+ * The biases are in texels of this cascade, so each cascade's world bias follows its texel size. */
+float shadow_cascade_lookup(
+    sampler2D map, ShadowData s, int c, vec3 world_position, vec3 normal, float sin_theta, float tan_theta)
+{
+  float perspective = s.info.x;
+  mat4 light_view_projection = s.light_view_projection[c];
+  vec4 probe = light_view_projection * vec4(world_position, 1.0);
+  float texel_world = s.depth[c].z * ((perspective > 0.5) ? max(probe.w, 0.0) : 1.0);
   /* normal offset: look the point up a little off the surface, more at grazing angles */
-  vec4 clip = s.light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
+  vec4 clip = light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
   if (clip.w <= 1e-30) {
     return 1.0; /* behind a spot light */
   }
@@ -58,21 +89,25 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
     return 1.0;
   }
+  float near = s.depth[c].x, far = s.depth[c].y;
   float receiver = shadow_window_depth(
-      s, shadow_linear_depth(s, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
-  int resolution = int(s.depth.w);
-  vec2 texel_position = uv * float(resolution);
-  ivec2 last = ivec2(resolution - 1);
+      near, far, perspective,
+      shadow_linear_depth(near, far, perspective, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  float side = s.tile[c].z;
+  vec2 texel_position = s.tile[c].xy + uv * side;
+  ivec2 first = ivec2(s.tile[c].xy);
+  ivec2 last = first + ivec2(int(side) - 1);
   float lit = 0.0;
   /* SHADOW_FILTER is compile-time: only the chosen filter's fetches are in the shader, and its
-   * loops unroll (a run-time choice made llvmpipe run Poisson and PCF for every pixel) */
+   * loops unroll (a run-time choice made llvmpipe run Poisson and PCF for every pixel). Taps
+   * stay inside the cascade's tile. */
 #  if SHADOW_FILTER == SHADOW_FILTER_POISSON
   const vec2 disc[12] = vec2[12](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
                                  vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480),
                                  vec2(0.519, 0.767), vec2(0.185, -0.893), vec2(0.507, 0.064),
                                  vec2(0.896, 0.412), vec2(-0.322, -0.933), vec2(-0.792, -0.598));
   for (int i = 0; i < 12; i++) {
-    ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), ivec2(0), last);
+    ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), first, last);
     lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
   }
   return lit / 12.0;
@@ -87,12 +122,54 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   ivec2 centre = ivec2(texel_position);
   for (int y = -radius; y <= radius; y++) {
     for (int x = -radius; x <= radius; x++) {
-      ivec2 t = clamp(centre + ivec2(x, y), ivec2(0), last);
+      ivec2 t = clamp(centre + ivec2(x, y), first, last);
       lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
     }
   }
   return lit / float((2 * radius + 1) * (2 * radius + 1));
 #  endif
+}
+
+/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges: a spot's
+ * map, or the sun's cascade for the point's view distance (two of them, faded, in a blend band). */
+float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal)
+{
+  vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
+  float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
+  if (cos_theta <= 0.0) {
+    return 1.0; /* facing away: the light adds nothing anyway */
+  }
+  float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+  float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
+  if (s.info.y < 1.5) {
+    return shadow_cascade_lookup(map, s, 0, world_position, normal, sin_theta, tan_theta);
+  }
+  float distance = shadow_view_distance(s, world_position);
+  int c = shadow_cascade_index(s, distance);
+  if (distance > s.splits[c]) {
+    return 1.0; /* beyond the last cascade: past every receiver the camera sees */
+  }
+  float lit = shadow_cascade_lookup(map, s, c, world_position, normal, sin_theta, tan_theta);
+  float band = s.blend[c]; /* 0 for the last cascade */
+  if (band > 0.0 && distance > s.splits[c] - band) {
+    float t = (distance - (s.splits[c] - band)) / band;
+    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, world_position, normal, sin_theta, tan_theta), t);
+  }
+  return lit;
+}
+#endif
+
+#ifdef WRITE_CASCADE
+/* The pass inspector's cascade view: the shaded value as grey, tinted by the cascade(s) of the
+ * first sun's map (red, green, blue, yellow; white: no cascade covers the point). */
+vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
+{
+  vec4 w = shadow_cascade_weights(frame.shadows[SHADOW_CASCADE_SLOT], world_position);
+  float covered = w.x + w.y + w.z + w.w;
+  vec3 tint = w.x * vec3(1.0, 0.25, 0.2) + w.y * vec3(0.25, 0.9, 0.25) + w.z * vec3(0.25, 0.45, 1.0) +
+              w.w * vec3(1.0, 0.85, 0.2) + (1.0 - covered) * vec3(1.0);
+  float grey = clamp(dot(shaded, vec3(0.2126, 0.7152, 0.0722)), 0.0, 1.0);
+  return tint * (0.25 + 0.75 * grey);
 }
 #endif
 
