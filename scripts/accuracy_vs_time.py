@@ -11,6 +11,11 @@ ms per frame, the share of floor pixels misclassified against BVH ray casts towa
 sun, acne (false shadow on a floor lit at 80 degrees) and peter-panning (lit gap at the
 cube's foot, in pixels).
 
+Cascade section: the teapot on floors of 8, 50 and 200 units under a sun, for every cascade count x
+map resolution (and the fit before cascades): IoU of the shadowed floor against BVH ray casts, ms
+per frame, the depth pass and each cascade's share; then the shimmer of a camera moved by quarter
+texels (scripts/shadow_truth.py).
+
 Blur section: one fixed test image through every downscale x taps x linear-sampling
 combination; per combination the median GPU-synced ms of the blur passes and of the whole
 frame, RMSE and PSNR against the exact float64 Gaussian of the full-resolution image (same
@@ -636,6 +641,125 @@ def write_shadow_plot(summary: dict, path: Path, scene) -> None:
 
 
 # ---------------------------------------------------------------------------------------------
+# Sun cascades: what camera-fitted cascaded maps buy on floors of growing size
+
+
+def cascade_section(args, out: Path) -> dict:
+    """The teapot on floors of 8, 50 and 200 units (scripts/shadow_truth.py): for every cascade count x
+    map resolution, and the previous fit (one map over every receiver), the IoU of the shadowed floor
+    against BVH ray casts, the frame time with the maps re-used, the depth pass's time and each
+    cascade's share of it; then the shimmer of a camera moved by quarter texels."""
+    import shadow_truth
+    from shaderdemo_addon.effects import cascades as cascade_fit
+    from shaderdemo_addon.effects import shadows
+
+    width, height = (128, 96) if args.quick else (256, 192)
+    repeats = 1 if args.quick else max(3, args.frames // 2)
+    floors = (200.0,) if args.quick else (8.0, 50.0, 200.0)
+    counts = (1, 4) if args.quick else (1, 2, 3, 4)
+    resolutions = ("1024",) if args.quick else ("512", "1024", "2048", "4096")
+    rows = []
+    for floor_size in floors:
+        scene = bpy.data.scenes.new(f"accuracy_cascades_{floor_size:g}")
+        scene.render.engine = "SHADERDEMO"
+        scene.shaderdemo.light_units = "ORIGINAL"  # sun 0.8 + ambient 0.2: the visibility is read off the floor
+        teapot, sun, _camera = shadow_truth.teapot_scene(scene, floor_size, sd)
+        fits = [("receivers", 1)] + [("view", count) for count in counts]
+        for fit, count in fits:
+            for resolution in resolutions:
+                shadows.SUN_FIT = "RECEIVERS" if fit == "receivers" else "VIEW"
+                scene.shaderdemo.shadow_cascade_count, scene.shaderdemo.shadow_resolution = count, resolution
+                try:
+                    accuracy = shadow_truth.shadow_iou(scene, teapot, sun, floor_size, width, height, sd)
+                    sd.render_image(scene, width, height)  # the maps for this camera
+                    frames = []
+                    for _ in range(repeats):
+                        sd.render_image(scene, width, height)
+                        frames.append(sd.last_frame_stats())
+                    get_renderer().shadow_cache.clear()  # the depth pass once more: its cost and its cascades'
+                    sd.render_image(scene, width, height)
+                    depth = sd.last_frame_stats()
+                finally:
+                    shadows.SUN_FIT = "VIEW"
+                sun_map = depth["shadow_maps"][0]
+                row = {"floor": floor_size, "fit": fit, "cascades": count, "resolution": int(resolution),
+                       **accuracy, "frame_ms": statistics.median(f["total_ms"] for f in frames),
+                       "lit_ms": statistics.median(f["ms"]["lit_objects"] for f in frames),
+                       "depth_pass_ms": depth["ms"][f"shadow_depth:{sun.name}"],
+                       "cascade_ms": [c["ms"] for c in sun_map["cascades"]],
+                       "texel_world": [c["texel_world"] for c in sun_map["cascades"]] or
+                                      [None], "map_bytes": sun_map["size"][0] * sun_map["size"][1] * 4}
+                rows.append(row)
+                print(f"  floor {floor_size:5g} {fit:9} x{count} {resolution:>4}: IoU {row['iou']:.3f}  "
+                      f"false {row['false_shadow']:4}  missed {row['missed_shadow']:4}  frame {row['frame_ms']:6.1f} ms  "
+                      f"depth {row['depth_pass_ms']:6.1f} ms", flush=True)
+        bpy.data.batch_remove(list(scene.objects))
+        bpy.data.scenes.remove(scene)
+    shimmer_rows = []
+    scene = bpy.data.scenes.new("accuracy_cascades_shimmer")
+    scene.render.engine = "SHADERDEMO"
+    scene.shaderdemo.light_units = "ORIGINAL"
+    teapot, sun, _camera = shadow_truth.teapot_scene(scene, 200.0, sd)
+    settings = [("defaults", 4, "2048", True), ("coarse: 1 cascade, 512", 1, "512", True),
+                ("coarse, not snapped", 1, "512", False)]
+    for label, count, resolution, snap in settings:
+        scene.shaderdemo.shadow_cascade_count, scene.shaderdemo.shadow_resolution = count, resolution
+        cascade_fit.SNAP = snap
+        try:
+            result = shadow_truth.shimmer(scene, teapot, sun, 200.0, 128, 96, sd,
+                                          steps=(1,) if args.quick else (1, 2, 3, 4))
+        finally:
+            cascade_fit.SNAP = True
+        for step in result["steps"]:
+            shimmer_rows.append({"setting": label, "texel_world": result["texel_world"], **step})
+            print(f"  shimmer {label:24} {step['quarter_texels']}/4 texel: max {step['max_displacement_px']:.0f} px, "
+                  f"{step['beyond_one_pixel']} pixels beyond 1 px", flush=True)
+    bpy.data.batch_remove(list(scene.objects))
+    bpy.data.scenes.remove(scene)
+    summary = {"size": [width, height], "gpu": gpu.platform.renderer_get(), "rows": rows, "shimmer": shimmer_rows,
+               "scene": "the Utah teapot (height 1.2) on a white floor, sun 53 degrees from the zenith, perspective "
+                        "camera 5 units away (clip end 100), defaults otherwise (PCF 3x3, biases 1 / 1.5 / 1)"}
+    write_section(out, "cascades", summary, cascade_markdown(summary),
+                  lambda: write_cascade_plot(summary, out / "cascades_accuracy.png", bpy.data.scenes[0]))
+    return summary
+
+
+def cascade_markdown(summary: dict) -> str:
+    lines = [f"### Sun cascades: {summary['scene']}; {summary['size'][0]}x{summary['size'][1]}, {summary['gpu']}", "",
+             "IoU of the shadowed floor (visibility < 0.5) against BVH ray casts; *receivers* is the fit before "
+             "cascades (one map over every receiver). Frame ms with the maps re-used; the depth pass re-renders "
+             "every cascade, each timed on its own.", ""]
+    lines += markdown_table(
+        ("floor", "fit", "cascades", "map", "IoU", "false shadow px", "missed px", "frame ms", "lit pass ms",
+         "depth pass ms", "ms per cascade", "texel (cascade 0)"),
+        [(f"{r['floor']:g}", r["fit"], r["cascades"], r["resolution"], f"{r['iou']:.3f}", r["false_shadow"],
+          r["missed_shadow"], f"{r['frame_ms']:.1f}", f"{r['lit_ms']:.1f}", f"{r['depth_pass_ms']:.1f}",
+          " / ".join(f"{ms:.1f}" for ms in r["cascade_ms"] if ms is not None) or "-",
+          f"{r['texel_world'][0]:.4f}" if r["texel_world"][0] else "-") for r in summary["rows"]])
+    lines += ["", "Shimmer: the camera moved sideways by quarter texels of cascade 0 (floor 200); the largest "
+                  "distance, in pixels, by which a shadow edge moved where the ray-cast truth did not change.", ""]
+    lines += markdown_table(
+        ("setting", "texel", "moved (texels)", "changed px", "changed in truth", "max edge move px", "px beyond 1"),
+        [(r["setting"], f"{r['texel_world']:.4f}", f"{r['quarter_texels']}/4", r["changed_pixels"],
+          r["changed_in_truth"], f"{r['max_displacement_px']:.0f}", r["beyond_one_pixel"]) for r in summary["shimmer"]])
+    return "\n".join(lines) + "\n"
+
+
+def write_cascade_plot(summary: dict, path: Path, scene) -> None:
+    colors = {"receivers": plot.PALETTE[0], 1: plot.PALETTE[1], 2: plot.PALETTE[2], 3: plot.PALETTE[3],
+              4: plot.PALETTE[4 % len(plot.PALETTE)]}
+    points = [{"x": r["frame_ms"] + r["depth_pass_ms"], "y": max(1.0 - r["iou"], 1e-4),
+               "color": colors["receivers" if r["fit"] == "receivers" else r["cascades"]],
+               "square": r["floor"] >= 200, "label": f"{r['floor']:g}:{r['resolution']}"} for r in summary["rows"]]
+    legend = [("one map over all receivers", colors["receivers"], False)]
+    legend += [(f"{n} cascade{'s' if n > 1 else ''}", colors[n], False) for n in (1, 2, 3, 4)]
+    legend += [("square: floor 200", (0.3, 0.3, 0.3), True), ("label: floor:map", (0.3, 0.3, 0.3), False)]
+    canvas = plot.scatter(points, "ms per frame with the depth pass", "1 - IoU against ray casts",
+                          "Sun shadows: error against time", sd.image_io.text_mask, legend=legend)
+    save_plot(canvas, path, scene)
+
+
+# ---------------------------------------------------------------------------------------------
 # Lighting precision and the index page
 
 
@@ -710,8 +834,10 @@ def machine_description() -> str:
 
 def write_index(out: Path, sections: list[str], args) -> None:
     """report/index.md: the machine, then every section's table, with links to the plots."""
-    names = {"lighting": "lighting.md", "blur": "blur.md", "tessellation": "tessellation.md", "shadows": "shadows.md"}
-    plots = {"blur": "blur_accuracy.png", "tessellation": "tessellation_accuracy.png", "shadows": "shadows_accuracy.png"}
+    names = {"lighting": "lighting.md", "blur": "blur.md", "tessellation": "tessellation.md", "shadows": "shadows.md",
+             "cascades": "cascades.md"}
+    plots = {"blur": "blur_accuracy.png", "tessellation": "tessellation_accuracy.png", "shadows": "shadows_accuracy.png",
+             "cascades": "cascades_accuracy.png"}
     lines = ["# What accuracy costs in time", "",
              f"Measured on: {machine_description()}{' (quick configuration)' if args.quick else ''}.",
              "The numbers are for this machine; run `scripts/accuracy_vs_time.py` on yours.", ""]
@@ -758,8 +884,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--size", default="1920x1080")
     parser.add_argument("--sigma", type=float, default=3.0)
     parser.add_argument("--frames", type=int, default=7)
-    parser.add_argument("--sections", default="lighting,blur,tessellation,shadows",
-                        help="comma-separated: lighting, blur, tessellation, shadows")
+    parser.add_argument("--sections", default="lighting,blur,tessellation,shadows,cascades",
+                        help="comma-separated: lighting, blur, tessellation, shadows, cascades")
     parser.add_argument("--quick", action="store_true", help="a small configuration (CI): few settings, small images")
     args = parser.parse_args(argv)
     args.width, args.height = (int(v) for v in args.size.lower().split("x"))
@@ -768,7 +894,7 @@ def main(argv: list[str]) -> int:
     sd.register()
     sd.gpu_context.ensure()
     sections = {"lighting": lighting_section, "blur": blur_section, "tessellation": tessellation_section,
-                "shadows": shadow_section}
+                "shadows": shadow_section, "cascades": cascade_section}
     done = []
     for name in args.sections.split(","):
         sections[name.strip()](args, out)

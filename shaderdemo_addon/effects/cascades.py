@@ -24,6 +24,7 @@ import numpy as np
 EDGES = np.array([(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)])
 FACES = np.array([(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)])
 SIZE_STEPS_PER_OCTAVE = 8  # cascade sizes are rounded up to 2^(k/8): unchanged by small camera moves
+SNAP = True  # whole-texel centres and stepped sizes; False only to measure the shimmer they prevent
 
 
 @dataclass
@@ -182,7 +183,7 @@ def visible_range(camera, receiver_boxes: np.ndarray, max_distance: float = 0.0)
     """(near, far) view distances of the receivers the camera can see, or None when it sees none."""
     near, far = camera_depth_range(camera.projection)
     if max_distance > 0.0:
-        far = min(far, max(near, 0.0) + max_distance)
+        far = min(far, max_distance)
     if not (far > near):
         return None
     points = clip_boxes(frustum_slice(camera, near, far), receiver_boxes)
@@ -223,9 +224,12 @@ def fit_cascades(camera, light_view: np.ndarray, receiver_boxes: np.ndarray, cas
             points = corners
         local = points @ rotation.T + translation
         low, high = local[:, :2].min(axis=0), local[:, :2].max(axis=0)
-        size = quantised_size(float((high - low).max()) * resolution / max(resolution - 2.0 * pad_texels, 1.0))
+        size = float((high - low).max()) * resolution / max(resolution - 2.0 * pad_texels, 1.0)
+        size = quantised_size(size) if SNAP else max(size, 1e-9)
         texel = size / resolution
-        centre = np.floor((low + high) / 2.0 / texel + 0.5) * texel  # whole texels of a world-anchored grid
+        centre = (low + high) / 2.0
+        if SNAP:
+            centre = np.floor(centre / texel + 0.5) * texel  # whole texels of a world-anchored grid
         left, bottom = centre - size / 2.0
         right, top = centre + size / 2.0
         overlaps = np.all((caster_high >= (left, bottom)) & (caster_low <= (right, top)), axis=1)

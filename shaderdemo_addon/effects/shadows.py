@@ -122,11 +122,34 @@ def sun_view(direction_to_light) -> np.ndarray:
 
 
 FILTER_RADIUS = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 2}  # texels a lookup reaches around its texel
+# How a sun's map is fitted: "VIEW" (cascades fitted to what the camera sees) or "RECEIVERS" (the fit
+# before cascades: one map over every receiver, whatever the camera sees), kept for the accuracy
+# report's comparison.
+SUN_FIT = "VIEW"
+
+
+def fit_receivers(direction_to_light, receiver_corners, caster_corners, resolution: int) -> list:
+    """One orthographic map fitted to all receivers (x, y) and casters + receivers (depth)."""
+    view = sun_view(direction_to_light)
+    rec = receiver_corners @ view[:3, :3].T + view[:3, 3]
+    both = np.concatenate([rec, caster_corners @ view[:3, :3].T + view[:3, 3]])
+    low, high = rec[:, :2].min(axis=0), rec[:, :2].max(axis=0)
+    centre, half = (low + high) / 2, max(float((high - low).max()) / 2, 1e-6) * 1.02
+    distance = -both[:, 2]  # along the light's travel
+    span = max(float(distance.max() - distance.min()), 1e-6)
+    near, far = float(distance.min()) - 0.01 * span, float(-rec[:, 2].min()) + 0.01 * span
+    rect = (centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half)
+    projection = cascades._orthographic(rect[0], rect[2], rect[1], rect[3], near, far)
+    return [cascades.CascadeFit(index=0, view_projection=projection @ view, near=near, far=far, world_size=2 * half,
+                                texel_world=2 * half / resolution, start=0.0, end=NO_SPLIT, blend=0.0, rect=rect)]
 
 
 def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
     """The sun's cascades for this frame's camera (cascades.fit_cascades with the scene's settings)."""
     settings = snapshot.settings
+    if SUN_FIT == "RECEIVERS":
+        return fit_receivers(light.direction_to_light, receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3),
+                             resolution)
     count, weight, blend, max_distance = settings.shadow_cascades
     pad = FILTER_RADIUS[settings.shadow_filter] + settings.shadow_bias[2] + 2.0
     return cascades.fit_cascades(snapshot.camera, sun_view(light.direction_to_light), receiver_boxes, caster_boxes,
@@ -214,7 +237,7 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         resolution = light.shadow_resolution or settings.shadow_resolution
         is_sun = hasattr(light, "direction_to_light")  # a SunLight
         if is_sun:
-            count = int(settings.shadow_cascades[0])
+            count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" else 1
             resolution = min(resolution, limit // (2 if count > 1 else 1))
             fits = fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution)
             if not fits:
