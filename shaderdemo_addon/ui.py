@@ -78,6 +78,12 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         col = layout.column(heading="Shadows")
         col.prop(props, "shadow_resolution")
         col.prop(props, "shadow_filter")
+        col.prop(props, "shadow_cascade_count")
+        sub = col.column()
+        sub.active = props.shadow_cascade_count > 1
+        sub.prop(props, "shadow_cascade_lambda")
+        sub.prop(props, "shadow_cascade_blend")
+        col.prop(props, "shadow_max_distance")
         col.prop(props, "shadow_bias_constant")
         col.prop(props, "shadow_bias_slope")
         col.prop(props, "shadow_normal_offset")
@@ -88,6 +94,8 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         layout.prop(props, "target_format")
         layout.prop(props, "triangle_budget")
         layout.prop(props, "inspect_stage")
+        if props.inspect_stage == "SHADOW_MAP":
+            layout.prop(props, "inspect_shadow_map")
 
 
 class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
@@ -214,6 +222,17 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
             row = box.row()
             row.label(text=name)
             row.label(text=f"{stats['ms'][name]:.2f} ms")
+        for shadow in stats.get("shadow_maps", []):
+            levels = shadow.get("cascades", [])
+            kind = f"{len(levels)} cascades" if levels else "1 map"
+            state = "rendered" if shadow["rendered"] else "re-used"
+            col = layout.column(align=True)
+            col.label(text=f"{shadow['light']}: {kind}, {shadow['size'][0]} x {shadow['size'][1]}, {state}",
+                      icon="LIGHT_SUN" if levels else "LIGHT_SPOT")
+            for level in levels:
+                ms = f", {level['ms']:.2f} ms" if level["ms"] is not None else ""
+                col.label(text=f"  {level['index']}: {level['from']:.3g} - {level['to']:.3g}, texel "
+                               f"{level['texel_world']:.3g}, {level['casters']} casters{ms}")
         for note in stats.get("skipped", []):
             layout.label(text=f"{note['object']}: {note['reason']}", icon="ERROR")
         shader_warnings = draw_shader_errors(layout, stats.get("shader_errors", []))

@@ -204,3 +204,19 @@ def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
     stats = addon.last_frame_stats()
     assert stats["shadow_maps"] == [] and "shadow_depth:Key" not in stats["passes"]
     assert key.data.use_shadow
+
+
+def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
+    from test_shader_reload import drawn_labels
+
+    from shaderdemo_addon import ui
+
+    _teapot, key, _camera = teapot_floor(50.0)
+    addon.render_image(scene, 64, 48)
+    labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
+    assert f"{key.name}: 4 cascades, 4096 x 4096, rendered" in labels
+    rows = [label for label in labels if label.startswith("  ") and "casters" in label and label.endswith(" ms")]
+    assert [row.split(":")[0].strip() for row in rows] == ["0", "1", "2", "3"]
+    addon.render_image(scene, 64, 48)
+    labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
+    assert f"{key.name}: 4 cascades, 4096 x 4096, re-used" in labels

@@ -279,3 +279,17 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     assert top.mean() - side.mean() > 0.1 and side.mean() > 0.15  # told apart, and both lit
     assert max(top.max(), side.max()) < 0.9 * base[0]  # not clipped to the base colour
     assert np.allclose(dark, base[0] * world[0], atol=1e-5)
+
+
+def test_the_panel_shows_the_units_and_where_the_ambient_comes_from(addon, units_plane):
+    from test_shader_reload import drawn_labels
+
+    from shaderdemo_addon import ui
+
+    background = units_plane.world.node_tree.nodes["Background"]
+    background.inputs["Color"].default_value = (0.25, 0.5, 1.0, 1.0)
+    labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_scene, units_plane)
+    assert "Ambient from the World: 0.25, 0.5, 1" in labels
+    units_plane.shaderdemo.light_units = "ORIGINAL"  # the Ambient and Saturate settings instead
+    assert not any(label.startswith("Ambient from the World") for label in drawn_labels(ui.VIEW3D_PT_shaderdemo_scene,
+                                                                                         units_plane))

@@ -107,7 +107,7 @@ def _planes(hexahedra: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def _inside(points: np.ndarray, normal: np.ndarray, offset: np.ndarray, tolerance: np.ndarray) -> np.ndarray:
     """points (N, K, 3) against the planes of N hexahedra: (N, K) inside (within tolerance (N,))."""
-    signed = np.einsum("nkc,npc->nkp", points, normal) - offset[:, None, :]
+    signed = points @ normal.transpose(0, 2, 1) - offset[:, None, :]  # batched matmul: faster than einsum here
     return np.all(signed <= tolerance[:, None, None], axis=-1)
 
 
@@ -115,8 +115,8 @@ def _edge_plane_points(corners: np.ndarray, normal: np.ndarray, offset: np.ndarr
     """Where the edges of hexahedra (N, 8, 3) cross the planes (N, 6) of others: (N, 12 x 6, 3), NaN where
     an edge does not cross."""
     a, b = corners[:, EDGES[:, 0]], corners[:, EDGES[:, 1]]  # (N, 12, 3)
-    sa = np.einsum("nec,npc->nep", a, normal) - offset[:, None, :]
-    sb = np.einsum("nec,npc->nep", b, normal) - offset[:, None, :]
+    sa = a @ normal.transpose(0, 2, 1) - offset[:, None, :]
+    sb = b @ normal.transpose(0, 2, 1) - offset[:, None, :]
     crosses = (sa * sb) < 0
     t = np.where(crosses, sa / np.where(crosses, sa - sb, 1.0), np.nan)  # (N, 12, 6)
     points = a[:, :, None, :] + t[..., None] * (b - a)[:, :, None, :]
@@ -126,12 +126,18 @@ def _edge_plane_points(corners: np.ndarray, normal: np.ndarray, offset: np.ndarr
 def clip_boxes(slice_corners: np.ndarray, boxes: np.ndarray) -> np.ndarray:
     """(K, 3) vertices of the intersections of one convex hexahedron (a frustum slice) with each box
     (N, 8, 3): corners of each inside the other, and edges of each crossing faces of the other."""
+    slice_normal, slice_offset = _planes(slice_corners[None])
+    if len(boxes):  # cheap rejects first: boxes wholly outside one face of the slice, or off its bounds
+        margin = 1e-9 * (np.abs(slice_corners).max() + 1e-30)
+        outside = np.any(np.all(boxes @ slice_normal[0].T - slice_offset[0] > margin, axis=1), axis=1)
+        low, high = slice_corners.min(axis=0) - margin, slice_corners.max(axis=0) + margin
+        outside |= np.any(boxes.max(axis=1) < low, axis=1) | np.any(boxes.min(axis=1) > high, axis=1)
+        boxes = boxes[~outside]
     if len(boxes) == 0:
         return np.zeros((0, 3))
     count = len(boxes)
     frustum = np.broadcast_to(slice_corners, (count, 8, 3))
     box_normal, box_offset = _planes(boxes)
-    slice_normal, slice_offset = _planes(slice_corners[None])
     slice_normal = np.broadcast_to(slice_normal, (count, 6, 3))
     slice_offset = np.broadcast_to(slice_offset, (count, 6))
     scale = np.maximum(np.abs(boxes).max(axis=(1, 2)), np.abs(slice_corners).max()) + 1e-30
