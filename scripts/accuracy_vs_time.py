@@ -656,7 +656,7 @@ def cascade_section(args, out: Path) -> dict:
     width, height = (128, 96) if args.quick else (256, 192)
     repeats = 1 if args.quick else max(3, args.frames // 2)
     floors = (200.0,) if args.quick else (8.0, 50.0, 200.0)
-    counts = (1, 4) if args.quick else (1, 2, 3, 4)
+    counts = (4,) if args.quick else (1, 2, 3, 4)
     resolutions = ("1024",) if args.quick else ("512", "1024", "2048", "4096")
     rows = []
     for floor_size in floors:
@@ -701,7 +701,7 @@ def cascade_section(args, out: Path) -> dict:
     scene.shaderdemo.light_units = "ORIGINAL"
     teapot, sun, _camera = shadow_truth.teapot_scene(scene, 200.0, sd)
     settings = [("defaults", 4, "2048", True), ("coarse: 1 cascade, 512", 1, "512", True),
-                ("coarse, not snapped", 1, "512", False)]
+                ("coarse, not snapped", 1, "512", False)][:1 if args.quick else 3]
     for label, count, resolution, snap in settings:
         scene.shaderdemo.shadow_cascade_count, scene.shaderdemo.shadow_resolution = count, resolution
         cascade_fit.SNAP = snap

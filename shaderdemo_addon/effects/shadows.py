@@ -3,9 +3,14 @@ target, then the surface shaders project each point into light space (divide by 
 compare depths in GLSL (glsl/shadow_lib.glsl) with constant, slope-scaled and normal-offset
 biases, filtered by none, PCF 3x3, PCF 5x5 or a Poisson disc.
 
+A sun's map holds 1-4 cascades fitted to what the camera sees (cascades.py), one tile each;
+the shader picks the cascade by the point's view distance and fades between neighbours in a
+blend band. A spot has one perspective map along its cone.
+
 Only when needed: no map for a light without use_shadow, none at all when nothing
-receives or casts, and a map is re-rendered only when its light, its fit or a caster
-changed (a static scene re-uses it across frames).
+receives or casts, none for a sun when the camera sees no receiver, and a map is
+re-rendered only when its light, its fit (for a sun: the camera) or a caster changed
+(a static scene re-uses it across frames).
 """
 
 from __future__ import annotations
