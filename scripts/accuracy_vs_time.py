@@ -687,8 +687,8 @@ def cascade_section(args, out: Path) -> dict:
                        "lit_ms": statistics.median(f["ms"]["lit_objects"] for f in frames),
                        "depth_pass_ms": depth["ms"][f"shadow_depth:{sun.name}"],
                        "cascade_ms": [c["ms"] for c in sun_map["cascades"]],
-                       "texel_world": [c["texel_world"] for c in sun_map["cascades"]] or
-                                      [None], "map_bytes": sun_map["size"][0] * sun_map["size"][1] * 4}
+                       "texel_world": [c["texel_world"] for c in sun_map["cascades"]] or [None],
+                       "tile": sun_map["resolution"], "map_bytes": sun_map["size"][0] * sun_map["size"][1] * 4}
                 rows.append(row)
                 print(f"  floor {floor_size:5g} {fit:9} x{count} {resolution:>4}: IoU {row['iou']:.3f}  "
                       f"false {row['false_shadow']:4}  missed {row['missed_shadow']:4}  frame {row['frame_ms']:6.1f} ms  "
@@ -727,12 +727,14 @@ def cascade_section(args, out: Path) -> dict:
 def cascade_markdown(summary: dict) -> str:
     lines = [f"### Sun cascades: {summary['scene']}; {summary['size'][0]}x{summary['size'][1]}, {summary['gpu']}", "",
              "IoU of the shadowed floor (visibility < 0.5) against BVH ray casts; *receivers* is the fit before "
-             "cascades (one map over every receiver). Frame ms with the maps re-used; the depth pass re-renders "
-             "every cascade, each timed on its own.", ""]
+             "cascades (one map over every receiver). *map* is the Shadow Map setting, the side of the sun's map; "
+             "2-4 cascades share it in tiles of half its side. Frame ms with the maps re-used; the depth pass "
+             "re-renders every cascade, each timed on its own (the first one's time includes clearing the map).",
+             ""]
     lines += markdown_table(
-        ("floor", "fit", "cascades", "map", "IoU", "false shadow px", "missed px", "frame ms", "lit pass ms",
+        ("floor", "fit", "cascades", "map", "tile", "IoU", "false shadow px", "missed px", "frame ms", "lit pass ms",
          "depth pass ms", "ms per cascade", "texel (cascade 0)"),
-        [(f"{r['floor']:g}", r["fit"], r["cascades"], r["resolution"], f"{r['iou']:.3f}", r["false_shadow"],
+        [(f"{r['floor']:g}", r["fit"], r["cascades"], r["resolution"], r["tile"], f"{r['iou']:.3f}", r["false_shadow"],
           r["missed_shadow"], f"{r['frame_ms']:.1f}", f"{r['lit_ms']:.1f}", f"{r['depth_pass_ms']:.1f}",
           " / ".join(f"{ms:.1f}" for ms in r["cascade_ms"] if ms is not None) or "-",
           f"{r['texel_world'][0]:.4f}" if r["texel_world"][0] else "-") for r in summary["rows"]])

@@ -88,7 +88,8 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     shadow_resolution: EnumProperty(
         name="Shadow Map", update=tag_owner,
         items=(("512", "512", ""), ("1024", "1024", ""), ("2048", "2048", ""), ("4096", "4096", "")),
-        default="2048", description="Resolution of each light's shadow map")
+        default="2048", description="Resolution of each light's shadow map; a sun's cascades share it (two: half "
+                                    "each, three or four: a quarter each)")
     shadow_filter: EnumProperty(
         name="Filter", update=tag_owner,
         items=(("NONE", "None", "One comparison: hard, aliased edges (the original)"),
@@ -99,7 +100,7 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     shadow_cascade_count: IntProperty(
         name="Cascades", update=tag_owner, default=4, min=1, max=4,
         description="Shadow maps per sun, each covering a range of distances from the camera (nearer ones "
-                    "finer), all fitted to what the camera sees")
+                    "finer), all fitted to what the camera sees and sharing the sun's shadow map")
     shadow_cascade_lambda: FloatProperty(
         name="Split Lambda", update=tag_owner, default=0.75, min=0.0, max=1.0, subtype="FACTOR",
         description="Where the cascades split: 0 evenly in distance, 1 logarithmically (more texels near the "

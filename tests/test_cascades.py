@@ -26,8 +26,8 @@ def teapot_floor(addon, scene):
 @pytest.mark.parametrize("floor_size", [8.0, 50.0, 200.0])
 def test_shadow_holds_at_any_floor_size_with_the_defaults(addon, scene, teapot_floor, floor_size):
     """The teapot's shadow against BVH ray casts towards the sun: IoU >= 0.95 on floors of 8, 50
-    and 200 units with the default settings (measured: 0.99 on all three; the fit to every
-    receiver it replaces gave 0.48 on 200 at this size)."""
+    and 200 units with the default settings (4 cascades sharing a 2048 map; measured 0.98-0.99; the
+    fit to every receiver it replaces gave 0.79 on 200 at this map size)."""
     teapot, key, _camera = teapot_floor(floor_size)
     props = scene.shaderdemo
     assert (props.shadow_cascade_count, props.shadow_resolution, props.shadow_filter) == (4, "2048", "PCF3")
@@ -73,7 +73,8 @@ def test_stats_list_the_cascades_which_split_the_view_and_follow_the_camera(addo
         assert stats["passes"] == [f"shadow_depth:{key.name}", "lit_objects"]
         levels = sun_map["cascades"]
         assert [c["index"] for c in levels] == list(range(count))
-        assert sun_map["size"] == [2048 * min(count, 2), 2048 * (2 if count > 2 else 1)]
+        tile = 2048 if count == 1 else 1024  # the cascades share the 2048 map
+        assert sun_map["resolution"] == tile and sun_map["size"] == [tile * min(count, 2), tile * (2 if count > 2 else 1)]
         assert all(c["ms"] is not None and c["ms"] >= 0 and c["casters"] >= 1 for c in levels)
         splits = [levels[0]["from"]] + [c["to"] for c in levels]
         for near, far in zip(levels, levels[1:]):  # contiguous, each starting at its predecessor's blend band
@@ -214,9 +215,9 @@ def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
     _teapot, key, _camera = teapot_floor(50.0)
     addon.render_image(scene, 64, 48)
     labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
-    assert f"{key.name}: 4 cascades, 4096 x 4096, rendered" in labels
+    assert f"{key.name}: 4 cascades, 2048 x 2048, rendered" in labels
     rows = [label for label in labels if label.startswith("  ") and "casters" in label and label.endswith(" ms")]
     assert [row.split(":")[0].strip() for row in rows] == ["0", "1", "2", "3"]
     addon.render_image(scene, 64, 48)
     labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
-    assert f"{key.name}: 4 cascades, 4096 x 4096, re-used" in labels
+    assert f"{key.name}: 4 cascades, 2048 x 2048, re-used" in labels

@@ -47,7 +47,8 @@ SHADERS = {"shadow_depth": _build_depth_shader}
 @dataclass
 class ShadowMap:
     """One light's shadow map this frame: a spot's single view, or a sun's cascades (cascades.py),
-    each drawn into its own tile of the map (1 cascade: the whole map; 2: side by side; 3-4: 2 x 2)."""
+    each drawn into its own tile of the map (1 cascade: the whole map; 2: side by side; 3-4: 2 x 2,
+    so a sun's map is never larger than its Shadow Map resolution)."""
 
     light: str
     slot: int
@@ -243,7 +244,8 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         is_sun = hasattr(light, "direction_to_light")  # a SunLight
         if is_sun:
             count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" else 1
-            resolution = min(resolution, limit // (2 if count > 1 else 1))
+            # the cascades share the map: 2 take half of it each, 3-4 a quarter (its memory and fill stay)
+            resolution = min(resolution, limit) // (2 if count > 1 else 1)
             fits = fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution)
             if not fits:
                 continue  # the camera sees nothing that receives: no map needed
