@@ -17,8 +17,9 @@ MAX_LIGHT_VALUE = 1.0e6
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 8  # direction, color
 LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
-# light_view_projection[], depth[], tile[], then splits, blend, view, bias, light, info
-SHADOW_FLOATS = (16 + 4 + 4) * MAX_CASCADES + 6 * 4
+# light_view_projection, light_view, cascade_scale[], cascade_offset[], depth[], tile[], then splits,
+# blend, view, bias, light, info
+SHADOW_FLOATS = 16 + 16 + 4 * 4 * MAX_CASCADES + 6 * 4
 NO_SPLIT = 3.0e38  # a cascade slot that ends nowhere (unused)
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
@@ -67,10 +68,15 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
                      0.0] for light in local_lights]
     for shadow in shadows:
         block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]
-        depth, tile, tail = 16 * MAX_CASCADES, 20 * MAX_CASCADES, 24 * MAX_CASCADES
+        scale, offset = 32, 32 + 4 * MAX_CASCADES
+        depth, tile, tail = 32 + 8 * MAX_CASCADES, 32 + 12 * MAX_CASCADES, 32 + 16 * MAX_CASCADES
         splits, blends = [NO_SPLIT] * MAX_CASCADES, [0.0] * MAX_CASCADES
+        block[0:16] = column_major(shadow.cascades[0].view_projection)
+        block[16:32] = column_major(shadow.light_view)
         for i, cascade in enumerate(shadow.cascades[:MAX_CASCADES]):
-            block[16 * i:16 * i + 16] = column_major(cascade.view_projection)
+            projection = cascade.projection  # orthographic for a sun: a scale and an offset per axis
+            block[scale + 4 * i:scale + 4 * i + 3] = np.diag(projection)[:3]
+            block[offset + 4 * i:offset + 4 * i + 3] = projection[:3, 3]
             block[depth + 4 * i:depth + 4 * i + 3] = [cascade.near, cascade.far, cascade.texel_world]
             block[tile + 4 * i:tile + 4 * i + 3] = [*shadow.tile_origin(i), shadow.resolution]
             splits[i], blends[i] = cascade.end, cascade.blend

@@ -188,18 +188,19 @@ def test_the_inspector_colours_the_cascades_and_shows_each_map(addon, scene, tea
 
 
 def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
-    """An orthographic camera splits evenly (no perspective to spend texels on); a camera looking away
-    from every receiver needs no sun map."""
+    """An orthographic camera gets one map fitted to its view (a texel costs the same on screen at any
+    distance: cascades would only split the map); a camera looking away from every receiver needs no
+    sun map."""
     ortho_camera(scene, 6.0)
     box = cube(scene, size=1.0)
     box.location = (0.0, 0.0, 0.5)
     from test_shadows import floor
-    floor(scene)
+    floor(scene, half=12.0)  # 24 units across, 6 in view
     key = sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 0.8, shadow=True)
     addon.render_image(scene, 32, 32)
-    levels = addon.last_frame_stats()["shadow_maps"][0]["cascades"]
-    splits = np.diff([levels[0]["from"]] + [c["to"] for c in levels])
-    assert len(levels) == 4 and np.allclose(splits, splits[0], rtol=1e-6)  # uniform, whatever the lambda
+    (sun_map,) = addon.last_frame_stats()["shadow_maps"]
+    assert scene.shaderdemo.shadow_cascade_count == 4 and len(sun_map["cascades"]) == 1
+    assert sun_map["size"] == [2048, 2048] and sun_map["cascades"][0]["world_size"] < 12.0  # the view, not the floor
     scene.camera.rotation_euler = (np.pi, 0.0, 0.0)  # looking up, away from the floor and the cube
     addon.render_image(scene, 32, 32)
     stats = addon.last_frame_stats()

@@ -2,7 +2,8 @@
 
 The camera's view range is clipped to the receivers' bounds (so a camera whose far clip is
 1 km above a 50-unit floor spends no texels beyond the floor) and split into 1-4 cascades by
-the practical split scheme (a lambda-weighted mix of logarithmic and uniform splits). Each
+the practical split scheme (a lambda-weighted mix of logarithmic and uniform splits; an
+orthographic view, whose texels cost the same on screen at any distance, gets one). Each
 cascade is an orthographic map along the sun of the part of its slice of the view frustum that
 holds receivers, with the depth range stretched towards the sun to hold every caster that can
 shadow it. A cascade's size is rounded up to a step of 2^(1/8) and its centre snapped to whole
@@ -41,6 +42,7 @@ class CascadeFit:
     end: float  # view distance where it ends
     blend: float  # width of the band before `end` that fades into the next cascade (0 for the last)
     rect: tuple  # (left, bottom, right, top) in light space, for culling casters
+    projection: np.ndarray = None  # light space -> clip (view_projection without the light's view)
 
 
 def camera_depth_range(projection: np.ndarray) -> tuple[float, float]:
@@ -214,7 +216,7 @@ def fit_cascades(camera, light_view: np.ndarray, receiver_boxes: np.ndarray, cas
     if visible is None:
         return []
     near, far = visible
-    splits = practical_splits(near, far, count, 0.0 if camera.is_orthographic else weight)
+    splits = practical_splits(near, far, count, weight)
     bands = [blend * (splits[i + 1] - splits[i]) if i < count - 1 else 0.0 for i in range(count)]
     rotation, translation = light_view[:3, :3], light_view[:3, 3]
     casters = caster_corners.reshape(-1, 8, 3) @ rotation.T + translation  # light space, (M, 8, 3)
@@ -249,7 +251,7 @@ def fit_cascades(camera, light_view: np.ndarray, receiver_boxes: np.ndarray, cas
         fits.append(CascadeFit(
             index=index, view_projection=projection @ light_view, near=near_plane, far=far_plane, world_size=size,
             texel_world=texel, start=float(start), end=float(end), blend=float(bands[index]),
-            rect=(float(left), float(bottom), float(right), float(top))))
+            rect=(float(left), float(bottom), float(right), float(top)), projection=projection))
     return fits
 
 

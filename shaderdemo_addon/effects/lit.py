@@ -98,6 +98,10 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
         code = snapshot.shadow_maps[0].filter_code  # one scene setting for every map
         extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(code))]
         shadow_filter = f",filter={code}"
+        cascaded = sum(1 << m.slot for m in snapshot.shadow_maps if m.cascaded)  # which slots take the cascade path
+        if cascaded:
+            extra.append(("SHADOW_CASCADED", str(cascaded)))
+            shadow_filter += f",cascaded={cascaded}"
     named = [t if t != CASCADE_TARGET else f"{t}={cascade_slot(snapshot)}" for t in outputs]
     variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in named)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))

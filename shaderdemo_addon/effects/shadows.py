@@ -64,6 +64,7 @@ class ShadowMap:
     needs_render: bool = True
     casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
     is_sun: bool = False
+    light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
 
     @property
@@ -75,6 +76,11 @@ class ShadowMap:
 
     def tile_origin(self, index: int) -> tuple[int, int]:
         return (index % 2) * self.resolution, (index // 2) * self.resolution
+
+    @property
+    def cascaded(self) -> bool:
+        """A sun's map with 2-4 cascades (the shader's cascade path; a single map takes the other)."""
+        return self.is_sun and len(self.cascades) > 1
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -147,7 +153,8 @@ def fit_receivers(direction_to_light, receiver_corners, caster_corners, resoluti
     rect = (centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half)
     projection = cascades._orthographic(rect[0], rect[2], rect[1], rect[3], near, far)
     return [cascades.CascadeFit(index=0, view_projection=projection @ view, near=near, far=far, world_size=2 * half,
-                                texel_world=2 * half / resolution, start=0.0, end=NO_SPLIT, blend=0.0, rect=rect)]
+                                texel_world=2 * half / resolution, start=0.0, end=NO_SPLIT, blend=0.0, rect=rect,
+                                projection=projection)]
 
 
 def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
@@ -156,7 +163,8 @@ def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> l
     if SUN_FIT == "RECEIVERS":
         return fit_receivers(light.direction_to_light, receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3),
                              resolution)
-    count, weight, blend, max_distance = settings.shadow_cascades
+    _count, weight, blend, max_distance = settings.shadow_cascades
+    count = 1 if snapshot.camera.is_orthographic else int(_count)
     pad = FILTER_RADIUS[settings.shadow_filter] + settings.shadow_bias[2] + 2.0
     return cascades.fit_cascades(snapshot.camera, sun_view(light.direction_to_light), receiver_boxes, caster_boxes,
                                  int(count), float(weight), float(blend), resolution, pad, float(max_distance))
@@ -186,8 +194,19 @@ class ShadowCache:
 
     def __init__(self) -> None:
         self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, frame, seconds, name]
+        self._fits: dict[tuple, tuple] = {}  # (scene, light) -> (what the fit depends on, the sun's cascades)
         self._frame = 0
         self.freed_this_frame: list[str] = []
+
+    def fit(self, key: tuple, depends_on: bytes, fit):
+        """A sun's cascades: the last frame's when nothing they depend on changed (a still camera
+        fits nothing), else fit() again."""
+        cached = self._fits.get(key)
+        if cached is not None and cached[0] == depends_on:
+            return cached[1]
+        fits = fit()
+        self._fits[key] = (depends_on, fits)
+        return fits
 
     def begin_frame(self) -> None:
         self._frame += 1
@@ -212,6 +231,7 @@ class ShadowCache:
         for key, (_content, _texture, frame, seconds, name) in list(self._maps.items()):
             if self._frame - frame >= self.keep_frames and now - seconds >= self.keep_seconds:
                 del self._maps[key]
+                self._fits.pop(key[:2], None)
                 self.freed_this_frame.append(f"shadow map of {name}")
 
     def __len__(self) -> int:
@@ -219,6 +239,22 @@ class ShadowCache:
 
     def clear(self) -> None:
         self._maps.clear()
+        self._fits.clear()
+
+
+_CORNER_BITS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
+
+
+def world_boxes(objects) -> np.ndarray:
+    """(N, 8, 3) world corners of the objects' bounds, widened by their waves' heights in Z: what
+    DrawObject.world_bounds gives, for all objects at once (1000 objects: 15 ms -> 1 ms)."""
+    bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64)  # (N, 2, 3)
+    reach = np.abs([o.wave[0] for o in objects])
+    bounds[:, 0, 2] -= reach
+    bounds[:, 1, 2] += reach
+    local = bounds[:, 0, None, :] + _CORNER_BITS[None] * (bounds[:, 1] - bounds[:, 0])[:, None, :]
+    models = np.array([o.model for o in objects])
+    return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
 
 
 def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
@@ -231,8 +267,8 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         return []
     if len(lights) > MAX_SHADOWS:
         snapshot.warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
-    receiver_boxes = cascades.solid_boxes(np.stack([o.world_bounds() for o in receivers]))
-    caster_boxes = np.stack([o.world_bounds() for o in casters])
+    receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
+    caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
     settings = snapshot.settings
     caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
@@ -243,10 +279,17 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         resolution = light.shadow_resolution or settings.shadow_resolution
         is_sun = hasattr(light, "direction_to_light")  # a SunLight
         if is_sun:
-            count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" else 1
+            # an orthographic view has no perspective to spend texels on: one map fitted to it is best
+            count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" and not snapshot.camera.is_orthographic else 1
             # the cascades share the map: 2 take half of it each, 3-4 a quarter (its memory and fill stay)
             resolution = min(resolution, limit) // (2 if count > 1 else 1)
-            fits = fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution)
+            depends_on = b"".join((snapshot.camera.view.tobytes(), snapshot.camera.projection.tobytes(),
+                                   receiver_boxes.tobytes(), caster_boxes.tobytes(),
+                                   np.asarray(light.direction_to_light, dtype=np.float64).tobytes(),
+                                   repr((resolution, settings.shadow_cascades, settings.shadow_filter,
+                                         settings.shadow_bias, SUN_FIT, cascades.SNAP)).encode()))
+            fits = cache.fit((snapshot.scene_uid, light.uid), depends_on,
+                             lambda: fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution))
             if not fits:
                 continue  # the camera sees nothing that receives: no map needed
             light_view = sun_view(light.direction_to_light)
@@ -257,7 +300,7 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
             matrix, near, far, texel_span = fit_spot(light, receiver_corners, caster_corners)
             fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
                                         texel_world=texel_span / resolution, start=0.0, end=NO_SPLIT, blend=0.0,
-                                        rect=())]
+                                        rect=(), projection=np.eye(4))]  # one map: read through view_projection
             members = [np.arange(len(casters))]
         if not all(np.isfinite(c.view_projection).all() for c in fits):
             snapshot.warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
@@ -269,6 +312,7 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
+                           light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4),
                            view_distance=view_distance,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
                                                                  else light.position)[:3]))

@@ -19,10 +19,15 @@ struct LocalLight {
   vec4 extra;      /* x: shadow slot (-1 none) */
 };
 
-/* One light's shadow map (effects/shadows.py): a spot's single perspective map, or a sun's
- * cascades (effects/cascades.py), each an orthographic view drawn into its own tile of the map. */
+/* One light's shadow map (effects/shadows.py): a spot's single perspective map, a sun's single
+ * map, or a sun's cascades (effects/cascades.py), each an orthographic view drawn into its own
+ * tile of the map. A sun's cascades share its rotation: light space (light_view) scaled and
+ * offset into each cascade's clip space. */
 struct ShadowData {
-  mat4 light_view_projection[MAX_CASCADES]; /* world -> clip of each cascade (a spot: [0] only) */
+  mat4 light_view_projection; /* world -> clip of a single map (cascade 0) */
+  mat4 light_view;            /* a sun's world -> light space (a rotation) */
+  vec4 cascade_scale[MAX_CASCADES];  /* xyz: cascade clip = light space x scale + offset */
+  vec4 cascade_offset[MAX_CASCADES];
   vec4 depth[MAX_CASCADES];  /* x: near, y: far (along the light), z: world size of a texel (at unit
                                 distance for a spot), w: unused */
   vec4 tile[MAX_CASCADES];   /* xy: first texel of the cascade's tile in the map, z: tile side in texels */

@@ -1,8 +1,13 @@
 /* Shadow-map lookups, compared in GLSL (a SHADOW_2D sampler does not compare on llvmpipe).
  * Compiled in only when the frame has shadow maps: SHADOW_COUNT (1..MAX_SHADOWS) maps, each
  * read through its own sampler with a compile-time index (llvmpipe runs every branch, so a
- * run-time choice of sampler would read all four). A sun's cascades share its map (tiles), so
- * the cascade is a run-time index into the same sampler. A point outside a light's frustum is lit. */
+ * run-time choice of sampler would read all four). A point outside a light's frustum is lit.
+ *
+ * A sun with cascades (bit i of SHADOW_CASCADED for slot i, compile-time) keeps them as tiles of
+ * its one map. Its cascades share the sun's rotation (light_view), each only scaling and
+ * offsetting light space, and a cascade's values are picked from constant-index reads by
+ * selects: measured on llvmpipe, reading the UBO arrays with the per-pixel cascade index made
+ * the lit pass 3x slower than a single map. */
 
 #define SHADOW_FILTER_NONE 0
 #define SHADOW_FILTER_PCF3 1
@@ -33,7 +38,7 @@ float shadow_window_depth(float near, float far, float perspective, float linear
   return far * (linear_depth - near) / max(linear_depth * (far - near), 1e-30);
 }
 
-/* Which of a sun's cascades a point at this view distance belongs to (0 for a single map). */
+/* Which of a sun's cascades a point at this view distance belongs to. */
 int shadow_cascade_index(ShadowData s, float view_distance)
 {
   return int(view_distance > s.splits.x) + int(view_distance > s.splits.y) + int(view_distance > s.splits.z);
@@ -46,7 +51,7 @@ float shadow_view_distance(ShadowData s, vec3 world_position)
 }
 
 /* How much of each cascade (x..w: 0..3) a point's shadow comes from: one, or two in a blend band;
- * none beyond the last one. A spot's single map is cascade 0. */
+ * none beyond the last one. A single map (a spot's, or a sun's without cascades) is cascade 0. */
 vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
 {
   vec4 weights = vec4(0.0);
@@ -69,38 +74,16 @@ vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
 }
 
 #ifdef SHADOW_COUNT
-/* One lookup in cascade c (its tile of the map): 1 lit, 0 in shadow, between at filtered edges.
- * The biases are in texels of this cascade, so each cascade's world bias follows its texel size. */
-float shadow_cascade_lookup(
-    sampler2D map, ShadowData s, int c, vec3 world_position, vec3 normal, float sin_theta, float tan_theta)
+/* The filter's comparisons of `receiver` (a window depth) around uv in a tile (xy: its first
+ * texel, z: its side): 1 lit, 0 in shadow, between at filtered edges. SHADOW_FILTER is
+ * compile-time: only the chosen filter's fetches are in the shader, and its loops unroll (a
+ * run-time choice made llvmpipe run Poisson and PCF for every pixel). Taps stay in the tile. */
+float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
 {
-  float perspective = s.info.x;
-  mat4 light_view_projection = s.light_view_projection[c];
-  vec4 probe = light_view_projection * vec4(world_position, 1.0);
-  float texel_world = s.depth[c].z * ((perspective > 0.5) ? max(probe.w, 0.0) : 1.0);
-  /* normal offset: look the point up a little off the surface, more at grazing angles */
-  vec4 clip = light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
-  if (clip.w <= 1e-30) {
-    return 1.0; /* behind a spot light */
-  }
-  vec3 ndc = clip.xyz / clip.w; /* divide by w (the original divided by z) */
-  vec2 uv = ndc.xy * 0.5 + 0.5;
-  float window_depth = ndc.z * 0.5 + 0.5;
-  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
-    return 1.0;
-  }
-  float near = s.depth[c].x, far = s.depth[c].y;
-  float receiver = shadow_window_depth(
-      near, far, perspective,
-      shadow_linear_depth(near, far, perspective, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
-  float side = s.tile[c].z;
-  vec2 texel_position = s.tile[c].xy + uv * side;
-  ivec2 first = ivec2(s.tile[c].xy);
-  ivec2 last = first + ivec2(int(side) - 1);
+  vec2 texel_position = tile.xy + uv * tile.z;
+  ivec2 first = ivec2(tile.xy);
+  ivec2 last = first + ivec2(int(tile.z) - 1);
   float lit = 0.0;
-  /* SHADOW_FILTER is compile-time: only the chosen filter's fetches are in the shader, and its
-   * loops unroll (a run-time choice made llvmpipe run Poisson and PCF for every pixel). Taps
-   * stay inside the cascade's tile. */
 #  if SHADOW_FILTER == SHADOW_FILTER_POISSON
   const vec2 disc[12] = vec2[12](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
                                  vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480),
@@ -130,9 +113,61 @@ float shadow_cascade_lookup(
 #  endif
 }
 
-/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges: a spot's
- * map, or the sun's cascade for the point's view distance (two of them, faded, in a blend band). */
-float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal)
+/* A single map (a spot's perspective one, or a sun's without cascades): its matrix and tile 0. The
+ * biases are in its texels (at unit distance for a spot: scaled by the distance). */
+float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, float sin_theta,
+                           float tan_theta)
+{
+  float perspective = s.info.x;
+  vec4 probe = s.light_view_projection * vec4(world_position, 1.0);
+  float texel_world = s.depth[0].z * ((perspective > 0.5) ? max(probe.w, 0.0) : 1.0);
+  /* normal offset: look the point up a little off the surface, more at grazing angles */
+  vec4 clip = s.light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
+  if (clip.w <= 1e-30) {
+    return 1.0; /* behind a spot light */
+  }
+  vec3 ndc = clip.xyz / clip.w; /* divide by w (the original divided by z) */
+  vec2 uv = ndc.xy * 0.5 + 0.5;
+  float window_depth = ndc.z * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
+    return 1.0;
+  }
+  float near = s.depth[0].x, far = s.depth[0].y;
+  float receiver = shadow_window_depth(
+      near, far, perspective,
+      shadow_linear_depth(near, far, perspective, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  return shadow_compare(map, uv, receiver, s.tile[0]);
+}
+
+/* One cascade of a sun: light space (the sun's rotation) scaled and offset into its clip space.
+ * Its values are selected from constant-index reads (see the top of this file). */
+float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_position, vec3 light_normal,
+                            float sin_theta, float tan_theta)
+{
+  vec4 scale = s.cascade_scale[0], offset = s.cascade_offset[0], depth = s.depth[0], tile = s.tile[0];
+  if (c >= 1) {
+    scale = s.cascade_scale[1], offset = s.cascade_offset[1], depth = s.depth[1], tile = s.tile[1];
+  }
+  if (c >= 2) {
+    scale = s.cascade_scale[2], offset = s.cascade_offset[2], depth = s.depth[2], tile = s.tile[2];
+  }
+  if (c >= 3) {
+    scale = s.cascade_scale[3], offset = s.cascade_offset[3], depth = s.depth[3], tile = s.tile[3];
+  }
+  float texel_world = depth.z;
+  vec3 ndc = (light_position + light_normal * (s.bias.z * texel_world * sin_theta)) * scale.xyz + offset.xyz;
+  vec2 uv = ndc.xy * 0.5 + 0.5;
+  float window_depth = ndc.z * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
+    return 1.0;
+  }
+  /* orthographic: window depth is linear in distance, so the bias is a plain offset */
+  float receiver = window_depth - (s.bias.x + s.bias.y * tan_theta) * texel_world / max(depth.y - depth.x, 1e-30);
+  return shadow_compare(map, uv, receiver, tile);
+}
+
+/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
+float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded)
 {
   vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
   float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
@@ -141,19 +176,22 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   }
   float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
   float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
-  if (s.info.y < 1.5) {
-    return shadow_cascade_lookup(map, s, 0, world_position, normal, sin_theta, tan_theta);
+  if (!cascaded) {
+    return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta);
   }
+  /* the sun's cascade for the point's view distance; in a blend band, faded into the next one */
   float distance = shadow_view_distance(s, world_position);
   int c = shadow_cascade_index(s, distance);
   if (distance > s.splits[c]) {
     return 1.0; /* beyond the last cascade: past every receiver the camera sees */
   }
-  float lit = shadow_cascade_lookup(map, s, c, world_position, normal, sin_theta, tan_theta);
+  vec3 light_position = mat3(s.light_view) * world_position + s.light_view[3].xyz;
+  vec3 light_normal = mat3(s.light_view) * normal;
+  float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta);
   float band = s.blend[c]; /* 0 for the last cascade */
   if (band > 0.0 && distance > s.splits[c] - band) {
     float t = (distance - (s.splits[c] - band)) / band;
-    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, world_position, normal, sin_theta, tan_theta), t);
+    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta), t);
   }
   return lit;
 }
@@ -173,6 +211,10 @@ vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
 }
 #endif
 
+#ifndef SHADOW_CASCADED
+#  define SHADOW_CASCADED 0
+#endif
+
 /* Fill shadow_visible[] for this point: once per pixel, before the light loops. */
 void compute_shadows(vec3 world_position, vec3 normal)
 {
@@ -181,15 +223,19 @@ void compute_shadows(vec3 world_position, vec3 normal)
     shadow_visible[i] = 1.0;
   }
   if (receive_shadows != 0) {
-    shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal);
+    shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal,
+                                              (SHADOW_CASCADED & 1) != 0);
 #  if SHADOW_COUNT > 1
-    shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal);
+    shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal,
+                                              (SHADOW_CASCADED & 2) != 0);
 #  endif
 #  if SHADOW_COUNT > 2
-    shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal);
+    shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal,
+                                              (SHADOW_CASCADED & 4) != 0);
 #  endif
 #  if SHADOW_COUNT > 3
-    shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal);
+    shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal,
+                                              (SHADOW_CASCADED & 8) != 0);
 #  endif
   }
 #endif
