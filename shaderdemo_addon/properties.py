@@ -107,7 +107,8 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
                     "camera); the practical split scheme mixes the two")
     shadow_cascade_blend: FloatProperty(
         name="Cascade Blend", update=tag_owner, default=0.1, min=0.0, max=0.5, subtype="FACTOR",
-        description="Share of each cascade's range, at its far end, over which it fades into the next one")
+        description="Share of each cascade's range, at its far end, over which it fades into the next one "
+                    "(0: a hard switch, and the bands' second lookup is not compiled in)")
     shadow_max_distance: FloatProperty(
         name="Max Distance", update=tag_owner, default=0.0, min=0.0, soft_max=1000.0, subtype="DISTANCE",
         description="Farthest a sun's shadows reach from the camera (0: the camera's clip end); surfaces beyond "

@@ -82,6 +82,14 @@ def test_stats_list_the_cascades_which_split_the_view_and_follow_the_camera(addo
             assert near["blend"] == pytest.approx(0.1 * (splits[near["index"] + 1] - splits[near["index"]]), rel=1e-6)
             assert far["texel_world"] > near["texel_world"]  # farther cascades, coarser texels
         assert levels[-1]["blend"] == 0.0
+    shaders = addon.renderer.get_renderer().shaders
+    assert "lit[suns=1,local=0,shadows=1,filter=1,cascaded=1,bands]" in shaders.compiled_names
+    props.shadow_cascade_blend = 0.0  # no bands: their second lookup is compiled out
+    addon.render_image(scene, 64, 48)
+    assert "lit[suns=1,local=0,shadows=1,filter=1,cascaded=1]" in shaders.compiled_names
+    assert all(c["blend"] == 0.0 for c in addon.last_frame_stats()["shadow_maps"][0]["cascades"])
+    props.shadow_cascade_blend = 0.1
+    addon.render_image(scene, 64, 48)
     addon.render_image(scene, 64, 48)  # nothing moved: the maps are re-used
     assert not addon.last_frame_stats()["shadow_maps"][0]["rendered"]
     assert addon.last_frame_stats()["shadow_maps"][0]["cascades"][0]["ms"] is None

@@ -102,6 +102,9 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
         if cascaded:
             extra.append(("SHADOW_CASCADED", str(cascaded)))
             shadow_filter += f",cascaded={cascaded}"
+            if any(c.blend > 0 for m in snapshot.shadow_maps if m.cascaded for c in m.cascades):
+                extra.append("SHADOW_BLEND_BANDS")  # the second lookup in the bands, only when there are bands
+                shadow_filter += ",bands"
     named = [t if t != CASCADE_TARGET else f"{t}={cascade_slot(snapshot)}" for t in outputs]
     variant = f"{name}[suns={suns},local={local},shadows={shadows}{shadow_filter}{''.join(',' + t for t in named)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))

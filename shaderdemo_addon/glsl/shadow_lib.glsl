@@ -188,11 +188,13 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   vec3 light_position = mat3(s.light_view) * world_position + s.light_view[3].xyz;
   vec3 light_normal = mat3(s.light_view) * normal;
   float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta);
+#  ifdef SHADOW_BLEND_BANDS /* compile-time: llvmpipe runs the band's lookup for every pixel, band or not */
   float band = s.blend[c]; /* 0 for the last cascade */
   if (band > 0.0 && distance > s.splits[c] - band) {
     float t = (distance - (s.splits[c] - band)) / band;
     lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta), t);
   }
+#  endif
   return lit;
 }
 #endif
