@@ -353,6 +353,18 @@ def world_color(world, report: Report) -> tuple:
     return check_value(world, "color", RULES["world"]["color"], f"world '{world.name}'", report)
 
 
+def computed_color(rgb, owner: str, name: str, report: Report) -> np.ndarray:
+    """A colour made from Blender's values rather than read as one (a World's Background colour x
+    strength): each component finite and within [0, MAX_COLOR], else clamped (NaN: 0), reported."""
+    rgb = np.asarray(rgb, dtype=np.float64)
+    if np.all((rgb >= 0.0) & (rgb <= MAX_COLOR)):
+        return rgb
+    fixed = np.clip(np.nan_to_num(rgb, nan=0.0, posinf=MAX_COLOR, neginf=0.0), 0.0, MAX_COLOR)
+    report.add(owner, name, tuple(rgb.tolist()), f"is not a colour within [0, {MAX_COLOR:g}]", "clamped",
+               used=tuple(fixed.tolist()))
+    return fixed
+
+
 def scene_seconds(scene, report: Report) -> float:
     """Seconds at the scene's current frame, subframe included, (frame + subframe) / fps: what drives the
     waves, so a render of frame N repeats exactly."""

@@ -28,12 +28,22 @@ def tag_owner(self, _context) -> None:
 
 
 class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
+    light_units: EnumProperty(
+        name="Light Units", update=tag_owner,
+        items=(("BLENDER", "Blender", "As EEVEE and Cycles: a sun gives colour x strength / pi, spot and point lights "
+                                      "fall off by the inverse square, the ambient is the World's colour, values "
+                                      "stay HDR for the view transform", 0),
+               ("ORIGINAL", "Original", "The demo program's: a sun gives colour x strength, spot and point lights the "
+                                        "original fall-off, the Ambient colour below, clamped when Saturate is on", 1)),
+        default="BLENDER", description="What light strengths, powers and the World mean (the demo scenes use Original)")
     ambient_color: FloatVectorProperty(
         name="Ambient", update=tag_owner, subtype="COLOR", size=3, min=0.0, soft_max=1.0, default=(0.2, 0.2, 0.2),
-        description="Light every LIT surface receives even when no light faces it (the original's 0.2 grey)")
+        description="Original units: light every LIT surface receives even when no light faces it (the original's "
+                    "0.2 grey); Blender units take the World's colour instead")
     saturate: BoolProperty(
         name="Saturate", update=tag_owner, default=True,
-        description="Clamp ambient + lights to [0, 1] as the original did; off keeps HDR values")
+        description="Original units: clamp ambient + lights to [0, 1] as the original did; off keeps HDR values "
+                    "(Blender units always keep them)")
     use_background_override: BoolProperty(
         name="Override Background", update=tag_owner, default=False,
         description="Use the colour below instead of the World's viewport colour")
@@ -79,7 +89,8 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     shadow_resolution: EnumProperty(
         name="Shadow Map", update=tag_owner,
         items=(("512", "512", ""), ("1024", "1024", ""), ("2048", "2048", ""), ("4096", "4096", "")),
-        default="2048", description="Resolution of each light's shadow map")
+        default="2048", description="Resolution of each light's shadow map; a sun's cascades share it (two: half "
+                                    "each, three or four: a quarter each)")
     shadow_filter: EnumProperty(
         name="Filter", update=tag_owner,
         items=(("NONE", "None", "One comparison: hard, aliased edges (the original)"),
@@ -87,6 +98,22 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
                ("PCF5", "PCF 5x5", "Percentage-closer filtering over 5x5 texels: softer"),
                ("POISSON", "Poisson Disc", "12 comparisons on a Poisson disc")),
         default="PCF3", description="How shadow edges are filtered")
+    shadow_cascade_count: IntProperty(
+        name="Cascades", update=tag_owner, default=4, min=1, max=4,
+        description="Shadow maps per sun, each covering a range of distances from the camera (nearer ones "
+                    "finer), all fitted to what the camera sees and sharing the sun's shadow map")
+    shadow_cascade_lambda: FloatProperty(
+        name="Split Lambda", update=tag_owner, default=0.75, min=0.0, max=1.0, subtype="FACTOR",
+        description="Where the cascades split: 0 evenly in distance, 1 logarithmically (more texels near the "
+                    "camera); the practical split scheme mixes the two")
+    shadow_cascade_blend: FloatProperty(
+        name="Cascade Blend", update=tag_owner, default=0.1, min=0.0, max=0.5, subtype="FACTOR",
+        description="Share of each cascade's range, at its far end, over which it fades into the next one "
+                    "(0: a hard switch, and the bands' second lookup is not compiled in)")
+    shadow_max_distance: FloatProperty(
+        name="Max Distance", update=tag_owner, default=0.0, min=0.0, soft_max=1000.0, subtype="DISTANCE",
+        description="Farthest a sun's shadows reach from the camera (0: the camera's clip end); surfaces beyond "
+                    "are lit")
     shadow_bias_constant: FloatProperty(
         name="Constant Bias", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
         description="Depth bias in shadow-map texels (against acne on surfaces facing the light)")
@@ -96,6 +123,9 @@ class ShaderDemoSceneSettings(bpy.types.PropertyGroup):
     shadow_normal_offset: FloatProperty(
         name="Normal Offset", update=tag_owner, default=1.0, min=0.0, soft_max=10.0,
         description="Look shadows up this many texels off the surface along its normal, more at grazing angles")
+    inspect_shadow_map: IntProperty(
+        name="Map", update=tag_owner, default=1, min=1, max=4,
+        description="Which shadow-casting light's map the Shadow Map stage shows (in the order of the stats)")
     inspect_stage: EnumProperty(
         name="Show", update=tag_owner, default="FINAL",
         items=[(stage, info.label, info.description) for stage, info in STAGES.items()],
@@ -205,9 +235,12 @@ class ShaderDemoLightSettings(bpy.types.PropertyGroup):
     falloff: EnumProperty(
         name="Fall-off", update=tag_owner,
         items=(("ORIGINAL", "Original", "1 - smoothstep(0, range, distance), the original's fall-off (no decay "
-                                        "without a custom distance)"),
-               ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance")),
-        default="ORIGINAL", description="How a spot or point light fades with distance")
+                                        "without a custom distance)", 0),
+               ("INVERSE_SQUARE", "Inverse Square", "Physical 1/distance^2, ending smoothly at the custom distance",
+                1),
+               ("UNITS", "Light Units", "The scene's Light Units decide: Inverse Square in Blender units, Original "
+                                        "in Original units", 2)),
+        default="UNITS", description="How a spot or point light fades with distance")
     shadow_resolution: EnumProperty(
         name="Shadow Map", update=tag_owner,
         items=(("0", "Scene", "The scene's shadow-map resolution"), ("512", "512", ""), ("1024", "1024", ""),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 
-from . import shader_reload
+from . import light_units, shader_reload
 from .engine import ShaderDemoRenderEngine
 from .renderer import last_frame_stats
 
@@ -50,8 +50,14 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         layout.operator_menu_enum("shaderdemo.open_demo", "demo", text="Demo", icon="SCENE_DATA")
 
         col = layout.column(heading="Lighting")
-        col.prop(props, "ambient_color")
-        col.prop(props, "saturate")
+        col.prop(props, "light_units")
+        if light_units.scene_light_units(scene) == light_units.ORIGINAL:
+            col.prop(props, "ambient_color")
+            col.prop(props, "saturate")
+        else:
+            rgb, note = light_units.world_color(scene.world)
+            col.label(text=f"Ambient from the World: {rgb[0]:.3g}, {rgb[1]:.3g}, {rgb[2]:.3g}",
+                      icon="ERROR" if note else "WORLD")
 
         col = layout.column(heading="Background")
         col.prop(props, "use_background_override", text="Override")
@@ -72,6 +78,12 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         col = layout.column(heading="Shadows")
         col.prop(props, "shadow_resolution")
         col.prop(props, "shadow_filter")
+        col.prop(props, "shadow_cascade_count")
+        sub = col.column()
+        sub.active = props.shadow_cascade_count > 1
+        sub.prop(props, "shadow_cascade_lambda")
+        sub.prop(props, "shadow_cascade_blend")
+        col.prop(props, "shadow_max_distance")
         col.prop(props, "shadow_bias_constant")
         col.prop(props, "shadow_bias_slope")
         col.prop(props, "shadow_normal_offset")
@@ -82,6 +94,8 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         layout.prop(props, "target_format")
         layout.prop(props, "triangle_budget")
         layout.prop(props, "inspect_stage")
+        if props.inspect_stage == "SHADOW_MAP":
+            layout.prop(props, "inspect_shadow_map")
 
 
 class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
@@ -213,6 +227,17 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
             row = box.row()
             row.label(text=name)
             row.label(text=f"{stats['ms'][name]:.2f} ms")
+        for shadow in stats.get("shadow_maps", []):
+            levels = shadow.get("cascades", [])
+            kind = f"{len(levels)} cascades" if levels else "1 map"
+            state = "rendered" if shadow["rendered"] else "re-used"
+            col = layout.column(align=True)
+            col.label(text=f"{shadow['light']}: {kind}, {shadow['size'][0]} x {shadow['size'][1]}, {state}",
+                      icon="LIGHT_SUN" if levels else "LIGHT_SPOT")
+            for level in levels:
+                ms = f", {level['ms']:.2f} ms" if level["ms"] is not None else ""
+                col.label(text=f"  {level['index']}: {level['from']:.3g} - {level['to']:.3g}, texel "
+                               f"{level['texel_world']:.3g}, {level['casters']} casters{ms}")
         for note in stats.get("skipped", []):
             layout.label(text=f"{note['object']}: {note['reason']}", icon="ERROR")
         shader_warnings = draw_shader_errors(layout, stats.get("shader_errors", []))

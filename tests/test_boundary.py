@@ -184,6 +184,8 @@ def test_material_and_world_colours(addon, everything):
     saved = tuple(material.diffuse_color)
     world = bpy.data.worlds.new("Boundary World")
     everything.world, everything.shaderdemo.use_background_override = world, False
+    units = everything.shaderdemo.light_units
+    everything.shaderdemo.light_units = "ORIGINAL"  # the World's colour is the background (Blender units read its nodes)
     try:
         for value in FLOATS:
             material.diffuse_color = (value,) * 4
@@ -192,6 +194,7 @@ def test_material_and_world_colours(addon, everything):
             render_and_check(addon, everything, world, "color", "world", f"world '{world.name}'")
     finally:
         material.diffuse_color = saved
+        everything.shaderdemo.light_units = units
         everything.world, everything.shaderdemo.use_background_override = None, True
         bpy.data.worlds.remove(world)
 
@@ -298,3 +301,24 @@ def test_the_sweep_scene_runs_every_pass(addon, everything):
     assert {m["light"] for m in stats["shadow_maps"]} == {"Sun", "Spot"}  # rendered once, then re-used
     assert stats["waves"] == 1 and stats["tessellated"] in ([], ["Ball"]) and stats["local_lights"] == 2
     assert stats["warnings"] == [] and stats["invalid_values"] == []
+
+
+def test_a_non_finite_world_background_node_in_blender_units(addon, everything):
+    """Blender units take the ambient from the World's Background node (colour x strength): a value
+    made from Blender's numbers, checked like one read."""
+    world = bpy.data.worlds.new("Node World")
+    if world.node_tree is None or not world.node_tree.nodes:
+        world.use_nodes = True  # 4.x: a new World has no nodes until asked (5.0 always has them)
+    background = next(n for n in world.node_tree.nodes if n.type == "BACKGROUND")
+    everything.world, everything.shaderdemo.use_background_override = world, False
+    units = everything.shaderdemo.light_units
+    everything.shaderdemo.light_units = "BLENDER"
+    try:
+        background.inputs["Strength"].default_value = 1e30
+        image = addon.render_image(everything, SIZE, SIZE)
+        issues = [i for i in addon.last_frame_stats()["invalid_values"] if i["owner"] == "world 'Node World'"]
+        assert np.isfinite(image).all() and issues and issues[0]["property"] == "Background colour x strength"
+    finally:
+        everything.shaderdemo.light_units = units
+        everything.world, everything.shaderdemo.use_background_override = None, True
+        bpy.data.worlds.remove(world)

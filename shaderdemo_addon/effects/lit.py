@@ -44,6 +44,8 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
         info.push_constant("FLOAT", "outline_id")
     if "WRITE_LIGHT" in defines:
         info.fragment_out(2 if "WRITE_NORMALS" in defines else 1, "VEC4", "out_light")
+    if "WRITE_CASCADE" in defines:
+        info.fragment_out(1 + ("WRITE_NORMALS" in defines) + ("WRITE_LIGHT" in defines), "VEC4", "out_cascade")
     info.vertex_source(load_glsl("lit_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info
@@ -51,11 +53,19 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
 LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
+CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascades, for the inspector
+
+
+def cascade_slot(snapshot) -> int:
+    """The slot of the first sun's map, whose cascades the inspector's cascade view shows; -1: none."""
+    return next((m.slot for m in snapshot.shadow_maps if m.is_sun), -1)
 
 
 def extra_targets(snapshot) -> tuple[str, ...]:
     """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
-    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ())
+    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(snapshot) >= 0
+    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ()) \
+        + ((CASCADE_TARGET,) if cascades else ())
 
 
 def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
@@ -69,27 +79,42 @@ SURFACE_FAMILIES: dict[str, tuple] = {}
 
 
 def surface_variant(name: str, snapshot) -> tuple[str, callable]:
-    """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts
-    and shadow filter (llvmpipe runs both sides of every branch and unrolls only constant loops:
-    2-6x faster), plus the normals and light outputs when a screen-space outline or the inspector
-    needs them."""
-    shadows = len(snapshot.shadow_maps)
+    """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts,
+    shadow filter and which maps are cascaded (llvmpipe runs both sides of every branch and unrolls
+    only constant loops: 2-6x faster), plus the normals, light and cascade outputs when a
+    screen-space outline or the inspector needs them."""
+    maps = snapshot.shadow_maps
+    cascaded = sum(1 << m.slot for m in maps if m.cascaded)  # which slots take the cascade path
+    bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
     return surface_variant_for(name, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
-                               shadows, snapshot.shadow_maps[0].filter_code if shadows else 0,  # one scene setting
-                               extra_targets(snapshot))
+                               len(maps), maps[0].filter_code if maps else 0,  # one scene setting
+                               extra_targets(snapshot), cascaded, bands, cascade_slot(snapshot))
 
 
 def surface_variant_for(name: str, suns: int, local: int, shadows: int, shadow_filter: int,
-                        outputs: tuple[str, ...] = ()) -> tuple[str, callable]:
-    """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives them."""
+                        outputs: tuple[str, ...] = (), cascaded: int = 0, blend_bands: bool = False,
+                        cascade_output_slot: int = -1) -> tuple[str, callable]:
+    """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives
+    them, `cascaded` a bit per cascaded shadow slot, `blend_bands` the second lookup in cascade
+    bands, `cascade_output_slot` the map the cascade output shows."""
     fragment, push_constants, defines = SURFACE_FAMILIES[name]
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
-    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT"}[target] for target in outputs]
+    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}[target]
+              for target in outputs]
+    if CASCADE_TARGET in outputs:
+        extra.append(("SHADOW_CASCADE_SLOT", str(cascade_output_slot)))
     filter_name = ""
     if shadows:
         extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(shadow_filter))]
         filter_name = f",filter={shadow_filter}"
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in outputs)}]"
+        if cascaded:
+            extra.append(("SHADOW_CASCADED", str(cascaded)))
+            filter_name += f",cascaded={cascaded}"
+            if blend_bands:
+                extra.append("SHADOW_BLEND_BANDS")  # the second lookup in the bands, only when there are bands
+                filter_name += ",bands"
+    named = [t if t != CASCADE_TARGET else f"{t}={cascade_output_slot}" for t in outputs]
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in named)}]"
     return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
 
 
@@ -110,6 +135,15 @@ def every_surface_variant(name: str, light_counts, shadow_counts, shadow_filters
     for outputs in output_sets:
         for shadows in (0, max(shadow_counts)):
             combos.add((1, 1, shadows, shadow_filters[0] if shadows else 0, outputs))
+    combos = {combo + (0, False, -1) for combo in combos}
+    for shadows in shadow_counts:  # cascaded sun maps: the first slot, or all; with and without bands
+        if shadows:
+            for cascaded in sorted({1, (1 << shadows) - 1}):
+                for bands in (False, True):
+                    for shadow_filter in shadow_filters:
+                        combos.add((1, 1, shadows, shadow_filter, (), cascaded, bands, -1))
+                    combos.add((max(light_counts[0]), max(light_counts[1]), shadows, shadow_filters[-1],
+                                (*output_sets[-1], CASCADE_TARGET), cascaded, bands, 0))
     return dict(surface_variant_for(name, *combo) for combo in sorted(combos))
 
 

@@ -1,7 +1,13 @@
 /* Shadow-map lookups, compared in GLSL (a SHADOW_2D sampler does not compare on llvmpipe).
  * Compiled in only when the frame has shadow maps: SHADOW_COUNT (1..MAX_SHADOWS) maps, each
  * read through its own sampler with a compile-time index (llvmpipe runs every branch, so a
- * run-time choice of sampler would read all four). A point outside a light's frustum is lit. */
+ * run-time choice of sampler would read all four). A point outside a light's frustum is lit.
+ *
+ * A sun with cascades (bit i of SHADOW_CASCADED for slot i, compile-time) keeps them as tiles of
+ * its one map. Its cascades share the sun's rotation (light_view), each only scaling and
+ * offsetting light space, and a cascade's values are picked from constant-index reads by
+ * selects: measured on llvmpipe, reading the UBO arrays with the per-pixel cascade index made
+ * the lit pass 3x slower than a single map. */
 
 #define SHADOW_FILTER_NONE 0
 #define SHADOW_FILTER_PCF3 1
@@ -13,10 +19,9 @@ float shadow_visible[MAX_SHADOWS];
 #endif
 
 /* Window depth [0, 1] -> distance along the light's axis, in world units. */
-float shadow_linear_depth(ShadowData s, float window_depth)
+float shadow_linear_depth(float near, float far, float perspective, float window_depth)
 {
-  float near = s.depth.x, far = s.depth.y;
-  if (s.depth.z < 0.5) {
+  if (perspective < 0.5) {
     return near + window_depth * (far - near);
   }
   /* n f / ((1 - w) f + w n): the usual 2nf / (f + n - ndc (f - n)) without its cancellation */
@@ -25,54 +30,67 @@ float shadow_linear_depth(ShadowData s, float window_depth)
 
 /* Distance along the light's axis -> window depth: the inverse of shadow_linear_depth, so a
  * biased receiver is compared with the stored depths directly (no division per tap). */
-float shadow_window_depth(ShadowData s, float linear_depth)
+float shadow_window_depth(float near, float far, float perspective, float linear_depth)
 {
-  float near = s.depth.x, far = s.depth.y;
-  if (s.depth.z < 0.5) {
+  if (perspective < 0.5) {
     return (linear_depth - near) / max(far - near, 1e-30);
   }
   return far * (linear_depth - near) / max(linear_depth * (far - near), 1e-30);
 }
 
-#ifdef SHADOW_COUNT
-/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
-float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal)
+/* Which of a sun's cascades a point at this view distance belongs to. */
+int shadow_cascade_index(ShadowData s, float view_distance)
 {
-  vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
-  float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
-  if (cos_theta <= 0.0) {
-    return 1.0; /* facing away: the light adds nothing anyway */
+  return int(view_distance > s.splits.x) + int(view_distance > s.splits.y) + int(view_distance > s.splits.z);
+}
+
+/* The view distance of a world point, as the cascades are split. */
+float shadow_view_distance(ShadowData s, vec3 world_position)
+{
+  return dot(s.view.xyz, world_position) + s.view.w;
+}
+
+/* How much of each cascade (x..w: 0..3) a point's shadow comes from: one, or two in a blend band;
+ * none beyond the last one. A single map (a spot's, or a sun's without cascades) is cascade 0. */
+vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
+{
+  vec4 weights = vec4(0.0);
+  if (s.info.y < 1.5) {
+    weights.x = 1.0;
+    return weights;
   }
-  float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
-  float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
-  vec4 probe = s.light_view_projection * vec4(world_position, 1.0);
-  float texel_world = s.texel.x * ((s.depth.z > 0.5) ? max(probe.w, 0.0) : 1.0);
-  /* normal offset: look the point up a little off the surface, more at grazing angles */
-  vec4 clip = s.light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
-  if (clip.w <= 1e-30) {
-    return 1.0; /* behind a spot light */
+  float distance = shadow_view_distance(s, world_position);
+  int c = shadow_cascade_index(s, distance);
+  if (distance > s.splits[c]) {
+    return weights;
   }
-  vec3 ndc = clip.xyz / clip.w; /* divide by w (the original divided by z) */
-  vec2 uv = ndc.xy * 0.5 + 0.5;
-  float window_depth = ndc.z * 0.5 + 0.5;
-  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
-    return 1.0;
+  float band = s.blend[c];
+  float t = (band > 0.0) ? clamp((distance - (s.splits[c] - band)) / band, 0.0, 1.0) : 0.0;
+  weights[c] = 1.0 - t;
+  if (t > 0.0) {
+    weights[c + 1] = t;
   }
-  float receiver = shadow_window_depth(
-      s, shadow_linear_depth(s, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
-  int resolution = int(s.depth.w);
-  vec2 texel_position = uv * float(resolution);
-  ivec2 last = ivec2(resolution - 1);
+  return weights;
+}
+
+#ifdef SHADOW_COUNT
+/* The filter's comparisons of `receiver` (a window depth) around uv in a tile (xy: its first
+ * texel, z: its side): 1 lit, 0 in shadow, between at filtered edges. SHADOW_FILTER is
+ * compile-time: only the chosen filter's fetches are in the shader, and its loops unroll (a
+ * run-time choice made llvmpipe run Poisson and PCF for every pixel). Taps stay in the tile. */
+float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
+{
+  vec2 texel_position = tile.xy + uv * tile.z;
+  ivec2 first = ivec2(tile.xy);
+  ivec2 last = first + ivec2(int(tile.z) - 1);
   float lit = 0.0;
-  /* SHADOW_FILTER is compile-time: only the chosen filter's fetches are in the shader, and its
-   * loops unroll (a run-time choice made llvmpipe run Poisson and PCF for every pixel) */
 #  if SHADOW_FILTER == SHADOW_FILTER_POISSON
   const vec2 disc[12] = vec2[12](vec2(-0.326, -0.406), vec2(-0.840, -0.074), vec2(-0.696, 0.457),
                                  vec2(-0.203, 0.621), vec2(0.962, -0.195), vec2(0.473, -0.480),
                                  vec2(0.519, 0.767), vec2(0.185, -0.893), vec2(0.507, 0.064),
                                  vec2(0.896, 0.412), vec2(-0.322, -0.933), vec2(-0.792, -0.598));
   for (int i = 0; i < 12; i++) {
-    ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), ivec2(0), last);
+    ivec2 t = clamp(ivec2(texel_position + disc[i] * 2.0), first, last);
     lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
   }
   return lit / 12.0;
@@ -87,13 +105,116 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   ivec2 centre = ivec2(texel_position);
   for (int y = -radius; y <= radius; y++) {
     for (int x = -radius; x <= radius; x++) {
-      ivec2 t = clamp(centre + ivec2(x, y), ivec2(0), last);
+      ivec2 t = clamp(centre + ivec2(x, y), first, last);
       lit += (receiver <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
     }
   }
   return lit / float((2 * radius + 1) * (2 * radius + 1));
 #  endif
 }
+
+/* A single map (a spot's perspective one, or a sun's without cascades): its matrix and tile 0. The
+ * biases are in its texels (at unit distance for a spot: scaled by the distance). */
+float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, float sin_theta,
+                           float tan_theta)
+{
+  float perspective = s.info.x;
+  vec4 probe = s.light_view_projection * vec4(world_position, 1.0);
+  float texel_world = s.depth[0].z * ((perspective > 0.5) ? max(probe.w, 0.0) : 1.0);
+  /* normal offset: look the point up a little off the surface, more at grazing angles */
+  vec4 clip = s.light_view_projection * vec4(world_position + normal * (s.bias.z * texel_world * sin_theta), 1.0);
+  if (clip.w <= 1e-30) {
+    return 1.0; /* behind a spot light */
+  }
+  vec3 ndc = clip.xyz / clip.w; /* divide by w (the original divided by z) */
+  vec2 uv = ndc.xy * 0.5 + 0.5;
+  float window_depth = ndc.z * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
+    return 1.0;
+  }
+  float near = s.depth[0].x, far = s.depth[0].y;
+  float receiver = shadow_window_depth(
+      near, far, perspective,
+      shadow_linear_depth(near, far, perspective, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  return shadow_compare(map, uv, receiver, s.tile[0]);
+}
+
+/* One cascade of a sun: light space (the sun's rotation) scaled and offset into its clip space.
+ * Its values are selected from constant-index reads (see the top of this file). */
+float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_position, vec3 light_normal,
+                            float sin_theta, float tan_theta)
+{
+  vec4 scale = s.cascade_scale[0], offset = s.cascade_offset[0], depth = s.depth[0], tile = s.tile[0];
+  if (c >= 1) {
+    scale = s.cascade_scale[1], offset = s.cascade_offset[1], depth = s.depth[1], tile = s.tile[1];
+  }
+  if (c >= 2) {
+    scale = s.cascade_scale[2], offset = s.cascade_offset[2], depth = s.depth[2], tile = s.tile[2];
+  }
+  if (c >= 3) {
+    scale = s.cascade_scale[3], offset = s.cascade_offset[3], depth = s.depth[3], tile = s.tile[3];
+  }
+  float texel_world = depth.z;
+  vec3 ndc = (light_position + light_normal * (s.bias.z * texel_world * sin_theta)) * scale.xyz + offset.xyz;
+  vec2 uv = ndc.xy * 0.5 + 0.5;
+  float window_depth = ndc.z * 0.5 + 0.5;
+  if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0))) || window_depth > 1.0 || window_depth < 0.0) {
+    return 1.0;
+  }
+  /* orthographic: window depth is linear in distance, so the bias is a plain offset */
+  float receiver = window_depth - (s.bias.x + s.bias.y * tan_theta) * texel_world / max(depth.y - depth.x, 1e-30);
+  return shadow_compare(map, uv, receiver, tile);
+}
+
+/* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
+float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded)
+{
+  vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
+  float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
+  if (cos_theta <= 0.0) {
+    return 1.0; /* facing away: the light adds nothing anyway */
+  }
+  float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
+  float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
+  if (!cascaded) {
+    return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta);
+  }
+  /* the sun's cascade for the point's view distance; in a blend band, faded into the next one */
+  float distance = shadow_view_distance(s, world_position);
+  int c = shadow_cascade_index(s, distance);
+  if (distance > s.splits[c]) {
+    return 1.0; /* beyond the last cascade: past every receiver the camera sees */
+  }
+  vec3 light_position = mat3(s.light_view) * world_position + s.light_view[3].xyz;
+  vec3 light_normal = mat3(s.light_view) * normal;
+  float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta);
+#  ifdef SHADOW_BLEND_BANDS /* compile-time: llvmpipe runs the band's lookup for every pixel, band or not */
+  float band = s.blend[c]; /* 0 for the last cascade */
+  if (band > 0.0 && distance > s.splits[c] - band) {
+    float t = (distance - (s.splits[c] - band)) / band;
+    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta), t);
+  }
+#  endif
+  return lit;
+}
+#endif
+
+#ifdef WRITE_CASCADE
+/* The pass inspector's cascade view: the shaded value as grey, tinted by the cascade(s) of the
+ * first sun's map (red, green, blue, yellow; white: no cascade covers the point). */
+vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
+{
+  vec4 w = shadow_cascade_weights(frame.shadows[SHADOW_CASCADE_SLOT], world_position);
+  float covered = w.x + w.y + w.z + w.w;
+  vec3 tint = w.x * vec3(1.0, 0.25, 0.2) + w.y * vec3(0.25, 0.9, 0.25) + w.z * vec3(0.25, 0.45, 1.0) +
+              w.w * vec3(1.0, 0.85, 0.2) + (1.0 - covered) * vec3(1.0);
+  float grey = clamp(dot(shaded, vec3(0.2126, 0.7152, 0.0722)), 0.0, 1.0);
+  return tint * (0.25 + 0.75 * grey);
+}
+#endif
+
+#ifndef SHADOW_CASCADED
+#  define SHADOW_CASCADED 0
 #endif
 
 /* Fill shadow_visible[] for this point: once per pixel, before the light loops. */
@@ -104,15 +225,19 @@ void compute_shadows(vec3 world_position, vec3 normal)
     shadow_visible[i] = 1.0;
   }
   if (receive_shadows != 0) {
-    shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal);
+    shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal,
+                                              (SHADOW_CASCADED & 1) != 0);
 #  if SHADOW_COUNT > 1
-    shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal);
+    shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal,
+                                              (SHADOW_CASCADED & 2) != 0);
 #  endif
 #  if SHADOW_COUNT > 2
-    shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal);
+    shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal,
+                                              (SHADOW_CASCADED & 4) != 0);
 #  endif
 #  if SHADOW_COUNT > 3
-    shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal);
+    shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal,
+                                              (SHADOW_CASCADED & 8) != 0);
 #  endif
   }
 #endif
