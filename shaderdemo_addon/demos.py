@@ -236,6 +236,7 @@ def build_shadows(scene) -> None:
     add_spot(scene, "Spot", (-3.5, -4.0, 6.0), (0.5, 0.5, 0.0), color=(0.7, 0.8, 1.0), power=60.0, size_degrees=40.0,
              blend=0.3, distance=16.0, shadow=True)
     scene.shaderdemo.ambient_color = (0.15, 0.15, 0.17)
+    scene.shaderdemo.shadow_cascade_count = 1  # the original's one map: a 14-unit floor needs no cascades
     add_camera(scene, (8.0, -12.5, 8.5), (0.0, 0.0, 0.8))
 
 

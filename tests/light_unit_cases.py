@@ -80,8 +80,9 @@ def plane_scene(scene) -> None:
     scene.view_settings.view_transform = "Standard"
     world = bpy.data.worlds.new("UnitsBlack")
     world.color = (0.0, 0.0, 0.0)
-    if world.node_tree is not None:
-        world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+    if world.node_tree is None:  # 4.x: a new World has no nodes until asked for them (5.0 always has)
+        world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
     scene.world = world
 
 

@@ -13,6 +13,8 @@ from mathutils.bvhtree import BVHTree
 
 import light_unit_cases as cases
 
+from shaderdemo_addon import compat
+
 # EEVEE's value at the plane's origin for every case of light_unit_cases.py: 8x8 renders, 1 sample,
 # read from 32-bit EXR. EEVEE's half-float light buffers quantise them (0.318310 -> 0.318359).
 EEVEE = {  # benchmarks/eevee_light_units.py on Blender 5.0.1, llvmpipe (run once; EEVEE is not run here)
@@ -240,10 +242,10 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     the base colour; the face the light cannot see shows the World's ambient alone."""
     scene = bpy.data.scenes["Scene"]  # loaded by `import bpy`; no test changes it
     assert {ob.name for ob in scene.objects} == {"Cube", "Light", "Camera"}
-    assert scene.render.engine == "BLENDER_EEVEE" and scene.shaderdemo.get("light_units") is None
+    assert scene.render.engine == compat.EEVEE_ENGINE and scene.shaderdemo.get("light_units") is None
     width, height = 160, 90
     image = addon.render_image(scene, width, height)
-    assert scene.render.engine == "BLENDER_EEVEE"  # render_image switches to us and back
+    assert scene.render.engine == compat.EEVEE_ENGINE  # render_image switches to us and back
     depsgraph = addon.renderer.evaluated_depsgraph(scene)
     cube, light, camera = (scene.objects[n].evaluated_get(depsgraph) for n in ("Cube", "Light", "Camera"))
     mesh = cube.data
