@@ -32,16 +32,14 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         request = take_request(scene)
         try:
             pixels = self._draw(depsgraph, request)
-        except UserError as error:
-            if request is not None:
-                request.error = error
-            self.report({"ERROR"}, f"Shader Demo: {error}")
-            return
         except Exception as error:  # never a bare traceback in the user's face
             if request is not None:
-                request.error = error
-            traceback.print_exc(file=sys.stderr)
-            self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
+                request.error = error  # render_image raises it
+            if isinstance(error, UserError):
+                self.report({"ERROR"}, f"Shader Demo: {error}")
+            else:
+                traceback.print_exc(file=sys.stderr)
+                self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
             return
         if request is not None:
             request.pixels = pixels
