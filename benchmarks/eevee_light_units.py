@@ -12,7 +12,7 @@ of a 1 cm orthographic view of the plane's origin is saved as 32-bit EXR; its me
 value. The same scene is then rendered by Shader Demo (Light Units: Blender). Prints a table
 with the analytic value of Blender's units and the Python constants for the test; writes
 DIR/eevee_light_units.json. With --cycles, Cycles (64 samples) too, for a third opinion.
---pictures DIR writes the README's pictures of both unit systems instead.
+--pictures DIR writes the manual's (docs/manual.md) pictures of both unit systems instead.
 """
 
 from __future__ import annotations
@@ -118,7 +118,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
     parser.add_argument("--cycles", action="store_true", help="also render every case with Cycles (64 samples)")
     parser.add_argument("--cases", help="only the cases whose label contains this text")
-    parser.add_argument("--pictures", help="write the README's two pictures of the units into this folder and stop")
+    parser.add_argument("--pictures", help="write the manual's two pictures of the units into this folder and stop")
     args = parser.parse_args(argv)
     sd.register()
     sd.gpu_context.ensure()

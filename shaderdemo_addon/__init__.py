@@ -55,7 +55,7 @@ def register() -> None:
         raise AlreadyRegistered(
             f"Shader Demo is already registered from '{other}', so this copy ('{__name__}') was not registered. "
             f"Disable that one first (Edit > Preferences > Add-ons, or bpy.ops.preferences.addon_disable(module="
-            f"'{other}') for the installed extension), then register this one; see the README, 'Developing "
+            f"'{other}') for the installed extension), then register this one; see docs/manual.md, 'Developing "
             f"with the extension installed'.")
     for module in _MODULES:
         module.register()
@@ -84,7 +84,7 @@ def _unregister_at_exit() -> None:
     through their globals the `bpy` module. On Blender 4.2 and 4.5 (the `bpy` module builds)
     Blender shuts itself down only when the `bpy` module object is freed, so it never does:
     4.2 then segfaults in C++ static destructors that free Python classes after the
-    interpreter is gone, 4.5 reports `Not freed memory blocks` and hangs (README: Tests).
+    interpreter is gone, 4.5 reports `Not freed memory blocks` and hangs (docs/testing.md).
     Blender 5.0 detects exit another way, but freeing our GPU objects while the GPU context
     exists is right on every version."""
     unregister()

@@ -2,7 +2,7 @@
 
 In background mode the gpu module is unavailable until a GPU context exists. One
 tiny render with our engine (bl_use_gpu_context = True) creates it for the rest of
-the process (measured: 0.07 s), see DESIGN.md.
+the process (measured: 0.07 s), see docs/architecture.md (GPU contexts).
 """
 
 from __future__ import annotations

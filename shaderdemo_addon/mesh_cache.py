@@ -1,6 +1,6 @@
 """Mesh extraction (foreach_get + numpy) and GPU upload, cached by what the mesh is.
 
-Identity and invalidation (README: How it works):
+Identity and invalidation (docs/architecture.md: The pipeline):
 - An entry is keyed by `MeshSource.key`: (depsgraph mode, or "ANY" when the object's
   mesh cannot differ between viewport and render; the original object; the index of the
   geometry among that object's distinct evaluated meshes this frame: 0 for an object's own

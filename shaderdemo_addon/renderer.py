@@ -329,5 +329,5 @@ def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarr
                         f"excluded from rendering?)")
     return np.ascontiguousarray(request.pixels[::-1])
 def last_frame_stats() -> dict:
-    """Statistics of the last frame drawn by any caller (see README: Python API)."""
+    """Statistics of the last frame drawn by any caller (see README: Python API; docs/manual.md for every key)."""
     return dict(_renderer.last_stats) if _renderer is not None else {}

@@ -129,7 +129,7 @@ def test_exiting_without_unregister_is_clean(tmp_path):
 def test_exiting_with_the_free_clock_timer_running_is_clean(tmp_path):
     """Everything C holds of ours at exit (classes, handlers, the wave's redraw timer) is let go first:
     on Blender 4.2 and 4.5 one left behind keeps `bpy` alive, and Blender never shuts down (4.2
-    segfaults, 4.5 leaks and hangs; see README: Tests)."""
+    segfaults, 4.5 leaks and hangs; see docs/testing.md)."""
     result = run_bpy("""
         import bpy
         import shaderdemo_addon as sd
