@@ -1,4 +1,5 @@
-"""A GPU context for `gpu` calls outside a render (scripts under `bpy`, tests).
+"""GPU contexts: one for `gpu` calls outside a render (scripts under `bpy`, tests), and the
+shader-binding resync every frame does before its first draw.
 
 In background mode the gpu module is unavailable until a GPU context exists. One
 tiny render with our engine (bl_use_gpu_context = True) creates it for the rest of
@@ -6,6 +7,8 @@ the process (measured: 0.07 s), see DESIGN.md.
 """
 
 from __future__ import annotations
+
+import atexit
 
 import bpy
 import gpu
@@ -55,3 +58,44 @@ def mark_ready() -> None:
     """Any render of our engine leaves a usable context behind."""
     global _ready
     _ready = True
+
+
+_resync: list = []  # two shaders and a 1x1 target, made on first use and kept until the process exits
+
+
+def resync_shader_bindings() -> None:
+    """Two one-point draws with shaders of our own, done before a frame's first draw, so the
+    driver's bound vertex and fragment shaders are again the ones Mesa's state cache believes.
+
+    Why (measured on Mesa 22.3 llvmpipe, README: How it works, GPU contexts): F12 draws in the
+    render's GPU context, Python and the viewport in another, and our shaders are drawn in both.
+    Freeing a shader (a rebuild after a GLSL edit, `renderer.stop()`) while one context is
+    current leaves its driver shaders of the other context as "zombies", which Mesa frees when
+    that context is next released, with `bind_vs_state(NULL)` behind its state cache's back. The
+    next draw there with the shader the cache still holds skips the bind and draws with no
+    vertex shader: a segfault in GLBatch::draw (scripts/repro_zombie_shader_crash.py). The first
+    shader here can never be the one the cache holds: it is never freed (no new shader can take
+    its address) and never a context's last draw (the second one follows it); binding it and then
+    our own shaders goes through the cache, which is then right again."""
+    if not _resync:
+        _resync.extend([_resync_shader(0.0), _resync_shader(1.0), gpu.types.GPUTexture((1, 1), format="RGBA8")])
+        atexit.register(_resync.clear)  # freed while Blender is still whole; nothing draws after
+    first, second, target = _resync
+    fmt = gpu.types.GPUVertFormat()
+    fmt.attr_add(id="pos", comp_type="F32", len=2, fetch_mode="FLOAT")
+    vbo = gpu.types.GPUVertBuf(fmt, 1)
+    vbo.attr_fill("pos", ((0.0, 0.0),))
+    batch = gpu.types.GPUBatch(type="POINTS", buf=vbo)
+    fb = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    with fb.bind():
+        batch.draw(first)
+        batch.draw(second)
+
+
+def _resync_shader(value: float):
+    info = gpu.types.GPUShaderCreateInfo()
+    info.vertex_in(0, "VEC2", "pos")
+    info.fragment_out(0, "VEC4", "color")
+    info.vertex_source("void main() { gl_Position = vec4(pos, 0.0, 1.0); }")
+    info.fragment_source(f"void main() {{ color = vec4({value:.1f}); }}")
+    return gpu.shader.create_from_info(info)

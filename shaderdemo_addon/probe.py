@@ -10,6 +10,8 @@ from typing import Callable
 import gpu
 import numpy as np
 
+from .gpu_context import resync_shader_bindings
+
 
 def run_point_probe(shader, inputs: dict[str, np.ndarray], outputs: int, bind: Callable) -> list[np.ndarray]:
     """Draw one point per row of `inputs` (attribute name -> (n, k) float array) with `shader`,
@@ -28,6 +30,7 @@ def run_point_probe(shader, inputs: dict[str, np.ndarray], outputs: int, bind: C
     targets = [gpu.types.GPUTexture((width, height), format="RGBA32F") for _ in range(outputs)]
     fb = gpu.types.GPUFrameBuffer(color_slots=targets)
     results = []
+    resync_shader_bindings()  # before the first draw, as every frame does (gpu_context)
     with fb.bind():
         gpu.state.viewport_set(0, 0, width, height)
         gpu.state.depth_test_set("NONE")

@@ -78,6 +78,7 @@ class Renderer:
                 graph.add(render_pass)
         previous_viewport = gpu.state.viewport_get()
         try:
+            gpu_context.resync_shader_bindings()  # before the first draw (shaders freed in another context)
             stats = graph.execute(ctx, self.pool, snapshot.settings.background)
         finally:
             gpu.state.viewport_set(*previous_viewport)

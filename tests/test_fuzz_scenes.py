@@ -9,9 +9,6 @@ from __future__ import annotations
 
 import math
 import os
-import subprocess
-import sys
-from pathlib import Path
 
 import bmesh
 import bpy
@@ -83,25 +80,9 @@ def fuzz_settings(data, struct, fields, kind, owner, checks, id_property=True) -
 EXAMPLES = 4 * settings.default.max_examples
 
 
-CHILD = "SHADERDEMO_FUZZ_SCENES_CHILD"
-
-
-def test_random_scenes_in_a_fresh_blender():
-    """The fuzz runs in a Blender process of its own. In the shared test process, after the other
-    tests, creating, drawing and deleting this many meshes crashed llvmpipe inside GLBatch::draw
-    (a segfault in swrast_dri.so, seen with --hypothesis-seed=1 on even a scene of three plain
-    meshes; never in a fresh process, 2000 scenes included): a GPU-object lifetime problem of the
-    shared process, kept out of the way of what this test checks (see the issue 19 report)."""
-    env = dict(os.environ, **{CHILD: "1"})
-    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(Path(__file__)),
-                             "-k", "random_scenes_render"], env=env, capture_output=True, text=True, timeout=1800,
-                            cwd=str(Path(__file__).resolve().parent.parent))
-    assert result.returncode == 0 and " passed" in result.stdout, (result.stdout[-4000:], result.stderr[-2000:])
-
-
 @given(data=st.data())
 @settings(max_examples=EXAMPLES, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
-def _random_scenes_render_finite_frames_that_name_every_bad_value(addon, data):
+def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, data):
     scene = bpy.data.scenes.new("fuzz")
     made: list = []
     checks: list = []
@@ -192,8 +173,3 @@ def _random_scenes_render_finite_frames_that_name_every_bad_value(addon, data):
         bpy.data.batch_remove(objects)
         bpy.data.batch_remove([d for d in made if not isinstance(d, bpy.types.Object)])
         bpy.data.scenes.remove(scene)
-
-
-if os.environ.get(CHILD):  # collected only in the child process
-    test_random_scenes_render_finite_frames_that_name_every_bad_value = \
-        _random_scenes_render_finite_frames_that_name_every_bad_value
