@@ -17,9 +17,9 @@ def tag_owner(self, _context) -> None:
     (what the renderer reads, animation included) and the viewport see the change.
 
     No setting of ours changes Blender's geometry (tessellation, hulls and waves are ours and
-    keyed by their settings), so an object is tagged as a transform update, which re-copies it
-    without reporting a geometry change (a bare update_tag() is reported as one, and would
-    re-extract the mesh and re-render its shadows)."""
+    keyed by their settings), so an object is tagged as a transform update. Blender still
+    reports a geometry update for the RNA set itself on objects with modifiers (measured on
+    5.0.1); the mesh cache settles that by fingerprint, without re-extracting (mesh_cache.py)."""
     owner = self.id_data
     if isinstance(owner, bpy.types.Object):
         owner.update_tag(refresh={"OBJECT"})
