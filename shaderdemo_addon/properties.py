@@ -18,7 +18,7 @@ def tag_owner(self, _context) -> None:
 
     No setting of ours changes Blender's geometry (tessellation, hulls and waves are ours and
     keyed by their settings), so an object is tagged as a transform update. Blender still
-    reports a geometry update for the RNA set itself on objects with modifiers (measured on
+    reports a geometry update of the object and its mesh for the RNA set itself (measured on
     5.0.1); the mesh cache settles that by fingerprint, without re-extracting (mesh_cache.py)."""
     owner = self.id_data
     if isinstance(owner, bpy.types.Object):
