@@ -463,7 +463,7 @@ class MeshCache:
 
         An entry in doubt (an edit was reported, or another frame of time-dependent geometry)
         is compared by fingerprint first: Blender reports a geometry update for every property
-        change of an object with modifiers, ours included, and most of those change nothing."""
+        change of an object, ours included, and most of those change nothing."""
         signature = (tuple(self._edit_generation.get(uid, 0) for uid in source.depends_on),
                      _shape_signature(object_eval))
         entry = self._entries.get(source.key)
