@@ -1,4 +1,4 @@
-"""Minimal reproducer (no add-on code) of the segfault in GLBatch::draw on Mesa 22.3 llvmpipe.
+"""Minimal reproducer (no add-on rendering: only its two-file point shader) of the segfault in GLBatch::draw on Mesa 22.3 llvmpipe.
 
     .venv/bin/python scripts/repro_zombie_shader_crash.py            # segfaults in F12 #2
     .venv/bin/python scripts/repro_zombie_shader_crash.py --safe     # B freed in its own context: fine
@@ -27,20 +27,10 @@ import gpu
 
 SAFE = "--safe" in sys.argv
 RESYNC = "--resync" in sys.argv
-if RESYNC:
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-    from shaderdemo_addon.gpu_context import resync_shader_bindings
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from shaderdemo_addon.gpu_context import point_shader, resync_shader_bindings  # noqa: E402 (imported, not registered)
 shaders: dict = {}
 steps = []
-
-
-def make_shader(value: float) -> gpu.types.GPUShader:
-    info = gpu.types.GPUShaderCreateInfo()
-    info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "color")
-    info.vertex_source("void main() { gl_Position = vec4(pos, 0.0, 1.0); }")
-    info.fragment_source(f"void main() {{ color = vec4({value:.1f}); }}")
-    return gpu.shader.create_from_info(info)
 
 
 def draw(shader) -> None:
@@ -67,7 +57,7 @@ class ReproEngine(bpy.types.RenderEngine):
 
 
 def f12_1():
-    shaders["A"], shaders["B"] = make_shader(0.25), make_shader(0.75)
+    shaders["A"], shaders["B"] = point_shader(0.25), point_shader(0.75)
     draw(shaders["B"])
     draw(shaders["A"])
 

@@ -78,7 +78,7 @@ def resync_shader_bindings() -> None:
     its address) and never a context's last draw (the second one follows it); binding it and then
     our own shaders goes through the cache, which is then right again."""
     if not _resync:
-        _resync.extend([_resync_shader(0.0), _resync_shader(1.0), gpu.types.GPUTexture((1, 1), format="RGBA8")])
+        _resync.extend([point_shader(0.0), point_shader(1.0), gpu.types.GPUTexture((1, 1), format="RGBA8")])
         atexit.register(_resync.clear)  # freed while Blender is still whole; nothing draws after
     first, second, target = _resync
     fmt = gpu.types.GPUVertFormat()
@@ -92,10 +92,19 @@ def resync_shader_bindings() -> None:
         batch.draw(second)
 
 
-def _resync_shader(value: float):
+def point_shader(value: float) -> gpu.types.GPUShader:
+    """A shader drawing a vec2 `pos` in a constant colour `value`; each value is a shader of its own."""
+    return gpu.shader.create_from_info(point_shader_info(value))
+
+
+def point_shader_info(value: float) -> gpu.types.GPUShaderCreateInfo:
+    """glsl/point_vert.glsl and point_frag.glsl with COLOR_VALUE `value`."""
+    from .shaders import load_glsl
+
     info = gpu.types.GPUShaderCreateInfo()
+    info.define("COLOR_VALUE", repr(float(value)))
     info.vertex_in(0, "VEC2", "pos")
     info.fragment_out(0, "VEC4", "color")
-    info.vertex_source("void main() { gl_Position = vec4(pos, 0.0, 1.0); }")
-    info.fragment_source(f"void main() {{ color = vec4({value:.1f}); }}")
-    return gpu.shader.create_from_info(info)
+    info.vertex_source(load_glsl("point_vert.glsl"))
+    info.fragment_source(load_glsl("point_frag.glsl"))
+    return info
