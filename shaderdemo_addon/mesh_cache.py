@@ -24,6 +24,8 @@ from dataclasses import dataclass, field
 import gpu
 import numpy as np
 
+from .cache_lifetime import KeptForAWhile
+
 
 @dataclass
 class MeshArrays:
@@ -377,7 +379,7 @@ class CacheEntry:
     scene: int = 0  # session_uid of the scene it was extracted for
     epoch: int = 0  # that scene's frame-change count at extraction
     name: str = ""
-    last_used: tuple = (0, 0.0)  # (frame number of the cache, monotonic seconds)
+    last_used: tuple = (0, 0.0)  # KeptForAWhile.use_stamp()
 
 
 @dataclass(frozen=True)
@@ -407,26 +409,23 @@ def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
     )
 
 
-class MeshCache:
+class MeshCache(KeptForAWhile):
     """Extracted arrays and GPU buffers keyed by MeshSource.key (see the module docstring).
 
     session_uid, unlike a name, is never reused within a session: a new object that
-    takes a deleted object's name does not inherit its cached mesh.
+    takes a deleted object's name does not inherit its cached mesh. Unused entries go after a
+    while (KeptForAWhile), an entry of a deleted object at once.
     """
 
-    keep_frames = 8  # an unused entry survives at least this many frames of the cache ...
-    keep_seconds = 30.0  # ... and this long; an entry of a deleted object goes at once
-
     def __init__(self) -> None:
+        super().__init__()
         self._entries: dict[tuple, CacheEntry] = {}
         self._edit_generation: dict[int, int] = {}
         self._time_dependent: dict[int, set[int]] = {}  # scene -> ids a frame change updates
         self._frame_epoch: dict[int, int] = {}  # scene -> frame changes seen
-        self._frame_number = 0
         self.extracted_this_frame: list[str] = []
         self.uploaded_this_frame: list[str] = []
         self.tessellated_this_frame: list[str] = []
-        self.freed_this_frame: list[str] = []
         self.verified_this_frame: list[str] = []
 
     def mark_edited(self, id_uid: int) -> None:
@@ -440,11 +439,10 @@ class MeshCache:
         self._time_dependent[scene_uid] = set(updated_uids)
 
     def begin_frame(self) -> None:
-        self._frame_number += 1
+        super().begin_frame()
         self.tessellated_this_frame = []
         self.extracted_this_frame = []
         self.uploaded_this_frame = []
-        self.freed_this_frame = []
         self.verified_this_frame = []
 
     def _valid(self, entry: CacheEntry, source: MeshSource, signature: tuple) -> bool:
@@ -486,7 +484,7 @@ class MeshCache:
                 object_eval.to_mesh_clear()
             entry.signature, entry.frame, entry.scene = signature, source.frame, source.scene
             entry.epoch = self._frame_epoch.get(source.scene, 0)
-        entry.last_used = (self._frame_number, time.monotonic())
+        entry.last_used = self.use_stamp()
         return entry
 
     def tessellated(self, entry: CacheEntry, settings: tuple, name: str) -> CacheEntry:
@@ -509,15 +507,14 @@ class MeshCache:
     def end_frame(self, live_object_uids) -> None:
         """Free entries unused for `keep_frames` frames and `keep_seconds`, and at once those
         whose object was deleted (`live_object_uids()`: the session_uids that still exist)."""
-        unused = [k for k, e in self._entries.items() if e.last_used[0] != self._frame_number]
+        unused = [k for k, e in self._entries.items() if not self.used_this_frame(e.last_used)]
         if not unused:
             return
         live = live_object_uids()
         now = time.monotonic()
         for key in unused:
             entry = self._entries[key]
-            frames, seconds = self._frame_number - entry.last_used[0], now - entry.last_used[1]
-            if key[1] not in live or (frames >= self.keep_frames and seconds >= self.keep_seconds):
+            if key[1] not in live or self.unused_long_enough(entry.last_used, now):
                 del self._entries[key]
                 self.freed_this_frame.append(entry.name)
 

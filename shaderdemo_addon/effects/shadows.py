@@ -23,6 +23,7 @@ import gpu
 import numpy as np
 
 from ..frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
+from ..cache_lifetime import KeptForAWhile
 from ..frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
 from ..shaders import load_glsl
 from . import cascades
@@ -184,19 +185,15 @@ def fit_spot(light, receiver_corners, caster_corners):
     return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
 
 
-class ShadowCache:
+class ShadowCache(KeptForAWhile):
     """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
-    re-rendered only when what it shows changed. Maps unused for `keep_frames` frames and
-    `keep_seconds` (a deleted light, a scene no longer rendered) are freed."""
-
-    keep_frames = 8
-    keep_seconds = 30.0
+    re-rendered only when what it shows changed. Unused maps (a deleted light, a scene no longer
+    rendered) go after a while (KeptForAWhile)."""
 
     def __init__(self) -> None:
-        self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, frame, seconds, name]
+        super().__init__()
+        self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, use stamp, name]
         self._fits: dict[tuple, tuple] = {}  # (scene, light) -> (what the fit depends on, the sun's cascades)
-        self._frame = 0
-        self.freed_this_frame: list[str] = []
 
     def fit(self, key: tuple, depends_on: bytes, fit):
         """A sun's cascades: the last frame's when nothing they depend on changed (a still camera
@@ -208,28 +205,23 @@ class ShadowCache:
         self._fits[key] = (depends_on, fits)
         return fits
 
-    def begin_frame(self) -> None:
-        self._frame += 1
-        self.freed_this_frame = []
-
     def texture(self, key: tuple, content: tuple, size: tuple[int, int], name: str):
         """(depth texture of `size`, whether it must be rendered this frame)."""
         cached = self._maps.get(key)
-        now = (self._frame, time.monotonic())
         if cached is not None and cached[0] == content:
-            cached[2:4] = now
+            cached[2] = self.use_stamp()
             return cached[1], False
         if cached is not None and (cached[1].width, cached[1].height) == tuple(size):
             texture = cached[1]  # same size, new content: draw into it again
         else:
             texture = gpu.types.GPUTexture(tuple(size), format=DEPTH_FORMAT)
-        self._maps[key] = [content, texture, *now, name]
+        self._maps[key] = [content, texture, self.use_stamp(), name]
         return texture, True
 
     def end_frame(self) -> None:
         now = time.monotonic()
-        for key, (_content, _texture, frame, seconds, name) in list(self._maps.items()):
-            if self._frame - frame >= self.keep_frames and now - seconds >= self.keep_seconds:
+        for key, (_content, _texture, stamp, name) in list(self._maps.items()):
+            if self.unused_long_enough(stamp, now):
                 del self._maps[key]
                 self._fits.pop(key[:2], None)
                 self.freed_this_frame.append(f"shadow map of {name}")
