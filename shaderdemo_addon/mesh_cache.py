@@ -193,22 +193,21 @@ class RawMesh:
     corner_verts: np.ndarray  # (corners,) int32
     normals: np.ndarray  # (corners, 3) float32
     uvs: np.ndarray  # (corners, 2) float32
-    tri_corners: np.ndarray  # (tris, 3) int32
+    tri_faces: np.ndarray  # (tris,) int32: the face each loop triangle splits
     tri_materials: np.ndarray  # (tris,) int32
     edges: np.ndarray  # (edges, 2) int32
+    tri_corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int32))  # read_triangles
 
     def fingerprint(self) -> bytes:
         """A SHA-256 digest of everything a MeshArrays is made of (triangles by the faces they
         split, which is what they depend on besides the positions). SHA-256 runs at ~1.1 GB/s
         here (SHA extensions), blake2b at 0.75: 2M triangles' arrays hash in ~110 ms."""
         digest = hashlib.sha256()
-        for part in (self.positions, self.corner_verts, self.normals, self.uvs, self._tri_faces, self.tri_materials,
+        for part in (self.positions, self.corner_verts, self.normals, self.uvs, self.tri_faces, self.tri_materials,
                      self.edges):
             digest.update(np.ascontiguousarray(part).data)
             digest.update(len(part).to_bytes(8, "little"))
         return digest.digest()
-
-    _tri_faces: np.ndarray | None = None
 
 
 def _read(collection_or_attribute, prop: str, count: int, dtype) -> np.ndarray:
@@ -242,8 +241,7 @@ def read_mesh(mesh, triangles: bool = True) -> RawMesh:
     face_material = attributes.get("material_index")
     tri_materials = (_read(face_material.data, "value", len(mesh.polygons), np.int32)[tri_faces]
                      if face_material is not None and face_material.domain == "FACE" else np.zeros(n_tris, np.int32))
-    raw = RawMesh(positions, corner_verts, normals, uvs, np.zeros((0, 3), np.int32), tri_materials, edges,
-                  _tri_faces=tri_faces)
+    raw = RawMesh(positions, corner_verts, normals, uvs, tri_faces, tri_materials, edges)
     if triangles:
         read_triangles(mesh, raw)
     return raw
@@ -251,7 +249,7 @@ def read_mesh(mesh, triangles: bool = True) -> RawMesh:
 
 def read_triangles(mesh, raw: RawMesh) -> None:
     """The loop triangles' corners (the slowest read: no attribute API for them)."""
-    raw.tri_corners = _read(mesh.loop_triangles, "loops", len(raw._tri_faces) * 3, np.int32).reshape(-1, 3)
+    raw.tri_corners = _read(mesh.loop_triangles, "loops", len(raw.tri_faces) * 3, np.int32).reshape(-1, 3)
 
 
 def extract_mesh(mesh) -> MeshArrays:
