@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 import pytest
 from scene_helpers import cube, link, ortho_camera, sphere, sun
-from test_render_paths import load_exr
+from test_render_paths import load_exr, render_to_exr
 from viewport_harness import Viewport
 
 from shaderdemo_addon.renderer import get_renderer
@@ -24,13 +24,7 @@ STATIC_WORK = ("extracted", "uploaded", "tessellated")
 
 def f12(scene, tmp_path, name="f12") -> np.ndarray:
     """F12 of `scene` as the active scene, saved as 32-bit EXR and read back (row 0 at the top)."""
-    path = tmp_path / f"{name}.exr"
-    scene.render.filepath = str(path)
-    settings = scene.render.image_settings
-    settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
-    with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
-        bpy.ops.render.render(write_still=True)
-    return load_exr(path)
+    return render_to_exr(scene, tmp_path / f"{name}.exr", as_active=True)
 
 
 def render_animation(addon, scene, tmp_path) -> list[dict]:
@@ -469,7 +463,6 @@ import shaderdemo_addon as sd
 from scene_helpers import cube, ortho_camera, sphere, sun
 from test_render_paths import render_to_exr
 from pathlib import Path
-load_exr_after_f12 = lambda scene, tmp: render_to_exr(scene, tmp / "f12.exr")  # F12 with scene=, as a script does
 sd.register()
 sd.gpu_context.ensure()
 scene = bpy.data.scenes.new("contexts")
@@ -481,7 +474,7 @@ cube(scene, size=0.6).location = (0.8, 0.5, 1.2)
 sun(scene, "Key", (1, 1, 1), (0.3, 0.2, 1.0))
 before = sd.render_image(scene, viewport=True)  # drawn in the process's own GPU context
 scene.objects["Sphere"].hide_render = True
-after = load_exr_after_f12(scene, Path({tmp!r}))  # the render's context: the pooled targets are reused there
+after = render_to_exr(scene, Path({tmp!r}) / "f12.exr")  # F12 with scene=, as a script does: the render's context
 sd.renderer.get_renderer().forget_scene_data()
 truth = sd.render_image(scene)  # (the pool kept: the check above is what catches a stale frame)
 print("DIFF", float(np.abs(after - truth).max()), float(np.abs(after - before).max()))

@@ -21,12 +21,18 @@ def lit_scene(scene):
     return ob
 
 
-def render_to_exr(scene, path) -> np.ndarray:
-    """F12 through Blender's operator, written as 32-bit EXR and read back, row 0 at the top."""
+def render_to_exr(scene, path, as_active: bool = False) -> np.ndarray:
+    """F12 through Blender's operator, written as 32-bit EXR and read back, row 0 at the top.
+    Like a script, with the operator's scene= (which renders the active scene's frame), or
+    `as_active`: with `scene` as the context scene, as the user's F12 of the scene on screen."""
     scene.render.filepath = str(path)
     settings = scene.render.image_settings
     settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
-    bpy.ops.render.render(write_still=True, scene=scene.name)
+    if as_active:
+        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+            bpy.ops.render.render(write_still=True)
+    else:
+        bpy.ops.render.render(write_still=True, scene=scene.name)
     return load_exr(path)
 
 
