@@ -225,12 +225,17 @@ def stop() -> None:
     _renderer = None
 
 
+def scene_view_layer(scene):
+    """The view layer a script means for `scene`: the context's for the active scene, else its first."""
+    return bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
+
+
 def evaluated_depsgraph(scene):
     """The evaluated view-layer depsgraph of `scene`, which need not be the active scene."""
     context = bpy.context
     if context.scene == scene:
         return context.evaluated_depsgraph_get()
-    with context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+    with context.temp_override(scene=scene, view_layer=scene_view_layer(scene)):
         return context.evaluated_depsgraph_get()
 
 
@@ -305,7 +310,7 @@ def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarr
 
     render = scene.render
     engine = render.engine
-    view_layer = bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
+    view_layer = scene_view_layer(scene)
     request = RenderRequest(scene.name, width, height, camera)
     _request = request
     try:
@@ -329,6 +334,8 @@ def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarr
         raise UserError(f"scene '{scene.name}' was not rendered (is its view layer '{view_layer.name}' "
                         f"excluded from rendering?)")
     return np.ascontiguousarray(request.pixels[::-1])
+
+
 def last_frame_stats() -> dict:
     """Statistics of the last frame drawn by any caller (see README: Python API; docs/manual.md for every key)."""
     return dict(_renderer.last_stats) if _renderer is not None else {}
