@@ -60,7 +60,7 @@ def mark_ready() -> None:
     _ready = True
 
 
-_resync: list = []  # two shaders and a 1x1 target, made on first use and kept until the process exits
+_resync: list = []  # two shaders, a 1x1 target and a one-point batch, made on first use, kept until exit
 
 
 def resync_shader_bindings() -> None:
@@ -78,15 +78,15 @@ def resync_shader_bindings() -> None:
     its address) and never a context's last draw (the second one follows it); binding it and then
     our own shaders goes through the cache, which is then right again."""
     if not _resync:
-        _resync.extend([point_shader(0.0), point_shader(1.0), gpu.types.GPUTexture((1, 1), format="RGBA8")])
+        fmt = gpu.types.GPUVertFormat()
+        fmt.attr_add(id="pos", comp_type="F32", len=2, fetch_mode="FLOAT")
+        vbo = gpu.types.GPUVertBuf(fmt, 1)
+        vbo.attr_fill("pos", ((0.0, 0.0),))
+        _resync.extend([point_shader(0.0), point_shader(1.0), gpu.types.GPUTexture((1, 1), format="RGBA8"),
+                        gpu.types.GPUBatch(type="POINTS", buf=vbo)])
         atexit.register(_resync.clear)  # freed while Blender is still whole; nothing draws after
-    first, second, target = _resync
-    fmt = gpu.types.GPUVertFormat()
-    fmt.attr_add(id="pos", comp_type="F32", len=2, fetch_mode="FLOAT")
-    vbo = gpu.types.GPUVertBuf(fmt, 1)
-    vbo.attr_fill("pos", ((0.0, 0.0),))
-    batch = gpu.types.GPUBatch(type="POINTS", buf=vbo)
-    fb = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    first, second, target, batch = _resync
+    fb = gpu.types.GPUFrameBuffer(color_slots=(target,))  # framebuffers belong to a context: per frame
     with fb.bind():
         batch.draw(first)
         batch.draw(second)
