@@ -151,6 +151,14 @@ class FrameGraph:
         })
 
 
+def texture_framebuffer(texture):
+    """A framebuffer over one texture, in the depth slot for a depth format (made per use:
+    framebuffers belong to a GPU context)."""
+    if texture.format.startswith("DEPTH"):
+        return gpu.types.GPUFrameBuffer(depth_slot=texture)
+    return gpu.types.GPUFrameBuffer(color_slots=(texture,))
+
+
 def clear_texture(texture, color: tuple = (0.0, 0.0, 0.0, 0.0)) -> None:
     """Clear a colour target to `color`, a depth target to 1, through a framebuffer.
 
@@ -158,20 +166,17 @@ def clear_texture(texture, color: tuple = (0.0, 0.0, 0.0, 0.0)) -> None:
     context that first used it, and in another context (F12 and the viewport each have
     their own) it silently clears nothing (measured on 5.0.1: a pooled target kept the
     previous frame, so F12 after render_image returned that frame's image)."""
-    if texture.format.startswith("DEPTH"):
-        fb = gpu.types.GPUFrameBuffer(depth_slot=texture)
-        with fb.bind():
+    fb = texture_framebuffer(texture)
+    with fb.bind():
+        if texture.format.startswith("DEPTH"):
             fb.clear(depth=1.0)
-    else:
-        fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
-        with fb.bind():
+        else:
             fb.clear(color=color)
 
 
 def _sync(texture) -> None:
     """Wait for the GPU: a one-texel read-back, so pass times are real, not queued."""
-    fb = gpu.types.GPUFrameBuffer(depth_slot=texture) if texture.format.startswith("DEPTH") else \
-        gpu.types.GPUFrameBuffer(color_slots=(texture,))
+    fb = texture_framebuffer(texture)
     with fb.bind():
         if texture.format.startswith("DEPTH"):
             fb.read_depth(0, 0, 1, 1)
