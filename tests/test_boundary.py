@@ -112,44 +112,34 @@ def restore(struct, name, value) -> None:
     setattr(struct, name, value)
 
 
+def sweep(addon, scene, struct, name, kind, owner) -> None:
+    """Every hostile value of struct.name, set through its ID property, one frame each; then put back."""
+    saved = getattr(struct, name)
+    saved = tuple(saved) if boundary._field(struct, name).length else saved
+    try:
+        for value in sweep_values(struct, name):
+            set_value(struct, name, value, through_id_property=True)
+            render_and_check(addon, scene, struct, name, kind, owner)
+    finally:
+        restore(struct, name, saved)
+
+
 @pytest.mark.parametrize("name", names(ShaderDemoSceneSettings))
 def test_every_scene_setting(addon, everything, name):
-    props = everything.shaderdemo
-    saved = getattr(props, name)
-    saved = tuple(saved) if boundary._field(props, name).length else saved
-    try:
-        for value in sweep_values(props, name):
-            set_value(props, name, value, through_id_property=True)
-            render_and_check(addon, everything, props, name, "scene", f"scene '{everything.name}'")
-    finally:
-        restore(props, name, saved)
+    sweep(addon, everything, everything.shaderdemo, name, "scene", f"scene '{everything.name}'")
 
 
 @pytest.mark.parametrize("name", names(ShaderDemoObjectSettings))
 @pytest.mark.parametrize("object_name", ["Ball", "Box"])
 def test_every_object_setting(addon, everything, name, object_name):
-    settings = everything.objects[object_name].shaderdemo
-    saved = getattr(settings, name)
-    saved = tuple(saved) if boundary._field(settings, name).length else saved
-    try:
-        for value in sweep_values(settings, name):
-            set_value(settings, name, value, through_id_property=True)
-            render_and_check(addon, everything, settings, name, "object", f"object '{object_name}'")
-    finally:
-        restore(settings, name, saved)
+    sweep(addon, everything, everything.objects[object_name].shaderdemo, name, "object", f"object '{object_name}'")
 
 
 @pytest.mark.parametrize("name", names(ShaderDemoLightSettings))
 @pytest.mark.parametrize("light_name", ["Spot", "Point"])
 def test_every_light_setting(addon, everything, name, light_name):
-    settings = everything.objects[light_name].data.shaderdemo
-    saved = getattr(settings, name)
-    try:
-        for value in sweep_values(settings, name):
-            set_value(settings, name, value, through_id_property=True)
-            render_and_check(addon, everything, settings, name, "light_settings", f"light '{light_name}'")
-    finally:
-        restore(settings, name, saved)
+    sweep(addon, everything, everything.objects[light_name].data.shaderdemo, name, "light_settings",
+          f"light '{light_name}'")
 
 
 BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
