@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO))
 import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon import compat  # noqa: E402
+from shaderdemo_addon.blender import compat  # noqa: E402
 
 
 def timed_render(scene, frames: int) -> float:
@@ -91,7 +91,7 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     width, height = (int(v) for v in args.size.lower().split("x"))
     sd.register()
-    sd.gpu_context.ensure()
+    sd.blender.gpu_context.ensure()
     import gpu
 
     ids = [sd.demos.demo_id_from_slug(n) for n in args.demos.split(",")] if args.demos else list(sd.demos.DEMOS)

@@ -34,8 +34,9 @@ sys.path.insert(0, str(REPO))
 import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon import demos, mesh_cache  # noqa: E402
-from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
+from shaderdemo_addon import demos
+from shaderdemo_addon.scene import mesh_cache  # noqa: E402
+from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
 
 
 def new_scene(name: str, width: int, height: int):
@@ -193,7 +194,7 @@ def main() -> None:
     width, height = (int(v) for v in args.size.lower().split("x"))
     sd.register()
     try:
-        sd.gpu_context.ensure()
+        sd.blender.gpu_context.ensure()
         results = [measure(build(width, height), args.rounds, args.frames)
                    for build in (cel_tess_shadow_scene, waving_grid_scene)]
         print_table(results)

@@ -36,14 +36,14 @@ import bpy  # noqa: E402,F401  (bpy first: starts Blender, makes gpu importable)
 import gpu  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon import shader_reload, shaders  # noqa: E402
-from shaderdemo_addon.fullscreen import fullscreen_shader_info  # noqa: E402
+from shaderdemo_addon.render import shader_reload, shaders  # noqa: E402
+from shaderdemo_addon.render.fullscreen import fullscreen_shader_info  # noqa: E402
 
 
 def write_shader_files(folder: Path, files: int) -> None:
     """fullscreen_vert.glsl, bench_frag.glsl and files - 2 libraries it includes."""
     folder.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(shaders.GLSL_DIR / "fullscreen_vert.glsl", folder / "fullscreen_vert.glsl")
+    shutil.copyfile(shaders.PACKAGED["fullscreen_vert.glsl"], folder / "fullscreen_vert.glsl")
     libraries = [f"bench_lib_{i:02d}.glsl" for i in range(files - 2)]
     for i, name in enumerate(libraries):
         (folder / name).write_text(f"/* library {i} */\nfloat bench_term_{i}(float x)\n{{\n  return x * {i + 1}.0;\n}}\n")
@@ -90,7 +90,7 @@ def main(argv: list[str]) -> int:
         parser.error("--files must be at least 3")
 
     sd.register()
-    sd.gpu_context.ensure()
+    sd.blender.gpu_context.ensure()
     work = Path(tempfile.mkdtemp(prefix="bench_shader_reload_"))
     packaged, copies, empty = work / "packaged", work / "copies", work / "empty"
     write_shader_files(packaged, args.files)
@@ -138,7 +138,7 @@ def main(argv: list[str]) -> int:
             assert cache.compiled_this_frame == ["bench"], cache.compiled_this_frame
         del cache
     finally:
-        shaders.set_packaged_folder(shaders.GLSL_DIR)
+        shaders.set_packaged_folder(None)
         os.environ.pop(shader_reload.ENV_VAR, None)
         shaders.set_user_folder(None)
         shutil.rmtree(work, ignore_errors=True)
@@ -150,7 +150,7 @@ def main(argv: list[str]) -> int:
         start = time.perf_counter()
         sd.render_image(scene, 256, 256)
         frame_ms.append((time.perf_counter() - start) * 1000.0)
-    real_files = len(sd.renderer.get_renderer().shaders.watched_files)
+    real_files = len(sd.render.renderer.get_renderer().shaders.watched_files)
     sd.unregister()
 
     frame = statistics.median(frame_ms)

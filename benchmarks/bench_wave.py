@@ -30,8 +30,8 @@ import bmesh  # noqa: E402
 import numpy as np  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
-from shaderdemo_addon.snapshot import build_snapshot, camera_view_from_object  # noqa: E402
+from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
+from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object  # noqa: E402
 
 
 def build_scene(cuts: int, use_modifier: bool):
@@ -82,8 +82,8 @@ def cpu_frame_modifier(scene, grid, frame: int) -> float:
 
 def cpu_wave_only(grid, frame: int) -> float:
     from shaderdemo_addon.effects.wave import wave_uniform
-    from shaderdemo_addon.frame_data import pack_object_data
-    from shaderdemo_addon.snapshot import normal_matrix
+    from shaderdemo_addon.render.frame_data import pack_object_data
+    from shaderdemo_addon.scene.snapshot import normal_matrix
 
     model = np.array(grid.matrix_world)
     start = time.perf_counter()
@@ -111,7 +111,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--grids", default="100,316,1000")
     args = parser.parse_args(argv)
     sd.register()
-    sd.gpu_context.ensure()
+    sd.blender.gpu_context.ensure()
     import gpu
 
     rows = []

@@ -121,7 +121,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--pictures", help="write the manual's two pictures of the units into this folder and stop")
     args = parser.parse_args(argv)
     sd.register()
-    sd.gpu_context.ensure()
+    sd.blender.gpu_context.ensure()
     if args.pictures:
         pictures(Path(args.pictures))
         sd.unregister()

@@ -46,10 +46,10 @@ import numpy as np  # noqa: E402
 
 import plot  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon import compat  # noqa: E402
+from shaderdemo_addon.blender import compat  # noqa: E402
 from shaderdemo_addon.effects import blur  # noqa: E402
-from shaderdemo_addon.frame_graph import _sync  # noqa: E402
-from shaderdemo_addon.renderer import get_renderer  # noqa: E402
+from shaderdemo_addon.render.frame_graph import _sync  # noqa: E402
+from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
 
 DEFAULT = ("2", "9", False)  # the shipped default: 1/2 downscale, 9 whole-texel taps
 PAIRED_ROUNDS = 7
@@ -120,10 +120,25 @@ def median_frame(scene, frames: int, width: int, height: int):
     return image, blur_ms, statistics.median(s["total_ms"] for s in stats), stats[-1]
 
 
+_copy_shader = None
+
+
+def copy_shader():
+    """benchmarks/glsl/copy_frag.glsl: a plain copy, the fill-rate floor (not part of the add-on)."""
+    global _copy_shader
+    if _copy_shader is None:
+        from shaderdemo_addon.render import shaders
+        from shaderdemo_addon.render.fullscreen import fullscreen_shader_info
+
+        shaders.add_folder(REPO / "benchmarks" / "glsl")
+        _copy_shader = shaders.compile_shader(fullscreen_shader_info("copy_frag.glsl", ("source",)))
+    return _copy_shader
+
+
 def copy_pass_ms(width: int, height: int, fmt: str, repeats: int) -> float:
     """Median ms of one full-screen copy into a width x height target: the fill-rate floor."""
     renderer = get_renderer()
-    shader = renderer.shaders.get("copy")
+    shader = copy_shader()
     source = gpu.types.GPUTexture((width, height), format=fmt)
     target = gpu.types.GPUTexture((width, height), format=fmt)
     framebuffer = gpu.types.GPUFrameBuffer(color_slots=(target,))
@@ -358,7 +373,7 @@ def sphere_errors(positions: np.ndarray, triangles: np.ndarray) -> dict:
 
 
 def tessellation_section(args, out: Path) -> dict:
-    from shaderdemo_addon import mesh_cache, tessellation
+    from shaderdemo_addon.scene import mesh_cache, tessellation
 
     repeats = max(3, args.frames)
     mesh = icosphere(1)
@@ -405,7 +420,7 @@ def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
     subdivision 4 (bmesh's: 1280 triangles). Ours includes normals and UVs; so does the modifier's mesh."""
     import bmesh
 
-    from shaderdemo_addon import mesh_cache
+    from shaderdemo_addon.scene import mesh_cache
 
     mesh = icosphere(subdivisions)
     arrays = mesh_cache.extract_mesh(mesh)
@@ -424,11 +439,11 @@ def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
         for level in (2, 3):
             modifier.levels = level
             modifier.use_limit_surface = False
-            depsgraph = sd.renderer.evaluated_depsgraph(scene)
+            depsgraph = sd.render.renderer.evaluated_depsgraph(scene)
 
             def evaluate():
                 ob.update_tag(refresh={"DATA"})
-                graph = sd.renderer.evaluated_depsgraph(scene)
+                graph = sd.render.renderer.evaluated_depsgraph(scene)
                 evaluated = ob.evaluated_get(graph).data
                 evaluated.calc_loop_triangles()
                 return len(evaluated.loop_triangles)
@@ -532,7 +547,7 @@ def ray_cast_truth(scene, box, sun_ob, size: int, scale: float):
     from mathutils import Vector
     from mathutils.bvhtree import BVHTree
 
-    depsgraph = sd.renderer.evaluated_depsgraph(scene)  # evaluated transforms of this (inactive) scene
+    depsgraph = sd.render.renderer.evaluated_depsgraph(scene)  # evaluated transforms of this (inactive) scene
     box, sun_ob = box.evaluated_get(depsgraph), sun_ob.evaluated_get(depsgraph)
     world = box.matrix_world
     tree = BVHTree.FromPolygons([world @ v.co for v in box.data.vertices], [p.vertices[:] for p in box.data.polygons])
@@ -647,7 +662,7 @@ def cascade_section(args, out: Path) -> dict:
     against BVH ray casts, the frame time with the maps re-used, the depth pass's time and each
     cascade's share of it; then the shimmer of a camera moved by quarter texels."""
     import shadow_truth
-    from shaderdemo_addon.effects import cascades as cascade_fit
+    from shaderdemo_addon.effects.shadows import cascades as cascade_fit
     from shaderdemo_addon.effects import shadows
 
     width, height = (128, 96) if args.quick else (256, 192)
@@ -766,7 +781,7 @@ def lighting_section(args, out: Path) -> dict:
     """float16 and float32 colour targets against the float64 reference of the lighting equation, on
     a sphere under an orthographic camera (every pixel's normal known analytically)."""
     from shaderdemo_addon.effects.lit import shade_reference
-    from shaderdemo_addon.snapshot import SunLight
+    from shaderdemo_addon.scene.snapshot import SunLight
 
     size = 96 if args.quick else 512
     scene = bpy.data.scenes.new("accuracy_lighting")
@@ -891,7 +906,7 @@ def main(argv: list[str]) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     sd.register()
-    sd.gpu_context.ensure()
+    sd.blender.gpu_context.ensure()
     sections = {"lighting": lighting_section, "blur": blur_section, "tessellation": tessellation_section,
                 "shadows": shadow_section, "cascades": cascade_section}
     done = []

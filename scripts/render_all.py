@@ -44,7 +44,7 @@ def load_addon():
 
     for engine in bpy.types.RenderEngine.__subclasses__():
         if getattr(engine, "bl_idname", "") == "SHADERDEMO" and getattr(engine, "is_registered", False):
-            return sys.modules[engine.__module__.rpartition(".")[0]]
+            return sys.modules[engine.__module__.rsplit(".", 2)[0]]  # <package>.blender.engine
     sys.path.insert(0, str(REPO))
     import shaderdemo_addon
 

@@ -8,10 +8,12 @@ from __future__ import annotations
 import atexit
 import gc
 
-from . import demos, engine, handlers, image_io, operators, properties, renderer, shader_reload, teapot, ui  # noqa: F401 (demos, image_io, teapot: API)
-from .renderer import last_frame_stats, render_image
-from .shader_reload import reload_shaders
-from .snapshot import UserError
+from .blender import demos, engine, handlers, image_io, operators, properties, ui  # noqa: F401 (demos, image_io: API)
+from .render import renderer, shader_reload  # noqa: F401
+from .scene import teapot  # noqa: F401 (API)
+from .render.renderer import last_frame_stats, render_image
+from .render.shader_reload import reload_shaders
+from .scene.snapshot import UserError
 
 __all__ = ["render_image", "last_frame_stats", "reload_shaders", "register", "unregister", "UserError",
            "AlreadyRegistered"]
@@ -36,7 +38,7 @@ def registered_copy() -> str | None:
         for cls in base.__subclasses__():
             wanted = "SHADERDEMO" if name == "bl_idname" else "ShaderDemoSceneSettings"
             if getattr(cls, name, None) == wanted and cls.is_registered and not cls.__module__.startswith(ours):
-                return cls.__module__.rpartition(".")[0] or cls.__module__
+                return cls.__module__.rsplit(".", 2)[0]  # <package>.blender.<module>
     if "shaderdemo" in bpy.types.Scene.bl_rna.properties:
         return "another add-on (it defines bpy.types.Scene.shaderdemo)"
     return None

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from shaderdemo_addon import boundary
+from shaderdemo_addon.scene import boundary
 
 
 def breaks_rule(struct, name, kind) -> bool:

@@ -17,9 +17,11 @@ import bpy  # noqa: E402  (after sys.path: runs Blender in background mode)
 @pytest.fixture(scope="session")
 def addon():
     import shaderdemo_addon
+    from shaderdemo_addon.render import shaders
 
+    shaders.add_folder(Path(__file__).resolve().parent / "glsl")  # the probes' GLSL (gpu_probe.py)
     shaderdemo_addon.register()
-    shaderdemo_addon.gpu_context.ensure()
+    shaderdemo_addon.blender.gpu_context.ensure()
     yield shaderdemo_addon
     shaderdemo_addon.unregister()
 

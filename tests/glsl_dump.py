@@ -12,11 +12,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import bpy  # noqa: E402, F401  (Blender in background mode)
 
 import shaderdemo_addon  # noqa: E402
-from shaderdemo_addon import shader_variants, shaders  # noqa: E402
+from shaderdemo_addon.render import shader_variants, shaders  # noqa: E402
 
 out = Path(sys.argv[1])
 shaderdemo_addon.register()
-shaderdemo_addon.gpu_context.ensure()
+shaderdemo_addon.blender.gpu_context.ensure()
 folders, failed = {}, {}
 for index, (name, builder) in enumerate(shader_variants.every_shader().items()):
     folder = out / f"{index:04d}"

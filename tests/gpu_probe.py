@@ -1,4 +1,5 @@
-"""The fuzz probe: glsl/fuzz_probe_vert.glsl run on many inputs at once (shaderdemo_addon.probe)."""
+"""GPU probes: tests/glsl/fuzz_probe_vert.glsl and wave_probe_vert.glsl run on many inputs at once
+(shaderdemo_addon.render.probe), the GLSL itself against the float64 references."""
 
 from __future__ import annotations
 
@@ -6,9 +7,9 @@ import gpu
 import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
-from shaderdemo_addon.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
-from shaderdemo_addon.probe import run_point_probe
-from shaderdemo_addon.shaders import compile_shader, load_glsl
+from shaderdemo_addon.render.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
+from shaderdemo_addon.render.probe import run_point_probe
+from shaderdemo_addon.render.shaders import compile_shader, load_glsl
 
 _shader = None
 
@@ -33,6 +34,35 @@ def probe_shader():
         info.fragment_source(load_glsl("fuzz_probe_frag.glsl"))
         _shader = compile_shader(info)
     return _shader
+
+
+def wave_probe_shader():
+    """Built per call, as the wave tests call it a few times only."""
+    interface = gpu.types.GPUStageInterfaceInfo("wave_probe_interface")
+    interface.flat("VEC3", "probe_position")
+    interface.flat("VEC3", "probe_normal")
+    info = scene_shader_info(frame=False)
+    info.push_constant("INT", "width")
+    info.push_constant("INT", "height")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC3", "nor")
+    info.vertex_out(interface)
+    info.fragment_out(0, "VEC4", "out_position")
+    info.fragment_out(1, "VEC4", "out_normal")
+    info.vertex_source(load_glsl("wave_probe_vert.glsl"))
+    info.fragment_source(load_glsl("wave_probe_frag.glsl"))
+    return compile_shader(info)
+
+
+def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tuple[np.ndarray, np.ndarray]:
+    """wave_displace() run on the GPU for each (position, normal): what the shader computes."""
+    def bind(shader):
+        ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), wave_params))
+        shader.uniform_block("object_data", ubo)
+        return ubo
+
+    moved, normal = run_point_probe(wave_probe_shader(), {"pos": positions, "nor": normals}, 2, bind)
+    return moved[:, :3], normal[:, :3]
 
 
 def release() -> None:

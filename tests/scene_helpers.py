@@ -5,7 +5,7 @@ from __future__ import annotations
 import bmesh
 import bpy
 
-from shaderdemo_addon.demos import add_mesh, add_sun
+from shaderdemo_addon.blender.demos import add_mesh, add_sun
 import numpy as np
 from mathutils import Euler
 

@@ -234,7 +234,7 @@ def test_downscale_pass_is_the_box_filter(addon, factor, size):
     GPU's filter (measured 1.3e-6 of the largest value); a wrong block or weight is O(1)."""
     import gpu
 
-    from shaderdemo_addon.frame_graph import _sync
+    from shaderdemo_addon.render.frame_graph import _sync
 
     width, height = size
     rng = np.random.default_rng(factor * 100 + width)
@@ -243,7 +243,7 @@ def test_downscale_pass_is_the_box_filter(addon, factor, size):
                                   data=gpu.types.Buffer("FLOAT", image.size, image.ravel().tolist()))
     out_w, out_h = max(1, round(width / factor)), max(1, round(height / factor))
     target = gpu.types.GPUTexture((out_w, out_h), format="RGBA32F")
-    renderer = addon.renderer.get_renderer()
+    renderer = addon.render.renderer.get_renderer()
     shader = renderer.shaders.get(f"blur_downscale_{factor}")
     framebuffer = gpu.types.GPUFrameBuffer(color_slots=(target,))
     with framebuffer.bind():

@@ -13,9 +13,9 @@ import pytest
 from boundary_helpers import breaks_rule
 from scene_helpers import cube, link, ortho_camera, sphere, sun
 
-from shaderdemo_addon import boundary
-from shaderdemo_addon.demos import add_spot
-from shaderdemo_addon.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
+from shaderdemo_addon.scene import boundary
+from shaderdemo_addon.blender.demos import add_spot
+from shaderdemo_addon.blender.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
 
 SIZE = 20
 FLOATS = (math.nan, math.inf, -math.inf, 0.0, -1.0, 1e30)
@@ -219,7 +219,7 @@ def test_the_issue_cases(addon, everything):
     # and the Last Frame panel lists them (drawn headless, as in test_shader_reload)
     from test_shader_reload import drawn_labels
 
-    from shaderdemo_addon import ui
+    from shaderdemo_addon.blender import ui
 
     shown = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
     assert "object 'Ball': wave_speed = inf is not a finite number: 0.5 (the default) used" in shown

@@ -9,8 +9,8 @@ from scene_helpers import cube, ortho_camera, sun
 from viewport_harness import Viewport
 
 from scripts import shadow_truth
-from shaderdemo_addon.effects import cascades
-from shaderdemo_addon.snapshot import CameraView
+from shaderdemo_addon.effects.shadows import cascades
+from shaderdemo_addon.scene.snapshot import CameraView
 
 WIDTH, HEIGHT = 128, 96
 
@@ -82,7 +82,7 @@ def test_stats_list_the_cascades_which_split_the_view_and_follow_the_camera(addo
             assert near["blend"] == pytest.approx(0.1 * (splits[near["index"] + 1] - splits[near["index"]]), rel=1e-6)
             assert far["texel_world"] > near["texel_world"]  # farther cascades, coarser texels
         assert levels[-1]["blend"] == 0.0
-    shaders = addon.renderer.get_renderer().shaders
+    shaders = addon.render.renderer.get_renderer().shaders
     assert "lit[suns=1,local=0,shadows=1,filter=1,cascaded=1,bands]" in shaders.compiled_names
     props.shadow_cascade_blend = 0.0  # no bands: their second lookup is compiled out
     addon.render_image(scene, 64, 48)
@@ -219,7 +219,7 @@ def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
 def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
     from test_shader_reload import drawn_labels
 
-    from shaderdemo_addon import ui
+    from shaderdemo_addon.blender import ui
 
     _teapot, key, _camera = teapot_floor(50.0)
     addon.render_image(scene, 64, 48)

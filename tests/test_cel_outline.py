@@ -167,7 +167,7 @@ def test_hull_outline_is_the_width_asked_on_hard_edges_too(addon, scene, kind):
 
 
 def test_pixel_width_outline_is_the_same_at_two_distances(addon, scene):
-    from shaderdemo_addon.demos import add_camera
+    from shaderdemo_addon.blender.demos import add_camera
 
     scene.shaderdemo.background_color = BLUE_BACKGROUND
     add_camera(scene, (0.0, -6.0, 0.0))
@@ -190,7 +190,7 @@ def test_pixel_width_outline_is_the_same_at_two_distances(addon, scene):
 
 
 def test_world_width_outline_scales_with_distance(addon, scene):
-    from shaderdemo_addon.demos import add_camera
+    from shaderdemo_addon.blender.demos import add_camera
 
     scene.shaderdemo.background_color = BLUE_BACKGROUND
     add_camera(scene, (0.0, -6.0, 0.0))
@@ -228,7 +228,7 @@ def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene):
     ortho_camera(scene)
     ball = sphere(scene, segments=16, rings=8)
     sun(scene, "Key", (1, 1, 1), (0, 0, 1))
-    from shaderdemo_addon.renderer import get_renderer
+    from shaderdemo_addon.render.renderer import get_renderer
 
     addon.unregister()
     addon.register()  # a fresh renderer: nothing compiled yet

@@ -98,7 +98,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
         sd.unregister()
         print("SCENE_PROP_GONE", not hasattr(bpy.types.Scene, "shaderdemo"))
         menu = [f.__module__ for f in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()]
-        print("ADD_MENU_CLEAN", "shaderdemo_addon.operators" not in menu, hasattr(bpy.types, "MESH_OT_shaderdemo_teapot_add"))
+        print("ADD_MENU_CLEAN", "shaderdemo_addon.blender.operators" not in menu, hasattr(bpy.types, "MESH_OT_shaderdemo_teapot_add"))
     """, tmp_path)
     assert result.returncode == 0, result.stderr[-2000:]
     report = last_json(result.stdout)

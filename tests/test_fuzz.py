@@ -126,7 +126,7 @@ def test_wave_stays_finite(gpu_ready, height, wavelength, phase, mode, points):
 
     params = np.array([height, 2 * np.pi / wavelength, phase, mode])
     normals = np.tile([0.0, 0.0, 1.0], (len(points), 1))
-    got_positions, got_normals = wave.probe_on_gpu(points, normals, params)
+    got_positions, got_normals = gpu_probe.wave_on_gpu(points, normals, params)
     assert np.isfinite(got_positions).all() and np.isfinite(got_normals).all()
     ref_positions, _ = wave.wave_reference(points.astype(np.float64), normals, params)
     small = np.abs(params[1] * points[:, :2].astype(np.float64)).max(axis=1) < 100  # float32 sin is exact enough there

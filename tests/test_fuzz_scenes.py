@@ -17,8 +17,8 @@ from boundary_helpers import breaks_rule
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shaderdemo_addon import boundary
-from shaderdemo_addon.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
+from shaderdemo_addon.scene import boundary
+from shaderdemo_addon.blender.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
 
 settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])

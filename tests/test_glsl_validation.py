@@ -27,7 +27,7 @@ def test_every_shader_variant_passes_the_reference_compiler(glslang_validator, t
     report = json.loads([line for line in result.stdout.splitlines() if line.startswith("{")][-1])
     assert report["failed"] == {}, report["failed"]  # Mesa compiles every one
     names = report["folders"]
-    for expected in ("blur_pass_13", "blur_pass_7_linear", "blur_pass_7_quad_y", "blur_downscale_4", "copy",
+    for expected in ("blur_pass_13", "blur_pass_7_linear", "blur_pass_7_quad_y", "blur_downscale_4",
                      "outline_hull", "outline_edges", "shadow_depth", "inspect", "wireframe",
                      "lit[suns=32,local=16,shadows=4,filter=3,scene_normal,scene_light]",
                      "cel[suns=0,local=0,shadows=0]", "cel[suns=1,local=1,shadows=2,filter=2]"):

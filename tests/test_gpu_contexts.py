@@ -23,7 +23,8 @@ sys.path.insert(0, sys.argv[1])
 import bpy
 import numpy as np
 import shaderdemo_addon as sd
-from shaderdemo_addon import demos, shader_reload
+from shaderdemo_addon import demos
+from shaderdemo_addon.render import shader_reload
 
 folder = os.environ["SHADERDEMO_SHADER_DIR"]
 shader_reload.copy_shaders(folder)
@@ -41,7 +42,7 @@ def scene_with(name, model):
 
 
 sd.register()
-sd.gpu_context.ensure()
+sd.blender.gpu_context.ensure()
 plain, cel = scene_with("plain", "LIT"), scene_with("cel", "CEL")
 sd.render_image(cel)
 first = sd.render_image(plain)

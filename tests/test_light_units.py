@@ -13,7 +13,7 @@ from mathutils.bvhtree import BVHTree
 
 import light_unit_cases as cases
 
-from shaderdemo_addon import compat
+from shaderdemo_addon.blender import compat
 
 # EEVEE's value at the plane's origin for every case of light_unit_cases.py: 8x8 renders, 1 sample,
 # read from 32-bit EXR. EEVEE's half-float light buffers quantise them (0.318310 -> 0.318359).
@@ -201,7 +201,9 @@ def test_the_fall_off_choice_stays_per_light(addon, units_plane):
 def test_units_of_new_demo_and_old_scenes(addon):
     """New scenes are in the Blender units; demo scenes are built in the Original units; a demo scene
     saved before the setting existed (no stored value) reads as Original, and loading sets it."""
-    from shaderdemo_addon import demos, handlers, light_units
+    from shaderdemo_addon import demos
+    from shaderdemo_addon.blender import handlers
+    from shaderdemo_addon.scene import light_units
 
     fresh = bpy.data.scenes.new("units_fresh")
     try:
@@ -246,7 +248,7 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     width, height = 160, 90
     image = addon.render_image(scene, width, height)
     assert scene.render.engine == compat.EEVEE_ENGINE  # render_image switches to us and back
-    depsgraph = addon.renderer.evaluated_depsgraph(scene)
+    depsgraph = addon.render.renderer.evaluated_depsgraph(scene)
     cube, light, camera = (scene.objects[n].evaluated_get(depsgraph) for n in ("Cube", "Light", "Camera"))
     mesh = cube.data
     tree = BVHTree.FromPolygons([cube.matrix_world @ v.co for v in mesh.vertices], [p.vertices[:] for p in mesh.polygons])
@@ -286,7 +288,7 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
 def test_the_panel_shows_the_units_and_where_the_ambient_comes_from(addon, units_plane):
     from test_shader_reload import drawn_labels
 
-    from shaderdemo_addon import ui
+    from shaderdemo_addon.blender import ui
 
     background = units_plane.world.node_tree.nodes["Background"]
     background.inputs["Color"].default_value = (0.25, 0.5, 1.0, 1.0)

@@ -16,7 +16,7 @@ from scene_helpers import cube, link, ortho_camera, sphere, sun
 from test_render_paths import load_exr, render_to_exr
 from viewport_harness import Viewport
 
-from shaderdemo_addon.renderer import get_renderer
+from shaderdemo_addon.render.renderer import get_renderer
 
 SIZE = 48
 STATIC_WORK = ("extracted", "uploaded", "tessellated")
@@ -426,7 +426,7 @@ def test_viewport_redraws_show_each_edit_and_do_only_its_work(addon, scene):
 
 def test_hull_smoothing_matches_the_unique_rows_grouping(addon):
     """The sort-based welding numbers groups exactly as np.unique over rows did."""
-    from shaderdemo_addon.mesh_cache import coincident_groups
+    from shaderdemo_addon.scene.mesh_cache import coincident_groups
 
     rng = np.random.default_rng(3)
     points = rng.integers(-4, 5, size=(5000, 3)).astype(np.float64) * 0.25 + rng.normal(0, 1e-9, (5000, 3))
@@ -443,7 +443,7 @@ def test_hull_smoothing_matches_the_unique_rows_grouping(addon):
 def test_last_frame_panel_says_what_the_cache_did(addon, scene):
     from test_shader_reload import drawn_labels
 
-    from shaderdemo_addon import ui
+    from shaderdemo_addon.blender import ui
 
     user_scene(scene)
     addon.render_image(scene)
@@ -464,7 +464,7 @@ from scene_helpers import cube, ortho_camera, sphere, sun
 from test_render_paths import render_to_exr
 from pathlib import Path
 sd.register()
-sd.gpu_context.ensure()
+sd.blender.gpu_context.ensure()
 scene = bpy.data.scenes.new("contexts")
 scene.render.engine = "SHADERDEMO"
 scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 40, 30, 100
@@ -475,7 +475,7 @@ sun(scene, "Key", (1, 1, 1), (0.3, 0.2, 1.0))
 before = sd.render_image(scene, viewport=True)  # drawn in the process's own GPU context
 scene.objects["Sphere"].hide_render = True
 after = render_to_exr(scene, Path({tmp!r}) / "f12.exr")  # F12 with scene=, as a script does: the render's context
-sd.renderer.get_renderer().forget_scene_data()
+sd.render.renderer.get_renderer().forget_scene_data()
 truth = sd.render_image(scene)  # (the pool kept: the check above is what catches a stale frame)
 print("DIFF", float(np.abs(after - truth).max()), float(np.abs(after - before).max()))
 sd.unregister()

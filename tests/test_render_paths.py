@@ -63,7 +63,7 @@ def test_render_image_after_a_render_job_that_renders_a_second_scene(addon, scen
     """A compositor Render Layers node of another scene makes one render job render two scenes;
     Blender 4.5 leaves Python without a GPU context after it. render_image must notice and get
     one again, with its cached shaders and meshes still good (same image)."""
-    from shaderdemo_addon import compat
+    from shaderdemo_addon.blender import compat
 
     lit_scene(scene)
     first = addon.render_image(scene, 32, 32)
@@ -204,8 +204,8 @@ def test_viewport_matrices_draw_the_same_frame(addon, scene):
     own matrices it must give the F12 frame (the draw to screen itself needs a window)."""
     from types import SimpleNamespace
 
-    from shaderdemo_addon.engine import viewport_camera
-    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.blender.engine import viewport_camera
+    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
 
     lit_scene(scene)
     scene.shaderdemo.show_widgets = False  # the viewport's light widgets are tested on their own
@@ -258,8 +258,8 @@ def test_animated_settings_render_per_frame(addon, scene, tmp_path):
 
 
 def test_hidden_objects_follow_blender_visibility(addon, scene):
-    from shaderdemo_addon.engine import viewport_camera
-    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.blender.engine import viewport_camera
+    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
     from types import SimpleNamespace
 
     ortho_camera(scene, 3.0)

@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from scene_helpers import ortho_camera, sphere, sun
 
-from shaderdemo_addon import shader_reload, shaders
-from shaderdemo_addon.renderer import get_renderer
-from shaderdemo_addon.shader_log import StageText, comment_free_lines, locate_problems, parse_blender_log
+from shaderdemo_addon.render import shader_reload, shaders
+from shaderdemo_addon.render.renderer import get_renderer
+from shaderdemo_addon.render.shader_log import StageText, comment_free_lines, locate_problems, parse_blender_log
 
 LIT = "lit[suns=1,local=0,shadows=0]"
 SIZE = 32
@@ -133,7 +133,7 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
     assert "drawing the last good build" in warning
 
     # The panels say it: the main panel names the place, Last Frame has the driver's message.
-    from shaderdemo_addon import ui
+    from shaderdemo_addon.blender import ui
 
     shown = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats) + drawn_labels(ui.VIEW3D_PT_shaderdemo_scene, scene)
     assert "common_lib.glsl, line 7, column 18" in shown and error["message"] in shown
@@ -256,20 +256,20 @@ def test_a_copy_that_changes_a_constant_python_shares_is_reported(addon, lit_sph
 def test_copy_operator_keeps_edits_unless_asked(addon, tmp_path):
     folder = tmp_path / "copies"
     copied, kept = shader_reload.copy_shaders(folder)
-    packaged = sorted(p.name for p in shaders.GLSL_DIR.glob("*.glsl"))
+    packaged = sorted(shaders.PACKAGED)
     assert copied == packaged and kept == []
     (folder / "lit_frag.glsl").write_text("// mine\n")
     assert bpy.ops.shaderdemo.copy_shaders(directory=str(folder)) == {"FINISHED"}
     assert (folder / "lit_frag.glsl").read_text() == "// mine\n"
     assert bpy.ops.shaderdemo.copy_shaders(directory=str(folder), overwrite=True) == {"FINISHED"}
-    assert (folder / "lit_frag.glsl").read_text() == (shaders.GLSL_DIR / "lit_frag.glsl").read_text()
+    assert (folder / "lit_frag.glsl").read_text() == shaders.PACKAGED["lit_frag.glsl"].read_text()
 
 
 def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(addon, lit_sphere, shader_folder):
     from types import SimpleNamespace
 
-    from shaderdemo_addon.engine import viewport_camera
-    from shaderdemo_addon.renderer import evaluated_depsgraph
+    from shaderdemo_addon.blender.engine import viewport_camera
+    from shaderdemo_addon.render.renderer import evaluated_depsgraph
 
     depsgraph = evaluated_depsgraph(lit_sphere)
     camera = lit_sphere.camera.evaluated_get(depsgraph)
@@ -409,7 +409,7 @@ def test_rows_map_through_the_include_expansion(addon):
     files = [origin[0] for origin in text.origins]
     assert files[0] == "lighting_lib.glsl" and "common_lib.glsl" in files and files[-1] == "lit_frag.glsl"
     for row, (name, _path, line) in enumerate(text.origins, start=1):  # every row is its file's line
-        assert text.split("\n")[row - 1] == (shaders.GLSL_DIR / name).read_text().split("\n")[line - 1]
+        assert text.split("\n")[row - 1] == shaders.PACKAGED[name].read_text().split("\n")[line - 1]
     # A log row that Blender's echoed text contradicts is found by its text instead.
     row = next(r for r, o in enumerate(text.origins, 1) if o[0] == "lit_frag.glsl" and "out_color" in text.split("\n")[r - 1])
     log = LLVMPIPE_LOG.replace("out_color = vec4(f(strength)) + undefined_thing;", text.split("\n")[row - 1].strip())

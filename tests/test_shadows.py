@@ -197,7 +197,7 @@ def test_each_filter_is_compiled_in_and_matches_its_mask(addon, scene):
         shadowed, plain, stats = render_pair(addon, scene, key)
         if truth is None:  # after the first render has evaluated the cube's transform
             truth, on_floor = ray_cast_mask(box, key)
-        assert f"lit[suns=1,local=0,shadows=1,filter={code}]" in addon.renderer.get_renderer().shaders.compiled_names
+        assert f"lit[suns=1,local=0,shadows=1,filter={code}]" in addon.render.renderer.get_renderer().shaders.compiled_names
         ratio = shadowed[..., 0][on_floor] / plain[..., 0][on_floor]
         measured = (plain[..., 0] - shadowed[..., 0] > 0.05) & on_floor
         iou = (measured & truth).sum() / (measured | truth).sum()

@@ -42,7 +42,7 @@ def teapot_object(addon, scene):
 
 
 def test_add_mesh_menu_has_the_teapot(addon):
-    assert addon.operators._add_mesh_menu in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()
+    assert addon.blender.operators._add_mesh_menu in bpy.types.VIEW3D_MT_mesh_add._dyn_ui_initialize()
 
 
 def test_teapot_is_closed_where_the_patches_are(teapot_object):
@@ -97,8 +97,8 @@ def test_teapot_normals_are_consistent_outward_and_match_its_geometry(teapot_obj
     finally:
         bm.free()
     # outward: inside the body, the handle's and the spout's tubes the winding number is ~1
-    control = addon.teapot.control_points() * (HEIGHT / addon.teapot.DATA_HEIGHT)
-    ring = lambda patches: addon.tessellation.bicubic_patches(control[patches], np.linspace(0, 1, 9))[0][:, 4].reshape(-1, 3).mean(0)  # noqa: E731
+    control = addon.scene.teapot.control_points() * (HEIGHT / addon.scene.teapot.DATA_HEIGHT)
+    ring = lambda patches: addon.scene.tessellation.bicubic_patches(control[patches], np.linspace(0, 1, 9))[0][:, 4].reshape(-1, 3).mean(0)  # noqa: E731
     assert _winding_number(triangles, (0.0, 0.0, 0.4 * HEIGHT)) > 0.98
     assert _winding_number(triangles, ring([12, 13])) > 0.9  # handle
     assert _winding_number(triangles, ring([16, 17])) > 0.9  # spout
@@ -116,8 +116,8 @@ def test_teapot_normals_are_consistent_outward_and_match_its_geometry(teapot_obj
 
 
 def test_teapot_points_lie_on_the_bezier_patches(addon):
-    geometry = addon.teapot.teapot_geometry(resolution=2, height=addon.teapot.DATA_HEIGHT)
-    control = addon.teapot.control_points()
+    geometry = addon.scene.teapot.teapot_geometry(resolution=2, height=addon.scene.teapot.DATA_HEIGHT)
+    control = addon.scene.teapot.control_points()
     for patch in range(32):
         for u, v in ((0.5, 0.5), (0.0, 0.5), (1.0, 1.0)):
             expected = _de_casteljau(control[patch], u, v)
@@ -128,9 +128,9 @@ def test_teapot_points_lie_on_the_bezier_patches(addon):
 
 
 def test_teapot_rejects_bad_input_with_a_clear_error(addon):
-    for resolution, height in ((0, 1.0), (addon.teapot.MAX_RESOLUTION + 1, 1.0), (8, 0.0), (8, float("nan"))):
+    for resolution, height in ((0, 1.0), (addon.scene.teapot.MAX_RESOLUTION + 1, 1.0), (8, 0.0), (8, float("nan"))):
         with pytest.raises(ValueError, match="teapot"):
-            addon.teapot.teapot_geometry(resolution, height)
+            addon.scene.teapot.teapot_geometry(resolution, height)
 
 
 def test_teapot_renders_in_every_demo(addon):

@@ -8,6 +8,7 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
+import gpu_probe
 from scene_helpers import mesh_object, ortho_camera, sun
 
 from shaderdemo_addon.effects import wave
@@ -24,7 +25,7 @@ def test_gpu_displacement_and_normals_match_reference(addon, mode):
     positions[0] = (0.0, 0.0, 0.5)  # the radial tip
     normals = rng.normal(size=(4000, 3))
     params = np.array([0.35, 2 * math.pi / 1.7, 4.2, wave.MODES[mode]])
-    gpu_pos, gpu_nor = wave.probe_on_gpu(positions, normals, params)
+    gpu_pos, gpu_nor = gpu_probe.wave_on_gpu(positions, normals, params)
     ref_pos, ref_nor = wave.wave_reference(positions, normals, params)
     assert np.abs(gpu_pos - ref_pos).max() < POSITION_TOLERANCE
     scale = np.maximum(np.abs(ref_nor).max(axis=1, keepdims=True), 1.0)
@@ -132,8 +133,8 @@ def test_scene_without_waves_has_no_wave_work(addon, scene):
 
 
 def test_wave_widens_bounds(addon, scene):
-    from shaderdemo_addon.renderer import evaluated_depsgraph, get_renderer
-    from shaderdemo_addon.snapshot import build_snapshot, camera_view_from_object
+    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object
 
     ortho_camera(scene)
     water = grid(scene)

@@ -9,8 +9,8 @@ import gpu
 import numpy as np
 from mathutils import Matrix
 
-from shaderdemo_addon.engine import ShaderDemoRenderEngine
-from shaderdemo_addon.renderer import evaluated_depsgraph
+from shaderdemo_addon.blender.engine import ShaderDemoRenderEngine
+from shaderdemo_addon.render.renderer import evaluated_depsgraph
 
 
 class EngineStandIn:

@@ -9,7 +9,7 @@ against that commit's property paths:
     .venv-4.2.23/bin/python tests/data/make_settings_v1.py     # then .venv-4.5.17 and .venv: compare
 
 It writes, under 4.2, settings_v1.blend and settings_v1.json (every setting's value by its old
-path at frame 5, the keyframed and driven paths), and and settings_v1.npy (the 64x64 image rendered
+path at frame 5, the keyframed and driven paths), and settings_v1.npy (the 64x64 image rendered
 at frame 5; 4.5.17 and 5.0.1 render the 4.2 file to the same image, largest difference 0.0).
 """
 
@@ -86,7 +86,7 @@ def save_image(scene) -> None:
 
 def main() -> None:
     shaderdemo_addon.register()
-    shaderdemo_addon.gpu_context.ensure()
+    shaderdemo_addon.blender.gpu_context.ensure()
     if bpy.app.version[:2] != (4, 2):
         render_saved_file()
         return

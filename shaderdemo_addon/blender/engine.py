@@ -1,0 +1,170 @@
+"""The "Shader Demo" render engine: F12 / `blender -b -E SHADERDEMO` and Rendered viewport shading."""
+
+from __future__ import annotations
+
+import sys
+import traceback
+
+import bpy
+import gpu
+import numpy as np
+from gpu_extras.presets import draw_texture_2d
+
+from . import gpu_context
+from ..render.renderer import get_renderer, take_request
+from ..scene.boundary import check_view
+from ..scene.snapshot import CameraView, UserError, camera_view_from_object
+
+
+class ShaderDemoRenderEngine(bpy.types.RenderEngine):
+    bl_idname = "SHADERDEMO"
+    bl_label = "Shader Demo"
+    bl_use_gpu_context = True
+    bl_use_preview = False
+    bl_use_shading_nodes_custom = False
+
+    def render(self, depsgraph):
+        """F12, `blender -b -f/-a` and render_image (which asks for its own size and camera)."""
+        if gpu_context.bootstrapping:
+            return
+        gpu_context.mark_ready()
+        scene = depsgraph.scene
+        request = take_request(scene)
+        try:
+            pixels = self._draw(depsgraph, request)
+        except Exception as error:  # never a bare traceback in the user's face
+            if request is not None:
+                request.error = error  # render_image raises it
+            if isinstance(error, UserError):
+                self.report({"ERROR"}, f"Shader Demo: {error}")
+            else:
+                traceback.print_exc(file=sys.stderr)
+                self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
+            return
+        if request is not None:
+            request.pixels = pixels
+            if (request.width, request.height) != (self.resolution_x, self.resolution_y) or scene.render.use_border:
+                return  # not the scene's frame: the Render Result stays empty
+        self._write_result(scene.render, pixels)
+
+    def _draw(self, depsgraph, request) -> np.ndarray:
+        """The full frame, bottom-up as the Render Result wants (warnings reported)."""
+        scene = depsgraph.scene
+        if request is not None:
+            width, height, camera = request.width, request.height, request.camera
+        else:
+            width, height = self.resolution_x, self.resolution_y
+            camera = self.camera_override or scene.camera
+        if camera is None:
+            raise UserError("no camera: set Scene > Camera")
+        view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
+        renderer = get_renderer()
+        texture, stats = renderer.render(depsgraph, view, "RENDER")
+        for message in _stats_messages(stats):
+            self.report({"WARNING"}, message)
+        return renderer.read_pixels(texture)
+
+    def _write_result(self, render_settings, pixels: np.ndarray) -> None:
+        """Write the frame, or with a border its part inside the border, to the Render Result.
+        The result is always ended: one left open makes Blender's next render crash."""
+        x0, y0, x1, y1 = border_pixels(render_settings, pixels.shape[1], pixels.shape[0])
+        result = self.begin_result(0, 0, x1 - x0, y1 - y0)  # relative to the border Blender set up
+        try:
+            rect = result.layers[0].passes["Combined"].rect
+            region = np.ascontiguousarray(pixels[y0:y1, x0:x1])
+            if len(rect) != region.shape[0] * region.shape[1]:
+                raise UserError(f"the Render Result holds {len(rect)} pixels where the border has "
+                                f"{region.shape[0] * region.shape[1]}")
+            rect.foreach_set(region.ravel())
+        except UserError as error:
+            self.report({"ERROR"}, f"Shader Demo: {error}")
+        finally:
+            self.end_result(result)
+
+    def view_update(self, context, depsgraph):
+        pass  # handlers.py tracks geometry changes; Blender redraws the viewport itself
+
+    def view_draw(self, context, depsgraph):
+        region = context.region
+        try:
+            camera = viewport_camera(region, context.region_data)
+            texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
+        except UserError as error:
+            self.report({"ERROR"}, f"Shader Demo: {error}")
+            return
+        except Exception as error:  # a redraw must not spam tracebacks: say it once per message
+            message = f"Shader Demo failed: {error} (details on the console)"
+            if message not in _reported_viewport_errors:
+                _reported_viewport_errors.add(message)
+                traceback.print_exc(file=sys.stderr)
+            self.report({"ERROR"}, message)
+            return
+        gpu.state.blend_set("ALPHA_PREMULT")
+        self.bind_display_space_shader(depsgraph.scene)
+        draw_texture_2d(texture, (0, 0), region.width, region.height)
+        self.unbind_display_space_shader()
+        gpu.state.blend_set("NONE")
+
+
+_reported_viewport_errors: set[str] = set()
+
+
+def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, int, int]:
+    """(x0, y0, x1, y1) of the part of a width x height frame that Blender renders, bottom-up:
+    the whole frame, or with use_border the border as Blender computes it, in float32 and
+    rounded down (in float64, 0.9 x 60 rounds down to 53 where Blender has 54)."""
+    if not render_settings.use_border:
+        return 0, 0, width, height
+    f = np.float32
+    x0, x1 = (int(f(v) * f(width)) for v in (render_settings.border_min_x, render_settings.border_max_x))
+    y0, y1 = (int(f(v) * f(height)) for v in (render_settings.border_min_y, render_settings.border_max_y))
+    if x1 <= x0 or y1 <= y0:
+        return 0, 0, width, height  # Blender renders the whole frame for an empty border
+    return x0, y0, x1, y1
+
+
+def viewport_camera(region, region_3d) -> CameraView:
+    """The viewport's own view and projection (camera view included: window_matrix has it)."""
+    view = np.array(region_3d.view_matrix, dtype=np.float64)
+    projection = np.array(region_3d.window_matrix, dtype=np.float64)
+    check_view(view, projection, "the viewport's view")  # e.g. looking through a camera with a NaN lens
+    return CameraView(view=view, projection=projection, position=np.linalg.inv(view)[:3, 3], width=region.width,
+                      height=region.height)
+
+
+def _stats_messages(stats: dict) -> list[str]:
+    messages = list(stats.get("warnings", []))
+    if stats.get("skipped"):
+        details = "; ".join(f"{s['object']}: {s['reason']}" for s in stats["skipped"][:5])
+        messages.append(f"Shader Demo: {len(stats['skipped'])} object note(s) - {details}")
+    return messages
+
+
+# Blender's own panels that make sense with this engine (light, camera, output, material colour...).
+_EXTRA_PANELS = ("EEVEE_MATERIAL_PT_context_material", "EEVEE_MATERIAL_PT_surface",
+                 "EEVEE_MATERIAL_PT_viewport_settings", "MATERIAL_PT_viewport", "WORLD_PT_viewport_display",
+                 "EEVEE_WORLD_PT_surface")
+
+
+def compatible_panels() -> list:
+    """Panels that list BLENDER_RENDER (the custom-engine convention) plus a few material/world ones."""
+    panels = []
+    for panel in bpy.types.Panel.__subclasses__():
+        engines = getattr(panel, "COMPAT_ENGINES", None)
+        if engines is None:
+            continue
+        if "BLENDER_RENDER" in engines or panel.__name__ in _EXTRA_PANELS:
+            panels.append(panel)
+    return panels
+
+
+def register() -> None:
+    bpy.utils.register_class(ShaderDemoRenderEngine)
+    for panel in compatible_panels():
+        panel.COMPAT_ENGINES.add(ShaderDemoRenderEngine.bl_idname)
+
+
+def unregister() -> None:
+    for panel in compatible_panels():
+        panel.COMPAT_ENGINES.discard(ShaderDemoRenderEngine.bl_idname)
+    bpy.utils.unregister_class(ShaderDemoRenderEngine)

@@ -1,0 +1,65 @@
+"""Screen-space outline: a post pass on the frame's depth and normals that outlines the objects
+that ask for it, inner creases included. It runs, and the surface passes write normals, only
+when some object uses it. GLSL: glsl/outline_edges_frag.glsl, glsl/outline_palette.glsl.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gpu
+import numpy as np
+
+from ...render.frame_data import uniform_buffer
+from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
+from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...render.shaders import load_glsl
+from ...scene.snapshot import MAX_SCREEN_OUTLINES
+from ..lit import NORMALS_TARGET
+
+DEPTH_THRESHOLD = 0.05  # a 5 % jump in view depth is an edge
+CREASE_ANGLE = math.radians(40.0)  # normals further apart than this are a crease
+
+
+def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
+    return fullscreen_shader_info(
+        "outline_edges_frag.glsl", ("normal_texture", "depth_texture"),
+        (("VEC4", "inverse_projection_z"), ("VEC4", "inverse_projection_w"), ("FLOAT", "depth_threshold"),
+         ("FLOAT", "crease_cosine")),
+        uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"))
+
+
+SHADERS = {"outline_edges": _build_edge_shader}
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    if not snapshot.outline_ids:  # (the inspector's normals view alone needs no edge pass)
+        return []
+    return [RenderPass("outline_edges", draw_edges, writes=(SCENE_COLOR,), reads=(NORMALS_TARGET, SCENE_DEPTH))]
+
+
+def pack_palette(snapshot) -> bytes:
+    data = np.zeros((MAX_SCREEN_OUTLINES + 1, 4), np.float32)
+    for ob in snapshot.objects:
+        slot = snapshot.outline_ids.get(ob.index)
+        if slot:
+            data[slot, :3] = ob.settings.outline_color[:3]
+            data[slot, 3] = max(float(ob.settings.outline_width), 1.0)
+    return data.tobytes()
+
+
+def draw_edges(ctx: FrameContext) -> None:
+    inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
+
+    def bind(shader):
+        palette = uniform_buffer(pack_palette(ctx.snapshot))
+        shader.uniform_block("palette", palette)
+        shader.uniform_sampler("normal_texture", ctx.textures[NORMALS_TARGET])
+        shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
+        shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
+        shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
+        shader.uniform_float("depth_threshold", DEPTH_THRESHOLD)
+        shader.uniform_float("crease_cosine", math.cos(CREASE_ANGLE))
+        return palette
+
+    draw_fullscreen(ctx, "outline_edges", SCENE_COLOR, bind)

@@ -1,0 +1,111 @@
+"""Pass inspector: show an intermediate target of this frame full-frame (in the viewport and F12),
+remapped for display: depth to grey, normals to colour, the outline hulls over white. Students see how each effect is built,
+as the original's "first pass / second pass / final render" pictures did.
+GLSL: glsl/inspect_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from typing import Callable, NamedTuple
+
+from ...render.frame_graph import FrameContext, RenderPass, TargetSpec
+from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
+from ..outline import HULL_TARGET
+
+SURFACE_PASSES = ("lit_objects", "cel_objects")
+
+
+class Stage(NamedTuple):
+    label: str
+    description: str
+    target: Callable | None  # snapshot -> the target's name (None: the final image)
+    mode: int  # inspect_frag.glsl's display mode
+    on_demand: tuple = ()  # passes that write the target only when it is shown: its stage exists if they ran
+
+
+def _shown_shadow_map(snapshot) -> str | None:
+    """The target of the map the Shadow Map stage shows: the Map setting's, or the last one there is."""
+    if not snapshot.shadow_maps:
+        return None
+    index = min(max(snapshot.settings.inspect_shadow_map, 0), len(snapshot.shadow_maps) - 1)
+    return f"shadow_map:{snapshot.shadow_maps[index].light}"
+
+
+STAGES = {
+    "FINAL": Stage("Final Image", "The finished frame", None, 0),
+    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth", 2),
+    "NORMALS": Stage("Normals", "World normals as colour (the surface passes write them for this)",
+                     lambda s: NORMALS_TARGET, 3, SURFACE_PASSES),
+    "LIGHT_INTENSITY": Stage("Light Intensity", "The light reaching each surface: ambient + lights with their "
+                             "shadows, before the base colour and the cel bands", lambda s: LIGHT_TARGET, 0,
+                             SURFACE_PASSES),
+    "OUTLINE_HULL": Stage("Outline Hull", "The inverted hulls drawn alone over white (the outline's first pass)",
+                          lambda s: HULL_TARGET, 4, ("outline_hulls",)),
+    "SHADOW_MAP": Stage("Shadow Map", "A shadow-casting light's depth map as grey (Map picks the light): a sun's "
+                        "cascades side by side, 2 x 2 for 3-4", _shown_shadow_map, 1),
+    "SHADOW_CASCADES": Stage("Shadow Cascades", "The image tinted by the first sun's cascade at each point: red, "
+                             "green, blue, yellow from near to far; mixed in the blend bands; white where none",
+                             lambda s: CASCADE_TARGET if cascade_slot(s) >= 0 else None, 0, SURFACE_PASSES),
+    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down", 0),
+    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", 0),
+    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", 0),
+}
+OUTPUT = "inspect_output"
+
+
+def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
+    return fullscreen_shader_info(
+        "inspect_frag.glsl", ("source",),
+        (("INT", "mode"), ("VEC2", "inverse_size"), ("VEC4", "inverse_projection_z"),
+         ("VEC4", "inverse_projection_w"), ("FLOAT", "far_distance")))
+
+
+SHADERS = {"inspect": _build_inspect_shader}
+
+
+def produced_stages(graph, snapshot) -> list[str]:
+    """Stages whose target a kept pass of this frame writes (or that the frame was given), and
+    those a pass that ran writes when asked."""
+    written = {name for p in graph.passes for name in p.writes} | set(graph.provided)
+    ran = {p.name for p in graph.passes}
+    stages = ["FINAL"]
+    for stage, info in STAGES.items():
+        target = info.target(snapshot) if info.target is not None else None
+        if target is not None and (target in written or ran.intersection(info.on_demand)):
+            stages.append(stage)
+    return stages
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    snapshot.stages = produced_stages(graph, snapshot)
+    stage = snapshot.settings.inspect_stage
+    if stage == "FINAL":
+        return []
+    if stage not in snapshot.stages:
+        snapshot.warnings.append(f"inspector: '{STAGES[stage].label}' was not produced this frame; showing the final image")
+        return []
+    source, mode = STAGES[stage].target(snapshot), STAGES[stage].mode
+    graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
+    graph.output = OUTPUT
+    return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]
+
+
+def draw_inspect(ctx: FrameContext, source: str, mode: int) -> None:
+    inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
+    corners = [o.world_bounds() for o in ctx.snapshot.objects]
+    eye = ctx.snapshot.camera.position
+    far = max((float(np.linalg.norm(c - eye, axis=1).max()) for c in corners), default=1.0)
+
+    def bind(shader):
+        shader.uniform_sampler("source", ctx.textures[source])
+        shader.uniform_int("mode", mode)
+        shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
+        shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
+        shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
+        shader.uniform_float("far_distance", far)
+
+    draw_fullscreen(ctx, "inspect", OUTPUT, bind)

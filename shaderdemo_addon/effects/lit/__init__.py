@@ -1,0 +1,229 @@
+"""The LIT pass: every object shaded by suns (additive Lambert), spot and point lights and ambient.
+
+GLSL: glsl/lit_vert.glsl, glsl/lit_frag.glsl, glsl/lighting_lib.glsl (lit_color).
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from ...render.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
+from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ...render.shaders import load_glsl
+
+SHADER_NAME = "lit"
+SHADING_MODELS = {"LIT": 0, "UNLIT": 1}
+
+
+def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.types.GPUShaderCreateInfo:
+    """A shader drawing mesh surfaces: lit_vert.glsl (wave, transforms) + the given fragment body.
+
+    push_constants: extra (type, name) or (type, name, array_size) beyond the material's."""
+    interface = gpu.types.GPUStageInterfaceInfo("surface_interface")
+    interface.smooth("VEC3", "v_world_position")
+    interface.smooth("VEC3", "v_normal")
+    interface.smooth("VEC2", "v_uv")
+    info = scene_shader_info(defines)
+    info.push_constant("VEC4", "base_color")
+    info.push_constant("INT", "use_texture")
+    info.push_constant("INT", "receive_shadows")
+    for constant in push_constants:
+        info.push_constant(*constant)
+    info.sampler(0, "FLOAT_2D", "base_texture")
+    shadow_count = next((int(d[1]) for d in defines if isinstance(d, tuple) and d[0] == "SHADOW_COUNT"), 0)
+    for slot in range(shadow_count):
+        info.sampler(1 + slot, "DEPTH_2D", f"shadow_map_{slot}")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC3", "nor")
+    info.vertex_in(2, "VEC2", "uv")
+    info.vertex_out(interface)
+    info.fragment_out(0, "VEC4", "out_color")
+    if "WRITE_NORMALS" in defines:
+        info.fragment_out(1, "VEC4", "out_normal")
+        info.push_constant("FLOAT", "outline_id")
+    if "WRITE_LIGHT" in defines:
+        info.fragment_out(2 if "WRITE_NORMALS" in defines else 1, "VEC4", "out_light")
+    if "WRITE_CASCADE" in defines:
+        info.fragment_out(1 + ("WRITE_NORMALS" in defines) + ("WRITE_LIGHT" in defines), "VEC4", "out_cascade")
+    info.vertex_source(load_glsl("lit_vert.glsl"))
+    info.fragment_source(load_glsl(fragment))
+    return info
+
+
+NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
+LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
+CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascades, for the inspector
+
+
+def cascade_slot(snapshot) -> int:
+    """The slot of the first sun's map, whose cascades the inspector's cascade view shows; -1: none."""
+    return next((m.slot for m in snapshot.shadow_maps if m.is_sun), -1)
+
+
+def extra_targets(snapshot) -> tuple[str, ...]:
+    """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
+    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(snapshot) >= 0
+    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ()) \
+        + ((CASCADE_TARGET,) if cascades else ())
+
+
+def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
+    """Register a surface shader family; surface_variant() compiles its members per frame (light
+    counts, normals, shadow maps). Returns no fixed shaders for the effect's SHADERS."""
+    SURFACE_FAMILIES[name] = (fragment, tuple(push_constants), tuple(defines))
+    return {}
+
+
+SURFACE_FAMILIES: dict[str, tuple] = {}
+
+
+def surface_variant(name: str, snapshot) -> tuple[str, callable]:
+    """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts,
+    shadow filter and which maps are cascaded (llvmpipe runs both sides of every branch and unrolls
+    only constant loops: 2-6x faster), plus the normals, light and cascade outputs when a
+    screen-space outline or the inspector needs them."""
+    maps = snapshot.shadow_maps
+    cascaded = sum(1 << m.slot for m in maps if m.cascaded)  # which slots take the cascade path
+    bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
+    return surface_variant_for(name, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+                               len(maps), maps[0].filter_code if maps else 0,  # one scene setting
+                               extra_targets(snapshot), cascaded, bands, cascade_slot(snapshot))
+
+
+def surface_variant_for(name: str, suns: int, local: int, shadows: int, shadow_filter: int,
+                        outputs: tuple[str, ...] = (), cascaded: int = 0, blend_bands: bool = False,
+                        cascade_output_slot: int = -1) -> tuple[str, callable]:
+    """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives
+    them, `cascaded` a bit per cascaded shadow slot, `blend_bands` the second lookup in cascade
+    bands, `cascade_output_slot` the map the cascade output shows."""
+    fragment, push_constants, defines = SURFACE_FAMILIES[name]
+    extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
+    extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}[target]
+              for target in outputs]
+    if CASCADE_TARGET in outputs:
+        extra.append(("SHADOW_CASCADE_SLOT", str(cascade_output_slot)))
+    filter_name = ""
+    if shadows:
+        extra += [("SHADOW_COUNT", str(shadows)), ("SHADOW_FILTER", str(shadow_filter))]
+        filter_name = f",filter={shadow_filter}"
+        if cascaded:
+            extra.append(("SHADOW_CASCADED", str(cascaded)))
+            filter_name += f",cascaded={cascaded}"
+            if blend_bands:
+                extra.append("SHADOW_BLEND_BANDS")  # the second lookup in the bands, only when there are bands
+                filter_name += ",bands"
+    named = [t if t != CASCADE_TARGET else f"{t}={cascade_output_slot}" for t in outputs]
+    variant = f"{name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in named)}]"
+    return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
+
+
+def every_surface_variant(name: str, light_counts, shadow_counts, shadow_filters) -> dict[str, callable]:
+    """Variant name -> builder for the members of a surface family that cover every light count class,
+    every shadow count with every filter, and every extra output, each against the others' extremes
+    (for validating the GLSL on other compilers: the full product is thousands of shaders)."""
+    output_sets = [(), (NORMALS_TARGET,), (LIGHT_TARGET,), (NORMALS_TARGET, LIGHT_TARGET)]
+    combos = set()
+    for suns in light_counts[0]:
+        for local in light_counts[1]:
+            combos.add((suns, local, 0, 0, ()))
+            combos.add((suns, local, max(shadow_counts), shadow_filters[-1], output_sets[-1]))
+    for shadows in shadow_counts:
+        for shadow_filter in shadow_filters:
+            combos.add((1, 1, shadows, shadow_filter, ()))
+            combos.add((max(light_counts[0]), max(light_counts[1]), shadows, shadow_filter, output_sets[-1]))
+    for outputs in output_sets:
+        for shadows in (0, max(shadow_counts)):
+            combos.add((1, 1, shadows, shadow_filters[0] if shadows else 0, outputs))
+    combos = {combo + (0, False, -1) for combo in combos}
+    for shadows in shadow_counts:  # cascaded sun maps: the first slot, or all; with and without bands
+        if shadows:
+            for cascaded in sorted({1, (1 << shadows) - 1}):
+                for bands in (False, True):
+                    for shadow_filter in shadow_filters:
+                        combos.add((1, 1, shadows, shadow_filter, (), cascaded, bands, -1))
+                    combos.add((max(light_counts[0]), max(light_counts[1]), shadows, shadow_filters[-1],
+                                (*output_sets[-1], CASCADE_TARGET), cascaded, bands, 0))
+    return dict(surface_variant_for(name, *combo) for combo in sorted(combos))
+
+
+SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
+
+
+def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
+    """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
+    or the inspector needs them, and reads the frame's shadow maps when there are any."""
+    variant = surface_variant(shader_name, snapshot)
+    extra = extra_targets(snapshot)
+    reads = tuple(f"shadow_map:{m.light}" for m in snapshot.shadow_maps)
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
+                                                      len(snapshot.shadow_maps)),
+                      writes=("scene_color", "scene_depth", *extra), reads=reads)
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    """One pass that draws every LIT/UNLIT object with faces; none when there is nothing to draw."""
+    objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
+    if not objects:
+        return []
+    return [surface_pass("lit_objects", SHADER_NAME, objects, _lit_uniforms, snapshot)]
+
+
+def _lit_uniforms(shader, ob) -> None:
+    shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
+
+
+def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),
+                  shadow_count: int = 0) -> None:
+    """Draw `objects` with a surface shader variant (name, builder), one draw per material;
+    object_uniforms(shader, ob) sets what the shading model needs per object."""
+    shader = ctx.shaders.get(*variant)
+    white = ctx.resources["white_texture"]
+    object_ubos = ctx.resources["object_ubos"]
+    fb = framebuffer(ctx, ("scene_color", *extra), "scene_depth")
+    with fb.bind():
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
+        shader.bind()
+        shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        for slot, texture in enumerate(ctx.resources["shadow_textures"][:shadow_count]):
+            shader.uniform_sampler(f"shadow_map_{slot}", texture)
+        for ob in objects:
+            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
+            shader.uniform_block("object_data", object_ubos[ob.index])
+            if shadow_count:
+                shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
+            object_uniforms(shader, ob)
+            if NORMALS_TARGET in extra:
+                shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))
+            for material_index, batch in mesh_gpu.triangle_batches.items():
+                look = ob.material(material_index)
+                texture = ctx.resources["image_textures"].get(look.image.name) if look.image else None
+                shader.uniform_float("base_color", look.base_color)
+                shader.uniform_int("use_texture", int(texture is not None))
+                shader.uniform_sampler("base_texture", texture if texture is not None else white)
+                batch.draw(shader)
+                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
+
+
+def shade_reference(normals, base_rgb, suns, ambient, saturate: bool = True,
+                    positions=None, local_lights=(), view_dirs=None) -> np.ndarray:
+    """float64 reference of lit_color(): base x clamp(ambient + suns + local diffuse) + specular, clamped.
+
+    normals, positions, view_dirs: (..., 3), unit normals and directions towards the viewer;
+    base_rgb broadcastable to (..., 3); suns: SunLight list; local_lights: LocalLight list.
+    """
+    from ..local_lights import local_light_reference
+
+    normals = np.asarray(normals, dtype=np.float64)
+    light = np.broadcast_to(np.asarray(ambient, dtype=np.float64), normals.shape).copy()
+    for sun in suns:
+        n_dot_l = np.clip(normals @ np.asarray(sun.direction_to_light, dtype=np.float64), 0.0, None)
+        light += n_dot_l[..., None] * np.asarray(sun.color, dtype=np.float64)
+    specular = np.zeros_like(light)
+    for local in local_lights:
+        diffuse, highlight = local_light_reference(normals, positions, view_dirs, local)
+        light += diffuse
+        specular += highlight
+    light = np.clip(light, 0.0, 1.0) if saturate else np.clip(light, 0.0, 1e30)
+    color = light * np.asarray(base_rgb, dtype=np.float64) + specular
+    return np.clip(color, 0.0, 1.0) if saturate else np.clip(color, 0.0, 1e30)

@@ -1,0 +1,84 @@
+"""Outlines: the original's inverted hull, drawn as one extra draw of the object's own vertex
+and index buffers (plus a buffer of smoothed normals), front faces culled.
+
+Works on low-poly meshes with hard edges (a cube): the hull is pushed out along normals
+averaged over corners at the same position, so it has no gaps at the corners; on a silhouette
+edge the push is mitred in screen space from the faces meeting there, so the outline is as
+wide as asked on hard edges too (mesh_cache.hull_attributes; a cube's was 0.58-0.71 of it).
+Width is in world units or in screen pixels (converted at each vertex's depth). The screen-space alternative lives in
+effects/edge_outline.py. GLSL: glsl/outline_vert.glsl, glsl/outline_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+import numpy as np
+
+from ...render.frame_data import scene_shader_info
+from ...render.frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...render.shaders import load_glsl
+
+HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
+HULL_DEPTH = "outline_hull_depth"
+
+
+def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = scene_shader_info()
+    info.push_constant("VEC4", "outline_color")
+    info.push_constant("VEC2", "viewport_size")
+    info.push_constant("FLOAT", "outline_width")
+    info.push_constant("FLOAT", "outline_normal_sign")
+    info.push_constant("INT", "outline_in_pixels")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_in(1, "VEC4", "hull")
+    info.vertex_in(2, "VEC4", "hull_a")
+    info.vertex_in(3, "VEC3", "hull_b")
+    info.vertex_in(4, "VEC3", "hull_c")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("outline_vert.glsl"))
+    info.fragment_source(load_glsl("outline_frag.glsl"))
+    return info
+
+
+SHADERS = {"outline_hull": _build_outline_shader}
+
+
+def hull_objects(snapshot) -> list:
+    return [o for o in snapshot.objects if o.settings is not None and o.settings.use_outline
+            and o.settings.outline_mode == "HULL" and o.entry.arrays.triangle_count]
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    objects = hull_objects(snapshot)
+    if not objects:
+        return []
+    hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=("scene_color", "scene_depth"))]
+    if snapshot.settings.inspect_stage == "OUTLINE_HULL":  # the original's "first pass" picture
+        graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
+        graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
+        hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, objects, HULL_TARGET, HULL_DEPTH),
+                                writes=(HULL_TARGET, HULL_DEPTH)))
+    return hulls
+
+
+def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: str = "scene_depth") -> None:
+    shader = ctx.shaders.get("outline_hull")
+    fb = framebuffer(ctx, (color,), depth)
+    with fb.bind():
+        for ob in objects:
+            mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back
+            set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True,
+                           culling="BACK" if mirrored else "FRONT")
+            shader.bind()
+            shader.uniform_block("frame", ctx.resources["frame_ubo"])
+            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+            settings = ob.settings
+            shader.uniform_float("outline_color", (*settings.outline_color[:3], 1.0))
+            shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
+            shader.uniform_float("outline_width", float(settings.outline_width))
+            shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
+            shader.uniform_int("outline_in_pixels", int(settings.outline_width_mode == "PIXELS"))
+            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
+            for material, batch in mesh_gpu.outline_batches(ob.entry.arrays).items():
+                batch.draw(shader)
+                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))

@@ -1,0 +1,364 @@
+"""Shadow maps for sun and spot lights: a depth pass from each light into a DEPTH_COMPONENT32F
+target, then the surface shaders project each point into light space (divide by w) and
+compare depths in GLSL (glsl/shadow_lib.glsl) with constant, slope-scaled and normal-offset
+biases, filtered by none, PCF 3x3, PCF 5x5 or a Poisson disc.
+
+A sun's map holds 1-4 cascades fitted to what the camera sees (cascades.py), one tile each;
+the shader picks the cascade by the point's view distance and fades between neighbours in a
+blend band. A spot has one perspective map along its cone.
+
+Only when needed: no map for a light without use_shadow, none at all when nothing
+receives or casts, none for a sun when the camera sees no receiver, and a map is
+re-rendered only when its light, its fit (for a sun: the camera) or a caster changed
+(a static scene re-uses it across frames).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import gpu
+import numpy as np
+
+from ...render.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
+from ...scene.cache_lifetime import KeptForAWhile
+from ...render.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
+from ...render.shaders import load_glsl
+from . import cascades
+
+FILTER_CODES = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3}
+MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
+DEPTH_FORMAT = "DEPTH_COMPONENT32F"
+
+
+def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = scene_shader_info(frame=False)
+    info.push_constant("MAT4", "light_view_projection")
+    info.vertex_in(0, "VEC3", "pos")
+    info.vertex_source(load_glsl("shadow_depth_vert.glsl"))
+    info.fragment_source(load_glsl("shadow_depth_frag.glsl"))
+    return info
+
+
+SHADERS = {"shadow_depth": _build_depth_shader}
+
+
+@dataclass
+class ShadowMap:
+    """One light's shadow map this frame: a spot's single view, or a sun's cascades (cascades.py),
+    each drawn into its own tile of the map (1 cascade: the whole map; 2: side by side; 3-4: 2 x 2,
+    so a sun's map is never larger than its Shadow Map resolution)."""
+
+    light: str
+    slot: int
+    perspective: bool
+    resolution: int  # side of one cascade's tile, texels
+    cascades: list  # cascades.CascadeFit (a spot: one, covering every distance)
+    bias: tuple  # constant, slope, normal offset (texels)
+    filter_code: int
+    key: tuple  # what the map's content depends on
+    light_vector: tuple = (0.0, 0.0, 1.0)  # direction towards a sun, or a spot's position
+    view_distance: tuple = (0.0, 0.0, 0.0, 0.0)  # a point's view distance: dot(xyz, p) + w (the camera's)
+    texture: object = None
+    needs_render: bool = True
+    casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
+    is_sun: bool = False
+    light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
+    cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """The map's (width, height) in texels: the cascades' tiles."""
+        columns = min(len(self.cascades), 2)
+        rows = 2 if len(self.cascades) > 2 else 1
+        return self.resolution * columns, self.resolution * rows
+
+    def tile_origin(self, index: int) -> tuple[int, int]:
+        return (index % 2) * self.resolution, (index // 2) * self.resolution
+
+    @property
+    def cascaded(self) -> bool:
+        """A sun's map with 2-4 cascades (the shader's cascade path; a single map takes the other)."""
+        return self.is_sun and len(self.cascades) > 1
+
+    @property
+    def view_projection(self) -> np.ndarray:
+        return self.cascades[0].view_projection
+
+    @property
+    def texel_world(self) -> float:
+        return self.cascades[0].texel_world
+
+    def describe(self) -> dict:
+        """What the stats say of this map."""
+        return {"light": self.light, "rendered": self.needs_render, "resolution": self.resolution,
+                "size": list(self.size),
+                "cascades": [{"index": c.index, "from": c.start, "to": c.end, "blend": c.blend,
+                              "world_size": c.world_size, "texel_world": c.texel_world,
+                              "casters": len(self.casters[c.index]),
+                              "ms": self.cascade_ms[c.index] if c.index < len(self.cascade_ms) else None}
+                             for c in self.cascades] if self.is_sun else []}
+
+
+def _basis(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    helper = np.array([0.0, 0.0, 1.0]) if abs(direction[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    right = np.cross(helper, direction)
+    right /= np.linalg.norm(right)
+    return right, np.cross(direction, right)
+
+
+def _look_along(eye: np.ndarray, forward: np.ndarray) -> np.ndarray:
+    """World -> view for a camera at `eye` looking along `forward` (its -Z)."""
+    back = -forward / np.linalg.norm(forward)
+    right, up = _basis(back)
+    view = np.eye(4)
+    view[0, :3], view[1, :3], view[2, :3] = right, up, back
+    view[:3, 3] = -view[:3, :3] @ eye
+    return view
+
+
+def _perspective(fov: float, near: float, far: float) -> np.ndarray:
+    f = 1.0 / math.tan(fov / 2)
+    m = np.zeros((4, 4))
+    m[0, 0] = m[1, 1] = f
+    m[2, 2], m[2, 3] = (far + near) / (near - far), 2 * far * near / (near - far)
+    m[3, 2] = -1.0
+    return m
+
+
+def sun_view(direction_to_light) -> np.ndarray:
+    """World -> light space of a sun: a rotation only (looking along the light from the origin), so a
+    cascade's texel grid is anchored to the world and does not move with the camera."""
+    return _look_along(np.zeros(3), -np.asarray(direction_to_light, dtype=np.float64))
+
+
+FILTER_RADIUS = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 2}  # texels a lookup reaches around its texel
+# How a sun's map is fitted: "VIEW" (cascades fitted to what the camera sees) or "RECEIVERS" (the fit
+# before cascades: one map over every receiver, whatever the camera sees), kept for the accuracy
+# report's comparison.
+SUN_FIT = "VIEW"
+
+
+def fit_receivers(direction_to_light, receiver_corners, caster_corners, resolution: int) -> list:
+    """One orthographic map fitted to all receivers (x, y) and casters + receivers (depth)."""
+    view = sun_view(direction_to_light)
+    rec = receiver_corners @ view[:3, :3].T + view[:3, 3]
+    both = np.concatenate([rec, caster_corners @ view[:3, :3].T + view[:3, 3]])
+    low, high = rec[:, :2].min(axis=0), rec[:, :2].max(axis=0)
+    centre, half = (low + high) / 2, max(float((high - low).max()) / 2, 1e-6) * 1.02
+    distance = -both[:, 2]  # along the light's travel
+    span = max(float(distance.max() - distance.min()), 1e-6)
+    near, far = float(distance.min()) - 0.01 * span, float(-rec[:, 2].min()) + 0.01 * span
+    rect = (centre[0] - half, centre[1] - half, centre[0] + half, centre[1] + half)
+    projection = cascades._orthographic(rect[0], rect[2], rect[1], rect[3], near, far)
+    return [cascades.CascadeFit(index=0, view_projection=projection @ view, near=near, far=far, world_size=2 * half,
+                                texel_world=2 * half / resolution, start=0.0, end=NO_SPLIT, blend=0.0, rect=rect,
+                                projection=projection)]
+
+
+def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
+    """The sun's cascades for this frame's camera (cascades.fit_cascades with the scene's settings)."""
+    settings = snapshot.settings
+    if SUN_FIT == "RECEIVERS":
+        return fit_receivers(light.direction_to_light, receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3),
+                             resolution)
+    _count, weight, blend, max_distance = settings.shadow_cascades
+    count = 1 if snapshot.camera.is_orthographic else int(_count)
+    pad = FILTER_RADIUS[settings.shadow_filter] + settings.shadow_bias[2] + 2.0
+    return cascades.fit_cascades(snapshot.camera, sun_view(light.direction_to_light), receiver_boxes, caster_boxes,
+                                 int(count), float(weight), float(blend), resolution, pad, float(max_distance))
+
+
+def fit_spot(light, receiver_corners, caster_corners):
+    """Perspective from the spot along its axis, its cone (capped at 170 degrees) as the field of view."""
+    view = _look_along(np.asarray(light.position, dtype=np.float64), np.asarray(light.axis, dtype=np.float64))
+    both = np.concatenate([receiver_corners, caster_corners]) @ view[:3, :3].T + view[:3, 3]
+    depth = -both[:, 2]
+    far = max(float(depth.max()) * 1.01, 1e-3)
+    if light.range > 0:
+        far = min(far, float(light.range) * 1.01)
+    near = min(max(float(depth[depth > 0].min()) * 0.99 if (depth > 0).any() else far * 1e-4, far * 1e-5, 1e-4),
+               far * 0.5)
+    fov = min(float(light.spot_size) * 1.05, MAX_SPOT_FOV)
+    return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
+
+
+class ShadowCache(KeptForAWhile):
+    """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
+    re-rendered only when what it shows changed. Unused maps (a deleted light, a scene no longer
+    rendered) go after a while (KeptForAWhile)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, use stamp, name]
+        self._fits: dict[tuple, tuple] = {}  # (scene, light) -> (what the fit depends on, the sun's cascades)
+
+    def fit(self, key: tuple, depends_on: bytes, fit):
+        """A sun's cascades: the last frame's when nothing they depend on changed (a still camera
+        fits nothing), else fit() again."""
+        cached = self._fits.get(key)
+        if cached is not None and cached[0] == depends_on:
+            return cached[1]
+        fits = fit()
+        self._fits[key] = (depends_on, fits)
+        return fits
+
+    def texture(self, key: tuple, content: tuple, size: tuple[int, int], name: str):
+        """(depth texture of `size`, whether it must be rendered this frame)."""
+        cached = self._maps.get(key)
+        if cached is not None and cached[0] == content:
+            cached[2] = self.use_stamp()
+            return cached[1], False
+        if cached is not None and (cached[1].width, cached[1].height) == tuple(size):
+            texture = cached[1]  # same size, new content: draw into it again
+        else:
+            texture = gpu.types.GPUTexture(tuple(size), format=DEPTH_FORMAT)
+        self._maps[key] = [content, texture, self.use_stamp(), name]
+        return texture, True
+
+    def end_frame(self) -> None:
+        now = time.monotonic()
+        for key, (_content, _texture, stamp, name) in list(self._maps.items()):
+            if self.unused_long_enough(stamp, now):
+                del self._maps[key]
+                self._fits.pop(key[:2], None)
+                self.freed_this_frame.append(f"shadow map of {name}")
+
+    def __len__(self) -> int:
+        return len(self._maps)
+
+    def clear(self) -> None:
+        self._maps.clear()
+        self._fits.clear()
+
+
+_CORNER_BITS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
+
+
+def world_boxes(objects) -> np.ndarray:
+    """(N, 8, 3) world corners of the objects' bounds, widened by their waves' heights in Z: what
+    DrawObject.world_bounds gives, for all objects at once (1000 objects: 15 ms -> 1 ms)."""
+    bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64)  # (N, 2, 3)
+    reach = np.abs([o.wave[0] for o in objects])
+    bounds[:, 0, 2] -= reach
+    bounds[:, 1, 2] += reach
+    local = bounds[:, 0, None, :] + _CORNER_BITS[None] * (bounds[:, 1] - bounds[:, 0])[:, None, :]
+    models = np.array([o.model for o in objects])
+    return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
+
+
+def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
+    """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot: a sun's
+    cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
+    receivers = [o for o in snapshot.objects if o.settings.receive_shadows and o.entry.arrays.triangle_count]
+    casters = [o for o in snapshot.objects if o.settings.cast_shadows and o.entry.arrays.triangle_count]
+    lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
+    if not receivers or not casters or not lights:
+        return []
+    if len(lights) > MAX_SHADOWS:
+        snapshot.warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
+    receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
+    caster_boxes = world_boxes(casters)
+    receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
+    settings = snapshot.settings
+    caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
+    view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
+    limit = gpu.capabilities.max_texture_size_get()
+    maps = []
+    for light in lights[:MAX_SHADOWS]:
+        resolution = light.shadow_resolution or settings.shadow_resolution
+        is_sun = hasattr(light, "direction_to_light")  # a SunLight
+        if is_sun:
+            # an orthographic view has no perspective to spend texels on: one map fitted to it is best
+            count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" and not snapshot.camera.is_orthographic else 1
+            # the cascades share the map: 2 take half of it each, 3-4 a quarter (its memory and fill stay)
+            resolution = min(resolution, limit) // (2 if count > 1 else 1)
+            depends_on = b"".join((snapshot.camera.view.tobytes(), snapshot.camera.projection.tobytes(),
+                                   receiver_boxes.tobytes(), caster_boxes.tobytes(),
+                                   np.asarray(light.direction_to_light, dtype=np.float64).tobytes(),
+                                   repr((resolution, settings.shadow_cascades, settings.shadow_filter,
+                                         settings.shadow_bias, SUN_FIT, cascades.SNAP)).encode()))
+            fits = cache.fit((snapshot.scene_uid, light.uid), depends_on,
+                             lambda: fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution))
+            if not fits:
+                continue  # the camera sees nothing that receives: no map needed
+            light_view = sun_view(light.direction_to_light)
+            local = caster_boxes @ light_view[:3, :3].T + light_view[:3, 3]
+            low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
+            members = [np.nonzero(np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1))[0] for c in fits]
+        else:
+            matrix, near, far, texel_span = fit_spot(light, receiver_corners, caster_corners)
+            fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
+                                        texel_world=texel_span / resolution, start=0.0, end=NO_SPLIT, blend=0.0,
+                                        rect=(), projection=np.eye(4))]  # one map: read through view_projection
+            members = [np.arange(len(casters))]
+        if not all(np.isfinite(c.view_projection).all() for c in fits):
+            snapshot.warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
+            continue
+        slot = len(maps)
+        light.shadow_slot = slot
+        key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
+               tuple(m.tobytes() for m in members), caster_key)
+        shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
+                           bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
+                           casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
+                           light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4),
+                           view_distance=view_distance,
+                           light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
+                                                                 else light.position)[:3]))
+        shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, shadow.size,
+                                                             light.name)
+        maps.append(shadow)
+    return maps
+
+
+def linear_depth_reference(window_depth, near, far, perspective: bool) -> np.ndarray:
+    """float64 mirror of shadow_lib.glsl's shadow_linear_depth: window depth -> distance from the light."""
+    window_depth, near, far = (np.asarray(v, dtype=np.float64) for v in (window_depth, near, far))
+    if not perspective:
+        return near + window_depth * (far - near)
+    return near * far / np.maximum((1.0 - window_depth) * far + window_depth * near, 1e-30)
+
+
+def target_name(shadow: ShadowMap) -> str:
+    return f"shadow_map:{shadow.light}"
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    """A depth pass per map that must be re-rendered; every map is offered to the frame."""
+    result = []
+    for shadow in snapshot.shadow_maps:
+        name = target_name(shadow)
+        graph.provide(name, shadow.texture, TargetSpec(DEPTH_FORMAT))
+        if shadow.needs_render:
+            result.append(RenderPass(f"shadow_depth:{shadow.light}", lambda ctx, s=shadow: draw_depth(ctx, s),
+                                     writes=(name,)))
+    return result
+
+
+def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
+    """Every cascade into its tile of the map (the viewport picks the tile; clipping keeps each
+    cascade inside it), each drawing only the casters that reach it; a sun's cascades are timed."""
+    shader = ctx.shaders.get("shadow_depth")
+    fb = gpu.types.GPUFrameBuffer(depth_slot=shadow.texture)
+    width, height = shadow.size
+    shadow.cascade_ms = []
+    with fb.bind():
+        set_pass_state(fb, width, height, depth_test="LESS_EQUAL", depth_write=True)
+        fb.clear(depth=1.0)
+        shader.bind()
+        for cascade in shadow.cascades:
+            start = time.perf_counter()
+            x, y = shadow.tile_origin(cascade.index)
+            gpu.state.viewport_set(x, y, shadow.resolution, shadow.resolution)
+            shader.uniform_float("light_view_projection", cascade.view_projection.T.ravel().tolist())
+            for ob in shadow.casters[cascade.index]:
+                shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+                for material, batch in ctx.meshes.gpu_for(ob.entry, ob.name).triangle_batches.items():
+                    batch.draw(shader)
+                    ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+            if shadow.is_sun:
+                fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
+                shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)

@@ -1,0 +1,104 @@
+"""Wave: a vertex-stage sine displacement along object-space Z with analytic normals.
+
+No pass of its own: the LIT, wireframe (and later shadow and outline) vertex stages
+include glsl/wave_lib.glsl, and only a waving object's uniforms change per frame.
+The phase is wrapped on the CPU in float64, so frame 10^6 is as smooth as frame 1.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import bpy
+import numpy as np
+
+SHADERS = {}
+MODES = {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3}
+NO_WAVE = np.zeros(4)
+FREE_CLOCK_HZ = 30.0
+_clock_start = time.monotonic()
+
+
+def free_time() -> float:
+    return time.monotonic() - _clock_start
+
+
+def wave_uniform(settings, seconds: float) -> np.ndarray:
+    """(height, k, phase, mode) for an object's wave settings; zeros when it does not wave."""
+    if not settings.use_wave or settings.wave_height == 0.0:
+        return NO_WAVE
+    k = 2.0 * math.pi / settings.wave_length  # the boundary keeps it >= MIN_WAVELENGTH
+    cycles = math.fmod(settings.wave_speed * seconds, 1.0)  # float64: exact periodicity
+    phase = 2.0 * math.pi * (cycles + 1.0 if cycles < 0.0 else cycles)
+    return np.array([settings.wave_height, k, phase, MODES[settings.wave_direction]], dtype=np.float64)
+
+
+def wave_reference(positions: np.ndarray, normals: np.ndarray, wave) -> tuple[np.ndarray, np.ndarray]:
+    """float64 mirror of wave_displace(): displaced object-space positions and (unnormalised) normals."""
+    positions = np.asarray(positions, dtype=np.float64).copy()
+    normals = np.asarray(normals, dtype=np.float64).copy()
+    h, k, phase, mode = (float(v) for v in wave)
+    if h == 0.0:
+        return positions, normals
+    x, y = positions[:, 0], positions[:, 1]
+    if mode == MODES["X"]:
+        a = k * x + phase
+        f, fx, fy = h * np.sin(a), h * k * np.cos(a), np.zeros_like(x)
+    elif mode == MODES["Y"]:
+        a = k * y + phase
+        f, fx, fy = h * np.sin(a), np.zeros_like(x), h * k * np.cos(a)
+    elif mode == MODES["CROSSED"]:
+        a, b = k * x + phase, k * y + phase
+        f, fx, fy = 0.5 * h * (np.sin(a) + np.sin(b)), 0.5 * h * k * np.cos(a), 0.5 * h * k * np.cos(b)
+    else:
+        r = np.hypot(x, y)
+        a = k * r + phase
+        safe_r = np.where(r > 1e-12, r, 1.0)
+        f = h * np.sin(a)
+        fx = np.where(r > 1e-12, h * k * np.cos(a) * x / safe_r, 0.0)
+        fy = np.where(r > 1e-12, h * k * np.cos(a) * y / safe_r, 0.0)
+    positions[:, 2] += f
+    normals[:, 0] -= normals[:, 2] * fx
+    normals[:, 1] -= normals[:, 2] * fy
+    return positions, normals
+
+
+def passes(snapshot, graph) -> list:
+    return []  # the wave lives in the vertex stage of other passes
+
+
+# Free-running clock: a timer that redraws Shader Demo viewports, alive only while needed.
+_free_clock_wanted = False
+
+
+def request_free_clock(wanted: bool) -> None:
+    """Called each viewport frame: start the redraw timer when a free-running wave is shown."""
+    global _free_clock_wanted
+    _free_clock_wanted = wanted
+    if wanted and not bpy.app.timers.is_registered(_redraw_tick):
+        bpy.app.timers.register(_redraw_tick, first_interval=1.0 / FREE_CLOCK_HZ)
+
+
+def free_clock_running() -> bool:
+    return bpy.app.timers.is_registered(_redraw_tick)
+
+
+def _redraw_tick():
+    global _free_clock_wanted
+    if not _free_clock_wanted:
+        return None  # unregisters the timer
+    _free_clock_wanted = False  # the next viewport frame asks again if it still needs it
+    wm = bpy.context.window_manager
+    for window in (wm.windows if wm is not None else []):
+        for area in window.screen.areas:
+            if area.type == "VIEW_3D":
+                area.tag_redraw()
+    return 1.0 / FREE_CLOCK_HZ
+
+
+def stop_free_clock() -> None:
+    global _free_clock_wanted
+    _free_clock_wanted = False
+    if bpy.app.timers.is_registered(_redraw_tick):
+        bpy.app.timers.unregister(_redraw_tick)

@@ -1,0 +1,54 @@
+"""Wireframe toggle: the mesh's real edges (quads stay quads) as a line batch over the shading.
+
+GLSL: glsl/wire_vert.glsl, glsl/wire_frag.glsl.
+"""
+
+from __future__ import annotations
+
+import gpu
+
+from ...render.frame_data import scene_shader_info
+from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ...render.shaders import load_glsl
+
+SHADER_NAME = "wireframe"
+DEPTH_BIAS = 2.0e-4  # clip-space pull towards the camera so edges win over their own faces
+
+
+def build_wire_shader() -> gpu.types.GPUShaderCreateInfo:
+    info = scene_shader_info()
+    info.push_constant("VEC4", "wire_color")
+    info.push_constant("FLOAT", "depth_bias")
+    info.vertex_in(0, "VEC3", "pos")
+    info.fragment_out(0, "VEC4", "out_color")
+    info.vertex_source(load_glsl("wire_vert.glsl"))
+    info.fragment_source(load_glsl("wire_frag.glsl"))
+    return info
+
+
+SHADERS = {SHADER_NAME: build_wire_shader}
+
+
+def passes(snapshot, graph) -> list[RenderPass]:
+    if not snapshot.settings.show_wireframe or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
+        return []
+    return [RenderPass("wireframe", draw_wireframe, writes=("scene_color", "scene_depth"))]
+
+
+def draw_wireframe(ctx: FrameContext) -> None:
+    shader = ctx.shaders.get(SHADER_NAME)
+    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    with fb.bind():
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
+        gpu.state.line_width_set(1.0)
+        shader.bind()
+        shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
+        shader.uniform_float("depth_bias", DEPTH_BIAS)
+        for ob in ctx.snapshot.objects:
+            batch = ctx.meshes.gpu_for(ob.entry, ob.name).edge_batch(ob.entry.arrays)
+            if batch is None:
+                continue
+            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+            batch.draw(shader)
+            ctx.count_draw(0)

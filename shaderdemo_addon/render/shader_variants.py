@@ -1,0 +1,31 @@
+"""Every shader the code can build, enumerated from the builders themselves: each effect's fixed
+shaders (blur taps x sampling modes, downscales, composites, outline hull and screen edges, shadow
+depth, wireframe, inspector) and the surface families (lit, cel) over every light count class, shadow
+count, shadow filter and extra output. For validating the GLSL with other compilers than this
+machine's (tests/test_glsl_validation.py); nothing here is compiled until a builder is called."""
+
+from __future__ import annotations
+
+from typing import Callable
+
+# Light counts that compile differently: none (the code is left out), one, several (a loop), the most.
+SUN_COUNT_CLASSES = (0, 1, 2)
+LOCAL_LIGHT_COUNT_CLASSES = (0, 1, 2)
+
+
+def every_shader() -> dict[str, Callable]:
+    """Shader or variant name -> builder (a create-info maker, as the shader cache takes)."""
+    from .. import effects
+    from ..blender import gpu_context
+    from ..effects import lit, shadows
+    from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
+
+    builders: dict[str, Callable] = {}
+    for effect in effects.EFFECTS:
+        builders.update(effect.SHADERS)
+    counts = ((*SUN_COUNT_CLASSES, MAX_SUNS), (*LOCAL_LIGHT_COUNT_CLASSES, MAX_LOCAL_LIGHTS))
+    for family in lit.SURFACE_FAMILIES:
+        builders.update(lit.every_surface_variant(family, counts, tuple(range(1, MAX_SHADOWS + 1)),
+                                                  tuple(sorted(shadows.FILTER_CODES.values()))))
+    builders["point"] = lambda: gpu_context.point_shader_info(0.0)  # the frames' shader-binding resync
+    return builders
