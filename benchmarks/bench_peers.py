@@ -49,18 +49,18 @@ def peer_setup(scene) -> list:
     undo = []
     for ob in [o for o in scene.objects if o.type == "MESH"]:
         settings = ob.shaderdemo
-        if settings.use_wave:
+        if settings.wave.enabled:
             modifier = ob.modifiers.new("PeerWave", "WAVE")
-            modifier.height, modifier.width = settings.wave_height, settings.wave_length / 2
+            modifier.height, modifier.width = settings.wave.height, settings.wave.length / 2
             undo.append(lambda o=ob, m=modifier: o.modifiers.remove(m))
-        if settings.use_tessellation:
+        if settings.tessellation.enabled:
             modifier = ob.modifiers.new("PeerSubdivision", "SUBSURF")
             modifier.levels = modifier.render_levels = 2
-            modifier.subdivision_type = "SIMPLE" if settings.tess_surface == "FLAT" else "CATMULL_CLARK"
+            modifier.subdivision_type = "SIMPLE" if settings.tessellation.surface == "FLAT" else "CATMULL_CLARK"
             undo.append(lambda o=ob, m=modifier: o.modifiers.remove(m))
-        if settings.use_outline:
+        if settings.outline.enabled:
             outline = bpy.data.materials.new("PeerOutline")
-            outline.diffuse_color = (*settings.outline_color, 1.0)
+            outline.diffuse_color = (*settings.outline.color, 1.0)
             outline.use_backface_culling = True
             ob.data.materials.append(outline)
             modifier = ob.modifiers.new("PeerHull", "SOLIDIFY")
@@ -68,12 +68,12 @@ def peer_setup(scene) -> list:
             modifier.material_offset = len(ob.data.materials) - 1
             undo.append(lambda o=ob, m=modifier, mat=outline: (o.modifiers.remove(m), o.data.materials.pop(),
                                                                 bpy.data.materials.remove(mat)))
-    if scene.shaderdemo.use_blur:
+    if scene.shaderdemo.blur.enabled:
         tree, output, restore = compat.compositor_tree(scene, "PeerBlur")
         layers = tree.nodes.new("CompositorNodeRLayers")
         layers.scene = scene
         blur = tree.nodes.new("CompositorNodeBlur")
-        compat.set_gaussian_blur(blur, max(1, round(3 * scene.shaderdemo.blur_sigma)))
+        compat.set_gaussian_blur(blur, max(1, round(3 * scene.shaderdemo.blur.sigma)))
         tree.links.new(layers.outputs[0], blur.inputs[0])
         tree.links.new(blur.outputs[0], output)
         previous_compositing = scene.render.use_compositing

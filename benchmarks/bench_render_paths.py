@@ -36,14 +36,15 @@ import bpy  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon import demos
 from shaderdemo_addon.scene import mesh_cache  # noqa: E402
-from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
+from shaderdemo_addon.blender.render_api import evaluated_depsgraph  # noqa: E402
+from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
 
 
 def new_scene(name: str, width: int, height: int):
     scene = bpy.data.scenes.new(name)
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
-    scene.shaderdemo.show_widgets = False  # the viewport variant draws what F12 draws
+    scene.shaderdemo.widgets.enabled = False  # the viewport variant draws what F12 draws
     scene.render.filepath = str(Path(tempfile.mkdtemp()) / "frame_")
     scene.render.image_settings.file_format = "BMP"  # the cheapest to write: -a must write files
     return scene
@@ -55,11 +56,11 @@ def cel_tess_shadow_scene(width: int, height: int):
     demos.add_camera(scene, (0.0, -6.0, 4.0))
     ball = demos.add_uv_sphere(scene, "CelSphere", radius=1.0, segments=192, rings=96, color=(0.9, 0.5, 0.3, 1.0))
     ball.location = (-1.2, 0.0, 1.0)
-    ball.shaderdemo.shading_model, ball.shaderdemo.use_outline = "CEL", True
+    ball.shaderdemo.shading_model, ball.shaderdemo.outline.enabled = "CEL", True
     ico = demos.add_icosphere(scene, "Tessellated", subdivisions=5)
     ico.location = (1.3, 0.0, 1.0)
-    ico.shaderdemo.use_tessellation, ico.shaderdemo.tess_surface = True, "PN"
-    ico.shaderdemo.tess_edge_factor = ico.shaderdemo.tess_inside_factor = 2.5
+    ico.shaderdemo.tessellation.enabled, ico.shaderdemo.tessellation.surface = True, "PN"
+    ico.shaderdemo.tessellation.edge_factor = ico.shaderdemo.tessellation.inside_factor = 2.5
     demos.add_plane(scene, "Floor", size=8.0)
     demos.add_sun(scene, "Sun", (1.0, 1.0, 1.0), (0.4, -0.3, 1.0), 1.0, shadow=True)
     return scene
@@ -70,7 +71,7 @@ def waving_grid_scene(width: int, height: int, cuts: int = 1000):
     scene = new_scene("bench_paths_wave", width, height)
     demos.add_camera(scene, (0.0, -4.0, 4.0))
     grid = demos.add_plane(scene, "grid", size=4.0, subdivisions=cuts - 2)  # cuts x cuts vertices
-    grid.shaderdemo.use_wave = True
+    grid.shaderdemo.wave.enabled = True
     demos.add_sun(scene, "Sun", (1.0, 1.0, 1.0), (0.3, -0.2, 1.0), 1.0, shadow=False)
     return scene
 
@@ -132,12 +133,12 @@ def cold_split(scene) -> dict:
         parts["extract"] += (time.perf_counter() - start) * 1000.0
         evaluated.to_mesh_clear()
         settings = ob.shaderdemo
-        if settings.use_outline or (settings.use_tessellation and settings.tess_surface != "FLAT"):
+        if settings.outline.enabled or (settings.tessellation.enabled and settings.tessellation.surface != "FLAT"):
             parts["weld"] += timed(arrays.smooth_corner_normals)
-        if settings.use_tessellation:
+        if settings.tessellation.enabled:
             start = time.perf_counter()
-            arrays = mesh_cache.tessellated_arrays(arrays, (settings.tess_edge_factor, settings.tess_inside_factor,
-                                                            settings.tess_partitioning, settings.tess_surface))
+            arrays = mesh_cache.tessellated_arrays(arrays, (settings.tessellation.edge_factor, settings.tessellation.inside_factor,
+                                                            settings.tessellation.partitioning, settings.tessellation.surface))
             parts["tessellate"] += (time.perf_counter() - start) * 1000.0
         parts["upload"] += timed(lambda: mesh_cache.upload_mesh(arrays))
     parts["compile"] = first_ms - cold_ms

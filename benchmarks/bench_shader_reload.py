@@ -36,7 +36,8 @@ import bpy  # noqa: E402,F401  (bpy first: starts Blender, makes gpu importable)
 import gpu  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon.render import shader_reload, shaders  # noqa: E402
+from shaderdemo_addon.blender import shader_reload
+from shaderdemo_addon.render import shaders  # noqa: E402
 from shaderdemo_addon.render.fullscreen import fullscreen_shader_info  # noqa: E402
 
 

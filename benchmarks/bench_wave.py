@@ -30,7 +30,9 @@ import bmesh  # noqa: E402
 import numpy as np  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer  # noqa: E402
+from shaderdemo_addon.blender.render_api import evaluated_depsgraph  # noqa: E402
+from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
+from shaderdemo_addon.effects import EFFECTS  # noqa: E402
 from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object  # noqa: E402
 
 
@@ -48,7 +50,7 @@ def build_scene(cuts: int, use_modifier: bool):
         modifier = grid.modifiers.new("Wave", "WAVE")
         modifier.height, modifier.width, modifier.speed = 0.2, 1.0, 0.05
     else:
-        grid.shaderdemo.use_wave = True
+        grid.shaderdemo.wave.enabled = True
     camera = bpy.data.objects.new("camera", bpy.data.cameras.new("camera"))
     scene.collection.objects.link(camera)
     camera.location = (0.0, -4.0, 4.0)
@@ -67,7 +69,7 @@ def cpu_frame_ours(scene, frame: int, size: int) -> float:
     depsgraph = evaluated_depsgraph(scene)
     camera = camera_view_from_object(depsgraph, scene.camera.evaluated_get(depsgraph), size, size)
     renderer = get_renderer()
-    snapshot = build_snapshot(depsgraph, camera, renderer.meshes, "RENDER")
+    snapshot = build_snapshot(depsgraph, camera, renderer.meshes, "RENDER", EFFECTS)
     renderer._frame_resources(snapshot)
     return (time.perf_counter() - start) * 1000.0
 

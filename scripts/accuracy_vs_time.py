@@ -244,11 +244,11 @@ def blur_section(args, out: Path) -> dict:
     sharp = sd.render_image(scene, width, height)
     print(f"reference: exact float64 Gaussian, sigma {args.sigma} px, of the {width}x{height} test image", flush=True)
     reference = blur.gaussian_blur_reference(sharp[..., :3], args.sigma)
-    props.use_blur, props.blur_sigma = True, args.sigma
+    props.blur.enabled, props.blur.sigma = True, args.sigma
     rows = []
     grid = ((("2",), ("9",), (False,)) if args.quick else (("1", "2", "4"), ("5", "9", "13", "25"), (False, True)))
     for downscale, taps, linear in itertools.product(*grid):
-        props.blur_downscale, props.blur_taps, props.blur_linear_sampling = downscale, taps, linear
+        props.blur.downscale, props.blur.taps, props.blur.linear_sampling = downscale, taps, linear
         image, blur_ms, frame_ms, _stats = median_frame(scene, args.frames, width, height)
         rmse, psnr = error_metrics(image, reference)
         rows.append({"downscale": int(downscale), "taps": int(taps), "linear_sampling": linear, "blur_ms": blur_ms,
@@ -261,7 +261,7 @@ def blur_section(args, out: Path) -> dict:
     floors = {f: chain_floor_ms(width, height, f, props.target_format, args.frames) for f in (1, 2, 4)}
     compositor = CompositorBlur(sharp, args.sigma)
     comp_rmse, comp_psnr = error_metrics(compositor.image(), reference)
-    props.blur_downscale, props.blur_taps, props.blur_linear_sampling = DEFAULT
+    props.blur.downscale, props.blur.taps, props.blur.linear_sampling = DEFAULT
     rounds = paired_rounds(scene, compositor, width, height, props.target_format, 2 if args.quick else PAIRED_ROUNDS)
     comp_ms = statistics.median(r["compositor_ms"] for r in rounds)
     comp_base_ms = compositor.muted_ms(3)
@@ -394,9 +394,9 @@ def tessellation_section(args, out: Path) -> dict:
             cpu_ms = timed_median(lambda: mesh_cache.tessellated_arrays(arrays, settings), repeats)
             result = mesh_cache.tessellated_arrays(arrays, settings)
             upload_ms = timed_median(lambda: mesh_cache.upload_mesh(result), repeats)
-            ob.shaderdemo.use_tessellation = True
-            ob.shaderdemo.tess_edge_factor = ob.shaderdemo.tess_inside_factor = float(factor)
-            ob.shaderdemo.tess_surface = surface
+            ob.shaderdemo.tessellation.enabled = True
+            ob.shaderdemo.tessellation.edge_factor = ob.shaderdemo.tessellation.inside_factor = float(factor)
+            ob.shaderdemo.tessellation.surface = surface
             sd.render_image(scene, 512, 512)
             frame_ms = statistics.median(
                 (sd.render_image(scene, 512, 512), sd.last_frame_stats()["total_ms"])[1] for _ in range(repeats))
@@ -439,11 +439,11 @@ def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
         for level in (2, 3):
             modifier.levels = level
             modifier.use_limit_surface = False
-            depsgraph = sd.render.renderer.evaluated_depsgraph(scene)
+            depsgraph = sd.blender.render_api.evaluated_depsgraph(scene)
 
             def evaluate():
                 ob.update_tag(refresh={"DATA"})
-                graph = sd.render.renderer.evaluated_depsgraph(scene)
+                graph = sd.blender.render_api.evaluated_depsgraph(scene)
                 evaluated = ob.evaluated_get(graph).data
                 evaluated.calc_loop_triangles()
                 return len(evaluated.loop_triangles)
@@ -547,7 +547,7 @@ def ray_cast_truth(scene, box, sun_ob, size: int, scale: float):
     from mathutils import Vector
     from mathutils.bvhtree import BVHTree
 
-    depsgraph = sd.render.renderer.evaluated_depsgraph(scene)  # evaluated transforms of this (inactive) scene
+    depsgraph = sd.blender.render_api.evaluated_depsgraph(scene)  # evaluated transforms of this (inactive) scene
     box, sun_ob = box.evaluated_get(depsgraph), sun_ob.evaluated_get(depsgraph)
     world = box.matrix_world
     tree = BVHTree.FromPolygons([world @ v.co for v in box.data.vertices], [p.vertices[:] for p in box.data.polygons])
@@ -596,8 +596,8 @@ def shadow_section(args, out: Path) -> dict:
             for bias_name, bias in BIAS_SETTINGS.items():
                 for target in (scene, acne_scene):
                     props = target.shaderdemo
-                    props.shadow_resolution, props.shadow_filter = resolution, filter_mode
-                    props.shadow_bias_constant, props.shadow_bias_slope, props.shadow_normal_offset = bias
+                    props.shadows.resolution, props.shadows.filter = resolution, filter_mode
+                    props.shadows.bias_constant, props.shadows.bias_slope, props.shadows.normal_offset = bias
                 sd.render_image(scene, size, size)  # renders the map
                 times = []
                 for _ in range(repeats):  # the map is re-used: the cost of shading with it
@@ -680,7 +680,7 @@ def cascade_section(args, out: Path) -> dict:
         for fit, count in fits:
             for resolution in resolutions:
                 shadows.SUN_FIT = "RECEIVERS" if fit == "receivers" else "VIEW"
-                scene.shaderdemo.shadow_cascade_count, scene.shaderdemo.shadow_resolution = count, resolution
+                scene.shaderdemo.shadows.cascade_count, scene.shaderdemo.shadows.resolution = count, resolution
                 try:
                     accuracy = shadow_truth.shadow_iou(scene, teapot, sun, floor_size, width, height, sd)
                     sd.render_image(scene, width, height)  # the maps for this camera
@@ -715,7 +715,7 @@ def cascade_section(args, out: Path) -> dict:
     settings = [("defaults", 4, "2048", True), ("coarse: 1 cascade, 512", 1, "512", True),
                 ("coarse, not snapped", 1, "512", False)][:1 if args.quick else 3]
     for label, count, resolution, snap in settings:
-        scene.shaderdemo.shadow_cascade_count, scene.shaderdemo.shadow_resolution = count, resolution
+        scene.shaderdemo.shadows.cascade_count, scene.shaderdemo.shadows.resolution = count, resolution
         cascade_fit.SNAP = snap
         try:
             result = shadow_truth.shimmer(scene, teapot, sun, 200.0, 128, 96, sd,

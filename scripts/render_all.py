@@ -129,16 +129,16 @@ def write_stages(addon, scene, name: str, out: Path, width: int, height: int, fi
     folder = out / file_name(name)
     folder.mkdir(parents=True, exist_ok=True)
     props = scene.shaderdemo
-    previous = props.inspect_stage
+    previous = props.inspector.stage
     tiles = [("final", final)]
     try:
         for stage in addon.last_frame_stats()["stages"][1:]:
-            props.inspect_stage = stage
+            props.inspector.stage = stage
             image = addon.render_image(scene, width, height)
             addon.image_io.save_png(image, folder / f"{stage.lower()}.png", scene)
             tiles.append((STAGES[stage].label, image))
     finally:
-        props.inspect_stage = previous
+        props.inspector.stage = previous
     addon.image_io.save_png(final, folder / "final.png", scene)
     addon.image_io.save_png(addon.image_io.contact_sheet(tiles), folder / "contact_sheet.png", scene)
     print(f"      stages: {', '.join(label for label, _ in tiles)} -> {folder.name}/", flush=True)

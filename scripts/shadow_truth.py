@@ -82,7 +82,7 @@ def _ray_casts(tree, origins, directions, reach) -> np.ndarray:
 def floor_truth(scene, teapot, sun, floor_size: float, width: int, height: int, sd):
     """(floor, shadowed, positions): which pixels see the floor (not the teapot), which of those the
     teapot shadows from the sun (BVH ray casts), and the floor point each pixel sees (H, W, 3)."""
-    depsgraph = sd.render.renderer.evaluated_depsgraph(scene)
+    depsgraph = sd.blender.render_api.evaluated_depsgraph(scene)
     pot = teapot.evaluated_get(depsgraph)
     camera = scene.camera.evaluated_get(depsgraph)
     matrix = np.array(pot.matrix_world)
@@ -193,7 +193,7 @@ def shadow_frame(scene, teapot, sun, floor_size, width, height, sd) -> dict:
 
 
 def camera_matrices(scene, width: int, height: int, sd):
-    depsgraph = sd.render.renderer.evaluated_depsgraph(scene)
+    depsgraph = sd.blender.render_api.evaluated_depsgraph(scene)
     camera = scene.camera.evaluated_get(depsgraph)
     return camera.matrix_world.copy(), camera.calc_matrix_camera(depsgraph, x=width, y=height)
 

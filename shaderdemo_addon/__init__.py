@@ -8,18 +8,20 @@ from __future__ import annotations
 import atexit
 import gc
 
-from .blender import demos, engine, handlers, image_io, operators, properties, ui  # noqa: F401 (demos, image_io: API)
-from .render import renderer, shader_reload  # noqa: F401
+from .blender import demos, engine, handlers, image_io, operators, properties, ui, versioning  # noqa: F401 (demos, image_io: API)
+from .blender import shader_reload
+from .render import renderer
 from .scene import teapot  # noqa: F401 (API)
-from .render.renderer import last_frame_stats, render_image
-from .render.shader_reload import reload_shaders
-from .scene.snapshot import UserError
+from .blender.render_api import render_image
+from .render.renderer import last_frame_stats
+from .blender.shader_reload import reload_shaders
+from .scene.boundary import UserError
 
 __all__ = ["render_image", "last_frame_stats", "reload_shaders", "register", "unregister", "UserError",
            "AlreadyRegistered"]
 
 # Registration order; unregister runs it backwards.
-_MODULES = (properties, engine, operators, ui, handlers, shader_reload)
+_MODULES = (properties, versioning, engine, operators, ui, handlers, shader_reload)
 _registered = False
 
 
@@ -61,7 +63,7 @@ def register() -> None:
             f"with the extension installed'.")
     for module in _MODULES:
         module.register()
-    renderer.start()
+    renderer.start(begin_frame=shader_reload.begin_frame)
     atexit.register(_unregister_at_exit)
     _registered = True
 

@@ -16,9 +16,9 @@ SETTINGS = list(itertools.product(("1", "2", "4"), ("5", "9", "13", "25"), (Fals
 
 def use_blur(scene, downscale="2", taps="9", linear=True, sigma=3.0):
     props = scene.shaderdemo
-    props.use_blur = True
-    props.blur_downscale, props.blur_taps = downscale, taps
-    props.blur_linear_sampling, props.blur_sigma = linear, sigma
+    props.blur.enabled = True
+    props.blur.downscale, props.blur.taps = downscale, taps
+    props.blur.linear_sampling, props.blur.sigma = linear, sigma
 
 
 def unlit_square(scene, name, x0, y0, x1, y1, color=(1.0, 1.0, 1.0, 1.0)):
@@ -198,7 +198,7 @@ def test_blur_off_runs_no_blur_pass_and_allocates_no_blur_texture(addon, scene):
     sizes = {t["name"]: t["size"] for t in stats["textures"]}
     assert sizes == {"scene_color": [40, 20], "scene_depth": [40, 20], "blur_down": [20, 10], "blur_h": [20, 10],
                      "blur_v": [20, 10], "blur_output": [40, 20]}
-    scene.shaderdemo.blur_downscale = "1"
+    scene.shaderdemo.blur.downscale = "1"
     addon.render_image(scene, 40, 20)
     assert "blur_downscale" not in addon.last_frame_stats()["passes"]
 
@@ -208,7 +208,7 @@ def test_widgets_are_drawn_after_the_blur_unblurred(addon, scene):
     unlit_square(scene, "Floor", -2, -2, 2, 2, (0.2, 0.2, 0.2, 1.0))
     light = sun(scene, "Key", (1.0, 0.0, 0.0), (1.0, 0.0, 0.3), 1.0)
     light.location = (0.0, 0.0, 1.0)
-    scene.shaderdemo.widgets_in_render = True
+    scene.shaderdemo.widgets.in_render = True
     use_blur(scene, "2", "9", True, sigma=4.0)
     image = addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"][-1] == "light_widgets"
@@ -264,7 +264,7 @@ def test_strength_mixes_the_sharp_and_the_blurred_frame(addon, scene):
     sharp = addon.render_image(scene, 48, 48)
     use_blur(scene, "2", "9", False, sigma=3.0)
     full = addon.render_image(scene, 48, 48)
-    scene.shaderdemo.blur_strength = 0.25
+    scene.shaderdemo.blur.strength = 0.25
     quarter = addon.render_image(scene, 48, 48)
     assert np.abs(full - sharp).max() > 0.1
     assert np.abs(quarter - (0.75 * sharp + 0.25 * full)).max() < 1e-5

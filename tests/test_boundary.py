@@ -10,23 +10,16 @@ import math
 import bpy
 import numpy as np
 import pytest
-from boundary_helpers import breaks_rule
+from boundary_helpers import breaks_rule, resolve, setting_paths
 from scene_helpers import cube, link, ortho_camera, sphere, sun
 
 from shaderdemo_addon.scene import boundary
 from shaderdemo_addon.blender.demos import add_spot
-from shaderdemo_addon.blender.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
 
 SIZE = 20
 FLOATS = (math.nan, math.inf, -math.inf, 0.0, -1.0, 1e30)
 INTS = (0, -1, 2**31 - 1, -(2**31))
 BAD_ENUMS = (99, -1)  # stored as ints behind an enum: Blender reads them as no choice ("")
-
-
-def names(cls) -> list[str]:
-    """Every property the class declares (read from its annotations: tests are collected before
-    register() gives the class its RNA)."""
-    return list(cls.__annotations__)
 
 
 @pytest.fixture(scope="module")
@@ -38,27 +31,27 @@ def everything(addon):
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x = scene.render.resolution_y = SIZE
     props = scene.shaderdemo
-    props.use_background_override = props.use_blur = props.show_wireframe = props.widgets_in_render = True
+    props.use_background_override = props.blur.enabled = props.wireframe.enabled = props.widgets.in_render = True
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 6.0), rotation=(math.radians(45), 0.0, 0.0))
     floor = cube(scene, "Floor", size=1.0)
     floor.scale = (4.0, 4.0, 0.05)
     ball = sphere(scene, "Ball", segments=12, rings=6)
     ball.location.z = 1.0
     s = ball.shaderdemo
-    s.use_wave = s.use_tessellation = s.use_outline = True
-    s.tess_edge_factor = s.tess_inside_factor = 2.0
+    s.wave.enabled = s.tessellation.enabled = s.outline.enabled = True
+    s.tessellation.edge_factor = s.tessellation.inside_factor = 2.0
     box = cube(scene, "Box", size=0.8)
     box.location = (1.4, 0.0, 0.6)
     b = box.shaderdemo
-    b.shading_model, b.use_outline, b.outline_mode, b.cel_soft_edges = "CEL", True, "SCREEN", True
+    b.shading_model, b.outline.enabled, b.outline.mode, b.cel.soft_edges = "CEL", True, "SCREEN", True
     sun(scene, "Sun", (1.0, 0.9, 0.8), (0.3, -0.4, 1.0), 1.0, shadow=True)
     spot = add_spot(scene, "Spot", (-2.0, -2.0, 4.0), (0.0, 0.0, 0.0), power=400.0, distance=12.0, shadow=True)
-    spot.data.shaderdemo.use_specular = True
+    spot.data.shaderdemo.local_lights.use_specular = True
     point = link(scene, "Point", bpy.data.lights.new("Point", "POINT"))
     point.location = (1.0, -2.0, 2.0)
     point.data.energy = 200.0
-    point.data.shaderdemo.use_specular = True
-    point.data.shaderdemo.falloff = "INVERSE_SQUARE"
+    point.data.shaderdemo.local_lights.use_specular = True
+    point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"
     yield scene
     objects = list(scene.objects)
     data = [ob.data for ob in objects if ob.data is not None]
@@ -88,17 +81,18 @@ def set_value(struct, name, value, through_id_property: bool) -> None:
         setattr(struct, name, stored)
 
 
-def render_and_check(addon, scene, struct, name, kind, owner):
+def render_and_check(addon, scene, struct, name, kind, owner, path=None):
+    path = path or name  # the name the boundary reports: an effect's field with its group
     expect_warning = breaks_rule(struct, name, kind)
     shown = boundary._format(tuple(getattr(struct, name)) if boundary._field(struct, name).length
                              else getattr(struct, name))
     image = addon.render_image(scene, SIZE, SIZE)
     stats = addon.last_frame_stats()
     assert np.isfinite(image).all(), (owner, name, shown)
-    flagged = [i for i in stats["invalid_values"] if i["property"] == name and i["owner"] == owner]
+    flagged = [i for i in stats["invalid_values"] if i["property"] == path and i["owner"] == owner]
     if expect_warning:
         assert flagged, (owner, name, shown, stats["warnings"])
-        line = next(w for w in stats["warnings"] if w.startswith(f"{owner}: {name} = "))
+        line = next(w for w in stats["warnings"] if w.startswith(f"{owner}: {path} = "))
         if boundary._field(struct, name).kind != "ENUM":
             assert shown in line, (line, shown)
     else:
@@ -112,34 +106,35 @@ def restore(struct, name, value) -> None:
     setattr(struct, name, value)
 
 
-def sweep(addon, scene, struct, name, kind, owner) -> None:
-    """Every hostile value of struct.name, set through its ID property, one frame each; then put back."""
+def sweep(addon, scene, group, path, owner_type, owner) -> None:
+    """Every hostile value of the setting `path` of `group` (an owner's .shaderdemo), set through its ID
+    property, one frame each; then put back."""
+    struct, name, kind = resolve(group, owner_type, path)
     saved = getattr(struct, name)
     saved = tuple(saved) if boundary._field(struct, name).length else saved
     try:
         for value in sweep_values(struct, name):
             set_value(struct, name, value, through_id_property=True)
-            render_and_check(addon, scene, struct, name, kind, owner)
+            render_and_check(addon, scene, struct, name, kind, owner, path)
     finally:
         restore(struct, name, saved)
 
 
-@pytest.mark.parametrize("name", names(ShaderDemoSceneSettings))
+@pytest.mark.parametrize("name", setting_paths("Scene"))
 def test_every_scene_setting(addon, everything, name):
-    sweep(addon, everything, everything.shaderdemo, name, "scene", f"scene '{everything.name}'")
+    sweep(addon, everything, everything.shaderdemo, name, "Scene", f"scene '{everything.name}'")
 
 
-@pytest.mark.parametrize("name", names(ShaderDemoObjectSettings))
+@pytest.mark.parametrize("name", setting_paths("Object"))
 @pytest.mark.parametrize("object_name", ["Ball", "Box"])
 def test_every_object_setting(addon, everything, name, object_name):
-    sweep(addon, everything, everything.objects[object_name].shaderdemo, name, "object", f"object '{object_name}'")
+    sweep(addon, everything, everything.objects[object_name].shaderdemo, name, "Object", f"object '{object_name}'")
 
 
-@pytest.mark.parametrize("name", names(ShaderDemoLightSettings))
+@pytest.mark.parametrize("name", setting_paths("Light"))
 @pytest.mark.parametrize("light_name", ["Spot", "Point"])
 def test_every_light_setting(addon, everything, name, light_name):
-    sweep(addon, everything, everything.objects[light_name].data.shaderdemo, name, "light_settings",
-          f"light '{light_name}'")
+    sweep(addon, everything, everything.objects[light_name].data.shaderdemo, name, "Light", f"light '{light_name}'")
 
 
 BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
@@ -195,23 +190,23 @@ def test_the_issue_cases(addon, everything):
     ball = everything.objects["Ball"].shaderdemo
     good = addon.render_image(everything, SIZE, SIZE)
     try:
-        ball["wave_speed"] = math.inf
-        ball["wave_length"] = -2.0
-        ball["outline_color"] = [math.nan] * 3
-        everything.objects["Box"].shaderdemo["cel_factors"] = [math.nan] * 8
+        ball.wave["speed"] = math.inf
+        ball.wave["length"] = -2.0
+        ball.outline["color"] = [math.nan] * 3
+        everything.objects["Box"].shaderdemo.cel["factors"] = [math.nan] * 8
         everything.shaderdemo["background_color"] = [math.nan] * 4
         image = addon.render_image(everything, SIZE, SIZE)
         stats = addon.last_frame_stats()
     finally:
-        for key in ("wave_speed", "wave_length", "outline_color"):
-            del ball[key]
-        del everything.objects["Box"].shaderdemo["cel_factors"]
+        for group, key in ((ball.wave, "speed"), (ball.wave, "length"), (ball.outline, "color")):
+            del group[key]
+        del everything.objects["Box"].shaderdemo.cel["factors"]
         del everything.shaderdemo["background_color"]
     assert np.isfinite(image).all()
     warnings = "\n".join(stats["warnings"])
-    for expected in ("object 'Ball': wave_speed = inf is not a finite number: 0.5 (the default) used",
-                     "object 'Ball': wave_length = -2 is outside [0.01, 1e+06]: 2 (the default) used",
-                     "object 'Ball': outline_color = (nan, nan, nan)", "object 'Box': cel_factors = (nan,",
+    for expected in ("object 'Ball': wave.speed = inf is not a finite number: 0.5 (the default) used",
+                     "object 'Ball': wave.length = -2 is outside [0.01, 1e+06]: 2 (the default) used",
+                     "object 'Ball': outline.color = (nan, nan, nan)", "object 'Box': cel.factors = (nan,",
                      f"scene '{everything.name}': background_color = (nan, nan, nan, nan)"):
         assert expected in warnings
     # every bad value fell back to its default, and the defaults are what the scene had: the same frame
@@ -222,7 +217,7 @@ def test_the_issue_cases(addon, everything):
     from shaderdemo_addon.blender import ui
 
     shown = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
-    assert "object 'Ball': wave_speed = inf is not a finite number: 0.5 (the default) used" in shown
+    assert "object 'Ball': wave.speed = inf is not a finite number: 0.5 (the default) used" in shown
 
 
 CAMERA_VALUES = {"PERSP": ["lens", "sensor_width", "sensor_height", "clip_start", "clip_end", "shift_x", "shift_y"],
@@ -272,14 +267,14 @@ def test_nan_lens_in_the_viewport_is_reported_not_raised(addon, everything):
 def test_an_unlisted_field_is_checked_by_blenders_own_limits(addon, everything):
     """A field read that the rule table does not list still passes through the boundary."""
     report = boundary.Report()
-    settings = everything.objects["Ball"].shaderdemo
-    settings["tess_edge_factor"] = 1e9
+    settings = everything.objects["Ball"].shaderdemo.tessellation
+    settings["edge_factor"] = 1e9
     try:
-        checked = boundary.Checked(settings, "object", "object 'Ball'", report, fields=())
-        assert checked.tess_edge_factor == 64.0  # Blender's hard maximum
+        checked = boundary.Checked(settings, {}, "object 'Ball'", report, fields=())
+        assert checked.edge_factor == 64.0  # Blender's hard maximum
     finally:
-        del settings["tess_edge_factor"]
-    assert report.issues[0]["property"] == "tess_edge_factor" and report.issues[0]["value"] == "1e+09"
+        del settings["edge_factor"]
+    assert report.issues[0]["property"] == "edge_factor" and report.issues[0]["value"] == "1e+09"
 
 
 def test_the_sweep_scene_runs_every_pass(addon, everything):

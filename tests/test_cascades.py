@@ -30,7 +30,7 @@ def test_shadow_holds_at_any_floor_size_with_the_defaults(addon, scene, teapot_f
     fit to every receiver it replaces gave 0.79 on 200 at this map size)."""
     teapot, key, _camera = teapot_floor(floor_size)
     props = scene.shaderdemo
-    assert (props.shadow_cascade_count, props.shadow_resolution, props.shadow_filter) == (4, "2048", "PCF3")
+    assert (props.shadows.cascade_count, props.shadows.resolution, props.shadows.filter) == (4, "2048", "PCF3")
     result = shadow_truth.shadow_iou(scene, teapot, key, floor_size, WIDTH, HEIGHT, addon)
     assert result["truth_pixels"] > 800 and result["floor_pixels"] > 5000
     assert result["iou"] >= 0.95, result
@@ -49,7 +49,7 @@ def test_a_quarter_texel_camera_move_does_not_shimmer(addon, scene, teapot_floor
     assert result["steps"][0]["compared_pixels"] > 5000
     assert result["steps"][0]["max_displacement_px"] <= 1.0, result
     props = scene.shaderdemo
-    props.shadow_cascade_count, props.shadow_resolution = 1, "512"
+    props.shadows.cascade_count, props.shadows.resolution = 1, "512"
     coarse = shadow_truth.shimmer(scene, teapot, key, 200.0, WIDTH, HEIGHT, addon, steps=(1, 2))
     assert coarse["texel_world"] > 0.1  # ~10 pixels a texel near the teapot
     assert all(step["max_displacement_px"] <= 1.0 for step in coarse["steps"]), coarse
@@ -65,7 +65,7 @@ def test_stats_list_the_cascades_which_split_the_view_and_follow_the_camera(addo
     teapot, key, camera = teapot_floor(50.0)
     props = scene.shaderdemo
     for count in (1, 2, 3, 4):
-        props.shadow_cascade_count = count
+        props.shadows.cascade_count = count
         image = addon.render_image(scene, 64, 48)
         assert np.isfinite(image).all()
         stats = addon.last_frame_stats()
@@ -84,11 +84,11 @@ def test_stats_list_the_cascades_which_split_the_view_and_follow_the_camera(addo
         assert levels[-1]["blend"] == 0.0
     shaders = addon.render.renderer.get_renderer().shaders
     assert "lit[suns=1,local=0,shadows=1,filter=1,cascaded=1,bands]" in shaders.compiled_names
-    props.shadow_cascade_blend = 0.0  # no bands: their second lookup is compiled out
+    props.shadows.cascade_blend = 0.0  # no bands: their second lookup is compiled out
     addon.render_image(scene, 64, 48)
     assert "lit[suns=1,local=0,shadows=1,filter=1,cascaded=1]" in shaders.compiled_names
     assert all(c["blend"] == 0.0 for c in addon.last_frame_stats()["shadow_maps"][0]["cascades"])
-    props.shadow_cascade_blend = 0.1
+    props.shadows.cascade_blend = 0.1
     addon.render_image(scene, 64, 48)
     addon.render_image(scene, 64, 48)  # nothing moved: the maps are re-used
     assert not addon.last_frame_stats()["shadow_maps"][0]["rendered"]
@@ -105,14 +105,14 @@ def test_splits_follow_lambda_and_the_receivers_the_camera_sees(addon, scene, te
     assert np.allclose(cascades.practical_splits(1.0, 16.0, 4, 1.0), [1, 2, 4, 8, 16])
     assert np.allclose(cascades.practical_splits(1.0, 16.0, 4, 0.5), [1, 3.375, 6.25, 10.125, 16])
     teapot_floor(8.0)
-    scene.shaderdemo.shadow_cascade_lambda = 1.0
+    scene.shaderdemo.shadows.cascade_lambda = 1.0
     addon.render_image(scene, 64, 48)
     levels = addon.last_frame_stats()["shadow_maps"][0]["cascades"]
     assert levels[-1]["to"] < 12.0  # the floor's far corner, seen from 5 units away: not the clip end
     ends = [levels[0]["from"]] + [c["to"] for c in levels]
     ratios = np.diff(np.log(ends))
     assert np.allclose(ratios, ratios[0], rtol=1e-6)  # logarithmic: equal ratios
-    scene.shaderdemo.shadow_max_distance = 6.0  # sun shadows end 6 units from the camera
+    scene.shaderdemo.shadows.max_distance = 6.0  # sun shadows end 6 units from the camera
     addon.render_image(scene, 64, 48)
     assert addon.last_frame_stats()["shadow_maps"][0]["cascades"][-1]["to"] <= 6.0 + 1e-6
 
@@ -154,7 +154,7 @@ def test_the_viewport_draws_the_same_cascades(addon, scene, teapot_floor):
     """The viewport path fits its cascades to its own view: the harness's redraw equals
     render_image(viewport=True) through the same camera."""
     teapot_floor(200.0)
-    scene.shaderdemo.show_widgets = False
+    scene.shaderdemo.widgets.enabled = False
     viewport = Viewport(scene, 96, 72)
     try:
         drawn = viewport.draw()
@@ -176,7 +176,7 @@ def test_the_inspector_colours_the_cascades_and_shows_each_map(addon, scene, tea
     final = addon.render_image(scene, WIDTH, HEIGHT)
     stats = addon.last_frame_stats()
     assert {"SHADOW_MAP", "SHADOW_CASCADES"} <= set(stats["stages"])
-    scene.shaderdemo.inspect_stage = "SHADOW_CASCADES"
+    scene.shaderdemo.inspector.stage = "SHADOW_CASCADES"
     tinted = addon.render_image(scene, WIDTH, HEIGHT)
     assert addon.last_frame_stats()["passes"][-1] == "inspect"
     floor_rows = tinted[HEIGHT // 2:, WIDTH // 2]  # down the middle of the image, from the horizon to the camera
@@ -185,11 +185,11 @@ def test_the_inspector_colours_the_cascades_and_shows_each_map(addon, scene, tea
     hues = {tuple(np.round(p[:3] / max(p[:3].max(), 1e-6), 1)) for p in tinted[5:HEIGHT // 2, :].reshape(-1, 4)}
     assert len(hues) > 4  # farther cascades and blends in other colours
     assert np.abs(tinted - final).max() > 0.2
-    scene.shaderdemo.inspect_stage = "SHADOW_MAP"
+    scene.shaderdemo.inspector.stage = "SHADOW_MAP"
     sun_atlas = addon.render_image(scene, 64, 64)
     quadrants = [sun_atlas[r:r + 32, c:c + 32, 0] for r in (0, 32) for c in (0, 32)]
     assert all(q.std() > 0.01 for q in quadrants)  # every cascade's tile holds depths
-    scene.shaderdemo.inspect_shadow_map = 2
+    scene.shaderdemo.inspector.shadow_map = 2
     spot_map = addon.render_image(scene, 64, 64)
     assert np.abs(spot_map - sun_atlas).max() > 0.1  # the second light's map
     assert key.name in addon.last_frame_stats()["shadow_maps"][0]["light"]
@@ -207,7 +207,7 @@ def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
     key = sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 0.8, shadow=True)
     addon.render_image(scene, 32, 32)
     (sun_map,) = addon.last_frame_stats()["shadow_maps"]
-    assert scene.shaderdemo.shadow_cascade_count == 4 and len(sun_map["cascades"]) == 1
+    assert scene.shaderdemo.shadows.cascade_count == 4 and len(sun_map["cascades"]) == 1
     assert sun_map["size"] == [2048, 2048] and sun_map["cascades"][0]["world_size"] < 12.0  # the view, not the floor
     scene.camera.rotation_euler = (np.pi, 0.0, 0.0)  # looking up, away from the floor and the cube
     addon.render_image(scene, 32, 32)

@@ -54,7 +54,7 @@ def test_intensity_exactly_at_a_threshold_falls_in_the_band_below(addon, scene, 
     ob.shaderdemo.shading_model = "CEL"
     sun(scene, "Overhead", (1, 1, 1), (0.0, 0.0, 1.0), strength)  # N.L = 1 exactly
     for soft in (False, True):  # flat: fwidth is 0, so soft edges give the same rule
-        ob.shaderdemo.cel_soft_edges = soft
+        ob.shaderdemo.cel.soft_edges = soft
         image = addon.render_image(scene, 8, 8)
         assert np.all(image[..., :3] == np.float32(factor)), (strength, soft, image[4, 4])
 
@@ -62,15 +62,15 @@ def test_intensity_exactly_at_a_threshold_falls_in_the_band_below(addon, scene, 
 def test_custom_bands_and_soft_edges(addon, scene):
     ob = cel_sphere(scene, base=(1.0, 1.0, 1.0, 1.0))
     settings = ob.shaderdemo
-    settings.cel_band_count = 3
-    settings.cel_thresholds = (0.3, 0.8, 0, 0, 0, 0, 0)  # unsorted on purpose: bands sort by threshold
-    settings.cel_factors = (0.4, 0.9, 0.1, 0, 0, 0, 0, 0)
+    settings.cel.band_count = 3
+    settings.cel.thresholds = (0.3, 0.8, 0, 0, 0, 0, 0)  # unsorted on purpose: bands sort by threshold
+    settings.cel.factors = (0.4, 0.9, 0.1, 0, 0, 0, 0, 0)
     sun(scene, "Key", (1, 1, 1), (0.0, 0.0, 1.0), 1.0)
     hard = addon.render_image(scene, 96, 96)
     inside = np.any(np.abs(hard[..., :3] - (0.1, 0.2, 0.3)) > 1e-3, axis=-1)  # not the background
     values = set(np.unique(hard[..., 0][inside]).tolist())
     assert values == {float(np.float32(v)) for v in (0.9, 0.4, 0.1)}
-    settings.cel_soft_edges = True
+    settings.cel.soft_edges = True
     soft = addon.render_image(scene, 96, 96)
     between = (soft[..., 0] > 0.11) & (soft[..., 0] < 0.39) | (soft[..., 0] > 0.41) & (soft[..., 0] < 0.89)
     assert between.sum() > 0
@@ -83,10 +83,10 @@ def cube_with_hull(scene, width=0.08, mode="WORLD"):
     scene.shaderdemo.background_color = BLUE_BACKGROUND
     ob = cube(scene, size=1.2, color=(1.0, 1.0, 1.0, 1.0))
     ob.shaderdemo.shading_model = "CEL"
-    ob.shaderdemo.use_outline = True
-    ob.shaderdemo.outline_color = tuple(MAGENTA)
-    ob.shaderdemo.outline_width = width
-    ob.shaderdemo.outline_width_mode = mode
+    ob.shaderdemo.outline.enabled = True
+    ob.shaderdemo.outline.color = tuple(MAGENTA)
+    ob.shaderdemo.outline.width = width
+    ob.shaderdemo.outline.width_mode = mode
     sun(scene, "Key", (1, 1, 1), (0.5, 0.3, 1.0), 0.8)
     return ob
 
@@ -152,15 +152,15 @@ def test_hull_outline_is_the_width_asked_on_hard_edges_too(addon, scene, kind):
     scene.shaderdemo.background_color = BLUE_BACKGROUND
     ortho_camera(scene, 3.0)
     ob = OUTLINED_MESHES[kind](scene)
-    ob.shaderdemo.shading_model, ob.shaderdemo.outline_color = "CEL", tuple(MAGENTA)
+    ob.shaderdemo.shading_model, ob.shaderdemo.outline.color = "CEL", tuple(MAGENTA)
     sun(scene, "Key", (1, 1, 1), (0.5, 0.3, 1.0), 0.8)
     for rotation in ((0.3, 0.2, 0.1), (0.6, 0.4, 0.9), (1.0, 0.5, 0.3)):
         ob.rotation_euler = rotation
-        ob.shaderdemo.use_outline = False
+        ob.shaderdemo.outline.enabled = False
         plain = addon.render_image(scene, size, size)
-        ob.shaderdemo.use_outline = True
+        ob.shaderdemo.outline.enabled = True
         for mode, width in (("PIXELS", asked), ("WORLD", asked * 3.0 / size)):
-            ob.shaderdemo.outline_width, ob.shaderdemo.outline_width_mode = width, mode
+            ob.shaderdemo.outline.width, ob.shaderdemo.outline.width_mode = width, mode
             widths = outline_widths(addon.render_image(scene, size, size), plain) / asked
             assert abs(widths.mean() - 1.0) <= 0.15 and widths.min() >= 0.85, (rotation, mode, widths.mean(),
                                                                                   widths.min())
@@ -176,8 +176,8 @@ def test_pixel_width_outline_is_the_same_at_two_distances(addon, scene):
         ball = sphere(scene, name=f"Ball{distance}", segments=64, rings=32, color=(1, 1, 1, 1))
         ball.location = (0.0, distance, 0.0)
         settings = ball.shaderdemo
-        settings.use_outline, settings.outline_color = True, tuple(MAGENTA)
-        settings.outline_width, settings.outline_width_mode = 4.0, "PIXELS"
+        settings.outline.enabled, settings.outline.color = True, tuple(MAGENTA)
+        settings.outline.width, settings.outline.width_mode = 4.0, "PIXELS"
         image = addon.render_image(scene, 160, 160)
         outline, _, surface = classify(image)
         row = outline[80]
@@ -198,8 +198,8 @@ def test_world_width_outline_scales_with_distance(addon, scene):
     for distance in (0.0, 8.0):
         ball = sphere(scene, name=f"World{distance}", segments=64, rings=32)
         ball.location = (0.0, distance, 0.0)
-        ball.shaderdemo.use_outline, ball.shaderdemo.outline_color = True, tuple(MAGENTA)
-        ball.shaderdemo.outline_width = 0.15
+        ball.shaderdemo.outline.enabled, ball.shaderdemo.outline.color = True, tuple(MAGENTA)
+        ball.shaderdemo.outline.width = 0.15
         outline, _, _ = classify(addon.render_image(scene, 160, 160))
         widths.append(int(outline[80, :80].sum()))
         bpy.data.objects.remove(ball)
@@ -209,7 +209,7 @@ def test_world_width_outline_scales_with_distance(addon, scene):
 def test_screen_space_outline_finds_silhouette_and_creases(addon, scene):
     ortho_camera(scene, 3.0)
     ob = cube_with_hull(scene, width=2.0)
-    ob.shaderdemo.outline_mode = "SCREEN"
+    ob.shaderdemo.outline.mode = "SCREEN"
     ob.rotation_euler = (0.5, 0.3, 0.7)
     image = addon.render_image(scene, 96, 96)
     stats = addon.last_frame_stats()
@@ -241,7 +241,7 @@ def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene):
     ball.shaderdemo.shading_model = "CEL"
     addon.render_image(scene, 32, 32)
     assert [name.split("[")[0] for name in addon.last_frame_stats()["shaders_compiled"]] == ["cel"]
-    ball.shaderdemo.use_outline = True
+    ball.shaderdemo.outline.enabled = True
     addon.render_image(scene, 32, 32)
     assert addon.last_frame_stats()["passes"] == ["cel_objects", "outline_hulls"]
     assert addon.last_frame_stats()["draw_calls"] == 2  # the hull is one extra draw of the same buffers
@@ -250,14 +250,14 @@ def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene):
 def test_outline_composes_with_wave_and_blur(addon, scene):
     ortho_camera(scene, 3.0, rotation=Euler((0.6, 0.0, 0.0)), location=(0.0, -4.0, 6.0))
     ob = cube_with_hull(scene, width=0.06)
-    ob.shaderdemo.use_wave, ob.shaderdemo.wave_height = True, 0.2
+    ob.shaderdemo.wave.enabled, ob.shaderdemo.wave.height = True, 0.2
     scene.frame_set(1)
     a = addon.render_image(scene, 64, 64)
     scene.frame_set(9)
     b = addon.render_image(scene, 64, 64)
     outline_a, outline_b = classify(a)[0], classify(b)[0]
     assert (outline_a != outline_b).any()  # the hull waves with the surface
-    scene.shaderdemo.use_blur = True
+    scene.shaderdemo.blur.enabled = True
     addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"][:3] == ["cel_objects", "outline_hulls", "blur_downscale"]
     scene.frame_set(1)

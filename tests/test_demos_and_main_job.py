@@ -69,7 +69,7 @@ def test_spot_light_demo_aims_at_its_target(addon):
     spot = next(ob for ob in scene.objects if ob.type == "LIGHT")
     assert spot.data.type == "SPOT" and spot.constraints[0].type == "TRACK_TO"
     target = spot.constraints[0].target
-    depsgraph = addon.render.renderer.evaluated_depsgraph(scene)
+    depsgraph = addon.blender.render_api.evaluated_depsgraph(scene)
     spot_eval = spot.evaluated_get(depsgraph)
     aim = -np.array(spot_eval.matrix_world.to_3x3().col[2])
     to_target = np.array(target.matrix_world.translation - spot_eval.matrix_world.translation)

@@ -79,7 +79,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
         sd.register(); sd.register()  # a second call is a no-op
         scene = sd.demos.demo_scene("DIRECTIONAL_LIGHTS")
         scene.shaderdemo.ambient_color = (0.05, 0.1, 0.15)
-        scene.shaderdemo.show_wireframe = True
+        scene.shaderdemo.wireframe.enabled = True
         scene.objects["Sphere"].shaderdemo.shading_model = "UNLIT"
         first = sd.render_image(scene, 32, 18)
         scene.shaderdemo.property_unset("light_units")  # as a demo scene saved before Light Units existed
@@ -90,7 +90,7 @@ def test_register_twice_settings_saved_and_no_leak_at_exit(tmp_path):
         scene = bpy.data.scenes["Shader Demo: Directional Lights"]
         again = sd.render_image(scene, 32, 18)
         print(json.dumps({{"ambient": list(scene.shaderdemo.ambient_color),
-                          "wire": scene.shaderdemo.show_wireframe,
+                          "wire": scene.shaderdemo.wireframe.enabled,
                           "model": scene.objects["Sphere"].shaderdemo.shading_model,
                           "units": [scene.shaderdemo.light_units, scene.shaderdemo.is_property_set("light_units")],
                           "same": bool(np.array_equal(first, again)),

@@ -60,8 +60,8 @@ def test_wireframe_draws_real_edges_only(addon, scene):
     ortho_camera(scene, 2.0)
     cube(scene, size=1.0)  # seen face-on: a square with its 4 edges, no diagonal
     sun(scene, "Key", (1, 1, 1), (0, 0, 1), 0.5)
-    scene.shaderdemo.show_wireframe = True
-    scene.shaderdemo.wireframe_color = (1.0, 0.0, 1.0)
+    scene.shaderdemo.wireframe.enabled = True
+    scene.shaderdemo.wireframe.color = (1.0, 0.0, 1.0)
     image = addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"] == ["lit_objects", "wireframe"]
     magenta = (image[..., 0] > 0.9) & (image[..., 1] < 0.1) & (image[..., 2] > 0.9)
@@ -70,7 +70,7 @@ def test_wireframe_draws_real_edges_only(addon, scene):
     assert rows.min() >= 14 and rows.max() <= 49 and cols.min() >= 14 and cols.max() <= 49
     diagonal = [magenta[i, i] or magenta[i, 63 - i] for i in range(22, 42)]
     assert not any(diagonal), "a triangulation diagonal was drawn"
-    scene.shaderdemo.show_wireframe = False
+    scene.shaderdemo.wireframe.enabled = False
     addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"] == ["lit_objects"]
 

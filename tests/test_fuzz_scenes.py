@@ -13,12 +13,11 @@ import os
 import bmesh
 import bpy
 import numpy as np
-from boundary_helpers import breaks_rule
+from boundary_helpers import breaks_rule, resolve, setting_paths
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from shaderdemo_addon.scene import boundary
-from shaderdemo_addon.blender.properties import ShaderDemoLightSettings, ShaderDemoObjectSettings, ShaderDemoSceneSettings
 
 settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -28,9 +27,9 @@ SIZE = 16
 HOSTILE = [math.nan, math.inf, -math.inf, 0.0, -0.0, -1.0, 1e-30, 1e30, -1e30, 3.4e38, 0.5, 1.0, 2.0, 64.0, 1e4]
 FLOATS = st.one_of(st.sampled_from(HOSTILE), st.floats(-100.0, 100.0))
 INTS = st.one_of(st.sampled_from([0, -1, 1, 3, 8, 9, 1000, 2**31 - 1, -(2**31)]), st.integers(-20, 20))
-SCENE_FIELDS = list(ShaderDemoSceneSettings.__annotations__)
-OBJECT_FIELDS = list(ShaderDemoObjectSettings.__annotations__)
-LIGHT_SETTING_FIELDS = list(ShaderDemoLightSettings.__annotations__)
+SCENE_FIELDS = setting_paths("Scene")
+OBJECT_FIELDS = setting_paths("Object")
+LIGHT_SETTING_FIELDS = setting_paths("Light")
 LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
 CAMERA_VALUES = ["lens", "sensor_width", "clip_start", "clip_end", "ortho_scale", "shift_x"]
 SHAPES = {
@@ -68,12 +67,15 @@ def write(struct, name, value, id_property: bool) -> None:
         setattr(struct, name, value)
 
 
-def fuzz_settings(data, struct, fields, kind, owner, checks, id_property=True) -> None:
-    for name in data.draw(st.lists(st.sampled_from(fields), unique=True, max_size=len(fields)), label=f"{kind} fields"):
+def fuzz_settings(data, group, fields, kind, owner, checks, id_property=True) -> None:
+    """kind: a boundary.RULES table for Blender's own values, or "Scene"/"Object"/"Light" for the
+    setting paths of an owner's .shaderdemo (its own fields and each effect's, "blur.sigma")."""
+    for path in data.draw(st.lists(st.sampled_from(fields), unique=True, max_size=len(fields)), label=f"{kind} fields"):
+        struct, name, rules = resolve(group, kind, path) if kind in ("Scene", "Object", "Light") else (group, path, kind)
         if name not in struct.bl_rna.properties:
             continue
         write(struct, name, draw_value(data, struct, name), id_property)
-        checks.append((struct, name, kind, owner))
+        checks.append((struct, name, rules, owner, path))
 
 
 # Whole scenes are cheap here (16 x 16, a few low-poly objects: ~30 ms each): 4x the profile's examples.
@@ -101,7 +103,7 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
         camera_names = data.draw(st.lists(st.sampled_from(CAMERA_VALUES), unique=True, max_size=2), label="camera")
         for name in camera_names:
             setattr(cam_data, name, data.draw(FLOATS, label=name))
-        fuzz_settings(data, scene.shaderdemo, SCENE_FIELDS, "scene", f"scene '{scene.name}'", checks)
+        fuzz_settings(data, scene.shaderdemo, SCENE_FIELDS, "Scene", f"scene '{scene.name}'", checks)
 
         for index in range(data.draw(st.integers(0, 3), label="objects")):
             mesh = bpy.data.meshes.new(f"FuzzMesh{index}")
@@ -124,8 +126,8 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
             materials_of[f"material '{material.name}'"] = ob.name
             if data.draw(st.booleans(), label="bad colour"):
                 material.diffuse_color = data.draw(st.lists(FLOATS, min_size=4, max_size=4), label="diffuse")
-                checks.append((material, "diffuse_color", "material", f"material '{material.name}'"))
-            fuzz_settings(data, ob.shaderdemo, OBJECT_FIELDS, "object", f"object '{ob.name}'", checks)
+                checks.append((material, "diffuse_color", "material", f"material '{material.name}'", "diffuse_color"))
+            fuzz_settings(data, ob.shaderdemo, OBJECT_FIELDS, "Object", f"object '{ob.name}'", checks)
 
         lights = []
         for index in range(data.draw(st.integers(0, 3), label="lights")):
@@ -139,10 +141,10 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
             light.use_shadow = data.draw(st.booleans(), label="shadow")
             owner = f"light '{ob.name}'"
             fuzz_settings(data, light, LIGHT_VALUES, "light", owner, checks, id_property=False)
-            fuzz_settings(data, light.shaderdemo, LIGHT_SETTING_FIELDS, "light_settings", owner, checks)
+            fuzz_settings(data, light.shaderdemo, LIGHT_SETTING_FIELDS, "Light", owner, checks)
             lights.append(owner)
 
-        expected = [(owner, name) for struct, name, kind, owner in checks if breaks_rule(struct, name, kind)]
+        expected = [(owner, path) for struct, name, kind, owner, path in checks if breaks_rule(struct, name, kind)]
         try:
             image = addon.render_image(scene, SIZE, SIZE)
         except addon.UserError as error:  # only a camera that cannot make an image may stop the frame
@@ -167,7 +169,7 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
         for owner in skipped_lights:
             assert owner in lights
         # nothing is flagged that was not set wrong (every flag names a value this example wrote)
-        assert flagged <= set(expected) | {(o, n) for _s, n, _k, o in checks}, (flagged, expected)
+        assert flagged <= set(expected) | {(o, p) for _s, _n, _k, o, p in checks}, (flagged, expected)
     finally:
         objects = [d for d in made if isinstance(d, bpy.types.Object)]
         bpy.data.batch_remove(objects)

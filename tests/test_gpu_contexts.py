@@ -24,7 +24,7 @@ import bpy
 import numpy as np
 import shaderdemo_addon as sd
 from shaderdemo_addon import demos
-from shaderdemo_addon.render import shader_reload
+from shaderdemo_addon.blender import shader_reload
 
 folder = os.environ["SHADERDEMO_SHADER_DIR"]
 shader_reload.copy_shaders(folder)

@@ -17,8 +17,8 @@ def busy_scene(scene):
     box = cube(scene, size=1.0)
     box.location = (0.0, 0.0, 0.5)
     sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 0.8, shadow=True)
-    scene.shaderdemo.use_blur = True
-    scene.shaderdemo.blur_strength = 0.5  # at full mix the final image is the vertical pass upscaled
+    scene.shaderdemo.blur.enabled = True
+    scene.shaderdemo.blur.strength = 0.5  # at full mix the final image is the vertical pass upscaled
     return floor
 
 
@@ -29,23 +29,23 @@ def test_every_listed_stage_is_shown_and_differs_from_the_final_image(addon, sce
     assert stages == ["FINAL", "SCENE_DEPTH", "NORMALS", "LIGHT_INTENSITY", "SHADOW_MAP", "SHADOW_CASCADES",
                       "BLUR_DOWNSCALE", "BLUR_HORIZONTAL", "BLUR_VERTICAL"]  # no outline hull: nothing has one
     for stage in stages[1:]:
-        scene.shaderdemo.inspect_stage = stage
+        scene.shaderdemo.inspector.stage = stage
         shown = addon.render_image(scene, 64, 64)
         stats = addon.last_frame_stats()
         assert stats["passes"][-1] == "inspect" and stage in stats["stages"], stage
         assert np.abs(shown - final).max() > 0.01, stage
         assert np.isfinite(shown).all()
-    scene.shaderdemo.inspect_stage = "SHADOW_MAP"
+    scene.shaderdemo.inspector.stage = "SHADOW_MAP"
     shadow_view = addon.render_image(scene, 64, 64)
     assert shadow_view[..., 0].std() > 0.01  # the caster stands out of the map
 
 
 def test_a_stage_the_frame_did_not_produce_falls_back_to_the_final_image(addon, scene):
     busy_scene(scene)
-    scene.shaderdemo.use_blur = False
+    scene.shaderdemo.blur.enabled = False
     final = addon.render_image(scene, 32, 32)
     assert "BLUR_HORIZONTAL" not in addon.last_frame_stats()["stages"]
-    scene.shaderdemo.inspect_stage = "BLUR_HORIZONTAL"
+    scene.shaderdemo.inspector.stage = "BLUR_HORIZONTAL"
     shown = addon.render_image(scene, 32, 32)
     stats = addon.last_frame_stats()
     assert "inspect" not in stats["passes"] and any("inspector" in w for w in stats["warnings"])
@@ -56,10 +56,10 @@ def test_light_intensity_is_the_light_before_the_base_colour(addon, scene):
     """The floor's light, read from the inspector, against the float64 Lambert + ambient: the base
     colour (dark red here) is not in it, and the cube's shadow is."""
     floor = busy_scene(scene)
-    scene.shaderdemo.use_blur = False
+    scene.shaderdemo.blur.enabled = False
     floor.active_material.diffuse_color = (0.5, 0.1, 0.1, 1.0)
     final = addon.render_image(scene, 64, 64)
-    scene.shaderdemo.inspect_stage = "LIGHT_INTENSITY"
+    scene.shaderdemo.inspector.stage = "LIGHT_INTENSITY"
     light = addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"][-1] == "inspect"
     expected = shade_reference(np.array([0.0, 0.0, 1.0]), 1.0, [SunLight("Key", unit((0.6, 0.3, 1.0)), np.full(3, 0.8))],
@@ -75,13 +75,13 @@ def test_light_intensity_is_the_light_before_the_base_colour(addon, scene):
 def test_outline_hull_alone_is_the_enlarged_silhouette(addon, scene):
     ortho_camera(scene, 4.0)
     box = cube(scene, size=1.2, color=(1.0, 1.0, 1.0, 1.0))
-    box.shaderdemo.use_outline = True
-    box.shaderdemo.outline_color = (1.0, 0.0, 1.0)
-    box.shaderdemo.outline_width = 0.2
+    box.shaderdemo.outline.enabled = True
+    box.shaderdemo.outline.color = (1.0, 0.0, 1.0)
+    box.shaderdemo.outline.width = 0.2
     sun(scene, "Key", (1, 1, 1), (0.5, 0.3, 1.0), 0.8)
     final = addon.render_image(scene, 64, 64)
     assert "OUTLINE_HULL" in addon.last_frame_stats()["stages"]
-    scene.shaderdemo.inspect_stage = "OUTLINE_HULL"
+    scene.shaderdemo.inspector.stage = "OUTLINE_HULL"
     hull = addon.render_image(scene, 64, 64)
     stats = addon.last_frame_stats()
     assert stats["passes"][-2:] == ["outline_hull_alone", "inspect"]
@@ -96,8 +96,8 @@ def test_outline_hull_alone_is_the_enlarged_silhouette(addon, scene):
 
 def test_normals_view_shows_world_normals_as_colour_and_runs_no_outline_pass(addon, scene):
     busy_scene(scene)
-    scene.shaderdemo.use_blur = False
-    scene.shaderdemo.inspect_stage = "NORMALS"
+    scene.shaderdemo.blur.enabled = False
+    scene.shaderdemo.inspector.stage = "NORMALS"
     normals = addon.render_image(scene, 64, 64)
     assert "outline_edges" not in addon.last_frame_stats()["passes"]  # no object has a screen outline
     up = np.array([0.5, 0.5, 1.0])  # n = +Z as n * 0.5 + 0.5

@@ -75,16 +75,23 @@ def test_cycle_finder_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == [["a", "b", "c", "a"]]
 
 
-BPY_FREE = ("shaderdemo_addon.scene.tessellation", "shaderdemo_addon.render.frame_data_layout")
+# The parts that are plain Python and numpy: the boundary's rules, tessellation, the cache lifetime,
+# the compile-log parser and the cascade fitting. Each file is loaded on its own (a package import
+# would run shaderdemo_addon/__init__.py, which registers with Blender).
+BPY_FREE = ("scene/boundary.py", "scene/cache_lifetime.py", "scene/tessellation.py", "render/shader_log.py",
+            "effects/shadows/cascades.py")
 
 
 def test_bpy_free_parts_import_without_blender():
-    """Tessellation, the frame data's layout and the effects' float64 references are plain numpy: a
-    Python without bpy (this one, with bpy's modules blocked) imports them."""
-    code = ("import sys; sys.modules['bpy'] = None; sys.modules['gpu'] = None; sys.modules['mathutils'] = None\n"
-            f"sys.path.insert(0, {str(PACKAGE.parent)!r})\n"
-            "import importlib\n"
-            f"for name in {BPY_FREE!r}: importlib.import_module(name)\n"
-            "print('ok')\n")
+    """A Python without bpy (this one, with bpy's modules blocked) loads them and runs a little of each."""
+    code = ("import sys, importlib.util\n"
+            "for blocked in ('bpy', 'gpu', 'mathutils', 'bmesh'): sys.modules[blocked] = None\n"
+            f"root = {str(PACKAGE)!r}\n"
+            f"for name in {BPY_FREE!r}:\n"
+            "    spec = importlib.util.spec_from_file_location(name.replace('/', '_')[:-3], f'{root}/{name}')\n"
+            "    module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)\n"
+            "    spec.loader.exec_module(module)\n"
+            "t = sys.modules['scene_tessellation']\n"
+            "print(t.triangles_per_input(4.0, 4.0, 'INTEGER'))\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0 and result.stdout.strip() == "ok", result.stderr[-2000:]
+    assert result.returncode == 0 and result.stdout.strip() == "16", result.stderr[-2000:]

@@ -180,7 +180,7 @@ def test_original_units_keep_the_demo_program_numbers(addon, units_plane):
         point = cases.add_light(units_plane, dict(kind="POINT", energy=1000.0, distance=distance, incidence=0.0,
                                                   off_axis=0.0))
         assert np.allclose(origin_value(addon, units_plane), 0.2 + 1000.0 / (4 * math.pi**2), rtol=1e-5)
-        point.data.shaderdemo.falloff = "INVERSE_SQUARE"  # the per-light choice holds in either units
+        point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"  # the per-light choice holds in either units
         assert np.allclose(origin_value(addon, units_plane), 0.2 + 1000.0 / (4 * math.pi**2 * distance**2),
                            rtol=1e-5)
         remove(point)
@@ -190,9 +190,9 @@ def test_the_fall_off_choice_stays_per_light(addon, units_plane):
     """In the Blender units a light left at 'Light Units' falls off by the inverse square; one set to
     Original keeps the original fall-off."""
     point = cases.add_light(units_plane, dict(kind="POINT", energy=1000.0, distance=5.0, incidence=0.0, off_axis=0.0))
-    assert point.data.shaderdemo.falloff == "UNITS"
+    assert point.data.shaderdemo.local_lights.falloff == "UNITS"
     assert np.allclose(origin_value(addon, units_plane), EEVEE["point 1000 W at 5 m, 0 deg"], rtol=0.01)
-    point.data.shaderdemo.falloff = "ORIGINAL"
+    point.data.shaderdemo.local_lights.falloff = "ORIGINAL"
     assert np.allclose(origin_value(addon, units_plane), 1000.0 / (4 * math.pi**2), rtol=1e-5)
     units_plane.shaderdemo.saturate = True  # Saturate belongs to the Original units: Blender's stay HDR
     assert origin_value(addon, units_plane).min() > 25.0
@@ -248,7 +248,7 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     width, height = 160, 90
     image = addon.render_image(scene, width, height)
     assert scene.render.engine == compat.EEVEE_ENGINE  # render_image switches to us and back
-    depsgraph = addon.render.renderer.evaluated_depsgraph(scene)
+    depsgraph = addon.blender.render_api.evaluated_depsgraph(scene)
     cube, light, camera = (scene.objects[n].evaluated_get(depsgraph) for n in ("Cube", "Light", "Camera"))
     mesh = cube.data
     tree = BVHTree.FromPolygons([cube.matrix_world @ v.co for v in mesh.vertices], [p.vertices[:] for p in mesh.polygons])

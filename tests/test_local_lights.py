@@ -42,10 +42,10 @@ def local_light(scene, kind="SPOT", location=(0.5, 0.3, 3.0), aim_at=(0.2, 0.0, 
     if distance is not None:
         data.use_custom_distance = True
         data.cutoff_distance = distance
-    data.shaderdemo.falloff = falloff
-    data.shaderdemo.use_specular = specular > 0
-    data.shaderdemo.specular_strength = specular
-    data.shaderdemo.specular_hardness = 20.0
+    data.shaderdemo.local_lights.falloff = falloff
+    data.shaderdemo.local_lights.use_specular = specular > 0
+    data.shaderdemo.local_lights.specular_strength = specular
+    data.shaderdemo.local_lights.specular_hardness = 20.0
     ob = link(scene, f"Test{kind}", data)
     ob.location = location
     direction = Vector(aim_at) - Vector(location)
@@ -66,9 +66,9 @@ def expected_light(ob) -> LocalLight:
         color=np.array(data.color) * data.energy / (4 * math.pi**2), radius=max(data.shadow_soft_size, 1e-3),
         one_minus_cos_half=(1 - math.cos(half)) if spot else 3.0,
         blend_width=(1 - math.cos(half)) * data.spot_blend if spot else 0.0,
-        range=data.cutoff_distance if data.use_custom_distance else -1.0, falloff=data.shaderdemo.falloff,
-        specular_strength=data.shaderdemo.specular_strength if data.shaderdemo.use_specular else 0.0,
-        specular_hardness=data.shaderdemo.specular_hardness)
+        range=data.cutoff_distance if data.use_custom_distance else -1.0, falloff=data.shaderdemo.local_lights.falloff,
+        specular_strength=data.shaderdemo.local_lights.specular_strength if data.shaderdemo.local_lights.use_specular else 0.0,
+        specular_hardness=data.shaderdemo.local_lights.specular_hardness)
 
 
 def floor_reference(lights, suns=(), saturate=True):
@@ -215,7 +215,7 @@ def test_widget_in_render_only_when_asked_and_touches_no_lit_pixel(addon, scene)
     sun(scene, "Key", (1, 1, 1), (0.2, 0.1, 1.0), 0.2).location = (2.5, 2.5, 1.0)
     plain = addon.render_image(scene, SIZE, SIZE)
     assert "light_widgets" not in addon.last_frame_stats()["passes"]
-    scene.shaderdemo.widgets_in_render = True
+    scene.shaderdemo.widgets.in_render = True
     with_widgets = addon.render_image(scene, SIZE, SIZE)
     assert addon.last_frame_stats()["passes"] == ["lit_objects", "light_widgets"]
     changed = np.any(np.abs(with_widgets - plain) > 1e-6, axis=-1)
@@ -226,5 +226,5 @@ def test_widget_in_render_only_when_asked_and_touches_no_lit_pixel(addon, scene)
     for x, y in ((-1.0, 0.5), (1.0, -0.5)):
         r, c = px(x, y)
         assert changed[max(r - 2, 0):r + 3, max(c - 2, 0):c + 3].any()
-    scene.shaderdemo.widgets_in_render = False
+    scene.shaderdemo.widgets.in_render = False
     assert np.array_equal(addon.render_image(scene, SIZE, SIZE), plain)

@@ -83,7 +83,7 @@ def user_scene(scene):
     boxed.location = (-1.6, 1.6, 0.5)
     modifier = boxed.modifiers.new("Subdivision", "SUBSURF")
     modifier.levels, modifier.render_levels = 0, 3
-    boxed.shaderdemo.use_outline, boxed.shaderdemo.outline_width = True, 0.05
+    boxed.shaderdemo.outline.enabled, boxed.shaderdemo.outline.width = True, 0.05
     morph = sphere(scene, name="Morph", radius=0.7, segments=16, rings=8)
     morph.location = (1.6, 1.6, 0.5)
     morph.shape_key_add(name="Basis")
@@ -100,9 +100,9 @@ def user_scene(scene):
     prop.location = (0.0, 0.6, 1.0)
     water = grid(scene)
     water.location = (0.0, 0.0, -1.0)
-    water.shaderdemo.use_wave, water.shaderdemo.wave_height, water.shaderdemo.cast_shadows = True, 0.3, False
+    water.shaderdemo.wave.enabled, water.shaderdemo.wave.height, water.shaderdemo.shadows.cast = True, 0.3, False
     sun(scene, "Key", (1.0, 0.95, 0.9), (0.3, 0.2, 1.0), 0.9, shadow=True)
-    scene.shaderdemo.shadow_resolution = "512"
+    scene.shaderdemo.shadows.resolution = "512"
     scene.frame_set(1)
     return scene
 
@@ -133,7 +133,7 @@ CHANGES = {
     "modifier_levels": lambda s: setattr(s.objects["Subdivided"].modifiers["Subdivision"], "render_levels", 1),
     "shape_key_animation": lambda s: s.frame_set(5),
     "gn_instances": lambda s: _ico_radius(s, 1, 0.6),
-    "object_setting": lambda s: setattr(s.objects["Subdivided"].shaderdemo, "outline_color", (1.0, 0.0, 1.0)),
+    "object_setting": lambda s: setattr(s.objects["Subdivided"].shaderdemo.outline, "color", (1.0, 0.0, 1.0)),
     "frame_without_animated_geometry": lambda s: (s.objects["Morph"].data.shape_keys.animation_data_clear(),
                                                   s.frame_set(3)),
 }
@@ -222,7 +222,7 @@ def test_equal_topology_instances_keep_their_own_size(addon, scene):
 def test_second_f12_of_an_unchanged_scene_does_no_static_work(addon, scene, tmp_path, persistent_data):
     user_scene(scene)
     scene.render.use_persistent_data = persistent_data  # Blender's own render-data reuse: ours needs neither
-    scene.objects["Prop"].shaderdemo.use_tessellation = True
+    scene.objects["Prop"].shaderdemo.tessellation.enabled = True
     first = f12(scene, tmp_path, "first")
     stats = addon.last_frame_stats()
     assert stats["extracted"] and any(m["rendered"] for m in stats["shadow_maps"])
@@ -263,18 +263,18 @@ def test_animated_geometry_is_extracted_per_frame_and_nothing_else(addon, scene,
 def test_settings_that_are_not_geometry_keep_the_cache(addon, scene):
     user_scene(scene)
     boxed = scene.objects["Subdivided"]
-    boxed.shaderdemo.use_tessellation = True
+    boxed.shaderdemo.tessellation.enabled = True
     addon.render_image(scene)
-    for change in (lambda: setattr(boxed.shaderdemo, "outline_color", (0.9, 0.1, 0.1)),
-                   lambda: setattr(boxed.shaderdemo, "outline_width", 0.08),
+    for change in (lambda: setattr(boxed.shaderdemo.outline, "color", (0.9, 0.1, 0.1)),
+                   lambda: setattr(boxed.shaderdemo.outline, "width", 0.08),
                    lambda: setattr(boxed.shaderdemo, "shading_model", "CEL"),
-                   lambda: setattr(boxed.shaderdemo, "receive_shadows", False),
+                   lambda: setattr(boxed.shaderdemo.shadows, "receive", False),
                    lambda: setattr(scene.shaderdemo, "ambient_color", (0.3, 0.3, 0.3))):
         change()
         addon.render_image(scene)
         stats = addon.last_frame_stats()
         assert all(stats[k] == [] for k in STATIC_WORK), stats
-    boxed.shaderdemo.tess_edge_factor = 2.0  # our own subdivision: re-tessellated, not re-extracted
+    boxed.shaderdemo.tessellation.edge_factor = 2.0  # our own subdivision: re-tessellated, not re-extracted
     addon.render_image(scene)
     stats = addon.last_frame_stats()
     assert stats["extracted"] == [] and stats["tessellated"] == ["Subdivided"]
@@ -366,7 +366,7 @@ def test_a_failed_render_leaves_the_next_one_working(addon, scene, tmp_path):
 
 def test_viewport_redraws_show_each_edit_and_do_only_its_work(addon, scene):
     user_scene(scene)
-    scene.shaderdemo.show_widgets = False
+    scene.shaderdemo.widgets.enabled = False
     boxed, prop, morph = scene.objects["Subdivided"], scene.objects["Prop"], scene.objects["Morph"]
     viewport = Viewport(scene, SIZE, SIZE)
     previous = viewport.draw()
@@ -388,18 +388,18 @@ def test_viewport_redraws_show_each_edit_and_do_only_its_work(addon, scene):
         previous = image
 
     props = scene.shaderdemo
-    edit(lambda: setattr(props, "use_blur", True), passes=("blur_horizontal", "blur_vertical"))
-    edit(lambda: setattr(props, "use_blur", False))
-    edit(lambda: setattr(props, "show_wireframe", True), passes=("wireframe",))
-    edit(lambda: setattr(props, "show_wireframe", False))
-    edit(lambda: (setattr(prop.shaderdemo, "outline_width", 0.15), setattr(prop.shaderdemo, "use_outline", True)),
+    edit(lambda: setattr(props.blur, "enabled", True), passes=("blur_horizontal", "blur_vertical"))
+    edit(lambda: setattr(props.blur, "enabled", False))
+    edit(lambda: setattr(props.wireframe, "enabled", True), passes=("wireframe",))
+    edit(lambda: setattr(props.wireframe, "enabled", False))
+    edit(lambda: (setattr(prop.shaderdemo.outline, "width", 0.15), setattr(prop.shaderdemo.outline, "enabled", True)),
          passes=("outline_hulls",))
-    edit(lambda: setattr(prop.shaderdemo, "outline_color", (1.0, 0.0, 1.0)))
+    edit(lambda: setattr(prop.shaderdemo.outline, "color", (1.0, 0.0, 1.0)))
     edit(lambda: setattr(prop.shaderdemo, "shading_model", "CEL"), passes=("cel_objects",))
-    edit(lambda: (setattr(prop.shaderdemo, "tess_surface", "PN"), setattr(prop.shaderdemo, "use_tessellation", True)),
+    edit(lambda: (setattr(prop.shaderdemo.tessellation, "surface", "PN"), setattr(prop.shaderdemo.tessellation, "enabled", True)),
          work=("tessellated", "uploaded"), shadow=True)
-    edit(lambda: setattr(prop.shaderdemo, "tess_edge_factor", 2.0), work=("tessellated", "uploaded"), shadow=True)
-    edit(lambda: setattr(morph.shaderdemo, "use_wave", True), shadow=True)
+    edit(lambda: setattr(prop.shaderdemo.tessellation, "edge_factor", 2.0), work=("tessellated", "uploaded"), shadow=True)
+    edit(lambda: setattr(morph.shaderdemo.wave, "enabled", True), shadow=True)
     edit(lambda: setattr(boxed, "location", (-1.2, 1.2, 0.5)), shadow=True)
     edit(lambda: scene.frame_set(4), work=("extracted", "uploaded"), shadow=True)  # the shape key moves
     edit(lambda: setattr(scene.objects["Key"].data, "color", (0.2, 0.4, 1.0)))

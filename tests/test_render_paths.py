@@ -174,7 +174,7 @@ def test_degenerate_meshes_are_skipped_and_counted(addon, scene):
     assert np.isfinite(image).all()
     assert image[24, 24, 0] > 0.5  # the good sphere still draws
     assert good.name not in reasons
-    scene.shaderdemo.show_wireframe = True
+    scene.shaderdemo.wireframe.enabled = True
     assert np.isfinite(addon.render_image(scene, 48, 48)).all()
     assert "wireframe" in addon.last_frame_stats()["passes"]
 
@@ -205,10 +205,12 @@ def test_viewport_matrices_draw_the_same_frame(addon, scene):
     from types import SimpleNamespace
 
     from shaderdemo_addon.blender.engine import viewport_camera
-    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.blender.render_api import evaluated_depsgraph
+    from shaderdemo_addon.render.frame_graph import read_pixels
+    from shaderdemo_addon.render.renderer import get_renderer
 
     lit_scene(scene)
-    scene.shaderdemo.show_widgets = False  # the viewport's light widgets are tested on their own
+    scene.shaderdemo.widgets.enabled = False  # the viewport's light widgets are tested on their own
     expected = addon.render_image(scene, 40, 30)
     depsgraph = evaluated_depsgraph(scene)
     camera = scene.camera.evaluated_get(depsgraph)
@@ -218,7 +220,7 @@ def test_viewport_matrices_draw_the_same_frame(addon, scene):
     renderer = get_renderer()
     texture, stats = renderer.render(depsgraph, viewport_camera(region, region_3d), "VIEWPORT")
     assert stats["purpose"] == "VIEWPORT"
-    assert np.abs(renderer.read_pixels(texture)[::-1] - expected).max() <= 1e-6
+    assert np.abs(read_pixels(texture)[::-1] - expected).max() <= 1e-6
 
 
 def test_collection_instances_are_drawn(addon, scene):
@@ -259,7 +261,9 @@ def test_animated_settings_render_per_frame(addon, scene, tmp_path):
 
 def test_hidden_objects_follow_blender_visibility(addon, scene):
     from shaderdemo_addon.blender.engine import viewport_camera
-    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.blender.render_api import evaluated_depsgraph
+    from shaderdemo_addon.render.frame_graph import read_pixels
+    from shaderdemo_addon.render.renderer import get_renderer
     from types import SimpleNamespace
 
     ortho_camera(scene, 3.0)

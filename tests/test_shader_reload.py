@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from scene_helpers import ortho_camera, sphere, sun
 
-from shaderdemo_addon.render import shader_reload, shaders
+from shaderdemo_addon.blender import shader_reload
+from shaderdemo_addon.render import shaders
 from shaderdemo_addon.render.renderer import get_renderer
 from shaderdemo_addon.render.shader_log import StageText, comment_free_lines, locate_problems, parse_blender_log
 
@@ -269,7 +270,7 @@ def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(add
     from types import SimpleNamespace
 
     from shaderdemo_addon.blender.engine import viewport_camera
-    from shaderdemo_addon.render.renderer import evaluated_depsgraph
+    from shaderdemo_addon.blender.render_api import evaluated_depsgraph
 
     depsgraph = evaluated_depsgraph(lit_sphere)
     camera = lit_sphere.camera.evaluated_get(depsgraph)

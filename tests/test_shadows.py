@@ -68,7 +68,7 @@ def test_shadow_mask_matches_ray_cast_truth(addon, scene):
     """IoU of shadowed floor pixels (shadowed render darker than the unshadowed one by > 0.05)
     against BVH ray casts towards the sun, at 2048^2 and PCF 3x3 (the defaults)."""
     box, key = floor_and_cube(scene)
-    assert scene.shaderdemo.shadow_resolution == "2048" and scene.shaderdemo.shadow_filter == "PCF3"
+    assert scene.shaderdemo.shadows.resolution == "2048" and scene.shaderdemo.shadows.filter == "PCF3"
     shadowed, plain, stats = render_pair(addon, scene, key)
     assert stats["passes"] == ["shadow_depth:Key", "lit_objects"]
     truth, on_floor = ray_cast_mask(box, key)
@@ -100,13 +100,13 @@ def test_only_when_needed(addon, scene):
     key.data.use_shadow = True
     for ob in scene.objects:
         if ob.type == "MESH":
-            ob.shaderdemo.receive_shadows = False
+            ob.shaderdemo.shadows.receive = False
     addon.render_image(scene, 32, 32)
     stats = addon.last_frame_stats()
     assert stats["passes"] == ["lit_objects"] and stats["shadow_maps"] == []
     for ob in scene.objects:
         if ob.type == "MESH":
-            ob.shaderdemo.receive_shadows = True
+            ob.shaderdemo.shadows.receive = True
     addon.render_image(scene, 32, 32)
     assert addon.last_frame_stats()["passes"] == ["shadow_depth:Key", "lit_objects"]
     addon.render_image(scene, 32, 32)  # nothing changed: the map is re-used
@@ -176,7 +176,7 @@ def test_shadows_compose_with_cel_and_wave(addon, scene):
     truth, on_floor = ray_cast_mask(box, key)
     core = truth & np.roll(truth, 2, 0) & np.roll(truth, -2, 0) & np.roll(truth, 2, 1) & np.roll(truth, -2, 1)
     assert np.allclose(shadowed[..., 0][core], 0.2, atol=1e-4)  # shadowed texels: the lowest cel band
-    box.shaderdemo.use_wave, box.shaderdemo.wave_height, box.shaderdemo.wave_length = True, 0.3, 1.0
+    box.shaderdemo.wave.enabled, box.shaderdemo.wave.height, box.shaderdemo.wave.length = True, 0.3, 1.0
     scene.frame_set(1)
     a = addon.render_image(scene, SIZE, SIZE)
     scene.frame_set(12)
@@ -193,7 +193,7 @@ def test_each_filter_is_compiled_in_and_matches_its_mask(addon, scene):
     box, key = floor_and_cube(scene)
     partial, truth = {}, None
     for name, code in (("NONE", 0), ("PCF3", 1), ("PCF5", 2), ("POISSON", 3)):
-        scene.shaderdemo.shadow_filter = name
+        scene.shaderdemo.shadows.filter = name
         shadowed, plain, stats = render_pair(addon, scene, key)
         if truth is None:  # after the first render has evaluated the cube's transform
             truth, on_floor = ray_cast_mask(box, key)

@@ -124,9 +124,9 @@ def test_sphere_error_falls_with_the_factor(surface):
 def tessellated_object(scene, factor=4.0, surface="FLAT"):
     ob = mesh_object(scene, "TessIco", lambda bm: bmesh.ops.create_icosphere(bm, subdivisions=1, radius=1.0))
     settings = ob.shaderdemo
-    settings.use_tessellation = True
-    settings.tess_edge_factor = settings.tess_inside_factor = factor
-    settings.tess_surface = surface
+    settings.tessellation.enabled = True
+    settings.tessellation.edge_factor = settings.tessellation.inside_factor = factor
+    settings.tessellation.surface = surface
     return ob
 
 
@@ -142,7 +142,7 @@ def test_tessellation_is_cached_and_recomputed_per_object(addon, scene):
     addon.render_image(scene, 48, 48)
     stats = addon.last_frame_stats()
     assert stats["tessellated"] == [] and stats["uploaded"] == [] and stats["extracted"] == []
-    a.shaderdemo.tess_edge_factor = a.shaderdemo.tess_inside_factor = 8.0
+    a.shaderdemo.tessellation.edge_factor = a.shaderdemo.tessellation.inside_factor = 8.0
     addon.render_image(scene, 48, 48)
     stats = addon.last_frame_stats()
     assert stats["tessellated"] == [a.name] and stats["uploaded"] == [a.name] and stats["triangles"] == 20 * 64 + 80
@@ -151,7 +151,7 @@ def test_tessellation_is_cached_and_recomputed_per_object(addon, scene):
 def test_budget_clamps_with_a_visible_warning(addon, scene):
     ortho_camera(scene, 2.6)
     tessellated_object(scene, 64.0)
-    scene.shaderdemo.triangle_budget = 5000
+    scene.shaderdemo.tessellation.triangle_budget = 5000
     image = addon.render_image(scene, 32, 32)
     stats = addon.last_frame_stats()
     assert stats["triangles"] <= 5000 and stats["triangles"] >= 20
@@ -162,14 +162,14 @@ def test_curved_surface_rounds_the_silhouette_and_wireframe_shows_new_edges(addo
     ortho_camera(scene, 2.4)
     ob = tessellated_object(scene, 1.0, "PN")
     flat = addon.render_image(scene, 96, 96)
-    ob.shaderdemo.tess_edge_factor = ob.shaderdemo.tess_inside_factor = 8.0
+    ob.shaderdemo.tessellation.edge_factor = ob.shaderdemo.tessellation.inside_factor = 8.0
     curved = addon.render_image(scene, 96, 96)
     covered = lambda img: np.any(np.abs(img[..., :3] - (0.1, 0.2, 0.3)) > 1e-3, axis=-1).sum()  # noqa: E731
     assert covered(curved) > covered(flat) * 1.03  # the icosahedron bulges towards the sphere
-    scene.shaderdemo.show_wireframe = True
+    scene.shaderdemo.wireframe.enabled = True
     wire = lambda img: np.all(img[..., :3] < 0.01, axis=-1).sum()  # noqa: E731
     dense = wire(addon.render_image(scene, 96, 96))
-    ob.shaderdemo.use_tessellation = False
+    ob.shaderdemo.tessellation.enabled = False
     coarse = wire(addon.render_image(scene, 96, 96))
     assert dense > 2 * coarse
 
@@ -180,11 +180,11 @@ def test_wave_applies_after_subdivision(addon, scene):
     ortho_camera(scene, 3.0, location=(0.0, -5.0, 5.0), rotation=Euler((0.785, 0.0, 0.0)))
     plane = mesh_object(scene, "Quad", lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=1.0))
     settings = plane.shaderdemo
-    settings.use_wave, settings.wave_height, settings.wave_length = True, 0.2, 1.0
+    settings.wave.enabled, settings.wave.height, settings.wave.length = True, 0.2, 1.0
     sun(scene, "Key", (1, 1, 1), (0.3, -0.5, 1.0), 0.5)
     coarse = addon.render_image(scene, 64, 64)
-    settings.use_tessellation = True
-    settings.tess_edge_factor = settings.tess_inside_factor = 16.0
+    settings.tessellation.enabled = True
+    settings.tessellation.edge_factor = settings.tessellation.inside_factor = 16.0
     fine = addon.render_image(scene, 64, 64)
     # one quad's four vertices can only tilt it; subdivided, it shows bands of light and shade
     row_fine, row_coarse = fine[32, 16:48, 0], coarse[32, 16:48, 0]  # across the crests (along X)

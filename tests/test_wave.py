@@ -53,10 +53,10 @@ def test_reference_normals_are_the_surface_normals():
 def grid(scene, name="Water", size=4.0, cuts=48):
     ob = mesh_object(scene, name, lambda bm: bmesh.ops.create_grid(bm, x_segments=cuts, y_segments=cuts,
                                                                    size=size / 2, calc_uvs=True))
-    ob.shaderdemo.use_wave = True
-    ob.shaderdemo.wave_height = 0.25
-    ob.shaderdemo.wave_length = 1.5
-    ob.shaderdemo.wave_speed = 1.0  # one wave per second: period 24 frames at 24 fps
+    ob.shaderdemo.wave.enabled = True
+    ob.shaderdemo.wave.height = 0.25
+    ob.shaderdemo.wave.length = 1.5
+    ob.shaderdemo.wave.speed = 1.0  # one wave per second: period 24 frames at 24 fps
     return ob
 
 
@@ -80,9 +80,9 @@ def test_wave_moves_the_lit_surface_and_costs_no_pass_or_extraction(addon, scene
     assert stats["passes"] == ["lit_objects"] and stats["waves"] == 1
     assert stats["extracted"] == [] and stats["uploaded"] == []  # only uniforms changed
     assert np.abs(first - second).max() > 0.05
-    water.shaderdemo.wave_height = 0.0
+    water.shaderdemo.wave.height = 0.0
     flat = addon.render_image(scene, 64, 64)
-    water.shaderdemo.use_wave = False
+    water.shaderdemo.wave.enabled = False
     assert np.array_equal(flat, addon.render_image(scene, 64, 64))  # height 0 == no wave, exactly
     assert addon.last_frame_stats()["waves"] == 0
     scene.frame_set(1)
@@ -104,7 +104,7 @@ def test_phase_wraps_so_time_is_periodic_and_far_frames_stay_smooth(addon, scene
 
 def test_wave_composes_with_wireframe_and_spot_light(addon, scene):
     water = waving_scene(scene)
-    scene.shaderdemo.show_wireframe = True
+    scene.shaderdemo.wireframe.enabled = True
     spot = bpy.data.lights.new("WaveSpot", "SPOT")
     spot.energy = 300.0
     spot.use_shadow = False
@@ -113,7 +113,7 @@ def test_wave_composes_with_wireframe_and_spot_light(addon, scene):
     spot_ob.location = (0.0, 0.0, 3.0)
     scene.frame_set(3)
     a = addon.render_image(scene, 64, 64)
-    water.shaderdemo.wave_height = 0.0
+    water.shaderdemo.wave.height = 0.0
     b = addon.render_image(scene, 64, 64)
     assert addon.last_frame_stats()["passes"] == ["lit_objects", "wireframe"]
     # the wireframe follows the displaced surface: its lines move with the wave
@@ -125,7 +125,7 @@ def test_wave_composes_with_wireframe_and_spot_light(addon, scene):
 
 def test_scene_without_waves_has_no_wave_work(addon, scene):
     ortho_camera(scene)
-    grid(scene).shaderdemo.use_wave = False
+    grid(scene).shaderdemo.wave.enabled = False
     addon.render_image(scene, 16, 16)
     stats = addon.last_frame_stats()
     assert stats["waves"] == 0 and stats["passes"] == ["lit_objects"]
@@ -133,16 +133,18 @@ def test_scene_without_waves_has_no_wave_work(addon, scene):
 
 
 def test_wave_widens_bounds(addon, scene):
-    from shaderdemo_addon.render.renderer import evaluated_depsgraph, get_renderer
+    from shaderdemo_addon.blender.render_api import evaluated_depsgraph
+    from shaderdemo_addon.render.renderer import get_renderer
+    from shaderdemo_addon.effects import EFFECTS
     from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object
 
     ortho_camera(scene)
     water = grid(scene)
-    water.shaderdemo.wave_height = 0.5
+    water.shaderdemo.wave.height = 0.5
     water.location.z = 1.0
     depsgraph = evaluated_depsgraph(scene)
     camera = camera_view_from_object(depsgraph, scene.camera.evaluated_get(depsgraph), 16, 16)
-    snapshot = build_snapshot(depsgraph, camera, get_renderer().meshes, "RENDER")
+    snapshot = build_snapshot(depsgraph, camera, get_renderer().meshes, "RENDER", EFFECTS)
     corners = snapshot.objects[0].world_bounds()
     assert corners[:, 2].min() == pytest.approx(0.5) and corners[:, 2].max() == pytest.approx(1.5)
     assert corners[:, 0].min() == pytest.approx(-2.0) and corners[:, 0].max() == pytest.approx(2.0)
@@ -156,12 +158,12 @@ def test_free_clock_timer_only_while_a_free_running_wave_is_shown(addon, scene):
     viewport = Viewport(scene, 16, 16)
     viewport.draw()
     assert not wave.free_clock_running()  # scene time: playback redraws, no timer
-    scene.shaderdemo.wave_clock = "FREE"
+    scene.shaderdemo.wave.clock = "FREE"
     addon.render_image(scene, 16, 16)
     assert not wave.free_clock_running()  # a render uses scene time and starts no timer
     viewport.draw()
     assert wave.free_clock_running()
-    water.shaderdemo.use_wave = False
+    water.shaderdemo.wave.enabled = False
     viewport.draw()
     assert wave._redraw_tick() is None  # the next tick sees no free-running wave and ends the timer
     wave.stop_free_clock()

@@ -10,7 +10,7 @@ import numpy as np
 from mathutils import Matrix
 
 from shaderdemo_addon.blender.engine import ShaderDemoRenderEngine
-from shaderdemo_addon.render.renderer import evaluated_depsgraph
+from shaderdemo_addon.blender.render_api import evaluated_depsgraph
 
 
 class EngineStandIn:

@@ -92,3 +92,15 @@ def set_gaussian_blur(node, size_px: int) -> None:
     else:
         node.size_x = node.size_y = size_px
         node.inputs["Size"].default_value = 1.0  # a factor on size_x/size_y in 4.2
+
+
+def action_fcurves(action, animation_data) -> list:
+    """The F-curves an ID's action animates it with: the action's own before 4.4, the channel bag
+    of the ID's slot since (slotted actions; 5.0 has no Action.fcurves)."""
+    if VERSION < (4, 4, 0):
+        return list(action.fcurves)
+    from bpy_extras import anim_utils
+
+    slot = animation_data.action_slot
+    bag = anim_utils.action_get_channelbag_for_slot(action, slot) if slot is not None else None
+    return list(bag.fcurves) if bag is not None else []

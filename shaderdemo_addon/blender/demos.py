@@ -125,9 +125,9 @@ def build_spot_light(scene) -> None:
     ball.location = (0.0, 0.0, 1.0)
     spot = add_spot(scene, "Spot", (3.0, -3.0, 6.0), (0.0, 0.0, 0.0), color=(1.0, 0.95, 0.8),
                     power=50.0, size_degrees=50.0, blend=0.25, distance=14.0, shadow=True)
-    spot.data.shaderdemo.use_specular = True
+    spot.data.shaderdemo.local_lights.use_specular = True
     scene.shaderdemo.ambient_color = (0.08, 0.08, 0.1)
-    scene.shaderdemo.widgets_in_render = True
+    scene.shaderdemo.widgets.in_render = True
     add_camera(scene, (9.0, -11.5, 7.5), (0.0, 0.0, 0.5))
 
 
@@ -136,17 +136,17 @@ def build_wave(scene) -> None:
     water = add_plane(scene, "Water", size=8.0, color=(0.25, 0.55, 0.9, 1.0), subdivisions=127)
     water.data.shade_smooth()
     settings = water.shaderdemo
-    settings.use_wave = True
-    settings.wave_height = 0.25
-    settings.wave_length = 2.5
-    settings.wave_speed = 0.5
-    settings.wave_direction = "CROSSED"
+    settings.wave.enabled = True
+    settings.wave.height = 0.25
+    settings.wave.length = 2.5
+    settings.wave.speed = 0.5
+    settings.wave.direction = "CROSSED"
     add_sun(scene, "Sun Key", (1.0, 0.95, 0.85), (0.5, -0.8, 0.6), 0.9)
     add_sun(scene, "Sun Fill", (0.4, 0.5, 1.0), (-0.8, 0.3, 0.4), 0.3)
     spot = add_spot(scene, "Spot", (2.0, -2.0, 4.0), (0.5, 0.5, 0.0), power=40.0, size_degrees=35.0, blend=0.4,
                     distance=10.0)
-    spot.data.shaderdemo.use_specular = True
-    spot.data.shaderdemo.specular_hardness = 64.0
+    spot.data.shaderdemo.local_lights.use_specular = True
+    spot.data.shaderdemo.local_lights.specular_hardness = 64.0
     scene.frame_start, scene.frame_end = 1, 96
     scene.frame_set(12)
     add_camera(scene, (0.0, -13.0, 8.5), (0.0, 0.0, -0.8))
@@ -156,8 +156,8 @@ def build_blur(scene) -> None:
     """The original's blur demo: the lit sphere scene, blurred (half resolution, 9 taps)."""
     build_directional_lights(scene)
     props = scene.shaderdemo
-    props.use_blur = True
-    props.blur_downscale, props.blur_taps, props.blur_sigma = "2", "9", 4.0
+    props.blur.enabled = True
+    props.blur.downscale, props.blur.taps, props.blur.sigma = "2", "9", 4.0
 
 
 def add_cube(scene, name="Cube", size=1.5, color=(0.8, 0.8, 0.8, 1.0)):
@@ -175,10 +175,10 @@ def build_cel(scene) -> None:
     for ob, outline in ((ball, (0.15, 0.05, 0.0)), (box, (0.0, 0.05, 0.2))):
         settings = ob.shaderdemo
         settings.shading_model = "CEL"
-        settings.use_outline = True
-        settings.outline_color = outline
-        settings.outline_width = 3.0
-        settings.outline_width_mode = "PIXELS"
+        settings.outline.enabled = True
+        settings.outline.color = outline
+        settings.outline.width = 3.0
+        settings.outline.width_mode = "PIXELS"
     add_sun(scene, "Sun", (1.0, 1.0, 1.0), (-0.4, -0.6, 0.7), 1.0)
     scene.world.color = (0.85, 0.85, 0.8)
     add_camera(scene, (0.0, -9.5, 1.8), (0.0, 0.0, 0.0))
@@ -203,11 +203,11 @@ def build_tessellation(scene) -> None:
     triangle.location = (1.4, 0.0, 0.0)
     for ob, surface in ((ball, "PN"), (triangle, "FLAT")):
         settings = ob.shaderdemo
-        settings.use_tessellation = True
-        settings.tess_edge_factor = settings.tess_inside_factor = 4.0
-        settings.tess_surface = surface
-    scene.shaderdemo.show_wireframe = True
-    scene.shaderdemo.wireframe_color = (0.05, 0.05, 0.05)
+        settings.tessellation.enabled = True
+        settings.tessellation.edge_factor = settings.tessellation.inside_factor = 4.0
+        settings.tessellation.surface = surface
+    scene.shaderdemo.wireframe.enabled = True
+    scene.shaderdemo.wireframe.color = (0.05, 0.05, 0.05)
     add_sun(scene, "Sun", (1.0, 1.0, 1.0), (-0.3, -1.0, 0.6), 0.8)
     add_camera(scene, (0.0, -7.0, 0.3), (0.0, 0.0, 0.0))
 
@@ -236,7 +236,7 @@ def build_shadows(scene) -> None:
     add_spot(scene, "Spot", (-3.5, -4.0, 6.0), (0.5, 0.5, 0.0), color=(0.7, 0.8, 1.0), power=60.0, size_degrees=40.0,
              blend=0.3, distance=16.0, shadow=True)
     scene.shaderdemo.ambient_color = (0.15, 0.15, 0.17)
-    scene.shaderdemo.shadow_cascade_count = 1  # the original's one map: a 14-unit floor needs no cascades
+    scene.shaderdemo.shadows.cascade_count = 1  # the original's one map: a 14-unit floor needs no cascades
     add_camera(scene, (8.0, -12.5, 8.5), (0.0, 0.0, 0.8))
 
 

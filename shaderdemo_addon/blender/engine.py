@@ -10,14 +10,16 @@ import gpu
 import numpy as np
 from gpu_extras.presets import draw_texture_2d
 
-from . import gpu_context
-from ..render.renderer import get_renderer, take_request
+from . import ENGINE_ID, gpu_context
+from .render_api import take_request
+from ..render.frame_graph import read_pixels
+from ..render.renderer import get_renderer
 from ..scene.boundary import check_view
 from ..scene.snapshot import CameraView, UserError, camera_view_from_object
 
 
 class ShaderDemoRenderEngine(bpy.types.RenderEngine):
-    bl_idname = "SHADERDEMO"
+    bl_idname = ENGINE_ID
     bl_label = "Shader Demo"
     bl_use_gpu_context = True
     bl_use_preview = False
@@ -62,7 +64,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         texture, stats = renderer.render(depsgraph, view, "RENDER")
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
-        return renderer.read_pixels(texture)
+        return read_pixels(texture)
 
     def _write_result(self, render_settings, pixels: np.ndarray) -> None:
         """Write the frame, or with a border its part inside the border, to the Render Result.

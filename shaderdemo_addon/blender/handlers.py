@@ -23,6 +23,7 @@ import threading
 import bpy
 from bpy.app.handlers import persistent
 
+from . import render_api
 from ..render import renderer
 from .demos import DEMO_KEY
 from ..scene.light_units import ORIGINAL
@@ -61,7 +62,7 @@ def on_render_init(scene, *_args) -> None:
     _fresh_render_depsgraph = True
     active = renderer._renderer
     if active is not None and len(active.meshes) and threading.current_thread() is threading.main_thread():
-        renderer.evaluated_depsgraph(scene)  # reports the scene's edits (on_depsgraph_update)
+        render_api.evaluated_depsgraph(scene)  # reports the scene's edits (on_depsgraph_update)
 
 
 @persistent

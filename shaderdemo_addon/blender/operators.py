@@ -8,7 +8,7 @@ from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, St
 from bpy_extras.object_utils import AddObjectHelper, object_data_add
 
 from . import demos
-from ..render import shader_reload
+from . import shader_reload
 from ..scene import teapot
 
 

@@ -5,21 +5,10 @@ from __future__ import annotations
 import bpy
 
 from ..scene import light_units
-from ..render import shader_reload
-from .engine import ShaderDemoRenderEngine
+from . import shader_reload
+from . import ENGINE_ID
+from ..effects import EFFECTS
 from ..render.renderer import last_frame_stats
-
-
-def toggled_section(layout, heading: str, owner, toggle: str, names=()):
-    """A headed column: the on/off toggle, then settings greyed out while it is off.
-    Returns the settings column for anything more."""
-    col = layout.column(heading=heading)
-    col.prop(owner, toggle, text="")
-    sub = col.column()
-    sub.active = getattr(owner, toggle)
-    for name in names:
-        sub.prop(owner, name)
-    return sub
 
 
 class ShaderDemoPanel:
@@ -37,7 +26,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         layout.use_property_decorate = False
         scene = context.scene
         props = scene.shaderdemo
-        if scene.render.engine != ShaderDemoRenderEngine.bl_idname:
+        if scene.render.engine != ENGINE_ID:
             box = layout.box()
             box.label(text="Render engine is not Shader Demo", icon="INFO")
             box.prop(scene.render, "engine")
@@ -68,35 +57,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
         else:
             sub.prop(scene.world, "color", text="World Color")
 
-        col = layout.column(heading="Overlay")
-        col.prop(props, "show_wireframe")
-        sub = col.column()
-        sub.active = props.show_wireframe
-        sub.prop(props, "wireframe_color")
-        col.prop(props, "show_widgets", text="Light Widgets")
-        col.prop(props, "widgets_in_render")
-
-        col = layout.column(heading="Shadows")
-        col.prop(props, "shadow_resolution")
-        col.prop(props, "shadow_filter")
-        col.prop(props, "shadow_cascade_count")
-        sub = col.column()
-        sub.active = props.shadow_cascade_count > 1
-        sub.prop(props, "shadow_cascade_lambda")
-        sub.prop(props, "shadow_cascade_blend")
-        col.prop(props, "shadow_max_distance")
-        col.prop(props, "shadow_bias_constant")
-        col.prop(props, "shadow_bias_slope")
-        col.prop(props, "shadow_normal_offset")
-
-        toggled_section(layout, "Blur", props, "use_blur",
-                        ("blur_downscale", "blur_taps", "blur_sigma", "blur_linear_sampling", "blur_strength"))
-
         layout.prop(props, "target_format")
-        layout.prop(props, "triangle_budget")
-        layout.prop(props, "inspect_stage")
-        if props.inspect_stage == "SHADOW_MAP":
-            layout.prop(props, "inspect_shadow_map")
 
 
 class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
@@ -121,38 +82,6 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
             layout.prop(material, "diffuse_color", text="Base Color")
         else:
             layout.label(text="No material: default grey", icon="MATERIAL")
-
-        if settings.shading_model == "CEL":
-            box = layout.box()
-            box.label(text="Cel Bands", icon="SHADING_RENDERED")
-            col = box.column(align=True)
-            col.prop(settings, "cel_band_count")
-            count = settings.cel_band_count
-            for index in range(count):
-                row = col.row(align=True)
-                if index < count - 1:
-                    row.prop(settings, "cel_thresholds", index=index, text="Above")
-                else:
-                    row.label(text="Below all")
-                row.prop(settings, "cel_factors", index=index, text="Factor")
-            box.prop(settings, "cel_soft_edges")
-
-        sub = toggled_section(layout, "Outline", settings, "use_outline",
-                              ("outline_mode", "outline_color", "outline_width"))
-        row = sub.row()
-        row.active = settings.outline_mode == "HULL"
-        row.prop(settings, "outline_width_mode", expand=True)
-
-        col = layout.column(heading="Shadows")
-        col.prop(settings, "cast_shadows", text="Cast")
-        col.prop(settings, "receive_shadows", text="Receive")
-
-        toggled_section(layout, "Tessellation", settings, "use_tessellation",
-                        ("tess_edge_factor", "tess_inside_factor", "tess_partitioning", "tess_surface"))
-
-        sub = toggled_section(layout, "Wave", settings, "use_wave",
-                              ("wave_height", "wave_length", "wave_speed", "wave_direction"))
-        sub.prop(context.scene.shaderdemo, "wave_clock")
 
 
 class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
@@ -180,24 +109,8 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
             col = layout.column(heading="Cone")
             col.prop(light, "spot_size", text="Size")
             col.prop(light, "spot_blend", text="Blend")
-        if light.type in {"SPOT", "POINT"}:
-            settings = light.shaderdemo
-            col = layout.column(heading="Range")
-            col.prop(light, "use_custom_distance", text="Custom Distance")
-            sub = col.column()
-            sub.active = light.use_custom_distance
-            sub.prop(light, "cutoff_distance", text="Distance")
-            col.prop(settings, "falloff")
-            col.prop(light, "shadow_soft_size", text="Radius")
-            toggled_section(layout, "Specular", settings, "use_specular", ("specular_strength", "specular_hardness"))
-        col = layout.column(heading="Shadow")
-        col.prop(light, "use_shadow", text="Cast")
-        if light.type in {"SUN", "SPOT"}:
-            sub = col.column()
-            sub.active = light.use_shadow
-            sub.prop(light.shaderdemo, "shadow_resolution")
-        else:
-            col.label(text="Point lights cast no shadow map here", icon="INFO")
+        if light.type == "POINT":
+            layout.label(text="Point lights cast no shadow map here", icon="INFO")
 
 
 class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
@@ -291,7 +204,7 @@ class PropertiesPanel:
 
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
-    COMPAT_ENGINES = {ShaderDemoRenderEngine.bl_idname}
+    COMPAT_ENGINES = {ENGINE_ID}
 
     @classmethod
     def poll(cls, context):
@@ -328,8 +241,62 @@ class DATA_PT_shaderdemo_light(PropertiesPanel, bpy.types.Panel):
         return VIEW3D_PT_shaderdemo_light.poll(context)
 
 
+# Each effect's settings: a sub-panel of its own under the owner's panel, in the N-panel and in the
+# Properties editor, its on/off toggle in the header (as EEVEE's), drawn by the effect's `draw`.
+PARENTS = {"Scene": (VIEW3D_PT_shaderdemo_scene, RENDER_PT_shaderdemo),
+           "Object": (VIEW3D_PT_shaderdemo_object, OBJECT_PT_shaderdemo),
+           "Light": (VIEW3D_PT_shaderdemo_light, DATA_PT_shaderdemo_light)}
+
+
+def settings_owner(context, owner: str):
+    """The ID whose .shaderdemo the owner's panels show: the scene, the active object, its light."""
+    if owner == "Scene":
+        return context.scene
+    ob = context.active_object
+    return ob if owner == "Object" else ob.data
+
+
+def effect_panel(effect, owner: str, settings, parent) -> type:
+    """A collapsible sub-panel of `parent` with the effect's settings on `owner`."""
+
+    def group(context):
+        return getattr(settings_owner(context, owner).shaderdemo, effect.name)
+
+    def poll(cls, context):
+        parent_poll = getattr(parent, "poll", None)
+        if parent_poll is not None and not parent_poll(context):
+            return False
+        return settings.poll is None or settings.poll(context, settings_owner(context, owner))
+
+    def draw_header(self, context):
+        self.layout.prop(group(context), settings.toggle, text="")
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        settings.draw(layout, group(context), context)
+
+    space = "VIEW3D" if parent.bl_space_type == "VIEW_3D" else parent.__name__.split("_PT_")[0]
+    namespace = {
+        "bl_label": effect.label, "bl_parent_id": parent.__name__, "bl_space_type": parent.bl_space_type,
+        "bl_region_type": parent.bl_region_type, "bl_options": {"DEFAULT_CLOSED"},
+        "poll": classmethod(poll), "draw": draw,
+    }
+    for name in ("bl_category", "bl_context", "COMPAT_ENGINES"):
+        if hasattr(parent, name):
+            namespace[name] = getattr(parent, name)
+    if settings.toggle is not None:
+        namespace["draw_header"] = draw_header
+    return type(f"{space}_PT_shaderdemo_{owner.lower()}_{effect.name}", (bpy.types.Panel,), namespace)
+
+
+EFFECT_PANELS = tuple(effect_panel(effect, owner, settings, parent)
+                      for owner, parents in PARENTS.items() for parent in parents
+                      for effect in EFFECTS for o, settings in effect.settings.items() if o == owner)
 CLASSES = (VIEW3D_PT_shaderdemo_scene, VIEW3D_PT_shaderdemo_object, VIEW3D_PT_shaderdemo_light,
-           VIEW3D_PT_shaderdemo_stats, VIEW3D_PT_shaderdemo_shaders, RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light)
+           RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light, *EFFECT_PANELS,
+           VIEW3D_PT_shaderdemo_stats, VIEW3D_PT_shaderdemo_shaders)  # sub-panels show in this order
 
 
 def register() -> None:

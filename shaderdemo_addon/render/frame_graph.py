@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import gpu
+import numpy as np
 
 SCENE_COLOR = "scene_color"  # what the scene passes draw into; cleared to the background
 SCENE_DEPTH = "scene_depth"
@@ -211,3 +212,13 @@ def framebuffer(ctx: FrameContext, color: tuple[str, ...], depth: str | None = N
         depth_slot=ctx.textures[depth] if depth else None,
         color_slots=tuple(ctx.textures[name] for name in color),
     )
+
+
+def read_pixels(texture) -> np.ndarray:
+    """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them."""
+    width, height = texture.width, texture.height
+    buffer = gpu.types.Buffer("FLOAT", width * height * 4)
+    fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
+    with fb.bind():
+        fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
+    return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4).copy()

@@ -10,7 +10,7 @@ from typing import Callable
 import gpu
 import numpy as np
 
-from ..blender.gpu_context import resync_shader_bindings
+from .shader_bindings import resync_shader_bindings
 
 
 def run_point_probe(shader, inputs: dict[str, np.ndarray], outputs: int, bind: Callable) -> list[np.ndarray]:
@@ -30,7 +30,7 @@ def run_point_probe(shader, inputs: dict[str, np.ndarray], outputs: int, bind: C
     targets = [gpu.types.GPUTexture((width, height), format="RGBA32F") for _ in range(outputs)]
     fb = gpu.types.GPUFrameBuffer(color_slots=targets)
     results = []
-    resync_shader_bindings()  # before the first draw, as every frame does (gpu_context)
+    resync_shader_bindings()  # before the first draw, as every frame does (shader_bindings)
     with fb.bind():
         gpu.state.viewport_set(0, 0, width, height)
         gpu.state.depth_test_set("NONE")

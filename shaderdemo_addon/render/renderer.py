@@ -1,25 +1,23 @@
 """The one render path: snapshot -> frame graph -> passes -> target texture.
 
-F12 and `blender -b` (engine.render), the viewport (engine.view_draw) and scripts
-(`render_image`) all call `Renderer.render`.
+F12 and `blender -b` (blender/engine.py: render), the viewport (view_draw) and scripts
+(blender/render_api.py: render_image) all call `Renderer.render`.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import bpy
 import gpu
 import numpy as np
 
 from .. import effects
-from ..blender import gpu_context
-from . import shader_reload
 from ..effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
+from .shader_bindings import resync_shader_bindings
 from .shaders import ShaderCache
 from ..scene.snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, camera_view_from_object
 
@@ -45,10 +43,13 @@ def validate_size(width, height) -> tuple[int, int]:
 class Renderer:
     """Holds what lives across frames: compiled shaders, cached meshes, pooled targets, stats."""
 
-    def __init__(self) -> None:
+    def __init__(self, begin_frame=None) -> None:
+        """`begin_frame(shaders, interactive)` runs first in every frame (blender/shader_reload.py:
+        the live-editing file check, which belongs to Blender's side: preferences, timers)."""
+        self.begin_frame = begin_frame
         self.shaders = ShaderCache()
         for effect in effects.EFFECTS:
-            for name, builder in effect.SHADERS.items():
+            for name, builder in effect.shaders.items():
                 self.shaders.declare(name, builder)
         self.meshes = MeshCache()
         self.shadow_cache = shadows.ShadowCache()
@@ -65,10 +66,11 @@ class Renderer:
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
-        shader_reload.begin_frame(self.shaders, interactive)  # changed GLSL files: their shaders rebuild
+        if self.begin_frame is not None:
+            self.begin_frame(self.shaders, interactive)  # changed GLSL files: their shaders rebuild
         self.meshes.begin_frame()
         self.shadow_cache.begin_frame()
-        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, interactive)
+        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive)
         self.meshes.end_frame(_live_object_uids)
         snapshot.shadow_maps = shadows.plan(snapshot, self.shadow_cache)
         self.shadow_cache.end_frame()
@@ -81,7 +83,7 @@ class Renderer:
                 graph.add(render_pass)
         previous_viewport = gpu.state.viewport_get()
         try:
-            gpu_context.resync_shader_bindings()  # before the first draw (shaders freed in another context)
+            resync_shader_bindings()  # before the first draw (shaders freed in another context)
             stats = graph.execute(ctx, self.pool, snapshot.settings.background)
         finally:
             gpu.state.viewport_set(*previous_viewport)
@@ -176,16 +178,6 @@ class Renderer:
             self._fullscreen_batch = gpu.types.GPUBatch(type="TRIS", buf=vbo)
         return self._fullscreen_batch
 
-    @staticmethod
-    def read_pixels(texture) -> np.ndarray:
-        """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them."""
-        width, height = texture.width, texture.height
-        buffer = gpu.types.Buffer("FLOAT", width * height * 4)
-        fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
-        with fb.bind():
-            fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
-        return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4).copy()
-
     def forget_scene_data(self) -> None:
         """Drop everything derived from the scene (undo and file loads replace the data)."""
         self.meshes.clear()
@@ -214,9 +206,9 @@ def get_renderer() -> Renderer:
     return _renderer
 
 
-def start() -> None:
+def start(begin_frame=None) -> None:
     global _renderer
-    _renderer = Renderer()
+    _renderer = Renderer(begin_frame)
 
 
 def stop() -> None:
@@ -225,117 +217,6 @@ def stop() -> None:
     if _renderer is not None:
         _renderer.free()
     _renderer = None
-
-
-def scene_view_layer(scene):
-    """The view layer a script means for `scene`: the context's for the active scene, else its first."""
-    return bpy.context.view_layer if bpy.context.scene == scene else scene.view_layers[0]
-
-
-def evaluated_depsgraph(scene):
-    """The evaluated view-layer depsgraph of `scene`, which need not be the active scene."""
-    context = bpy.context
-    if context.scene == scene:
-        return context.evaluated_depsgraph_get()
-    with context.temp_override(scene=scene, view_layer=scene_view_layer(scene)):
-        return context.evaluated_depsgraph_get()
-
-
-def output_size(scene) -> tuple[int, int]:
-    """Resolution x percentage, as Blender computes it."""
-    render = scene.render
-    return (render.resolution_x * render.resolution_percentage // 100,
-            render.resolution_y * render.resolution_percentage // 100)
-
-
-@dataclass
-class RenderRequest:
-    """What render_image asks of the engine's next render of `scene` (size, camera), and what
-    the engine hands back (bottom-up pixels, or the error it met)."""
-
-    scene: str
-    width: int
-    height: int
-    camera: object  # a camera object
-    pixels: np.ndarray | None = None
-    error: Exception | None = None
-
-
-_request: RenderRequest | None = None
-
-
-def take_request(scene) -> RenderRequest | None:
-    """The pending render_image request for `scene` (engine.render calls this once per render)."""
-    global _request
-    if _request is None or _request.scene != scene.original.name:
-        return None
-    request, _request = _request, None
-    return request
-
-
-def render_image(scene, width: int | None = None, height: int | None = None, camera=None,
-                 viewport: bool = False) -> np.ndarray:
-    """Render `scene` through the scene camera (or `camera`) to an (H, W, 4) float32 linear image, row 0 at the top.
-
-    The image is the F12 image: it goes through Blender's render pipeline (the render
-    depsgraph: render visibility, render modifier levels), only at the size asked and
-    without a border. `viewport=True` draws what the viewport would show through the camera
-    instead (viewport visibility and modifier levels, the viewport's widget setting).
-    """
-    get_renderer()
-    default_width, default_height = output_size(scene)
-    width = default_width if width is None else width
-    height = default_height if height is None else height
-    camera = camera if camera is not None else scene.camera
-    if camera is None:
-        raise UserError(f"scene '{scene.name}' has no camera: set Scene > Camera or pass camera=")
-    if camera.type != "CAMERA":
-        raise UserError(f"object '{camera.name}' is a {camera.type.lower()}, not a camera")
-    gpu_context.ensure()
-    width, height = validate_size(width, height)
-    if viewport:
-        return _render_viewport_image(scene, width, height, camera)
-    return _render_through_pipeline(scene, width, height, camera)
-
-
-def _render_viewport_image(scene, width: int, height: int, camera) -> np.ndarray:
-    renderer = get_renderer()
-    depsgraph = evaluated_depsgraph(scene)
-    view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
-    texture, _stats = renderer.render(depsgraph, view, "VIEWPORT")
-    return np.ascontiguousarray(renderer.read_pixels(texture)[::-1])
-
-
-def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarray:
-    global _request
-    from ..blender.engine import ShaderDemoRenderEngine
-
-    render = scene.render
-    engine = render.engine
-    view_layer = scene_view_layer(scene)
-    request = RenderRequest(scene.name, width, height, camera)
-    _request = request
-    try:
-        if engine != ShaderDemoRenderEngine.bl_idname:
-            render.engine = ShaderDemoRenderEngine.bl_idname
-        # As the context scene: the operator's scene= argument alone renders (and moves the
-        # scene to) the *active* scene's frame (measured on 5.0.1), and the context scene's
-        # view-layer depsgraph is brought up to date first, which reports the scene's edits.
-        with bpy.context.temp_override(scene=scene, view_layer=view_layer):
-            bpy.ops.render.render(layer=view_layer.name)
-    except RuntimeError:
-        if request.error is None:
-            raise
-    finally:
-        _request = None
-        if render.engine != engine:
-            render.engine = engine
-    if request.error is not None:
-        raise request.error
-    if request.pixels is None:
-        raise UserError(f"scene '{scene.name}' was not rendered (is its view layer '{view_layer.name}' "
-                        f"excluded from rendering?)")
-    return np.ascontiguousarray(request.pixels[::-1])
 
 
 def last_frame_stats() -> dict:

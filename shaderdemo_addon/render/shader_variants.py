@@ -16,16 +16,16 @@ LOCAL_LIGHT_COUNT_CLASSES = (0, 1, 2)
 def every_shader() -> dict[str, Callable]:
     """Shader or variant name -> builder (a create-info maker, as the shader cache takes)."""
     from .. import effects
-    from ..blender import gpu_context
+    from . import shader_bindings
     from ..effects import lit, shadows
     from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
 
     builders: dict[str, Callable] = {}
     for effect in effects.EFFECTS:
-        builders.update(effect.SHADERS)
+        builders.update(effect.shaders)
     counts = ((*SUN_COUNT_CLASSES, MAX_SUNS), (*LOCAL_LIGHT_COUNT_CLASSES, MAX_LOCAL_LIGHTS))
     for family in lit.SURFACE_FAMILIES:
         builders.update(lit.every_surface_variant(family, counts, tuple(range(1, MAX_SHADOWS + 1)),
                                                   tuple(sorted(shadows.FILTER_CODES.values()))))
-    builders["point"] = lambda: gpu_context.point_shader_info(0.0)  # the frames' shader-binding resync
+    builders["point"] = lambda: shader_bindings.point_shader_info(0.0)  # the frames' shader-binding resync
     return builders

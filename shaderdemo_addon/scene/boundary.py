@@ -56,29 +56,11 @@ LIGHT_VALUE = number(0.0, MAX_COLOR, CLAMP, SKIP)
 
 # The rule table: every field the snapshot reads, by the kind of thing it is read from.
 RULES: dict[str, dict[str, Rule]] = {
-    "scene": {  # Scene.shaderdemo
+    "scene": {  # Scene.shaderdemo (each effect's group: its Settings.rules, effects/<name>/settings.py)
         "ambient_color": number(0.0, MAX_COLOR),
         "saturate": ANY,
         "use_background_override": ANY,
         "background_color": number(0.0, (MAX_COLOR, MAX_COLOR, MAX_COLOR, 1.0)),
-        "show_wireframe": ANY,
-        "wireframe_color": number(0.0, MAX_COLOR),
-        "wave_clock": ANY,
-        "use_blur": ANY,
-        "blur_downscale": ANY,
-        "blur_taps": ANY,
-        "blur_sigma": number(0.0, 1.0e3),
-        "blur_linear_sampling": ANY,
-        "blur_strength": number(0.0, 1.0),
-        "triangle_budget": ANY,  # Blender's 1000 .. 2^31 - 1
-        "shadow_resolution": ANY,
-        "shadow_filter": ANY,
-        "shadow_bias_constant": number(0.0, MAX_BIAS),
-        "shadow_bias_slope": number(0.0, MAX_BIAS),
-        "shadow_normal_offset": number(0.0, MAX_BIAS),
-        "inspect_stage": ANY,
-        "show_widgets": ANY,
-        "widgets_in_render": ANY,
         "target_format": ANY,
     },
     "render": {  # Scene.render
@@ -95,27 +77,6 @@ RULES: dict[str, dict[str, Rule]] = {
     },
     "object": {  # Object.shaderdemo
         "shading_model": ANY,
-        "cel_band_count": ANY,  # Blender's 1 .. 8
-        "cel_thresholds": number(0.0, 1.0),
-        "cel_factors": number(0.0, MAX_COLOR),
-        "cel_soft_edges": ANY,
-        "cast_shadows": ANY,
-        "receive_shadows": ANY,
-        "use_outline": ANY,
-        "outline_color": number(0.0, MAX_COLOR),
-        "outline_width": number(0.0, 1.0e3),
-        "outline_width_mode": ANY,
-        "outline_mode": ANY,
-        "use_tessellation": ANY,
-        "tess_edge_factor": ANY,  # Blender's 1 .. 64
-        "tess_inside_factor": ANY,
-        "tess_partitioning": ANY,
-        "tess_surface": ANY,
-        "use_wave": ANY,
-        "wave_height": number(-MAX_WAVE, MAX_WAVE),
-        "wave_length": number(MIN_WAVELENGTH, 1.0e6, DEFAULT),  # a negative one is no wavelength
-        "wave_speed": number(-MAX_WAVE, MAX_WAVE),
-        "wave_direction": ANY,
     },
     "material": {
         "diffuse_color": number(0.0, (MAX_COLOR, MAX_COLOR, MAX_COLOR, 1.0)),
@@ -130,13 +91,6 @@ RULES: dict[str, dict[str, Rule]] = {
         "shadow_soft_size": number(0.0, MAX_DISTANCE),
         "use_custom_distance": ANY,
         "cutoff_distance": number(0.0, MAX_DISTANCE),
-    },
-    "light_settings": {  # Light.shaderdemo
-        "falloff": ANY,
-        "shadow_resolution": ANY,
-        "use_specular": ANY,
-        "specular_strength": number(0.0, MAX_SPECULAR),
-        "specular_hardness": number(1.0, MAX_SPECULAR),
     },
     "camera": {  # a camera that breaks one of these cannot make an image: UserError
         "type": ANY,
@@ -160,9 +114,11 @@ CAMERA_FIELDS = {"PERSP": ("lens", "sensor_width", "sensor_height"), "ORTHO": ("
 CAMERA_COMMON = ("clip_start", "clip_end", "shift_x", "shift_y")
 
 
-def _user_error(message: str) -> Exception:
-    from .snapshot import UserError
+class UserError(ValueError):
+    """A problem the user can fix (no camera, bad size, ...); shown as a message, not a traceback."""
 
+
+def _user_error(message: str) -> Exception:
     return UserError(message)
 
 
@@ -241,11 +197,12 @@ _BOUNDS: dict[tuple, tuple] = {}
 
 
 def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report | None, subject: str = "",
-                identifier: str | None = None):
+                identifier: str | None = None, shown: str | None = None):
     """The value of `struct.name` that passes `rule` (None: Blender's own limits). Records what was
     replaced; raises Skip for a SKIP rule and UserError for a FAIL rule."""
     info = _field(struct, name, identifier)
     raw = getattr(struct, name)
+    shown_name = shown or name  # the name reported: an effect's field with its group ("blur.sigma")
     if info is None or info.kind in {"BOOLEAN", "other"}:
         return tuple(raw) if info is not None and info.length else raw
     rule = rule or ANY
@@ -266,8 +223,8 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
             return raw
         stored = struct.get(name) if hasattr(struct, "get") else None  # the ID property behind it
         shown = stored if isinstance(stored, (int, float, str)) else raw
-        _replace(report, owner, name, shown, f"is not one of {', '.join(info.items)}", DEFAULT, info.default,
-                 subject)
+        _replace(report, owner, shown_name, shown, f"is not one of {', '.join(info.items)}", DEFAULT,
+                 info.default, subject)
         return info.default
     values = [float(v) for v in raw] if info.length else [float(raw)]
     lows = _per_component(rule.low, info.low, len(values))
@@ -289,7 +246,7 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
     if info.kind == "INT":
         result = [int(v) for v in result]
     used = tuple(result) if info.length else result[0]
-    _replace(report, owner, name, tuple(raw) if info.length else raw, problem, action, used, subject)
+    _replace(report, owner, shown_name, tuple(raw) if info.length else raw, problem, action, used, subject)
     return used
 
 
@@ -320,14 +277,15 @@ class Checked:
     """A struct's values after the boundary: the table's fields checked eagerly, any other field
     checked on first read by Blender's own limits. Attribute names are the struct's."""
 
-    def __init__(self, struct, kind: str, owner: str, report: Report | None, subject: str = "",
-                 fields=None) -> None:
+    def __init__(self, struct, kind: str | dict, owner: str, report: Report | None, subject: str = "",
+                 fields=None, prefix: str = "") -> None:
         self._struct, self._owner, self._report, self._subject = struct, owner, report, subject
-        rules = RULES[kind]
+        rules = RULES[kind] if isinstance(kind, str) else kind
         identifier = struct.bl_rna.identifier
         for name in (fields if fields is not None else rules):
             if _field(struct, name, identifier) is not None:
-                setattr(self, name, check_value(struct, name, rules.get(name), owner, report, subject, identifier))
+                setattr(self, name, check_value(struct, name, rules.get(name), owner, report, subject, identifier,
+                                                prefix + name))
 
     def __getattr__(self, name: str):  # a field outside the table: Blender's own limits
         if name.startswith("_"):
@@ -373,13 +331,46 @@ def scene_seconds(scene, report: Report) -> float:
     return (time.frame_current + time.frame_subframe) / (render.fps / render.fps_base)
 
 
-def object_settings(settings, owner_name: str, report: Report) -> Checked:
+class Values:
+    """An owner's settings after the boundary, frozen: its own fields and each effect's record
+    (`values.shading_model`, `values.outline.width`); plain Python, no bpy."""
+
+    __slots__ = ("_values",)
+
+    def __init__(self, values: dict) -> None:
+        object.__setattr__(self, "_values", dict(values))
+
+    def __getattr__(self, name: str):
+        try:
+            return self._values[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __setattr__(self, name, value) -> None:
+        raise AttributeError(f"frame values are frozen: {name}")
+
+
+def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> Values:
+    """`group` (Scene/Object/Light.shaderdemo) checked field by field: its own fields by RULES[kind],
+    each effect's group (effect_settings: (effect, Settings) pairs) by the effect's rules, frozen."""
+    values = {}
+    if kind is not None:
+        own = Checked(group, kind, owner, report, subject)
+        values.update((name, getattr(own, name)) for name in RULES[kind] if hasattr(own, name))
+    for effect, settings in effect_settings:
+        checked = Checked(getattr(group, effect.name), settings.rules, owner, report, subject,
+                          fields=tuple(settings.group.__annotations__), prefix=f"{effect.name}.")
+        values[effect.name] = settings.freeze(checked)
+    return Values(values)
+
+
+def object_settings(settings, owner_name: str, report: Report, effect_settings) -> Values:
     """An object's Object.shaderdemo, checked once per frame (its instances share it)."""
-    return report.cached(("object", settings.as_pointer()),
-                         lambda: Checked(settings, "object", f"object '{owner_name}'", report))
+    return report.cached(("object", settings.as_pointer()), lambda: settings_values(
+        settings, "object", f"object '{owner_name}'", report, effect_settings))
 
 
-def light_values(ob, report: Report) -> Checked | None:
+def light_values(ob, report: Report, effect_settings) -> Checked | None:
     """The light datablock of light object `ob` with its .shaderdemo, checked; None when a value
     whose rule is SKIP is bad (the light is not used this frame, with a warning)."""
     light = ob.data
@@ -388,7 +379,7 @@ def light_values(ob, report: Report) -> Checked | None:
     def make():
         try:
             values = Checked(light, "light", owner, report, "light")
-            values.shaderdemo = Checked(light.shaderdemo, "light_settings", owner, report, "light")
+            values.shaderdemo = settings_values(light.shaderdemo, None, owner, report, effect_settings, "light")
         except Skip:
             return None
         return values

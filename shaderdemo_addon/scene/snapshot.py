@@ -9,16 +9,12 @@ from functools import cached_property
 import numpy as np
 
 from . import boundary, light_units
-from ..effects import wave
+from .boundary import UserError  # noqa: F401 (raised for cameras; imported from here by callers)
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
 from ..render.shaders import glsl_define
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
-
-
-class UserError(ValueError):
-    """A problem the user can fix (no camera, bad size, ...); shown as a message, not a traceback."""
 
 
 @dataclass
@@ -182,7 +178,7 @@ class SceneSnapshot:
         ids = {}
         for ob in self.objects:
             settings = ob.settings
-            if settings is not None and settings.use_outline and settings.outline_mode == "SCREEN":
+            if settings is not None and settings.outline.enabled and settings.outline.mode == "SCREEN":
                 ids[ob.index] = min(len(ids) + 1, MAX_SCREEN_OUTLINES)
         return ids
 
@@ -243,9 +239,15 @@ def material_look(material, report: boundary.Report | None = None) -> MaterialLo
     return MaterialLook(boundary.material_color(material, report or boundary.Report()), image)
 
 
-def frame_settings(scene, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameSettings:
+def owned_by(effects, owner: str) -> list:
+    """(effect, Settings) of the effects (the registry, effects/__init__.py) with settings on `owner`."""
+    return [(effect, effect.settings[owner]) for effect in effects if owner in effect.settings]
+
+
+def frame_settings(scene, effects, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameSettings:
     report = report or boundary.Report()
     props = boundary.scene_settings(scene, report)
+    fx = boundary.settings_values(scene.shaderdemo, None, f"scene '{scene.name}'", report, owned_by(effects, "Scene"))
     units = light_units.scene_light_units(scene, props.light_units)
     notes = ()
     world = scene.world
@@ -268,21 +270,21 @@ def frame_settings(scene, purpose: str = "RENDER", report: boundary.Report | Non
         ambient=ambient,
         saturate=saturate,
         background=background,
-        show_wireframe=props.show_wireframe,
-        wireframe_color=tuple(props.wireframe_color),
+        show_wireframe=fx.wireframe.enabled,
+        wireframe_color=tuple(fx.wireframe.color),
         target_format=props.target_format,
-        triangle_budget=props.triangle_budget,
-        wave_clock=props.wave_clock,
-        show_widgets=props.widgets_in_render if purpose == "RENDER" else props.show_widgets,
-        inspect_stage=props.inspect_stage,
-        shadow_resolution=int(props.shadow_resolution), shadow_filter=props.shadow_filter,
-        shadow_bias=(float(props.shadow_bias_constant), float(props.shadow_bias_slope),
-                     float(props.shadow_normal_offset)),
-        shadow_cascades=(int(props.shadow_cascade_count), float(props.shadow_cascade_lambda),
-                         float(props.shadow_cascade_blend), float(props.shadow_max_distance)),
-        inspect_shadow_map=int(props.inspect_shadow_map) - 1,
-        blur=BlurSettings(int(props.blur_downscale), int(props.blur_taps), float(props.blur_sigma),
-                          props.blur_linear_sampling, float(props.blur_strength)) if props.use_blur else None,
+        triangle_budget=fx.tessellation.triangle_budget,
+        wave_clock=fx.wave.clock,
+        show_widgets=fx.widgets.in_render if purpose == "RENDER" else fx.widgets.enabled,
+        inspect_stage=fx.inspector.stage,
+        shadow_resolution=int(fx.shadows.resolution), shadow_filter=fx.shadows.filter,
+        shadow_bias=(float(fx.shadows.bias_constant), float(fx.shadows.bias_slope),
+                     float(fx.shadows.normal_offset)),
+        shadow_cascades=(int(fx.shadows.cascade_count), float(fx.shadows.cascade_lambda),
+                         float(fx.shadows.cascade_blend), float(fx.shadows.max_distance)),
+        inspect_shadow_map=int(fx.inspector.shadow_map) - 1,
+        blur=BlurSettings(int(fx.blur.downscale), int(fx.blur.taps), float(fx.blur.sigma),
+                          fx.blur.linear_sampling, float(fx.blur.strength)) if fx.blur.enabled else None,
         light_units=units, notes=notes,
     )
 
@@ -332,16 +334,19 @@ class MeshSources:
                           name=name)
 
 
-def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str,
+def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,
                    interactive: bool = False) -> SceneSnapshot:
     """Walk the evaluated depsgraph once: drawable objects (cached meshes), suns, settings.
 
     purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
-    Waves follow the free-running clock only in an interactive viewport redraw.
+    Waves follow the free-running clock only in an interactive viewport redraw. `effects` is the
+    registry: each effect's settings are read (through the boundary) and frozen for the frame.
     """
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
-    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, purpose, report),
+    wave = {effect.name: effect for effect in effects}["wave"].code  # the objects' vertex-stage waves
+    readers = ObjectReaders(owned_by(effects, "Object"), owned_by(effects, "Light"), wave)
+    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, effects, purpose, report),
                              scene_uid=scene.original.session_uid, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.settings.notes)
     sources = MeshSources(depsgraph)
@@ -358,19 +363,19 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if instance.is_instance:
             instancers.add(instance.parent.original.name)
         if ob.type == "LIGHT":
-            _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64), depsgraph)
+            _add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64), depsgraph, readers)
         elif ob.type == "MESH":
             if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, sources.source(ob, original), settings, seconds)
+                        mesh_cache, sources.source(ob, original), settings, seconds, readers)
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
     for ob, original, matrix in curve_like:
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
-                        seconds)
+                        seconds, readers)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     snapshot.skipped = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
     apply_tessellation(snapshot, mesh_cache)
@@ -382,16 +387,16 @@ def apply_tessellation(snapshot: SceneSnapshot, mesh_cache: MeshCache) -> None:
     a request over it is scaled down (factors x sqrt(budget / request)) with a warning."""
     from .tessellation import triangles_per_input
 
-    wanted = [o for o in snapshot.objects if o.settings is not None and o.settings.use_tessellation
+    wanted = [o for o in snapshot.objects if o.settings is not None and o.settings.tessellation.enabled
               and o.entry.arrays.triangle_count]
     if not wanted:
         return
     plain = sum(o.entry.arrays.triangle_count for o in snapshot.objects if o not in wanted)
     budget = max(snapshot.settings.triangle_budget - plain, len(wanted))
-    factors = {o.index: [o.settings.tess_edge_factor, o.settings.tess_inside_factor] for o in wanted}
+    factors = {o.index: [o.settings.tessellation.edge_factor, o.settings.tessellation.inside_factor] for o in wanted}
 
     def requested() -> int:
-        return sum(o.entry.arrays.triangle_count * triangles_per_input(*factors[o.index], o.settings.tess_partitioning)
+        return sum(o.entry.arrays.triangle_count * triangles_per_input(*factors[o.index], o.settings.tessellation.partitioning)
                    for o in wanted)
 
     asked = requested()
@@ -403,8 +408,8 @@ def apply_tessellation(snapshot: SceneSnapshot, mesh_cache: MeshCache) -> None:
         snapshot.warnings.append(f"tessellation asked for {asked:,} triangles, over the budget of "
                                  f"{snapshot.settings.triangle_budget:,}: factors scaled down to {requested():,}")
     for ob in wanted:
-        settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.settings.tess_partitioning,
-                    ob.settings.tess_surface)
+        settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.settings.tessellation.partitioning,
+                    ob.settings.tessellation.surface)
         ob.entry = mesh_cache.tessellated(ob.entry, settings, ob.name)
 
 
@@ -417,8 +422,17 @@ def _visible(original, instance, purpose: str, view_layer) -> bool:
     return original.visible_get(view_layer=view_layer)
 
 
-def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> None:
-    light = boundary.light_values(ob, snapshot.report)  # its values checked; None: not usable
+@dataclass(frozen=True)
+class ObjectReaders:
+    """What reads objects and lights: the effects' settings on them and the wave's uniform."""
+
+    object_settings: list  # (effect, Settings) pairs
+    light_settings: list
+    wave: object  # effects/wave: wave_uniform(object values, seconds), free_time()
+
+
+def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph, readers: ObjectReaders) -> None:
+    light = boundary.light_values(ob, snapshot.report, readers.light_settings)  # its values checked; None: not usable
     if light is None:
         return
     if light.type not in {"SUN", "SPOT", "POINT"}:
@@ -435,7 +449,7 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         snapshot.suns.append(SunLight(ob.name, z_axis / length, color * light_units.SUN_SCALE[units],
                                       world[:3, 3].copy(),
                                       casts_shadow=bool(light.use_shadow),
-                                      shadow_resolution=int(light.shaderdemo.shadow_resolution),
+                                      shadow_resolution=int(light.shaderdemo.shadows.resolution),
                                       uid=ob.original.session_uid))
         return
     settings = light.shaderdemo
@@ -447,11 +461,11 @@ def _add_light(snapshot: SceneSnapshot, ob, world: np.ndarray, depsgraph) -> Non
         color=color * INTENSITY_PER_WATT, radius=max(float(light.shadow_soft_size), 1e-3),
         one_minus_cos_half=one_minus_cos_half, blend_width=one_minus_cos_half * light.spot_blend if spot else 0.0,
         range=float(light.cutoff_distance) if light.use_custom_distance else -1.0,
-        falloff=light_units.light_falloff(settings, units),
-        specular_strength=float(settings.specular_strength) if settings.use_specular else 0.0,
-        specular_hardness=float(settings.specular_hardness),
+        falloff=light_units.light_falloff(settings.local_lights, units),
+        specular_strength=float(settings.local_lights.specular_strength) if settings.local_lights.use_specular else 0.0,
+        specular_hardness=float(settings.local_lights.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
-        casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadow_resolution),
+        casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadows.resolution),
         uid=ob.original.session_uid,
     ))
 
@@ -470,8 +484,8 @@ NO_GEOMETRY = "no faces or edges"
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source: MeshSource,
-                settings, seconds: float) -> None:
-    settings = boundary.object_settings(settings, original.name, snapshot.report)
+                settings, seconds: float, readers: ObjectReaders) -> None:
+    settings = boundary.object_settings(settings, original.name, snapshot.report, readers.object_settings)
     entry = mesh_cache.arrays_for(source, ob)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
@@ -491,6 +505,6 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
-        materials=materials, shading_model=settings.shading_model, wave=wave.wave_uniform(settings, seconds),
+        materials=materials, shading_model=settings.shading_model, wave=readers.wave.wave_uniform(settings, seconds),
         settings=settings, index=len(snapshot.objects),
     ))

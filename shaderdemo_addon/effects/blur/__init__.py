@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from ...render.frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec
+from ...render.frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, read_pixels
 from ...render.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...render.shaders import glsl_define, load_glsl
 
@@ -204,7 +204,6 @@ def quad_sharing_exact(ctx: FrameContext) -> bool:
 def _quad_sharing_matches(shaders, batch) -> bool:
     import gpu
 
-    from ...render.renderer import Renderer
 
     width, height = 7, 5
     image = np.random.default_rng(0).random((height, width, 4), dtype=np.float32)
@@ -217,7 +216,7 @@ def _quad_sharing_matches(shaders, batch) -> bool:
         for variant, rows in (("", shader_taps(5, 1.0, False)), (f"quad_{axis}", quad_taps(5, 1.0))):
             draw_fullscreen_into(fb, target, shaders.get(blur_pass_name(len(rows), variant)), batch,
                                  _pass_inputs(source, axis, rows))
-            results.append(Renderer.read_pixels(target))
+            results.append(read_pixels(target))
         if not (np.isfinite(results[1]).all() and np.abs(results[0] - results[1]).max() < 1e-5):
             return False
     return True
@@ -248,3 +247,5 @@ def gaussian_blur_reference(image: np.ndarray, sigma: float, radius: int | None 
             blurred += weight * np.take(result, np.clip(np.arange(size) + offset, 0, size - 1), axis=axis)
         result = blurred
     return result
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -27,9 +27,9 @@ SHADERS = surface_shaders(
 def bands(settings) -> tuple[np.ndarray, np.ndarray]:
     """(thresholds, factors) of an object's bands: count - 1 thresholds sorted high to low,
     each with the factor of the band above it, and the factor of the lowest band last."""
-    count = settings.cel_band_count  # 1..MAX_CEL_BANDS (the property's limits, kept by the boundary)
-    thresholds = np.array(settings.cel_thresholds[:count - 1], dtype=np.float64)
-    factors = np.array(settings.cel_factors[:count], dtype=np.float64)
+    count = settings.cel.band_count  # 1..MAX_CEL_BANDS (the property's limits, kept by the boundary)
+    thresholds = np.array(settings.cel.thresholds[:count - 1], dtype=np.float64)
+    factors = np.array(settings.cel.factors[:count], dtype=np.float64)
     order = np.argsort(-thresholds, kind="stable")
     return thresholds[order], np.concatenate([factors[:-1][order], factors[-1:]])
 
@@ -49,7 +49,7 @@ def _cel_uniforms(shader, ob) -> None:
     padded_factors[:len(factors)] = factors
     shader.uniform_int("cel_band_count", len(factors))
     try:
-        shader.uniform_int("cel_soft", int(ob.settings.cel_soft_edges))
+        shader.uniform_int("cel_soft", int(ob.settings.cel.soft_edges))
     except ValueError:  # compiled out where the light is constant (no lights): nothing to set
         pass
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
@@ -65,3 +65,5 @@ def cel_reference(intensity: np.ndarray, thresholds, factors) -> np.ndarray:
     for threshold, factor in zip(thresholds[::-1], factors[:-1][::-1]):  # lowest first; higher overwrite
         result = np.where(intensity > threshold, factor, result)
     return result
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -43,8 +43,8 @@ def pack_palette(snapshot) -> bytes:
     for ob in snapshot.objects:
         slot = snapshot.outline_ids.get(ob.index)
         if slot:
-            data[slot, :3] = ob.settings.outline_color[:3]
-            data[slot, 3] = max(float(ob.settings.outline_width), 1.0)
+            data[slot, :3] = ob.settings.outline.color[:3]
+            data[slot, 3] = max(float(ob.settings.outline.width), 1.0)
     return data.tobytes()
 
 

@@ -191,7 +191,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             shader.uniform_block("object_data", object_ubos[ob.index])
             if shadow_count:
-                shader.uniform_int("receive_shadows", int(ob.settings.receive_shadows))
+                shader.uniform_int("receive_shadows", int(ob.settings.shadows.receive))
             object_uniforms(shader, ob)
             if NORMALS_TARGET in extra:
                 shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))

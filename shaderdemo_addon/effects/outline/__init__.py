@@ -44,8 +44,8 @@ SHADERS = {"outline_hull": _build_outline_shader}
 
 
 def hull_objects(snapshot) -> list:
-    return [o for o in snapshot.objects if o.settings is not None and o.settings.use_outline
-            and o.settings.outline_mode == "HULL" and o.entry.arrays.triangle_count]
+    return [o for o in snapshot.objects if o.settings is not None and o.settings.outline.enabled
+            and o.settings.outline.mode == "HULL" and o.entry.arrays.triangle_count]
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
@@ -73,12 +73,14 @@ def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: st
             shader.uniform_block("frame", ctx.resources["frame_ubo"])
             shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
             settings = ob.settings
-            shader.uniform_float("outline_color", (*settings.outline_color[:3], 1.0))
+            shader.uniform_float("outline_color", (*settings.outline.color[:3], 1.0))
             shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
-            shader.uniform_float("outline_width", float(settings.outline_width))
+            shader.uniform_float("outline_width", float(settings.outline.width))
             shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
-            shader.uniform_int("outline_in_pixels", int(settings.outline_width_mode == "PIXELS"))
+            shader.uniform_int("outline_in_pixels", int(settings.outline.width_mode == "PIXELS"))
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
             for material, batch in mesh_gpu.outline_batches(ob.entry.arrays).items():
                 batch.draw(shader)
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

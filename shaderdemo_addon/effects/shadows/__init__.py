@@ -252,8 +252,8 @@ def world_boxes(objects) -> np.ndarray:
 def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot: a sun's
     cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
-    receivers = [o for o in snapshot.objects if o.settings.receive_shadows and o.entry.arrays.triangle_count]
-    casters = [o for o in snapshot.objects if o.settings.cast_shadows and o.entry.arrays.triangle_count]
+    receivers = [o for o in snapshot.objects if o.settings.shadows.receive and o.entry.arrays.triangle_count]
+    casters = [o for o in snapshot.objects if o.settings.shadows.cast and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
     if not receivers or not casters or not lights:
         return []
@@ -362,3 +362,5 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             if shadow.is_sun:
                 fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
                 shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -13,7 +13,6 @@ import time
 import bpy
 import numpy as np
 
-SHADERS = {}
 MODES = {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3}
 NO_WAVE = np.zeros(4)
 FREE_CLOCK_HZ = 30.0
@@ -26,12 +25,12 @@ def free_time() -> float:
 
 def wave_uniform(settings, seconds: float) -> np.ndarray:
     """(height, k, phase, mode) for an object's wave settings; zeros when it does not wave."""
-    if not settings.use_wave or settings.wave_height == 0.0:
+    if not settings.wave.enabled or settings.wave.height == 0.0:
         return NO_WAVE
-    k = 2.0 * math.pi / settings.wave_length  # the boundary keeps it >= MIN_WAVELENGTH
-    cycles = math.fmod(settings.wave_speed * seconds, 1.0)  # float64: exact periodicity
+    k = 2.0 * math.pi / settings.wave.length  # the boundary keeps it >= MIN_WAVELENGTH
+    cycles = math.fmod(settings.wave.speed * seconds, 1.0)  # float64: exact periodicity
     phase = 2.0 * math.pi * (cycles + 1.0 if cycles < 0.0 else cycles)
-    return np.array([settings.wave_height, k, phase, MODES[settings.wave_direction]], dtype=np.float64)
+    return np.array([settings.wave.height, k, phase, MODES[settings.wave.direction]], dtype=np.float64)
 
 
 def wave_reference(positions: np.ndarray, normals: np.ndarray, wave) -> tuple[np.ndarray, np.ndarray]:
@@ -102,3 +101,5 @@ def stop_free_clock() -> None:
     _free_clock_wanted = False
     if bpy.app.timers.is_registered(_redraw_tick):
         bpy.app.timers.unregister(_redraw_tick)
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

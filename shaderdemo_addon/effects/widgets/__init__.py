@@ -16,7 +16,6 @@ from ...render.frame_data import pack_object_data, uniform_buffer
 from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
 from .. import wireframe
 
-SHADERS = {}  # uses the wireframe shader
 RIM_SEGMENTS = 48
 DEFAULT_SPOT_LENGTH = 2.0  # aim line length without a target or a custom distance
 SUN_ARROW_LENGTH = 1.0
@@ -127,3 +126,5 @@ def draw_widgets(ctx: FrameContext, output: str) -> None:
                 shader.uniform_float("wire_color", (*(color * dimming), 1.0))
                 batch.draw(shader)
                 ctx.count_draw(0)
+
+from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -18,7 +18,8 @@ from pathlib import Path
 
 import bpy
 
-from . import shaders
+from . import ENGINE_ID
+from ..render import renderer, shaders
 
 ENV_VAR = "SHADERDEMO_SHADER_DIR"
 CHECK_INTERVAL = 0.25  # seconds between file checks in the viewport (and of the watch timer)
@@ -87,9 +88,7 @@ def begin_frame(cache: shaders.ShaderCache, interactive: bool) -> None:
 def reload_shaders() -> None:
     """Rebuild every shader from the current files on its next use (the next frame's stats list
     them in shaders_compiled), and redraw Shader Demo viewports."""
-    from .renderer import get_renderer
-
-    get_renderer().shaders.reload_all()
+    renderer.get_renderer().shaders.reload_all()
     tag_viewports()
 
 
@@ -128,12 +127,10 @@ def stop_watch() -> None:
 
 def rendered_viewports() -> list:
     """The 3D view areas that show Shader Demo in Rendered shading."""
-    from ..blender.engine import ShaderDemoRenderEngine
-
     wm = bpy.context.window_manager
     areas = []
     for window in (wm.windows if wm is not None else []):
-        if window.scene.render.engine != ShaderDemoRenderEngine.bl_idname:
+        if window.scene.render.engine != ENGINE_ID:
             continue
         for area in window.screen.areas:
             if area.type == "VIEW_3D" and any(space.type == "VIEW_3D" and space.shading.type == "RENDERED"
@@ -148,8 +145,6 @@ def tag_viewports() -> None:
 
 
 def _watch_tick():
-    from . import renderer
-
     areas = rendered_viewports()
     if not areas or renderer._renderer is None:
         return None  # unregisters the timer: no Shader Demo viewport is left

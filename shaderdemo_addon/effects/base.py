@@ -1,0 +1,74 @@
+"""The effect contract (docs/architecture.md, "The effect contract"): what an effect declares so
+that the settings, the panels, the boundary, the snapshot, the renderer and the shader list take
+it from the registry (effects/__init__.py: EFFECTS) instead of being edited for each effect.
+
+An effect is a folder `effects/<name>/`: its module (`__init__.py`: `EFFECT`, its passes and
+float64 reference), its GLSL, and its `settings.py` (PropertyGroups, boundary rules, panels).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields, make_dataclass
+from types import ModuleType
+from typing import Callable
+
+import bpy
+
+OWNERS = ("Scene", "Object", "Light")  # where an effect's settings live: <owner>.shaderdemo.<effect name>
+
+
+def tag_owner(self, _context) -> None:
+    """Custom properties do not tag the depsgraph by themselves: do it, so evaluated copies
+    (what the renderer reads, animation included) and the viewport see the change.
+
+    No setting of ours changes Blender's geometry (tessellation, hulls and waves are ours and
+    keyed by their settings), so an object is tagged as a transform update. Blender still
+    reports a geometry update of the object and its mesh for the RNA set itself (measured on
+    5.0.1); the mesh cache settles that by fingerprint, without re-extracting (mesh_cache.py)."""
+    owner = self.id_data
+    if isinstance(owner, bpy.types.Object):
+        owner.update_tag(refresh={"OBJECT"})
+    else:
+        owner.update_tag()
+
+
+@dataclass(frozen=True)
+class Settings:
+    """An effect's settings on one kind of owner: saved with the .blend, checked at the boundary,
+    copied into a frozen record for the frame, drawn in a sub-panel of their own."""
+
+    group: type  # the PropertyGroup (registered by blender/properties.py as <owner>.shaderdemo.<name>)
+    draw: Callable  # draw(layout, settings, context): the panel's body (N-panel and Properties editor)
+    rules: dict = field(default_factory=dict)  # field -> boundary Rule; fields not listed: Blender's limits
+    toggle: str | None = None  # the on/off field drawn in the panel's header
+    poll: Callable | None = None  # poll(context, owner) -> bool: whether its panel shows for this owner
+    record: type = None  # the frozen dataclass the snapshot carries (made from the group's fields)
+
+    def __post_init__(self) -> None:
+        names = [name for name in self.group.__annotations__]
+        object.__setattr__(self, "record", make_dataclass(self.group.__name__.replace("Settings", "Values"),
+                                                          names, frozen=True))
+
+    def freeze(self, checked) -> object:
+        """The frozen record of checked values (the boundary's `Checked`): plain Python, no bpy."""
+        return self.record(**{f.name: getattr(checked, f.name) for f in fields(self.record)})
+
+
+@dataclass(frozen=True)
+class Effect:
+    """One effect: its name (the settings' property name and the panels' ids), its label, its code
+    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, graph)`), its
+    settings per owner, and the demo scene that shows it (blender/demos.py: DEMOS)."""
+
+    name: str
+    label: str
+    code: ModuleType | None = None
+    settings: dict[str, Settings] = field(default_factory=dict)  # owner ("Scene", "Object", "Light") -> Settings
+    demo: str | None = None
+
+    @property
+    def shaders(self) -> dict:
+        return getattr(self.code, "SHADERS", {}) if self.code is not None else {}
+
+    def passes(self, snapshot, graph) -> list:
+        return self.code.passes(snapshot, graph) if self.code is not None and hasattr(self.code, "passes") else []
