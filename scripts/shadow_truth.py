@@ -1,6 +1,6 @@
 """Ray-traced truth for sun shadows on a floor, and what our shadow maps make of it.
 
-Shared by scripts/accuracy_vs_time.py (the cascade section), benchmarks and tests/test_cascades.py.
+Shared by benchmarks/accuracy/cascades.py (the cascade study), benchmarks and tests/test_cascades.py.
 The scene: the Utah teapot (the repository has no Stanford bunny; the teapot is as non-convex,
 with its handle, spout and lid) standing on a square white floor of any size, under one sun,
 seen by a perspective camera framing the teapot as a user would. The truth is vectorised:

@@ -93,7 +93,7 @@ def test_render_all_stages_writes_each_stage_and_a_sheet(tmp_path):
 
 def test_accuracy_report_runs_in_a_small_configuration(tmp_path):
     """The report command end to end, small: the Markdown index and the plots exist (no timing asserted)."""
-    result = subprocess.run([sys.executable, str(REPO / "scripts" / "accuracy_vs_time.py"), "--out", str(tmp_path),
+    result = subprocess.run([sys.executable, str(REPO / "benchmarks" / "accuracy" / "run.py"), "--out", str(tmp_path),
                              "--quick", "--frames", "1", "--size", "96x54"], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
     index = (tmp_path / "index.md").read_text()

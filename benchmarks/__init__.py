@@ -1,0 +1,1 @@
+"""Benchmarks: stand-alone scripts (bench_*.py) and the accuracy-against-time studies (accuracy/)."""
