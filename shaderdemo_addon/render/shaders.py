@@ -46,6 +46,7 @@ _paths: dict[str, tuple[str | None, str]] = {}  # file name -> (user-folder path
 _use_shipped = False
 _recording: list | None = None  # (file name, signature) of every file read while a shader builds
 _SHARED_CONSTANTS: dict[str, dict[str, int]] = {}  # file -> define -> value Python uses (glsl_define)
+_GLSL_ENUMS: dict[str, dict[str, int]] = {}  # prefix -> member -> code: Python's, defined in every shader (glsl_enum)
 
 
 class GlslError(Exception):
@@ -209,6 +210,38 @@ def glsl_define(file_name: str, define: str) -> int:
     return value
 
 
+_GLSL_NAME = re.compile(r"[A-Z][A-Z0-9_]*")
+
+
+def glsl_enum(prefix: str, members: dict[str, int]) -> dict[str, int]:
+    """Named integer codes that Python decides and GLSL compares with, the other way round from
+    glsl_define: every create-info made by shader_info() defines PREFIX_MEMBER as its code (e.g.
+    glsl_enum("SHADOW_FILTER", {"NONE": 0, ...}) gives `#define SHADOW_FILTER_NONE 0`), so the GLSL
+    names the codes and holds none of their numbers. Returns the codes as a dict, Python's table.
+
+    The defines are the create-info's own (info.define), ahead of our texts' `#line` directives:
+    no line is added to our sources, so compile errors still map to their files and lines."""
+    codes = dict(members)
+    for member, code in codes.items():
+        if not _GLSL_NAME.fullmatch(f"{prefix}_{member}") or type(code) is not int:
+            raise ValueError(f"glsl_enum {prefix}: {member!r}: {code!r} is not an upper-case name and an int")
+    if len(set(codes.values())) != len(codes):
+        raise ValueError(f"glsl_enum {prefix}: two members share a code: {codes}")
+    taken = {f"{other}_{member}" for other, other_codes in _GLSL_ENUMS.items() if other != prefix
+             for member in other_codes}
+    clashes = sorted({f"{prefix}_{member}" for member in codes} & taken)
+    if clashes:
+        raise ValueError(f"glsl_enum {prefix}: {clashes} already named by another enum")
+    _GLSL_ENUMS[prefix] = codes  # again (a reloaded module): its codes now
+    return codes
+
+
+def glsl_enum_defines() -> list[tuple[str, str]]:
+    """(NAME, value) of every glsl_enum member: what shader_info() defines in each create-info."""
+    return [(f"{prefix}_{member}", str(code)) for prefix, codes in _GLSL_ENUMS.items()
+            for member, code in codes.items()]
+
+
 def _check_shared_constants(name: str, path: str, text: str) -> None:
     for define, value in _SHARED_CONSTANTS.get(name, {}).items():
         match = re.search(rf"#define\s+{define}\s+(\d+)", text)
@@ -307,8 +340,10 @@ def numbered_sources(texts: list[StageText], style: str | None = None) -> list[s
 
 
 def shader_info(defines=()) -> ShaderInfo:
-    """A new create-info with `defines`, each NAME or (NAME, value)."""
+    """A new create-info with every glsl_enum's names and `defines`, each NAME or (NAME, value)."""
     info = ShaderInfo()
+    for name, value in glsl_enum_defines():
+        info.define(name, value)
     for define in defines:
         info.define(*define) if isinstance(define, tuple) else info.define(define)
     return info
