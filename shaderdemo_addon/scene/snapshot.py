@@ -11,7 +11,7 @@ import numpy as np
 from . import boundary, light_units
 from ..effects import wave
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
-from ..render.shaders import glsl_define
+from ..render.shaders import glsl_define, glsl_enum
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
@@ -59,7 +59,7 @@ class SunLight:
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
 # Blender's (Cycles/EEVEE) convention, so 1000 W at 5 m gives about 1 on a white surface.
 INTENSITY_PER_WATT = 1.0 / (4.0 * np.pi**2)
-FALLOFF_CODES = {"ORIGINAL": 0, "INVERSE_SQUARE": 1}
+FALLOFF_CODES = glsl_enum("LIGHT_FALLOFF", {"ORIGINAL": 0, "INVERSE_SQUARE": 1})  # GLSL: LIGHT_FALLOFF_ORIGINAL, ...
 POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
 MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")  # palette slots
 

@@ -13,17 +13,22 @@ from typing import Callable, NamedTuple
 
 from ...render.frame_graph import FrameContext, RenderPass, TargetSpec
 from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...render.shaders import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
 
 SURFACE_PASSES = ("lit_objects", "cel_objects")
+# How inspect_frag.glsl shows a target (INSPECT_MODE_COLOR ... there): as is, a shadow map's depth as grey,
+# the scene depth as grey by view distance, normals as colour, coverage over white.
+DISPLAY_MODES = glsl_enum("INSPECT_MODE", {"COLOR": 0, "SHADOW_DEPTH": 1, "SCENE_DEPTH": 2, "NORMALS": 3,
+                                          "COVERAGE": 4})
 
 
 class Stage(NamedTuple):
     label: str
     description: str
     target: Callable | None  # snapshot -> the target's name (None: the final image)
-    mode: int  # inspect_frag.glsl's display mode
+    mode: str  # how inspect_frag.glsl shows it: a DISPLAY_MODES name
     on_demand: tuple = ()  # passes that write the target only when it is shown: its stage exists if they ran
 
 
@@ -36,23 +41,26 @@ def _shown_shadow_map(snapshot) -> str | None:
 
 
 STAGES = {
-    "FINAL": Stage("Final Image", "The finished frame", None, 0),
-    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth", 2),
+    "FINAL": Stage("Final Image", "The finished frame", None, "COLOR"),
+    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth",
+                         "SCENE_DEPTH"),
     "NORMALS": Stage("Normals", "World normals as colour (the surface passes write them for this)",
-                     lambda s: NORMALS_TARGET, 3, SURFACE_PASSES),
+                     lambda s: NORMALS_TARGET, "NORMALS", SURFACE_PASSES),
     "LIGHT_INTENSITY": Stage("Light Intensity", "The light reaching each surface: ambient + lights with their "
-                             "shadows, before the base colour and the cel bands", lambda s: LIGHT_TARGET, 0,
+                             "shadows, before the base colour and the cel bands", lambda s: LIGHT_TARGET, "COLOR",
                              SURFACE_PASSES),
     "OUTLINE_HULL": Stage("Outline Hull", "The inverted hulls drawn alone over white (the outline's first pass)",
-                          lambda s: HULL_TARGET, 4, ("outline_hulls",)),
+                          lambda s: HULL_TARGET, "COVERAGE", ("outline_hulls",)),
     "SHADOW_MAP": Stage("Shadow Map", "A shadow-casting light's depth map as grey (Map picks the light): a sun's "
-                        "cascades side by side, 2 x 2 for 3-4", _shown_shadow_map, 1),
+                        "cascades side by side, 2 x 2 for 3-4", _shown_shadow_map, "SHADOW_DEPTH"),
     "SHADOW_CASCADES": Stage("Shadow Cascades", "The image tinted by the first sun's cascade at each point: red, "
                              "green, blue, yellow from near to far; mixed in the blend bands; white where none",
-                             lambda s: CASCADE_TARGET if cascade_slot(s) >= 0 else None, 0, SURFACE_PASSES),
-    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down", 0),
-    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", 0),
-    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", 0),
+                             lambda s: CASCADE_TARGET if cascade_slot(s) >= 0 else None, "COLOR",
+                             SURFACE_PASSES),
+    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down",
+                            "COLOR"),
+    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", "COLOR"),
+    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", "COLOR"),
 }
 OUTPUT = "inspect_output"
 
@@ -94,7 +102,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]
 
 
-def draw_inspect(ctx: FrameContext, source: str, mode: int) -> None:
+def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
     inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
     corners = [o.world_bounds() for o in ctx.snapshot.objects]
     eye = ctx.snapshot.camera.position
@@ -102,7 +110,7 @@ def draw_inspect(ctx: FrameContext, source: str, mode: int) -> None:
 
     def bind(shader):
         shader.uniform_sampler("source", ctx.textures[source])
-        shader.uniform_int("mode", mode)
+        shader.uniform_int("mode", DISPLAY_MODES[mode])
         shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
         shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
         shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())

@@ -10,10 +10,10 @@ import numpy as np
 
 from ...render.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
 from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
-from ...render.shaders import load_glsl
+from ...render.shaders import glsl_enum, load_glsl
 
 SHADER_NAME = "lit"
-SHADING_MODELS = {"LIT": 0, "UNLIT": 1}
+SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
 
 def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.types.GPUShaderCreateInfo:

@@ -25,10 +25,10 @@ import numpy as np
 from ...render.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
 from ...scene.cache_lifetime import KeptForAWhile
 from ...render.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
-from ...render.shaders import load_glsl
+from ...render.shaders import glsl_enum, load_glsl
 from . import cascades
 
-FILTER_CODES = {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3}
+FILTER_CODES = glsl_enum("SHADOW_FILTER", {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3})  # GLSL: SHADOW_FILTER_PCF3
 MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
 DEPTH_FORMAT = "DEPTH_COMPONENT32F"
 

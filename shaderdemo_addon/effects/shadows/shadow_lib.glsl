@@ -9,11 +9,6 @@
  * selects: measured on llvmpipe, reading the UBO arrays with the per-pixel cascade index made
  * the lit pass 3x slower than a single map. */
 
-#define SHADOW_FILTER_NONE 0
-#define SHADOW_FILTER_PCF3 1
-#define SHADOW_FILTER_PCF5 2
-#define SHADOW_FILTER_POISSON 3
-
 #ifdef SHADOW_COUNT
 float shadow_visible[MAX_SHADOWS];
 #endif
@@ -75,9 +70,10 @@ vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
 
 #ifdef SHADOW_COUNT
 /* The filter's comparisons of `receiver` (a window depth) around uv in a tile (xy: its first
- * texel, z: its side): 1 lit, 0 in shadow, between at filtered edges. SHADOW_FILTER is
- * compile-time: only the chosen filter's fetches are in the shader, and its loops unroll (a
- * run-time choice made llvmpipe run Poisson and PCF for every pixel). Taps stay in the tile. */
+ * texel, z: its side): 1 lit, 0 in shadow, between at filtered edges. SHADOW_FILTER (a
+ * SHADOW_FILTER_* code, which Python defines: effects/shadows FILTER_CODES) is compile-time: only
+ * the chosen filter's fetches are in the shader, and its loops unroll (a run-time choice made
+ * llvmpipe run Poisson and PCF for every pixel). Taps stay in the tile. */
 float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
 {
   vec2 texel_position = tile.xy + uv * tile.z;
@@ -99,8 +95,10 @@ float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
   const int radius = 2;
 #    elif SHADOW_FILTER == SHADOW_FILTER_PCF3
   const int radius = 1;
-#    else
+#    elif SHADOW_FILTER == SHADOW_FILTER_NONE
   const int radius = 0;
+#    else
+#      error SHADOW_FILTER is none of the SHADOW_FILTER codes
 #    endif
   ivec2 centre = ivec2(texel_position);
   for (int y = -radius; y <= radius; y++) {

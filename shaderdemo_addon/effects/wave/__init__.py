@@ -13,8 +13,10 @@ import time
 import bpy
 import numpy as np
 
+from ...render.shaders import glsl_enum
+
 SHADERS = {}
-MODES = {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3}
+MODES = glsl_enum("WAVE_MODE", {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3})  # GLSL: WAVE_MODE_X, ... (wave_lib.glsl)
 NO_WAVE = np.zeros(4)
 FREE_CLOCK_HZ = 30.0
 _clock_start = time.monotonic()

@@ -1,28 +1,24 @@
 /* Sine-wave displacement along object-space Z. Mirrored in float64 by effects/wave.py.
- * object_data.wave = (height, k = 2 pi / wavelength, phase in [0, 2 pi), mode). */
-
-#define WAVE_ALONG_X 0
-#define WAVE_ALONG_Y 1
-#define WAVE_CROSSED 2
-#define WAVE_RADIAL 3
+ * object_data.wave = (height, k = 2 pi / wavelength, phase in [0, 2 pi), mode: a WAVE_MODE_* code). */
 
 /* (f, df/dx, df/dy) of the displacement at object-space p. */
 vec3 wave_height_and_gradient(vec2 p, vec4 wave)
 {
   float h = wave.x, k = wave.y, phase = wave.z;
   int mode = int(wave.w + 0.5);
-  if (mode == WAVE_ALONG_X) {
+  if (mode == WAVE_MODE_X) {
     float a = k * p.x + phase;
     return vec3(h * sin(a), h * k * cos(a), 0.0);
   }
-  if (mode == WAVE_ALONG_Y) {
+  if (mode == WAVE_MODE_Y) {
     float a = k * p.y + phase;
     return vec3(h * sin(a), 0.0, h * k * cos(a));
   }
-  if (mode == WAVE_CROSSED) {
+  if (mode == WAVE_MODE_CROSSED) {
     float a = k * p.x + phase, b = k * p.y + phase;
     return vec3(0.5 * h * (sin(a) + sin(b)), 0.5 * h * k * cos(a), 0.5 * h * k * cos(b));
   }
+  /* WAVE_MODE_RADIAL */
   float r = length(p);
   float a = k * r + phase;
   vec2 outward = (r > 1e-12) ? p / r : vec2(0.0); /* the tip at r = 0 keeps its normal */

@@ -14,7 +14,7 @@ struct LocalLight {
   vec4 position;   /* xyz: world position, w: radius (inverse-square never divides by less) */
   vec4 direction;  /* xyz: unit aim (the light's -Z), w: 1 - cos(half cone angle); > 2 for a point light */
   vec4 color;      /* rgb: colour x intensity, w: cone blend width in (1 - cos) units; 0 = hard edge */
-  vec4 params;     /* x: range (< 0: none), y: fall-off (0 original, 1 inverse square),
+  vec4 params;     /* x: range (< 0: none), y: fall-off (a LIGHT_FALLOFF_* code),
                       z: specular strength, w: specular hardness (>= 1) */
   vec4 extra;      /* x: shadow slot (-1 none) */
 };

@@ -55,9 +55,11 @@ float spot_cone(float one_minus_cos, float one_minus_cos_half, float blend_width
 float local_attenuation(LocalLight light, float d)
 {
   float range = light.params.x; /* -1: no custom distance (compare with -0.5: denormals flush to 0) */
-  if (light.params.y < 0.5) {
+  int falloff = int(light.params.y + 0.5);
+  if (falloff == LIGHT_FALLOFF_ORIGINAL) {
     return (range < -0.5) ? 1.0 : range_falloff(d, range);
   }
+  /* LIGHT_FALLOFF_INVERSE_SQUARE */
   float radius = light.position.w;
   float inverse_square = 1.0 / max(d * d, radius * radius);
   if (range < -0.5) {
