@@ -420,3 +420,20 @@ def test_rows_map_through_the_include_expansion(addon):
 
 def test_comment_stripping_matches_what_blender_echoes():
     assert comment_free_lines("a = b; // c\n/* x\n y */ z;\n  q  =  1 ; /* r */") == ["a = b;", "", "z;", "q = 1 ;"]
+
+
+def test_a_user_copy_that_redefines_a_code_python_owns(addon, lit_sphere, shader_folder):
+    # The enums' codes are Python's (shaders.glsl_enum), defined by the create-info ahead of our texts:
+    # a copy that repeats one as it is still builds (an old copy of a file that had its own #define);
+    # one that changes it is an error at its own line, and the frame keeps the last good build.
+    good, _stats = frame(addon, lit_sphere)
+    insert_line(shader_folder / "wave_lib.glsl", 3, "#define WAVE_MODE_RADIAL 3")
+    same, stats = frame(addon, lit_sphere)
+    assert stats["shader_files_changed"] == ["wave_lib.glsl"] and stats["shader_errors"] == []
+    assert np.array_equal(same, good)
+    edit(shader_folder / "wave_lib.glsl", "#define WAVE_MODE_RADIAL 3", "#define WAVE_MODE_RADIAL 4")
+    kept, stats = frame(addon, lit_sphere)
+    assert np.array_equal(kept, good)
+    located = [(e["file"], e["line"], e["stage"]) for e in stats["shader_errors"]]
+    assert ("wave_lib.glsl", 3, "vertex") in located, stats["shader_errors"]
+    assert any("WAVE_MODE_RADIAL" in e["message"] for e in stats["shader_errors"])
