@@ -17,7 +17,6 @@ from boundary_helpers import breaks_rule, resolve, setting_paths
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from shaderdemo_addon.scene import boundary
 
 settings.register_profile("ci", max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("long", max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])

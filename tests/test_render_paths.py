@@ -262,7 +262,6 @@ def test_animated_settings_render_per_frame(addon, scene, tmp_path):
 def test_hidden_objects_follow_blender_visibility(addon, scene):
     from shaderdemo_addon.blender.engine import viewport_camera
     from shaderdemo_addon.blender.render_api import evaluated_depsgraph
-    from shaderdemo_addon.render.frame_graph import read_pixels
     from shaderdemo_addon.render.renderer import get_renderer
     from types import SimpleNamespace
 

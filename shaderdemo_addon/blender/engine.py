@@ -14,8 +14,8 @@ from . import ENGINE_ID, gpu_context
 from .render_api import take_request
 from ..render.frame_graph import read_pixels
 from ..render.renderer import get_renderer
-from ..scene.boundary import check_view
-from ..scene.snapshot import CameraView, UserError, camera_view_from_object
+from ..scene.boundary import UserError, check_view
+from ..scene.snapshot import CameraView, camera_view_from_object
 
 
 class ShaderDemoRenderEngine(bpy.types.RenderEngine):

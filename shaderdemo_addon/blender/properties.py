@@ -11,8 +11,7 @@ from __future__ import annotations
 import os
 
 import bpy
-from bpy.props import (BoolProperty, EnumProperty, FloatProperty, FloatVectorProperty, IntProperty, PointerProperty,
-                       StringProperty)
+from bpy.props import BoolProperty, EnumProperty, FloatVectorProperty, PointerProperty, StringProperty
 
 from .shader_reload import ADDON_ID
 from ..effects import EFFECTS

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import bpy
 
-from ..scene import light_units
-from . import shader_reload
-from . import ENGINE_ID
+from . import ENGINE_ID, shader_reload
 from ..effects import EFFECTS
+from ..scene import light_units
 from ..render.renderer import last_frame_stats
 
 
@@ -199,46 +198,44 @@ class VIEW3D_PT_shaderdemo_shaders(ShaderDemoPanel, bpy.types.Panel):
         layout.label(text="Saved files reload on the next frame", icon="INFO")
 
 
+def panel_poll(panel, context) -> bool:
+    """A panel class's own poll, True when it has none."""
+    poll = getattr(panel, "poll", None)
+    return poll is None or poll(context)
+
+
 class PropertiesPanel:
-    """The same settings in the Properties editor, where Blender users look for an engine's options."""
+    """The same settings in the Properties editor, where Blender users look for an engine's options:
+    `mirrors` is the N-panel whose draw (and poll) it shows."""
 
     bl_space_type = "PROPERTIES"
     bl_region_type = "WINDOW"
+    bl_label = "Shader Demo"
     COMPAT_ENGINES = {ENGINE_ID}
+    mirrors = None  # the N-panel class (set by each subclass)
+
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.draw = cls.mirrors.draw
 
     @classmethod
     def poll(cls, context):
-        return context.engine in cls.COMPAT_ENGINES and cls.poll_data(context)
-
-    @classmethod
-    def poll_data(cls, context):
-        return True
+        return context.engine in cls.COMPAT_ENGINES and panel_poll(cls.mirrors, context)
 
 
 class RENDER_PT_shaderdemo(PropertiesPanel, bpy.types.Panel):
-    bl_label = "Shader Demo"
     bl_context = "render"
-    draw = VIEW3D_PT_shaderdemo_scene.draw
+    mirrors = VIEW3D_PT_shaderdemo_scene
 
 
 class OBJECT_PT_shaderdemo(PropertiesPanel, bpy.types.Panel):
-    bl_label = "Shader Demo"
     bl_context = "object"
-    draw = VIEW3D_PT_shaderdemo_object.draw
-
-    @classmethod
-    def poll_data(cls, context):
-        return VIEW3D_PT_shaderdemo_object.poll(context)
+    mirrors = VIEW3D_PT_shaderdemo_object
 
 
 class DATA_PT_shaderdemo_light(PropertiesPanel, bpy.types.Panel):
-    bl_label = "Shader Demo"
     bl_context = "data"
-    draw = VIEW3D_PT_shaderdemo_light.draw
-
-    @classmethod
-    def poll_data(cls, context):
-        return VIEW3D_PT_shaderdemo_light.poll(context)
+    mirrors = VIEW3D_PT_shaderdemo_light
 
 
 # Each effect's settings: a sub-panel of its own under the owner's panel, in the N-panel and in the
@@ -263,10 +260,8 @@ def effect_panel(effect, owner: str, settings, parent) -> type:
         return getattr(settings_owner(context, owner).shaderdemo, effect.name)
 
     def poll(cls, context):
-        parent_poll = getattr(parent, "poll", None)
-        if parent_poll is not None and not parent_poll(context):
-            return False
-        return settings.poll is None or settings.poll(context, settings_owner(context, owner))
+        return panel_poll(parent, context) and (settings.poll is None
+                                                or settings.poll(context, settings_owner(context, owner)))
 
     def draw_header(self, context):
         self.layout.prop(group(context), settings.toggle, text="")

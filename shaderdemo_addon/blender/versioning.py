@@ -98,19 +98,24 @@ def migrate_animation(owner, renamed: dict[str, str]) -> int:
     return count
 
 
+TARGET_OWNERS = {"SCENE": "Scene", "OBJECT": "Object", "LIGHT": "Light"}  # a driver target's id_type
+DRIVEN_DATA = ("scenes", "objects", "lights", "materials", "meshes", "worlds", "cameras", "node_groups",
+               "shape_keys", "curves", "textures")  # bpy.data collections whose IDs can carry drivers
+
+
 def migrate_driver_variables(renamed_by_type: dict[str, dict[str, str]]) -> int:
-    """Driver variables anywhere that read a version-1 path of one of our owners."""
+    """Driver variables, on the IDs that can carry drivers, that read a version-1 path of one of ours."""
     count = 0
-    for collection in (bpy.data.scenes, bpy.data.objects, bpy.data.lights, bpy.data.materials, bpy.data.meshes):
+    for collection in (getattr(bpy.data, name) for name in DRIVEN_DATA):
         for owner in collection:
             animation = getattr(owner, "animation_data", None)
             for curve in (animation.drivers if animation is not None else ()):
                 for variable in curve.driver.variables:
                     for target in variable.targets:
-                        id_type = {"SCENE": "Scene", "OBJECT": "Object", "LIGHT": "Light"}.get(target.id_type)
-                        old = target.data_path.removeprefix("shaderdemo.")
-                        if id_type and target.data_path.startswith("shaderdemo.") and old in renamed_by_type[id_type]:
-                            target.data_path = f"shaderdemo.{renamed_by_type[id_type][old]}"
+                        renamed = renamed_by_type.get(TARGET_OWNERS.get(target.id_type), {})
+                        new = renamed.get(target.data_path.removeprefix("shaderdemo."))
+                        if target.data_path.startswith("shaderdemo.") and new is not None:
+                            target.data_path = f"shaderdemo.{new}"
                             count += 1
     return count
 

@@ -2,21 +2,29 @@
 in turn). Properties, panels, the boundary, the snapshot, the renderer and the shader list
 iterate it (effects/base.py: the contract; docs/architecture.md: adding an effect)."""
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
+from importlib import import_module
+
+from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, wave, widgets, wireframe
 from .base import Effect
 
+
+def settings_of(name: str) -> dict:
+    """effects/<name>/settings.py's SETTINGS (imported after the effect's module, which it may use)."""
+    return import_module(f"{__name__}.{name}.settings").SETTINGS
+
+
 EFFECTS = (
-    Effect("wave", "Wave", wave, wave.settings.SETTINGS, demo="WAVE"),
-    Effect("tessellation", "Tessellation", None, tessellation.settings.SETTINGS, demo="TESSELLATION"),
-    Effect("shadows", "Shadows", shadows, shadows.settings.SETTINGS, demo="SHADOWS"),
+    Effect("wave", "Wave", wave, settings_of("wave"), demo="WAVE"),
+    Effect("tessellation", "Tessellation", None, settings_of("tessellation"), demo="TESSELLATION"),
+    Effect("shadows", "Shadows", shadows, settings_of("shadows"), demo="SHADOWS"),
     Effect("lit", "Lit", lit, demo="DIRECTIONAL_LIGHTS"),
-    Effect("local_lights", "Spot and Point", local_lights, local_lights.settings.SETTINGS, demo="SPOT_LIGHT"),
-    Effect("cel", "Cel Bands", cel, cel.settings.SETTINGS, demo="CEL"),
-    Effect("outline", "Outline", outline, outline.settings.SETTINGS, demo="CEL"),
+    Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights"), demo="SPOT_LIGHT"),
+    Effect("cel", "Cel Bands", cel, settings_of("cel"), demo="CEL"),
+    Effect("outline", "Outline", outline, settings_of("outline"), demo="CEL"),
     Effect("edge_outline", "Screen-Space Outline", edge_outline, demo="CEL"),
-    Effect("wireframe", "Wireframe", wireframe, wireframe.settings.SETTINGS, demo="TESSELLATION"),
-    Effect("blur", "Blur", blur, blur.settings.SETTINGS, demo="BLUR"),
-    Effect("widgets", "Light Widgets", widgets, widgets.settings.SETTINGS, demo="SPOT_LIGHT"),
-    Effect("inspector", "Pass Inspector", inspector, inspector.settings.SETTINGS),
+    Effect("wireframe", "Wireframe", wireframe, settings_of("wireframe"), demo="TESSELLATION"),
+    Effect("blur", "Blur", blur, settings_of("blur"), demo="BLUR"),
+    Effect("widgets", "Light Widgets", widgets, settings_of("widgets"), demo="SPOT_LIGHT"),
+    Effect("inspector", "Pass Inspector", inspector, settings_of("inspector")),
 )
 

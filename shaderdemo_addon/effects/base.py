@@ -2,8 +2,9 @@
 that the settings, the panels, the boundary, the snapshot, the renderer and the shader list take
 it from the registry (effects/__init__.py: EFFECTS) instead of being edited for each effect.
 
-An effect is a folder `effects/<name>/`: its module (`__init__.py`: `EFFECT`, its passes and
-float64 reference), its GLSL, and its `settings.py` (PropertyGroups, boundary rules, panels).
+An effect is a folder `effects/<name>/`: its module (`__init__.py`: its shaders, passes and
+float64 reference), its GLSL, its `settings.py` (PropertyGroups, boundary rules, panels), and one
+line in the registry.
 """
 
 from __future__ import annotations
@@ -13,9 +14,6 @@ from types import ModuleType
 from typing import Callable
 
 import bpy
-
-OWNERS = ("Scene", "Object", "Light")  # where an effect's settings live: <owner>.shaderdemo.<effect name>
-
 
 def tag_owner(self, _context) -> None:
     """Custom properties do not tag the depsgraph by themselves: do it, so evaluated copies
@@ -57,8 +55,9 @@ class Settings:
 @dataclass(frozen=True)
 class Effect:
     """One effect: its name (the settings' property name and the panels' ids), its label, its code
-    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, graph)`), its
-    settings per owner, and the demo scene that shows it (blender/demos.py: DEMOS)."""
+    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, graph)`; an effect
+    drawn inside other passes, as the wave, has neither), its settings per owner, and the demo scene
+    that shows it (blender/demos.py: DEMOS)."""
 
     name: str
     label: str
@@ -68,7 +67,8 @@ class Effect:
 
     @property
     def shaders(self) -> dict:
-        return getattr(self.code, "SHADERS", {}) if self.code is not None else {}
+        return getattr(self.code, "SHADERS", {})
 
     def passes(self, snapshot, graph) -> list:
-        return self.code.passes(snapshot, graph) if self.code is not None and hasattr(self.code, "passes") else []
+        passes = getattr(self.code, "passes", None)
+        return passes(snapshot, graph) if passes is not None else []

@@ -19,7 +19,8 @@ from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, Tar
 from ..scene.mesh_cache import MeshCache
 from .shader_bindings import resync_shader_bindings
 from .shaders import ShaderCache
-from ..scene.snapshot import CameraView, SceneSnapshot, UserError, build_snapshot, camera_view_from_object
+from ..scene.boundary import UserError
+from ..scene.snapshot import CameraView, SceneSnapshot, build_snapshot
 
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets; effects declare theirs. Only targets a kept pass touches get allocated."""

@@ -9,7 +9,6 @@ from functools import cached_property
 import numpy as np
 
 from . import boundary, light_units
-from .boundary import UserError  # noqa: F401 (raised for cameras; imported from here by callers)
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
 from ..render.shaders import glsl_define, glsl_enum
 

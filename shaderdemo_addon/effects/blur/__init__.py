@@ -247,5 +247,3 @@ def gaussian_blur_reference(image: np.ndarray, sigma: float, radius: int | None 
             blurred += weight * np.take(result, np.clip(np.arange(size) + offset, 0, size - 1), axis=axis)
         result = blurred
     return result
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

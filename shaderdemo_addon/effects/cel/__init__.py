@@ -65,5 +65,3 @@ def cel_reference(intensity: np.ndarray, thresholds, factors) -> np.ndarray:
     for threshold, factor in zip(thresholds[::-1], factors[:-1][::-1]):  # lowest first; higher overwrite
         result = np.where(intensity > threshold, factor, result)
     return result
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

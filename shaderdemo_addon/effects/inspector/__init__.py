@@ -117,5 +117,3 @@ def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
         shader.uniform_float("far_distance", far)
 
     draw_fullscreen(ctx, "inspect", OUTPUT, bind)
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

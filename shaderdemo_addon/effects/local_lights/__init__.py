@@ -69,5 +69,3 @@ def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndar
         specular = np.where(lit, light.specular_strength * n_dot_h[..., None] ** max(light.specular_hardness, 1.0)
                             * radiance, 0.0)
     return diffuse, specular
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -82,5 +82,3 @@ def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: st
             for material, batch in mesh_gpu.outline_batches(ob.entry.arrays).items():
                 batch.draw(shader)
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

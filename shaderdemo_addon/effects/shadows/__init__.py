@@ -362,5 +362,3 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             if shadow.is_sun:
                 fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
                 shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -65,10 +65,6 @@ def wave_reference(positions: np.ndarray, normals: np.ndarray, wave) -> tuple[np
     return positions, normals
 
 
-def passes(snapshot, graph) -> list:
-    return []  # the wave lives in the vertex stage of other passes
-
-
 # Free-running clock: a timer that redraws Shader Demo viewports, alive only while needed.
 _free_clock_wanted = False
 
@@ -103,5 +99,3 @@ def stop_free_clock() -> None:
     _free_clock_wanted = False
     if bpy.app.timers.is_registered(_redraw_tick):
         bpy.app.timers.unregister(_redraw_tick)
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

@@ -126,5 +126,3 @@ def draw_widgets(ctx: FrameContext, output: str) -> None:
                 shader.uniform_float("wire_color", (*(color * dimming), 1.0))
                 batch.draw(shader)
                 ctx.count_draw(0)
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)

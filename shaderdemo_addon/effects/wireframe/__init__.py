@@ -52,5 +52,3 @@ def draw_wireframe(ctx: FrameContext) -> None:
             shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
             batch.draw(shader)
             ctx.count_draw(0)
-
-from . import settings  # noqa: E402,F401 (its PropertyGroups and panels: effects/base.py Settings)
