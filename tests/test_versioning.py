@@ -1,6 +1,7 @@
 """Saved files keep working: tests/data/settings_v1.blend, saved by Blender 4.2 with version 1's flat
 settings (tests/data/make_settings_v1.py), loads with the same settings, keyframes and driver on
-version 2's paths and renders the image it rendered then."""
+version 2's paths and renders the image it rendered then, through render_image, F12 and an
+animation render, one after another."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from pathlib import Path
 
 import bpy
 import numpy as np
+from test_render_paths import load_exr, render_to_exr
 
 from shaderdemo_addon.blender import versioning
 
@@ -40,7 +42,7 @@ def curve_paths(owner) -> set[str]:
     return paths
 
 
-def test_a_version_1_file_loads_with_its_settings_keyframes_and_image(addon):
+def test_a_version_1_file_loads_with_its_settings_keyframes_and_image(addon, tmp_path):
     record = json.loads((DATA / "settings_v1.json").read_text())
     bpy.ops.wm.open_mainfile(filepath=str(DATA / "settings_v1.blend"))
     try:
@@ -74,6 +76,20 @@ def test_a_version_1_file_loads_with_its_settings_keyframes_and_image(addon):
         image = addon.render_image(scene, 64, 64)
         expected = np.load(DATA / "settings_v1.npy")
         assert np.abs(image - expected).max() <= 1e-6, np.abs(image - expected).max()
+        f12 = render_to_exr(scene, tmp_path / "f12.exr", as_active=True)  # the file's own 64 x 64
+        assert np.abs(f12 - expected).max() <= 1e-6
+        scene.render.filepath = str(tmp_path / "frame_")
+        scene.frame_start, scene.frame_end, scene.frame_step = 1, 9, 4  # frames 1, 5, 9
+        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+            bpy.ops.render.render(animation=True)
+        frames = {n: load_exr(tmp_path / f"frame_{n:04d}.exr") for n in (1, 5, 9)}
+        assert np.abs(frames[5] - expected).max() <= 1e-6
+        for n in (1, 9):  # the animation moves; each of its frames is what a script renders at that frame
+            assert np.abs(frames[n] - expected).max() > 0.01, n
+            scene.frame_set(n)
+            assert abs(scene.shaderdemo.blur.sigma - {1: 1.0, 9: 5.0}[n]) < 1e-6  # its keyframes, moved
+            assert np.abs(addon.render_image(scene, 64, 64) - frames[n]).max() <= 1e-6, n
+        scene.frame_set(record["frame"])
         assert versioning.migrate_file()["owners"] == 0  # once done, a second load does nothing
     finally:
         bpy.ops.wm.read_homefile(use_empty=True)

@@ -277,6 +277,7 @@ def effect_panel(effect, owner: str, settings, parent) -> type:
         "bl_label": effect.label, "bl_parent_id": parent.__name__, "bl_space_type": parent.bl_space_type,
         "bl_region_type": parent.bl_region_type, "bl_options": {"DEFAULT_CLOSED"},
         "poll": classmethod(poll), "draw": draw,
+        "shaderdemo_effect": effect.name, "shaderdemo_owner": owner,  # what it shows (tests, scripts)
     }
     for name in ("bl_category", "bl_context", "COMPAT_ENGINES"):
         if hasattr(parent, name):
