@@ -1,4 +1,4 @@
-"""std140 packing of the uniform blocks declared in glsl/frame_data.glsl."""
+"""std140 packing of the uniform blocks declared in glsl/lib/frame_data.glsl."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ MAX_CASCADES = glsl_define("frame_data.glsl", "MAX_CASCADES")
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
 
-# std140 layouts of glsl/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
+# std140 layouts of glsl/lib/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 8  # direction, color
 LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
@@ -43,7 +43,7 @@ def finite_color(rgb) -> np.ndarray:
 
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=()) -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
-    and the frame's shadow maps (effects/shadows.py ShadowMap, each with its slot)."""
+    and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot)."""
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
     data[0:16] = column_major(camera.view_projection)
     if camera.is_orthographic:

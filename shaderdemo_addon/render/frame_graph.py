@@ -70,6 +70,18 @@ class TexturePool:
         self._in_use.clear()
 
 
+@dataclass(frozen=True)
+class FrameResources:
+    """The GPU objects every pass of a frame shares (made by the renderer once per frame)."""
+
+    frame_ubo: object  # FrameData (frame_data.glsl): camera, ambient, lights, shadow maps
+    object_ubos: list  # ObjectData per snapshot object, by DrawObject.index
+    image_textures: dict  # image name -> GPU texture, for materials' Image Texture nodes
+    white_texture: object  # 1x1 white: an untextured material's sampler
+    fullscreen_batch: object  # one triangle covering the target (fullscreen.py)
+    shadow_textures: list  # the MAX_SHADOWS sampler slots: this frame's maps, 1x1 depth elsewhere
+
+
 @dataclass
 class FrameContext:
     """What a pass may use: the snapshot, shaders, meshes, targets and the counters."""
@@ -82,7 +94,7 @@ class FrameContext:
     textures: dict[str, object] = field(default_factory=dict)
     draw_calls: int = 0
     triangles: int = 0
-    resources: dict = field(default_factory=dict)  # per-frame GPU objects passes share (UBOs)
+    resources: FrameResources | None = None  # the GPU objects the frame's passes share
 
     def count_draw(self, triangles: int) -> None:
         self.draw_calls += 1

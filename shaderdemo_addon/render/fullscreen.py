@@ -38,7 +38,7 @@ def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Call
     """Draw the full-screen triangle into `target`; bind(shader) sets the inputs and returns
     whatever must stay alive until the draw (uniform buffers)."""
     draw_fullscreen_into(framebuffer(ctx, (target,)), ctx.textures[target], ctx.shaders.get(shader_name),
-                         ctx.resources["fullscreen_batch"], bind)
+                         ctx.resources.fullscreen_batch, bind)
     ctx.count_draw(1)
 
 

@@ -15,7 +15,8 @@ import numpy as np
 from .. import effects
 from ..effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
-from .frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, TargetSpec, TexturePool, clear_texture
+from .frame_graph import (SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool,
+                          clear_texture)
 from ..scene.mesh_cache import MeshCache
 from .shader_bindings import resync_shader_bindings
 from .shaders import ShaderCache
@@ -116,7 +117,7 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
-    def _frame_resources(self, snapshot: SceneSnapshot) -> dict:
+    def _frame_resources(self, snapshot: SceneSnapshot) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
         settings = snapshot.settings
         if len(snapshot.suns) > MAX_SUNS:
@@ -131,15 +132,14 @@ class Renderer:
             for look in ob.materials:
                 if look.image is not None and look.image.name not in images:
                     images[look.image.name] = self._image_texture(look.image, snapshot)
-        return {
-            "frame_ubo": uniform_buffer(frame_raw),
-            "object_ubos": [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave))
-                            for o in snapshot.objects],
-            "image_textures": {name: tex for name, tex in images.items() if tex is not None},
-            "white_texture": self.white_texture(),
-            "fullscreen_batch": self.fullscreen_batch(),
-            "shadow_textures": self.shadow_textures(snapshot.shadow_maps),
-        }
+        return FrameResources(
+            frame_ubo=uniform_buffer(frame_raw),
+            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in snapshot.objects],
+            image_textures={name: tex for name, tex in images.items() if tex is not None},
+            white_texture=self.white_texture(),
+            fullscreen_batch=self.fullscreen_batch(),
+            shadow_textures=self.shadow_textures(snapshot.shadow_maps),
+        )
 
     @staticmethod
     def _image_texture(image, snapshot: SceneSnapshot):

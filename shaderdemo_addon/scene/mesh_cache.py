@@ -141,7 +141,7 @@ HULL_FACE_SLOTS = 3  # distinct normals a hull corner carries for the screen-spa
 
 
 def hull_attributes(group: np.ndarray, unit: np.ndarray) -> dict[str, np.ndarray]:
-    """Per corner, what glsl/outline_vert.glsl needs to push an inverted hull out by the width
+    """Per corner, what effects/outline/outline_vert.glsl needs to push an inverted hull out by the width
     asked on every silhouette edge, with no gaps (every corner at a position gets the same):
 
     - `hull` (xyz, w): the average of the *distinct* normals at the position (each once: averaging

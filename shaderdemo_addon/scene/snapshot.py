@@ -167,7 +167,7 @@ class SceneSnapshot:
     local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
-    shadow_maps: list = field(default_factory=list)  # effects/shadows.py ShadowMap, set by the renderer
+    shadow_maps: list = field(default_factory=list)  # effects/shadows/ ShadowMap, set by the renderer
     stages: list = field(default_factory=list)  # what the pass inspector can show this frame
     report: boundary.Report = field(default_factory=boundary.Report)  # values the boundary replaced
 

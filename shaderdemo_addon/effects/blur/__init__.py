@@ -9,8 +9,8 @@ RGBA gives no dark halos at transparent edges. With whole-texel taps the two pix
 quad along the pass share their fetches (R + 1 instead of 2R + 1 each), where this GPU's
 derivatives allow it exactly (checked once per process).
 
-GLSL: glsl/blur_downscale_frag.glsl, glsl/blur_pass_frag.glsl, glsl/blur_composite_frag.glsl,
-glsl/blur_data.glsl, glsl/fullscreen_vert.glsl, glsl/copy_frag.glsl.
+GLSL: blur_downscale_frag.glsl, blur_pass_frag.glsl, blur_composite_frag.glsl,
+blur_data.glsl, glsl/fullscreen_vert.glsl.
 """
 
 from __future__ import annotations
@@ -197,7 +197,7 @@ def quad_sharing_exact(ctx: FrameContext) -> bool:
     a 7 x 5 random image (odd sizes: the last pair is cut by the edge), both axes, 5 taps."""
     global quad_sharing_verified
     if quad_sharing_verified is None:
-        quad_sharing_verified = _quad_sharing_matches(ctx.shaders, ctx.resources["fullscreen_batch"])
+        quad_sharing_verified = _quad_sharing_matches(ctx.shaders, ctx.resources.fullscreen_batch)
     return quad_sharing_verified
 
 

@@ -1,7 +1,7 @@
 """Cel (toon) shading: Lambert from the scene's lights, summed, clamped and quantised into bands.
 
 Its own shader and pass ("cel_objects"), so a scene without cel objects compiles and runs
-nothing of it. GLSL: glsl/cel_frag.glsl (+ lit_vert.glsl, lighting_lib.glsl).
+nothing of it. GLSL: cel_frag.glsl (+ lit_vert.glsl, lighting_lib.glsl).
 """
 
 from __future__ import annotations
@@ -10,14 +10,14 @@ import gpu
 import numpy as np
 
 from ...render.frame_graph import RenderPass
-from ..lit import surface_pass, surface_shaders
+from ..lit import SurfaceFamily, surface_pass
 
 MAX_CEL_BANDS = 8
 ORIGINAL_THRESHOLDS = (0.95, 0.5, 0.05)
 ORIGINAL_FACTORS = (1.0, 0.7, 0.35, 0.2)
 
 
-SHADERS = surface_shaders(
+SURFACE_FAMILY = SurfaceFamily(
     "cel", "cel_frag.glsl",
     (("INT", "cel_band_count"), ("INT", "cel_soft"), ("FLOAT", "cel_thresholds", MAX_CEL_BANDS),
      ("FLOAT", "cel_factors", MAX_CEL_BANDS)),
@@ -38,7 +38,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model == "CEL" and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("cel_objects", "cel", objects, _cel_uniforms, snapshot)]
+    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, _cel_uniforms, snapshot)]
 
 
 def _cel_uniforms(shader, ob) -> None:

@@ -1,6 +1,6 @@
 """Screen-space outline: a post pass on the frame's depth and normals that outlines the objects
 that ask for it, inner creases included. It runs, and the surface passes write normals, only
-when some object uses it. GLSL: glsl/outline_edges_frag.glsl, glsl/outline_palette.glsl.
+when some object uses it. GLSL: outline_edges_frag.glsl, outline_palette.glsl.
 """
 
 from __future__ import annotations

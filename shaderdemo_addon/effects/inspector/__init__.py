@@ -1,7 +1,7 @@
 """Pass inspector: show an intermediate target of this frame full-frame (in the viewport and F12),
 remapped for display: depth to grey, normals to colour, the outline hulls over white. Students see how each effect is built,
 as the original's "first pass / second pass / final render" pictures did.
-GLSL: glsl/inspect_frag.glsl.
+GLSL: inspect_frag.glsl.
 """
 
 from __future__ import annotations
@@ -11,11 +11,12 @@ import numpy as np
 
 from typing import Callable, NamedTuple
 
-from ...render.frame_graph import FrameContext, RenderPass, TargetSpec
+from ...render.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
 from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
 from ...render.shaders import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
+from ..shadows import shadow_target
 
 SURFACE_PASSES = ("lit_objects", "cel_objects")
 # How inspect_frag.glsl shows a target (INSPECT_MODE_COLOR ... there): as is, a shadow map's depth as grey,
@@ -37,12 +38,12 @@ def _shown_shadow_map(snapshot) -> str | None:
     if not snapshot.shadow_maps:
         return None
     index = min(max(snapshot.settings.inspect_shadow_map, 0), len(snapshot.shadow_maps) - 1)
-    return f"shadow_map:{snapshot.shadow_maps[index].light}"
+    return shadow_target(snapshot.shadow_maps[index])
 
 
 STAGES = {
     "FINAL": Stage("Final Image", "The finished frame", None, "COLOR"),
-    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: "scene_depth",
+    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: SCENE_DEPTH,
                          "SCENE_DEPTH"),
     "NORMALS": Stage("Normals", "World normals as colour (the surface passes write them for this)",
                      lambda s: NORMALS_TARGET, "NORMALS", SURFACE_PASSES),

@@ -1,18 +1,20 @@
 """The LIT pass: every object shaded by suns (additive Lambert), spot and point lights and ambient.
 
-GLSL: glsl/lit_vert.glsl, glsl/lit_frag.glsl, glsl/lighting_lib.glsl (lit_color).
+GLSL: lit_vert.glsl, lit_frag.glsl (here), glsl/lib/lighting_lib.glsl (lit_color).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import gpu
 import numpy as np
 
 from ...render.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
-from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from ...render.shaders import glsl_enum, load_glsl
+from ..shadows import shadow_target
 
-SHADER_NAME = "lit"
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
 
@@ -68,17 +70,18 @@ def extra_targets(snapshot) -> tuple[str, ...]:
         + ((CASCADE_TARGET,) if cascades else ())
 
 
-def surface_shaders(name: str, fragment: str, push_constants=(), defines=()) -> dict:
-    """Register a surface shader family; surface_variant() compiles its members per frame (light
-    counts, normals, shadow maps). Returns no fixed shaders for the effect's SHADERS."""
-    SURFACE_FAMILIES[name] = (fragment, tuple(push_constants), tuple(defines))
-    return {}
+@dataclass(frozen=True)
+class SurfaceFamily:
+    """A surface shader family (lit, cel): one fragment body whose members surface_variant() builds
+    per frame (light counts, normals, shadow maps); an effect with one holds it as SURFACE_FAMILY."""
+
+    name: str
+    fragment: str
+    push_constants: tuple = ()
+    defines: tuple = ()
 
 
-SURFACE_FAMILIES: dict[str, tuple] = {}
-
-
-def surface_variant(name: str, snapshot) -> tuple[str, callable]:
+def surface_variant(family: SurfaceFamily, snapshot) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts,
     shadow filter and which maps are cascaded (llvmpipe runs both sides of every branch and unrolls
     only constant loops: 2-6x faster), plus the normals, light and cascade outputs when a
@@ -86,18 +89,17 @@ def surface_variant(name: str, snapshot) -> tuple[str, callable]:
     maps = snapshot.shadow_maps
     cascaded = sum(1 << m.slot for m in maps if m.cascaded)  # which slots take the cascade path
     bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
-    return surface_variant_for(name, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+    return surface_variant_for(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
                                len(maps), maps[0].filter_code if maps else 0,  # one scene setting
                                extra_targets(snapshot), cascaded, bands, cascade_slot(snapshot))
 
 
-def surface_variant_for(name: str, suns: int, local: int, shadows: int, shadow_filter: int,
+def surface_variant_for(family: SurfaceFamily, suns: int, local: int, shadows: int, shadow_filter: int,
                         outputs: tuple[str, ...] = (), cascaded: int = 0, blend_bands: bool = False,
                         cascade_output_slot: int = -1) -> tuple[str, callable]:
     """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives
     them, `cascaded` a bit per cascaded shadow slot, `blend_bands` the second lookup in cascade
     bands, `cascade_output_slot` the map the cascade output shows."""
-    fragment, push_constants, defines = SURFACE_FAMILIES[name]
     extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
     extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}[target]
               for target in outputs]
@@ -114,11 +116,11 @@ def surface_variant_for(name: str, suns: int, local: int, shadows: int, shadow_f
                 extra.append("SHADOW_BLEND_BANDS")  # the second lookup in the bands, only when there are bands
                 filter_name += ",bands"
     named = [t if t != CASCADE_TARGET else f"{t}={cascade_output_slot}" for t in outputs]
-    variant = f"{name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in named)}]"
-    return variant, lambda: build_surface_shader(fragment, push_constants, (*defines, *extra))
+    variant = f"{family.name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in named)}]"
+    return variant, lambda: build_surface_shader(family.fragment, family.push_constants, (*family.defines, *extra))
 
 
-def every_surface_variant(name: str, light_counts, shadow_counts, shadow_filters) -> dict[str, callable]:
+def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, shadow_filters) -> dict[str, callable]:
     """Variant name -> builder for the members of a surface family that cover every light count class,
     every shadow count with every filter, and every extra output, each against the others' extremes
     (for validating the GLSL on other compilers: the full product is thousands of shaders)."""
@@ -144,21 +146,21 @@ def every_surface_variant(name: str, light_counts, shadow_counts, shadow_filters
                         combos.add((1, 1, shadows, shadow_filter, (), cascaded, bands, -1))
                     combos.add((max(light_counts[0]), max(light_counts[1]), shadows, shadow_filters[-1],
                                 (*output_sets[-1], CASCADE_TARGET), cascaded, bands, 0))
-    return dict(surface_variant_for(name, *combo) for combo in sorted(combos))
+    return dict(surface_variant_for(family, *combo) for combo in sorted(combos))
 
 
-SHADERS = surface_shaders(SHADER_NAME, "lit_frag.glsl", (("INT", "shading_model"),))
+SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl", (("INT", "shading_model"),))
 
 
-def surface_pass(name: str, shader_name: str, objects, object_uniforms, snapshot) -> RenderPass:
+def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, snapshot) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
-    variant = surface_variant(shader_name, snapshot)
+    variant = surface_variant(family, snapshot)
     extra = extra_targets(snapshot)
-    reads = tuple(f"shadow_map:{m.light}" for m in snapshot.shadow_maps)
+    reads = tuple(shadow_target(m) for m in snapshot.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
                                                       len(snapshot.shadow_maps)),
-                      writes=("scene_color", "scene_depth", *extra), reads=reads)
+                      writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
 
 
 def passes(snapshot, graph) -> list[RenderPass]:
@@ -166,7 +168,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("lit_objects", SHADER_NAME, objects, _lit_uniforms, snapshot)]
+    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, _lit_uniforms, snapshot)]
 
 
 def _lit_uniforms(shader, ob) -> None:
@@ -178,14 +180,14 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
     """Draw `objects` with a surface shader variant (name, builder), one draw per material;
     object_uniforms(shader, ob) sets what the shading model needs per object."""
     shader = ctx.shaders.get(*variant)
-    white = ctx.resources["white_texture"]
-    object_ubos = ctx.resources["object_ubos"]
-    fb = framebuffer(ctx, ("scene_color", *extra), "scene_depth")
+    white = ctx.resources.white_texture
+    object_ubos = ctx.resources.object_ubos
+    fb = framebuffer(ctx, (SCENE_COLOR, *extra), SCENE_DEPTH)
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
         shader.bind()
-        shader.uniform_block("frame", ctx.resources["frame_ubo"])
-        for slot, texture in enumerate(ctx.resources["shadow_textures"][:shadow_count]):
+        shader.uniform_block("frame", ctx.resources.frame_ubo)
+        for slot, texture in enumerate(ctx.resources.shadow_textures[:shadow_count]):
             shader.uniform_sampler(f"shadow_map_{slot}", texture)
         for ob in objects:
             mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
@@ -197,7 +199,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
                 shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))
             for material_index, batch in mesh_gpu.triangle_batches.items():
                 look = ob.material(material_index)
-                texture = ctx.resources["image_textures"].get(look.image.name) if look.image else None
+                texture = ctx.resources.image_textures.get(look.image.name) if look.image else None
                 shader.uniform_float("base_color", look.base_color)
                 shader.uniform_int("use_texture", int(texture is not None))
                 shader.uniform_sampler("base_texture", texture if texture is not None else white)

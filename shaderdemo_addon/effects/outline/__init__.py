@@ -6,7 +6,7 @@ averaged over corners at the same position, so it has no gaps at the corners; on
 edge the push is mitred in screen space from the faces meeting there, so the outline is as
 wide as asked on hard edges too (mesh_cache.hull_attributes; a cube's was 0.58-0.71 of it).
 Width is in world units or in screen pixels (converted at each vertex's depth). The screen-space alternative lives in
-effects/edge_outline.py. GLSL: glsl/outline_vert.glsl, glsl/outline_frag.glsl.
+effects/edge_outline/. GLSL: outline_vert.glsl, outline_frag.glsl.
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ import gpu
 import numpy as np
 
 from ...render.frame_data import scene_shader_info
-from ...render.frame_graph import FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...render.frame_graph import (SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer,
+                                   set_pass_state)
 from ...render.shaders import load_glsl
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
@@ -52,7 +53,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     objects = hull_objects(snapshot)
     if not objects:
         return []
-    hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=("scene_color", "scene_depth"))]
+    hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
     if snapshot.settings.inspect_stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
@@ -61,7 +62,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     return hulls
 
 
-def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: str = "scene_depth") -> None:
+def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str = SCENE_DEPTH) -> None:
     shader = ctx.shaders.get("outline_hull")
     fb = framebuffer(ctx, (color,), depth)
     with fb.bind():
@@ -70,8 +71,8 @@ def draw_hulls(ctx: FrameContext, objects, color: str = "scene_color", depth: st
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True,
                            culling="BACK" if mirrored else "FRONT")
             shader.bind()
-            shader.uniform_block("frame", ctx.resources["frame_ubo"])
-            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+            shader.uniform_block("frame", ctx.resources.frame_ubo)
+            shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
             settings = ob.settings
             shader.uniform_float("outline_color", (*settings.outline.color[:3], 1.0))
             shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))

@@ -1,6 +1,6 @@
 """Shadow maps for sun and spot lights: a depth pass from each light into a DEPTH_COMPONENT32F
 target, then the surface shaders project each point into light space (divide by w) and
-compare depths in GLSL (glsl/shadow_lib.glsl) with constant, slope-scaled and normal-offset
+compare depths in GLSL (shadow_lib.glsl) with constant, slope-scaled and normal-offset
 biases, filtered by none, PCF 3x3, PCF 5x5 or a Poisson disc.
 
 A sun's map holds 1-4 cascades fitted to what the camera sees (cascades.py), one tile each;
@@ -322,7 +322,8 @@ def linear_depth_reference(window_depth, near, far, perspective: bool) -> np.nda
     return near * far / np.maximum((1.0 - window_depth) * far + window_depth * near, 1e-30)
 
 
-def target_name(shadow: ShadowMap) -> str:
+def shadow_target(shadow: ShadowMap) -> str:
+    """The frame-graph target of a shadow map (passes that read it name it so)."""
     return f"shadow_map:{shadow.light}"
 
 
@@ -330,7 +331,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
     """A depth pass per map that must be re-rendered; every map is offered to the frame."""
     result = []
     for shadow in snapshot.shadow_maps:
-        name = target_name(shadow)
+        name = shadow_target(shadow)
         graph.provide(name, shadow.texture, TargetSpec(DEPTH_FORMAT))
         if shadow.needs_render:
             result.append(RenderPass(f"shadow_depth:{shadow.light}", lambda ctx, s=shadow: draw_depth(ctx, s),
@@ -355,7 +356,7 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             gpu.state.viewport_set(x, y, shadow.resolution, shadow.resolution)
             shader.uniform_float("light_view_projection", cascade.view_projection.T.ravel().tolist())
             for ob in shadow.casters[cascade.index]:
-                shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+                shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
                 for material, batch in ctx.meshes.gpu_for(ob.entry, ob.name).triangle_batches.items():
                     batch.draw(shader)
                     ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))

@@ -11,7 +11,7 @@ texels of a light-space grid anchored at the world origin, so a moving camera mo
 whole texels and the shadows do not shimmer. A band at the end of each cascade fades into the
 next one (the next cascade's slice starts at the band).
 
-Everything here is float64 numpy; effects/shadows.py turns the fits into maps and passes.
+Everything here is float64 numpy; effects/shadows/ turns the fits into maps and passes.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Wave: a vertex-stage sine displacement along object-space Z with analytic normals.
 
 No pass of its own: the LIT, wireframe (and later shadow and outline) vertex stages
-include glsl/wave_lib.glsl, and only a waving object's uniforms change per frame.
+include wave_lib.glsl, and only a waving object's uniforms change per frame.
 The phase is wrapped on the CPU in float64, so frame 10^6 is as smooth as frame 1.
 """
 

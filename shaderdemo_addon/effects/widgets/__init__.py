@@ -4,7 +4,7 @@ distance; a star for each point light; an arrow for each sun. Drawn after shadin
 written to depth, so they take no part in lighting or shadows; parts hidden behind geometry are
 drawn dimmed (a second draw with the depth test reversed), as an X-ray overlay.
 
-GLSL: the wireframe shader (glsl/wire_vert.glsl, glsl/wire_frag.glsl).
+GLSL: the wireframe shader (effects/wireframe/wire_vert.glsl, effects/wireframe/wire_frag.glsl).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import gpu
 import numpy as np
 
 from ...render.frame_data import pack_object_data, uniform_buffer
-from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ...render.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from .. import wireframe
 
 RIM_SEGMENTS = 48
@@ -100,7 +100,7 @@ def passes(snapshot, graph) -> list[RenderPass]:
         return []
     output = graph.output
     return [RenderPass("light_widgets", lambda ctx: draw_widgets(ctx, output), writes=(output,),
-                       reads=("scene_depth",))]
+                       reads=(SCENE_DEPTH,))]
 
 
 def draw_widgets(ctx: FrameContext, output: str) -> None:
@@ -114,12 +114,12 @@ def draw_widgets(ctx: FrameContext, output: str) -> None:
         vbo = gpu.types.GPUVertBuf(fmt, len(points))
         vbo.attr_fill("pos", points)
         batches.append((np.array(color), gpu.types.GPUBatch(type="LINES", buf=vbo)))
-    fb = framebuffer(ctx, (output,), "scene_depth")
+    fb = framebuffer(ctx, (output,), SCENE_DEPTH)
     with fb.bind():
         for depth_test, dimming in (("GREATER", HIDDEN_DIMMING), ("LESS_EQUAL", 1.0)):
             set_pass_state(fb, ctx.width, ctx.height, depth_test=depth_test, depth_write=False)
             shader.bind()
-            shader.uniform_block("frame", ctx.resources["frame_ubo"])
+            shader.uniform_block("frame", ctx.resources.frame_ubo)
             shader.uniform_block("object_data", identity)
             shader.uniform_float("depth_bias", wireframe.DEPTH_BIAS)
             for color, batch in batches:

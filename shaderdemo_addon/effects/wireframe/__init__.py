@@ -1,6 +1,6 @@
 """Wireframe toggle: the mesh's real edges (quads stay quads) as a line batch over the shading.
 
-GLSL: glsl/wire_vert.glsl, glsl/wire_frag.glsl.
+GLSL: wire_vert.glsl, wire_frag.glsl.
 """
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ from __future__ import annotations
 import gpu
 
 from ...render.frame_data import scene_shader_info
-from ...render.frame_graph import FrameContext, RenderPass, framebuffer, set_pass_state
+from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from ...render.shaders import load_glsl
 
 SHADER_NAME = "wireframe"
@@ -32,23 +32,23 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 def passes(snapshot, graph) -> list[RenderPass]:
     if not snapshot.settings.show_wireframe or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
         return []
-    return [RenderPass("wireframe", draw_wireframe, writes=("scene_color", "scene_depth"))]
+    return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH))]
 
 
 def draw_wireframe(ctx: FrameContext) -> None:
     shader = ctx.shaders.get(SHADER_NAME)
-    fb = framebuffer(ctx, ("scene_color",), "scene_depth")
+    fb = framebuffer(ctx, (SCENE_COLOR,), SCENE_DEPTH)
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
         gpu.state.line_width_set(1.0)
         shader.bind()
-        shader.uniform_block("frame", ctx.resources["frame_ubo"])
+        shader.uniform_block("frame", ctx.resources.frame_ubo)
         shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob in ctx.snapshot.objects:
             batch = ctx.meshes.gpu_for(ob.entry, ob.name).edge_batch(ob.entry.arrays)
             if batch is None:
                 continue
-            shader.uniform_block("object_data", ctx.resources["object_ubos"][ob.index])
+            shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
             batch.draw(shader)
             ctx.count_draw(0)
