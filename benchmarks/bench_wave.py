@@ -33,6 +33,7 @@ import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.blender.render_api import evaluated_depsgraph  # noqa: E402
 from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
 from shaderdemo_addon.effects import EFFECTS  # noqa: E402
+from shaderdemo_addon.render.frame_plan import FramePlan  # noqa: E402
 from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object  # noqa: E402
 
 
@@ -70,7 +71,7 @@ def cpu_frame_ours(scene, frame: int, size: int) -> float:
     camera = camera_view_from_object(depsgraph, scene.camera.evaluated_get(depsgraph), size, size)
     renderer = get_renderer()
     snapshot = build_snapshot(depsgraph, camera, renderer.meshes, "RENDER", EFFECTS)
-    renderer._frame_resources(snapshot)
+    renderer._frame_resources(snapshot, FramePlan())
     return (time.perf_counter() - start) * 1000.0
 
 

@@ -119,12 +119,11 @@ def test_splits_follow_lambda_and_the_receivers_the_camera_sees(addon, scene, te
 
 def test_frustum_slice_clipped_to_boxes_matches_dense_sampling(addon):
     """clip_boxes: the vertices of slice x box, against points sampled densely inside both."""
-    camera = CameraView(view=np.eye(4), projection=np.eye(4), position=np.zeros(3), width=4, height=4)
     projection = np.zeros((4, 4))  # 60 degree perspective, near 0.5, far 20
     f = 1 / np.tan(np.radians(30))
     projection[0, 0] = projection[1, 1] = f
     projection[2, 2], projection[2, 3], projection[3, 2] = -20.5 / 19.5, -2 * 20 * 0.5 / 19.5, -1.0
-    camera.projection = projection
+    camera = CameraView(view=np.eye(4), projection=projection, position=np.zeros(3), width=4, height=4)
     corners = cascades.frustum_slice(camera, 2.0, 6.0)
     assert np.allclose(-corners[[0, 2, 4, 6], 2], 2.0) and np.allclose(-corners[[1, 3, 5, 7], 2], 6.0)
     rng = np.random.default_rng(5)

@@ -55,7 +55,7 @@ class Settings:
 @dataclass(frozen=True)
 class Effect:
     """One effect: its name (the settings' property name and the panels' ids), its label, its code
-    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, graph)`; an effect
+    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, plan, graph)`; an effect
     drawn inside other passes, as the wave, has neither), its settings per owner, and the demo scene
     that shows it (blender/demos.py: DEMOS)."""
 
@@ -69,6 +69,6 @@ class Effect:
     def shaders(self) -> dict:
         return getattr(self.code, "SHADERS", {})
 
-    def passes(self, snapshot, graph) -> list:
+    def passes(self, snapshot, plan, graph) -> list:
         passes = getattr(self.code, "passes", None)
-        return passes(snapshot, graph) if passes is not None else []
+        return passes(snapshot, plan, graph) if passes is not None else []

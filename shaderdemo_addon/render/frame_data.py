@@ -43,7 +43,8 @@ def finite_color(rgb) -> np.ndarray:
 
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=()) -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
-    and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot)."""
+    and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light)."""
+    slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
     data[0:16] = column_major(camera.view_projection)
     if camera.is_orthographic:
@@ -56,7 +57,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     if suns:
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
         block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
-        block[:, 3] = [s.shadow_slot for s in suns]
+        block[:, 3] = [slots.get(id(s), -1) for s in suns]
         block[:, 4:7] = finite_color([s.color[:3] for s in suns])
         block[:, 7] = 1.0
     if local_lights:
@@ -64,7 +65,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block = block.reshape(-1, LOCAL_LIGHT_FLOATS)
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
-                     light.specular_strength, light.specular_hardness, light.shadow_slot, 0.0, 0.0,
+                     light.specular_strength, light.specular_hardness, slots.get(id(light), -1), 0.0, 0.0,
                      0.0] for light in local_lights]
     for shadow in shadows:
         block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]

@@ -15,6 +15,7 @@ import numpy as np
 from .. import effects
 from ..effects import shadows, wave
 from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
+from .frame_plan import FramePlan
 from .frame_graph import (SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool,
                           clear_texture)
 from ..scene.mesh_cache import MeshCache
@@ -74,14 +75,15 @@ class Renderer:
         self.shadow_cache.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive)
         self.meshes.end_frame(_live_object_uids)
-        snapshot.shadow_maps = shadows.plan(snapshot, self.shadow_cache)
+        plan = FramePlan()  # beside the snapshot, which is not changed from here on
+        plan.shadow_maps = shadows.plan(snapshot, self.shadow_cache, plan.warnings)
         self.shadow_cache.end_frame()
 
-        ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height)
-        ctx.resources = self._frame_resources(snapshot)
+        ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height,
+                           resources=self._frame_resources(snapshot, plan))
         graph = FrameGraph(frame_targets(snapshot.settings.target_format), output=SCENE_COLOR)
         for effect in effects.EFFECTS:
-            for render_pass in effect.passes(snapshot, graph):
+            for render_pass in effect.passes(snapshot, plan, graph):
                 graph.add(render_pass)
         previous_viewport = gpu.state.viewport_get()
         try:
@@ -107,49 +109,49 @@ class Renderer:
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
             waves=sum(o.waves for o in snapshot.objects),
-            shadow_maps=[m.describe() for m in snapshot.shadow_maps],
-            stages=list(snapshot.stages),
+            shadow_maps=[m.describe() for m in plan.shadow_maps],
+            stages=list(plan.stages),
             skipped=snapshot.skipped,
-            warnings=snapshot.warnings + self.shaders.frame_warnings(),
+            warnings=snapshot.warnings + plan.warnings + self.shaders.frame_warnings(),
             invalid_values=list(snapshot.report.issues),  # what the boundary replaced (also in warnings)
             total_ms=(time.perf_counter() - start) * 1000.0,
         )
         self.last_stats = stats
         return texture, stats
 
-    def _frame_resources(self, snapshot: SceneSnapshot) -> FrameResources:
+    def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
         settings = snapshot.settings
         if len(snapshot.suns) > MAX_SUNS:
-            snapshot.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
+            plan.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
         if len(snapshot.local_lights) > MAX_LOCAL_LIGHTS:
-            snapshot.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
-                                     f"{MAX_LOCAL_LIGHTS} are used")
+            plan.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
+                                 f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
-                                    settings.saturate, snapshot.shadow_maps)
+                                    settings.saturate, plan.shadow_maps)
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:
                 if look.image is not None and look.image.name not in images:
-                    images[look.image.name] = self._image_texture(look.image, snapshot)
+                    images[look.image.name] = self._image_texture(look.image, plan.warnings)
         return FrameResources(
             frame_ubo=uniform_buffer(frame_raw),
             object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in snapshot.objects],
             image_textures={name: tex for name, tex in images.items() if tex is not None},
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),
-            shadow_textures=self.shadow_textures(snapshot.shadow_maps),
+            shadow_textures=self.shadow_textures(plan.shadow_maps),
         )
 
     @staticmethod
-    def _image_texture(image, snapshot: SceneSnapshot):
+    def _image_texture(image, warnings: list):
         if not image.has_data and image.source == "FILE":
             try:
                 image.reload()
             except RuntimeError:
                 pass
         if image.size[0] == 0 or image.size[1] == 0:
-            snapshot.warnings.append(f"image '{image.name}' could not be loaded; its base colour is used alone")
+            warnings.append(f"image '{image.name}' could not be loaded; its base colour is used alone")
             return None
         return gpu.texture.from_image(image)
 

@@ -1,9 +1,10 @@
-"""Scene snapshot: the plain data one frame needs, pulled from an evaluated depsgraph."""
+"""Scene snapshot: the plain data one frame needs, pulled from an evaluated depsgraph; frozen once
+build_snapshot returns it (what the frame computes from it is render/frame_plan.py's FramePlan)."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -16,7 +17,7 @@ CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
 
 
-@dataclass
+@dataclass(frozen=True)
 class CameraView:
     view: np.ndarray  # 4x4 world -> view
     projection: np.ndarray  # 4x4 view -> clip
@@ -39,14 +40,13 @@ class CameraView:
         return z / max(np.linalg.norm(z), 1e-30)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class SunLight:
     name: str
     direction_to_light: np.ndarray  # unit, world space
     color: np.ndarray  # rgb: colour x strength (/ pi in Blender light units)
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # where its widget is drawn
     casts_shadow: bool = False  # Blender's use_shadow
-    shadow_slot: int = -1  # its shadow map this frame, or -1
     shadow_resolution: int = 0  # per-light override, 0: the scene's
     uid: int = 0  # the light object's session_uid: what its cached shadow map is keyed by
 
@@ -59,7 +59,7 @@ POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
 MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")  # palette slots
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class LocalLight:
     """A SPOT or POINT light in the form the shader and the float64 reference use."""
 
@@ -78,7 +78,6 @@ class LocalLight:
     target: np.ndarray | None = None  # position of a Track To / Damped Track target, for the widget
     spot_size: float = 0.0  # full cone angle, radians
     casts_shadow: bool = False
-    shadow_slot: int = -1
     shadow_resolution: int = 0
     uid: int = 0
 
@@ -87,13 +86,13 @@ class LocalLight:
         return FALLOFF_CODES[self.falloff]
 
 
-@dataclass
+@dataclass(frozen=True)
 class MaterialLook:
     base_color: tuple  # RGBA, linear
     image: object | None  # bpy.types.Image feeding Base Color, or None
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class DrawObject:
     name: str
     key: tuple
@@ -126,7 +125,7 @@ class DrawObject:
         return self.materials[min(max(index, 0), len(self.materials) - 1)]
 
 
-@dataclass
+@dataclass(frozen=True)
 class BlurSettings:
     downscale: int  # 1, 2 or 4
     taps: int
@@ -135,7 +134,7 @@ class BlurSettings:
     strength: float
 
 
-@dataclass
+@dataclass(frozen=True)
 class FrameSettings:
     ambient: np.ndarray
     saturate: bool
@@ -157,7 +156,7 @@ class FrameSettings:
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class SceneSnapshot:
     camera: CameraView
     settings: FrameSettings
@@ -167,8 +166,6 @@ class SceneSnapshot:
     local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
-    shadow_maps: list = field(default_factory=list)  # effects/shadows/ ShadowMap, set by the renderer
-    stages: list = field(default_factory=list)  # what the pass inspector can show this frame
     report: boundary.Report = field(default_factory=boundary.Report)  # values the boundary replaced
 
     @cached_property
@@ -376,7 +373,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
                         seconds, readers)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
-    snapshot.skipped = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
+    snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
     apply_tessellation(snapshot, mesh_cache)
     return snapshot
 
@@ -409,7 +406,7 @@ def apply_tessellation(snapshot: SceneSnapshot, mesh_cache: MeshCache) -> None:
     for ob in wanted:
         settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.settings.tessellation.partitioning,
                     ob.settings.tessellation.surface)
-        ob.entry = mesh_cache.tessellated(ob.entry, settings, ob.name)
+        snapshot.objects[ob.index] = replace(ob, entry=mesh_cache.tessellated(ob.entry, settings, ob.name))
 
 
 

@@ -128,7 +128,7 @@ def pack_blur_data(direction, rows: np.ndarray) -> bytes:
 SHADERS.update(_blur_pass_shaders())
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     settings = snapshot.settings.blur
     if settings is None:
         return []

@@ -34,11 +34,11 @@ def bands(settings) -> tuple[np.ndarray, np.ndarray]:
     return thresholds[order], np.concatenate([factors[:-1][order], factors[-1:]])
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model == "CEL" and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, _cel_uniforms, snapshot)]
+    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, _cel_uniforms, snapshot, plan)]
 
 
 def _cel_uniforms(shader, ob) -> None:

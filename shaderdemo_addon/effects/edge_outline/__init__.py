@@ -32,7 +32,7 @@ def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {"outline_edges": _build_edge_shader}
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not snapshot.outline_ids:  # (the inspector's normals view alone needs no edge pass)
         return []
     return [RenderPass("outline_edges", draw_edges, writes=(SCENE_COLOR,), reads=(NORMALS_TARGET, SCENE_DEPTH))]

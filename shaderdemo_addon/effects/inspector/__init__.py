@@ -28,40 +28,40 @@ DISPLAY_MODES = glsl_enum("INSPECT_MODE", {"COLOR": 0, "SHADOW_DEPTH": 1, "SCENE
 class Stage(NamedTuple):
     label: str
     description: str
-    target: Callable | None  # snapshot -> the target's name (None: the final image)
+    target: Callable | None  # (snapshot, plan) -> the target's name (None: the final image)
     mode: str  # how inspect_frag.glsl shows it: a DISPLAY_MODES name
     on_demand: tuple = ()  # passes that write the target only when it is shown: its stage exists if they ran
 
 
-def _shown_shadow_map(snapshot) -> str | None:
+def _shown_shadow_map(snapshot, plan) -> str | None:
     """The target of the map the Shadow Map stage shows: the Map setting's, or the last one there is."""
-    if not snapshot.shadow_maps:
+    if not plan.shadow_maps:
         return None
-    index = min(max(snapshot.settings.inspect_shadow_map, 0), len(snapshot.shadow_maps) - 1)
-    return shadow_target(snapshot.shadow_maps[index])
+    index = min(max(snapshot.settings.inspect_shadow_map, 0), len(plan.shadow_maps) - 1)
+    return shadow_target(plan.shadow_maps[index])
 
 
 STAGES = {
     "FINAL": Stage("Final Image", "The finished frame", None, "COLOR"),
-    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s: SCENE_DEPTH,
+    "SCENE_DEPTH": Stage("Scene Depth", "The camera's depth buffer as grey (near bright)", lambda s, p: SCENE_DEPTH,
                          "SCENE_DEPTH"),
     "NORMALS": Stage("Normals", "World normals as colour (the surface passes write them for this)",
-                     lambda s: NORMALS_TARGET, "NORMALS", SURFACE_PASSES),
+                     lambda s, p: NORMALS_TARGET, "NORMALS", SURFACE_PASSES),
     "LIGHT_INTENSITY": Stage("Light Intensity", "The light reaching each surface: ambient + lights with their "
-                             "shadows, before the base colour and the cel bands", lambda s: LIGHT_TARGET, "COLOR",
+                             "shadows, before the base colour and the cel bands", lambda s, p: LIGHT_TARGET, "COLOR",
                              SURFACE_PASSES),
     "OUTLINE_HULL": Stage("Outline Hull", "The inverted hulls drawn alone over white (the outline's first pass)",
-                          lambda s: HULL_TARGET, "COVERAGE", ("outline_hulls",)),
+                          lambda s, p: HULL_TARGET, "COVERAGE", ("outline_hulls",)),
     "SHADOW_MAP": Stage("Shadow Map", "A shadow-casting light's depth map as grey (Map picks the light): a sun's "
                         "cascades side by side, 2 x 2 for 3-4", _shown_shadow_map, "SHADOW_DEPTH"),
     "SHADOW_CASCADES": Stage("Shadow Cascades", "The image tinted by the first sun's cascade at each point: red, "
                              "green, blue, yellow from near to far; mixed in the blend bands; white where none",
-                             lambda s: CASCADE_TARGET if cascade_slot(s) >= 0 else None, "COLOR",
+                             lambda s, p: CASCADE_TARGET if cascade_slot(p) >= 0 else None, "COLOR",
                              SURFACE_PASSES),
-    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s: "blur_down",
+    "BLUR_DOWNSCALE": Stage("Blur: Downscaled", "The frame after the blur's downscale pass", lambda s, p: "blur_down",
                             "COLOR"),
-    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s: "blur_h", "COLOR"),
-    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s: "blur_v", "COLOR"),
+    "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s, p: "blur_h", "COLOR"),
+    "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s, p: "blur_v", "COLOR"),
 }
 OUTPUT = "inspect_output"
 
@@ -76,28 +76,28 @@ def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {"inspect": _build_inspect_shader}
 
 
-def produced_stages(graph, snapshot) -> list[str]:
+def produced_stages(graph, snapshot, plan) -> list[str]:
     """Stages whose target a kept pass of this frame writes (or that the frame was given), and
     those a pass that ran writes when asked."""
     written = {name for p in graph.passes for name in p.writes} | set(graph.provided)
     ran = {p.name for p in graph.passes}
     stages = ["FINAL"]
     for stage, info in STAGES.items():
-        target = info.target(snapshot) if info.target is not None else None
+        target = info.target(snapshot, plan) if info.target is not None else None
         if target is not None and (target in written or ran.intersection(info.on_demand)):
             stages.append(stage)
     return stages
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
-    snapshot.stages = produced_stages(graph, snapshot)
+def passes(snapshot, plan, graph) -> list[RenderPass]:
+    plan.stages = produced_stages(graph, snapshot, plan)
     stage = snapshot.settings.inspect_stage
     if stage == "FINAL":
         return []
-    if stage not in snapshot.stages:
-        snapshot.warnings.append(f"inspector: '{STAGES[stage].label}' was not produced this frame; showing the final image")
+    if stage not in plan.stages:
+        plan.warnings.append(f"inspector: '{STAGES[stage].label}' was not produced this frame; showing the final image")
         return []
-    source, mode = STAGES[stage].target(snapshot), STAGES[stage].mode
+    source, mode = STAGES[stage].target(snapshot, plan), STAGES[stage].mode
     graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
     graph.output = OUTPUT
     return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]

@@ -58,14 +58,14 @@ LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the i
 CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascades, for the inspector
 
 
-def cascade_slot(snapshot) -> int:
+def cascade_slot(plan) -> int:
     """The slot of the first sun's map, whose cascades the inspector's cascade view shows; -1: none."""
-    return next((m.slot for m in snapshot.shadow_maps if m.is_sun), -1)
+    return next((m.slot for m in plan.shadow_maps if m.is_sun), -1)
 
 
-def extra_targets(snapshot) -> tuple[str, ...]:
+def extra_targets(snapshot, plan) -> tuple[str, ...]:
     """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
-    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(snapshot) >= 0
+    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(plan) >= 0
     return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ()) \
         + ((CASCADE_TARGET,) if cascades else ())
 
@@ -81,17 +81,17 @@ class SurfaceFamily:
     defines: tuple = ()
 
 
-def surface_variant(family: SurfaceFamily, snapshot) -> tuple[str, callable]:
+def surface_variant(family: SurfaceFamily, snapshot, plan) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts,
     shadow filter and which maps are cascaded (llvmpipe runs both sides of every branch and unrolls
     only constant loops: 2-6x faster), plus the normals, light and cascade outputs when a
     screen-space outline or the inspector needs them."""
-    maps = snapshot.shadow_maps
+    maps = plan.shadow_maps
     cascaded = sum(1 << m.slot for m in maps if m.cascaded)  # which slots take the cascade path
     bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
     return surface_variant_for(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
                                len(maps), maps[0].filter_code if maps else 0,  # one scene setting
-                               extra_targets(snapshot), cascaded, bands, cascade_slot(snapshot))
+                               extra_targets(snapshot, plan), cascaded, bands, cascade_slot(plan))
 
 
 def surface_variant_for(family: SurfaceFamily, suns: int, local: int, shadows: int, shadow_filter: int,
@@ -152,23 +152,23 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
 SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl", (("INT", "shading_model"),))
 
 
-def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, snapshot) -> RenderPass:
+def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, snapshot, plan) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
-    variant = surface_variant(family, snapshot)
-    extra = extra_targets(snapshot)
-    reads = tuple(shadow_target(m) for m in snapshot.shadow_maps)
+    variant = surface_variant(family, snapshot, plan)
+    extra = extra_targets(snapshot, plan)
+    reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
-                                                      len(snapshot.shadow_maps)),
+                                                      len(plan.shadow_maps)),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     """One pass that draws every LIT/UNLIT object with faces; none when there is nothing to draw."""
     objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, _lit_uniforms, snapshot)]
+    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, _lit_uniforms, snapshot, plan)]
 
 
 def _lit_uniforms(shader, ob) -> None:

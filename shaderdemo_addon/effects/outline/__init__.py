@@ -49,7 +49,7 @@ def hull_objects(snapshot) -> list:
             and o.settings.outline.mode == "HULL" and o.entry.arrays.triangle_count]
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = hull_objects(snapshot)
     if not objects:
         return []

@@ -66,6 +66,7 @@ class ShadowMap:
     casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
     is_sun: bool = False
     light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
+    source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
 
     @property
@@ -249,16 +250,16 @@ def world_boxes(objects) -> np.ndarray:
     return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
 
 
-def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
-    """Decide this frame's shadow maps (at most MAX_SHADOWS) and give each light its slot: a sun's
-    cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
+def plan(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
+    """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
+    sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
     receivers = [o for o in snapshot.objects if o.settings.shadows.receive and o.entry.arrays.triangle_count]
     casters = [o for o in snapshot.objects if o.settings.shadows.cast and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
     if not receivers or not casters or not lights:
         return []
     if len(lights) > MAX_SHADOWS:
-        snapshot.warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
+        warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
     receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
     caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
@@ -295,16 +296,15 @@ def plan(snapshot, cache: ShadowCache) -> list[ShadowMap]:
                                         rect=(), projection=np.eye(4))]  # one map: read through view_projection
             members = [np.arange(len(casters))]
         if not all(np.isfinite(c.view_projection).all() for c in fits):
-            snapshot.warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
+            warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
             continue
         slot = len(maps)
-        light.shadow_slot = slot
         key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
                tuple(m.tobytes() for m in members), caster_key)
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
-                           light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4),
+                           light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
                            view_distance=view_distance,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
                                                                  else light.position)[:3]))
@@ -327,10 +327,10 @@ def shadow_target(shadow: ShadowMap) -> str:
     return f"shadow_map:{shadow.light}"
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     """A depth pass per map that must be re-rendered; every map is offered to the frame."""
     result = []
-    for shadow in snapshot.shadow_maps:
+    for shadow in plan.shadow_maps:
         name = shadow_target(shadow)
         graph.provide(name, shadow.texture, TargetSpec(DEPTH_FORMAT))
         if shadow.needs_render:

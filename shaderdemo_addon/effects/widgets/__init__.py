@@ -94,7 +94,7 @@ def widget_lines(snapshot) -> list[tuple[tuple, np.ndarray]]:
     return lines
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     """Widgets go into whatever the frame's output is by now: after the blur, unblurred."""
     if not snapshot.settings.show_widgets or not (snapshot.suns or snapshot.local_lights):
         return []

@@ -29,7 +29,7 @@ def build_wire_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {SHADER_NAME: build_wire_shader}
 
 
-def passes(snapshot, graph) -> list[RenderPass]:
+def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not snapshot.settings.show_wireframe or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
         return []
     return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH))]

@@ -1,0 +1,18 @@
+"""The frame's plan: what the frame computes from its snapshot, kept beside it, so the snapshot is
+never changed after build_snapshot: the shadow maps this frame draws and reads (effects/shadows:
+plan), the stages the pass inspector can show, and the warnings planning and passes add."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class FramePlan:
+    shadow_maps: list = field(default_factory=list)  # effects/shadows ShadowMap, in slot order
+    stages: list = field(default_factory=list)  # what the inspector can show (effects/inspector)
+    warnings: list = field(default_factory=list)
+
+    def shadow_slot(self, light) -> int:
+        """The shadow-map slot of a snapshot light (SunLight, LocalLight) this frame, -1 for none."""
+        return next((m.slot for m in self.shadow_maps if m.source is light), -1)
