@@ -1,5 +1,6 @@
 #include "lighting_lib.glsl"
 #include "cel_lib.glsl"
+#include "surface_lib.glsl"
 
 /* CEL: the Lambert light of every sun, spot and point light, summed and clamped, then
  * quantised into bands (the original: > 0.95 -> 1.0, > 0.5 -> 0.7, > 0.05 -> 0.35, else
@@ -9,14 +10,8 @@
 
 void main()
 {
-  vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
-  if (!gl_FrontFacing) {
-    n = -n;
-  }
-  vec4 base = base_color;
-  if (use_texture != 0) {
-    base *= texture(base_texture, v_uv);
-  }
+  vec3 n = surface_normal();
+  vec4 base = surface_base_color();
   compute_shadows(v_world_position, n);
   vec3 diffuse, specular;
   local_lights(n, v_world_position, diffuse, specular);
@@ -26,13 +21,5 @@ void main()
   /* fwidth in uniform control flow; a width of 0 (flat surfaces) gives the hard rule. */
   float soft_width = (cel_soft != 0) ? 0.75 * fwidth(intensity) : 0.0;
   out_color = vec4(base.rgb * hue * cel_factor(intensity, soft_width), 1.0);
-#ifdef WRITE_NORMALS
-  out_normal = vec4(n, outline_id); /* for the screen-space outline pass */
-#endif
-#ifdef WRITE_LIGHT
-  out_light = vec4(light, 1.0); /* for the pass inspector: before the bands (clamped to [0, 1]) */
-#endif
-#ifdef WRITE_CASCADE
-  out_cascade = vec4(shadow_cascade_tint(v_world_position, out_color.rgb), 1.0); /* for the pass inspector */
-#endif
+  write_surface_outputs(n, light, out_color.rgb); /* the light before the bands (clamped to [0, 1]) */
 }
