@@ -42,13 +42,13 @@ def drawn(panel, context) -> set[tuple[int, str]]:
 
 @pytest.fixture
 def startup(addon):
-    """Blender's startup file (Cube, Light, Camera) with Shader Demo as its engine; emptied afterwards."""
+    """Blender's startup file (Cube, Light, Camera) with Shader Demo as its engine; loaded afresh afterwards."""
     bpy.ops.wm.read_homefile(use_factory_startup=True)
     scene = bpy.context.scene
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 48, 36, 100
     yield scene
-    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.wm.read_homefile(use_factory_startup=True)  # the file the process started with (test_light_units)
 
 
 def test_every_setting_is_in_its_effects_panel(addon, startup):

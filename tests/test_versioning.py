@@ -92,4 +92,4 @@ def test_a_version_1_file_loads_with_its_settings_keyframes_and_image(addon, tmp
         scene.frame_set(record["frame"])
         assert versioning.migrate_file()["owners"] == 0  # once done, a second load does nothing
     finally:
-        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.ops.wm.read_homefile(use_factory_startup=True)  # the file the process started with (test_light_units)

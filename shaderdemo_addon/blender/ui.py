@@ -10,6 +10,14 @@ from ..scene import light_units
 from ..render.renderer import last_frame_stats
 
 
+def property_layout(panel):
+    """The panel's layout with labels beside the values and no animate dots, as Blender's own panels."""
+    layout = panel.layout
+    layout.use_property_split = True
+    layout.use_property_decorate = False
+    return layout
+
+
 class ShaderDemoPanel:
     bl_space_type = "VIEW_3D"
     bl_region_type = "UI"
@@ -20,9 +28,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
     bl_label = "Shader Demo"
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        layout = property_layout(self)
         scene = context.scene
         props = scene.shaderdemo
         if scene.render.engine != ENGINE_ID:
@@ -69,9 +75,7 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         return ob is not None and ob.type in {"MESH", "CURVE", "SURFACE", "FONT", "META"}
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        layout = property_layout(self)
         ob = context.active_object
         settings = ob.shaderdemo
         layout.label(text=ob.name, icon="OBJECT_DATA")
@@ -93,9 +97,7 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
         return ob is not None and ob.type == "LIGHT"
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        layout = property_layout(self)
         light = context.active_object.data
         layout.row().prop(light, "type", expand=True)
         if light.type not in {"SUN", "SPOT", "POINT"}:
@@ -267,9 +269,7 @@ def effect_panel(effect, owner: str, settings, parent) -> type:
         self.layout.prop(group(context), settings.toggle, text="")
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        layout = property_layout(self)
         settings.draw(layout, group(context), context)
 
     space = "VIEW3D" if parent.bl_space_type == "VIEW_3D" else parent.__name__.split("_PT_")[0]
