@@ -270,7 +270,7 @@ def effect_panel(effect, owner: str, settings, parent) -> type:
 
     def draw(self, context):
         layout = property_layout(self)
-        settings.draw(layout, group(context), context)
+        settings.draw_body(layout, group(context), context)
 
     space = "VIEW3D" if parent.bl_space_type == "VIEW_3D" else parent.__name__.split("_PT_")[0]
     namespace = {

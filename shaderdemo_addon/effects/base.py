@@ -36,16 +36,27 @@ class Settings:
     copied into a frozen record for the frame, drawn in a sub-panel of their own."""
 
     group: type  # the PropertyGroup (registered by blender/properties.py as <owner>.shaderdemo.<name>)
-    draw: Callable  # draw(layout, settings, context): the panel's body (N-panel and Properties editor)
     rules: dict = field(default_factory=dict)  # field -> boundary Rule; fields not listed: Blender's limits
     toggle: str | None = None  # the on/off field drawn in the panel's header
     poll: Callable | None = None  # poll(context, owner) -> bool: whether its panel shows for this owner
+    draw: Callable | None = None  # draw(layout, settings, context): a panel body of its own (else draw_body's)
     record: type = None  # the frozen dataclass the snapshot carries (made from the group's fields)
 
     def __post_init__(self) -> None:
         names = [name for name in self.group.__annotations__]
         object.__setattr__(self, "record", make_dataclass(self.group.__name__.replace("Settings", "Values"),
                                                           names, frozen=True))
+
+    def draw_body(self, layout, settings, context) -> None:
+        """The panel's body (N-panel and Properties editor): the effect's own draw, or every field in
+        the group's order, greyed out while the toggle is off (the toggle is in the header)."""
+        if self.draw is not None:
+            self.draw(layout, settings, context)
+            return
+        layout.active = self.toggle is None or getattr(settings, self.toggle)
+        for name in self.group.__annotations__:
+            if name != self.toggle:
+                layout.prop(settings, name)
 
     def freeze(self, checked) -> object:
         """The frozen record of checked values (the boundary's `Checked`): plain Python, no bpy."""

@@ -118,10 +118,6 @@ class UserError(ValueError):
     """A problem the user can fix (no camera, bad size, ...); shown as a message, not a traceback."""
 
 
-def _user_error(message: str) -> Exception:
-    return UserError(message)
-
-
 @dataclass(frozen=True)
 class _Field:
     """What Blender declares about one property (cached per struct type and name)."""
@@ -197,12 +193,12 @@ _BOUNDS: dict[tuple, tuple] = {}
 
 
 def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report | None, subject: str = "",
-                identifier: str | None = None, shown: str | None = None):
+                identifier: str | None = None, label: str | None = None):
     """The value of `struct.name` that passes `rule` (None: Blender's own limits). Records what was
     replaced; raises Skip for a SKIP rule and UserError for a FAIL rule."""
     info = _field(struct, name, identifier)
     raw = getattr(struct, name)
-    shown_name = shown or name  # the name reported: an effect's field with its group ("blur.sigma")
+    label = label or name  # the name reported: an effect's field with its group ("blur.sigma")
     if info is None or info.kind in {"BOOLEAN", "other"}:
         return tuple(raw) if info is not None and info.length else raw
     rule = rule or ANY
@@ -223,7 +219,7 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
             return raw
         stored = struct.get(name) if hasattr(struct, "get") else None  # the ID property behind it
         shown = stored if isinstance(stored, (int, float, str)) else raw
-        _replace(report, owner, shown_name, shown, f"is not one of {', '.join(info.items)}", DEFAULT,
+        _replace(report, owner, label, shown, f"is not one of {', '.join(info.items)}", DEFAULT,
                  info.default, subject)
         return info.default
     values = [float(v) for v in raw] if info.length else [float(raw)]
@@ -246,7 +242,7 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
     if info.kind == "INT":
         result = [int(v) for v in result]
     used = tuple(result) if info.length else result[0]
-    _replace(report, owner, shown_name, tuple(raw) if info.length else raw, problem, action, used, subject)
+    _replace(report, owner, label, tuple(raw) if info.length else raw, problem, action, used, subject)
     return used
 
 
@@ -260,7 +256,7 @@ def _per_component(value, fallback: float, count: int) -> list[float]:
 
 def _replace(report, owner, name, value, problem, action, used, subject) -> None:
     if action == FAIL:
-        raise _user_error(f"{owner}: {name} = {_format(value)} {problem}: the camera cannot make an image")
+        raise UserError(f"{owner}: {name} = {_format(value)} {problem}: the camera cannot make an image")
     if action == SKIP:
         outcome = f"the {subject or 'owner'} is not used"
     elif action == DEFAULT:
@@ -399,12 +395,12 @@ def camera_values(camera_eval, render) -> Checked:
     kind = data.type if data.type in CAMERA_FIELDS else "PERSP"
     values = Checked(data, "camera", owner, None, fields=("type", *CAMERA_FIELDS[kind], *CAMERA_COMMON))
     if values.clip_end <= values.clip_start:
-        raise _user_error(f"{owner}: clip_end = {_format(values.clip_end)} is not beyond clip_start = "
+        raise UserError(f"{owner}: clip_end = {_format(values.clip_end)} is not beyond clip_start = "
                           f"{_format(values.clip_start)}: the camera cannot make an image")
     Checked(render, "camera_render", f"{owner} (scene render settings)", None)
     matrix = np.array(camera_eval.matrix_world, dtype=np.float64)
     if not np.isfinite(matrix).all() or abs(np.linalg.det(matrix[:3, :3])) < 1e-30:
-        raise _user_error(f"{owner}: matrix_world = {_format(tuple(matrix[:3, 3].tolist()))} (location) with a "
+        raise UserError(f"{owner}: matrix_world = {_format(tuple(matrix[:3, 3].tolist()))} (location) with a "
                           f"{'non-finite' if not np.isfinite(matrix).all() else 'singular'} transform: the camera "
                           f"cannot make an image")
     return values
@@ -414,6 +410,6 @@ def check_view(view: np.ndarray, projection: np.ndarray, name: str) -> None:
     """The last check of a camera view (F12's or the viewport's): matrices finite and invertible."""
     for label, matrix in (("view matrix", view), ("projection", projection)):
         if not np.isfinite(matrix).all():
-            raise _user_error(f"{name}: its {label} is not finite: the camera cannot make an image")
+            raise UserError(f"{name}: its {label} is not finite: the camera cannot make an image")
         if abs(np.linalg.det(matrix)) < 1e-300:
-            raise _user_error(f"{name}: its {label} is singular: the camera cannot make an image")
+            raise UserError(f"{name}: its {label} is singular: the camera cannot make an image")

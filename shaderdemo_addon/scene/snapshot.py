@@ -102,7 +102,7 @@ class DrawObject:
     materials: list[MaterialLook]
     shading_model: str  # 'LIT' or 'UNLIT'
     wave: np.ndarray  # (height, k, phase, mode); height 0: no wave
-    settings: object = None  # the object's Object.shaderdemo (cel bands, outline) for effects
+    settings: object = None  # boundary.Values: its shading model and each effect's frozen record
     index: int = 0  # position in snapshot.objects: the frame's per-object uniform block
 
     @property

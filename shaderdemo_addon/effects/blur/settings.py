@@ -38,10 +38,4 @@ class BlurSceneSettings(bpy.types.PropertyGroup):
 SCENE_RULES = {"sigma": number(0.0, 1.0e3), "strength": number(0.0, 1.0)}
 
 
-def draw_scene(layout, settings, _context) -> None:
-    layout.active = settings.enabled
-    for name in ("downscale", "taps", "sigma", "linear_sampling", "strength"):
-        layout.prop(settings, name)
-
-
-SETTINGS = {"Scene": Settings(BlurSceneSettings, draw_scene, SCENE_RULES, toggle="enabled")}
+SETTINGS = {"Scene": Settings(BlurSceneSettings, SCENE_RULES, toggle="enabled")}

@@ -47,4 +47,4 @@ def cel_shaded(_context, ob) -> bool:
     return ob.shaderdemo.shading_model == "CEL"
 
 
-SETTINGS = {"Object": Settings(CelObjectSettings, draw_object, OBJECT_RULES, poll=cel_shaded)}
+SETTINGS = {"Object": Settings(CelObjectSettings, OBJECT_RULES, poll=cel_shaded, draw=draw_object)}

@@ -27,4 +27,4 @@ def draw_scene(layout, settings, _context) -> None:
         layout.prop(settings, "shadow_map")
 
 
-SETTINGS = {"Scene": Settings(InspectorSceneSettings, draw_scene)}
+SETTINGS = {"Scene": Settings(InspectorSceneSettings, draw=draw_scene)}

@@ -53,4 +53,4 @@ def local_light(_context, light) -> bool:
     return light.type in {"SPOT", "POINT"}
 
 
-SETTINGS = {"Light": Settings(LocalLightsLightSettings, draw_light, LIGHT_RULES, poll=local_light)}
+SETTINGS = {"Light": Settings(LocalLightsLightSettings, LIGHT_RULES, poll=local_light, draw=draw_light)}

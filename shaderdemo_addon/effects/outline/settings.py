@@ -44,4 +44,4 @@ def draw_object(layout, settings, _context) -> None:
     row.prop(settings, "width_mode", expand=True)
 
 
-SETTINGS = {"Object": Settings(OutlineObjectSettings, draw_object, OBJECT_RULES, toggle="enabled")}
+SETTINGS = {"Object": Settings(OutlineObjectSettings, OBJECT_RULES, toggle="enabled", draw=draw_object)}

@@ -97,6 +97,6 @@ def shadow_light(_context, light) -> bool:
     return light.type in {"SUN", "SPOT"}
 
 
-SETTINGS = {"Scene": Settings(ShadowsSceneSettings, draw_scene, SCENE_RULES),
-            "Object": Settings(ShadowsObjectSettings, draw_object),
-            "Light": Settings(ShadowsLightSettings, draw_light, poll=shadow_light)}
+SETTINGS = {"Scene": Settings(ShadowsSceneSettings, SCENE_RULES, draw=draw_scene),
+            "Object": Settings(ShadowsObjectSettings, draw=draw_object),
+            "Light": Settings(ShadowsLightSettings, poll=shadow_light, draw=draw_light)}

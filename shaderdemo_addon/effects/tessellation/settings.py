@@ -41,15 +41,5 @@ class TessellationObjectSettings(bpy.types.PropertyGroup):
 
 
 
-def draw_scene(layout, settings, _context) -> None:
-    layout.prop(settings, "triangle_budget")
-
-
-def draw_object(layout, settings, _context) -> None:
-    layout.active = settings.enabled
-    for name in ("edge_factor", "inside_factor", "partitioning", "surface"):
-        layout.prop(settings, name)
-
-
-SETTINGS = {"Scene": Settings(TessellationSceneSettings, draw_scene),
-            "Object": Settings(TessellationObjectSettings, draw_object, toggle="enabled")}
+SETTINGS = {"Scene": Settings(TessellationSceneSettings),
+            "Object": Settings(TessellationObjectSettings, toggle="enabled")}

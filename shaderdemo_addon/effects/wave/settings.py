@@ -42,10 +42,6 @@ class WaveObjectSettings(bpy.types.PropertyGroup):
 OBJECT_RULES = {"height": number(-MAX_WAVE, MAX_WAVE), "length": number(MIN_WAVELENGTH, 1.0e6, DEFAULT), "speed": number(-MAX_WAVE, MAX_WAVE)}
 
 
-def draw_scene(layout, settings, _context) -> None:
-    layout.prop(settings, "clock")
-
-
 def draw_object(layout, settings, context) -> None:
     layout.active = settings.enabled
     for name in ("height", "length", "speed", "direction"):
@@ -53,5 +49,5 @@ def draw_object(layout, settings, context) -> None:
     layout.prop(context.scene.shaderdemo.wave, "clock")
 
 
-SETTINGS = {"Scene": Settings(WaveSceneSettings, draw_scene),
-            "Object": Settings(WaveObjectSettings, draw_object, OBJECT_RULES, toggle="enabled")}
+SETTINGS = {"Scene": Settings(WaveSceneSettings),
+            "Object": Settings(WaveObjectSettings, OBJECT_RULES, toggle="enabled", draw=draw_object)}

@@ -20,7 +20,7 @@ class WidgetsSceneSettings(bpy.types.PropertyGroup):
 
 
 def draw_scene(layout, settings, _context) -> None:
-    layout.prop(settings, "in_render")
+    layout.prop(settings, "in_render")  # not greyed with the viewport toggle: renders have their own
 
 
-SETTINGS = {"Scene": Settings(WidgetsSceneSettings, draw_scene, toggle="enabled")}
+SETTINGS = {"Scene": Settings(WidgetsSceneSettings, toggle="enabled", draw=draw_scene)}

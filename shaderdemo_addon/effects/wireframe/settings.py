@@ -20,9 +20,4 @@ class WireframeSceneSettings(bpy.types.PropertyGroup):
 SCENE_RULES = {"color": number(0.0, MAX_COLOR)}
 
 
-def draw_scene(layout, settings, _context) -> None:
-    layout.active = settings.enabled
-    layout.prop(settings, "color")
-
-
-SETTINGS = {"Scene": Settings(WireframeSceneSettings, draw_scene, SCENE_RULES, toggle="enabled")}
+SETTINGS = {"Scene": Settings(WireframeSceneSettings, SCENE_RULES, toggle="enabled")}
