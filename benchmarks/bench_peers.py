@@ -25,7 +25,7 @@ sys.path.insert(0, str(REPO))
 import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from shaderdemo_addon.blender import compat  # noqa: E402
+from shaderdemo_addon.core import compat  # noqa: E402
 
 
 def timed_render(scene, frames: int) -> float:

@@ -14,7 +14,7 @@ check:
 and, for scale, one render_image of a small scene and the rebuild of the FILES-file shader after
 an edit (detection + recompile), in milliseconds. Prints a table and writes DIR/bench_shader_reload.json.
 The add-on's glsl folder is not touched: the "packaged" files live in a temporary folder the
-shader loader is pointed at for the run (shaders.set_packaged_folder).
+shader loader is pointed at for the run (glsl_source.set_packaged_folder).
 """
 
 from __future__ import annotations
@@ -37,14 +37,15 @@ import gpu  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.blender import shader_reload
-from shaderdemo_addon.render import shaders  # noqa: E402
-from shaderdemo_addon.render.fullscreen import fullscreen_shader_info  # noqa: E402
+from shaderdemo_addon.draw import shaders  # noqa: E402
+from shaderdemo_addon.core import glsl_source  # noqa: E402
+from shaderdemo_addon.draw.fullscreen import fullscreen_shader_info  # noqa: E402
 
 
 def write_shader_files(folder: Path, files: int) -> None:
     """fullscreen_vert.glsl, bench_frag.glsl and files - 2 libraries it includes."""
     folder.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(shaders.PACKAGED["fullscreen_vert.glsl"], folder / "fullscreen_vert.glsl")
+    shutil.copyfile(glsl_source.PACKAGED["fullscreen_vert.glsl"], folder / "fullscreen_vert.glsl")
     libraries = [f"bench_lib_{i:02d}.glsl" for i in range(files - 2)]
     for i, name in enumerate(libraries):
         (folder / name).write_text(f"/* library {i} */\nfloat bench_term_{i}(float x)\n{{\n  return x * {i + 1}.0;\n}}\n")
@@ -100,7 +101,7 @@ def main(argv: list[str]) -> int:
     os.environ.pop(shader_reload.ENV_VAR, None)
     rows = []
     try:
-        shaders.set_packaged_folder(packaged)
+        glsl_source.set_packaged_folder(packaged)
         cache = shaders.ShaderCache()
         cache.declare("bench", lambda: fullscreen_shader_info("bench_frag.glsl"))
         cache.begin_frame()
@@ -112,7 +113,7 @@ def main(argv: list[str]) -> int:
                           ("user folder, all copied (1 stat per file)", copies),
                           ("user folder, none copied (2 stats per file)", empty))
         for label, folder in configurations:
-            shaders.set_user_folder(folder)
+            glsl_source.set_user_folder(folder)
             cache.check_files()  # the switch itself is a change; measure the steady state
             assert cache.check_files() == []
             samples = per_check_us(cache, args.checks, args.rounds)
@@ -139,9 +140,9 @@ def main(argv: list[str]) -> int:
             assert cache.compiled_this_frame == ["bench"], cache.compiled_this_frame
         del cache
     finally:
-        shaders.set_packaged_folder(None)
+        glsl_source.set_packaged_folder(None)
         os.environ.pop(shader_reload.ENV_VAR, None)
-        shaders.set_user_folder(None)
+        glsl_source.set_user_folder(None)
         shutil.rmtree(work, ignore_errors=True)
 
     scene = small_scene()

@@ -85,7 +85,7 @@ def cpu_frame_modifier(scene, grid, frame: int) -> float:
 
 def cpu_wave_only(grid, frame: int) -> float:
     from shaderdemo_addon.effects.wave import wave_uniform
-    from shaderdemo_addon.render.frame_data import pack_object_data
+    from shaderdemo_addon.draw.frame_data import pack_object_data
     from shaderdemo_addon.scene.snapshot import normal_matrix
 
     model = np.array(grid.matrix_world)

@@ -15,7 +15,7 @@ NULL vertex shader (`draw_find_shader_output`, swrast_dri.so +0x5d01da): SIGSEGV
 Steps: F12 #1 compiles A and B in the render context and draws B, then A (the cache holds A);
 Python drops B; F12 #2 draws A: the render context was released once as the render job started,
 which freed B's zombie, so the draw crashes. --safe drops B inside F12 #2 instead (its own context
-current: Mesa unbinds it through the cache). --resync runs shaderdemo_addon.render.shader_bindings.
+current: Mesa unbinds it through the cache). --resync runs shaderdemo_addon.draw.shader_bindings.
 resync_shader_bindings() first in every render, as the add-on's frames do.
 """
 
@@ -28,7 +28,7 @@ import gpu
 SAFE = "--safe" in sys.argv
 RESYNC = "--resync" in sys.argv
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from shaderdemo_addon.render.shader_bindings import point_shader, resync_shader_bindings  # noqa: E402 (imported, not registered)
+from shaderdemo_addon.draw.shader_bindings import point_shader, resync_shader_bindings  # noqa: E402 (imported, not registered)
 shaders: dict = {}
 steps = []
 

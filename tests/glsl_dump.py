@@ -12,7 +12,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import bpy  # noqa: E402, F401  (Blender in background mode)
 
 import shaderdemo_addon  # noqa: E402
-from shaderdemo_addon.render import shader_variants, shaders  # noqa: E402
+from shaderdemo_addon.render import shader_variants  # noqa: E402
+from shaderdemo_addon.draw import shaders  # noqa: E402
 
 out = Path(sys.argv[1])
 shaderdemo_addon.register()

@@ -1,5 +1,5 @@
 """GPU probes: tests/glsl/fuzz_probe_vert.glsl and wave_probe_vert.glsl run on many inputs at once
-(shaderdemo_addon.render.probe), the GLSL itself against the float64 references."""
+(shaderdemo_addon.draw.probe), the GLSL itself against the float64 references."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ import gpu
 import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
-from shaderdemo_addon.render.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
-from shaderdemo_addon.render.probe import run_point_probe
-from shaderdemo_addon.render.shaders import compile_shader, load_glsl
+from shaderdemo_addon.draw.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
+from shaderdemo_addon.draw.probe import run_point_probe
+from shaderdemo_addon.core.glsl_source import load_glsl
+from shaderdemo_addon.draw.shaders import compile_shader
 
 _shader = None
 

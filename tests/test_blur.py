@@ -234,7 +234,7 @@ def test_downscale_pass_is_the_box_filter(addon, factor, size):
     GPU's filter (measured 1.3e-6 of the largest value); a wrong block or weight is O(1)."""
     import gpu
 
-    from shaderdemo_addon.render.frame_graph import _sync
+    from shaderdemo_addon.draw.frame_graph import _sync
 
     width, height = size
     rng = np.random.default_rng(factor * 100 + width)

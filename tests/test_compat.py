@@ -1,11 +1,11 @@
-"""shaderdemo_addon.blender.compat: each version-dependent choice works on the Blender running the suite."""
+"""shaderdemo_addon.core.compat: each version-dependent choice works on the Blender running the suite."""
 
 from __future__ import annotations
 
 import bpy
 import numpy as np
 
-from shaderdemo_addon.blender import compat
+from shaderdemo_addon.core import compat
 
 
 def test_version_is_blenders():

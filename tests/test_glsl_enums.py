@@ -1,4 +1,4 @@
-"""Enums that Python owns (render/shaders.py glsl_enum): Python's tables decide the codes, every
+"""Enums that Python owns (core/glsl_source.py glsl_enum): Python's tables decide the codes, every
 create-info from shader_info() defines them by name (SHADOW_FILTER_PCF3, WAVE_MODE_RADIAL, ...),
 and the GLSL names them: no .glsl file defines one of those names or compares what carries one
 with a number."""
@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 
 import shaderdemo_addon  # noqa: F401  (imports every module, so every enum is registered)
-from shaderdemo_addon.render import shaders
-from shaderdemo_addon.render.shader_log import comment_free_lines
+from shaderdemo_addon.draw import shaders
+from shaderdemo_addon.core import glsl_source
+from shaderdemo_addon.core.shader_log import comment_free_lines
 
 REPO = Path(__file__).resolve().parent.parent
 # Every GLSL of the repository: the package's, the tests' probes, the benchmarks' copy pass.
@@ -33,7 +34,7 @@ def python_tables() -> dict[str, dict[str, int]]:
 
 
 def emitted() -> dict[str, str]:
-    return dict(shaders.glsl_enum_defines())
+    return dict(glsl_source.glsl_enum_defines())
 
 
 def texts(paths) -> dict[str, str]:
@@ -132,5 +133,5 @@ def test_the_codes_reach_the_compiler_with_pythons_values(addon):
 def test_glsl_enum_refuses_ambiguous_codes(prefix, members, message):
     before = emitted()
     with pytest.raises(ValueError, match=message):
-        shaders.glsl_enum(prefix, members)
+        glsl_source.glsl_enum(prefix, members)
     assert emitted() == before

@@ -1,4 +1,5 @@
-"""The package's layout: imports flow one way (no cycles), and the bpy-free parts import without Blender."""
+"""The package's layout: its folders are layers that import downwards only, no module imports one that
+imports it back, no module is over MAX_LINES, and the bpy-free parts import without Blender."""
 
 from __future__ import annotations
 
@@ -71,6 +72,62 @@ def test_no_import_cycles():
     assert cycles(graph) == []
 
 
+# The layers, bottom to top, and which folders each may import (docs/architecture.md, "Module map").
+# Data flows one way: Blender -> scene snapshot -> frame graph -> passes -> target.
+LAYERS = {
+    "core": set(),  # GLSL sources and shared constants, compile-log parsing, cache lifetime, versions
+    "scene": {"core"},  # from the depsgraph to plain data
+    "draw": {"core", "scene"},  # GPU plumbing: frame graph, packing, shaders, full-screen passes
+    "effects": {"core", "scene", "draw"},  # each effect's settings, passes, GLSL and reference
+    "render": {"core", "scene", "draw", "effects"},  # the one render path over the registry
+    "blender": {"core", "scene", "draw", "effects", "render"},  # what Blender calls: engine, UI, handlers
+}
+ROOT_MODULE = "shaderdemo_addon"  # the public API: may import every layer
+
+
+def folder_of(module: str) -> str:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else ROOT_MODULE
+
+
+def folder_edges(graph: dict[str, set[str]]) -> dict[tuple[str, str], list[str]]:
+    """(folder, folder it imports) -> the module imports that make the edge."""
+    edges: dict[tuple[str, str], list[str]] = {}
+    for module, targets in graph.items():
+        for target in targets:
+            pair = (folder_of(module), folder_of(target))
+            if pair[0] != pair[1]:
+                edges.setdefault(pair, []).append(f"{module} -> {target}")
+    return edges
+
+
+def test_every_folder_is_a_layer():
+    folders = {p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert folders == set(LAYERS)
+
+
+def test_layers_import_downwards_only():
+    """Every import between folders (function-level ones included) is one the table allows."""
+    wrong = {pair: modules for pair, modules in folder_edges(import_graph()).items()
+             if pair[0] != ROOT_MODULE and pair[1] not in LAYERS[pair[0]]}
+    assert wrong == {}
+
+
+def test_layer_table_has_no_pair_importing_each_other():
+    assert all(folder not in LAYERS[allowed_folder] for folder, allowed in LAYERS.items() for allowed_folder in allowed)
+    assert folder_edges({"shaderdemo_addon.scene.a": {"shaderdemo_addon.blender.b"}}) == {
+        ("scene", "blender"): ["shaderdemo_addon.scene.a -> shaderdemo_addon.blender.b"]}
+
+
+MAX_LINES = 450  # a module over this mixes concerns: split it
+
+
+def test_no_module_is_over_max_lines():
+    long = {str(p.relative_to(PACKAGE)): n for p in PACKAGE.rglob("*.py")
+            if (n := len(p.read_text().splitlines())) > MAX_LINES}
+    assert long == {}
+
+
 def test_cycle_finder_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == [["a", "b", "c", "a"]]
 
@@ -78,7 +135,7 @@ def test_cycle_finder_finds_a_cycle():
 # The parts that are plain Python and numpy: the boundary's rules, tessellation, the cache lifetime,
 # the compile-log parser and the cascade fitting. Each file is loaded on its own (a package import
 # would run shaderdemo_addon/__init__.py, which registers with Blender).
-BPY_FREE = ("scene/boundary.py", "scene/cache_lifetime.py", "scene/tessellation.py", "render/shader_log.py",
+BPY_FREE = ("scene/boundary.py", "core/cache_lifetime.py", "scene/tessellation.py", "core/shader_log.py",
             "effects/shadows/cascades.py")
 
 

@@ -13,7 +13,7 @@ from mathutils.bvhtree import BVHTree
 
 import light_unit_cases as cases
 
-from shaderdemo_addon.blender import compat
+from shaderdemo_addon.core import compat
 
 # EEVEE's value at the plane's origin for every case of light_unit_cases.py: 8x8 renders, 1 sample,
 # read from 32-bit EXR. EEVEE's half-float light buffers quantise them (0.318310 -> 0.318359).

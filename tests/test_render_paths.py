@@ -63,7 +63,7 @@ def test_render_image_after_a_render_job_that_renders_a_second_scene(addon, scen
     """A compositor Render Layers node of another scene makes one render job render two scenes;
     Blender 4.5 leaves Python without a GPU context after it. render_image must notice and get
     one again, with its cached shaders and meshes still good (same image)."""
-    from shaderdemo_addon.blender import compat
+    from shaderdemo_addon.core import compat
 
     lit_scene(scene)
     first = addon.render_image(scene, 32, 32)
@@ -206,7 +206,7 @@ def test_viewport_matrices_draw_the_same_frame(addon, scene):
 
     from shaderdemo_addon.blender.engine import viewport_camera
     from shaderdemo_addon.blender.render_api import evaluated_depsgraph
-    from shaderdemo_addon.render.frame_graph import read_pixels
+    from shaderdemo_addon.draw.frame_graph import read_pixels
     from shaderdemo_addon.render.renderer import get_renderer
 
     lit_scene(scene)

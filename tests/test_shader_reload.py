@@ -13,9 +13,10 @@ import pytest
 from scene_helpers import ortho_camera, sphere, sun
 
 from shaderdemo_addon.blender import shader_reload
-from shaderdemo_addon.render import shaders
+from shaderdemo_addon.draw import shaders
+from shaderdemo_addon.core import glsl_source
 from shaderdemo_addon.render.renderer import get_renderer
-from shaderdemo_addon.render.shader_log import StageText, comment_free_lines, locate_problems, parse_blender_log
+from shaderdemo_addon.core.shader_log import StageText, comment_free_lines, locate_problems, parse_blender_log
 
 LIT = "lit[suns=1,local=0,shadows=0]"
 SIZE = 32
@@ -257,13 +258,13 @@ def test_a_copy_that_changes_a_constant_python_shares_is_reported(addon, lit_sph
 def test_copy_operator_keeps_edits_unless_asked(addon, tmp_path):
     folder = tmp_path / "copies"
     copied, kept = shader_reload.copy_shaders(folder)
-    packaged = sorted(shaders.PACKAGED)
+    packaged = sorted(glsl_source.PACKAGED)
     assert copied == packaged and kept == []
     (folder / "lit_frag.glsl").write_text("// mine\n")
     assert bpy.ops.shaderdemo.copy_shaders(directory=str(folder)) == {"FINISHED"}
     assert (folder / "lit_frag.glsl").read_text() == "// mine\n"
     assert bpy.ops.shaderdemo.copy_shaders(directory=str(folder), overwrite=True) == {"FINISHED"}
-    assert (folder / "lit_frag.glsl").read_text() == shaders.PACKAGED["lit_frag.glsl"].read_text()
+    assert (folder / "lit_frag.glsl").read_text() == glsl_source.PACKAGED["lit_frag.glsl"].read_text()
 
 
 def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(addon, lit_sphere, shader_folder):
@@ -405,12 +406,12 @@ def test_numbered_sources_number_rows_as_each_version_reports_them():
 
 
 def test_rows_map_through_the_include_expansion(addon):
-    text = shaders.load_glsl("lit_frag.glsl")  # lit_frag -> lighting_lib -> common_lib, shadow_lib
+    text = glsl_source.load_glsl("lit_frag.glsl")  # lit_frag -> lighting_lib -> common_lib, shadow_lib
     assert len(text.origins) == text.count("\n")
     files = [origin[0] for origin in text.origins]
     assert files[0] == "lighting_lib.glsl" and "common_lib.glsl" in files and files[-1] == "lit_frag.glsl"
     for row, (name, _path, line) in enumerate(text.origins, start=1):  # every row is its file's line
-        assert text.split("\n")[row - 1] == shaders.PACKAGED[name].read_text().split("\n")[line - 1]
+        assert text.split("\n")[row - 1] == glsl_source.PACKAGED[name].read_text().split("\n")[line - 1]
     # A log row that Blender's echoed text contradicts is found by its text instead.
     row = next(r for r, o in enumerate(text.origins, 1) if o[0] == "lit_frag.glsl" and "out_color" in text.split("\n")[r - 1])
     log = LLVMPIPE_LOG.replace("out_color = vec4(f(strength)) + undefined_thing;", text.split("\n")[row - 1].strip())
@@ -424,7 +425,7 @@ def test_comment_stripping_matches_what_blender_echoes():
 
 
 def test_a_user_copy_that_redefines_a_code_python_owns(addon, lit_sphere, shader_folder):
-    # The enums' codes are Python's (shaders.glsl_enum), defined by the create-info ahead of our texts:
+    # The enums' codes are Python's (glsl_source.glsl_enum), defined by the create-info ahead of our texts:
     # a copy that repeats one as it is still builds (an old copy of a file that had its own #define);
     # one that changes it is an error at its own line, and the frame keeps the last good build.
     good, _stats = frame(addon, lit_sphere)

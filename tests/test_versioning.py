@@ -33,7 +33,7 @@ def same(a, b) -> bool:
 
 
 def curve_paths(owner) -> set[str]:
-    from shaderdemo_addon.blender import compat
+    from shaderdemo_addon.core import compat
 
     animation = owner.animation_data
     paths = {c.data_path for c in animation.drivers}

@@ -21,7 +21,7 @@ import gpu
 import numpy as np
 
 import shaderdemo_addon as sd
-from shaderdemo_addon.blender import compat
+from shaderdemo_addon.core import compat
 from shaderdemo_addon.effects import blur as blur_effect
 from shaderdemo_addon.render.renderer import get_renderer
 
@@ -96,10 +96,11 @@ def copy_shader():
     """benchmarks/glsl/copy_frag.glsl: a plain copy, the fill-rate floor (not part of the add-on)."""
     global _copy_shader
     if _copy_shader is None:
-        from shaderdemo_addon.render import shaders
-        from shaderdemo_addon.render.fullscreen import fullscreen_shader_info
+        from shaderdemo_addon.draw import shaders
+        from shaderdemo_addon.core import glsl_source
+        from shaderdemo_addon.draw.fullscreen import fullscreen_shader_info
 
-        shaders.add_folder(REPO / "benchmarks" / "glsl")
+        glsl_source.add_folder(REPO / "benchmarks" / "glsl")
         _copy_shader = shaders.compile_shader(fullscreen_shader_info("copy_frag.glsl", ("source",)))
     return _copy_shader
 

@@ -10,8 +10,7 @@ import bpy
 from mathutils import Vector
 
 from ..scene import teapot
-
-DEMO_KEY = "shaderdemo_demo"  # custom property marking a scene as a built demo
+from ..scene.light_units import DEMO_KEY
 
 
 def _new_scene(title: str, demo_id: str):

@@ -12,7 +12,7 @@ from gpu_extras.presets import draw_texture_2d
 
 from . import ENGINE_ID, gpu_context
 from .render_api import take_request
-from ..render.frame_graph import read_pixels
+from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer
 from ..scene.boundary import UserError, check_view
 from ..scene.snapshot import CameraView, camera_view_from_object

@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 
 from . import ENGINE_ID, gpu_context
-from ..render.frame_graph import read_pixels
+from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer, validate_size
 from ..scene.boundary import UserError
 from ..scene.snapshot import camera_view_from_object

@@ -19,7 +19,9 @@ from pathlib import Path
 import bpy
 
 from . import ENGINE_ID
-from ..render import renderer, shaders
+from ..render import renderer
+from ..core import glsl_source
+from ..draw import shaders
 
 ENV_VAR = "SHADERDEMO_SHADER_DIR"
 CHECK_INTERVAL = 0.25  # seconds between file checks in the viewport (and of the watch timer)
@@ -64,9 +66,9 @@ def apply_folder_setting() -> str | None:
     """Point the shader loader at the configured folder; a warning when it does not exist."""
     folder, source = configured_folder()
     if folder and not os.path.isdir(folder):
-        shaders.set_user_folder(None)
+        glsl_source.set_user_folder(None)
         return f"shader folder '{folder}' ({source}) does not exist: drawing the add-on's shaders"
-    shaders.set_user_folder(folder or None)
+    glsl_source.set_user_folder(folder or None)
     return None
 
 
@@ -98,7 +100,7 @@ def copy_shaders(folder: str | os.PathLike, overwrite: bool = False) -> tuple[li
     target = Path(folder)
     target.mkdir(parents=True, exist_ok=True)
     copied, kept = [], []
-    for _name, source in sorted(shaders.PACKAGED.items()):
+    for _name, source in sorted(glsl_source.PACKAGED.items()):
         destination = target / source.name
         if destination.exists() and not overwrite:
             kept.append(source.name)
@@ -163,4 +165,4 @@ def register() -> None:
 
 def unregister() -> None:
     stop_watch()
-    shaders.set_user_folder(None)
+    glsl_source.set_user_folder(None)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import bpy
 from bpy.app.handlers import persistent
 
-from . import compat
+from ..core import compat
 
 VERSION = 2
 VERSION_KEY = "settings_version"  # an ID property on each .shaderdemo group, absent before version 2

@@ -1,1 +1,2 @@
-"""From plain data to pixels: the renderer, the frame graph, uniform packing, shader loading and the full-screen helper."""
+"""The one render path, above the effects: the renderer (snapshot -> plan -> frame graph -> passes ->
+target), the frame plan, and the list of every shader variant."""

@@ -14,13 +14,12 @@ import numpy as np
 
 from .. import effects
 from ..effects import shadows, wave
-from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
+from ..draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_plan import FramePlan
-from .frame_graph import (SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool,
-                          clear_texture)
+from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
-from .shader_bindings import resync_shader_bindings
-from .shaders import ShaderCache
+from ..draw.shader_bindings import resync_shader_bindings
+from ..draw.shaders import ShaderCache
 from ..scene.boundary import UserError
 from ..scene.snapshot import CameraView, SceneSnapshot, build_snapshot
 

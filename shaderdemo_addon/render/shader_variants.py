@@ -16,9 +16,9 @@ LOCAL_LIGHT_COUNT_CLASSES = (0, 1, 2)
 def every_shader() -> dict[str, Callable]:
     """Shader or variant name -> builder (a create-info maker, as the shader cache takes)."""
     from .. import effects
-    from . import shader_bindings
+    from ..draw import shader_bindings
     from ..effects import lit, shadows
-    from .frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
+    from ..draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS
 
     builders: dict[str, Callable] = {}
     for effect in effects.EFFECTS:

@@ -20,8 +20,7 @@ import warnings
 
 import numpy as np
 
-from ..blender.demos import DEMO_KEY
-
+DEMO_KEY = "shaderdemo_demo"  # custom property marking a scene as a built demo (blender/demos.py)
 BLENDER, ORIGINAL = "BLENDER", "ORIGINAL"
 SUN_SCALE = {BLENDER: 1.0 / math.pi, ORIGINAL: 1.0}  # a diffuse surface reflects E / pi of irradiance E
 DEFAULT_FALLOFF = {BLENDER: "INVERSE_SQUARE", ORIGINAL: "ORIGINAL"}  # for lights left at "Light Units"

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import gpu
 import numpy as np
 
-from .cache_lifetime import KeptForAWhile
+from ..core.cache_lifetime import KeptForAWhile
 
 
 @dataclass

@@ -11,7 +11,7 @@ import numpy as np
 
 from . import boundary, light_units
 from .mesh_cache import CacheEntry, MeshCache, MeshSource
-from ..render.shaders import glsl_define, glsl_enum
+from ..core.glsl_source import glsl_define, glsl_enum
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour

@@ -19,9 +19,9 @@ import math
 
 import numpy as np
 
-from ...render.frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, read_pixels
-from ...render.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
-from ...render.shaders import glsl_define, load_glsl
+from ...draw.frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, read_pixels
+from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
+from ...core.glsl_source import glsl_define, load_glsl
 
 MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
 TAP_CHOICES = (5, 9, 13, 25)
@@ -176,7 +176,7 @@ def _blur(ctx: FrameContext, source: str, target: str, axis: str, taps: int, sig
 
 def _pass_inputs(source, axis: str, rows: np.ndarray):
     """The bind(shader) of a blur pass: its weights and the texture it blurs."""
-    from ...render.frame_data import uniform_buffer
+    from ...draw.frame_data import uniform_buffer
 
     def bind(shader):
         ubo = uniform_buffer(pack_blur_data((1.0, 0.0) if axis == "x" else (0.0, 1.0), rows))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ...render.frame_graph import RenderPass
+from ...draw.frame_graph import RenderPass
 from ..lit import SurfaceFamily, surface_pass
 
 MAX_CEL_BANDS = 8

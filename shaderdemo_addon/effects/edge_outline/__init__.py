@@ -10,10 +10,10 @@ import math
 import gpu
 import numpy as np
 
-from ...render.frame_data import uniform_buffer
-from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
-from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
-from ...render.shaders import load_glsl
+from ...draw.frame_data import uniform_buffer
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
+from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...core.glsl_source import load_glsl
 from ...scene.snapshot import MAX_SCREEN_OUTLINES
 from ..lit import NORMALS_TARGET
 

@@ -11,9 +11,9 @@ import numpy as np
 
 from typing import Callable, NamedTuple
 
-from ...render.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
-from ...render.fullscreen import draw_fullscreen, fullscreen_shader_info
-from ...render.shaders import glsl_enum
+from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
+from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...core.glsl_source import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
 from ..shadows import shadow_target

@@ -6,7 +6,7 @@ import bpy
 from bpy.props import EnumProperty, IntProperty
 
 from ..base import Settings, tag_owner
-from . import STAGES  # (imported by the package after STAGES)
+from . import STAGES  # imported by the package after STAGES
 
 
 class InspectorSceneSettings(bpy.types.PropertyGroup):

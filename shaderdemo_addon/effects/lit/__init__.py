@@ -10,9 +10,9 @@ from dataclasses import dataclass
 import gpu
 import numpy as np
 
-from ...render.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
-from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
-from ...render.shaders import glsl_enum, load_glsl
+from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...core.glsl_source import glsl_enum, load_glsl
 from ..shadows import shadow_target
 
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...render.frame_data import finite_color
+from ...draw.frame_data import finite_color
 
 
 def _normalize(v: np.ndarray, fallback: np.ndarray) -> np.ndarray:

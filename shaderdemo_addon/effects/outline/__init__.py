@@ -14,10 +14,9 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ...render.frame_data import scene_shader_info
-from ...render.frame_graph import (SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer,
-                                   set_pass_state)
-from ...render.shaders import load_glsl
+from ...draw.frame_data import scene_shader_info
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...core.glsl_source import load_glsl
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
 HULL_DEPTH = "outline_hull_depth"

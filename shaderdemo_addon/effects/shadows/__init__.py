@@ -22,10 +22,10 @@ from dataclasses import dataclass, field
 import gpu
 import numpy as np
 
-from ...render.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
-from ...scene.cache_lifetime import KeptForAWhile
-from ...render.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
-from ...render.shaders import glsl_enum, load_glsl
+from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
+from ...core.cache_lifetime import KeptForAWhile
+from ...draw.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
+from ...core.glsl_source import glsl_enum, load_glsl
 from . import cascades
 
 FILTER_CODES = glsl_enum("SHADOW_FILTER", {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3})  # GLSL: SHADOW_FILTER_PCF3

@@ -13,7 +13,7 @@ import time
 import bpy
 import numpy as np
 
-from ...render.shaders import glsl_enum
+from ...core.glsl_source import glsl_enum
 
 MODES = glsl_enum("WAVE_MODE", {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3})  # GLSL: WAVE_MODE_X, ... (wave_lib.glsl)
 NO_WAVE = np.zeros(4)

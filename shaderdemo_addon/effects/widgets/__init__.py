@@ -12,8 +12,8 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ...render.frame_data import pack_object_data, uniform_buffer
-from ...render.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...draw.frame_data import pack_object_data, uniform_buffer
+from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from .. import wireframe
 
 RIM_SEGMENTS = 48

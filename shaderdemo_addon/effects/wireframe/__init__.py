@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import gpu
 
-from ...render.frame_data import scene_shader_info
-from ...render.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
-from ...render.shaders import load_glsl
+from ...draw.frame_data import scene_shader_info
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...core.glsl_source import load_glsl
 
 SHADER_NAME = "wireframe"
 DEPTH_BIAS = 2.0e-4  # clip-space pull towards the camera so edges win over their own faces

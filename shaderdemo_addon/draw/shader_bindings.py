@@ -7,7 +7,7 @@ import atexit
 
 import gpu
 
-from .shaders import load_glsl
+from ..core.glsl_source import load_glsl
 
 _resync: list = []  # two shaders, a 1x1 target and a one-point batch, made on first use, kept until exit
 

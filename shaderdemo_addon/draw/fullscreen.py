@@ -10,7 +10,8 @@ from typing import Callable
 import gpu
 
 from .frame_graph import FrameContext, framebuffer, set_pass_state
-from .shaders import load_glsl, shader_info
+from ..core.glsl_source import load_glsl
+from .shaders import shader_info
 
 
 def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_constants=(), defines=(),

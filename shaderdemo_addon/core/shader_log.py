@@ -45,7 +45,7 @@ and shaders.numbered_sources puts a `#line` before each text we hand over to sui
             | Error: syntax error, unexpected '}', expecting ',' or ';'
 
 On 4.x a `file:row:col:` before the message names one of Blender's files from the whole-source row
-and is ignored. Each line of an expanded text knows the file and line it came from (shaders.GlslText):
+and is ignored. Each line of an expanded text knows the file and line it came from (glsl_source.GlslText):
 row 56 above is row 56 - 46 + 1 = 11 of the fragment text (line 9 of common_lib.glsl, which that text
 includes, where a missing `;` on line 8 shows).
 """

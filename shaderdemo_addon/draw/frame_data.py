@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .shaders import glsl_define, load_glsl, shader_info
+from ..core.glsl_source import glsl_define, load_glsl
+from .shaders import shader_info
 
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
