@@ -34,7 +34,8 @@ from shaderdemo_addon.blender.render_api import evaluated_depsgraph  # noqa: E40
 from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
 from shaderdemo_addon.effects import EFFECTS  # noqa: E402
 from shaderdemo_addon.render.frame_plan import FramePlan  # noqa: E402
-from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object  # noqa: E402
+from shaderdemo_addon.scene.camera import camera_view_from_object  # noqa: E402
+from shaderdemo_addon.scene.snapshot import build_snapshot  # noqa: E402
 
 
 def build_scene(cuts: int, use_modifier: bool):

@@ -10,7 +10,7 @@ from viewport_harness import Viewport
 
 from scripts import shadow_truth
 from shaderdemo_addon.effects.shadows import cascades
-from shaderdemo_addon.scene.snapshot import CameraView
+from shaderdemo_addon.scene.camera import CameraView
 
 WIDTH, HEIGHT = 128, 96
 

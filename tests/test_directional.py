@@ -8,7 +8,7 @@ import pytest
 from scene_helpers import BACKGROUND, cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 
 from shaderdemo_addon.effects.lit import shade_reference
-from shaderdemo_addon.scene.snapshot import SunLight
+from shaderdemo_addon.scene.lights import SunLight
 
 SIZE = 128
 SCALE = 2.4

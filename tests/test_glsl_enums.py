@@ -27,10 +27,10 @@ OPERAND = r"[A-Za-z_][\w.\[\]]*"
 def python_tables() -> dict[str, dict[str, int]]:
     """Prefix -> the Python table that decides its codes, where the code uses them."""
     from shaderdemo_addon.effects import inspector, lit, shadows, wave
-    from shaderdemo_addon.scene import snapshot
+    from shaderdemo_addon.scene import lights as lights
 
     return {"SHADOW_FILTER": shadows.FILTER_CODES, "WAVE_MODE": wave.MODES, "SHADING_MODEL": lit.SHADING_MODELS,
-            "LIGHT_FALLOFF": snapshot.FALLOFF_CODES, "INSPECT_MODE": inspector.DISPLAY_MODES}
+            "LIGHT_FALLOFF": lights.FALLOFF_CODES, "INSPECT_MODE": inspector.DISPLAY_MODES}
 
 
 def emitted() -> dict[str, str]:

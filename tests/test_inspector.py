@@ -7,7 +7,7 @@ import numpy as np
 from scene_helpers import cube, mesh_object, ortho_camera, sun, unit
 
 from shaderdemo_addon.effects.lit import shade_reference
-from shaderdemo_addon.scene.snapshot import SunLight
+from shaderdemo_addon.scene.lights import SunLight
 
 
 def busy_scene(scene):

@@ -11,7 +11,7 @@ from mathutils import Vector
 from scene_helpers import link, material, ortho_camera, ortho_pixel_centres, sun, unit
 
 from shaderdemo_addon.effects.lit import shade_reference
-from shaderdemo_addon.scene.snapshot import LocalLight
+from shaderdemo_addon.scene.lights import LocalLight
 
 SIZE = 96
 SCALE = 8.0

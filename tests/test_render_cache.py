@@ -306,7 +306,7 @@ def test_unused_entries_are_freed(addon, scene):
     addon.render_image(scene)
     assert "Prop" in addon.last_frame_stats()["freed"]  # a deleted object goes at once
     cache = get_renderer().meshes
-    shadows = get_renderer().shadow_cache
+    shadows = get_renderer().effect_caches["shadows"]
     kept = (cache.keep_frames, cache.keep_seconds, shadows.keep_frames, shadows.keep_seconds)
     other = bpy.data.scenes.new("other_scene")
     try:

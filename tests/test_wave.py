@@ -136,7 +136,8 @@ def test_wave_widens_bounds(addon, scene):
     from shaderdemo_addon.blender.render_api import evaluated_depsgraph
     from shaderdemo_addon.render.renderer import get_renderer
     from shaderdemo_addon.effects import EFFECTS
-    from shaderdemo_addon.scene.snapshot import build_snapshot, camera_view_from_object
+    from shaderdemo_addon.scene.camera import camera_view_from_object
+    from shaderdemo_addon.scene.snapshot import build_snapshot
 
     ortho_camera(scene)
     water = grid(scene)

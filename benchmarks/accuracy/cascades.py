@@ -53,7 +53,7 @@ def run(args, out: Path) -> dict:
                     for _ in range(repeats):
                         sd.render_image(scene, width, height)
                         frames.append(sd.last_frame_stats())
-                    get_renderer().shadow_cache.clear()  # the depth pass once more: its cost and its cascades'
+                    get_renderer().effect_caches["shadows"].clear()  # the depth pass once more: its cost and its cascades'
                     sd.render_image(scene, width, height)
                     depth = sd.last_frame_stats()
                 finally:

@@ -21,7 +21,7 @@ def run(args, out) -> dict:
     from mathutils import Vector
 
     from shaderdemo_addon.effects.lit import shade_reference
-    from shaderdemo_addon.scene.snapshot import SunLight
+    from shaderdemo_addon.scene.lights import SunLight
 
     size = 96 if args.quick else 512
     scene = bpy.data.scenes.new("accuracy_lighting")

@@ -123,7 +123,7 @@ def run(args, out: Path) -> dict:
                 for _ in range(repeats):  # the map is re-used: the cost of shading with it
                     image = sd.render_image(scene, size, size)
                     times.append(sd.last_frame_stats()["total_ms"])
-                get_renderer().shadow_cache.clear()  # force the depth pass once more: its cost
+                get_renderer().effect_caches["shadows"].clear()  # force the depth pass once more: its cost
                 sd.render_image(scene, size, size)
                 depth_ms = sum(ms for name, ms in sd.last_frame_stats()["ms"].items() if name.startswith("shadow_"))
                 measured = (unshadowed[..., 0] - image[..., 0] > 0.05) & floor

@@ -15,7 +15,7 @@ from .render_api import take_request
 from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer
 from ..scene.boundary import UserError, check_view
-from ..scene.snapshot import CameraView, camera_view_from_object
+from ..scene.camera import CameraView, camera_view_from_object
 
 
 class ShaderDemoRenderEngine(bpy.types.RenderEngine):

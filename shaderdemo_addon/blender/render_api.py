@@ -12,7 +12,7 @@ from . import ENGINE_ID, gpu_context
 from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer, validate_size
 from ..scene.boundary import UserError
-from ..scene.snapshot import camera_view_from_object
+from ..scene.camera import camera_view_from_object
 
 
 def scene_view_layer(scene):

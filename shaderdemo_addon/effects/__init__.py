@@ -4,7 +4,7 @@ iterate it (effects/base.py: the contract; docs/architecture.md: adding an effec
 
 from importlib import import_module
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, wave, widgets, wireframe
+from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
 from .base import Effect
 
 
@@ -15,7 +15,7 @@ def settings_of(name: str) -> dict:
 
 EFFECTS = (
     Effect("wave", "Wave", wave, settings_of("wave"), demo="WAVE"),
-    Effect("tessellation", "Tessellation", None, settings_of("tessellation"), demo="TESSELLATION"),
+    Effect("tessellation", "Tessellation", tessellation, settings_of("tessellation"), demo="TESSELLATION"),
     Effect("shadows", "Shadows", shadows, settings_of("shadows"), demo="SHADOWS"),
     Effect("lit", "Lit", lit, demo="DIRECTIONAL_LIGHTS"),
     Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights"), demo="SPOT_LIGHT"),

@@ -63,12 +63,29 @@ class Settings:
         return self.record(**{f.name: getattr(checked, f.name) for f in fields(self.record)})
 
 
+# The hooks an effect's module may define (every one optional; docs/architecture.md, "The effect
+# contract"). The renderer and the snapshot call them in registry order; none imports the registry.
+HOOKS = {
+    "SHADERS": "dict: shader name -> create-info builder (compiled on first use)",
+    "TARGETS": "dict: target name -> TargetSpec its passes write (declared in every frame graph)",
+    "frame_values": "frame_values(record) -> what snapshot.settings.<name> holds (default: the frozen record)",
+    "prepare_objects": "prepare_objects(objects, frame) -> objects: change the drawn objects before the "
+                       "snapshot freezes (the wave's uniforms, tessellated meshes); frame: snapshot.ObjectFrame",
+    "Cache": "a class kept by the renderer across frames (begin_frame, end_frame, clear, __len__, "
+             "freed_this_frame), handed to plan()",
+    "plan": "plan(snapshot, plan, cache): fill the frame plan before any pass is added (the shadow maps, "
+            "lit's extra outputs another effect reads: plan.surface_outputs)",
+    "passes": "passes(snapshot, plan, graph) -> [RenderPass]: only what the frame needs",
+    "after_frame": "after_frame(snapshot, interactive): after a frame was drawn (the wave's redraw clock)",
+    "stop": "stop(): when the renderer stops (unregister)",
+}
+
+
 @dataclass(frozen=True)
 class Effect:
-    """One effect: its name (the settings' property name and the panels' ids), its label, its code
-    (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, plan, graph)`; an effect
-    drawn inside other passes, as the wave, has neither), its settings per owner, and the demo scene
-    that shows it (blender/demos.py: DEMOS)."""
+    """One effect: its name (the settings' property name and the panels' ids), its label, its module
+    (`code`: the HOOKS it defines; an effect drawn inside other passes, as the wave, defines no
+    passes), its settings per owner and the demo scene that shows it (blender/demos.py: DEMOS)."""
 
     name: str
     label: str
@@ -76,10 +93,23 @@ class Effect:
     settings: dict[str, Settings] = field(default_factory=dict)  # owner ("Scene", "Object", "Light") -> Settings
     demo: str | None = None
 
+    def hook(self, name: str):
+        """The module's hook `name` (HOOKS), None when it has none."""
+        assert name in HOOKS, name
+        return getattr(self.code, name, None)
+
     @property
     def shaders(self) -> dict:
-        return getattr(self.code, "SHADERS", {})
+        return self.hook("SHADERS") or {}
+
+    @property
+    def targets(self) -> dict:
+        return self.hook("TARGETS") or {}
+
+    def frame_values(self, record):
+        derive = self.hook("frame_values")
+        return derive(record) if derive is not None else record
 
     def passes(self, snapshot, plan, graph) -> list:
-        passes = getattr(self.code, "passes", None)
+        passes = self.hook("passes")
         return passes(snapshot, plan, graph) if passes is not None else []

@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 class FramePlan:
     shadow_maps: list = field(default_factory=list)  # effects/shadows ShadowMap, in slot order
     stages: list = field(default_factory=list)  # what the inspector can show (effects/inspector)
+    surface_outputs: set = field(default_factory=set)  # lit's extra targets another effect reads this frame
+    outline_ids: dict = field(default_factory=dict)  # object index -> screen-outline palette slot (edge_outline)
     warnings: list = field(default_factory=list)
 
     def shadow_slot(self, light) -> int:

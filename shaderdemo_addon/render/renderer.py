@@ -13,7 +13,6 @@ import gpu
 import numpy as np
 
 from .. import effects
-from ..effects import shadows, wave
 from ..draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
 from .frame_plan import FramePlan
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
@@ -21,13 +20,15 @@ from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
 from ..draw.shaders import ShaderCache
 from ..scene.boundary import UserError
-from ..scene.snapshot import CameraView, SceneSnapshot, build_snapshot
+from ..scene.camera import CameraView
+from ..scene.snapshot import SceneSnapshot, build_snapshot
 
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
-    """The scene's targets; effects declare theirs. Only targets a kept pass touches get allocated."""
-    return {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F"),
-            "scene_normal": TargetSpec("RGBA16F"), "scene_light": TargetSpec("RGBA16F"),
-            "scene_cascade": TargetSpec("RGBA16F")}
+    """The scene's targets and every effect's TARGETS. Only targets a kept pass touches get allocated."""
+    targets = {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F")}
+    for effect in effects.EFFECTS:
+        targets.update(effect.targets)
+    return targets
 
 
 def validate_size(width, height) -> tuple[int, int]:
@@ -54,7 +55,7 @@ class Renderer:
             for name, builder in effect.shaders.items():
                 self.shaders.declare(name, builder)
         self.meshes = MeshCache()
-        self.shadow_cache = shadows.ShadowCache()
+        self.effect_caches = {e.name: e.hook("Cache")() for e in effects.EFFECTS if e.hook("Cache") is not None}
         self.pool = TexturePool()
         self.last_stats: dict = {}
         self._white_texture = None
@@ -71,12 +72,17 @@ class Renderer:
         if self.begin_frame is not None:
             self.begin_frame(self.shaders, interactive)  # changed GLSL files: their shaders rebuild
         self.meshes.begin_frame()
-        self.shadow_cache.begin_frame()
+        for cache in self.effect_caches.values():
+            cache.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive)
         self.meshes.end_frame(_live_object_uids)
         plan = FramePlan()  # beside the snapshot, which is not changed from here on
-        plan.shadow_maps = shadows.plan(snapshot, self.shadow_cache, plan.warnings)
-        self.shadow_cache.end_frame()
+        for effect in effects.EFFECTS:
+            plan_hook = effect.hook("plan")
+            if plan_hook is not None:
+                plan_hook(snapshot, plan, self.effect_caches.get(effect.name))
+        for cache in self.effect_caches.values():
+            cache.end_frame()
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height,
                            resources=self._frame_resources(snapshot, plan))
@@ -92,8 +98,10 @@ class Renderer:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
         self.pool.end_frame()
-        if interactive:
-            wave.request_free_clock(snapshot.settings.wave_clock == "FREE" and any(o.waves for o in snapshot.objects))
+        for effect in effects.EFFECTS:
+            after_frame = effect.hook("after_frame")
+            if after_frame is not None:
+                after_frame(snapshot, interactive)
         stats.update(
             size=[width, height],
             purpose=purpose,
@@ -102,8 +110,8 @@ class Renderer:
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
             verified=list(self.meshes.verified_this_frame),
-            freed=self.meshes.freed_this_frame + self.shadow_cache.freed_this_frame,
-            cached={"meshes": len(self.meshes), "shadow_maps": len(self.shadow_cache)},
+            freed=self.meshes.freed_this_frame + [f for c in self.effect_caches.values() for f in c.freed_this_frame],
+            cached={"meshes": len(self.meshes), **{c.stat_name: len(c) for c in self.effect_caches.values()}},
             objects=len(snapshot.objects),
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
@@ -183,7 +191,8 @@ class Renderer:
     def forget_scene_data(self) -> None:
         """Drop everything derived from the scene (undo and file loads replace the data)."""
         self.meshes.clear()
-        self.shadow_cache.clear()
+        for cache in self.effect_caches.values():
+            cache.clear()
 
     def free(self) -> None:
         self.shaders.clear()
@@ -215,7 +224,10 @@ def start(begin_frame=None) -> None:
 
 def stop() -> None:
     global _renderer
-    wave.stop_free_clock()
+    for effect in effects.EFFECTS:
+        stop_hook = effect.hook("stop")
+        if stop_hook is not None:
+            stop_hook()
     if _renderer is not None:
         _renderer.free()
     _renderer = None

@@ -16,6 +16,7 @@ blur_data.glsl, glsl/fullscreen_vert.glsl.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -126,6 +127,24 @@ def pack_blur_data(direction, rows: np.ndarray) -> bytes:
 
 
 SHADERS.update(_blur_pass_shaders())
+
+
+@dataclass(frozen=True)
+class BlurValues:
+    """The blur's frame values (snapshot.settings.blur), None when it is off."""
+
+    downscale: int  # 1, 2 or 4
+    taps: int
+    sigma: float  # full-resolution pixels
+    linear_sampling: bool
+    strength: float
+
+
+def frame_values(record) -> BlurValues | None:
+    if not record.enabled:
+        return None
+    return BlurValues(int(record.downscale), int(record.taps), float(record.sigma), record.linear_sampling,
+                      float(record.strength))
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:

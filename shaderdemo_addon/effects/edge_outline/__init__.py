@@ -13,12 +13,12 @@ import numpy as np
 from ...draw.frame_data import uniform_buffer
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
-from ...core.glsl_source import load_glsl
-from ...scene.snapshot import MAX_SCREEN_OUTLINES
+from ...core.glsl_source import glsl_define, load_glsl
 from ..lit import NORMALS_TARGET
 
 DEPTH_THRESHOLD = 0.05  # a 5 % jump in view depth is an edge
 CREASE_ANGLE = math.radians(40.0)  # normals further apart than this are a crease
+MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")  # palette slots
 
 
 def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
@@ -32,27 +32,45 @@ def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {"outline_edges": _build_edge_shader}
 
 
+def screen_outline_ids(snapshot) -> dict[int, int]:
+    """Object index -> 1-based palette slot, for objects with a screen-space outline."""
+    ids = {}
+    for ob in snapshot.objects:
+        if ob.settings is not None and ob.settings.outline.enabled and ob.settings.outline.mode == "SCREEN":
+            ids[ob.index] = min(len(ids) + 1, MAX_SCREEN_OUTLINES)
+    return ids
+
+
+def plan(snapshot, frame_plan, _cache) -> None:
+    """The outlined objects' palette slots, which the surface passes write into the normals target."""
+    frame_plan.outline_ids = screen_outline_ids(snapshot)
+    if frame_plan.outline_ids:
+        frame_plan.surface_outputs.add(NORMALS_TARGET)
+
+
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    if not snapshot.outline_ids:  # (the inspector's normals view alone needs no edge pass)
+    if not plan.outline_ids:  # (the inspector's normals view alone needs no edge pass)
         return []
-    return [RenderPass("outline_edges", draw_edges, writes=(SCENE_COLOR,), reads=(NORMALS_TARGET, SCENE_DEPTH))]
+    ids = plan.outline_ids
+    return [RenderPass("outline_edges", lambda ctx: draw_edges(ctx, ids), writes=(SCENE_COLOR,),
+                       reads=(NORMALS_TARGET, SCENE_DEPTH))]
 
 
-def pack_palette(snapshot) -> bytes:
+def pack_palette(snapshot, outline_ids: dict) -> bytes:
     data = np.zeros((MAX_SCREEN_OUTLINES + 1, 4), np.float32)
     for ob in snapshot.objects:
-        slot = snapshot.outline_ids.get(ob.index)
+        slot = outline_ids.get(ob.index)
         if slot:
             data[slot, :3] = ob.settings.outline.color[:3]
             data[slot, 3] = max(float(ob.settings.outline.width), 1.0)
     return data.tobytes()
 
 
-def draw_edges(ctx: FrameContext) -> None:
+def draw_edges(ctx: FrameContext, outline_ids: dict) -> None:
     inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
 
     def bind(shader):
-        palette = uniform_buffer(pack_palette(ctx.snapshot))
+        palette = uniform_buffer(pack_palette(ctx.snapshot, outline_ids))
         shader.uniform_block("palette", palette)
         shader.uniform_sampler("normal_texture", ctx.textures[NORMALS_TARGET])
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])

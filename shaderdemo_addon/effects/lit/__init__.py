@@ -11,7 +11,7 @@ import gpu
 import numpy as np
 
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
-from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...core.glsl_source import glsl_enum, load_glsl
 from ..shadows import shadow_target
 
@@ -56,6 +56,8 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
 LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
 CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascades, for the inspector
+SURFACE_OUTPUTS = (NORMALS_TARGET, LIGHT_TARGET, CASCADE_TARGET)  # in fragment-output order
+TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
 
 
 def cascade_slot(plan) -> int:
@@ -64,10 +66,9 @@ def cascade_slot(plan) -> int:
 
 
 def extra_targets(snapshot, plan) -> tuple[str, ...]:
-    """The surface passes' outputs beyond colour and depth this frame, in fragment-output order."""
-    cascades = snapshot.settings.inspect_stage == "SHADOW_CASCADES" and cascade_slot(plan) >= 0
-    return ((NORMALS_TARGET,) if snapshot.needs_normals else ()) + ((LIGHT_TARGET,) if snapshot.needs_light else ()) \
-        + ((CASCADE_TARGET,) if cascades else ())
+    """The surface passes' outputs beyond colour and depth this frame, in fragment-output order: those
+    another effect asked for in its plan hook (plan.surface_outputs)."""
+    return tuple(name for name in SURFACE_OUTPUTS if name in plan.surface_outputs)
 
 
 @dataclass(frozen=True)
@@ -159,7 +160,7 @@ def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, sna
     extra = extra_targets(snapshot, plan)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
-                                                      len(plan.shadow_maps)),
+                                                      len(plan.shadow_maps), plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
 
 
@@ -176,7 +177,7 @@ def _lit_uniforms(shader, ob) -> None:
 
 
 def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),
-                  shadow_count: int = 0) -> None:
+                  shadow_count: int = 0, outline_ids=None) -> None:
     """Draw `objects` with a surface shader variant (name, builder), one draw per material;
     object_uniforms(shader, ob) sets what the shading model needs per object."""
     shader = ctx.shaders.get(*variant)
@@ -196,7 +197,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
                 shader.uniform_int("receive_shadows", int(ob.settings.shadows.receive))
             object_uniforms(shader, ob)
             if NORMALS_TARGET in extra:
-                shader.uniform_float("outline_id", float(ctx.snapshot.outline_ids.get(ob.index, 0)))
+                shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
             for material_index, batch in mesh_gpu.triangle_batches.items():
                 look = ob.material(material_index)
                 texture = ctx.resources.image_textures.get(look.image.name) if look.image else None

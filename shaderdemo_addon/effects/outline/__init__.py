@@ -53,7 +53,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not objects:
         return []
     hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
-    if snapshot.settings.inspect_stage == "OUTLINE_HULL":  # the original's "first pass" picture
+    if snapshot.settings.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
         hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, objects, HULL_TARGET, HULL_DEPTH),

@@ -45,6 +45,23 @@ def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
 SHADERS = {"shadow_depth": _build_depth_shader}
 
 
+@dataclass(frozen=True)
+class ShadowValues:
+    """The scene's shadow settings for a frame (snapshot.settings.shadows)."""
+
+    resolution: int
+    filter: str  # a FILTER_CODES name
+    bias: tuple  # constant, slope-scaled, normal offset, in shadow-map texels
+    cascades: tuple  # a sun's cascades: count, split lambda, blend, max distance
+
+
+def frame_values(record) -> ShadowValues:
+    return ShadowValues(int(record.resolution), record.filter,
+                        (float(record.bias_constant), float(record.bias_slope), float(record.normal_offset)),
+                        (int(record.cascade_count), float(record.cascade_lambda), float(record.cascade_blend),
+                         float(record.max_distance)))
+
+
 @dataclass
 class ShadowMap:
     """One light's shadow map this frame: a spot's single view, or a sun's cascades (cascades.py),
@@ -161,13 +178,13 @@ def fit_receivers(direction_to_light, receiver_corners, caster_corners, resoluti
 
 def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
     """The sun's cascades for this frame's camera (cascades.fit_cascades with the scene's settings)."""
-    settings = snapshot.settings
+    settings = snapshot.settings.shadows
     if SUN_FIT == "RECEIVERS":
         return fit_receivers(light.direction_to_light, receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3),
                              resolution)
-    _count, weight, blend, max_distance = settings.shadow_cascades
+    _count, weight, blend, max_distance = settings.cascades
     count = 1 if snapshot.camera.is_orthographic else int(_count)
-    pad = FILTER_RADIUS[settings.shadow_filter] + settings.shadow_bias[2] + 2.0
+    pad = FILTER_RADIUS[settings.filter] + settings.bias[2] + 2.0
     return cascades.fit_cascades(snapshot.camera, sun_view(light.direction_to_light), receiver_boxes, caster_boxes,
                                  int(count), float(weight), float(blend), resolution, pad, float(max_distance))
 
@@ -187,6 +204,8 @@ def fit_spot(light, receiver_corners, caster_corners):
 
 
 class ShadowCache(KeptForAWhile):
+    stat_name = "shadow_maps"  # its count in the stats' `cached`
+
     """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
     re-rendered only when what it shows changed. Unused maps (a deleted light, a scene no longer
     rendered) go after a while (KeptForAWhile)."""
@@ -250,7 +269,16 @@ def world_boxes(objects) -> np.ndarray:
     return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
 
 
-def plan(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
+Cache = ShadowCache  # the renderer keeps one across frames and hands it to plan()
+
+
+def plan(snapshot, frame_plan, cache: ShadowCache) -> None:
+    """The frame's shadow maps, in slot order, into the plan (lit, the inspector and the depth
+    passes read them there)."""
+    frame_plan.shadow_maps = plan_maps(snapshot, cache, frame_plan.warnings)
+
+
+def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
     sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
     receivers = [o for o in snapshot.objects if o.settings.shadows.receive and o.entry.arrays.triangle_count]
@@ -263,24 +291,24 @@ def plan(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
     caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
-    settings = snapshot.settings
+    settings = snapshot.settings.shadows
     caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []
     for light in lights[:MAX_SHADOWS]:
-        resolution = light.shadow_resolution or settings.shadow_resolution
+        resolution = light.shadow_resolution or settings.resolution
         is_sun = hasattr(light, "direction_to_light")  # a SunLight
         if is_sun:
             # an orthographic view has no perspective to spend texels on: one map fitted to it is best
-            count = int(settings.shadow_cascades[0]) if SUN_FIT == "VIEW" and not snapshot.camera.is_orthographic else 1
+            count = int(settings.cascades[0]) if SUN_FIT == "VIEW" and not snapshot.camera.is_orthographic else 1
             # the cascades share the map: 2 take half of it each, 3-4 a quarter (its memory and fill stay)
             resolution = min(resolution, limit) // (2 if count > 1 else 1)
             depends_on = b"".join((snapshot.camera.view.tobytes(), snapshot.camera.projection.tobytes(),
                                    receiver_boxes.tobytes(), caster_boxes.tobytes(),
                                    np.asarray(light.direction_to_light, dtype=np.float64).tobytes(),
-                                   repr((resolution, settings.shadow_cascades, settings.shadow_filter,
-                                         settings.shadow_bias, SUN_FIT, cascades.SNAP)).encode()))
+                                   repr((resolution, settings.cascades, settings.filter,
+                                         settings.bias, SUN_FIT, cascades.SNAP)).encode()))
             fits = cache.fit((snapshot.scene_uid, light.uid), depends_on,
                              lambda: fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution))
             if not fits:
@@ -302,7 +330,7 @@ def plan(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
         key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
                tuple(m.tobytes() for m in members), caster_key)
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
-                           bias=settings.shadow_bias, filter_code=FILTER_CODES[settings.shadow_filter], key=key,
+                           bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
                            light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
                            view_distance=view_distance,

@@ -1,22 +1,24 @@
 """Wave: a vertex-stage sine displacement along object-space Z with analytic normals.
 
-No pass of its own: the LIT, wireframe (and later shadow and outline) vertex stages
-include wave_lib.glsl, and only a waving object's uniforms change per frame.
-The phase is wrapped on the CPU in float64, so frame 10^6 is as smooth as frame 1.
+No pass of its own: the surface, wireframe, shadow and outline vertex stages include
+wave_lib.glsl; prepare_objects gives each waving object its uniform, and only those change per
+frame. The phase is wrapped on the CPU in float64, so frame 10^6 is as smooth as frame 1. In the
+viewport a Free Running clock keeps a redraw timer alive while something waves (after_frame).
 """
 
 from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import bpy
 import numpy as np
 
 from ...core.glsl_source import glsl_enum
+from ...scene.snapshot import NO_WAVE
 
 MODES = glsl_enum("WAVE_MODE", {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3})  # GLSL: WAVE_MODE_X, ... (wave_lib.glsl)
-NO_WAVE = np.zeros(4)
 FREE_CLOCK_HZ = 30.0
 _clock_start = time.monotonic()
 
@@ -33,6 +35,27 @@ def wave_uniform(settings, seconds: float) -> np.ndarray:
     cycles = math.fmod(settings.wave.speed * seconds, 1.0)  # float64: exact periodicity
     phase = 2.0 * math.pi * (cycles + 1.0 if cycles < 0.0 else cycles)
     return np.array([settings.wave.height, k, phase, MODES[settings.wave.direction]], dtype=np.float64)
+
+
+def prepare_objects(objects, frame) -> list:
+    """Each waving object with its (height, k, phase, mode) at this frame's time: the scene's, or
+    the free-running clock in an interactive viewport redraw."""
+    free = frame.interactive and frame.settings.wave.clock == "FREE"
+    seconds = free_time() if free else frame.seconds
+    result = []
+    for ob in objects:
+        wave = wave_uniform(ob.settings, seconds)
+        result.append(ob if wave is NO_WAVE else replace(ob, wave=wave))
+    return result
+
+
+def after_frame(snapshot, interactive: bool) -> None:
+    if interactive:
+        request_free_clock(snapshot.settings.wave.clock == "FREE" and any(o.waves for o in snapshot.objects))
+
+
+def stop() -> None:
+    stop_free_clock()
 
 
 def wave_reference(positions: np.ndarray, normals: np.ndarray, wave) -> tuple[np.ndarray, np.ndarray]:

@@ -30,7 +30,7 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    if not snapshot.settings.show_wireframe or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
+    if not snapshot.settings.wireframe.enabled or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
         return []
     return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH))]
 
@@ -43,7 +43,7 @@ def draw_wireframe(ctx: FrameContext) -> None:
         gpu.state.line_width_set(1.0)
         shader.bind()
         shader.uniform_block("frame", ctx.resources.frame_ubo)
-        shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
+        shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe.color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob in ctx.snapshot.objects:
             batch = ctx.meshes.gpu_for(ob.entry, ob.name).edge_batch(ob.entry.arrays)
