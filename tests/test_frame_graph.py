@@ -133,3 +133,23 @@ def test_deleted_object_leaves_the_cache_and_the_frame(addon, scene):
     image = addon.render_image(scene, 32, 32)
     assert addon.last_frame_stats()["objects"] == 0
     assert np.allclose(image, BACKGROUND, atol=1e-7)
+
+
+def test_post_chain_follows_the_colour_from_effect_to_effect():
+    """The frame's colour moves along the post chain: each push_color is the next one's input, and the
+    frame's output is where the colour ends (an effect that writes its own target is not dropped)."""
+    from shaderdemo_addon.draw.frame_graph import SCENE_COLOR, FrameGraph, TargetSpec
+
+    graph = FrameGraph({SCENE_COLOR: TargetSpec("RGBA32F"), "fogged": TargetSpec("RGBA32F"),
+                        "blurred": TargetSpec("RGBA32F")})
+    assert graph.color_input() == graph.output == SCENE_COLOR
+    graph.push_color("fogged")
+    assert graph.color_input() == "fogged"
+    graph.push_color("blurred")
+    assert graph.color_input() == graph.output == "blurred"
+    try:
+        graph.push_color("undeclared")
+    except KeyError as error:
+        assert "undeclared" in str(error)
+    else:
+        raise AssertionError("push_color accepted an undeclared target")

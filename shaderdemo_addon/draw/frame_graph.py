@@ -3,6 +3,12 @@
 Effects contribute `RenderPass`es; the graph allocates each pass's targets lazily from
 a pool (so a pass that does not run allocates nothing), clears a target on its first
 write, times every pass (GPU-synced) and records the statistics.
+
+The post chain: the frame's colour is in one target at a time, `color_input()` (SCENE_COLOR
+until a post effect moves it). An effect that reads the frame and writes a new image into a
+target of its own calls `push_color(target)`; one that draws over the frame draws into
+`color_input()` (blending as it needs). Effects add their passes in registry order, so that is
+the chain's order, and the frame's output is whatever holds the colour at the end.
 """
 
 from __future__ import annotations
@@ -102,11 +108,26 @@ class FrameContext:
 
 
 class FrameGraph:
-    def __init__(self, targets: dict[str, TargetSpec], output: str) -> None:
+    def __init__(self, targets: dict[str, TargetSpec]) -> None:
         self.targets = targets
-        self.output = output
         self.passes: list[RenderPass] = []
         self.provided: dict[str, object] = {}
+        self._color = SCENE_COLOR
+
+    def color_input(self) -> str:
+        """The target that holds the frame's colour so far: what a post effect reads or draws over."""
+        return self._color
+
+    def push_color(self, target: str) -> None:
+        """From here on the frame's colour is in `target` (a post effect wrote its image there)."""
+        if target not in self.targets:
+            raise KeyError(f"push_color: undeclared target '{target}'")
+        self._color = target
+
+    @property
+    def output(self) -> str:
+        """The frame's result: the colour at the end of the chain."""
+        return self._color
 
     def add(self, render_pass: RenderPass) -> None:
         for name in (*render_pass.writes, *render_pass.reads):

@@ -35,18 +35,19 @@ def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_c
     return info
 
 
-def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Callable) -> None:
+def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Callable, blend: str = "NONE") -> None:
     """Draw the full-screen triangle into `target`; bind(shader) sets the inputs and returns
-    whatever must stay alive until the draw (uniform buffers)."""
+    whatever must stay alive until the draw (uniform buffers). `blend`: a gpu.state blend mode
+    (e.g. 'ALPHA_PREMULT' to draw premultiplied colour over the frame)."""
     draw_fullscreen_into(framebuffer(ctx, (target,)), ctx.textures[target], ctx.shaders.get(shader_name),
-                         ctx.resources.fullscreen_batch, bind)
+                         ctx.resources.fullscreen_batch, bind, blend)
     ctx.count_draw(1)
 
 
-def draw_fullscreen_into(fb, texture, shader, batch, bind: Callable) -> None:
+def draw_fullscreen_into(fb, texture, shader, batch, bind: Callable, blend: str = "NONE") -> None:
     """draw_fullscreen outside a frame: into framebuffer `fb` whose colour target is `texture`."""
     with fb.bind():
-        set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False)
+        set_pass_state(fb, texture.width, texture.height, depth_test="NONE", depth_write=False, blend=blend)
         shader.bind()
         keep_alive = bind(shader)
         batch.draw(shader)

@@ -86,7 +86,7 @@ class Renderer:
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height,
                            resources=self._frame_resources(snapshot, plan))
-        graph = FrameGraph(frame_targets(snapshot.settings.target_format), output=SCENE_COLOR)
+        graph = FrameGraph(frame_targets(snapshot.settings.target_format))
         for effect in effects.EFFECTS:
             for render_pass in effect.passes(snapshot, plan, graph):
                 graph.add(render_pass)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...draw.frame_graph import SCENE_COLOR, FrameContext, RenderPass, TargetSpec, read_pixels
+from ...draw.frame_graph import FrameContext, RenderPass, TargetSpec, read_pixels
 from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...core.glsl_source import glsl_define, load_glsl
 
@@ -153,12 +153,12 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         return []
     factor = settings.downscale
     color_format = snapshot.settings.target_format
-    source = SCENE_COLOR
+    frame = source = graph.color_input()
     chain = []
     if factor > 1:
         graph.declare("blur_down", TargetSpec(color_format, 1.0 / factor, clear=False))
-        chain.append(RenderPass("blur_downscale", lambda ctx: _downscale(ctx, factor), writes=("blur_down",),
-                                reads=(SCENE_COLOR,)))
+        chain.append(RenderPass("blur_downscale", lambda ctx: _downscale(ctx, frame, factor), writes=("blur_down",),
+                                reads=(frame,)))
         source = "blur_down"
     graph.declare("blur_h", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare("blur_v", TargetSpec(color_format, 1.0 / factor, clear=False))
@@ -169,16 +169,16 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
                    writes=("blur_h",), reads=(source,)),
         RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", "y", taps, sigma, linear),
                    writes=("blur_v",), reads=("blur_h",)),
-        RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, settings.strength),
-                   writes=(OUTPUT,), reads=(SCENE_COLOR, "blur_v")),
+        RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, frame, settings.strength),
+                   writes=(OUTPUT,), reads=(frame, "blur_v")),
     ]
-    graph.output = OUTPUT
+    graph.push_color(OUTPUT)
     return chain
 
 
-def _downscale(ctx: FrameContext, factor: int) -> None:
+def _downscale(ctx: FrameContext, frame: str, factor: int) -> None:
     def bind(shader):
-        shader.uniform_sampler("source", ctx.textures[SCENE_COLOR])
+        shader.uniform_sampler("source", ctx.textures[frame])
 
     draw_fullscreen(ctx, f"blur_downscale_{factor}", "blur_down", bind)
 
@@ -241,10 +241,10 @@ def _quad_sharing_matches(shaders, batch) -> bool:
     return True
 
 
-def _composite(ctx: FrameContext, strength: float) -> None:
+def _composite(ctx: FrameContext, frame: str, strength: float) -> None:
     def bind(shader):
         if strength < 1.0:
-            shader.uniform_sampler("sharp", ctx.textures[SCENE_COLOR])
+            shader.uniform_sampler("sharp", ctx.textures[frame])
             shader.uniform_float("strength", strength)
         shader.uniform_sampler("blurred_frame", ctx.textures["blur_v"])
         output = ctx.textures[OUTPUT]

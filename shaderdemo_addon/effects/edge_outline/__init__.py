@@ -11,8 +11,9 @@ import gpu
 import numpy as np
 
 from ...draw.frame_data import uniform_buffer
-from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass
+from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...core.glsl_source import glsl_define, load_glsl
 from ..lit import NORMALS_TARGET
 
@@ -24,8 +25,7 @@ MAX_SCREEN_OUTLINES = glsl_define("outline_palette.glsl", "MAX_SCREEN_OUTLINES")
 def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "outline_edges_frag.glsl", ("normal_texture", "depth_texture"),
-        (("VEC4", "inverse_projection_z"), ("VEC4", "inverse_projection_w"), ("FLOAT", "depth_threshold"),
-         ("FLOAT", "crease_cosine")),
+        (*PUSH_CONSTANTS, ("FLOAT", "depth_threshold"), ("FLOAT", "crease_cosine")),
         uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"))
 
 
@@ -51,8 +51,8 @@ def plan(snapshot, frame_plan, _cache) -> None:
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not plan.outline_ids:  # (the inspector's normals view alone needs no edge pass)
         return []
-    ids = plan.outline_ids
-    return [RenderPass("outline_edges", lambda ctx: draw_edges(ctx, ids), writes=(SCENE_COLOR,),
+    ids, frame = plan.outline_ids, graph.color_input()
+    return [RenderPass("outline_edges", lambda ctx: draw_edges(ctx, ids, frame), writes=(frame,),
                        reads=(NORMALS_TARGET, SCENE_DEPTH))]
 
 
@@ -66,18 +66,16 @@ def pack_palette(snapshot, outline_ids: dict) -> bytes:
     return data.tobytes()
 
 
-def draw_edges(ctx: FrameContext, outline_ids: dict) -> None:
-    inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
-
+def draw_edges(ctx: FrameContext, outline_ids: dict, frame: str) -> None:
+    """The outline colour over the frame where an outlined object's edge is (the rest discarded)."""
     def bind(shader):
         palette = uniform_buffer(pack_palette(ctx.snapshot, outline_ids))
         shader.uniform_block("palette", palette)
         shader.uniform_sampler("normal_texture", ctx.textures[NORMALS_TARGET])
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
-        shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
-        shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
+        bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("depth_threshold", DEPTH_THRESHOLD)
         shader.uniform_float("crease_cosine", math.cos(CREASE_ANGLE))
         return palette
 
-    draw_fullscreen(ctx, "outline_edges", SCENE_COLOR, bind)
+    draw_fullscreen(ctx, "outline_edges", frame, bind)

@@ -2,14 +2,11 @@
  * neighbour belongs to another object (or the background), lies at a clearly different
  * depth, or faces a clearly different way (inner creases). Only objects that asked for it
  * (scene_normal.a = their palette slot) are outlined; everything else is discarded. */
+#include "depth_lib.glsl"
 
 float view_depth(ivec2 texel)
 {
-  float ndc = texelFetch(depth_texture, texel, 0).r * 2.0 - 1.0;
-  /* z and w of inverse(projection) x (x, y, ndc, 1); x and y drop out of z/w for our projections. */
-  float z = inverse_projection_z.z * ndc + inverse_projection_z.w;
-  float w = inverse_projection_w.z * ndc + inverse_projection_w.w;
-  return abs(w) > 1e-30 ? z / w : 0.0;
+  return view_depth(texelFetch(depth_texture, texel, 0).r);
 }
 
 void main()

@@ -13,6 +13,7 @@ from typing import Callable, NamedTuple
 
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...core.glsl_source import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
@@ -69,8 +70,7 @@ OUTPUT = "inspect_output"
 def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "inspect_frag.glsl", ("source",),
-        (("INT", "mode"), ("VEC2", "inverse_size"), ("VEC4", "inverse_projection_z"),
-         ("VEC4", "inverse_projection_w"), ("FLOAT", "far_distance")))
+        (("INT", "mode"), ("VEC2", "inverse_size"), *PUSH_CONSTANTS, ("FLOAT", "far_distance")))
 
 
 SHADERS = {"inspect": _build_inspect_shader}
@@ -110,12 +110,11 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         return []
     source, mode = STAGES[stage].target(snapshot, plan), STAGES[stage].mode
     graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
-    graph.output = OUTPUT
+    graph.push_color(OUTPUT)
     return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]
 
 
 def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
-    inverse_projection = np.linalg.inv(ctx.snapshot.camera.projection)
     corners = [o.world_bounds() for o in ctx.snapshot.objects]
     eye = ctx.snapshot.camera.position
     far = max((float(np.linalg.norm(c - eye, axis=1).max()) for c in corners), default=1.0)
@@ -124,8 +123,7 @@ def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
         shader.uniform_sampler("source", ctx.textures[source])
         shader.uniform_int("mode", DISPLAY_MODES[mode])
         shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
-        shader.uniform_float("inverse_projection_z", inverse_projection[2].tolist())
-        shader.uniform_float("inverse_projection_w", inverse_projection[3].tolist())
+        bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("far_distance", far)
 
     draw_fullscreen(ctx, "inspect", OUTPUT, bind)

@@ -2,6 +2,8 @@
  * INSPECT_MODE_* code (Python's: effects/inspector DISPLAY_MODES): colour as is; shadow-map depth
  * as grey (near bright); scene depth as grey from its view distance; normals as colour
  * (n * 0.5 + 0.5); coverage over white. */
+#include "depth_lib.glsl"
+
 void main()
 {
   vec2 uv = gl_FragCoord.xy * inverse_size;
@@ -13,10 +15,7 @@ void main()
     out_color = vec4(vec3(1.0 - value.r), 1.0);
   }
   else if (mode == INSPECT_MODE_SCENE_DEPTH) {
-    float ndc = value.r * 2.0 - 1.0;
-    float z = inverse_projection_z.z * ndc + inverse_projection_z.w;
-    float w = inverse_projection_w.z * ndc + inverse_projection_w.w;
-    float distance = abs(w) > 1e-30 ? abs(z / w) : 0.0;
+    float distance = abs(view_depth(value.r));
     out_color = vec4(vec3(value.r >= 1.0 ? 0.0 : 1.0 - clamp(distance / max(far_distance, 1e-6), 0.0, 1.0)), 1.0);
   }
   else if (mode == INSPECT_MODE_NORMALS) {

@@ -95,12 +95,12 @@ def widget_lines(snapshot) -> list[tuple[tuple, np.ndarray]]:
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    """Widgets go into whatever the frame's output is by now: after the blur, unblurred."""
+    """Widgets draw over the frame's colour as it is by now (after the blur: unblurred)."""
     settings = snapshot.settings
     shown = settings.widgets.in_render if settings.purpose == "RENDER" else settings.widgets.enabled
     if not shown or not (snapshot.suns or snapshot.local_lights):
         return []
-    output = graph.output
+    output = graph.color_input()
     return [RenderPass("light_widgets", lambda ctx: draw_widgets(ctx, output), writes=(output,),
                        reads=(SCENE_DEPTH,))]
 
