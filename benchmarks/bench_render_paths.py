@@ -35,7 +35,9 @@ import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon import demos
+from shaderdemo_addon.draw.mesh_buffers import upload_mesh  # noqa: E402
 from shaderdemo_addon.scene import mesh_cache  # noqa: E402
+from shaderdemo_addon.scene.mesh_read import extract_mesh  # noqa: E402
 from shaderdemo_addon.blender.render_api import evaluated_depsgraph  # noqa: E402
 from shaderdemo_addon.render.renderer import get_renderer  # noqa: E402
 
@@ -129,7 +131,7 @@ def cold_split(scene) -> dict:
         evaluated = ob.evaluated_get(depsgraph)
         mesh = evaluated.to_mesh()
         start = time.perf_counter()
-        arrays = mesh_cache.extract_mesh(mesh)
+        arrays = extract_mesh(mesh)
         parts["extract"] += (time.perf_counter() - start) * 1000.0
         evaluated.to_mesh_clear()
         settings = ob.shaderdemo
@@ -140,7 +142,7 @@ def cold_split(scene) -> dict:
             arrays = mesh_cache.tessellated_arrays(arrays, (settings.tessellation.edge_factor, settings.tessellation.inside_factor,
                                                             settings.tessellation.partitioning, settings.tessellation.surface))
             parts["tessellate"] += (time.perf_counter() - start) * 1000.0
-        parts["upload"] += timed(lambda: mesh_cache.upload_mesh(arrays))
+        parts["upload"] += timed(lambda: upload_mesh(arrays))
     parts["compile"] = first_ms - cold_ms
     parts["passes"] = sum(cold_stats["ms"].values())
     return {"cold_f12_ms": cold_ms, "first_f12_ms": first_ms, "shaders_compiled": len(compiled),

@@ -132,11 +132,11 @@ def test_cycle_finder_finds_a_cycle():
     assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == [["a", "b", "c", "a"]]
 
 
-# The parts that are plain Python and numpy: the boundary's rules, tessellation, the cache lifetime,
+# The parts that are plain Python and numpy: the boundary's rules, tessellation, the cache lifetime, welding,
 # the compile-log parser and the cascade fitting. Each file is loaded on its own (a package import
 # would run shaderdemo_addon/__init__.py, which registers with Blender).
 BPY_FREE = ("scene/boundary.py", "core/cache_lifetime.py", "scene/tessellation.py", "core/shader_log.py",
-            "effects/shadows/cascades.py")
+            "effects/shadows/cascades.py", "scene/welding.py")
 
 
 def test_bpy_free_parts_import_without_blender():

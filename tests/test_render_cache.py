@@ -426,7 +426,7 @@ def test_viewport_redraws_show_each_edit_and_do_only_its_work(addon, scene):
 
 def test_hull_smoothing_matches_the_unique_rows_grouping(addon):
     """The sort-based welding numbers groups exactly as np.unique over rows did."""
-    from shaderdemo_addon.scene.mesh_cache import coincident_groups
+    from shaderdemo_addon.scene.welding import coincident_groups
 
     rng = np.random.default_rng(3)
     points = rng.integers(-4, 5, size=(5000, 3)).astype(np.float64) * 0.25 + rng.normal(0, 1e-9, (5000, 3))

@@ -11,7 +11,7 @@ import pytest
 from scene_helpers import mesh_object, ortho_camera, sun
 
 from shaderdemo_addon.scene import tessellation
-from shaderdemo_addon.scene.mesh_cache import extract_mesh
+from shaderdemo_addon.scene.mesh_read import extract_mesh
 
 FACTORS = (1.0, 2.0, 3.0, 4.0, 4.5, 7.3, 16.0)
 

@@ -34,11 +34,13 @@ def sphere_errors(positions: np.ndarray, triangles: np.ndarray) -> dict:
 
 
 def run(args, out: Path) -> dict:
+    from shaderdemo_addon.draw.mesh_buffers import upload_mesh
     from shaderdemo_addon.scene import mesh_cache, tessellation
+    from shaderdemo_addon.scene.mesh_read import extract_mesh
 
     repeats = max(3, args.frames)
     mesh = icosphere(1)
-    arrays = mesh_cache.extract_mesh(mesh)
+    arrays = extract_mesh(mesh)
     scene = bpy.data.scenes.new("accuracy_tessellation")
     scene.render.engine = "SHADERDEMO"
     ob = bpy.data.objects.new("accuracy_ico", mesh)
@@ -54,7 +56,7 @@ def run(args, out: Path) -> dict:
             settings = (float(factor), float(factor), "INTEGER", surface)
             cpu_ms = timed_median(lambda: mesh_cache.tessellated_arrays(arrays, settings), repeats)
             result = mesh_cache.tessellated_arrays(arrays, settings)
-            upload_ms = timed_median(lambda: mesh_cache.upload_mesh(result), repeats)
+            upload_ms = timed_median(lambda: upload_mesh(result), repeats)
             ob.shaderdemo.tessellation.enabled = True
             ob.shaderdemo.tessellation.edge_factor = ob.shaderdemo.tessellation.inside_factor = float(factor)
             ob.shaderdemo.tessellation.surface = surface
@@ -81,9 +83,10 @@ def tessellation_throughput(repeats: int, subdivisions: int = 4) -> list[dict]:
     import bmesh
 
     from shaderdemo_addon.scene import mesh_cache
+    from shaderdemo_addon.scene.mesh_read import extract_mesh
 
     mesh = icosphere(subdivisions)
-    arrays = mesh_cache.extract_mesh(mesh)
+    arrays = extract_mesh(mesh)
     results = []
     for factor in (4, 8):
         settings = (float(factor), float(factor), "INTEGER", "FLAT")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import time
 
 
-class KeptForAWhile:
+class ExpiresUnusedEntries:
     """A cache whose entries carry a use stamp: unused for `keep_frames` frames of this cache and
     `keep_seconds` (an object deleted, a scene no longer rendered), they are freed and named in
     `freed_this_frame`."""

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .mesh_cache import coincident_groups
+from .welding import coincident_groups
 from .tessellation import bicubic_patches, unit_vectors
 
 DATA = Path(__file__).resolve().parent / "data" / "utah_teapot.json"

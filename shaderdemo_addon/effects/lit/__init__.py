@@ -12,6 +12,7 @@ import numpy as np
 
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
 from ..shadows import shadow_target
 
@@ -190,7 +191,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
         for slot, texture in enumerate(ctx.resources.shadow_textures[:shadow_count]):
             shader.uniform_sampler(f"shadow_map_{slot}", texture)
         for ob in objects:
-            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
+            mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
             shader.uniform_block("object_data", object_ubos[ob.index])
             if shadow_count:
                 shader.uniform_int("receive_shadows", int(ob.settings.shadows.receive))

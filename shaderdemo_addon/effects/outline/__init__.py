@@ -4,7 +4,7 @@ and index buffers (plus a buffer of smoothed normals), front faces culled.
 Works on low-poly meshes with hard edges (a cube): the hull is pushed out along normals
 averaged over corners at the same position, so it has no gaps at the corners; on a silhouette
 edge the push is mitred in screen space from the faces meeting there, so the outline is as
-wide as asked on hard edges too (mesh_cache.hull_attributes; a cube's was 0.58-0.71 of it).
+wide as asked on hard edges too (hull.py: hull_attributes; a cube's was 0.58-0.71 of it).
 Width is in world units or in screen pixels (converted at each vertex's depth). The screen-space alternative lives in
 effects/edge_outline/. GLSL: outline_vert.glsl, outline_frag.glsl.
 """
@@ -17,6 +17,7 @@ import numpy as np
 from ...draw.frame_data import scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...core.glsl_source import load_glsl
+from .hull import hull_batches
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
 HULL_DEPTH = "outline_hull_depth"
@@ -78,7 +79,6 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
             shader.uniform_float("outline_width", float(settings.outline.width))
             shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
             shader.uniform_int("outline_in_pixels", int(settings.outline.width_mode == "PIXELS"))
-            mesh_gpu = ctx.meshes.gpu_for(ob.entry, ob.name)
-            for material, batch in mesh_gpu.outline_batches(ob.entry.arrays).items():
+            for material, batch in hull_batches(ctx.meshes, ob.entry, ob.name).items():
                 batch.draw(shader)
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))

@@ -23,8 +23,9 @@ import gpu
 import numpy as np
 
 from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
-from ...core.cache_lifetime import KeptForAWhile
+from ...core.cache_lifetime import ExpiresUnusedEntries
 from ...draw.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
+from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
 from . import cascades
 
@@ -186,10 +187,10 @@ def fit_spot(light, receiver_corners, caster_corners):
     return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
 
 
-class ShadowCache(KeptForAWhile):
+class ShadowCache(ExpiresUnusedEntries):
     """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
     re-rendered only when what it shows changed. Unused maps (a deleted light, a scene no longer
-    rendered) go after a while (KeptForAWhile)."""
+    rendered) go after a while (ExpiresUnusedEntries)."""
 
     def __init__(self) -> None:
         super().__init__()
@@ -357,7 +358,7 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             shader.uniform_float("light_view_projection", cascade.view_projection.T.ravel().tolist())
             for ob in shadow.casters[cascade.index]:
                 shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
-                for material, batch in ctx.meshes.gpu_for(ob.entry, ob.name).triangle_batches.items():
+                for material, batch in mesh_buffers(ctx.meshes, ob.entry, ob.name).triangle_batches.items():
                     batch.draw(shader)
                     ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
             if shadow.is_sun:

@@ -9,6 +9,7 @@ import gpu
 
 from ...draw.frame_data import scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
+from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import load_glsl
 
 SHADER_NAME = "wireframe"
@@ -46,7 +47,7 @@ def draw_wireframe(ctx: FrameContext) -> None:
         shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe_color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob in ctx.snapshot.objects:
-            batch = ctx.meshes.gpu_for(ob.entry, ob.name).edge_batch(ob.entry.arrays)
+            batch = mesh_buffers(ctx.meshes, ob.entry, ob.name).edge_batch(ob.entry.arrays)
             if batch is None:
                 continue
             shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
