@@ -24,7 +24,7 @@ def reachable(value, path="snapshot"):
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         for f in dataclasses.fields(value):
             yield from reachable(getattr(value, f.name), f"{path}.{f.name}")
-    elif isinstance(value, boundary.Values):
+    elif isinstance(value, boundary.OwnerValues):
         for name, item in value._values.items():
             yield from reachable(item, f"{path}.{name}")
     elif isinstance(value, (list, tuple)):
@@ -80,4 +80,4 @@ def test_the_snapshot_is_frozen_plain_data_that_nothing_changes(addon, scene, sp
     with pytest.raises(dataclasses.FrozenInstanceError):
         snapshot.objects[0].model = np.eye(4)
     with pytest.raises(AttributeError):
-        snapshot.objects[0].settings.outline = None
+        snapshot.objects[0].values.outline = None

@@ -68,7 +68,7 @@ class Settings:
 HOOKS = {
     "SHADERS": "dict: shader name -> create-info builder (compiled on first use)",
     "TARGETS": "dict: target name -> TargetSpec its passes write (declared in every frame graph)",
-    "frame_values": "frame_values(record) -> what snapshot.settings.<name> holds (default: the frozen record)",
+    "frame_values": "frame_values(record) -> what snapshot.values.<name> holds (default: the frozen record)",
     "prepare_objects": "prepare_objects(objects, frame) -> objects: change the drawn objects before the "
                        "snapshot freezes (the wave's uniforms, tessellated meshes); frame: snapshot.ObjectFrame",
     "Cache": "a class kept by the renderer across frames (begin_frame, end_frame, clear, __len__, "
@@ -84,19 +84,19 @@ HOOKS = {
 @dataclass(frozen=True)
 class Effect:
     """One effect: its name (the settings' property name and the panels' ids), its label, its module
-    (`code`: the HOOKS it defines; an effect drawn inside other passes, as the wave, defines no
+    (`module`: the HOOKS it defines; an effect drawn inside other passes, as the wave, defines no
     passes), its settings per owner and the demo scene that shows it (blender/demos.py: DEMOS)."""
 
     name: str
     label: str
-    code: ModuleType | None = None
+    module: ModuleType | None = None
     settings: dict[str, Settings] = field(default_factory=dict)  # owner ("Scene", "Object", "Light") -> Settings
     demo: str | None = None
 
     def hook(self, name: str):
         """The module's hook `name` (HOOKS), None when it has none."""
         assert name in HOOKS, name
-        return getattr(self.code, name, None)
+        return getattr(self.module, name, None)
 
     @property
     def shaders(self) -> dict:

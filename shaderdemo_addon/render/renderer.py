@@ -86,14 +86,14 @@ class Renderer:
 
         ctx = FrameContext(snapshot=snapshot, shaders=self.shaders, meshes=self.meshes, width=width, height=height,
                            resources=self._frame_resources(snapshot, plan))
-        graph = FrameGraph(frame_targets(snapshot.settings.target_format))
+        graph = FrameGraph(frame_targets(snapshot.values.target_format))
         for effect in effects.EFFECTS:
             for render_pass in effect.passes(snapshot, plan, graph):
                 graph.add(render_pass)
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = graph.execute(ctx, self.pool, snapshot.settings.background)
+            stats = graph.execute(ctx, self.pool, snapshot.values.background)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -128,7 +128,7 @@ class Renderer:
 
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
-        settings = snapshot.settings
+        settings = snapshot.values
         if len(snapshot.suns) > MAX_SUNS:
             plan.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
         if len(snapshot.local_lights) > MAX_LOCAL_LIGHTS:

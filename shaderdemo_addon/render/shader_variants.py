@@ -24,7 +24,7 @@ def every_shader() -> dict[str, Callable]:
     for effect in effects.EFFECTS:
         builders.update(effect.shaders)
     counts = ((*SUN_COUNT_CLASSES, MAX_SUNS), (*LOCAL_LIGHT_COUNT_CLASSES, MAX_LOCAL_LIGHTS))
-    for family in (e.code.SURFACE_FAMILY for e in effects.EFFECTS if hasattr(e.code, "SURFACE_FAMILY")):
+    for family in (e.module.SURFACE_FAMILY for e in effects.EFFECTS if hasattr(e.module, "SURFACE_FAMILY")):
         builders.update(lit.every_surface_variant(family, counts, tuple(range(1, MAX_SHADOWS + 1)),
                                                   tuple(sorted(shadows.FILTER_CODES.values()))))
     builders["point"] = lambda: shader_bindings.point_shader_info(0.0)  # the frames' shader-binding resync

@@ -327,7 +327,7 @@ def scene_seconds(scene, report: Report) -> float:
     return (time.frame_current + time.frame_subframe) / (render.fps / render.fps_base)
 
 
-class Values:
+class OwnerValues:
     """An owner's settings after the boundary, frozen: its own fields and each effect's record
     (`values.shading_model`, `values.outline.width`); plain Python, no bpy."""
 
@@ -346,7 +346,7 @@ class Values:
         raise AttributeError(f"frame values are frozen: {name}")
 
 
-def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> Values:
+def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> OwnerValues:
     """`group` (Scene/Object/Light.shaderdemo) checked field by field: its own fields by RULES[kind],
     each effect's group (effect_settings: (effect, Settings) pairs) by the effect's rules, frozen."""
     values = {}
@@ -357,10 +357,10 @@ def settings_values(group, kind: str | None, owner: str, report: Report, effect_
         checked = Checked(getattr(group, effect.name), settings.rules, owner, report, subject,
                           fields=tuple(settings.group.__annotations__), prefix=f"{effect.name}.")
         values[effect.name] = settings.freeze(checked)
-    return Values(values)
+    return OwnerValues(values)
 
 
-def object_settings(settings, owner_name: str, report: Report, effect_settings) -> Values:
+def object_settings(settings, owner_name: str, report: Report, effect_settings) -> OwnerValues:
     """An object's Object.shaderdemo, checked once per frame (its instances share it)."""
     return report.cached(("object", settings.as_pointer()), lambda: settings_values(
         settings, "object", f"object '{owner_name}'", report, effect_settings))

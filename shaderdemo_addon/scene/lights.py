@@ -69,7 +69,7 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
         return
     color = np.array(light.color, dtype=np.float64) * light.energy
-    units = snapshot.settings.light_units
+    units = snapshot.values.light_units
     if light.type == "SUN":
         snapshot.suns.append(SunLight(ob.name, z_axis / length, color * light_units.SUN_SCALE[units],
                                       world[:3, 3].copy(),

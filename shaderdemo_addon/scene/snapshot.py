@@ -1,9 +1,10 @@
 """Scene snapshot: the plain data one frame needs, pulled from an evaluated depsgraph; frozen once
 build_snapshot returns it (what the frame computes from it is render/frame_plan.py's FramePlan).
 
-The frame's settings are the frame's own values (light units, ambient, background, precision) and
-each scene effect's frame values, from the registry: `snapshot.settings.blur.sigma`. An object's are
-its own and each object effect's frozen record: `ob.settings.outline.width`."""
+"Settings" are what a user sets and the .blend saves; "values" are what a frame reads of them, checked
+at the boundary and frozen. The frame's values are its own (light units, ambient, background,
+precision) and each scene effect's frame values, from the registry: `snapshot.values.blur.sigma`. An
+object's are its own and each object effect's frozen record: `ob.values.outline.width`."""
 
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ class DrawObject:
     materials: list[MaterialLook]
     shading_model: str  # 'LIT' or 'UNLIT'
     wave: np.ndarray = field(default_factory=lambda: NO_WAVE)  # (height, k, phase, mode); height 0: no wave
-    settings: object = None  # boundary.Values: its shading model and each object effect's frozen record
+    values: object = None  # boundary.OwnerValues: its shading model and each object effect's frozen record
     index: int = 0  # position in snapshot.objects: the frame's per-object uniform block
 
     @property
@@ -56,8 +57,8 @@ class DrawObject:
 
 
 @dataclass(frozen=True)
-class FrameSettings:
-    """The frame's own values, and each scene effect's frame values by its name (`settings.blur`:
+class FrameValues:
+    """The frame's own values, and each scene effect's frame values by its name (`values.blur`:
     effects/<name>'s frame_values of its frozen record, or the record itself)."""
 
     ambient: np.ndarray
@@ -65,19 +66,19 @@ class FrameSettings:
     background: tuple  # RGBA
     target_format: str
     purpose: str  # 'RENDER' (F12, render_image) or 'VIEWPORT'
-    effects: boundary.Values  # effect name -> its frame values
+    effects: boundary.OwnerValues  # effect name -> its frame values
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
 
     def __getattr__(self, name: str):
-        """An effect's frame values: `settings.blur`, `settings.fog`."""
+        """An effect's frame values: `values.blur`, `values.fog`."""
         return getattr(object.__getattribute__(self, "effects"), name)
 
 
 @dataclass(frozen=True, eq=False)
 class SceneSnapshot:
     camera: CameraView
-    settings: FrameSettings
+    values: FrameValues
     scene_uid: int = 0  # session_uid of the scene drawn
     seconds: float = 0.0  # the scene's time (frame / fps), through the boundary
     interactive: bool = False  # a viewport redraw (the wave's free-running clock may drive it)
@@ -93,7 +94,7 @@ class SceneSnapshot:
 class ObjectFrame:
     """What an effect's prepare_objects hook may use besides the objects (effects/base.py HOOKS)."""
 
-    settings: FrameSettings
+    values: FrameValues
     seconds: float
     interactive: bool
     meshes: MeshCache
@@ -120,7 +121,7 @@ def owned_by(effects, owner: str) -> list:
     return [(effect, effect.settings[owner]) for effect in effects if owner in effect.settings]
 
 
-def frame_settings(scene, effects, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameSettings:
+def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameValues:
     """The scene's settings for one frame: its own (the World or the ambient, the background) and
     each scene effect's frame values, every value through the boundary."""
     report = report or boundary.Report()
@@ -146,8 +147,8 @@ def frame_settings(scene, effects, purpose: str = "RENDER", report: boundary.Rep
     if boundary.render_settings(scene, report).film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     values = {effect.name: effect.frame_values(getattr(records, effect.name)) for effect, _ in scene_effects}
-    return FrameSettings(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
-                         purpose=purpose, effects=boundary.Values(values), light_units=units, notes=notes)
+    return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
+                         purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes)
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,
@@ -161,10 +162,10 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
     object_settings, light_settings = owned_by(effects, "Object"), owned_by(effects, "Light")
-    snapshot = SceneSnapshot(camera=camera, settings=frame_settings(scene, effects, purpose, report),
+    snapshot = SceneSnapshot(camera=camera, values=read_frame_values(scene, effects, purpose, report),
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)
-    snapshot.warnings.extend(snapshot.settings.notes)
+    snapshot.warnings.extend(snapshot.values.notes)
     sources = MeshSources(depsgraph)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
@@ -192,7 +193,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                         object_settings)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
-    frame = ObjectFrame(snapshot.settings, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
+    frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
     for effect in effects:
         prepare = effect.hook("prepare_objects")
         if prepare is not None:
@@ -213,7 +214,7 @@ NO_GEOMETRY = "no faces or edges"
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
                 object_settings) -> None:
-    settings = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
+    values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob)
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
@@ -233,5 +234,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
-        materials=materials, shading_model=settings.shading_model, settings=settings, index=len(snapshot.objects),
+        materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
     ))

@@ -131,7 +131,7 @@ SHADERS.update(_blur_pass_shaders())
 
 @dataclass(frozen=True)
 class BlurValues:
-    """The blur's frame values (snapshot.settings.blur), None when it is off."""
+    """The blur's frame values (snapshot.values.blur), None when it is off."""
 
     downscale: int  # 1, 2 or 4
     taps: int
@@ -148,11 +148,11 @@ def frame_values(record) -> BlurValues | None:
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    settings = snapshot.settings.blur
+    settings = snapshot.values.blur
     if settings is None:
         return []
     factor = settings.downscale
-    color_format = snapshot.settings.target_format
+    color_format = snapshot.values.target_format
     frame = source = graph.color_input()
     chain = []
     if factor > 1:

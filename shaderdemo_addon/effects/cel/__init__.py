@@ -42,14 +42,14 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 
 
 def _cel_uniforms(shader, ob) -> None:
-    thresholds, factors = bands(ob.settings)
+    thresholds, factors = bands(ob.values)
     padded_thresholds = np.zeros(MAX_CEL_BANDS)
     padded_thresholds[:len(thresholds)] = thresholds
     padded_factors = np.zeros(MAX_CEL_BANDS)
     padded_factors[:len(factors)] = factors
     shader.uniform_int("cel_band_count", len(factors))
     try:
-        shader.uniform_int("cel_soft", int(ob.settings.cel.soft_edges))
+        shader.uniform_int("cel_soft", int(ob.values.cel.soft_edges))
     except ValueError:  # compiled out where the light is constant (no lights): nothing to set
         pass
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):

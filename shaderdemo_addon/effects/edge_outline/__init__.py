@@ -36,7 +36,7 @@ def screen_outline_ids(snapshot) -> dict[int, int]:
     """Object index -> 1-based palette slot, for objects with a screen-space outline."""
     ids = {}
     for ob in snapshot.objects:
-        if ob.settings is not None and ob.settings.outline.enabled and ob.settings.outline.mode == "SCREEN":
+        if ob.values is not None and ob.values.outline.enabled and ob.values.outline.mode == "SCREEN":
             ids[ob.index] = min(len(ids) + 1, MAX_SCREEN_OUTLINES)
     return ids
 
@@ -61,8 +61,8 @@ def pack_palette(snapshot, outline_ids: dict) -> bytes:
     for ob in snapshot.objects:
         slot = outline_ids.get(ob.index)
         if slot:
-            data[slot, :3] = ob.settings.outline.color[:3]
-            data[slot, 3] = max(float(ob.settings.outline.width), 1.0)
+            data[slot, :3] = ob.values.outline.color[:3]
+            data[slot, 3] = max(float(ob.values.outline.width), 1.0)
     return data.tobytes()
 
 

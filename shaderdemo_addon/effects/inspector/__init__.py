@@ -38,7 +38,7 @@ def _shown_shadow_map(snapshot, plan) -> str | None:
     """The target of the map the Shadow Map stage shows: the Map setting's, or the last one there is."""
     if not plan.shadow_maps:
         return None
-    index = min(max(snapshot.settings.inspector.shadow_map - 1, 0), len(plan.shadow_maps) - 1)
+    index = min(max(snapshot.values.inspector.shadow_map - 1, 0), len(plan.shadow_maps) - 1)
     return shadow_target(plan.shadow_maps[index])
 
 
@@ -95,14 +95,14 @@ STAGE_SURFACE_OUTPUTS = {"NORMALS": NORMALS_TARGET, "LIGHT_INTENSITY": LIGHT_TAR
 
 def plan(snapshot, frame_plan, _cache) -> None:
     """Ask the surface passes for the target the shown stage needs (the cascades': a sun's map)."""
-    output = STAGE_SURFACE_OUTPUTS.get(snapshot.settings.inspector.stage)
+    output = STAGE_SURFACE_OUTPUTS.get(snapshot.values.inspector.stage)
     if output is not None and (output != CASCADE_TARGET or cascade_slot(frame_plan) >= 0):
         frame_plan.surface_outputs.add(output)
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     plan.stages = produced_stages(graph, snapshot, plan)
-    stage = snapshot.settings.inspector.stage
+    stage = snapshot.values.inspector.stage
     if stage == "FINAL":
         return []
     if stage not in plan.stages:

@@ -195,7 +195,7 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
             mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
             shader.uniform_block("object_data", object_ubos[ob.index])
             if shadow_count:
-                shader.uniform_int("receive_shadows", int(ob.settings.shadows.receive))
+                shader.uniform_int("receive_shadows", int(ob.values.shadows.receive))
             object_uniforms(shader, ob)
             if NORMALS_TARGET in extra:
                 shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))

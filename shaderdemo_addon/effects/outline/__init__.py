@@ -45,8 +45,8 @@ SHADERS = {"outline_hull": _build_outline_shader}
 
 
 def hull_objects(snapshot) -> list:
-    return [o for o in snapshot.objects if o.settings is not None and o.settings.outline.enabled
-            and o.settings.outline.mode == "HULL" and o.entry.arrays.triangle_count]
+    return [o for o in snapshot.objects if o.values is not None and o.values.outline.enabled
+            and o.values.outline.mode == "HULL" and o.entry.arrays.triangle_count]
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
@@ -54,7 +54,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not objects:
         return []
     hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
-    if snapshot.settings.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
+    if snapshot.values.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
         hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, objects, HULL_TARGET, HULL_DEPTH),
@@ -73,7 +73,7 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
             shader.bind()
             shader.uniform_block("frame", ctx.resources.frame_ubo)
             shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
-            settings = ob.settings
+            settings = ob.values
             shader.uniform_float("outline_color", (*settings.outline.color[:3], 1.0))
             shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
             shader.uniform_float("outline_width", float(settings.outline.width))

@@ -48,7 +48,7 @@ SHADERS = {"shadow_depth": _build_depth_shader}
 
 @dataclass(frozen=True)
 class ShadowValues:
-    """The scene's shadow settings for a frame (snapshot.settings.shadows)."""
+    """The scene's shadow settings for a frame (snapshot.values.shadows)."""
 
     resolution: int
     filter: str  # a FILTER_CODES name
@@ -179,7 +179,7 @@ def fit_receivers(direction_to_light, receiver_corners, caster_corners, resoluti
 
 def fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution: int) -> list:
     """The sun's cascades for this frame's camera (cascades.fit_cascades with the scene's settings)."""
-    settings = snapshot.settings.shadows
+    settings = snapshot.values.shadows
     if SUN_FIT == "RECEIVERS":
         return fit_receivers(light.direction_to_light, receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3),
                              resolution)
@@ -282,8 +282,8 @@ def plan(snapshot, frame_plan, cache: ShadowCache) -> None:
 def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
     sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
-    receivers = [o for o in snapshot.objects if o.settings.shadows.receive and o.entry.arrays.triangle_count]
-    casters = [o for o in snapshot.objects if o.settings.shadows.cast and o.entry.arrays.triangle_count]
+    receivers = [o for o in snapshot.objects if o.values.shadows.receive and o.entry.arrays.triangle_count]
+    casters = [o for o in snapshot.objects if o.values.shadows.cast and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
     if not receivers or not casters or not lights:
         return []
@@ -292,7 +292,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
     caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
-    settings = snapshot.settings.shadows
+    settings = snapshot.values.shadows
     caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()

@@ -13,18 +13,18 @@ from ...scene.tessellation import triangles_per_input
 def prepare_objects(objects, frame) -> list:
     """Every object that asks, subdivided: a request over the budget is scaled down (factors x
     sqrt(budget / request)) with a warning."""
-    wanted = [o for o in objects if o.settings is not None and o.settings.tessellation.enabled
+    wanted = [o for o in objects if o.values is not None and o.values.tessellation.enabled
               and o.entry.arrays.triangle_count]
     if not wanted:
         return objects
-    budget_setting = frame.settings.tessellation.triangle_budget
+    budget_setting = frame.values.tessellation.triangle_budget
     plain = sum(o.entry.arrays.triangle_count for o in objects if o not in wanted)
     budget = max(budget_setting - plain, len(wanted))
-    factors = {o.index: [o.settings.tessellation.edge_factor, o.settings.tessellation.inside_factor] for o in wanted}
+    factors = {o.index: [o.values.tessellation.edge_factor, o.values.tessellation.inside_factor] for o in wanted}
 
     def requested() -> int:
         return sum(o.entry.arrays.triangle_count * triangles_per_input(*factors[o.index],
-                                                                       o.settings.tessellation.partitioning)
+                                                                       o.values.tessellation.partitioning)
                    for o in wanted)
 
     asked = requested()
@@ -37,7 +37,7 @@ def prepare_objects(objects, frame) -> list:
                               f"{budget_setting:,}: factors scaled down to {requested():,}")
     result = list(objects)
     for ob in wanted:
-        settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.settings.tessellation.partitioning,
-                    ob.settings.tessellation.surface)
+        settings = (float(factors[ob.index][0]), float(factors[ob.index][1]), ob.values.tessellation.partitioning,
+                    ob.values.tessellation.surface)
         result[ob.index] = replace(ob, entry=frame.meshes.tessellated(ob.entry, settings, ob.name))
     return result

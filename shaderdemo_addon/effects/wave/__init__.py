@@ -40,18 +40,18 @@ def wave_uniform(settings, seconds: float) -> np.ndarray:
 def prepare_objects(objects, frame) -> list:
     """Each waving object with its (height, k, phase, mode) at this frame's time: the scene's, or
     the free-running clock in an interactive viewport redraw."""
-    free = frame.interactive and frame.settings.wave.clock == "FREE"
+    free = frame.interactive and frame.values.wave.clock == "FREE"
     seconds = free_time() if free else frame.seconds
     result = []
     for ob in objects:
-        wave = wave_uniform(ob.settings, seconds)
+        wave = wave_uniform(ob.values, seconds)
         result.append(ob if wave is NO_WAVE else replace(ob, wave=wave))
     return result
 
 
 def after_frame(snapshot, interactive: bool) -> None:
     if interactive:
-        request_free_clock(snapshot.settings.wave.clock == "FREE" and any(o.waves for o in snapshot.objects))
+        request_free_clock(snapshot.values.wave.clock == "FREE" and any(o.waves for o in snapshot.objects))
 
 
 def stop() -> None:

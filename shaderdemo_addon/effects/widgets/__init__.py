@@ -96,7 +96,7 @@ def widget_lines(snapshot) -> list[tuple[tuple, np.ndarray]]:
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     """Widgets draw over the frame's colour as it is by now (after the blur: unblurred)."""
-    settings = snapshot.settings
+    settings = snapshot.values
     shown = settings.widgets.in_render if settings.purpose == "RENDER" else settings.widgets.enabled
     if not shown or not (snapshot.suns or snapshot.local_lights):
         return []

@@ -31,7 +31,7 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    if not snapshot.settings.wireframe.enabled or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
+    if not snapshot.values.wireframe.enabled or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
         return []
     return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH))]
 
@@ -44,7 +44,7 @@ def draw_wireframe(ctx: FrameContext) -> None:
         gpu.state.line_width_set(1.0)
         shader.bind()
         shader.uniform_block("frame", ctx.resources.frame_ubo)
-        shader.uniform_float("wire_color", (*ctx.snapshot.settings.wireframe.color[:3], 1.0))
+        shader.uniform_float("wire_color", (*ctx.snapshot.values.wireframe.color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
         for ob in ctx.snapshot.objects:
             batch = mesh_buffers(ctx.meshes, ob.entry, ob.name).edge_batch(ob.entry.arrays)
