@@ -1,6 +1,7 @@
-"""Write shaderdemo_addon/data/utah_teapot.json: Martin Newell's 1975 Utah teapot (public domain),
-32 bicubic Bezier patches over 306 control points, as carried by the `three` npm package
-(examples/jsm/geometries/TeapotGeometry.js). Only the two number tables are taken, none of the code.
+"""Write shaderdemo_addon/scene/data/utah_teapot.json (read by scene/teapot.py): Martin Newell's
+1975 Utah teapot (public domain), 32 bicubic Bezier patches over 290 control points, as carried by
+the `three` npm package (examples/jsm/geometries/TeapotGeometry.js). Only the two number tables are
+taken, none of the code.
 
     python scripts/extract_teapot_data.py [--js PATH]   # without --js: `npm pack three@VERSION`
 
@@ -19,7 +20,7 @@ from pathlib import Path
 
 THREE_VERSION = "0.187.0"
 MEMBER = "package/examples/jsm/geometries/TeapotGeometry.js"
-OUT = Path(__file__).resolve().parent.parent / "shaderdemo_addon" / "data" / "utah_teapot.json"
+OUT = Path(__file__).resolve().parent.parent / "shaderdemo_addon" / "scene" / "data" / "utah_teapot.json"
 
 
 def number_table(source: str, name: str) -> list[float]:

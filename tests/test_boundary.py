@@ -277,14 +277,40 @@ def test_an_unlisted_field_is_checked_by_blenders_own_limits(addon, everything):
     assert report.issues[0]["property"] == "edge_factor" and report.issues[0]["value"] == "1e+09"
 
 
-def test_the_sweep_scene_runs_every_pass(addon, everything):
-    """The sweep means something only if every effect reads its settings in that scene."""
+# Effects the sweep scene turns on that add no pass of their own in it, and what shows they ran.
+SEEN_IN_STATS = {
+    "wave": lambda stats: stats["waves"] == 1,  # drawn inside the surface and hull passes
+    "tessellation": lambda stats: stats["tessellated"] == ["Ball"],  # on the CPU, before the draws
+    "local_lights": lambda stats: stats["local_lights"] == 2,  # in the surface passes
+    # it lists the stages this frame produced; it shows the final image (a stage would replace the frame
+    # the sweep checks), so it adds no pass
+    "inspector": lambda stats: stats["stages"][0] == "FINAL" and len(stats["stages"]) > 1,
+}
+
+
+def test_the_sweep_scene_runs_every_pass(addon, everything, monkeypatch):
+    """The sweep means something only if every effect reads its settings in that scene: every effect of
+    the registry adds its passes to that frame (the passes it returned, recorded as it returns them), or
+    shows in the frame's stats that it ran."""
+    from shaderdemo_addon.effects import EFFECTS
+    from shaderdemo_addon.render.renderer import get_renderer
+
+    added = {}
+    for effect in EFFECTS:
+        if hasattr(effect.code, "passes"):
+            def recorded(snapshot, plan, graph, passes=effect.code.passes, name=effect.name):
+                result = passes(snapshot, plan, graph)
+                added[name] = [render_pass.name for render_pass in result]
+                return result
+            monkeypatch.setattr(effect.code, "passes", recorded)
+    get_renderer().forget_scene_data()  # meshes tessellated and shadow maps rendered in this frame
     addon.render_image(everything, SIZE, SIZE)
     stats = addon.last_frame_stats()
-    assert {"lit_objects", "cel_objects", "outline_hulls", "outline_edges", "wireframe", "blur_horizontal",
-            "light_widgets"} <= set(stats["passes"]), stats["passes"]
-    assert {m["light"] for m in stats["shadow_maps"]} == {"Sun", "Spot"}  # rendered once, then re-used
-    assert stats["waves"] == 1 and stats["tessellated"] in ([], ["Ball"]) and stats["local_lights"] == 2
+    drawing = {name for name, names in added.items() if names}
+    assert drawing | set(SEEN_IN_STATS) == {e.name for e in EFFECTS} and not drawing & set(SEEN_IN_STATS), added
+    assert all(check(stats) for check in SEEN_IN_STATS.values()), stats
+    assert [n for names in added.values() for n in names] == stats["passes"]  # each ran, in the order added
+    assert {m["light"] for m in stats["shadow_maps"] if m["rendered"]} == {"Sun", "Spot"}
     assert stats["warnings"] == [] and stats["invalid_values"] == []
 
 

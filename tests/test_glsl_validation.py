@@ -1,5 +1,5 @@
 """Shaders that compile on every driver, not only on Mesa: every shader the code can build (enumerated
-from its builders: shaderdemo_addon/shader_variants.py) is compiled here with Mesa writing each stage as
+from its builders: shaderdemo_addon/render/shader_variants.py) is compiled here with Mesa writing each stage as
 Blender generated it (MESA_SHADER_DUMP_PATH), and each stage must pass Khronos' reference compiler,
 glslangValidator, which NVIDIA, AMD and Intel drivers' front ends agree with far better than llvmpipe's
 permissive one. The conftest installs glslang-tools through apt-get where it is missing (CI included);

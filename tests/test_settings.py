@@ -60,7 +60,7 @@ def test_every_setting_is_in_its_effects_panel(addon, startup):
     panels = {(p.shaderdemo_effect, p.shaderdemo_owner, p.bl_space_type) for p in ui.EFFECT_PANELS}
     expected = {(effect.name, owner, space) for effect in EFFECTS for owner in effect.settings
                 for space in ("VIEW_3D", "PROPERTIES")}
-    assert panels == expected and len(panels) == 28  # 14 settings groups, each in both editors
+    assert panels == expected and len(ui.EFFECT_PANELS) == len(expected)  # each group once in both editors
     for panel in ui.EFFECT_PANELS:
         context = SimpleNamespace(scene=startup, active_object=light if panel.shaderdemo_owner == "Light" else cube,
                                   engine="SHADERDEMO")

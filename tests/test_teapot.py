@@ -161,3 +161,10 @@ def test_teapot_renders_in_every_demo(addon):
                 mesh = pot.data
                 bpy.data.objects.remove(pot)
                 bpy.data.meshes.remove(mesh)
+
+
+def test_the_extraction_script_writes_where_the_teapot_reads(addon):
+    """scripts/extract_teapot_data.py (run once by a developer) replaces the file the add-on loads."""
+    from scripts import extract_teapot_data
+
+    assert extract_teapot_data.OUT == addon.teapot.DATA and addon.teapot.DATA.is_file()

@@ -14,17 +14,17 @@ def settings_of(name: str) -> dict:
 
 
 EFFECTS = (
-    Effect("wave", "Wave", wave, settings_of("wave"), demo="WAVE"),
-    Effect("tessellation", "Tessellation", None, settings_of("tessellation"), demo="TESSELLATION"),
-    Effect("shadows", "Shadows", shadows, settings_of("shadows"), demo="SHADOWS"),
-    Effect("lit", "Lit", lit, demo="DIRECTIONAL_LIGHTS"),
-    Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights"), demo="SPOT_LIGHT"),
-    Effect("cel", "Cel Bands", cel, settings_of("cel"), demo="CEL"),
-    Effect("outline", "Outline", outline, settings_of("outline"), demo="CEL"),
-    Effect("edge_outline", "Screen-Space Outline", edge_outline, demo="CEL"),
-    Effect("wireframe", "Wireframe", wireframe, settings_of("wireframe"), demo="TESSELLATION"),
-    Effect("blur", "Blur", blur, settings_of("blur"), demo="BLUR"),
-    Effect("widgets", "Light Widgets", widgets, settings_of("widgets"), demo="SPOT_LIGHT"),
+    Effect("wave", "Wave", wave, settings_of("wave")),
+    Effect("tessellation", "Tessellation", None, settings_of("tessellation")),
+    Effect("shadows", "Shadows", shadows, settings_of("shadows")),
+    Effect("lit", "Lit", lit),
+    Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights")),
+    Effect("cel", "Cel Bands", cel, settings_of("cel")),
+    Effect("outline", "Outline", outline, settings_of("outline")),
+    Effect("edge_outline", "Screen-Space Outline", edge_outline),
+    Effect("wireframe", "Wireframe", wireframe, settings_of("wireframe")),
+    Effect("blur", "Blur", blur, settings_of("blur")),
+    Effect("widgets", "Light Widgets", widgets, settings_of("widgets")),
     Effect("inspector", "Pass Inspector", inspector, settings_of("inspector")),
 )
 

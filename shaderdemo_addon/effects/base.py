@@ -67,14 +67,12 @@ class Settings:
 class Effect:
     """One effect: its name (the settings' property name and the panels' ids), its label, its code
     (a module with `SHADERS`: name -> create-info builder, and `passes(snapshot, plan, graph)`; an effect
-    drawn inside other passes, as the wave, has neither), its settings per owner, and the demo scene
-    that shows it (blender/demos.py: DEMOS)."""
+    drawn inside other passes, as the wave, has neither) and its settings per owner."""
 
     name: str
     label: str
     code: ModuleType | None = None
     settings: dict[str, Settings] = field(default_factory=dict)  # owner ("Scene", "Object", "Light") -> Settings
-    demo: str | None = None
 
     @property
     def shaders(self) -> dict:

@@ -1,4 +1,4 @@
-/* The blur pass's weights (std140; packed by effects/blur.py). */
+/* The blur pass's weights (std140; packed by effects/blur/__init__.py). */
 #define MAX_BLUR_TAPS 16
 
 struct BlurData {

@@ -11,7 +11,8 @@
  * derivative. blur.taps[j] holds, for k = 2j - R: x = w(k) for this pixel, y = w(k - 1) for the
  * partner; the kernel is symmetric, so the mirrored pixel uses the same rows. Rounding is
  * relative to the brightest texel of the pair's window (one texel wider than a pixel's own).
- * It needs fine derivatives: effects/blur.py checks them against the per-pixel pass on first use.
+ * It needs fine derivatives: effects/blur/__init__.py checks them against the per-pixel pass on
+ * first use.
  *
  * LINEAR_SAMPLING: offsets fall between texels and one bilinear fetch takes two taps (half the
  * fetches; the win on GPUs with hardware filtering). */

@@ -1,6 +1,6 @@
 /* Cel bands (push constants cel_band_count, cel_thresholds[], cel_factors[]): thresholds sorted
  * from high to low; an intensity exactly at a threshold falls in the band below (`>`). Mirrored by
- * effects/cel.py: cel_reference. */
+ * effects/cel/__init__.py: cel_reference. */
 
 float cel_factor(float intensity, float soft_width)
 {

@@ -1,4 +1,4 @@
-/* Sine-wave displacement along object-space Z. Mirrored in float64 by effects/wave.py.
+/* Sine-wave displacement along object-space Z. Mirrored in float64 by effects/wave/__init__.py.
  * object_data.wave = (height, k = 2 pi / wavelength, phase in [0, 2 pi), mode: a WAVE_MODE_* code). */
 
 /* (f, df/dx, df/dy) of the displacement at object-space p. */

@@ -19,8 +19,8 @@ struct LocalLight {
   vec4 extra;      /* x: shadow slot (-1 none) */
 };
 
-/* One light's shadow map (effects/shadows.py): a spot's single perspective map, a sun's single
- * map, or a sun's cascades (effects/cascades.py), each an orthographic view drawn into its own
+/* One light's shadow map (effects/shadows/__init__.py): a spot's single perspective map, a sun's single
+ * map, or a sun's cascades (effects/shadows/cascades.py), each an orthographic view drawn into its own
  * tile of the map. A sun's cascades share its rotation: light space (light_view) scaled and
  * offset into each cascade's clip space. */
 struct ShadowData {

@@ -1,4 +1,4 @@
-/* Shared lighting functions. Mirrored in float64 by effects/lit.py and effects/local_lights.py. */
+/* Shared lighting functions. Mirrored in float64 by effects/lit/ and effects/local_lights/. */
 
 #include "common_lib.glsl"
 #include "shadow_lib.glsl"
