@@ -8,6 +8,7 @@ from __future__ import annotations
 import ast
 import fnmatch
 import io
+import os
 import re
 import tokenize
 from functools import lru_cache
@@ -41,11 +42,11 @@ def repository_files() -> tuple[Path, ...]:
     ignored = {line.strip("/") for line in (REPO / ".gitignore").read_text().split()
                if line.startswith("/") and line.endswith("/")}
     found = []
-    for path in REPO.rglob("*"):
-        parts = path.relative_to(REPO).parts
-        if path.is_file() and parts[0] not in ignored and not any(
-                p.startswith(".") or p == "__pycache__" for p in parts[:-1]):
-            found.append(path)
+    for folder, subfolders, files in os.walk(REPO):
+        top = Path(folder) == REPO
+        subfolders[:] = [d for d in subfolders if not d.startswith(".") and d != "__pycache__"
+                         and not (top and d in ignored)]
+        found += [Path(folder) / name for name in files]
     return tuple(sorted(found))
 
 
@@ -147,7 +148,7 @@ def dotted_name_exists(dotted: str) -> bool:
             module = here / part / "__init__.py" if (here / part).is_dir() else here / f"{part}.py"
             return index + 1 == len(parts) or parts[index + 1] in module_names(module)
         else:
-            return part in module_names(here / "__init__.py")
+            return (here / "__init__.py").is_file() and part in module_names(here / "__init__.py")
     return True
 
 
