@@ -1,5 +1,5 @@
 """GPU buffers of a cached mesh: one vertex buffer, one batch per material and, made on first use,
-an edge batch (wireframe). Made from a scene/mesh_cache.CacheEntry when it is first drawn and kept
+an edge batch (wireframe). Made from a scene/mesh_cache.py CacheEntry when it is first drawn and kept
 in the entry's `buffers` slot, so they live as long as the entry (a re-extracted mesh is a new
 entry, with none)."""
 

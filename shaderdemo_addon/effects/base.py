@@ -85,13 +85,12 @@ HOOKS = {
 class Effect:
     """One effect: its name (the settings' property name and the panels' ids), its label, its module
     (`module`: the HOOKS it defines; an effect drawn inside other passes, as the wave, defines no
-    passes), its settings per owner and the demo scene that shows it (blender/demos.py: DEMOS)."""
+    passes) and its settings per owner."""
 
     name: str
     label: str
     module: ModuleType | None = None
     settings: dict[str, Settings] = field(default_factory=dict)  # owner ("Scene", "Object", "Light") -> Settings
-    demo: str | None = None
 
     def hook(self, name: str):
         """The module's hook `name` (HOOKS), None when it has none."""
