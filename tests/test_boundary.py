@@ -15,6 +15,7 @@ from scene_helpers import cube, link, ortho_camera, sphere, sun
 
 from shaderdemo_addon.scene import boundary
 from shaderdemo_addon.blender.demos import add_spot
+from shaderdemo_addon.effects import EFFECTS
 
 SIZE = 20
 FLOATS = (math.nan, math.inf, -math.inf, 0.0, -1.0, 1e30)
@@ -31,7 +32,11 @@ def everything(addon):
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x = scene.render.resolution_y = SIZE
     props = scene.shaderdemo
-    props.use_background_override = props.blur.enabled = props.wireframe.enabled = props.widgets.in_render = True
+    props.use_background_override = props.widgets.in_render = True
+    for effect in EFFECTS:  # every scene effect with a toggle on (blur, wireframe, ...: from the registry)
+        settings = effect.settings.get("Scene")
+        if settings is not None and settings.toggle is not None:
+            setattr(getattr(props, effect.name), settings.toggle, True)
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 6.0), rotation=(math.radians(45), 0.0, 0.0))
     floor = cube(scene, "Floor", size=1.0)
     floor.scale = (4.0, 4.0, 0.05)
@@ -292,7 +297,6 @@ def test_the_sweep_scene_runs_every_pass(addon, everything, monkeypatch):
     """The sweep means something only if every effect reads its settings in that scene: every effect of
     the registry adds its passes to that frame (the passes it returned, recorded as it returns them), or
     shows in the frame's stats that it ran."""
-    from shaderdemo_addon.effects import EFFECTS
     from shaderdemo_addon.render.renderer import get_renderer
 
     added = {}
