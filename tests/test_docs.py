@@ -218,14 +218,18 @@ def test_the_manual_lists_every_setting_path():
     assert listed - registry == set(), "the manual lists settings that do not exist"
 
 
-def test_testing_md_lists_every_test_file():
+def test_every_test_file_says_what_it_checks():
+    """The test files are listed by the file system, not by docs/testing.md: each one's docstring says
+    what it checks; the page names no test file that does not exist and every helper that does."""
+    import ast
+
     text = (REPO / "docs" / "testing.md").read_text()
-    tests = {p.name for p in TESTS.glob("test_*.py")}
-    table = text.split("\n### The test files\n", 1)[1].split("\n### ", 1)[0]
-    assert set(re.findall(r"^\| `(test_\w+\.py)` \|", table, re.M)) == tests
-    assert set(re.findall(r"\btest_\w+\.py\b", text)) <= tests, "names of test files that do not exist"
-    helpers = {p.name for p in TESTS.glob("*.py")} - tests
-    assert {name for name in helpers if f"`{name}`" not in table} == set(), "helpers the page does not name"
+    tests = {p.name: p for p in TESTS.glob("test_*.py")}
+    undocumented = [name for name, path in tests.items() if not (ast.get_docstring(ast.parse(path.read_text())) or "").strip()]
+    assert undocumented == []
+    assert set(re.findall(r"\btest_\w+\.py\b", text)) <= set(tests), "names of test files that do not exist"
+    helpers = {p.name for p in TESTS.glob("*.py")} - set(tests)
+    assert {name for name in helpers if f"`{name}`" not in text} == set(), "helpers the page does not name"
 
 
 def test_testing_md_states_no_test_count_or_suite_time():

@@ -25,12 +25,23 @@ OPERAND = r"[A-Za-z_][\w.\[\]]*"
 
 
 def python_tables() -> dict[str, dict[str, int]]:
-    """Prefix -> the Python table that decides its codes, where the code uses them."""
-    from shaderdemo_addon.effects import inspector, lit, shadows, wave
-    from shaderdemo_addon.scene import lights as lights
+    """Prefix -> the table of codes the package's code holds (a module-level glsl_enum result, found in
+    every loaded module of the package), for each enum the shaders are given."""
+    import sys
 
-    return {"SHADOW_FILTER": shadows.FILTER_CODES, "WAVE_MODE": wave.MODES, "SHADING_MODEL": lit.SHADING_MODELS,
-            "LIGHT_FALLOFF": lights.FALLOFF_CODES, "INSPECT_MODE": inspector.DISPLAY_MODES}
+    held = {}
+    for name, module in list(sys.modules.items()):
+        if name.startswith("shaderdemo_addon") and module is not None:
+            for value in vars(module).values():
+                if isinstance(value, dict):
+                    held[id(value)] = value
+    prefixes = sorted({name.rsplit("_", 1)[0] for name in emitted()}, key=len)
+    tables = {}
+    for prefix, codes in glsl_source._GLSL_ENUMS.items():
+        assert id(codes) in held, f"glsl_enum {prefix}: no module of the package holds its table"
+        tables[prefix] = held[id(codes)]
+    assert prefixes and all(any(p.startswith(prefix) for prefix in tables) for p in prefixes)
+    return tables
 
 
 def emitted() -> dict[str, str]:
