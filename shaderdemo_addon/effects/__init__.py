@@ -28,6 +28,7 @@ EFFECTS = (
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),
     effect("wireframe", "Wireframe"),
+    effect("fog", "Depth Fog"),
     effect("blur", "Blur"),
     effect("widgets", "Light Widgets"),
     effect("inspector", "Pass Inspector"),
