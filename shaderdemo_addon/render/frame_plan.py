@@ -1,6 +1,8 @@
 """The frame's plan: what the frame computes from its snapshot, kept beside it, so the snapshot is
-never changed after build_snapshot: the shadow maps this frame draws and reads (effects/shadows:
-plan), the stages the pass inspector can show, and the warnings planning and passes add."""
+never changed after build_snapshot. The effects' plan hooks fill it before any pass is added (the
+shadow maps this frame draws and reads, the surface outputs other effects read, the screen
+outlines' palette slots); the inspector's passes record the stages it can show; planning and
+passes add warnings."""
 
 from __future__ import annotations
 
