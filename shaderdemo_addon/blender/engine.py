@@ -11,7 +11,7 @@ import numpy as np
 from gpu_extras.presets import draw_texture_2d
 
 from . import ENGINE_ID, gpu_context
-from .render_api import take_request
+from .render_api import pending_request, take_request
 from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer
 from ..scene.boundary import UserError, check_view
@@ -26,31 +26,42 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
     bl_use_shading_nodes_custom = False
 
     def render(self, depsgraph):
-        """F12, `blender -b -f/-a` and render_image (which asks for its own size and camera)."""
+        """F12, `blender -b -f/-a` and render_image (which asks for its own size and camera).
+
+        Blender calls this once per view layer to render (`view_layer.use` on), with that layer's
+        depsgraph (measured on 4.2.23 and 5.0.1; the operator's `layer=` does not narrow it in a
+        script): each layer is drawn with its own visibility into its own layer of the Render
+        Result, and each view of a multiview render with its own camera (render_view)."""
         if gpu_context.bootstrapping:
             return
         gpu_context.mark_ready()
         scene = depsgraph.scene
-        request = take_request(scene)
-        try:
-            pixels = self._draw(depsgraph, request)
-        except Exception as error:  # never a bare traceback in the user's face
+        view_layer = depsgraph.view_layer
+        request = take_request(scene, view_layer.name)
+        if request is None and (pending_request(scene) or not _renders_layer(scene, view_layer)):
+            return  # render_image wants another layer, or Single Layer: this one stays empty
+        for view in render_views(scene.render):
+            try:
+                pixels = self.render_view(depsgraph, request, view)
+            except Exception as error:  # never a bare traceback in the user's face
+                if request is not None:
+                    request.error = error  # render_image raises it
+                if isinstance(error, UserError):
+                    self.report({"ERROR"}, f"Shader Demo: {error}")
+                else:
+                    traceback.print_exc(file=sys.stderr)
+                    self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
+                return
             if request is not None:
-                request.error = error  # render_image raises it
-            if isinstance(error, UserError):
-                self.report({"ERROR"}, f"Shader Demo: {error}")
-            else:
-                traceback.print_exc(file=sys.stderr)
-                self.report({"ERROR"}, f"Shader Demo failed: {error} (details on the console)")
-            return
-        if request is not None:
-            request.pixels = pixels
-            if (request.width, request.height) != (self.resolution_x, self.resolution_y) or scene.render.use_border:
-                return  # not the scene's frame: the Render Result stays empty
-        self._write_result(scene.render, pixels)
+                if request.pixels is None:
+                    request.pixels = pixels  # render_image returns the first view
+                if (request.width, request.height) != (self.resolution_x, self.resolution_y) or scene.render.use_border:
+                    return  # not the scene's frame: the Render Result stays empty
+            self._write_result(scene.render, pixels, view_layer.name, view)
 
-    def _draw(self, depsgraph, request) -> np.ndarray:
-        """The full frame, bottom-up as the Render Result wants (warnings reported)."""
+    def render_view(self, depsgraph, request, view: str) -> np.ndarray:
+        """One image: one view ('' when not multiview) of one view layer, bottom-up as the Render
+        Result wants (warnings reported)."""
         scene = depsgraph.scene
         if request is not None:
             width, height, camera = request.width, request.height, request.camera
@@ -59,18 +70,25 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
             camera = self.camera_override or scene.camera
         if camera is None:
             raise UserError("no camera: set Scene > Camera")
-        view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
+        camera_eval = camera.evaluated_get(depsgraph)
+        if view:
+            self.active_view_set(view)  # the view's camera: its model matrix and stereo shift
+            world = np.array(self.camera_model_matrix(camera_eval), dtype=np.float64)
+            shift_x = self.camera_shift_x(camera_eval)
+            view_camera = camera_view_from_object(depsgraph, camera_eval, width, height, world, shift_x)
+        else:
+            view_camera = camera_view_from_object(depsgraph, camera_eval, width, height)
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view, "RENDER")
+        texture, stats = renderer.render(depsgraph, view_camera, "RENDER")
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
 
-    def _write_result(self, render_settings, pixels: np.ndarray) -> None:
-        """Write the frame, or with a border its part inside the border, to the Render Result.
-        The result is always ended: one left open makes Blender's next render crash."""
+    def _write_result(self, render_settings, pixels: np.ndarray, layer: str, view: str) -> None:
+        """Write the frame, or with a border its part inside the border, to the Render Result's
+        `layer` and `view`. The result is always ended: one left open makes Blender's next render crash."""
         x0, y0, x1, y1 = border_pixels(render_settings, pixels.shape[1], pixels.shape[0])
-        result = self.begin_result(0, 0, x1 - x0, y1 - y0)  # relative to the border Blender set up
+        result = self.begin_result(0, 0, x1 - x0, y1 - y0, layer=layer, view=view)  # relative to the border
         try:
             rect = result.layers[0].passes["Combined"].rect
             region = np.ascontiguousarray(pixels[y0:y1, x0:x1])
@@ -123,6 +141,29 @@ def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, i
     if x1 <= x0 or y1 <= y0:
         return 0, 0, width, height  # Blender renders the whole frame for an empty border
     return x0, y0, x1, y1
+
+
+def render_views(render_settings) -> list[str]:
+    """The views one render draws: [''] without multiview, 'left' and 'right' for Stereo 3D, else
+    each view whose `use` is on (Blender calls render once per layer, not per view)."""
+    if not render_settings.use_multiview:
+        return [""]
+    if render_settings.views_format == "STEREO_3D":
+        return ["left", "right"]
+    return [v.name for v in render_settings.views if v.use] or [""]
+
+
+def _renders_layer(scene, view_layer) -> bool:
+    """Render > Single Layer (`use_single_layer`): only the window's view layer is drawn. Blender's
+    F12 in a window skips the others itself; a script's render (bpy.ops.render.render) calls every
+    layer, so the context's view layer decides here."""
+    if not scene.render.use_single_layer:
+        return True
+    try:
+        active = bpy.context.view_layer
+    except AttributeError:
+        return True
+    return active is None or active.name == view_layer.name
 
 
 def viewport_camera(region, region_3d) -> CameraView:

@@ -42,6 +42,7 @@ class RenderRequest:
     the engine hands back (bottom-up pixels, or the error it met)."""
 
     scene: str
+    layer: str  # the view layer asked for: Blender renders every layer, the others are skipped
     width: int
     height: int
     camera: object  # a camera object
@@ -52,10 +53,16 @@ class RenderRequest:
 _request: RenderRequest | None = None
 
 
-def take_request(scene) -> RenderRequest | None:
-    """The pending render_image request for `scene` (engine.render calls this once per render)."""
+def pending_request(scene) -> bool:
+    """A render_image request for `scene` waits (for a view layer other than the one rendering)."""
+    return _request is not None and _request.scene == scene.original.name
+
+
+def take_request(scene, layer: str) -> RenderRequest | None:
+    """The pending render_image request for `scene` and its view layer `layer` (engine.render
+    calls this once per view layer it is asked to render)."""
     global _request
-    if _request is None or _request.scene != scene.original.name:
+    if not pending_request(scene) or _request.layer != layer:
         return None
     request, _request = _request, None
     return request
@@ -100,7 +107,7 @@ def _render_through_pipeline(scene, width: int, height: int, camera) -> np.ndarr
     render = scene.render
     engine = render.engine
     view_layer = scene_view_layer(scene)
-    request = RenderRequest(scene.name, width, height, camera)
+    request = RenderRequest(scene.name, view_layer.name, width, height, camera)
     _request = request
     try:
         if engine != ENGINE_ID:
