@@ -4,7 +4,7 @@ iterate it (effects/base.py: the contract; docs/architecture.md: adding an effec
 
 from importlib import import_module
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
+from . import blur, cel, edge_outline, holdout, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
 from .base import Effect
 
 
@@ -17,6 +17,7 @@ EFFECTS = (
     Effect("wave", "Wave", wave, settings_of("wave")),
     Effect("tessellation", "Tessellation", tessellation, settings_of("tessellation")),
     Effect("shadows", "Shadows", shadows, settings_of("shadows")),
+    Effect("holdout", "Holdout", holdout),
     Effect("lit", "Lit", lit),
     Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights")),
     Effect("cel", "Cel Bands", cel, settings_of("cel")),

@@ -21,7 +21,7 @@ from ..draw.shader_bindings import resync_shader_bindings
 from ..draw.shaders import ShaderCache
 from ..scene.boundary import UserError
 from ..scene.camera import CameraView
-from ..scene.snapshot import SceneSnapshot, build_snapshot
+from ..scene.snapshot import SceneSnapshot, all_objects, build_snapshot
 
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets and every effect's TARGETS. Only targets a kept pass touches get allocated."""
@@ -113,6 +113,8 @@ class Renderer:
             freed=self.meshes.freed_this_frame + [f for c in self.effect_caches.values() for f in c.freed_this_frame],
             cached={"meshes": len(self.meshes), **{c.stat_name: len(c) for c in self.effect_caches.values()}},
             objects=len(snapshot.objects),
+            holdouts=[o.name for o in snapshot.holdouts],
+            hidden_from_camera=[o.name for o in snapshot.shadow_only],
             suns=len(snapshot.suns),
             local_lights=len(snapshot.local_lights),
             waves=sum(o.waves for o in snapshot.objects),
@@ -143,7 +145,7 @@ class Renderer:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
         return FrameResources(
             frame_ubo=uniform_buffer(frame_raw),
-            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in snapshot.objects],
+            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in all_objects(snapshot)],
             image_textures={name: tex for name, tex in images.items() if tex is not None},
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),

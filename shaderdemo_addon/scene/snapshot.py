@@ -8,7 +8,7 @@ object's are its own and each object effect's frozen record: `ob.values.outline.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -18,6 +18,7 @@ from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
 from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
+from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
 NO_WAVE = np.zeros(4)  # (height, k, phase, mode): an object that does not wave (effects/wave sets it)
@@ -34,7 +35,9 @@ class DrawObject:
     shading_model: str  # 'LIT' or 'UNLIT'
     wave: np.ndarray = field(default_factory=lambda: NO_WAVE)  # (height, k, phase, mode); height 0: no wave
     values: object = None  # boundary.OwnerValues: its shading model and each object effect's frozen record
-    index: int = 0  # position in snapshot.objects: the frame's per-object uniform block
+    index: int = 0  # the frame's per-object uniform block: snapshot.objects, then holdouts, then shadow_only
+    camera: str = DRAW  # scene/visibility.py: DRAW, HOLDOUT or HIDDEN (from the camera; still casts shadows)
+    visible_shadow: bool = True  # Ray Visibility > Shadow
 
     @property
     def waves(self) -> bool:
@@ -82,7 +85,9 @@ class SceneSnapshot:
     scene_uid: int = 0  # session_uid of the scene drawn
     seconds: float = 0.0  # the scene's time (frame / fps), through the boundary
     interactive: bool = False  # a viewport redraw (the wave's free-running clock may drive it)
-    objects: list[DrawObject] = field(default_factory=list)
+    objects: list[DrawObject] = field(default_factory=list)  # what the camera draws
+    holdouts: list[DrawObject] = field(default_factory=list)  # drawn as holes (alpha 0), occluding
+    shadow_only: list[DrawObject] = field(default_factory=list)  # hidden from the camera, casting shadows
     suns: list[SunLight] = field(default_factory=list)
     local_lights: list[LocalLight] = field(default_factory=list)
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
@@ -167,6 +172,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
     sources = MeshSources(depsgraph)
+    layer = LayerVisibility(depsgraph.view_layer)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
     curve_like, meshed, instancers = [], set(), set()
@@ -184,13 +190,15 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, sources.source(ob, original), settings, object_settings)
+                        mesh_cache, sources.source(ob, original), settings, object_settings,
+                        layer.camera(original, instance))
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
-            curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
-    for ob, original, matrix in curve_like:
+            curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64),
+                               layer.camera(original, instance)))
+    for ob, original, matrix, camera_use in curve_like:
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
-                        object_settings)
+                        object_settings, camera_use)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
     frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
@@ -198,7 +206,26 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         prepare = effect.hook("prepare_objects")
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
+    _split_by_camera(snapshot)
     return snapshot
+
+
+def _split_by_camera(snapshot: SceneSnapshot) -> None:
+    """snapshot.objects: what the camera draws; holdouts and shadow_only beside it (scene/visibility.py),
+    each object's index its uniform block's place in the three lists in turn."""
+    everything = list(snapshot.objects)
+    index = 0
+    for kind, target in ((DRAW, snapshot.objects), (HOLDOUT, snapshot.holdouts), (HIDDEN, snapshot.shadow_only)):
+        target[:] = []
+        for ob in everything:
+            if ob.camera == kind:
+                target.append(ob if ob.index == index else replace(ob, index=index))
+                index += 1
+
+
+def all_objects(snapshot: SceneSnapshot) -> list[DrawObject]:
+    """Every object with a uniform block, in index order: drawn, holdouts, hidden from the camera."""
+    return [*snapshot.objects, *snapshot.holdouts, *snapshot.shadow_only]
 
 
 def _visible(original, instance, purpose: str, view_layer) -> bool:
@@ -213,7 +240,7 @@ NO_GEOMETRY = "no faces or edges"
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
-                object_settings) -> None:
+                object_settings, camera_use: str = DRAW) -> None:
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob)
     if entry is None:
@@ -235,4 +262,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
+        camera=camera_use, visible_shadow=casts_shadow(original),
     ))

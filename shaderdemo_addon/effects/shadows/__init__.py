@@ -283,7 +283,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
     sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
     receivers = [o for o in snapshot.objects if o.values.shadows.receive and o.entry.arrays.triangle_count]
-    casters = [o for o in snapshot.objects if o.values.shadows.cast and o.entry.arrays.triangle_count]
+    casters = [o for o in (*snapshot.objects, *snapshot.holdouts, *snapshot.shadow_only)
+               if o.values.shadows.cast and o.visible_shadow and o.entry.arrays.triangle_count]
     lights = [light for light in (*snapshot.suns, *snapshot.local_lights) if light.casts_shadow]
     if not receivers or not casters or not lights:
         return []

@@ -1,4 +1,5 @@
+/* A constant colour, alpha included: the wireframe's (alpha 1) and the holdouts' (0, 0, 0, 0). */
 void main()
 {
-  out_color = vec4(wire_color.rgb, 1.0);
+  out_color = wire_color;
 }
