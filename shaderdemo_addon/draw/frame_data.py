@@ -28,7 +28,7 @@ SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
 FRAME_DATA_FLOATS = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
-OBJECT_DATA_FLOATS = 16 + 16 + 4  # model, normal_matrix, wave
+OBJECT_DATA_FLOATS = 16 + 16 + 4 + 16  # model, normal_matrix, wave, model_view_projection
 
 
 def column_major(matrix) -> np.ndarray:
@@ -88,12 +88,19 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     return data.tobytes()
 
 
-def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0)) -> bytes:
-    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave."""
+def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_projection=None) -> bytes:
+    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave.
+
+    model_view_projection is the camera's view_projection x model multiplied here in float64 and
+    rounded once (identity camera when None): object -> clip in one float32 product on the GPU. World
+    coordinates far from the origin never meet the rotated projection in float32, which is what made
+    two planes 2 cm apart at 60 m swap depending on the view direction (docs/manual.md, "Depth")."""
     data = np.empty(OBJECT_DATA_FLOATS, np.float32)
     data[0:16] = column_major(model)
     data[16:32] = column_major(normal_matrix)
     data[32:36] = wave
+    model = np.asarray(model, dtype=np.float64)
+    data[36:52] = column_major(model if view_projection is None else np.asarray(view_projection, np.float64) @ model)
     return data.tobytes()
 
 

@@ -145,7 +145,8 @@ class Renderer:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
         return FrameResources(
             frame_ubo=uniform_buffer(frame_raw),
-            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in all_objects(snapshot)],
+            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, snapshot.camera.view_projection))
+                         for o in all_objects(snapshot)],
             image_textures={name: tex for name, tex in images.items() if tex is not None},
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),

@@ -186,7 +186,9 @@ def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, e
     object_ubos = ctx.resources.object_ubos
     fb = framebuffer(ctx, (SCENE_COLOR, *extra), SCENE_DEPTH)
     with fb.bind():
-        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
+        # LESS: where two surfaces' depths are equal in float32 (closer than it can tell apart), the first
+        # drawn stays, as in Workbench (measured: benchmarks/workbench_depth.py)
+        set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS", depth_write=True)
         shader.bind()
         shader.uniform_block("frame", ctx.resources.frame_ubo)
         for slot, texture in enumerate(ctx.resources.shadow_textures[:shadow_count]):

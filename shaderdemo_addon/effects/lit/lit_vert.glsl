@@ -10,5 +10,5 @@ void main()
   v_world_position = world.xyz;
   v_normal = mat3(object_data.normal_matrix) * normal;
   v_uv = uv;
-  gl_Position = frame.view_projection * world;
+  gl_Position = object_data.model_view_projection * vec4(position, 1.0);
 }

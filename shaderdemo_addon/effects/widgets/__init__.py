@@ -107,7 +107,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 
 def draw_widgets(ctx: FrameContext, output: str) -> None:
     shader = ctx.shaders.get(wireframe.SHADER_NAME)
-    identity = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
+    in_world = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), view_projection=ctx.snapshot.camera.view_projection))
     batches = []
     for color, segments in widget_lines(ctx.snapshot):
         points = np.ascontiguousarray(segments.reshape(-1, 3), dtype=np.float32)
@@ -122,7 +122,7 @@ def draw_widgets(ctx: FrameContext, output: str) -> None:
             set_pass_state(fb, ctx.width, ctx.height, depth_test=depth_test, depth_write=False)
             shader.bind()
             shader.uniform_block("frame", ctx.resources.frame_ubo)
-            shader.uniform_block("object_data", identity)
+            shader.uniform_block("object_data", in_world)
             shader.uniform_float("depth_bias", wireframe.DEPTH_BIAS)
             for color, batch in batches:
                 shader.uniform_float("wire_color", (*(color * dimming), 1.0))

@@ -7,6 +7,6 @@ void main()
   vec3 position = pos;
   vec3 unused_normal = vec3(0.0, 0.0, 1.0);
   wave_displace(position, unused_normal);
-  gl_Position = frame.view_projection * (object_data.model * vec4(position, 1.0));
+  gl_Position = object_data.model_view_projection * vec4(position, 1.0);
   gl_Position.z -= depth_bias * gl_Position.w;
 }

@@ -53,4 +53,5 @@ struct ObjectData {
   mat4 model;
   mat4 normal_matrix;  /* cofactor of the model matrix (upper 3x3 used) */
   vec4 wave;           /* height (0: no wave), k, phase, mode: see wave_lib.glsl */
+  mat4 model_view_projection; /* object -> clip, the camera's, multiplied in float64 (frame_data.py) */
 };
