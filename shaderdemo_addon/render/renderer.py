@@ -115,8 +115,10 @@ class Renderer:
             objects=len(snapshot.objects),
             holdouts=[o.name for o in snapshot.holdouts],
             hidden_from_camera=[o.name for o in snapshot.shadow_only],
-            suns=len(snapshot.suns),
-            local_lights=len(snapshot.local_lights),
+            suns=min(len(snapshot.suns), MAX_SUNS),  # drawn; *_present: in the scene
+            suns_present=len(snapshot.suns),
+            local_lights=min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+            local_lights_present=len(snapshot.local_lights),
             waves=sum(o.waves for o in snapshot.objects),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),

@@ -18,6 +18,7 @@ from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
 from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
+from .point_clouds import point_cloud_arrays
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
@@ -192,6 +193,15 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original), settings, object_settings,
                         layer.camera(original, instance))
+        elif ob.type == "POINTCLOUD":
+            notes = []
+            entry = CacheEntry(signature=(), arrays=point_cloud_arrays(ob.data, notes), name=original.name)
+            snapshot.skipped.extend({"object": original.name, "reason": note} for note in notes)
+            _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64), mesh_cache,
+                        sources.source(ob, original), original.shaderdemo, object_settings,
+                        layer.camera(original, instance), entry)
+        elif ob.type == "CURVES":
+            snapshot.skipped.append({"object": original.name, "reason": HAIR})
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64),
                                layer.camera(original, instance)))
@@ -200,7 +210,9 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
                         object_settings, camera_use)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
-    snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
+    # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
+    quiet = instancers | metaball_family_members({o.name for _, o, _, _ in curve_like if o.type == "META"})
+    snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
     frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
     for effect in effects:
         prepare = effect.hook("prepare_objects")
@@ -223,6 +235,17 @@ def _split_by_camera(snapshot: SceneSnapshot) -> None:
                 index += 1
 
 
+def metaball_family_members(names) -> set[str]:
+    """Of these metaball object names, those Blender polygonises with their family's basis ('Mball.001'
+    is drawn as part of 'Mball', the name without the number, when that one is here too)."""
+    members = set()
+    for name in names:
+        base, _, number = name.rpartition(".")
+        if base and number.isdigit() and base in names:
+            members.add(name)
+    return members
+
+
 def all_objects(snapshot: SceneSnapshot) -> list[DrawObject]:
     """Every object with a uniform block, in index order: drawn, holdouts, hidden from the camera."""
     return [*snapshot.objects, *snapshot.holdouts, *snapshot.shadow_only]
@@ -237,12 +260,14 @@ def _visible(original, instance, purpose: str, view_layer) -> bool:
 
 
 NO_GEOMETRY = "no faces or edges"
+HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as meshes, and point clouds)"
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
-                object_settings, camera_use: str = DRAW) -> None:
+                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None) -> None:
+    """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's spheres)."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
-    entry = mesh_cache.arrays_for(source, ob)
+    entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
         return
