@@ -1,0 +1,92 @@
+"""Stereo and multiview through F12: every view drawn with its own camera (Blender's per-view camera
+matrix and shift), written as individual files; a panoramic camera is refused with a clear message."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+from scene_helpers import cube, link, sphere, sun
+from test_render_paths import load_exr
+
+INTEROCULAR = 0.4
+
+
+def perspective_camera(scene, name="StereoCamera", location=(0.0, -6.0, 0.0)):
+    data = bpy.data.cameras.new(name)
+    camera = link(scene, name, data)
+    camera.location, camera.rotation_euler = location, (np.pi / 2, 0.0, 0.0)  # looking along +Y
+    return camera
+
+
+def stereo_scene(scene, mode: str):
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    camera = perspective_camera(scene)
+    scene.camera = camera
+    camera.data.stereo.convergence_mode = mode
+    camera.data.stereo.interocular_distance = INTEROCULAR
+    camera.data.stereo.convergence_distance = 6.0
+    camera.data.stereo.pivot = "CENTER"  # the eyes either side of the camera (Blender's default: LEFT)
+    scene.render.use_multiview = True
+    scene.render.views_format = "STEREO_3D"
+    scene.render.image_settings.views_format = "INDIVIDUAL"
+    sun(scene, "Key", (1.0, 1.0, 1.0), (0.3, -1.0, 0.5))
+    far = sphere(scene, "AtConvergence", radius=0.4, segments=24, rings=12, color=(0.9, 0.3, 0.2, 1.0))
+    far.location = (0.0, 0.0, 0.0)  # 6 m in front: the convergence distance
+    near = cube(scene, "Near", size=0.5, color=(0.2, 0.8, 0.3, 1.0))
+    near.location = (-0.6, -3.0, 0.0)  # clear of the sphere in both views
+    return camera
+
+
+def f12_views(scene, tmp_path) -> dict[str, np.ndarray]:
+    scene.render.filepath = str(tmp_path / "stereo.exr")
+    settings = scene.render.image_settings
+    settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
+    with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+        bpy.ops.render.render(write_still=True)  # individual files: stereo_L.exr, stereo_R.exr
+    return {view: load_exr(tmp_path / f"stereo_{view}.exr") for view in ("L", "R")}
+
+
+def centroid(image: np.ndarray, color) -> np.ndarray:
+    """Mean (row, column) of the pixels closest in hue to `color` (a red or a green object)."""
+    channel = int(np.argmax(color[:3]))
+    others = [c for c in range(3) if c != channel]
+    mask = image[..., channel] > 1.5 * image[..., others].max(axis=-1) + 0.02
+    return np.argwhere(mask).mean(axis=0)
+
+
+def test_parallel_stereo_views_are_the_cameras_moved_apart(addon, scene, tmp_path):
+    camera = stereo_scene(scene, "PARALLEL")
+    views = f12_views(scene, tmp_path)
+    scene.render.use_multiview = False
+    for view, side in (("L", -1.0), ("R", 1.0)):
+        moved = perspective_camera(scene, f"Camera{view}", (side * INTEROCULAR / 2, -6.0, 0.0))
+        reference = addon.render_image(scene, camera=moved)
+        assert np.abs(views[view] - reference).max() <= 1e-4, view
+    assert np.abs(views["L"] - views["R"]).max() > 0.2  # two different pictures, neither empty
+    assert views["R"][..., 3].min() == 1.0 and views["L"][..., 3].min() == 1.0
+    del camera
+
+
+def test_off_axis_stereo_converges_at_the_convergence_distance(addon, scene, tmp_path):
+    stereo_scene(scene, "OFFAXIS")
+    views = f12_views(scene, tmp_path)
+    scene.render.use_multiview = False
+    mono = addon.render_image(scene)
+    red, green = (0.9, 0.3, 0.2), (0.2, 0.8, 0.3)
+    at_convergence = [centroid(views[v], red) for v in ("L", "R")]
+    assert np.abs(at_convergence[0] - at_convergence[1]).max() < 0.3  # no parallax on the convergence plane
+    assert np.abs(at_convergence[0] - centroid(mono, red)).max() < 0.3
+    near_l, near_r = centroid(views["L"], green), centroid(views["R"], green)
+    # Nearer than convergence: crossed parallax, the left eye sees it further right. The expected
+    # disparity: interocular x focal length in pixels x (1/3 m - 1/6 m).
+    focal_px = 64 * 50.0 / 36.0
+    assert near_l[1] - near_r[1] == pytest.approx(INTEROCULAR * focal_px * (1 / 3 - 1 / 6), abs=0.6)
+
+
+def test_a_panoramic_camera_is_refused_with_a_message(addon, scene):
+    camera = perspective_camera(scene)
+    scene.camera = camera
+    camera.data.type = "PANO"
+    with pytest.raises(addon.UserError, match="panoramic"):
+        addon.render_image(scene, 16, 16)
