@@ -22,6 +22,7 @@ EFFECTS = (
     effect("wave", "Wave"),
     effect("tessellation", "Tessellation"),
     effect("shadows", "Shadows"),
+    effect("holdout", "Holdout"),
     effect("lit", "Lit"),
     effect("local_lights", "Spot and Point"),
     effect("cel", "Cel Bands"),
