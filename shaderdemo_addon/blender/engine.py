@@ -161,7 +161,7 @@ def _renders_layer(scene, view_layer) -> bool:
         return True
     try:
         active = bpy.context.view_layer
-    except AttributeError:
+    except (AttributeError, RuntimeError):  # no context in this thread: Blender's F12 chose the layers
         return True
     return active is None or active.name == view_layer.name
 
