@@ -77,6 +77,18 @@ def test_holdouts_are_holes_and_hidden_objects_cast_shadows(addon, scene, tmp_pa
         assert np.abs(image[pixel(x, y)] - [*(PLANE * AMBIENT), 1.0]).max() <= 0.02, (x, y, image[pixel(x, y)])
 
 
+def test_the_last_frame_panel_counts_holdouts_and_hidden_objects(addon, scene, tmp_path):
+    from test_shader_reload import drawn_labels
+
+    from shaderdemo_addon.blender import ui
+
+    build(scene)
+    render_to_exr(scene, tmp_path / "panel.exr", as_active=True)
+    labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats)
+    assert any(label.startswith("2 objects, 3 holdouts, 2 hidden from the camera; lights drawn: 1 of 1 suns")
+               for label in labels), labels
+
+
 def test_shadow_ray_visibility_off_casts_no_shadow(addon, scene, tmp_path):
     build(scene)
     bpy.data.objects["CameraOff"].visible_shadow = False
