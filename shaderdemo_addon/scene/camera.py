@@ -57,7 +57,7 @@ def camera_view_from_object(depsgraph, camera_eval, width: int, height: int, wor
 
 
 def panorama_kind(data) -> str:
-    """The panorama's type (Cycles' `cycles.panorama_type` before 4.? , the camera's own after)."""
+    """The panorama's type, for the message: the camera's `panorama_type` (4.2-5.0), else Cycles' own."""
     kind = getattr(data, "panorama_type", None)
     if kind is None:
         kind = getattr(getattr(data, "cycles", None), "panorama_type", None)
