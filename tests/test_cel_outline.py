@@ -213,9 +213,10 @@ def test_screen_space_outline_finds_silhouette_and_creases(addon, scene):
     ob.rotation_euler = (0.5, 0.3, 0.7)
     image = addon.render_image(scene, 96, 96)
     stats = addon.last_frame_stats()
-    assert stats["passes"] == ["cel_objects", "outline_edges"]
+    assert stats["passes"] == ["cel_objects", "outline_flood", "outline_edges"]
     assert "scene_normal" in {t["name"] for t in stats["textures"]}
     outline, background, surface = classify(image)
+    surface &= image[..., 1] > 1e-3  # not the anti-aliased rim: magenta over blue, (c, 0, 1)
     padded = np.pad(background, 1)
     touches_background = padded[:-2, 1:-1] | padded[2:, 1:-1] | padded[1:-1, :-2] | padded[1:-1, 2:]
     assert not (surface & touches_background).any()

@@ -345,6 +345,10 @@ class OwnerValues:
     def __setattr__(self, name, value) -> None:
         raise AttributeError(f"frame values are frozen: {name}")
 
+    def replaced(self, **changes) -> "OwnerValues":
+        """A copy with some records replaced (a hook's own rule changed a value)."""
+        return OwnerValues({**self._values, **changes})
+
 
 def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> OwnerValues:
     """`group` (Scene/Object/Light.shaderdemo) checked field by field: its own fields by RULES[kind],

@@ -99,6 +99,7 @@ class ObjectFrame:
     interactive: bool
     meshes: MeshCache
     warnings: list  # the snapshot's: a hook's warnings go to the frame's stats
+    report: boundary.Report | None = None  # the snapshot's: values a hook's own rules replace
 
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:
@@ -193,7 +194,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                         object_settings)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in instancers and s["reason"] == NO_GEOMETRY)]
-    frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
+    frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings,
+                        snapshot.report)
     for effect in effects:
         prepare = effect.hook("prepare_objects")
         if prepare is not None:

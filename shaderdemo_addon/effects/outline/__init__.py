@@ -11,13 +11,17 @@ effects/edge_outline/. GLSL: outline_vert.glsl, outline_frag.glsl.
 
 from __future__ import annotations
 
+import dataclasses
+
 import gpu
 import numpy as np
 
 from ...draw.frame_data import scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...core.glsl_source import load_glsl
+from ...scene.boundary import Report
 from .hull import hull_batches
+from .settings import checked_pixel_width, in_pixels
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
 HULL_DEPTH = "outline_hull_depth"
@@ -42,6 +46,26 @@ def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
 
 
 SHADERS = {"outline_hull": _build_outline_shader}
+
+
+def prepare_objects(objects, frame) -> list:
+    """Widths in pixels (the screen-space mode, the hull's pixel mode) within 1..256, else clamped
+    with a warning (settings.py: checked_pixel_width); instances share their original's record."""
+    report = frame.report if frame.report is not None else Report(frame.warnings)
+    checked: dict[int, object] = {}
+    result = []
+    for ob in objects:
+        outline = ob.values.outline if ob.values is not None else None
+        if outline is None or not outline.enabled or not in_pixels(outline):
+            result.append(ob)
+            continue
+        key = id(ob.values)
+        if key not in checked:
+            width = checked_pixel_width(outline, ob.name, report)
+            checked[key] = ob.values if width == outline.width else ob.values.replaced(
+                outline=dataclasses.replace(outline, width=width))
+        result.append(ob if checked[key] is ob.values else dataclasses.replace(ob, values=checked[key]))
+    return result
 
 
 def hull_objects(snapshot) -> list:

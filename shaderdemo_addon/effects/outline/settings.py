@@ -17,7 +17,8 @@ class OutlineObjectSettings(bpy.types.PropertyGroup):
         description="Colour of the outline")
     width: FloatProperty(
         name="Width", update=tag_owner, default=0.03, min=0.0, soft_max=10.0,
-        description="Outline width: world units or pixels, as Width Mode says")
+        description="Outline width: world units or pixels (1 to 256), as Width Mode says; "
+                    "the screen-space method's is always in pixels")
     width_mode: EnumProperty(
         name="Width Mode", update=tag_owner,
         items=(("WORLD", "World", "Width in world units: thinner with distance, like a shell"),
@@ -32,7 +33,29 @@ class OutlineObjectSettings(bpy.types.PropertyGroup):
         default="HULL", description="How the outline is made")
 
 
-OBJECT_RULES = {"color": number(0.0, MAX_COLOR), "width": number(0.0, 1.0e3)}
+MIN_WORLD_WIDTH = 1.0e-6  # world units: a width of 0 (or below) is not an outline
+MAX_WORLD_WIDTH = 1.0e3
+MIN_PIXEL_WIDTH, MAX_PIXEL_WIDTH = 1.0, 256.0  # pixels: the distance field's reach (effects/edge_outline/)
+OBJECT_RULES = {"color": number(0.0, MAX_COLOR), "width": number(MIN_WORLD_WIDTH, MAX_WORLD_WIDTH)}
+
+
+def in_pixels(values) -> bool:
+    """Whether an object's outline width is in pixels: the screen-space mode's always is."""
+    return values.mode == "SCREEN" or values.width_mode == "PIXELS"
+
+
+def checked_pixel_width(values, owner: str, report) -> float:
+    """The boundary rule of a width in pixels (the field's own rule above cannot know the mode):
+    above MAX_PIXEL_WIDTH clamped and reported (a boundary.Report); 0, negative and NaN were
+    already (OBJECT_RULES); a finite width under a pixel (a world width left when the mode
+    changed, as the 0.03 default) is drawn 1 pixel wide, without a warning."""
+    width = float(values.width)
+    if width > MAX_PIXEL_WIDTH:
+        report.add(f"object '{owner}'", "outline.width (pixels)", width,
+                   f"is outside [{MIN_PIXEL_WIDTH:g}, {MAX_PIXEL_WIDTH:g}] pixels", f"{MAX_PIXEL_WIDTH:g} used",
+                   MAX_PIXEL_WIDTH)
+        return MAX_PIXEL_WIDTH
+    return max(width, MIN_PIXEL_WIDTH)
 
 
 def draw_object(layout, settings, _context) -> None:
