@@ -20,9 +20,10 @@ def hull_attributes(group: np.ndarray, unit: np.ndarray) -> dict[str, np.ndarray
     asked on every silhouette edge, with no gaps (every corner at a position gets the same):
 
     - `hull` (xyz, w): the average of the *distinct* normals at the position (each once: averaging
-      every corner leans towards the side with more corners, as at a cylinder's rim) and 1 / the
-      smallest cosine between it and them (capped at HULL_PUSH_CAP), so pushing by that many
-      widths offsets every face there by one width: the push off the silhouette.
+      every corner leans towards the side with more corners, as at a cylinder's rim: the smoothed
+      outline normal) and 1 / the smallest cosine between it and them (capped at HULL_PUSH_CAP), so
+      pushing by that many widths offsets every face there by one width: the push off the
+      silhouette.
     - `hull_a` (xyz: first distinct normal, w: how many there are, 0 when over HULL_FACE_SLOTS),
       `hull_b`, `hull_c`: the distinct normals, from which the shader finds the silhouette edges
       through the corner (a front and a back face: the edge runs along their cross product) and

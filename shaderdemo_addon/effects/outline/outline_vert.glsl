@@ -11,7 +11,13 @@
  * pixels. Elsewhere (smooth surfaces, corners off the silhouette, over three distinct normals)
  * it is `hull.w` widths along `hull.xyz`, which offsets every face there by one width. */
 
-const float MITRE_CAP = 4.0; /* most widths a corner moves where two edges meet at a sharp angle */
+/* outline_mitre_limit: most widths a corner moves on screen (an SVG stroke's miterlimit): a
+ * longer push, at a sharp corner or along a steep smoothed normal, is cut to it (a bevel at the
+ * limit: the corner's tip is cut off at that distance). outline_depth_offset: widths the hull is
+ * moved away from the viewer along the view ray (no change on screen), so hull faces that an
+ * outward push brought in front of the surface nearby (concave regions: the eye sockets of a
+ * flat-shaded Suzanne) fall behind it again. outline_smoothed: push every corner one width along
+ * its smoothed normal (the bakers' outline normals), without the silhouette mitre. */
 
 vec3 world_normal(vec3 n)
 {
@@ -45,7 +51,7 @@ vec2 edge_outward(vec3 world, vec3 n_front, vec3 n_back, float pixel, vec2 away)
  * corner is on none. */
 bool silhouette_push(vec3 world, vec3 towards_viewer, float width_px, float pixel, vec2 away, out vec2 push)
 {
-  int count = int(hull_a.w + 0.5);
+  int count = (outline_smoothed != 0) ? 0 : int(hull_a.w + 0.5);
   push = vec2(0.0);
   if (count < 2) {
     return false;
@@ -78,8 +84,7 @@ bool silhouette_push(vec3 world, vec3 towards_viewer, float width_px, float pixe
     return true;
   }
   vec2 mitre = (outward[0] + outward[1]) / max(1.0 + dot(outward[0], outward[1]), 1e-6);
-  float reach = length(mitre);
-  push = mitre * (min(reach, MITRE_CAP) / max(reach, 1e-20)) * width_px;
+  push = mitre * width_px;
   return true;
 }
 
@@ -98,11 +103,16 @@ void main()
   vec3 towards_viewer = (frame.camera_position.w > 0.5) ? safe_normalize(frame.camera_position.xyz - world.xyz, n) :
                                                           frame.camera_position.xyz;
   vec2 away = screen_of(world.xyz + n * pixel) - screen_of(world.xyz);
+  vec3 back = world.xyz - towards_viewer * (outline_depth_offset * width_px * pixel);
   vec2 push;
-  if (silhouette_push(world.xyz, towards_viewer, width_px, pixel, away, push)) {
-    clip.xy += push * (2.0 / viewport_size) * clip.w;
-    gl_Position = clip;
-    return;
+  if (!silhouette_push(world.xyz, towards_viewer, width_px, pixel, away, push)) {
+    float reach = (outline_smoothed != 0) ? 1.0 : abs(hull.w);
+    push = screen_of(world.xyz + n * (width_px * pixel * reach)) - screen_of(world.xyz);
   }
-  gl_Position = frame.view_projection * vec4(world.xyz + n * (width_px * pixel * hull.w), 1.0);
+  float limit = outline_mitre_limit * width_px;
+  float length_px = length(push);
+  push *= (length_px > limit) ? limit / length_px : 1.0;
+  clip = frame.view_projection * vec4(back, 1.0);
+  clip.xy += push * (2.0 / viewport_size) * clip.w;
+  gl_Position = clip;
 }

@@ -9,6 +9,10 @@ from ..base import Settings, tag_owner
 from ...scene.boundary import MAX_COLOR, number
 
 
+MITRE_LIMIT = 1.5  # measured: docs/manual.md, Outline
+DEPTH_OFFSET = 4.0
+
+
 class OutlineObjectSettings(bpy.types.PropertyGroup):
     enabled: BoolProperty(
         name="Outline", update=tag_owner, default=False, description="Draw a coloured outline around this object")
@@ -31,12 +35,28 @@ class OutlineObjectSettings(bpy.types.PropertyGroup):
                ("SCREEN", "Screen Space", "A post pass on depth and normal discontinuities of the frame; "
                                           "also outlines inner creases")),
         default="HULL", description="How the outline is made")
+    mitre_limit: FloatProperty(
+        name="Mitre Limit", update=tag_owner, default=MITRE_LIMIT, min=1.0, max=16.0,
+        description="Inverted hull: most widths a corner moves on screen; sharper corners are cut off "
+                    "there (a bevel), like an SVG stroke's miter limit")
+    depth_offset: FloatProperty(
+        name="Depth Offset", update=tag_owner, default=DEPTH_OFFSET, min=0.0, max=16.0,
+        description="Inverted hull: widths the hull is moved back along the view ray, so it does not "
+                    "show in front of the surface in concave regions")
+    hull_normals: EnumProperty(
+        name="Hull Normals", update=tag_owner,
+        items=(("MITRE", "Mitred", "Averaged over corners at a position, the silhouette mitred on screen: "
+                                   "the width asked on hard edges"),
+               ("SMOOTHED", "Smoothed", "One width along the normal averaged over corners at a position "
+                                        "(the outline normals bakers make): thinner on hard edges")),
+        default="MITRE", description="How the inverted hull pushes its corners")
 
 
 MIN_WORLD_WIDTH = 1.0e-6  # world units: a width of 0 (or below) is not an outline
 MAX_WORLD_WIDTH = 1.0e3
 MIN_PIXEL_WIDTH, MAX_PIXEL_WIDTH = 1.0, 256.0  # pixels: the distance field's reach (effects/edge_outline/)
-OBJECT_RULES = {"color": number(0.0, MAX_COLOR), "width": number(MIN_WORLD_WIDTH, MAX_WORLD_WIDTH)}
+OBJECT_RULES = {"color": number(0.0, MAX_COLOR), "width": number(MIN_WORLD_WIDTH, MAX_WORLD_WIDTH),
+                "mitre_limit": number(1.0, 16.0), "depth_offset": number(0.0, 16.0)}
 
 
 def in_pixels(values) -> bool:
@@ -62,9 +82,11 @@ def draw_object(layout, settings, _context) -> None:
     layout.active = settings.enabled
     for name in ("mode", "color", "width"):
         layout.prop(settings, name)
-    row = layout.row()
-    row.active = settings.mode == "HULL"
-    row.prop(settings, "width_mode", expand=True)
+    hull = layout.column()
+    hull.active = settings.mode == "HULL"
+    hull.row().prop(settings, "width_mode", expand=True)
+    for name in ("hull_normals", "mitre_limit", "depth_offset"):
+        hull.prop(settings, name)
 
 
 SETTINGS = {"Object": Settings(OutlineObjectSettings, OBJECT_RULES, toggle="enabled", draw=draw_object)}
