@@ -98,7 +98,9 @@ def run(args, out: Path) -> dict:
                        "overshoot_px": float(distance[outline].max() - asked) if outline.any() else None,
                        "frame_ms": statistics.median(f["total_ms"] for f in frames),
                        "plain_ms": statistics.median(plain_frames),
-                       "outline_ms": statistics.median(sum(f["ms"].get(p, 0.0) for p in passes) for f in frames)}
+                       "outline_ms": statistics.median(sum(f["ms"].get(p, 0.0) for p in passes) for f in frames),
+                       "outline_best_ms": min(sum(f["ms"].get(p, 0.0) for p in passes) for f in frames),
+                       "draw_calls": frames[-1]["draw_calls"]}
                 rows.append(row)
                 print(f"  {subject:8} {method:6} {asked:4d} px: wrong {row['wrong']:6d} of {row['ring']:7d} "
                       f"({row['wrong_share']:.4f}), beyond 1 px {row['wrong_beyond_1px']:5d}, "
@@ -116,19 +118,21 @@ def markdown(summary: dict) -> str:
              "distance transform (coverage >= 0.5 is outline), and as a share of the ring (the pixels within the "
              "width); *beyond 1 px*: those whose distance is more than 1 px from the width; *overshoot*: the "
              "farthest outline pixel's distance less the width. Frame ms and the outline passes' ms are medians; "
-             "*no outline* is the same frame without it.", ""]
+             "*no outline* is the same frame without it; *best*: the fastest of the timed frames (the machine is "
+             "shared, so the median carries other processes' load); *draws*: the frame's draw calls.", ""]
     lines += markdown_table(
         ("subject", "method", "width px", "wrong", "ring", "wrong / ring", "beyond 1 px", "overshoot px",
-         "frame ms", "outline ms", "no outline ms"),
+         "draws", "frame ms", "outline ms", "outline best ms", "no outline ms"),
         [(r["subject"], "hull" if r["method"] == "HULL" else "distance field", r["width"], r["wrong"], r["ring"],
           f"{r['wrong_share']:.4f}", r["wrong_beyond_1px"],
-          "-" if r["overshoot_px"] is None else f"{r['overshoot_px']:.2f}", f"{r['frame_ms']:.1f}",
-          f"{r['outline_ms']:.1f}", f"{r['plain_ms']:.1f}") for r in summary["rows"]])
-    screen = {(r["subject"], r["width"]): r["outline_ms"] for r in summary["rows"] if r["method"] == "SCREEN"}
+          "-" if r["overshoot_px"] is None else f"{r['overshoot_px']:.2f}", r["draw_calls"], f"{r['frame_ms']:.1f}",
+          f"{r['outline_ms']:.1f}", f"{r['outline_best_ms']:.1f}", f"{r['plain_ms']:.1f}") for r in summary["rows"]])
+    screen = {(r["subject"], r["width"]): r["outline_best_ms"] for r in summary["rows"] if r["method"] == "SCREEN"}
     ratios = [f"{s}: {screen[(s, 128)] / screen[(s, 8)]:.2f}x" for s in SUBJECTS
               if (s, 128) in screen and (s, 8) in screen and screen[(s, 8)] > 0]
     if ratios:
-        lines += ["", f"Distance-field outline passes at 128 px against 8 px: {', '.join(ratios)}."]
+        lines += ["", f"Distance-field outline passes at 128 px against 8 px (best of the timed frames): "
+                      f"{', '.join(ratios)}; by draw count (one seed pass, the flood steps, the composite) 11 / 7 = 1.57x."]
     return "\n".join(lines) + "\n"
 
 
