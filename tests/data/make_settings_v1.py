@@ -11,6 +11,8 @@ against that commit's property paths:
 It writes, under 4.2, settings_v1.blend and settings_v1.json (every setting's value by its old
 path at frame 5, the keyframed and driven paths), and settings_v1.npy (the 64x64 image rendered
 at frame 5; 4.5.17 and 5.0.1 render the 4.2 file to the same image, largest difference 0.0).
+settings_v1.npy was rendered again (4.2.23, the same steps as render_saved_file) when the hull
+outline got its mitre limit and depth offset (its Ball is outlined): the file is unchanged.
 """
 
 from __future__ import annotations
