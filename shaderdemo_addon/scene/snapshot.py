@@ -105,6 +105,7 @@ class ObjectFrame:
     interactive: bool
     meshes: MeshCache
     warnings: list  # the snapshot's: a hook's warnings go to the frame's stats
+    report: boundary.Report | None = None  # the snapshot's: values a hook's own rules replace
 
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:
@@ -213,7 +214,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
     quiet = instancers | metaball_family_members({o.name for _, o, _, _ in curve_like if o.type == "META"})
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
-    frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings)
+    frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings,
+                        snapshot.report)
     for effect in effects:
         prepare = effect.hook("prepare_objects")
         if prepare is not None:

@@ -11,13 +11,17 @@ effects/edge_outline/. GLSL: outline_vert.glsl, outline_frag.glsl.
 
 from __future__ import annotations
 
+import dataclasses
+
 import gpu
 import numpy as np
 
 from ...draw.frame_data import scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...core.glsl_source import load_glsl
+from ...scene.boundary import Report
 from .hull import hull_batches
+from .settings import checked_pixel_width, in_pixels
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
 HULL_DEPTH = "outline_hull_depth"
@@ -30,6 +34,9 @@ def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
     info.push_constant("FLOAT", "outline_width")
     info.push_constant("FLOAT", "outline_normal_sign")
     info.push_constant("INT", "outline_in_pixels")
+    info.push_constant("FLOAT", "outline_mitre_limit")
+    info.push_constant("FLOAT", "outline_depth_offset")
+    info.push_constant("INT", "outline_smoothed")
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC4", "hull")
     info.vertex_in(2, "VEC4", "hull_a")
@@ -42,6 +49,26 @@ def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
 
 
 SHADERS = {"outline_hull": _build_outline_shader}
+
+
+def prepare_objects(objects, frame) -> list:
+    """Widths in pixels (the screen-space mode, the hull's pixel mode) within 1..256, else clamped
+    with a warning (settings.py: checked_pixel_width); instances share their original's record."""
+    report = frame.report if frame.report is not None else Report(frame.warnings)
+    checked: dict[int, object] = {}
+    result = []
+    for ob in objects:
+        outline = ob.values.outline if ob.values is not None else None
+        if outline is None or not outline.enabled or not in_pixels(outline):
+            result.append(ob)
+            continue
+        key = id(ob.values)
+        if key not in checked:
+            width = checked_pixel_width(outline, ob.name, report)
+            checked[key] = ob.values if width == outline.width else ob.values.replaced(
+                outline=dataclasses.replace(outline, width=width))
+        result.append(ob if checked[key] is ob.values else dataclasses.replace(ob, values=checked[key]))
+    return result
 
 
 def hull_objects(snapshot) -> list:
@@ -79,6 +106,9 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
             shader.uniform_float("outline_width", float(settings.outline.width))
             shader.uniform_float("outline_normal_sign", -1.0 if mirrored else 1.0)
             shader.uniform_int("outline_in_pixels", int(settings.outline.width_mode == "PIXELS"))
+            shader.uniform_float("outline_mitre_limit", float(settings.outline.mitre_limit))
+            shader.uniform_float("outline_depth_offset", float(settings.outline.depth_offset))
+            shader.uniform_int("outline_smoothed", int(settings.outline.hull_normals == "SMOOTHED"))
             for material, batch in hull_batches(ctx.meshes, ob.entry, ob.name).items():
                 batch.draw(shader)
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
