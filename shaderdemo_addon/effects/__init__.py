@@ -4,7 +4,7 @@ iterate it (effects/base.py: the contract; docs/architecture.md: adding an effec
 
 from importlib import import_module
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
+from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, post_aa, shadows, tessellation, wave, widgets, wireframe
 from .base import Effect
 
 
@@ -23,6 +23,7 @@ EFFECTS = (
     Effect("outline", "Outline", outline, settings_of("outline")),
     Effect("edge_outline", "Screen-Space Outline", edge_outline),
     Effect("wireframe", "Wireframe", wireframe, settings_of("wireframe")),
+    Effect("post_aa", "Post Anti-Aliasing", post_aa, settings_of("post_aa")),
     Effect("blur", "Blur", blur, settings_of("blur")),
     Effect("widgets", "Light Widgets", widgets, settings_of("widgets")),
     Effect("inspector", "Pass Inspector", inspector, settings_of("inspector")),
