@@ -58,6 +58,7 @@ class MeshSource:
     frame: tuple  # (frame, subframe) of the depsgraph
     scene: int  # session_uid of the depsgraph's scene
     name: str  # for statistics
+    shape: tuple = ()  # mesh_sources.shape_signature: topology counts, a guard besides the edit generations
 
 
 def tessellated_arrays(arrays: MeshArrays, settings: tuple) -> MeshArrays:
@@ -129,8 +130,7 @@ class MeshCache(ExpiresUnusedEntries):
         An entry in doubt (an edit was reported, or another frame of time-dependent geometry)
         is compared by fingerprint first: Blender reports a geometry update for every property
         change of an object, ours included, and most of those change nothing."""
-        signature = (tuple(self._edit_generation.get(uid, 0) for uid in source.depends_on),
-                     _shape_signature(object_eval))
+        signature = (tuple(self._edit_generation.get(uid, 0) for uid in source.depends_on), source.shape)
         entry = self._entries.get(source.key)
         if entry is None or not self._valid(entry, source, signature):
             mesh = object_eval.to_mesh()
@@ -188,11 +188,3 @@ class MeshCache(ExpiresUnusedEntries):
         self._time_dependent.clear()
         self._frame_epoch.clear()
 
-
-def _shape_signature(object_eval) -> tuple:
-    """Counts that change whenever topology changes (a cheap guard besides the handlers)."""
-    if object_eval.type != "MESH":
-        # Curves and text: their mesh only exists through to_mesh; rely on generations.
-        return (object_eval.type,)
-    data = object_eval.data
-    return (len(data.vertices), len(data.loops), len(data.polygons), len(data.edges))

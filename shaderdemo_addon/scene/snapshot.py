@@ -184,7 +184,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, sources.source(ob, original), settings, object_settings)
+                        mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings)
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64)))
     for ob, original, matrix in curve_like:
