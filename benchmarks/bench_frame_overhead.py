@@ -38,8 +38,8 @@ ARGS.add_argument("--no-memory", action="store_true")
 OPTIONS = ARGS.parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:])
 sys.path.insert(0, OPTIONS.repo)
 
-import bmesh  # noqa: E402
 import bpy  # noqa: E402
+import bmesh  # noqa: E402  (after bpy)
 import numpy as np  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
@@ -167,9 +167,8 @@ def post_aa_rows(scene, frames: int) -> list[dict]:
 
 def memory(engine: str) -> dict:
     """RSS added by a 1M-triangle scene (Suzanne at level 5) and three F12 frames, in this process."""
-    if engine == "ours":
-        sd.register()
-        sd.blender.gpu_context.ensure()
+    sd.register()  # for both: its scene properties are set on the scene either way
+    sd.blender.gpu_context.ensure()
     scene = user_scene(480, 270, subdivisions=1, name="bench_memory_warm")
     scene.render.engine = "SHADERDEMO" if engine == "ours" else "BLENDER_WORKBENCH"
     f12(scene)  # the GPU context, shaders: not what the scene adds

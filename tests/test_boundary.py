@@ -32,6 +32,7 @@ def everything(addon):
     scene.render.resolution_x = scene.render.resolution_y = SIZE
     props = scene.shaderdemo
     props.use_background_override = props.blur.enabled = props.wireframe.enabled = props.widgets.in_render = True
+    props.post_aa.enabled = True
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 6.0), rotation=(math.radians(45), 0.0, 0.0))
     floor = cube(scene, "Floor", size=1.0)
     floor.scale = (4.0, 4.0, 0.05)

@@ -248,10 +248,11 @@ def framebuffer(ctx: FrameContext, color: tuple[str, ...], depth: str | None = N
 
 
 def read_pixels(texture) -> np.ndarray:
-    """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them."""
+    """(H, W, 4) float32 of a colour target, rows bottom-up as the GPU stores them: a writable view
+    of a Buffer made for this call (the array keeps it alive), not a copy (8 MB at 960x540)."""
     width, height = texture.width, texture.height
     buffer = gpu.types.Buffer("FLOAT", width * height * 4)
     fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
     with fb.bind():
         fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
-    return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4).copy()
+    return np.frombuffer(buffer, dtype=np.float32).reshape(height, width, 4)

@@ -48,6 +48,11 @@ class MeshArrays:
             self._weld = weld_corners(self.corner_normals, self.bounds, self.vertex_positions, self.corner_vertices)
         return self._weld
 
+    def forget_welding(self) -> None:
+        """Drop the welded groups and unit normals (12 bytes and 8 a corner: 40 MB for 2M corners)
+        once what needed them is made (the outline hull's buffer); welded() makes them again."""
+        self._weld = None
+
 
 @dataclass
 class RawMesh:

@@ -70,6 +70,7 @@ def hull_batches(meshes: MeshCache, entry: CacheEntry, name: str) -> dict[int, g
     if batches is None:
         buffers = mesh_buffers(meshes, entry, name)
         hull = vertex_buffer(hull_attributes(*entry.arrays.welded()))
+        entry.arrays.forget_welding()  # uploaded: not kept resident (benchmarks/bench_frame_overhead.py)
         batches = {}
         for material, ibo in buffers.index_buffers.items():
             batch = gpu.types.GPUBatch(type="TRIS", buf=buffers.vertex_buffer, elem=ibo)
