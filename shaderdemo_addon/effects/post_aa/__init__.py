@@ -54,6 +54,8 @@ def _fxaa_info(preset: Preset):
 
 
 SHADERS = {shader_name(q): (lambda p=p: _fxaa_info(p)) for q, p in PRESETS.items()}
+SHADERS["post_aa_copy"] = lambda: fullscreen_shader_info("post_aa_frag.glsl", ("source",), defines=(
+    "COPY_ONLY", ("STEP_COUNT", "1"), ("STEP_LIST", "1.0")))
 
 
 @dataclass(frozen=True)
@@ -74,14 +76,17 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     frame = graph.color_input()
     graph.declare(OUTPUT, TargetSpec(snapshot.values.target_format, 1.0, clear=False))
     graph.push_color(OUTPUT)
-    return [RenderPass("post_aa", lambda ctx: _draw(ctx, frame, values.quality), writes=(OUTPUT,), reads=(frame,))]
+    return [RenderPass("post_aa_copy", lambda ctx: _draw(ctx, frame, "post_aa_copy"), writes=(OUTPUT,), reads=(frame,)),
+            RenderPass("post_aa", lambda ctx: _draw(ctx, frame, shader_name(values.quality)), writes=(OUTPUT,),
+                       reads=(frame,))]
 
 
-def _draw(ctx: FrameContext, frame: str, quality: str) -> None:
-    def bind(shader):
-        shader.uniform_sampler("source", ctx.textures[frame])
+def _draw(ctx: FrameContext, frame: str, shader: str) -> None:
+    """The copy, then the edges over it (the rest of the FXAA pass is discarded)."""
+    def bind(program):
+        program.uniform_sampler("source", ctx.textures[frame])
 
-    draw_fullscreen(ctx, shader_name(quality), OUTPUT, bind)
+    draw_fullscreen(ctx, shader, OUTPUT, bind)
 
 
 # --- float64 reference (post_aa_frag.glsl line by line, vectorised over the pixels) ---

@@ -5,8 +5,9 @@
  * lengths in texels, EDGE_THRESHOLD / EDGE_THRESHOLD_MIN (the local contrast below which a pixel
  * is left alone) and SUBPIX (how much sub-pixel aliasing is removed).
  *
- * A pixel whose four neighbours have its luma, or whose contrast is below the threshold, is
- * copied exactly (texelFetch): flat regions do not change. Every other output is one bilinear
+ * Two passes: COPY_ONLY copies the frame into the output (texelFetch: exact); then a pixel whose
+ * four neighbours have its luma, or whose contrast is below the threshold, is discarded (the copy
+ * stays: flat regions do not change) and the others are written. Every other output is one bilinear
  * fetch of the source, a convex mix of premultiplied texels, so it stays premultiplied. */
 
 const float STEPS[STEP_COUNT] = float[STEP_COUNT](STEP_LIST);
@@ -26,6 +27,9 @@ float luma_at(ivec2 p, ivec2 last)
 
 void main()
 {
+#ifdef COPY_ONLY /* the first pass: the frame as it is, into the output */
+  out_color = texelFetch(source, ivec2(gl_FragCoord.xy), 0);
+#else
   ivec2 size = textureSize(source, 0);
   ivec2 last = size - 1;
   ivec2 p = ivec2(gl_FragCoord.xy);
@@ -43,8 +47,8 @@ void main()
   float range_min = min(min(luma_n, luma_w), min(luma_e, min(luma_s, luma_m)));
   float range = range_max - range_min;
   if (range < max(EDGE_THRESHOLD_MIN, range_max * EDGE_THRESHOLD)) {
-    out_color = color_m;
-    return;
+    discard; /* the copy stays; llvmpipe skips the rest for a block of pixels all discarded (an `if`
+              * alone runs both sides there), which makes the pass cost the edges, not the frame */
   }
 
   float luma_nw = luma_at(p + ivec2(-1, 1), last);
@@ -132,4 +136,5 @@ void main()
     pos_f.x += offset * length_sign;
   }
   out_color = texture(source, pos_f);
+#endif
 }
