@@ -49,8 +49,8 @@ class MeshSources:
         if is_instance:
             meshes = self._indices.get(uid)
             if meshes is None:
-                own = original.evaluated_get(self.depsgraph).data
-                meshes = self._indices[uid] = {own.as_pointer() if own is not None else 0: 0}
+                # a curve's own data is no mesh: its evaluated mesh, an instance, is index 0
+                meshes = self._indices[uid] = {self._own_pointer(original): 0} if original.type == "MESH" else {}
             data = ob.data
             index = meshes.setdefault(data.as_pointer() if data is not None else 0, len(meshes))
             shape = shape_signature(ob.type, data)
@@ -66,6 +66,14 @@ class MeshSources:
         name = original.name if index == 0 else f"{original.name} [instance geometry {index}]"
         return MeshSource(key=(mode, uid, index), depends_on=(uid, data_uid), frame=self.frame, scene=self.scene,
                           name=name, shape=shape)
+
+    def _own_pointer(self, original) -> int:
+        """The object's own evaluated mesh (0: none, or not in this depsgraph)."""
+        try:
+            own = original.evaluated_get(self.depsgraph).data
+        except (RuntimeError, ReferenceError, TypeError):
+            return 0
+        return own.as_pointer() if own is not None else 0
 
 
 def shape_signature(kind: str, data) -> tuple:
