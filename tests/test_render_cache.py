@@ -235,6 +235,22 @@ def test_second_f12_of_an_unchanged_scene_does_no_static_work(addon, scene, tmp_
     assert np.abs(f12(scene, tmp_path, "moved") - cold_render(addon, scene)).max() <= 1e-6
 
 
+def test_an_outlined_mesh_keeps_no_welding_once_its_hull_is_uploaded(addon, scene, tmp_path):
+    """Memory: the hull's welded groups and unit normals (20 bytes a corner) go once its buffer is
+    made (benchmarks/bench_frame_overhead.py); the next frames draw the same image from the buffers,
+    and turning tessellation on afterwards welds again and matches a cold render."""
+    from shaderdemo_addon.effects.outline.hull import DERIVED_KEY
+
+    user_scene(scene)
+    first = f12(scene, tmp_path, "first")
+    entries = [e for e in get_renderer().meshes._entries.values() if DERIVED_KEY in e.derived]
+    assert entries and all(e.arrays._weld is None for e in entries)
+    assert np.array_equal(f12(scene, tmp_path, "second"), first)
+    assert did_no_static_work(addon.last_frame_stats())
+    scene.objects["Subdivided"].shaderdemo.tessellation.enabled = True  # smooth normals: welds again
+    assert np.abs(f12(scene, tmp_path, "tessellated") - cold_render(addon, scene)).max() <= 1e-6
+
+
 def test_animation_frames_whose_only_motion_is_a_wave_do_no_static_work(addon, scene, tmp_path):
     user_scene(scene)
     scene.objects["Morph"].data.shape_keys.animation_data_clear()
