@@ -140,9 +140,8 @@ def breakdown(scene, frames: int, timers: Timers) -> dict:
 
 
 def post_aa_rows(scene, frames: int) -> list[dict]:
-    """The post AA's two passes (copy, edges) at the frame size through F12: GPU-synced wall ms and
-    the process CPU ms it adds to a frame (llvmpipe's threads are this process's: CPU time holds
-    up better than wall time on a shared machine); its edge error at 1/4 size against coverage
+    """The post AA's two passes (copy, edges) at the frame size through F12, GPU-synced wall ms, in
+    interleaved rounds; its edge error at 1/4 size against coverage
     (8x that size, one sample, box-filtered down). Edge pixels: blocks whose colours span > 0.05
     (hard edges: silhouettes, outlines, shadow borders; not the smooth shading across a block)."""
     width, height = scene.render.resolution_x // 4, scene.render.resolution_y // 4
@@ -164,20 +163,17 @@ def post_aa_rows(scene, frames: int) -> list[dict]:
         image = sd.render_image(scene, width, height).astype(np.float64)
         rmse[quality] = float(np.sqrt(((image[edges] - reference[edges]) ** 2).mean()))
         f12(scene)  # its shaders compiled
-    times, cpu = {q: [] for q in qualities}, {q: [] for q in qualities}
+    times = {q: [] for q in qualities}
     for _ in range(frames):  # interleaved rounds: the machine's load shifts alike for each
         for quality in qualities:
             use(quality)
-            start = time.process_time()
             f12(scene)
-            cpu[quality].append((time.process_time() - start) * 1000.0)
             ms = sd.last_frame_stats()["ms"]
             times[quality].append(ms.get("post_aa", 0.0) + ms.get("post_aa_copy", 0.0))
     rows = []
     for quality in qualities:
         rows.append({"post AA": quality, "pass ms": statistics.median(times[quality]),
                      "spread": [min(times[quality]), max(times[quality])],
-                     "frame CPU ms added": statistics.median(cpu[quality]) - statistics.median(cpu["OFF"]),
                      "edge RMSE": rmse[quality], "edge pixels": int(edges.sum())})
     scene.shaderdemo.post_aa.enabled = False
     return rows
@@ -227,9 +223,9 @@ def main() -> int:
         result["post_aa"] = post_aa_rows(scene, OPTIONS.frames)
         print(table(f"post AA: pass ms at {width}x{height}; edge RMSE at {width // 4}x{height // 4} against "
                     "8x-resolution coverage",
-                    ["post AA", "pass ms", "min-max", "frame CPU ms added", "edge RMSE", "edge pixels"],
+                    ["post AA", "pass ms", "min-max", "edge RMSE", "edge pixels"],
                     [[r["post AA"], f"{r['pass ms']:.1f}", f"{r['spread'][0]:.1f}-{r['spread'][1]:.1f}",
-                      f"{r['frame CPU ms added']:.0f}", f"{r['edge RMSE']:.4f}", r["edge pixels"]]
+                      f"{r['edge RMSE']:.4f}", r["edge pixels"]]
                      for r in result["post_aa"]]))
     if not OPTIONS.no_memory:
         result["memory"] = []
