@@ -30,6 +30,7 @@ EFFECTS = (
     effect("edge_outline", "Screen-Space Outline"),
     effect("wireframe", "Wireframe"),
     effect("fog", "Depth Fog"),
+    effect("post_aa", "Post Anti-Aliasing"),
     effect("blur", "Blur"),
     effect("widgets", "Light Widgets"),
     effect("inspector", "Pass Inspector"),

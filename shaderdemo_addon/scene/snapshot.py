@@ -192,7 +192,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                        mesh_cache, sources.source(ob, original), settings, object_settings,
+                        mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
                         layer.camera(original, instance))
         elif ob.type == "POINTCLOUD":
             notes = []
