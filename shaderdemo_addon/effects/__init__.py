@@ -4,7 +4,7 @@ iterate it (effects/base.py: the contract; docs/architecture.md: adding an effec
 
 from importlib import import_module
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
+from . import blended, blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
 from .base import Effect
 
 
@@ -20,6 +20,7 @@ EFFECTS = (
     Effect("lit", "Lit", lit),
     Effect("local_lights", "Spot and Point", local_lights, settings_of("local_lights")),
     Effect("cel", "Cel Bands", cel, settings_of("cel")),
+    Effect("blended", "Blended Materials", blended),  # after every opaque surface
     Effect("outline", "Outline", outline, settings_of("outline")),
     Effect("edge_outline", "Screen-Space Outline", edge_outline),
     Effect("wireframe", "Wireframe", wireframe, settings_of("wireframe")),

@@ -1,34 +1,147 @@
-"""What a material shows: its base colour and the image feeding it (the one Blender object the
-snapshot keeps: the renderer uploads it)."""
+"""What a material shows, read from its node tree (scene/material_nodes.py) once per frame: the base
+colour (a constant, or a constant x an Image Texture or a colour attribute), alpha and how it is
+drawn (opaque, clipped, dithered, blended), and emission. The images are the one Blender object the
+snapshot keeps: the renderer uploads them."""
 
 from __future__ import annotations
 
+import warnings as python_warnings
 from dataclasses import dataclass
 
+import numpy as np
+
 from . import boundary
+from .material_nodes import Unsupported, shade, source_socket
 
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
+EXTENSIONS = ("REPEAT", "EXTEND", "CLIP", "MIRROR")  # Image Texture > Extension, in GLSL code order
+BLEND_MODES = ("OPAQUE", "CLIP", "HASHED", "BLEND")  # how alpha is drawn, in GLSL code order
 
 
 @dataclass(frozen=True)
 class MaterialLook:
-    base_color: tuple  # RGBA, linear
-    image: object | None  # bpy.types.Image feeding Base Color, or None
+    base_color: tuple  # RGBA, linear: the colour (x the image or attribute when there is one) and alpha
+    image: object | None = None  # bpy.types.Image of the base colour and/or the alpha, or None
+    image_color: bool = False  # the image's colour is the base colour (x base_color)
+    extension: str = "REPEAT"  # the Image Texture's Extension
+    closest: bool = False  # the Image Texture's Interpolation is Closest
+    alpha_from_image: bool = False  # alpha = base_color alpha x the image's alpha
+    color_attribute: str | None = None  # the colour attribute whose value is the base colour ('' = default)
+    emission: tuple = (0.0, 0.0, 0.0)  # linear RGB added after lighting (colour x strength)
+    blend: str = "OPAQUE"  # one of BLEND_MODES
+    alpha_threshold: float = 0.5  # CLIP: drawn where alpha >= this
+    source: str = "Viewport Display"  # what it was read from, for the material panel
+    uv_map: str = ""  # the UV map the Image Texture names ('' = the active one)
+
+    @property
+    def blended(self) -> bool:
+        return self.blend == "BLEND"
+
+
+DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR)
 
 
 def material_look(material, report: boundary.Report | None = None) -> MaterialLook:
-    """Viewport display colour x the image of an Image Texture feeding a Base Color input."""
+    """The look of a material, read once per frame (Report.cached): its node tree's Surface, or its
+    Viewport Display colour without nodes (or for a tree this reader does not know, with a warning)."""
     if material is None:
-        return MaterialLook(DEFAULT_BASE_COLOR, None)
-    image = None
+        return DEFAULT_LOOK
+    report = report or boundary.Report()
+    return report.cached(("material look", material.as_pointer()), lambda: _read_look(material, report))
+
+
+def _uses_nodes(material) -> bool:
+    with python_warnings.catch_warnings():  # Material.use_nodes is deprecated from Blender 5.0 (always on)
+        python_warnings.simplefilter("ignore", DeprecationWarning)
+        return bool(material.use_nodes) and material.node_tree is not None
+
+
+def _output_node(tree):
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.target in {"ALL", "EEVEE"}]
+    return next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
+
+
+def _blend_mode(material) -> tuple[str, float]:
+    """(mode, clip threshold): Blended in the Render Method (Blender 4.2+) blends; Dithered dithers,
+    or clips for a material whose (older) Blend Mode is Alpha Clip."""
+    threshold = float(np.clip(np.nan_to_num(material.alpha_threshold, nan=0.5), 0.0, 1.0))
+    if material.surface_render_method == "BLENDED":
+        return "BLEND", threshold
+    return ("CLIP" if material.blend_method == "CLIP" else "HASHED"), threshold
+
+
+def _read_look(material, report: boundary.Report) -> MaterialLook:
+    owner = f"material '{material.name}'"
+    display = boundary.material_color(material, report)
+    if not _uses_nodes(material):
+        return MaterialLook(tuple(display))
     tree = material.node_tree
-    if tree is not None:
-        for node in tree.nodes:
-            socket = node.inputs.get("Base Color") if hasattr(node, "inputs") else None
-            if socket is None or not socket.is_linked:
-                continue
-            source = socket.links[0].from_node
-            if source.type == "TEX_IMAGE" and source.image is not None:
-                image = source.image
-                break
-    return MaterialLook(boundary.material_color(material, report or boundary.Report()), image)
+    output = _output_node(tree)
+    if output is None:
+        return _fallback(material, display, report, "it has no Material Output node")
+    try:
+        found = _surface_source(output)
+        if found is None:  # nothing connected: EEVEE renders black
+            return MaterialLook((0.0, 0.0, 0.0, 1.0), source="nothing connected to the Material Output")
+        surface, alpha, emission = shade(found).straight()
+    except Unsupported as unsupported:
+        return _fallback(material, display, report, str(unsupported))
+    blend, threshold = _blend_mode(material)
+    base = np.zeros(3) if surface is None else surface.factor
+    base = boundary.computed_color(base, owner, "base colour (from its nodes)", report)
+    emission = boundary.computed_color(emission, owner, "emission (from its nodes)", report)
+    alpha_factor = float(np.clip(np.nan_to_num(alpha.factor, nan=1.0), 0.0, 1.0))
+    image_node = surface.source[1] if surface is not None and surface.source and surface.source[0] == "IMAGE" else None
+    alpha_node = alpha.source[1] if alpha.source else None
+    if alpha_node is not None and image_node is not None and alpha_node.image != image_node.image:
+        return _fallback(material, display, report, f"node '{alpha_node.name}' gives the alpha of another image "
+                                                    f"than the base colour's")
+    texture_node = image_node or alpha_node
+    if alpha_node is not None and image_node is None:
+        if surface is not None and surface.source is not None:
+            return _fallback(material, display, report, f"node '{alpha_node.name}' gives the alpha and an "
+                                                        "attribute the colour")
+    attribute = surface.source[1] if surface is not None and surface.source and surface.source[0] == "ATTRIBUTE" else None
+    try:
+        uv_map = _uv_map(texture_node) if texture_node is not None else ""
+    except Unsupported as unsupported:
+        return _fallback(material, display, report, str(unsupported))
+    return MaterialLook(
+        base_color=(*base.tolist(), alpha_factor),
+        image=texture_node.image if texture_node is not None else None,
+        image_color=image_node is not None,
+        extension=texture_node.extension if texture_node is not None else "REPEAT",
+        closest=texture_node is not None and texture_node.interpolation == "Closest",
+        alpha_from_image=alpha_node is not None,
+        color_attribute=attribute,
+        emission=tuple(emission.tolist()),
+        blend=blend,
+        alpha_threshold=threshold,
+        source=f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "")
+        + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
+        uv_map=uv_map,
+    )
+
+
+def _surface_source(output):
+    found = source_socket(output.inputs["Surface"])
+    return None if found is None else found[0]
+
+
+def _uv_map(node) -> str:
+    """The UV map an Image Texture's Vector names: '' for the default (nothing linked, a Texture
+    Coordinate's UV or a UV Map node without a name); anything else (a Mapping) is not read."""
+    found = source_socket(node.inputs["Vector"])
+    if found is None:
+        return ""
+    source, output = found
+    if source.type == "UVMAP":
+        return source.uv_map
+    if source.type == "TEX_COORD" and output.identifier == "UV":
+        return ""
+    raise Unsupported(source, "feeds an Image Texture's Vector (a UV Map or Texture Coordinate UV is read)")
+
+
+def _fallback(material, display, report: boundary.Report, why: str) -> MaterialLook:
+    report.warnings.append(f"material '{material.name}': {why} is not read; its Viewport Display colour is used")
+    return MaterialLook(tuple(display), source="Viewport Display (its nodes are not read)")

@@ -38,10 +38,10 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model == "CEL" and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, _cel_uniforms, snapshot, plan)]
+    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, object_uniforms, snapshot, plan)]
 
 
-def _cel_uniforms(shader, ob) -> None:
+def object_uniforms(shader, ob) -> None:
     thresholds, factors = bands(ob.values)
     padded_thresholds = np.zeros(MAX_CEL_BANDS)
     padded_thresholds[:len(thresholds)] = thresholds

@@ -20,6 +20,8 @@ void main()
   vec3 hue = (intensity > 1e-6) ? light / intensity : vec3(1.0);
   /* fwidth in uniform control flow; a width of 0 (flat surfaces) gives the hard rule. */
   float soft_width = (cel_soft != 0) ? 0.75 * fwidth(intensity) : 0.0;
-  out_color = vec4(base.rgb * hue * cel_factor(intensity, soft_width), 1.0);
-  write_surface_outputs(n, light, out_color.rgb); /* the light before the bands (clamped to [0, 1]) */
+  vec3 color = base.rgb * hue * cel_factor(intensity, soft_width);
+  surface_alpha_test(base.a); /* after fwidth, which needs every fragment of the quad */
+  out_color = surface_final_color(color, base.a); /* + emission */
+  write_surface_outputs(n, light, color); /* the light before the bands (clamped to [0, 1]) */
 }

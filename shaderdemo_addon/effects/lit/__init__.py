@@ -13,6 +13,7 @@ import numpy as np
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
+from .material_uniforms import set_material_uniforms
 from ...core.glsl_source import glsl_enum, load_glsl
 from ..shadows import shadow_target
 
@@ -28,8 +29,9 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     interface.smooth("VEC3", "v_normal")
     interface.smooth("VEC2", "v_uv")
     info = scene_shader_info(defines)
-    info.push_constant("VEC4", "base_color")
-    info.push_constant("INT", "use_texture")
+    info.push_constant("VEC4", "base_color")  # material_uniforms.py: the material's inputs
+    info.push_constant("VEC4", "emission")  # rgb: added after lighting; w: the alpha clip threshold
+    info.push_constant("INT", "material_mode")
     info.push_constant("INT", "receive_shadows")
     for constant in push_constants:
         info.push_constant(*constant)
@@ -170,43 +172,53 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, _lit_uniforms, snapshot, plan)]
+    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, object_uniforms, snapshot, plan)]
 
 
-def _lit_uniforms(shader, ob) -> None:
+def object_uniforms(shader, ob) -> None:
     shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
 
 
 def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),
                   shadow_count: int = 0, outline_ids=None) -> None:
-    """Draw `objects` with a surface shader variant (name, builder), one draw per material;
-    object_uniforms(shader, ob) sets what the shading model needs per object."""
-    shader = ctx.shaders.get(*variant)
-    white = ctx.resources.white_texture
-    object_ubos = ctx.resources.object_ubos
+    """Draw the opaque, clipped and dithered materials of `objects` with a surface shader variant
+    (name, builder), one draw per material; object_uniforms(shader, ob) sets what the shading model
+    needs per object. Blended materials are drawn later, back to front (effects/blended)."""
     fb = framebuffer(ctx, (SCENE_COLOR, *extra), SCENE_DEPTH)
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True)
-        shader.bind()
-        shader.uniform_block("frame", ctx.resources.frame_ubo)
-        for slot, texture in enumerate(ctx.resources.shadow_textures[:shadow_count]):
-            shader.uniform_sampler(f"shadow_map_{slot}", texture)
+        shader = bind_surface_shader(ctx, variant, shadow_count)
         for ob in objects:
-            mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
-            shader.uniform_block("object_data", object_ubos[ob.index])
-            if shadow_count:
-                shader.uniform_int("receive_shadows", int(ob.values.shadows.receive))
-            object_uniforms(shader, ob)
-            if NORMALS_TARGET in extra:
-                shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
-            for material_index, batch in mesh_gpu.triangle_batches.items():
-                look = ob.material(material_index)
-                texture = ctx.resources.image_textures.get(look.image.name) if look.image else None
-                shader.uniform_float("base_color", look.base_color)
-                shader.uniform_int("use_texture", int(texture is not None))
-                shader.uniform_sampler("base_texture", texture if texture is not None else white)
-                batch.draw(shader)
-                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
+            draw_object(ctx, shader, ob, object_uniforms, extra, shadow_count, outline_ids, blended=False)
+
+
+def bind_surface_shader(ctx: FrameContext, variant: tuple, shadow_count: int):
+    """Bind a surface shader variant with the frame's uniform block and shadow maps."""
+    shader = ctx.shaders.get(*variant)
+    shader.bind()
+    shader.uniform_block("frame", ctx.resources.frame_ubo)
+    for slot, texture in enumerate(ctx.resources.shadow_textures[:shadow_count]):
+        shader.uniform_sampler(f"shadow_map_{slot}", texture)
+    return shader
+
+
+def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow_count: int = 0,
+                outline_ids=None, blended: bool = False) -> None:
+    """Draw one object's batches whose materials are (or, blended=False, are not) Blended."""
+    mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
+    shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
+    if shadow_count:
+        shader.uniform_int("receive_shadows", int(ob.values.shadows.receive))
+    object_uniforms(shader, ob)
+    if NORMALS_TARGET in extra:
+        shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
+    for material_index, batch in mesh_gpu.triangle_batches.items():
+        look = ob.material(material_index)
+        if look.blended != blended:
+            continue
+        set_material_uniforms(shader, look, ctx.resources)
+        batch.draw(shader)
+        ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
 
 
 def shade_reference(normals, base_rgb, suns, ambient, saturate: bool = True,

@@ -1,7 +1,8 @@
 #include "lighting_lib.glsl"
 #include "surface_lib.glsl"
 
-/* SHADING_MODEL_LIT: lit_color (suns, spots, points, ambient). SHADING_MODEL_UNLIT: base colour. */
+/* SHADING_MODEL_LIT: lit_color (suns, spots, points, ambient). SHADING_MODEL_UNLIT: base colour.
+ * Emission is added after either. */
 void main()
 {
   vec3 n = surface_normal();
@@ -9,7 +10,8 @@ void main()
   vec3 specular;
   vec3 light = lit_light(n, v_world_position, specular);
   vec3 color = (shading_model == SHADING_MODEL_LIT) ? lit_color(light, specular, base.rgb) : base.rgb;
-  out_color = vec4(color, 1.0);
+  surface_alpha_test(base.a);
+  out_color = surface_final_color(color, base.a);
   /* the light target is RGBA16F, whose largest finite value is 65504 */
   write_surface_outputs(n, (shading_model == SHADING_MODEL_LIT) ? min(light, vec3(65504.0)) : vec3(1.0), color);
 }

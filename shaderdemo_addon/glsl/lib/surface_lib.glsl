@@ -7,13 +7,102 @@ vec3 surface_normal()
   return gl_FrontFacing ? n : -n; /* meshes are two-sided, as in Blender's viewport */
 }
 
+/* material_mode, packed by effects/lit/material_uniforms.py: bits 0-1 the colour source
+ * (MATERIAL_COLOR_*), bits 2-3 the image's extension (REPEAT, EXTEND, CLIP, MIRROR), bit 4 closest
+ * interpolation, bit 5 alpha from the image, bits 6-7 the alpha mode (MATERIAL_ALPHA_*). */
+#define MATERIAL_COLOR_CONSTANT 0
+#define MATERIAL_COLOR_IMAGE 1
+#define MATERIAL_ALPHA_OPAQUE 0
+#define MATERIAL_ALPHA_CLIP 1
+#define MATERIAL_ALPHA_HASHED 2
+#define MATERIAL_ALPHA_BLEND 3
+
+int material_alpha_mode()
+{
+  return (material_mode >> 6) & 3;
+}
+
+/* One texel of the image with Blender's Image Texture extension (the sampler only clamps). */
+vec4 image_texel(ivec2 p, ivec2 size, int extension)
+{
+  if (extension == 0) { /* REPEAT */
+    p = ((p % size) + size) % size;
+  }
+  else if (extension == 2) { /* CLIP: transparent black outside */
+    if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, size))) {
+      return vec4(0.0);
+    }
+  }
+  else if (extension == 3) { /* MIRROR */
+    ivec2 period = 2 * size;
+    p = ((p % period) + period) % period;
+    p = ivec2(mix(vec2(p), vec2(period - 1 - p), greaterThanEqual(p, size)));
+  }
+  p = clamp(p, ivec2(0), size - 1); /* EXTEND */
+  return texelFetch(base_texture, p, 0);
+}
+
+/* The image at uv, bilinear (or closest) over texels wrapped by the extension. */
+vec4 image_color(vec2 uv)
+{
+  ivec2 size = max(textureSize(base_texture, 0), ivec2(1));
+  int extension = (material_mode >> 2) & 3;
+  vec2 x = uv * vec2(size);
+  if (((material_mode >> 4) & 1) != 0) {
+    return image_texel(ivec2(floor(x)), size, extension);
+  }
+  x -= 0.5;
+  ivec2 p = ivec2(floor(x));
+  vec2 f = x - floor(x);
+  vec4 bottom = mix(image_texel(p, size, extension), image_texel(p + ivec2(1, 0), size, extension), f.x);
+  vec4 top = mix(image_texel(p + ivec2(0, 1), size, extension), image_texel(p + ivec2(1, 1), size, extension), f.x);
+  return mix(bottom, top, f.y);
+}
+
+/* The material's colour and alpha: base_color, times the image when it has one (the image is
+ * the base colour: base_color is 1 unless a node scales it). */
 vec4 surface_base_color()
 {
   vec4 base = base_color;
-  if (use_texture != 0) {
-    base *= texture(base_texture, v_uv);
+  if ((material_mode & 3) == MATERIAL_COLOR_IMAGE || ((material_mode >> 5) & 1) != 0) {
+    vec4 image = image_color(v_uv);
+    if ((material_mode & 3) == MATERIAL_COLOR_IMAGE) {
+      base.rgb *= image.rgb;
+    }
+    if (((material_mode >> 5) & 1) != 0) {
+      base.a *= image.a;
+    }
   }
+  base.a = clamp(base.a, 0.0, 1.0);
   return base;
+}
+
+/* A stable per-pixel threshold in [0, 1) for dithered (hashed) alpha. */
+float alpha_hash(vec2 pixel)
+{
+  return fract(52.9829189 * fract(dot(pixel, vec2(0.06711056, 0.00583715))));
+}
+
+/* Alpha Clip and Dithered drop the fragment where it is not covered; Blended keeps it. */
+void surface_alpha_test(float alpha)
+{
+  int mode = material_alpha_mode();
+  if ((mode == MATERIAL_ALPHA_CLIP && alpha < emission.w) ||
+      (mode == MATERIAL_ALPHA_HASHED && alpha <= alpha_hash(gl_FragCoord.xy)))
+  {
+    discard;
+  }
+}
+
+/* The shaded colour plus emission, premultiplied by alpha when the material is blended (drawn
+ * with premultiplied blending over what is behind it), else opaque. */
+vec4 surface_final_color(vec3 shaded, float alpha)
+{
+  vec3 color = shaded + emission.rgb;
+  if (material_alpha_mode() == MATERIAL_ALPHA_BLEND) {
+    return vec4(color * alpha, alpha);
+  }
+  return vec4(color, 1.0);
 }
 
 /* `shown_light`: what the inspector's Light Intensity stage shows; `color`: the shaded colour. */

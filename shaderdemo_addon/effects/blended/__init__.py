@@ -1,0 +1,55 @@
+"""Blended materials (Render Method: Blended): drawn after every opaque surface (the lit and cel
+passes), object by object from the farthest to the nearest (by the view depth of each object's
+bounds centre), with premultiplied-alpha blending and no depth writes, so what is behind shows
+through and a transparent film keeps exact premultiplied alpha. Each object is drawn by its own
+surface family's shader (lit_frag.glsl or cel_frag.glsl), which premultiplies
+(surface_lib.glsl: surface_final_color).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, RenderPass, framebuffer, set_pass_state
+from .. import cel, lit
+from ..shadows import shadow_target
+
+
+def _families() -> dict:
+    """shading model -> (surface family, per-object uniforms)."""
+    families = {model: (lit.SURFACE_FAMILY, lit.object_uniforms) for model in lit.SHADING_MODELS}
+    families["CEL"] = (cel.SURFACE_FAMILY, cel.object_uniforms)
+    return families
+
+
+def back_to_front(snapshot, objects) -> list:
+    """`objects` from the farthest to the nearest: the view depth of their world bounds' centres."""
+    view = snapshot.camera.view
+    depths = [float((view @ np.append(o.world_bounds().mean(axis=0), 1.0))[2]) for o in objects]
+    return [objects[i] for i in np.argsort(depths, kind="stable")]  # view space looks down -Z
+
+
+def passes(snapshot, plan, graph) -> list[RenderPass]:
+    """One pass when some drawn object has a Blended material; none otherwise."""
+    families = _families()
+    objects = [o for o in snapshot.objects if o.shading_model in families and o.entry.arrays.triangle_count
+               and any(o.material(i).blended for i in o.entry.arrays.triangles_by_material)]
+    if not objects:
+        return []
+    ordered = back_to_front(snapshot, objects)
+    variants = {model: lit.surface_variant(family, snapshot, plan) for model, (family, _) in families.items()
+                if any(o.shading_model == model for o in ordered)}
+    shadow_count = len(plan.shadow_maps)
+    reads = tuple(shadow_target(m) for m in plan.shadow_maps)
+
+    def draw(ctx) -> None:
+        fb = framebuffer(ctx, (SCENE_COLOR,), SCENE_DEPTH)  # only the colour blends
+        with fb.bind():
+            set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False,
+                           blend="ALPHA_PREMULT")
+            for ob in ordered:
+                shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
+                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count, blended=True)
+            set_pass_state(fb, ctx.width, ctx.height)  # leave blending off for the passes after
+
+    return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads))]
