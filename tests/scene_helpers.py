@@ -5,6 +5,7 @@ from __future__ import annotations
 import bmesh
 import bpy
 
+from shaderdemo_addon.blender import demos
 from shaderdemo_addon.blender.demos import add_mesh, add_sun
 import numpy as np
 from mathutils import Euler
@@ -31,9 +32,8 @@ def ortho_camera(scene, scale=2.4, location=(0.0, 0.0, 10.0), rotation=(0.0, 0.0
 
 
 def material(name, color):
-    mat = bpy.data.materials.new(name)
-    mat.diffuse_color = color
-    return mat
+    """A material of `color` (its Principled Base Color where it has nodes, and its Viewport Display)."""
+    return demos.new_material(name, color)
 
 
 def mesh_object(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=True):

@@ -6,6 +6,7 @@ import bmesh
 import numpy as np
 from scene_helpers import cube, mesh_object, ortho_camera, sun, unit
 
+from shaderdemo_addon.blender.demos import set_material_color
 from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.scene.lights import SunLight
 
@@ -57,7 +58,7 @@ def test_light_intensity_is_the_light_before_the_base_colour(addon, scene):
     colour (dark red here) is not in it, and the cube's shadow is."""
     floor = busy_scene(scene)
     scene.shaderdemo.blur.enabled = False
-    floor.active_material.diffuse_color = (0.5, 0.1, 0.1, 1.0)
+    set_material_color(floor.active_material, (0.5, 0.1, 0.1, 1.0))
     final = addon.render_image(scene, 64, 64)
     scene.shaderdemo.inspector.stage = "LIGHT_INTENSITY"
     light = addon.render_image(scene, 64, 64)

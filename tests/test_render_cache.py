@@ -16,6 +16,7 @@ from scene_helpers import cube, link, ortho_camera, sphere, sun
 from test_render_paths import load_exr, render_to_exr
 from viewport_harness import Viewport
 
+from shaderdemo_addon.blender.demos import set_material_color
 from shaderdemo_addon.render.renderer import get_renderer
 
 SIZE = 48
@@ -128,7 +129,7 @@ def _ico_radius(scene, index, radius):
 
 CHANGES = {
     "visibility": lambda s: setattr(s.objects["Prop"], "hide_render", True),
-    "material": lambda s: setattr(s.objects["Prop"].active_material, "diffuse_color", (0.1, 0.9, 0.2, 1.0)),
+    "material": lambda s: set_material_color(s.objects["Prop"].active_material, (0.1, 0.9, 0.2, 1.0)),
     "transform": lambda s: setattr(s.objects["Prop"], "location", (0.4, 0.2, 1.0)),
     "modifier_levels": lambda s: setattr(s.objects["Subdivided"].modifiers["Subdivision"], "render_levels", 1),
     "shape_key_animation": lambda s: s.frame_set(5),

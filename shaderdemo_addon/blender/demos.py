@@ -46,6 +46,23 @@ def add_camera(scene, location, target=(0.0, 0.0, 0.0)):
     return camera
 
 
+def new_material(name: str, color) -> bpy.types.Material:
+    """A material of `color` as a user makes one (so EEVEE shows it too): its Viewport Display colour
+    and, where it has nodes (every new material on Blender 5.0), its Principled BSDF's Base Color."""
+    material = bpy.data.materials.new(name)
+    set_material_color(material, color)
+    return material
+
+
+def set_material_color(material, color) -> None:
+    """The colour a material renders with: Principled Base Color (when it has one) and Viewport Display."""
+    material.diffuse_color = color
+    tree = material.node_tree
+    principled = next((n for n in tree.nodes if n.type == "BSDF_PRINCIPLED"), None) if tree is not None else None
+    if principled is not None:
+        principled.inputs["Base Color"].default_value = (*color[:3], 1.0)
+
+
 def add_mesh(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=False):
     """A mesh object built by build(bmesh) with one material of `color`, linked to the scene."""
     mesh = bpy.data.meshes.new(name)
@@ -55,9 +72,7 @@ def add_mesh(scene, name, build, color=(0.8, 0.8, 0.8, 1.0), smooth=False):
     bm.free()
     if smooth:
         mesh.shade_smooth()
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = color
-    mesh.materials.append(material)
+    mesh.materials.append(new_material(name, color))
     return _link(scene, name, mesh)
 
 
@@ -195,9 +210,7 @@ def build_tessellation(scene) -> None:
     ball.location = (-1.4, 0.0, 0.0)
     mesh = bpy.data.meshes.new("Triangle")
     mesh.from_pydata([(-1.0, 0.0, -0.9), (1.0, 0.0, -0.9), (0.0, 0.0, 1.0)], [], [(0, 1, 2)])
-    material = bpy.data.materials.new("Triangle")
-    material.diffuse_color = (0.5, 0.7, 0.9, 1.0)
-    mesh.materials.append(material)
+    mesh.materials.append(new_material("Triangle", (0.5, 0.7, 0.9, 1.0)))
     triangle = _link(scene, "Triangle", mesh)
     triangle.location = (1.4, 0.0, 0.0)
     for ob, surface in ((ball, "PN"), (triangle, "FLAT")):
@@ -214,9 +227,7 @@ def build_tessellation(scene) -> None:
 def add_teapot(scene, name="Teapot", resolution=8, height=2.0, color=(0.8, 0.8, 0.8, 1.0)):
     """The Utah teapot (teapot.py), standing on its bottom at the object's origin."""
     mesh = teapot.teapot_mesh(name, resolution, height)
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = color
-    mesh.materials.append(material)
+    mesh.materials.append(new_material(name, color))
     return _link(scene, name, mesh)
 
 

@@ -39,10 +39,13 @@ class Color:
 
 @dataclass(frozen=True)
 class Alpha:
-    """factor x source: None (1) or ('IMAGE', node) (that image's alpha)."""
+    """factor x source: None (1) or ('IMAGE', node) (that image's alpha); `clip`: a Math Greater Than
+    of it (Blender 4.2+'s Alpha Clip, as its versioning of older files writes it) keeps it where it is
+    above this threshold, as 1, and drops it elsewhere."""
 
     factor: float
     source: tuple | None = None
+    clip: float | None = None
 
 
 @dataclass(frozen=True)
@@ -57,7 +60,7 @@ class Shade:
 
     def straight(self) -> tuple[Color | None, Alpha, np.ndarray]:
         """(surface, alpha, emission) not premultiplied: what the shader takes."""
-        if self.alpha.source is not None:
+        if self.alpha.source is not None or self.alpha.clip is not None:
             return self.surface, self.alpha, self.emission
         coverage = self.alpha.factor
         scale = 1.0 / coverage if coverage > 0.0 else 0.0
@@ -215,7 +218,22 @@ def alpha_value(socket) -> Alpha:
         return Alpha(float(node.outputs[0].default_value))
     if node.type == "TEX_IMAGE" and output.identifier == "Alpha" and node.image is not None:
         return Alpha(1.0, ("IMAGE", node))
-    raise Unsupported(node, "feeds Alpha (a constant or an Image Texture's Alpha is read)")
+    if node.type == "MATH" and node.operation in MATH:
+        first = alpha_value(node.inputs[0])
+        second = constant_value(node.inputs[1])
+        if first.source is None and first.clip is None:
+            value = MATH[node.operation](first.factor, second)
+            return Alpha(min(max(value, 0.0), 1.0) if node.use_clamp else value)
+        if node.operation == "GREATER_THAN" and first.clip is None:
+            return Alpha(1.0, first.source, clip=second / first.factor if first.factor > 0 else np.inf)
+    raise Unsupported(node, "feeds Alpha (a constant, an Image Texture's Alpha or a Math of them is read)")
+
+
+MATH = {  # Blender's Math node on constants (and Greater Than of an image's alpha: Alpha Clip)
+    "ADD": lambda a, b: a + b, "SUBTRACT": lambda a, b: a - b, "MULTIPLY": lambda a, b: a * b,
+    "DIVIDE": lambda a, b: a / b if b != 0.0 else 0.0, "MINIMUM": min, "MAXIMUM": max,
+    "GREATER_THAN": lambda a, b: float(a > b), "LESS_THAN": lambda a, b: float(a < b),
+}
 
 
 BLACK = np.zeros(3)
@@ -228,7 +246,7 @@ def shade(node) -> Shade:
     if kind == "BSDF_PRINCIPLED":
         base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
         emission = _emission(node, "Emission Color", "Emission Strength")
-        if alpha.source is not None:
+        if alpha.source is not None or alpha.clip is not None:
             return Shade(base, alpha, emission)  # straight
         a = min(max(alpha.factor, 0.0), 1.0)
         return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a)
@@ -264,7 +282,8 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     """w1 x first + w2 x second, as Blender mixes (w1 + w2 = 1) or adds (1, 1) closures, all
     premultiplied: transparency adds by weight, so coverage is 1 - sum w (1 - a); surfaces and
     emissions add by weight (exact while at most one side has an image or attribute)."""
-    if first.alpha.source is not None or second.alpha.source is not None:
+    if first.alpha.source is not None or second.alpha.source is not None or first.alpha.clip is not None \
+            or second.alpha.clip is not None:
         raise Unsupported(node, "mixes a shader whose alpha comes from an image")
     transparency = w1 * (1.0 - first.alpha.factor) + w2 * (1.0 - second.alpha.factor)
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))

@@ -87,6 +87,8 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
     except Unsupported as unsupported:
         return _fallback(material, display, report, str(unsupported))
     blend, threshold = _blend_mode(material)
+    if alpha.clip is not None:  # a Math Greater Than on the alpha
+        blend, threshold = "CLIP", float(np.clip(np.nan_to_num(alpha.clip, nan=0.5), 0.0, 2.0))
     base = np.zeros(3) if surface is None else surface.factor
     base = boundary.computed_color(base, owner, "base colour (from its nodes)", report)
     emission = boundary.computed_color(emission, owner, "emission (from its nodes)", report)
