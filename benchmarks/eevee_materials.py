@@ -75,11 +75,12 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", default=None)
     parser.add_argument("--picture", default=None)
+    parser.add_argument("--only", default=None, help="run only the cases whose name contains this")
     args = parser.parse_args()
     sd.register()
     folder = Path(tempfile.mkdtemp())
     table, costs = {}, {}
-    names = list(cases.CASES) + ["blended 0.3"]
+    names = [n for n in list(cases.CASES) + ["blended 0.3"] if args.only is None or args.only in n]
     for name in names:
         scene = new_scene(name)
         if name == "blended 0.3":

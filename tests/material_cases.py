@@ -180,6 +180,25 @@ def _add_emission(strength: float):
     return build
 
 
+POINT_COLORS = np.array([(0.1, 0.63, 0.21, 1.0), (0.9, 0.2, 0.1, 1.0), (0.2, 0.3, 0.9, 1.0), (0.7, 0.7, 0.1, 1.0)],
+                        np.float32)  # the plane's corners (-1,-1), (1,-1), (1,1), (-1,1)
+
+
+def _color_attribute(domain: str, kind: str, name: str, named: bool):
+    """A colour attribute on the plane (set by build_case), read by a Color Attribute node (named or
+    the default) or an Attribute node."""
+    def build(material, nodes, links, principled, output):
+        if kind == "ShaderNodeVertexColor":
+            node = nodes.new(kind)
+            node.layer_name = name if named else ""
+        else:
+            node = nodes.new(kind)
+            node.attribute_name = name
+        links.new(node.outputs["Color"], principled.inputs["Base Color"])
+    build.color_attribute = (domain, name)
+    return build
+
+
 # name -> (build(material, nodes, links, principled, output), UV scale, what is read: 'mean' or 'grid')
 CASES = {
     "principled base color": (_principled((0.8, 0.1, 0.1, 1.0)), 1.0, "mean"),
@@ -195,6 +214,11 @@ CASES = {
     "image extend": (_image("EXTEND"), 2.0, "grid"),
     "image clip": (_image("CLIP"), 2.0, "grid"),
     "image x mix multiply": (_image_times((0.5, 1.0, 0.8, 1.0)), 1.0, "grid"),
+    "color attribute (point, default)": (_color_attribute("POINT", "ShaderNodeVertexColor", "Col", False), 1.0,
+                                         "grid"),
+    "color attribute (corner, named)": (_color_attribute("CORNER", "ShaderNodeVertexColor", "Paint", True), 1.0,
+                                        "grid"),
+    "attribute node": (_color_attribute("POINT", "ShaderNodeAttribute", "Col", True), 1.0, "grid"),
     "mix color": (_mix_color("MIX", 0.25, (1.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1.0, 1.0)), 1.0, "mean"),
     "mix color multiply": (_mix_color("MULTIPLY", 0.5, (0.8, 0.6, 0.4, 1.0), (0.5, 0.5, 0.5, 1.0)), 1.0, "mean"),
     "invert": (_color_node("ShaderNodeInvert", (0.2, 0.6, 0.9, 1.0), Fac=1.0), 1.0, "mean"),
@@ -210,6 +234,17 @@ def build_case(scene, name: str):
     material, nodes, links, principled, output = node_material(f"Case {name}")
     build(material, nodes, links, principled, output)
     plane.data.materials.append(material)
+    if hasattr(build, "color_attribute"):
+        domain, attribute = build.color_attribute
+        mesh = plane.data
+        if domain == "POINT":
+            mesh.color_attributes.new(attribute, "FLOAT_COLOR", "POINT").data.foreach_set("color", POINT_COLORS.ravel())
+        else:  # a byte colour per corner: the corners of vertex i get POINT_COLORS[(i + 1) % 4]
+            corners = np.empty(len(mesh.loops), np.int32)
+            mesh.loops.foreach_get("vertex_index", corners)
+            colors = POINT_COLORS[(corners + 1) % 4]
+            mesh.color_attributes.new("Other", "FLOAT_COLOR", "POINT")  # not the one the node names
+            mesh.color_attributes.new(attribute, "BYTE_COLOR", "CORNER").data.foreach_set("color", colors.ravel())
     return plane, material
 
 

@@ -109,7 +109,7 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
     assert np.array_equal(before, again)
 
     # A constant in the lit fragment shader: the next render follows it.
-    edit(shader_folder / "lit_frag.glsl", "out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
     edited, stats = frame(addon, scene)
     assert stats["shader_files_changed"] == ["lit_frag.glsl"]
     assert stats["shaders_compiled"] == [LIT] and stats["shaders_reloaded"] == [LIT]
@@ -158,7 +158,7 @@ def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere,
 
     lit_sphere.render.resolution_x = lit_sphere.render.resolution_y = SIZE
     before = render_to_exr(lit_sphere, tmp_path / "before.exr")
-    edit(shader_folder / "lit_frag.glsl", "out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
     after = render_to_exr(lit_sphere, tmp_path / "after.exr")
     assert before[CENTRE][3] == 1.0 and after[CENTRE][3] == 0.5
     insert_line(shader_folder / "lighting_lib.glsl", 2, "float broken = ;")
@@ -284,7 +284,7 @@ def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(add
         _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == [] and stats["shaders_compiled"] == []
     assert shader_reload.watch_running()  # a Shader Demo viewport frame starts the file watch
-    edit(shader_folder / "lit_frag.glsl", "out_color = vec4(color, 1.0);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
     renderer.shaders.last_check = time.monotonic()  # as if checked a moment ago
     _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == []  # not yet: at most every CHECK_INTERVAL

@@ -6,7 +6,8 @@ import bpy
 
 from . import ENGINE_ID, shader_reload
 from ..effects import EFFECTS
-from ..scene import light_units
+from ..scene import boundary, light_units
+from ..scene.materials import material_look, shown_color_socket
 from ..render.renderer import last_frame_stats
 
 
@@ -80,11 +81,30 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         settings = ob.shaderdemo
         layout.label(text=ob.name, icon="OBJECT_DATA")
         layout.prop(settings, "shading_model")
-        material = ob.active_material
-        if material is not None:
-            layout.prop(material, "diffuse_color", text="Base Color")
-        else:
-            layout.label(text="No material: default grey", icon="MATERIAL")
+        draw_material(layout, ob.active_material)
+
+
+def draw_material(layout, material) -> None:
+    """What the active material gives our shaders (scene/materials.py), and its colour to edit where it
+    is one constant: the shader node's input, or the Viewport Display colour when that is what is used."""
+    if material is None:
+        layout.label(text="No material: default grey", icon="MATERIAL")
+        return
+    report = boundary.Report()
+    look = material_look(material, report)
+    layout.label(text=f"{material.name}: {look.source}", icon="MATERIAL")
+    socket = shown_color_socket(material)
+    if socket is not None:
+        layout.prop(socket, "default_value", text=socket.name)
+    elif look.source.startswith("Viewport Display"):
+        layout.prop(material, "diffuse_color", text="Viewport Display")
+    if any(look.emission):
+        layout.label(text="Emission {:.3g}, {:.3g}, {:.3g}".format(*look.emission))
+    if look.blend != "OPAQUE" or look.base_color[3] < 1.0 or look.alpha_from_image:
+        alpha = "image" if look.alpha_from_image else f"{look.base_color[3]:.3g}"
+        layout.label(text=f"Alpha {alpha}: {look.blend.title()}")
+    for warning in report.warnings:
+        layout.label(text=warning, icon="ERROR")
 
 
 class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):

@@ -36,6 +36,20 @@ class MeshBuffers:
     vertex_buffer: gpu.types.GPUVertBuf | None = None
     index_buffers: dict[int, gpu.types.GPUIndexBuf] = field(default_factory=dict)
     _edge_batch: gpu.types.GPUBatch | None = None
+    _color_batches: dict = field(default_factory=dict)  # (material, attribute) -> batch with a `col` buffer
+
+    def color_batch(self, arrays: MeshArrays, material: int, name: str) -> gpu.types.GPUBatch | None:
+        """The material's triangles with the colour attribute `name` ('' = the mesh's default) as the
+        `col` vertex attribute, in a second vertex buffer; None when the mesh has no such attribute."""
+        name = name or arrays.default_color
+        if name not in arrays.corner_colors or material not in self.index_buffers:
+            return None
+        key = (material, name)
+        if key not in self._color_batches:
+            batch = gpu.types.GPUBatch(type="TRIS", buf=self.vertex_buffer, elem=self.index_buffers[material])
+            batch.vertbuf_add(vertex_buffer({"col": arrays.corner_colors[name]}))
+            self._color_batches[key] = batch
+        return self._color_batches[key]
 
     def edge_batch(self, arrays: MeshArrays) -> gpu.types.GPUBatch | None:
         """Lines over the mesh's vertices (None without edges); uploaded when first drawn."""

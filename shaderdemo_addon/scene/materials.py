@@ -56,6 +56,11 @@ def _uses_nodes(material) -> bool:
         return bool(material.use_nodes) and material.node_tree is not None
 
 
+def _unit(value: float, nan: float) -> float:
+    """value within [0, 1]; NaN -> `nan` (a node's or the material's number, not checked before)."""
+    return nan if value != value else min(max(float(value), 0.0), 1.0)
+
+
 def _output_node(tree):
     outputs = [n for n in tree.nodes if n.type == "OUTPUT_MATERIAL" and n.target in {"ALL", "EEVEE"}]
     return next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
@@ -64,7 +69,7 @@ def _output_node(tree):
 def _blend_mode(material) -> tuple[str, float]:
     """(mode, clip threshold): Blended in the Render Method (Blender 4.2+) blends; Dithered dithers,
     or clips for a material whose (older) Blend Mode is Alpha Clip."""
-    threshold = float(np.clip(np.nan_to_num(material.alpha_threshold, nan=0.5), 0.0, 1.0))
+    threshold = _unit(material.alpha_threshold, 0.5)
     if material.surface_render_method == "BLENDED":
         return "BLEND", threshold
     return ("CLIP" if material.blend_method == "CLIP" else "HASHED"), threshold
@@ -88,11 +93,11 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         return _fallback(material, display, report, str(unsupported))
     blend, threshold = _blend_mode(material)
     if alpha.clip is not None:  # a Math Greater Than on the alpha
-        blend, threshold = "CLIP", float(np.clip(np.nan_to_num(alpha.clip, nan=0.5), 0.0, 2.0))
+        blend, threshold = "CLIP", _unit(alpha.clip, 0.5)
     base = np.zeros(3) if surface is None else surface.factor
     base = boundary.computed_color(base, owner, "base colour (from its nodes)", report)
     emission = boundary.computed_color(emission, owner, "emission (from its nodes)", report)
-    alpha_factor = float(np.clip(np.nan_to_num(alpha.factor, nan=1.0), 0.0, 1.0))
+    alpha_factor = _unit(alpha.factor, 1.0)
     image_node = surface.source[1] if surface is not None and surface.source and surface.source[0] == "IMAGE" else None
     alpha_node = alpha.source[1] if alpha.source else None
     if alpha_node is not None and image_node is not None and alpha_node.image != image_node.image:
@@ -147,3 +152,18 @@ def _uv_map(node) -> str:
 def _fallback(material, display, report: boundary.Report, why: str) -> MaterialLook:
     report.warnings.append(f"material '{material.name}': {why} is not read; its Viewport Display colour is used")
     return MaterialLook(tuple(display), source="Viewport Display (its nodes are not read)")
+
+
+def shown_color_socket(material):
+    """The unlinked colour input of the shader node the material's Surface comes from (Principled Base
+    Color, Diffuse or Emission Color): what the material panel edits. None for anything else."""
+    if not _uses_nodes(material):
+        return None
+    output = _output_node(material.node_tree)
+    try:
+        node = _surface_source(output) if output is not None else None
+    except Unsupported:
+        return None
+    names = {"BSDF_PRINCIPLED": "Base Color", "BSDF_DIFFUSE": "Color", "EMISSION": "Color"}
+    socket = node.inputs.get(names[node.type]) if node is not None and node.type in names else None
+    return socket if socket is not None and not socket.is_linked else None

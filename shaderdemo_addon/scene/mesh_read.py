@@ -26,6 +26,8 @@ class MeshArrays:
     dropped_edges: int
     bounds: np.ndarray  # (2, 3) object-space min/max of finite positions (zeros when empty)
     corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
+    corner_colors: dict = field(default_factory=dict)  # colour attribute name -> (corners, 4) float32, linear
+    default_color: str = ""  # the mesh's render colour attribute (a Color Attribute node without a name)
 
     _weld: tuple[np.ndarray, np.ndarray] | None = None
     _smooth_normals: np.ndarray | None = None
@@ -62,6 +64,8 @@ class RawMesh:
     tri_materials: np.ndarray  # (tris,) int32
     edges: np.ndarray  # (edges, 2) int32
     tri_corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int32))  # read_triangles
+    colors: dict = field(default_factory=dict)  # point or corner colour attribute name -> (corners, 4) float32
+    default_color: str = ""
 
     def fingerprint(self) -> bytes:
         """A SHA-256 digest of everything a MeshArrays is made of (triangles by the faces they
@@ -72,6 +76,9 @@ class RawMesh:
                      self.edges):
             digest.update(np.ascontiguousarray(part).data)
             digest.update(len(part).to_bytes(8, "little"))
+        for name in sorted(self.colors):
+            digest.update(name.encode() + b"\0" + self.default_color.encode() + b"\0")
+            digest.update(np.ascontiguousarray(self.colors[name]).data)
         return digest.digest()
 
 
@@ -107,9 +114,25 @@ def read_mesh(mesh, triangles: bool = True) -> RawMesh:
     tri_materials = (_read(face_material.data, "value", len(mesh.polygons), np.int32)[tri_faces]
                      if face_material is not None and face_material.domain == "FACE" else np.zeros(n_tris, np.int32))
     raw = RawMesh(positions, corner_verts, normals, uvs, tri_faces, tri_materials, edges)
+    read_colors(mesh, raw)
     if triangles:
         read_triangles(mesh, raw)
     return raw
+
+
+def read_colors(mesh, raw: RawMesh) -> None:
+    """The mesh's point and corner colour attributes per corner, linear (most meshes have none: nothing
+    is read). Face and edge colours are not read (a material using one falls back, with a warning)."""
+    attributes = getattr(mesh, "color_attributes", ())
+    for attribute in attributes:
+        if attribute.domain not in {"POINT", "CORNER"} or attribute.name.startswith("."):
+            continue
+        count = len(mesh.vertices) if attribute.domain == "POINT" else len(raw.corner_verts)
+        values = _read(attribute.data, "color", count * 4, np.float32).reshape(-1, 4)
+        raw.colors[attribute.name] = values[raw.corner_verts] if attribute.domain == "POINT" else values
+    if raw.colors:
+        index = attributes.render_color_index
+        raw.default_color = attributes[index].name if 0 <= index < len(attributes) else next(iter(raw.colors))
 
 
 def read_triangles(mesh, raw: RawMesh) -> None:
@@ -156,6 +179,8 @@ def arrays_from_raw(raw: RawMesh) -> MeshArrays:
         dropped_edges=int(n_edges - keep_edge.sum()),
         bounds=bounds.astype(np.float32),
         corner_vertices=corner_verts,
+        corner_colors={name: np.where(np.isfinite(c), c, 0.0).astype(np.float32) for name, c in raw.colors.items()},
+        default_color=raw.default_color,
     )
 
 

@@ -28,6 +28,7 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     interface.smooth("VEC3", "v_world_position")
     interface.smooth("VEC3", "v_normal")
     interface.smooth("VEC2", "v_uv")
+    interface.smooth("VEC4", "v_color")
     info = scene_shader_info(defines)
     info.push_constant("VEC4", "base_color")  # material_uniforms.py: the material's inputs
     info.push_constant("VEC4", "emission")  # rgb: added after lighting; w: the alpha clip threshold
@@ -42,6 +43,7 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC3", "nor")
     info.vertex_in(2, "VEC2", "uv")
+    info.vertex_in(3, "VEC4", "col")  # a colour attribute, in the batches of materials that use one
     info.vertex_out(interface)
     info.fragment_out(0, "VEC4", "out_color")
     if "WRITE_NORMALS" in defines:
@@ -216,7 +218,9 @@ def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow
         look = ob.material(material_index)
         if look.blended != blended:
             continue
-        set_material_uniforms(shader, look, ctx.resources)
+        if look.color_attribute is not None:
+            batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
+        set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
         batch.draw(shader)
         ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
 

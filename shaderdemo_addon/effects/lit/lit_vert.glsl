@@ -10,5 +10,6 @@ void main()
   v_world_position = world.xyz;
   v_normal = mat3(object_data.normal_matrix) * normal;
   v_uv = uv;
+  v_color = col;
   gl_Position = frame.view_projection * world;
 }

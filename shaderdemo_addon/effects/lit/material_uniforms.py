@@ -5,24 +5,25 @@ from __future__ import annotations
 
 from ...scene.materials import BLEND_MODES, EXTENSIONS, MaterialLook
 
-COLOR_CONSTANT, COLOR_IMAGE = 0, 1  # GLSL: MATERIAL_COLOR_CONSTANT, MATERIAL_COLOR_IMAGE
+COLOR_CONSTANT, COLOR_IMAGE, COLOR_ATTRIBUTE = 0, 1, 2  # GLSL: MATERIAL_COLOR_CONSTANT, _IMAGE, _ATTRIBUTE
 
 
-def material_mode(look: MaterialLook, has_image: bool) -> int:
+def material_mode(look: MaterialLook, has_image: bool, has_attribute: bool = False) -> int:
     """bits 0-1 the colour source, 2-3 the extension, 4 closest, 5 alpha from the image, 6-7 the
     alpha mode (scene/materials.py BLEND_MODES order)."""
-    color = COLOR_IMAGE if has_image and look.image_color else COLOR_CONSTANT
+    color = COLOR_IMAGE if has_image and look.image_color else COLOR_ATTRIBUTE if has_attribute else COLOR_CONSTANT
     mode = color | (EXTENSIONS.index(look.extension) if look.extension in EXTENSIONS else 0) << 2
     mode |= int(look.closest) << 4
     mode |= int(has_image and look.alpha_from_image) << 5
     return mode | BLEND_MODES.index(look.blend) << 6
 
 
-def set_material_uniforms(shader, look: MaterialLook, resources) -> None:
+def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False) -> None:
     """Set one material's push constants and bind its image (a white texel when it has none or
-    the image could not be loaded: its colour alone is used, with the renderer's warning)."""
+    the image could not be loaded: its colour alone is used, with the renderer's warning);
+    has_attribute: the batch drawn carries the colour attribute the material reads."""
     texture = resources.image_textures.get(look.image.name) if look.image is not None else None
     shader.uniform_float("base_color", look.base_color)
     shader.uniform_float("emission", (*look.emission, look.alpha_threshold))
-    shader.uniform_int("material_mode", material_mode(look, texture is not None))
+    shader.uniform_int("material_mode", material_mode(look, texture is not None, has_attribute))
     shader.uniform_sampler("base_texture", texture if texture is not None else resources.white_texture)

@@ -12,6 +12,7 @@ vec3 surface_normal()
  * interpolation, bit 5 alpha from the image, bits 6-7 the alpha mode (MATERIAL_ALPHA_*). */
 #define MATERIAL_COLOR_CONSTANT 0
 #define MATERIAL_COLOR_IMAGE 1
+#define MATERIAL_COLOR_ATTRIBUTE 2
 #define MATERIAL_ALPHA_OPAQUE 0
 #define MATERIAL_ALPHA_CLIP 1
 #define MATERIAL_ALPHA_HASHED 2
@@ -59,8 +60,8 @@ vec4 image_color(vec2 uv)
   return mix(bottom, top, f.y);
 }
 
-/* The material's colour and alpha: base_color, times the image when it has one (the image is
- * the base colour: base_color is 1 unless a node scales it). */
+/* The material's colour and alpha: base_color, times the image or the colour attribute when it
+ * has one (they are the base colour: base_color is 1 unless a node scales it). */
 vec4 surface_base_color()
 {
   vec4 base = base_color;
@@ -72,6 +73,9 @@ vec4 surface_base_color()
     if (((material_mode >> 5) & 1) != 0) {
       base.a *= image.a;
     }
+  }
+  else if ((material_mode & 3) == MATERIAL_COLOR_ATTRIBUTE) {
+    base.rgb *= v_color.rgb;
   }
   base.a = clamp(base.a, 0.0, 1.0);
   return base;
