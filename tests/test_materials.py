@@ -193,3 +193,30 @@ def test_image_alpha_blends(addon, material_scene, tmp_path):
     pixel = f12(material_scene, tmp_path).reshape(-1, 4).mean(0)
     bpy.data.images.remove(image)
     np.testing.assert_allclose(pixel, (0.5 * 0.4, 0.25 * 0.4, 0.4, 0.4), atol=1e-4)
+
+
+def test_a_missing_colour_attribute_is_named(addon, material_scene, tmp_path):
+    plane, _ = cases.build_case(material_scene, "color attribute (point, default)")
+    plane.data.color_attributes.remove(plane.data.color_attributes["Col"])
+    pixel = f12(material_scene, tmp_path).reshape(-1, 4).mean(0)
+    np.testing.assert_allclose(pixel[:3], 1.0, atol=1e-5)  # the factor alone
+    assert any("MaterialPlane" in w and "colour attribute" in w for w in addon.last_frame_stats()["warnings"])
+
+
+def test_the_panel_shows_what_the_material_gives(addon, material_scene):
+    from test_shader_reload import LabelRecorder
+
+    from shaderdemo_addon.blender import ui
+
+    plane, material = cases.build_case(material_scene, "principled emission")
+    layout = LabelRecorder()
+    ui.draw_material(layout, material)
+    assert layout.labels[0] == f"{material.name}: Principled BSDF 'Principled BSDF'"
+    assert "Emission 2, 1, 0" in layout.labels
+    textured, nodes, links, principled, _ = cases.node_material("Textured")
+    image = nodes.new("ShaderNodeTexImage")
+    image.image = cases.test_image()
+    links.new(image.outputs["Color"], principled.inputs["Base Color"])
+    layout = LabelRecorder()
+    ui.draw_material(layout, textured)
+    assert layout.labels == ["Textured: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"]

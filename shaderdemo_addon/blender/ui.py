@@ -100,9 +100,10 @@ def draw_material(layout, material) -> None:
         layout.prop(material, "diffuse_color", text="Viewport Display")
     if any(look.emission):
         layout.label(text="Emission {:.3g}, {:.3g}, {:.3g}".format(*look.emission))
-    if look.blend != "OPAQUE" or look.base_color[3] < 1.0 or look.alpha_from_image:
-        alpha = "image" if look.alpha_from_image else f"{look.base_color[3]:.3g}"
-        layout.label(text=f"Alpha {alpha}: {look.blend.title()}")
+    if look.blend in {"CLIP", "BLEND"} or look.base_color[3] < 1.0 or look.alpha_from_image:
+        alpha = "from the image" if look.alpha_from_image else f"{look.base_color[3]:.3g}"
+        method = {"OPAQUE": "opaque", "CLIP": "Alpha Clip", "HASHED": "Dithered", "BLEND": "Blended"}[look.blend]
+        layout.label(text=f"Alpha {alpha}: {method}")
     for warning in report.warnings:
         layout.label(text=warning, icon="ERROR")
 

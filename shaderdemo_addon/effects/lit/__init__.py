@@ -163,10 +163,27 @@ def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, sna
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
     variant = surface_variant(family, snapshot, plan)
     extra = extra_targets(snapshot, plan)
+    plan.warnings.extend(missing_attribute_warnings(objects))
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, variant, objects, object_uniforms, extra,
                                                       len(plan.shadow_maps), plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
+
+
+def missing_attribute_warnings(objects) -> list[str]:
+    """One warning per object and material that reads a colour attribute its mesh does not have
+    (point or corner): those draw the material's colour factor alone."""
+    out = []
+    for ob in objects:
+        arrays = ob.entry.arrays
+        for index in arrays.triangles_by_material:
+            look = ob.material(index)
+            if look.color_attribute is not None and (look.color_attribute or arrays.default_color) \
+                    not in arrays.corner_colors:
+                out.append(f"object '{ob.name}': its material reads the colour attribute "
+                           f"'{look.color_attribute or '(default)'}', which its mesh does not have as a point or "
+                           "corner colour: the material's colour is drawn without it")
+    return out
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
