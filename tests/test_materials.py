@@ -220,3 +220,30 @@ def test_the_panel_shows_what_the_material_gives(addon, material_scene):
     layout = LabelRecorder()
     ui.draw_material(layout, textured)
     assert layout.labels == ["Textured: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"]
+
+
+@pytest.mark.parametrize("what", ["base", "emission", "alpha", "hue"])
+def test_bad_node_values_are_clamped_with_a_warning(addon, material_scene, tmp_path, what):
+    """NaN and huge numbers in node inputs (Blender's setters let NaN through) never reach a shader."""
+    nan = float("nan")
+    plane = cases.base_scene(material_scene)
+    material, nodes, links, principled, _ = cases.node_material("Bad")
+    if what == "base":
+        principled.inputs["Base Color"].default_value = (nan, 0.5, 1e30, 1.0)
+    elif what == "emission":
+        principled.inputs["Emission Color"].default_value = (1.0, 1.0, 1.0, 1.0)
+        principled.inputs["Emission Strength"].default_value = nan
+    elif what == "alpha":
+        principled.inputs["Alpha"].default_value = nan
+        material.surface_render_method = "BLENDED"
+    else:
+        hue = nodes.new("ShaderNodeHueSaturation")
+        hue.inputs["Hue"].default_value = nan
+        links.new(hue.outputs["Color"], principled.inputs["Base Color"])
+    plane.data.materials.append(material)
+    image = f12(material_scene, tmp_path)
+    assert np.isfinite(image).all()
+    warnings = [w for w in addon.last_frame_stats()["warnings"] if "material 'Bad'" in w]
+    assert warnings
+    if what == "alpha":  # taken as 1 (opaque)
+        np.testing.assert_allclose(image[..., 3], 1.0)

@@ -201,6 +201,8 @@ def _hue_saturation(node) -> np.ndarray:
     hue, saturation, value = (constant_value(_input(node, n)) for n in ("Hue", "Saturation", "Value"))
     factor = constant_value(_input(node, "Fac"))
     color = _constant_color(node, _input(node, "Color"))
+    if not (np.all(np.isfinite(color)) and np.isfinite([hue, saturation, value, factor]).all()):
+        raise Unsupported(node, "a value is not a finite number")
     h, s, v = colorsys.rgb_to_hsv(*color)
     h = (h + hue + 0.5) % 1.0
     s = min(max(s * saturation, 0.0), 1.0)

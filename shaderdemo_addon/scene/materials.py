@@ -98,6 +98,8 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
     base = boundary.computed_color(base, owner, "base colour (from its nodes)", report)
     emission = boundary.computed_color(emission, owner, "emission (from its nodes)", report)
     alpha_factor = _unit(alpha.factor, 1.0)
+    if alpha.factor != alpha.factor:
+        report.add(owner, "alpha (from its nodes)", alpha.factor, "is not a finite number", "1 (opaque) used", 1.0)
     image_node = surface.source[1] if surface is not None and surface.source and surface.source[0] == "IMAGE" else None
     alpha_node = alpha.source[1] if alpha.source else None
     if alpha_node is not None and image_node is not None and alpha_node.image != image_node.image:
