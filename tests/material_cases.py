@@ -15,6 +15,7 @@ import math
 
 import bpy
 import numpy as np
+from scene_helpers import link, ortho_camera
 
 SIZE = 32  # pixels a side; a grid block is 8x8 pixels
 GRID = 4
@@ -40,18 +41,11 @@ def base_scene(scene, uv_scale: float = 1.0) -> bpy.types.Object:
     mesh.from_pydata([(-1, -1, 0), (1, -1, 0), (1, 1, 0), (-1, 1, 0)], [], [(0, 1, 2, 3)])
     uv = mesh.uv_layers.new(name="UVMap")
     uv.uv.foreach_set("vector", np.array([0, 0, 1, 0, 1, 1, 0, 1], np.float32) * uv_scale)
-    plane = bpy.data.objects.new("MaterialPlane", mesh)
-    scene.collection.objects.link(plane)
-    camera_data = bpy.data.cameras.new("MaterialCamera")
-    camera_data.type, camera_data.ortho_scale = "ORTHO", 2.0
-    camera_data.clip_start, camera_data.clip_end = 0.1, 10.0
-    camera = bpy.data.objects.new("MaterialCamera", camera_data)
-    camera.location = (0.0, 0.0, 2.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    plane = link(scene, "MaterialPlane", mesh)
+    ortho_camera(scene, 2.0, (0.0, 0.0, 2.0))
     sun = bpy.data.lights.new("MaterialSun", "SUN")
     sun.energy, sun.use_shadow, sun.specular_factor = math.pi, False, 0.0
-    scene.collection.objects.link(bpy.data.objects.new("MaterialSun", sun))
+    link(scene, "MaterialSun", sun)
     render = scene.render
     render.resolution_x = render.resolution_y = SIZE
     render.resolution_percentage = 100

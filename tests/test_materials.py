@@ -48,16 +48,15 @@ def f12(scene, tmp_path, name="f12") -> np.ndarray:
 
 
 @pytest.fixture
-def material_scene(addon):
-    scene = bpy.data.scenes.new("material_scene")
-    scene.render.engine = "SHADERDEMO"
+def material_scene(scene):
+    """conftest's empty scene (material_cases.base_scene sets the Blender units, the World, the size);
+    the materials made go with it."""
+    before = set(bpy.data.materials)
     yield scene
-    objects = list(scene.objects)
-    data = [ob.data for ob in objects if ob.data is not None]
-    bpy.data.batch_remove(objects)
-    bpy.data.batch_remove([d for d in data if d.users == 0])
-    bpy.data.batch_remove([m for m in bpy.data.materials if m.users == 0])
-    bpy.data.scenes.remove(scene)
+    for ob in scene.objects:
+        if ob.type == "MESH":
+            ob.data.materials.clear()
+    bpy.data.batch_remove([m for m in bpy.data.materials if m not in before])
 
 
 @pytest.mark.parametrize("name", list(cases.CASES))
@@ -243,7 +242,7 @@ def test_bad_node_values_are_clamped_with_a_warning(addon, material_scene, tmp_p
     plane.data.materials.append(material)
     image = f12(material_scene, tmp_path)
     assert np.isfinite(image).all()
-    warnings = [w for w in addon.last_frame_stats()["warnings"] if "material 'Bad'" in w]
+    warnings = [w for w in addon.last_frame_stats()["warnings"] if f"material '{material.name}'" in w]
     assert warnings
     if what == "alpha":  # taken as 1 (opaque)
         np.testing.assert_allclose(image[..., 3], 1.0)
