@@ -25,8 +25,8 @@ BAD_ENUMS = (99, -1)  # stored as ints behind an enum: Blender reads them as no 
 @pytest.fixture(scope="module")
 def everything(addon):
     """One scene that reads every setting: blur, wireframe, widgets, a waving, tessellated, hull-outlined
-    sphere, a cel cube with a screen outline and soft edges, a floor, shadowed sun and spot, a point light
-    with a highlight."""
+    sphere, a cel cube with a screen outline and soft edges, a floor, a Blended glass cube, shadowed sun
+    and spot, a point light with a highlight."""
     scene = bpy.data.scenes.new("boundary")
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x = scene.render.resolution_y = SIZE
@@ -44,6 +44,13 @@ def everything(addon):
     box.location = (1.4, 0.0, 0.6)
     b = box.shaderdemo
     b.shading_model, b.outline.enabled, b.outline.mode, b.cel.soft_edges = "CEL", True, "SCREEN", True
+    glass = cube(scene, "Glass", size=0.5)  # a Blended material: the blended pass
+    glass.location = (-1.4, 0.0, 0.5)
+    material = glass.active_material
+    if material.node_tree is None:  # 4.x: a new material has no nodes until asked
+        material.use_nodes = True
+    material.node_tree.nodes["Principled BSDF"].inputs["Alpha"].default_value = 0.5
+    material.surface_render_method = "BLENDED"
     sun(scene, "Sun", (1.0, 0.9, 0.8), (0.3, -0.4, 1.0), 1.0, shadow=True)
     spot = add_spot(scene, "Spot", (-2.0, -2.0, 4.0), (0.0, 0.0, 0.0), power=400.0, distance=12.0, shadow=True)
     spot.data.shaderdemo.local_lights.use_specular = True

@@ -67,12 +67,10 @@ def _output_node(tree):
 
 
 def _blend_mode(material) -> tuple[str, float]:
-    """(mode, clip threshold): Blended in the Render Method (Blender 4.2+) blends; Dithered dithers,
-    or clips for a material whose (older) Blend Mode is Alpha Clip."""
-    threshold = _unit(material.alpha_threshold, 0.5)
-    if material.surface_render_method == "BLENDED":
-        return "BLEND", threshold
-    return ("CLIP" if material.blend_method == "CLIP" else "HASHED"), threshold
+    """(mode, clip threshold) from the Render Method (Blender 4.2+): Blended blends, Dithered dithers.
+    The older Blend Mode (`blend_method`, Alpha Clip) is not read: EEVEE 4.2+ does not either (its
+    versioning turns an old Alpha Clip into a Math Greater Than on the alpha, which is read)."""
+    return ("BLEND" if material.surface_render_method == "BLENDED" else "HASHED"), 0.5
 
 
 def _read_look(material, report: boundary.Report) -> MaterialLook:
