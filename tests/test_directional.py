@@ -121,7 +121,9 @@ def test_custom_split_normals_are_used(addon, scene):
     assert image[16, 16, 0] == pytest.approx(expected, abs=1e-4)
 
 
-def test_image_texture_multiplies_base_colour_and_unlit_ignores_lights(addon, scene):
+def test_image_texture_is_the_base_colour_and_unlit_ignores_lights(addon, scene):
+    """The image is the base colour (as EEVEE and Workbench's Texture mode show it), not multiplied by
+    the Viewport Display colour (issue 25, finding 3: a texel of 0.5 rendered 0.40)."""
     ortho_camera(scene, 2.4)
     texture_image = bpy.data.images.new("TestTexture", 4, 4, float_buffer=True)
     texel = (0.5, 0.25, 1.0, 1.0)
@@ -147,9 +149,9 @@ def test_image_texture_multiplies_base_colour_and_unlit_ignores_lights(addon, sc
     scene.collection.objects.link(right)
     sun(scene, "Top", (1.0, 1.0, 1.0), (0.0, 0.0, 1.0), 0.5)
     image = addon.render_image(scene, 64, 32)
-    lit_expected = np.clip(0.2 + 0.5, 0, 1) * np.array([0.8, 0.6, 0.4]) * np.array(texel[:3])
+    lit_expected = np.clip(0.2 + 0.5, 0, 1) * np.array(texel[:3])
     assert np.allclose(image[16, 16 - 6, :3], lit_expected, atol=1e-3)
-    assert np.allclose(image[16, 48 + 6, :3], np.array([0.8, 0.6, 0.4]) * np.array(texel[:3]), atol=1e-3)
+    assert np.allclose(image[16, 48 + 6, :3], np.array(texel[:3]), atol=1e-3)
     bpy.data.images.remove(texture_image)
 
 
