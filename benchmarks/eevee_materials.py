@@ -6,14 +6,15 @@ node tree costs per frame.
 
 Each case is rendered 32x32 by EEVEE (16 samples, filter 0, Standard view transform, 32-bit EXR)
 and by Shader Demo (Blender light units); prints both, the largest difference, and the constants for
-the test; writes DIR/eevee_materials.json. --picture writes the manual's side-by-side picture of one
-node material (ours left, EEVEE right).
+the test; writes DIR/eevee_materials.json. --picture writes the manual's side-by-side picture of a
+few node materials (ours left, EEVEE right; `--only picture` renders no case).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import tempfile
 import time
@@ -114,17 +115,69 @@ def main() -> None:
         write_picture(Path(args.picture), folder)
 
 
+def picture_scene(scene) -> None:
+    """A user's node materials side by side: a sphere with an image texture, a Blended red pane in front
+    and an emitting cylinder (Principled emission), on a Mix Color floor."""
+    import bmesh
+
+    floor = cases.base_scene(scene, uv_scale=4.0)
+    floor.scale = (3.0, 3.0, 1.0)
+    floor.data.materials.append(_material("Floor", lambda nodes, links, bsdf: cases._mix_color(
+        "MULTIPLY", 1.0, (0.9, 0.85, 0.7, 1.0), (0.6, 0.6, 0.6, 1.0))(None, nodes, links, bsdf, None)))
+
+    def add(name, build, location, material):
+        mesh = bpy.data.meshes.new(name)
+        bm = bmesh.new()
+        bm.loops.layers.uv.new("UVMap")  # for calc_uvs
+        build(bm)
+        bm.to_mesh(mesh)
+        bm.free()
+        mesh.shade_smooth()
+        mesh.materials.append(material)
+        ob = bpy.data.objects.new(name, mesh)
+        ob.location = location
+        scene.collection.objects.link(ob)
+        return ob
+
+    textured = _material("Textured", lambda nodes, links, bsdf: links.new(
+        cases._image_node(nodes).outputs["Color"], bsdf.inputs["Base Color"]))
+    add("Ball", lambda bm: bmesh.ops.create_uvsphere(bm, u_segments=48, v_segments=24, radius=0.7, calc_uvs=True),
+        (-0.9, 0.4, 0.7), textured)
+    ring = _material("Glow", lambda nodes, links, bsdf: (
+        bsdf.inputs["Emission Color"].__setattr__("default_value", (1.0, 0.45, 0.1, 1.0)),
+        bsdf.inputs["Emission Strength"].__setattr__("default_value", 1.5)))
+    add("Ring", lambda bm: bmesh.ops.create_cone(bm, cap_ends=True, segments=32, radius1=0.45, radius2=0.45, depth=0.3),
+        (0.9, 0.6, 0.15), ring)
+    glass = _material("Glass", lambda nodes, links, bsdf: (
+        bsdf.inputs["Base Color"].__setattr__("default_value", (0.9, 0.1, 0.1, 1.0)),
+        bsdf.inputs["Alpha"].__setattr__("default_value", 0.4)))
+    glass.surface_render_method = "BLENDED"
+    add("Pane", lambda bm: bmesh.ops.create_cube(bm, size=1.0), (0.1, -0.6, 0.5), glass).scale = (1.4, 0.05, 1.0)
+    camera = scene.camera
+    camera.data.type, camera.data.lens = "PERSP", 35.0
+    camera.location, camera.rotation_euler = (0.0, -4.2, 2.6), (math.radians(58), 0.0, 0.0)
+    sun = scene.objects["MaterialSun"]
+    sun.rotation_euler = (math.radians(30), math.radians(20), 0.0)
+    scene.render.resolution_x, scene.render.resolution_y = 160, 112
+
+
+def _material(name, build):
+    material, nodes, links, bsdf, _ = cases.node_material(name)
+    build(nodes, links, bsdf)
+    return material
+
+
 def write_picture(path: Path, folder: Path) -> None:
-    """Ours | EEVEE of one node material (an image x a Mix Color, plus emission on a second plane)."""
+    """Ours | EEVEE of picture_scene(), sRGB, for the manual."""
     scene = new_scene("picture")
-    cases.build_case(scene, "image x mix multiply")
-    scene.render.resolution_x = scene.render.resolution_y = 96
+    picture_scene(scene)
     ours, eevee = render(scene, "SHADERDEMO", folder), render(scene, compat.EEVEE_ENGINE, folder)
-    side = np.concatenate([ours, np.ones((96, 4, 4)), eevee], axis=1)
+    side = np.concatenate([ours, np.ones((ours.shape[0], 4, 4)), eevee], axis=1)
     image = bpy.data.images.new("picture", side.shape[1], side.shape[0], alpha=True)
-    srgb = np.where(side <= 0.0031308, side * 12.92, 1.055 * np.power(np.clip(side, 0, None), 1 / 2.4) - 0.055)
+    side = np.clip(side, 0.0, 1.0)
+    srgb = np.where(side <= 0.0031308, side * 12.92, 1.055 * np.power(side, 1 / 2.4) - 0.055)
     srgb[..., 3] = 1.0
-    image.pixels.foreach_set(np.clip(srgb[::-1], 0, 1).astype(np.float32).ravel())
+    image.pixels.foreach_set(srgb[::-1].astype(np.float32).ravel())
     image.filepath_raw, image.file_format = str(path), "PNG"
     image.save()
     print(f"wrote {path}")
