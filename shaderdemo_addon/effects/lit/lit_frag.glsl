@@ -1,8 +1,7 @@
 #include "lighting_lib.glsl"
 #include "surface_lib.glsl"
 
-/* SHADING_MODEL_LIT: lit_color (suns, spots, points, ambient). SHADING_MODEL_UNLIT: base colour.
- * Emission is added after either. */
+/* SHADING_MODEL_LIT: lit_color (suns, spots, points, ambient). SHADING_MODEL_UNLIT: base colour. Then + emission. */
 void main()
 {
   vec3 n = surface_normal();
