@@ -246,3 +246,15 @@ def test_bad_node_values_are_clamped_with_a_warning(addon, material_scene, tmp_p
     assert warnings
     if what == "alpha":  # taken as 1 (opaque)
         np.testing.assert_allclose(image[..., 3], 1.0)
+
+
+def test_the_active_render_uv_map_is_drawn(addon, material_scene, tmp_path):
+    """An Image Texture with nothing in its Vector reads the active *render* UV map, as EEVEE does,
+    whichever map is active for editing."""
+    plane, _ = cases.build_case(material_scene, "image texture")
+    edited = plane.data.uv_layers.new(name="Edited")
+    edited.uv.foreach_set("vector", np.zeros(len(plane.data.loops) * 2, np.float32))
+    plane.data.uv_layers.active = edited
+    plane.data.uv_layers["UVMap"].active_render = True
+    got = cases.grid_means(f12(material_scene, tmp_path))
+    np.testing.assert_allclose(got[..., :3], cases.TEXELS[..., :3], atol=3e-4)

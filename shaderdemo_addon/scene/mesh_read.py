@@ -106,7 +106,7 @@ def read_mesh(mesh, triangles: bool = True) -> RawMesh:
     edges = (_read(edge_verts.data, "value", n_edges * 2, np.int32) if edge_verts is not None
              else _read(mesh.edges, "vertices", n_edges * 2, np.int32)).reshape(-1, 2)
     normals = _read(mesh.corner_normals, "vector", n_corners * 3, np.float32).reshape(-1, 3)
-    uv_layer = mesh.uv_layers.active
+    uv_layer = next((layer for layer in mesh.uv_layers if layer.active_render), mesh.uv_layers.active)  # EEVEE's
     uvs = (_read(uv_layer.uv, "vector", n_corners * 2, np.float32) if uv_layer is not None
            else np.zeros(n_corners * 2, np.float32)).reshape(-1, 2)
     tri_faces = _read(mesh.loop_triangle_polygons, "value", n_tris, np.int32)
