@@ -158,7 +158,7 @@ class Renderer:
             except RuntimeError:
                 pass
         if image.size[0] == 0 or image.size[1] == 0:
-            warnings.append(f"image '{image.name}' could not be loaded; its base colour is used alone")
+            warnings.append(f"image '{image.name}' could not be loaded; the material's colour is drawn without it")
             return None
         return gpu.texture.from_image(image)
 
