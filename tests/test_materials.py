@@ -218,7 +218,7 @@ def test_the_panel_shows_what_the_material_gives(addon, material_scene):
     links.new(image.outputs["Color"], principled.inputs["Base Color"])
     layout = LabelRecorder()
     ui.draw_material(layout, textured)
-    assert layout.labels == ["Textured: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"]
+    assert layout.labels == [f"{textured.name}: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"]
 
 
 @pytest.mark.parametrize("what", ["base", "emission", "alpha", "hue"])
