@@ -11,6 +11,7 @@ import math
 import bpy
 import numpy as np
 from mathutils import Euler
+from shaderdemo_addon.blender.demos import set_material_color
 
 CLIP_STARTS = (1e-5, 1e-3, 0.1)
 CLIP_ENDS = (100.0, 1000.0, 1e6)
@@ -66,7 +67,7 @@ def set_case(scene, case) -> None:
         ob.location = tuple(np.array(EYE) + axis * along)
         ob.rotation_euler = rotation  # facing the camera
         ob.scale = (distance, distance, 1.0)  # 2 x distance wide: fills the 40-degree view
-        ob.data.materials[0].diffuse_color = color
+        set_material_color(ob.data.materials[0], color)  # Base Color and Viewport Display (Workbench's)
 
 
 def separation_in_ulps(case) -> float:

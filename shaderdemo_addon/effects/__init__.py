@@ -26,6 +26,7 @@ EFFECTS = (
     effect("lit", "Lit"),
     effect("local_lights", "Spot and Point"),
     effect("cel", "Cel Bands"),
+    effect("blended", "Blended Materials"),
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),
     effect("wireframe", "Wireframe"),
