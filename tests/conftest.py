@@ -39,6 +39,8 @@ def scene(addon):
     scene.render.resolution_percentage = 100
     scene.shaderdemo.use_background_override = True
     scene.shaderdemo.background_color = (0.1, 0.2, 0.3, 1.0)
+    scene.shaderdemo.sampling.render_samples = 1  # references are of one unjittered sample (test_sampling:
+    scene.shaderdemo.sampling.viewport_samples = 1  # several)
     yield scene
     objects = list(scene.objects)
     data = [ob.data for ob in objects if ob.data is not None]

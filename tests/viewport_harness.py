@@ -19,6 +19,7 @@ class EngineStandIn:
 
     def __init__(self) -> None:
         self.reports: list[tuple[set, str]] = []
+        self.redraws_asked = 0  # tag_redraw() calls: the viewport accumulating samples asks for more
 
     def bind_display_space_shader(self, _scene) -> None:
         pass
@@ -28,6 +29,9 @@ class EngineStandIn:
 
     def report(self, kind, message) -> None:
         self.reports.append((kind, message))
+
+    def tag_redraw(self) -> None:
+        self.redraws_asked += 1
 
 
 class Viewport:

@@ -61,7 +61,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
             raise UserError("no camera: set Scene > Camera")
         view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view, "RENDER")
+        texture, stats = renderer.render(depsgraph, view, "RENDER", test_break=self.test_break)  # Esc between samples
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
@@ -90,7 +90,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         region = context.region
         try:
             camera = viewport_camera(region, context.region_data)
-            texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
+            texture, stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return
@@ -106,6 +106,8 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         draw_texture_2d(texture, (0, 0), region.width, region.height)
         self.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
+        if stats["samples"] < stats["samples_target"]:
+            self.tag_redraw()  # one more sample next redraw, until the count is reached
 
 
 _reported_viewport_errors: set[str] = set()

@@ -40,6 +40,7 @@ def on_depsgraph_update(scene, depsgraph) -> None:
     active = renderer._renderer
     if active is None or depsgraph is None:
         return
+    active.scene_updates += 1  # any edit: the viewport's accumulated samples start again
     for uid in _geometry_updates(depsgraph):
         active.meshes.mark_edited(uid)
 

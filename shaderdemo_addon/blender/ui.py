@@ -128,6 +128,9 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
         width, height = stats["size"]
         col = layout.column(align=True)
         col.label(text=f"{width} x {height}  {stats['total_ms']:.1f} ms")
+        if "samples" in stats:
+            cancelled = ", cancelled" if stats.get("samples_cancelled") else ""
+            col.label(text=f"Samples {stats['samples']} / {stats['samples_target']}{cancelled}")
         col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws")
         memory = sum(t["bytes"] for t in stats["textures"]) / 2**20
         col.label(text=f"{len(stats['textures'])} targets, {memory:.1f} MiB")

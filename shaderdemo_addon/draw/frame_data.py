@@ -24,6 +24,7 @@ SHADOW_FLOATS = 16 + 16 + 4 * 4 * MAX_CASCADES + 6 * 4
 NO_SPLIT = 3.0e38  # a cascade slot that ends nowhere (unused)
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
+VIEW_PROJECTION = slice(0, 16)  # the only part of FrameData a sample's jitter changes
 SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
@@ -47,7 +48,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light)."""
     slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
-    data[0:16] = column_major(camera.view_projection)
+    data[VIEW_PROJECTION] = column_major(camera.view_projection)
     if camera.is_orthographic:
         data[16:20] = [*camera.towards_viewer[:3], 0.0]
     else:
@@ -85,6 +86,13 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block[tail:tail + 24] = [*splits, *blends, *shadow.view_distance, *shadow.bias, shadow.filter_code,
                                  *shadow.light_vector, float(shadow.perspective),
                                  float(shadow.perspective), len(shadow.cascades), *shadow.size]
+    return data.tobytes()
+
+
+def with_view_projection(raw: bytes, view_projection) -> bytes:
+    """FrameData bytes `raw` with another camera view_projection (a sample's jitter): the rest as packed."""
+    data = np.frombuffer(raw, np.float32).copy()
+    data[VIEW_PROJECTION] = column_major(view_projection)
     return data.tobytes()
 
 

@@ -39,12 +39,20 @@ class TargetSpec:
         return self.format.startswith("DEPTH")
 
 
+FRAME, SAMPLE, RESOLVE = "frame", "sample", "resolve"  # RenderPass.stage (render/sampling.py)
+
+
 @dataclass
 class RenderPass:
+    """One pass. `stage` says how often it runs in a frame of several samples (render/sampling.py):
+    FRAME once, before the samples (it does not see the camera's jitter: shadow maps); SAMPLE once
+    per jittered sample (surfaces, outlines, widgets); RESOLVE once, on the accumulated image (blur)."""
+
     name: str
     run: Callable[["FrameContext"], None]
     writes: tuple[str, ...]
     reads: tuple[str, ...] = ()
+    stage: str = SAMPLE
 
 
 class TexturePool:
@@ -86,6 +94,7 @@ class FrameResources:
     white_texture: object  # 1x1 white: an untextured material's sampler
     fullscreen_batch: object  # one triangle covering the target (fullscreen.py)
     shadow_textures: list  # the MAX_SHADOWS sampler slots: this frame's maps, 1x1 depth elsewhere
+    frame_raw: bytes = b""  # frame_ubo's bytes (a sample re-packs only the camera: frame_data.with_view_projection)
 
 
 @dataclass
@@ -113,6 +122,7 @@ class FrameGraph:
         self.passes: list[RenderPass] = []
         self.provided: dict[str, object] = {}
         self._color = SCENE_COLOR
+        self.color_before: list[str] = []  # per pass: where the frame's colour was when it was added
 
     def color_input(self) -> str:
         """The target that holds the frame's colour so far: what a post effect reads or draws over."""
@@ -129,11 +139,14 @@ class FrameGraph:
         """The frame's result: the colour at the end of the chain."""
         return self._color
 
-    def add(self, render_pass: RenderPass) -> None:
+    def add(self, render_pass: RenderPass, color_before: str | None = None) -> None:
+        """Add a pass; `color_before`: where the frame's colour was before its effect's passes were
+        made (an effect may push the colour before returning them), else where it is now."""
         for name in (*render_pass.writes, *render_pass.reads):
             if name not in self.targets:
                 raise KeyError(f"pass '{render_pass.name}' uses undeclared target '{name}'")
         self.passes.append(render_pass)
+        self.color_before.append(self._color if color_before is None else color_before)
 
     def declare(self, name: str, spec: TargetSpec) -> None:
         """Add a target an effect's passes use (allocated only if a kept pass touches it)."""
@@ -144,25 +157,23 @@ class FrameGraph:
         self.targets[name] = spec
         self.provided[name] = texture
 
-    def execute(self, ctx: FrameContext, pool: TexturePool, clear_color: tuple) -> dict:
-        """Run the passes in order; returns the statistics of this frame."""
-        stats = {"passes": [], "ms": {}, "textures": [], "draw_calls": 0, "triangles": 0}
-        for name, texture in self.provided.items():
-            ctx.textures[name] = texture
-            stats["textures"].append({"name": name, "size": [texture.width, texture.height],
-                                      "format": self.targets[name].format,
-                                      "bytes": texture.width * texture.height * BYTES_PER_TEXEL.get(texture.format, 4)})
-        if not any(self.output in p.writes for p in self.passes):
-            self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,)))
-        for render_pass in self.passes:
+    def execute(self, ctx: FrameContext, pool: TexturePool, clear_color: tuple, passes=None,
+                stats: dict | None = None) -> dict:
+        """Run the passes in order (or only `passes`, a part of them: render/sampling.py runs a frame's
+        passes in parts, into one `stats`); returns the statistics of this frame."""
+        if stats is None:
+            stats = self.begin(ctx)
+        for render_pass in self.passes if passes is None else passes:
             start = time.perf_counter()
             for name in (*render_pass.reads, *render_pass.writes):
                 if name not in ctx.textures:
                     self._allocate(name, ctx, pool, clear_color, stats)
             render_pass.run(ctx)
             _sync(ctx.textures[render_pass.writes[0]])
-            stats["passes"].append(render_pass.name)
-            stats["ms"][render_pass.name] = (time.perf_counter() - start) * 1000.0
+            if render_pass.name not in stats["ms"]:
+                stats["passes"].append(render_pass.name)
+            stats["ms"][render_pass.name] = stats["ms"].get(render_pass.name, 0.0) + (time.perf_counter() - start) * 1000.0
+            stats["pass_runs"][render_pass.name] = stats["pass_runs"].get(render_pass.name, 0) + 1
         gpu.state.depth_test_set("NONE")
         gpu.state.depth_mask_set(False)
         gpu.state.face_culling_set("NONE")
@@ -170,6 +181,27 @@ class FrameGraph:
         stats["draw_calls"] = ctx.draw_calls
         stats["triangles"] = ctx.triangles
         return stats
+
+    def begin(self, ctx: FrameContext) -> dict:
+        """The frame's statistics, started: the provided targets bound, a background pass added when
+        nothing draws the output."""
+        stats = {"passes": [], "ms": {}, "pass_runs": {}, "textures": [], "draw_calls": 0, "triangles": 0}
+        for name, texture in self.provided.items():
+            ctx.textures[name] = texture
+            stats["textures"].append({"name": name, "size": [texture.width, texture.height],
+                                      "format": self.targets[name].format,
+                                      "bytes": texture.width * texture.height * BYTES_PER_TEXEL.get(texture.format, 4)})
+        if not any(self.output in p.writes for p in self.passes):
+            self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,)))
+            self.color_before.insert(0, self.output)
+        return stats
+
+    def clear_targets(self, ctx: FrameContext, clear_color: tuple) -> None:
+        """Clear the pooled targets a pass cleared on first write again (the next sample draws anew)."""
+        for name, texture in ctx.textures.items():
+            spec = self.targets.get(name)
+            if name not in self.provided and spec is not None and (spec.is_depth or spec.clear):
+                clear_texture(texture, tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
 
     def _allocate(self, name: str, ctx: FrameContext, pool: TexturePool, clear_color: tuple, stats: dict) -> None:
         spec = self.targets[name]

@@ -4,7 +4,8 @@ iterate it (effects/base.py: the contract; docs/architecture.md: adding an effec
 
 from importlib import import_module
 
-from . import blur, cel, edge_outline, inspector, lit, local_lights, outline, shadows, tessellation, wave, widgets, wireframe
+from . import (blur, cel, edge_outline, inspector, lit, local_lights, outline, sampling, shadows, tessellation, wave,
+               widgets, wireframe)
 from .base import Effect
 
 
@@ -14,6 +15,7 @@ def settings_of(name: str) -> dict:
 
 
 EFFECTS = (
+    Effect("sampling", "Sampling", sampling, settings_of("sampling")),
     Effect("wave", "Wave", wave, settings_of("wave")),
     Effect("tessellation", "Tessellation", tessellation, settings_of("tessellation")),
     Effect("shadows", "Shadows", shadows, settings_of("shadows")),

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import effects
 from ..draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
+from . import sampling
 from .frame_plan import FramePlan
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
@@ -58,15 +59,19 @@ class Renderer:
         self.effect_caches = {e.name: e.hook("Cache")() for e in effects.EFFECTS if e.hook("Cache") is not None}
         self.pool = TexturePool()
         self.last_stats: dict = {}
+        self.viewport_samples = sampling.Accumulation()  # what the viewport has summed so far
+        self.scene_updates = 0  # depsgraph updates seen (blender/handlers.py): a viewport sum restarts
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
 
-    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False):
+    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, test_break=None):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
 
         purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
-        a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
+        a viewport redraw, whose waves may follow the free-running clock (and keep it ticking), and
+        which adds one sample to the viewport's accumulation (render/sampling.py); test_break() is
+        asked between samples whether to stop (F12's Esc)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
         if self.begin_frame is not None:
@@ -88,12 +93,13 @@ class Renderer:
                            resources=self._frame_resources(snapshot, plan))
         graph = FrameGraph(frame_targets(snapshot.values.target_format))
         for effect in effects.EFFECTS:
+            color = graph.color_input()
             for render_pass in effect.passes(snapshot, plan, graph):
-                graph.add(render_pass)
+                graph.add(render_pass, color)
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = graph.execute(ctx, self.pool, snapshot.values.background)
+            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, test_break)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -126,6 +132,22 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
+    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, test_break) -> dict:
+        """The frame's samples (render/sampling.py): all of them at once, or in a viewport redraw one
+        more into the accumulation kept while the frame stays the same (viewport_key)."""
+        counts = snapshot.values.sampling
+        total = counts.render_samples if snapshot.values.purpose == "RENDER" else counts.viewport_samples
+        if snapshot.values.inspector.stage != "FINAL":
+            total = 1  # the inspector shows one sample's intermediate targets
+        if not interactive:
+            return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
+                                         snapshot.values.filter_size, test_break=test_break)
+        key = viewport_key(snapshot, ctx, plan, total, self.scene_updates)
+        if key != self.viewport_samples.key:
+            self.viewport_samples.restart(key)
+        return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
+                                     snapshot.values.filter_size, self.viewport_samples, per_call=1)
+
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
         settings = snapshot.values
@@ -142,6 +164,7 @@ class Renderer:
                 if look.image is not None and look.image.name not in images:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
         return FrameResources(
+            frame_raw=frame_raw,
             frame_ubo=uniform_buffer(frame_raw),
             object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave)) for o in snapshot.objects],
             image_textures={name: tex for name, tex in images.items() if tex is not None},
@@ -198,10 +221,19 @@ class Renderer:
         self.shaders.clear()
         self.forget_scene_data()
         self.pool.clear()
+        self.viewport_samples.free()
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
         self.last_stats = {}
+
+
+def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, total: int, updates: int) -> tuple:
+    """What a viewport accumulation shows: any change (view, lights, settings, a moving wave, an edit
+    Blender reported) starts it again."""
+    objects = tuple((ob.name, id(ob.entry), pack_object_data(ob.model, ob.normal_matrix, ob.wave)) for ob in snapshot.objects)
+    return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
+            tuple(m.key for m in plan.shadow_maps))
 
 
 def _live_object_uids() -> set[int]:

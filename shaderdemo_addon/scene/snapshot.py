@@ -69,6 +69,7 @@ class FrameValues:
     effects: boundary.OwnerValues  # effect name -> its frame values
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
+    filter_size: float = 1.5  # Scene.render.filter_size: the film filter's radius in pixels (effects/sampling)
 
     def __getattr__(self, name: str):
         """An effect's frame values: `values.blur`, `values.fog`."""
@@ -144,11 +145,13 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
         background = tuple(props.background_color)
     else:
         background = world_background
-    if boundary.render_settings(scene, report).film_transparent:
+    render = boundary.render_settings(scene, report)
+    if render.film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     values = {effect.name: effect.frame_values(getattr(records, effect.name)) for effect, _ in scene_effects}
     return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
-                         purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes)
+                         purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes,
+                       filter_size=float(render.filter_size))
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...draw.frame_graph import FrameContext, RenderPass, TargetSpec, read_pixels
+from ...draw.frame_graph import RESOLVE, FrameContext, RenderPass, TargetSpec, read_pixels
 from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...core.glsl_source import glsl_define, load_glsl
 
@@ -158,7 +158,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if factor > 1:
         graph.declare("blur_down", TargetSpec(color_format, 1.0 / factor, clear=False))
         chain.append(RenderPass("blur_downscale", lambda ctx: _downscale(ctx, frame, factor), writes=("blur_down",),
-                                reads=(frame,)))
+                                reads=(frame,), stage=RESOLVE))
         source = "blur_down"
     graph.declare("blur_h", TargetSpec(color_format, 1.0 / factor, clear=False))
     graph.declare("blur_v", TargetSpec(color_format, 1.0 / factor, clear=False))
@@ -166,14 +166,14 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     taps, sigma, linear = settings.taps, settings.sigma / factor, settings.linear_sampling
     chain += [
         RenderPass("blur_horizontal", lambda ctx: _blur(ctx, source, "blur_h", "x", taps, sigma, linear),
-                   writes=("blur_h",), reads=(source,)),
+                   writes=("blur_h",), reads=(source,), stage=RESOLVE),
         RenderPass("blur_vertical", lambda ctx: _blur(ctx, "blur_h", "blur_v", "y", taps, sigma, linear),
-                   writes=("blur_v",), reads=("blur_h",)),
+                   writes=("blur_v",), reads=("blur_h",), stage=RESOLVE),
         RenderPass("blur_upscale_composite", lambda ctx: _composite(ctx, frame, settings.strength),
-                   writes=(OUTPUT,), reads=(frame, "blur_v")),
+                   writes=(OUTPUT,), reads=(frame, "blur_v"), stage=RESOLVE),
     ]
     graph.push_color(OUTPUT)
-    return chain
+    return chain  # RESOLVE: once on the accumulated samples (a blur of their mean is the mean of their blurs)
 
 
 def _downscale(ctx: FrameContext, frame: str, factor: int) -> None:

@@ -24,7 +24,7 @@ import numpy as np
 
 from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
 from ...core.cache_lifetime import ExpiresUnusedEntries
-from ...draw.frame_graph import FrameContext, RenderPass, TargetSpec, set_pass_state
+from ...draw.frame_graph import FRAME, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
 from . import cascades
@@ -364,7 +364,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         graph.provide(name, shadow.texture, TargetSpec(DEPTH_FORMAT))
         if shadow.needs_render:
             result.append(RenderPass(f"shadow_depth:{shadow.light}", lambda ctx, s=shadow: draw_depth(ctx, s),
-                                     writes=(name,)))
+                                     writes=(name,), stage=FRAME))  # the camera's jitter moves no light
     return result
 
 

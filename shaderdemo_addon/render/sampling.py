@@ -1,0 +1,162 @@
+"""Several samples per pixel: a frame's passes in three parts (RenderPass.stage, draw/frame_graph.py).
+
+- FRAME passes (shadow depth) run once, before the samples: nothing they draw sees the camera.
+- SAMPLE passes before the first RESOLVE pass (surfaces, hulls, the screen-space outline, the
+  wireframe) run once per sample with the camera jittered (effects/sampling: only the camera part of
+  the frame's uniform block is re-packed), and their colour is added to a float32 accumulation.
+- RESOLVE passes (the blur) run once on the accumulated image, divided by the sample count.
+- SAMPLE passes after them (the light widgets, which draw over the blurred frame) draw per sample
+  into a transparent overlay of their own, accumulated too and composited over the result, so their
+  lines are smooth and unblurred.
+
+Snapshot, extraction, tessellation, hulls, plan and uniform packing happen before this, once per
+frame. One sample runs the passes exactly as a frame without sampling does (the same image). The
+viewport accumulates across redraws: `Accumulation` keeps the sums and the key of what they show,
+one sample is added per redraw, and any change of the key starts again.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import gpu
+
+from ..draw.frame_data import uniform_buffer, with_view_projection
+from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, TexturePool
+from ..draw.fullscreen import draw_fullscreen_into
+from ..effects.sampling import jittered, sample_offsets
+
+ACCUMULATION_FORMAT = "RGBA32F"
+
+
+class Accumulation:
+    """The float sums of a frame's samples (its colour and its overlay), how many they hold and the key
+    of the frame they belong to; the viewport keeps one across redraws."""
+
+    def __init__(self) -> None:
+        self.key = None
+        self.count = 0
+        self._textures: dict[str, object] = {}
+
+    def restart(self, key) -> None:
+        self.key, self.count = key, 0
+
+    def texture(self, name: str, width: int, height: int):
+        texture = self._textures.get(name)
+        if texture is None or (texture.width, texture.height) != (width, height):
+            texture = self._textures[name] = gpu.types.GPUTexture((width, height), format=ACCUMULATION_FORMAT)
+        return texture
+
+    def free(self) -> None:
+        self._textures.clear()
+        self.key, self.count = None, 0
+
+
+@dataclass
+class FrameParts:
+    """A frame graph's passes by when they run (see the module's docstring)."""
+
+    once: list  # FRAME
+    scene: list  # SAMPLE before the first RESOLVE
+    resolve: list  # RESOLVE
+    overlay: list  # SAMPLE after the first RESOLVE
+    scene_color: str  # where the scene passes leave the colour: the accumulation goes back there
+    overlay_targets: set  # the targets the overlay passes draw over (an overlay texture stands in)
+
+
+def frame_parts(graph: FrameGraph) -> FrameParts:
+    passes = graph.passes
+    first = next((i for i, p in enumerate(passes) if p.stage == RESOLVE), len(passes))
+    overlay = [i for i in range(first, len(passes)) if passes[i].stage == SAMPLE]
+    return FrameParts(
+        once=[p for p in passes if p.stage == FRAME],
+        scene=[p for p in passes[:first] if p.stage == SAMPLE],
+        resolve=[p for p in passes[first:] if p.stage == RESOLVE],
+        overlay=[passes[i] for i in overlay],
+        scene_color=graph.color_before[first] if first < len(passes) else graph.output,
+        overlay_targets={graph.color_before[i] for i in overlay})
+
+
+def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_color: tuple, total: int,
+                 filter_size: float, accumulation: Accumulation | None = None, per_call: int | None = None,
+                 test_break=None) -> dict:
+    """Run the frame's passes for `total` samples (the viewport: `per_call` more samples into
+    `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
+    the image holds), `samples_target` and `samples_cancelled` (test_break() said stop)."""
+    stats = graph.begin(ctx)
+    accumulation = accumulation if accumulation is not None else Accumulation()
+    if total <= 1 and accumulation.count == 0:  # today's frame, exactly
+        stats = graph.execute(ctx, pool, clear_color, stats=stats)
+        accumulation.count = 1
+        stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[])
+        return stats
+    parts = frame_parts(graph)
+    first = accumulation.count
+    count = max(0, min(total - first, total if per_call is None else per_call))
+    cancelled, sample_ms = False, []
+    if count:
+        graph.execute(ctx, pool, clear_color, parts.once, stats)
+    raw = ctx.resources.frame_raw
+    camera = ctx.snapshot.camera
+    overlay = pool.acquire(ctx.width, ctx.height, ACCUMULATION_FORMAT) if parts.overlay and count else None
+    for index, offset in zip(range(first, first + count), sample_offsets(first, count, filter_size)):
+        if index > first:
+            if test_break is not None and test_break():
+                cancelled = True
+                break
+            graph.clear_targets(ctx, clear_color)
+        start = time.perf_counter()
+        ubo = uniform_buffer(with_view_projection(raw, jittered(camera.view_projection, offset, ctx.width, ctx.height)))
+        ctx.resources = replace(ctx.resources, frame_ubo=ubo)
+        graph.execute(ctx, pool, clear_color, parts.scene, stats)
+        _scale_into(ctx, ctx.textures[parts.scene_color], accumulation.texture("color", ctx.width, ctx.height),
+                    1.0, "NONE" if index == 0 else "ADDITIVE_PREMULT")
+        if parts.overlay:
+            _clear(overlay)
+            for name in parts.overlay_targets:
+                ctx.textures[name] = overlay
+            graph.execute(ctx, pool, clear_color, parts.overlay, stats)
+            _scale_into(ctx, overlay, accumulation.texture("overlay", ctx.width, ctx.height), 1.0,
+                        "NONE" if index == 0 else "ADDITIVE_PREMULT")
+            for name in parts.overlay_targets:
+                del ctx.textures[name]
+        accumulation.count = index + 1
+        sample_ms.append((time.perf_counter() - start) * 1000.0)
+    _resolve(graph, ctx, pool, clear_color, parts, accumulation, stats)
+    stats.update(samples=accumulation.count, samples_target=total, samples_cancelled=cancelled,
+                 sample_ms=sample_ms)
+    return stats
+
+
+def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Accumulation, stats: dict) -> None:
+    """The accumulated colour divided by the count where the scene passes leave it, the RESOLVE passes
+    on it, and the accumulated overlay over the result."""
+    start = time.perf_counter()
+    scale = 1.0 / max(accumulation.count, 1)
+    if parts.scene_color not in ctx.textures:
+        ctx.textures[parts.scene_color] = pool.acquire(ctx.width, ctx.height, graph.targets[parts.scene_color].format)
+    _scale_into(ctx, accumulation.texture("color", ctx.width, ctx.height), ctx.textures[parts.scene_color], scale, "NONE")
+    stats["ms"]["samples_resolve"] = (time.perf_counter() - start) * 1000.0
+    graph.execute(ctx, pool, clear_color, parts.resolve, stats)
+    if parts.overlay:
+        _scale_into(ctx, accumulation.texture("overlay", ctx.width, ctx.height), ctx.textures[graph.output], scale,
+                    "ALPHA_PREMULT")
+
+
+def _scale_into(ctx: FrameContext, source, target, scale: float, blend: str) -> None:
+    """`source` x `scale` into `target`: written (blend NONE), added, or composited over it."""
+    def bind(shader):
+        shader.uniform_sampler("source", source)
+        shader.uniform_float("scale", scale)
+
+    fb = gpu.types.GPUFrameBuffer(color_slots=(target,))
+    draw_fullscreen_into(fb, target, ctx.shaders.get("sample_scale"), ctx.resources.fullscreen_batch, bind, blend)
+    gpu.state.blend_set("NONE")
+    ctx.count_draw(1)
+
+
+def _clear(texture) -> None:
+    fb = gpu.types.GPUFrameBuffer(color_slots=(texture,))
+    with fb.bind():
+        fb.clear(color=(0.0, 0.0, 0.0, 0.0))
