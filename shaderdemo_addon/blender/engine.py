@@ -61,7 +61,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
             raise UserError("no camera: set Scene > Camera")
         view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view, "RENDER", test_break=self.test_break)  # Esc between samples
+        texture, stats = renderer.render(depsgraph, view, "RENDER", test_break=lambda: cancel_requested(self))
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
@@ -111,6 +111,11 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
 
 
 _reported_viewport_errors: set[str] = set()
+
+
+def cancel_requested(engine) -> bool:
+    """Whether the user cancelled the render (Esc): asked between samples, which then stop."""
+    return bool(engine.test_break())
 
 
 def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, int, int]:

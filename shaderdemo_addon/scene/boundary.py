@@ -345,6 +345,9 @@ class OwnerValues:
     def __setattr__(self, name, value) -> None:
         raise AttributeError(f"frame values are frozen: {name}")
 
+    def __repr__(self) -> str:  # its values: equal settings give equal text (the viewport's sample key)
+        return f"OwnerValues({self._values!r})"
+
 
 def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> OwnerValues:
     """`group` (Scene/Object/Light.shaderdemo) checked field by field: its own fields by RULES[kind],

@@ -1,9 +1,11 @@
 """Samples per pixel: where each of a frame's samples looks (a sub-pixel jitter of the camera) and how
 the samples are summed. render/sampling.py runs the loop; this module holds the numbers and the shader.
 
-The jitter of sample k is point k of the Halton (2, 3) sequence shifted by one half on the torus (a
-Cranley-Patterson rotation: still low-discrepancy, and point 0 is the pixel centre, so one sample is
-the unjittered image), mapped through the inverse CDF of Blender's film filter: Blackman-Harris of
+The jitter of sample k is point k + 1 of the Halton (2, 3) sequence (point 0 is (0, 0), which the
+filter's inverse CDF would send to its very corner; measured on tests/test_sampling.py's scene, the
+8-sample edge error is 0.32 of one sample's this way, 0.36 with the pixel centre as the first
+point). One sample is not jittered at all (render/sampling.py runs it as a frame always ran). Each
+point is mapped through the inverse CDF of Blender's film filter: Blackman-Harris of
 radius `scene.render.filter_size` pixels, separable, as Cycles' filter table and EEVEE's film use it
 (EEVEE: weight of the distance d is BH(0.5 + d / (2 filter_size))). The samples are distributed as
 the filter weighs them (importance sampling), so each carries the same weight: the accumulated sum
@@ -75,12 +77,10 @@ def filter_offset(u: np.ndarray, filter_size: float) -> np.ndarray:
 
 
 def sample_offsets(first: int, count: int, filter_size: float) -> np.ndarray:
-    """(count, 2) sub-pixel offsets in pixels of samples first .. first + count - 1; sample 0 is (0, 0)."""
-    index = np.arange(first, first + count)
-    u = np.stack([(radical_inverse(index, 2) + 0.5) % 1.0, (radical_inverse(index, 3) + 0.5) % 1.0], axis=1)
-    offsets = filter_offset(u, filter_size)
-    offsets[index == 0] = 0.0  # exactly: one sample is the unjittered image
-    return offsets
+    """(count, 2) sub-pixel offsets in pixels of samples first .. first + count - 1 of a frame of several."""
+    index = np.arange(first + 1, first + count + 1)
+    u = np.stack([radical_inverse(index, 2), radical_inverse(index, 3)], axis=1)
+    return filter_offset(u, filter_size)
 
 
 def jittered(view_projection: np.ndarray, offset, width: int, height: int) -> np.ndarray:
