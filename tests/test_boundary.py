@@ -282,6 +282,7 @@ SEEN_IN_STATS = {
     "wave": lambda stats: stats["waves"] == 1,  # drawn inside the surface and hull passes
     "tessellation": lambda stats: stats["tessellated"] == ["Ball"],  # on the CPU, before the draws
     "local_lights": lambda stats: stats["local_lights"] == 2,  # in the surface passes
+    "sampling": lambda stats: stats["samples"] == stats["samples_target"] >= 1,  # runs the others' passes per sample
     # it lists the stages this frame produced; it shows the final image (a stage would replace the frame
     # the sweep checks), so it adds no pass
     "inspector": lambda stats: stats["stages"][0] == "FINAL" and len(stats["stages"]) > 1,

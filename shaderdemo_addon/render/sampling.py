@@ -124,6 +124,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         accumulation.count = index + 1
         sample_ms.append((time.perf_counter() - start) * 1000.0)
     _resolve(graph, ctx, pool, clear_color, parts, accumulation, stats)
+    ran = set(stats["passes"])
+    stats["passes"] = [p.name for p in graph.passes if p.name in ran]  # in the frame's order, not the runs'
     stats.update(samples=accumulation.count, samples_target=total, samples_cancelled=cancelled,
                  sample_ms=sample_ms)
     return stats
