@@ -110,11 +110,47 @@ def pass_profile(scene) -> dict:
             "triangles": stats["triangles"]}
 
 
+CURVE_SAMPLES = (1, 2, 4, 8, 16, 32)
+CURVE_REFERENCE = 128
+
+
+def error_curve(scene, width: int, height: int) -> list[dict]:
+    """Edge error (RMSE of RGB on edge pixels against 128 samples) and F12 ms of each sample count, on the
+    same scene at a smaller size. Edge pixels: where the reference changes by more than 0.05 within
+    the 3 x 3 pixels around (silhouettes, outline and band edges, shadow borders)."""
+    import numpy as np
+
+    def image(samples):
+        scene.shaderdemo.sampling.render_samples = samples
+        start = time.perf_counter()
+        result = sd.render_image(scene, width, height)
+        return result, (time.perf_counter() - start) * 1000.0
+
+    reference, _ = image(CURVE_REFERENCE)
+    padded = np.pad(reference[..., :3], ((1, 1), (1, 1), (0, 0)), mode="edge")
+    windows = np.stack([padded[dy:dy + height, dx:dx + width] for dy in range(3) for dx in range(3)])
+    edges = (windows.max(axis=0) - windows.min(axis=0)).max(axis=-1) > 0.05
+    rows = []
+    for samples in CURVE_SAMPLES:
+        result, ms = image(samples)
+        error = float(np.sqrt(np.mean((result[edges][:, :3] - reference[edges][:, :3]) ** 2)))
+        rows.append({"samples": samples, "edge_rmse": error, "ms": ms})
+    for row in rows:
+        row["relative"] = row["edge_rmse"] / rows[0]["edge_rmse"]
+    print(f"\nEdge error against {CURVE_REFERENCE} samples at {width}x{height} ({int(edges.sum())} edge pixels)")
+    print("| samples | edge RMSE | of 1 sample's | ms |")
+    print("|---|---|---|---|")
+    for row in rows:
+        print(f"| {row['samples']} | {row['edge_rmse']:.4f} | {row['relative']:.2f} | {row['ms']:.0f} |")
+    return rows
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="960x540")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
+    parser.add_argument("--curve-size", default="240x135", help="size of the edge-error curve ('' to skip)")
     args = parser.parse_args(argv)
     width, height = (int(v) for v in args.size.lower().split("x"))
     sd.register()
@@ -131,11 +167,12 @@ def main(argv: list[str]) -> int:
             print(f"  {label:26} {times[label][-1]:8.1f} ms", flush=True)
     profile = pass_profile(scene)
     scene.render.engine = "SHADERDEMO"
+    curve = error_curve(scene, *(int(v) for v in args.curve_size.lower().split("x"))) if args.curve_size else []
     rows = [{"config": label, "median_ms": statistics.median(values), "min_ms": min(values), "max_ms": max(values),
              "runs_ms": values} for label, values in times.items()]
     by = {r["config"]: r["median_ms"] for r in rows}
     print(f"\nF12 at {width}x{height}, {profile['triangles'] // max(profile['runs'].get('cel_objects', 1), 1):,} "
-          f"triangles a sample, median of {args.repeats} interleaved (spread min-max), {gpu.platform.renderer_get()}")
+          f"triangles drawn a sample (surfaces and hulls), median of {args.repeats} interleaved (spread min-max), {gpu.platform.renderer_get()}")
     print("| configuration | F12 ms | spread | vs Workbench at equal samples |")
     print("|---|---|---|---|")
     peers = {"ours, 1 sample": "Workbench, Render AA off", "ours, 8 samples": "Workbench, 8 samples"}
@@ -155,7 +192,7 @@ def main(argv: list[str]) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench_samples.json").write_text(json.dumps({"size": [width, height], "repeats": args.repeats,
                                                         "gpu": gpu.platform.renderer_get(), "rows": rows,
-                                                        "profile": profile}, indent=2))
+                                                        "profile": profile, "curve": curve}, indent=2))
     sd.unregister()
     return 0
 

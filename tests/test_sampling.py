@@ -238,5 +238,8 @@ def test_viewport_accumulates_restarts_on_an_edit_and_stops_at_the_count(addon, 
         scene.shaderdemo.ambient_color = (0.3, 0.3, 0.3)  # a setting
         viewport.draw()
         assert addon.last_frame_stats()["samples"] == 1
+        scene.shaderdemo.sampling.viewport_samples = 1  # one sample: every redraw draws it anew
+        single = [viewport.draw() for _ in range(2)]
+        assert np.array_equal(single[0], single[1]) and addon.last_frame_stats()["pass_runs"]["lit_objects"] == 1
     finally:
         viewport.free()

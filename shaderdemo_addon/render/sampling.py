@@ -86,9 +86,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     the image holds), `samples_target` and `samples_cancelled` (test_break() said stop)."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
-    if total <= 1 and accumulation.count == 0:  # today's frame, exactly
+    if total <= 1:  # today's frame, exactly (and nothing accumulated: a viewport redraws it anew)
         stats = graph.execute(ctx, pool, clear_color, stats=stats)
-        accumulation.count = 1
         stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[])
         return stats
     parts = frame_parts(graph)
@@ -140,6 +139,10 @@ def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Acc
         ctx.textures[parts.scene_color] = pool.acquire(ctx.width, ctx.height, graph.targets[parts.scene_color].format)
     _scale_into(ctx, accumulation.texture("color", ctx.width, ctx.height), ctx.textures[parts.scene_color], scale, "NONE")
     stats["ms"]["samples_resolve"] = (time.perf_counter() - start) * 1000.0
+    for name in ("color", "overlay") if parts.overlay else ("color",):
+        texture = accumulation.texture(name, ctx.width, ctx.height)
+        stats["textures"].append({"name": f"samples_{name}", "size": [texture.width, texture.height],
+                                  "format": ACCUMULATION_FORMAT, "bytes": texture.width * texture.height * 16})
     graph.execute(ctx, pool, clear_color, parts.resolve, stats)
     if parts.overlay:
         _scale_into(ctx, accumulation.texture("overlay", ctx.width, ctx.height), ctx.textures[graph.output], scale,
