@@ -243,3 +243,19 @@ def test_viewport_accumulates_restarts_on_an_edit_and_stops_at_the_count(addon, 
         assert np.array_equal(single[0], single[1]) and addon.last_frame_stats()["pass_runs"]["lit_objects"] == 1
     finally:
         viewport.free()
+
+
+def test_two_viewports_accumulate_apart(addon, scene):
+    edge_scene(scene)
+    scene.shaderdemo.sampling.viewport_samples = 3
+    views = [Viewport(scene, SIZE, SIZE), Viewport(scene, SIZE // 2, SIZE // 2)]
+    try:
+        counts = []
+        for _ in range(4):
+            for view in views:
+                view.draw()
+                counts.append(addon.last_frame_stats()["samples"])
+        assert counts == [1, 1, 2, 2, 3, 3, 3, 3]
+    finally:
+        for view in views:
+            view.free()

@@ -90,7 +90,8 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         region = context.region
         try:
             camera = viewport_camera(region, context.region_data)
-            texture, stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
+            texture, stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True,
+                                                   view_id=id(self))  # one engine per viewport
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return

@@ -24,6 +24,9 @@ from ..scene.boundary import UserError
 from ..scene.camera import CameraView
 from ..scene.snapshot import SceneSnapshot, build_snapshot
 
+MAX_VIEWPORTS = 4  # viewports whose accumulated samples are kept (the least recently drawn goes first)
+
+
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets and every effect's TARGETS. Only targets a kept pass touches get allocated."""
     targets = {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F")}
@@ -59,19 +62,21 @@ class Renderer:
         self.effect_caches = {e.name: e.hook("Cache")() for e in effects.EFFECTS if e.hook("Cache") is not None}
         self.pool = TexturePool()
         self.last_stats: dict = {}
-        self.viewport_samples = sampling.Accumulation()  # what the viewport has summed so far
+        self.viewport_samples: dict = {}  # viewport id -> the Accumulation of its samples so far
         self.scene_updates = 0  # depsgraph updates seen (blender/handlers.py): a viewport sum restarts
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
 
-    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, test_break=None):
+    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, test_break=None,
+               view_id: int = 0):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
 
         purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking), and
         which adds one sample to the viewport's accumulation (render/sampling.py); test_break() is
-        asked between samples whether to stop (F12's Esc)."""
+        asked between samples whether to stop (F12's Esc); `view_id` tells viewports apart (each
+        accumulates its own samples)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
         if self.begin_frame is not None:
@@ -99,7 +104,7 @@ class Renderer:
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, test_break)
+            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, test_break, view_id)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -132,7 +137,7 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
-    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, test_break) -> dict:
+    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, test_break, view_id: int) -> dict:
         """The frame's samples (render/sampling.py): all of them at once, or in a viewport redraw one
         more into the accumulation kept while the frame stays the same (viewport_key)."""
         counts = snapshot.values.sampling
@@ -142,11 +147,15 @@ class Renderer:
         if not interactive:
             return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
                                          snapshot.values.filter_size, test_break=test_break)
+        accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
+        self.viewport_samples[view_id] = accumulation  # the most recent last
+        while len(self.viewport_samples) > MAX_VIEWPORTS:
+            self.viewport_samples.pop(next(iter(self.viewport_samples))).free()
         key = viewport_key(snapshot, ctx, plan, total, self.scene_updates)
-        if key != self.viewport_samples.key:
-            self.viewport_samples.restart(key)
+        if key != accumulation.key:
+            accumulation.restart(key)
         return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
-                                     snapshot.values.filter_size, self.viewport_samples, per_call=1)
+                                     snapshot.values.filter_size, accumulation, per_call=1)
 
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
@@ -221,7 +230,9 @@ class Renderer:
         self.shaders.clear()
         self.forget_scene_data()
         self.pool.clear()
-        self.viewport_samples.free()
+        for accumulation in self.viewport_samples.values():
+            accumulation.free()
+        self.viewport_samples.clear()
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None

@@ -101,21 +101,30 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not shown or not (snapshot.suns or snapshot.local_lights):
         return []
     output = graph.color_input()
-    return [RenderPass("light_widgets", lambda ctx: draw_widgets(ctx, output), writes=(output,),
+    frame_batches = {}  # built by the frame's first run: a frame of several samples draws them per sample
+    return [RenderPass("light_widgets", lambda ctx: draw_widgets(ctx, output, frame_batches), writes=(output,),
                        reads=(SCENE_DEPTH,))]
 
 
-def draw_widgets(ctx: FrameContext, output: str) -> None:
-    shader = ctx.shaders.get(wireframe.SHADER_NAME)
-    identity = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
+def widget_batches(snapshot) -> tuple:
+    """The widgets' identity ObjectData block and a (colour, LINES batch) per light."""
     batches = []
-    for color, segments in widget_lines(ctx.snapshot):
+    for color, segments in widget_lines(snapshot):
         points = np.ascontiguousarray(segments.reshape(-1, 3), dtype=np.float32)
         fmt = gpu.types.GPUVertFormat()
         fmt.attr_add(id="pos", comp_type="F32", len=3, fetch_mode="FLOAT")
         vbo = gpu.types.GPUVertBuf(fmt, len(points))
         vbo.attr_fill("pos", points)
         batches.append((np.array(color), gpu.types.GPUBatch(type="LINES", buf=vbo)))
+    return uniform_buffer(pack_object_data(np.eye(4), np.eye(4))), batches
+
+
+def draw_widgets(ctx: FrameContext, output: str, frame_batches: dict | None = None) -> None:
+    shader = ctx.shaders.get(wireframe.SHADER_NAME)
+    frame_batches = {} if frame_batches is None else frame_batches
+    if "batches" not in frame_batches:
+        frame_batches["batches"] = widget_batches(ctx.snapshot)
+    identity, batches = frame_batches["batches"]
     fb = framebuffer(ctx, (output,), SCENE_DEPTH)
     with fb.bind():
         for depth_test, dimming in (("GREATER", HIDDEN_DIMMING), ("LESS_EQUAL", 1.0)):
