@@ -73,6 +73,7 @@ def test_a_version_1_file_loads_with_its_settings_keyframes_and_image(addon, tmp
         assert abs(scene.shaderdemo.blur.sigma - 5.0) < 1e-6
         assert abs(bpy.data.objects["Ball"].shaderdemo.outline.width - 0.05) < 1e-6  # the driver: sigma x 0.01
         scene.frame_set(record["frame"])
+        scene.shaderdemo.sampling.render_samples = 1  # version 1 drew one sample (new files default to 8)
         image = addon.render_image(scene, 64, 64)
         expected = np.load(DATA / "settings_v1.npy")
         assert np.abs(image - expected).max() <= 1e-6, np.abs(image - expected).max()

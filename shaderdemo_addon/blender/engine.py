@@ -61,10 +61,16 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
             raise UserError("no camera: set Scene > Camera")
         view = camera_view_from_object(depsgraph, camera.evaluated_get(depsgraph), width, height)
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view, "RENDER", test_break=lambda: cancel_requested(self))
+        texture, stats = renderer.render(depsgraph, view, "RENDER", between_samples=self._between_samples)
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
+
+    def _between_samples(self, done: int, total: int) -> bool:
+        """F12's progress (the render window's header and bar); True when the user pressed Esc."""
+        self.update_stats("", f"Shader Demo: sample {done} / {total}")
+        self.update_progress(done / total)
+        return cancel_requested(self)
 
     def _write_result(self, render_settings, pixels: np.ndarray) -> None:
         """Write the frame, or with a border its part inside the border, to the Render Result.

@@ -68,14 +68,14 @@ class Renderer:
         self._fullscreen_batch = None
         self._no_shadow = None
 
-    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, test_break=None,
+    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, between_samples=None,
                view_id: int = 0):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
 
         purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking), and
-        which adds one sample to the viewport's accumulation (render/sampling.py); test_break() is
-        asked between samples whether to stop (F12's Esc); `view_id` tells viewports apart (each
+        which adds one sample to the viewport's accumulation (render/sampling.py); between_samples(done,
+        total) is told the progress and asked whether to stop (F12's Esc); `view_id` tells viewports apart (each
         accumulates its own samples)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
@@ -104,7 +104,7 @@ class Renderer:
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, test_break, view_id)
+            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -137,7 +137,7 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
-    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, test_break, view_id: int) -> dict:
+    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, between_samples, view_id: int) -> dict:
         """The frame's samples (render/sampling.py): all of them at once, or in a viewport redraw one
         more into the accumulation kept while the frame stays the same (viewport_key)."""
         counts = snapshot.values.sampling
@@ -146,7 +146,7 @@ class Renderer:
             total = 1  # the inspector shows one sample's intermediate targets
         if not interactive:
             return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
-                                         snapshot.values.filter_size, test_break=test_break)
+                                         snapshot.values.filter_size, between_samples=between_samples)
         accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
         self.viewport_samples[view_id] = accumulation  # the most recent last
         while len(self.viewport_samples) > MAX_VIEWPORTS:

@@ -80,10 +80,11 @@ def frame_parts(graph: FrameGraph) -> FrameParts:
 
 def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_color: tuple, total: int,
                  filter_size: float, accumulation: Accumulation | None = None, per_call: int | None = None,
-                 test_break=None) -> dict:
+                 between_samples=None) -> dict:
     """Run the frame's passes for `total` samples (the viewport: `per_call` more samples into
     `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
-    the image holds), `samples_target` and `samples_cancelled` (test_break() said stop)."""
+    the image holds), `samples_target` and `samples_cancelled`: between_samples(done, total), asked
+    after each sample but the last, said stop."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
     if total <= 1:  # today's frame, exactly (and nothing accumulated: a viewport redraws it anew)
@@ -101,7 +102,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     overlay = pool.acquire(ctx.width, ctx.height, ACCUMULATION_FORMAT) if parts.overlay and count else None
     for index, offset in zip(range(first, first + count), sample_offsets(first, count, filter_size)):
         if index > first:
-            if test_break is not None and test_break():
+            if between_samples is not None and between_samples(index, total):
                 cancelled = True
                 break
             graph.clear_targets(ctx, clear_color)
