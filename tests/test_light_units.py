@@ -246,7 +246,11 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     assert {ob.name for ob in scene.objects} == {"Cube", "Light", "Camera"}
     assert scene.render.engine == compat.EEVEE_ENGINE and scene.shaderdemo.get("light_units") is None
     width, height = 160, 90
-    image = addon.render_image(scene, width, height)
+    scene.shaderdemo.sampling.render_samples = 1  # the reference is per pixel centre: one unjittered sample
+    try:
+        image = addon.render_image(scene, width, height)
+    finally:
+        scene.shaderdemo.sampling.property_unset("render_samples")  # the startup scene as it was
     assert scene.render.engine == compat.EEVEE_ENGINE  # render_image switches to us and back
     depsgraph = addon.blender.render_api.evaluated_depsgraph(scene)
     cube, light, camera = (scene.objects[n].evaluated_get(depsgraph) for n in ("Cube", "Light", "Camera"))

@@ -115,7 +115,7 @@ def test_static_work_runs_once_per_frame(addon, scene):
     stats = addon.last_frame_stats()
     assert np.isfinite(image).all()
     assert stats["samples"] == 8
-    assert sorted(stats["extracted"]) == ["Ball", "Floor", "Square"]  # each mesh read once
+    assert sorted(stats["extracted"]) == sorted(ob.name for ob in scene.objects if ob.type == "MESH")  # once each
     runs = stats["pass_runs"]
     assert runs["shadow_depth:Shadowed"] == 1
     assert runs["lit_objects"] == runs["outline_hulls"] == 8
