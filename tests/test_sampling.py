@@ -259,3 +259,13 @@ def test_two_viewports_accumulate_apart(addon, scene):
     finally:
         for view in views:
             view.free()
+
+
+def test_a_blurred_frame_with_nothing_in_it(addon, scene):
+    """Nothing draws the frame's colour before the blur: the samples sum the background alone."""
+    ortho_camera(scene)
+    scene.render.resolution_x = scene.render.resolution_y = 16
+    scene.shaderdemo.blur.enabled = True
+    image = render(addon, scene, 4, 16)
+    assert addon.last_frame_stats()["samples"] == 4
+    assert np.allclose(image, [0.1, 0.2, 0.3, 1.0], atol=1e-6)

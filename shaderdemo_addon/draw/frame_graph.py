@@ -196,6 +196,12 @@ class FrameGraph:
             self.color_before.insert(0, self.output)
         return stats
 
+    def target(self, name: str, ctx: FrameContext, pool: TexturePool, clear_color: tuple, stats: dict):
+        """The texture of target `name`, allocated (and cleared) first if no pass has touched it yet."""
+        if name not in ctx.textures:
+            self._allocate(name, ctx, pool, clear_color, stats)
+        return ctx.textures[name]
+
     def clear_targets(self, ctx: FrameContext, clear_color: tuple) -> None:
         """Clear the pooled targets a pass cleared on first write again (the next sample draws anew)."""
         for name, texture in ctx.textures.items():

@@ -110,7 +110,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         ubo = uniform_buffer(with_view_projection(raw, jittered(camera.view_projection, offset, ctx.width, ctx.height)))
         ctx.resources = replace(ctx.resources, frame_ubo=ubo)
         graph.execute(ctx, pool, clear_color, parts.scene, stats)
-        _scale_into(ctx, ctx.textures[parts.scene_color], accumulation.texture("color", ctx.width, ctx.height),
+        scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)
+        _scale_into(ctx, scene_color, accumulation.texture("color", ctx.width, ctx.height),
                     1.0, "NONE" if index == 0 else "ADDITIVE_PREMULT")
         if parts.overlay:
             _clear(overlay)
@@ -136,9 +137,8 @@ def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Acc
     on it, and the accumulated overlay over the result."""
     start = time.perf_counter()
     scale = 1.0 / max(accumulation.count, 1)
-    if parts.scene_color not in ctx.textures:
-        ctx.textures[parts.scene_color] = pool.acquire(ctx.width, ctx.height, graph.targets[parts.scene_color].format)
-    _scale_into(ctx, accumulation.texture("color", ctx.width, ctx.height), ctx.textures[parts.scene_color], scale, "NONE")
+    scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)
+    _scale_into(ctx, accumulation.texture("color", ctx.width, ctx.height), scene_color, scale, "NONE")
     stats["ms"]["samples_resolve"] = (time.perf_counter() - start) * 1000.0
     for name in ("color", "overlay") if parts.overlay else ("color",):
         texture = accumulation.texture(name, ctx.width, ctx.height)
