@@ -79,10 +79,16 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         else:
             view_camera = camera_view_from_object(depsgraph, camera_eval, width, height)
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view_camera, "RENDER")
+        texture, stats = renderer.render(depsgraph, view_camera, "RENDER", between_samples=self._between_samples)
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
+
+    def _between_samples(self, done: int, total: int) -> bool:
+        """F12's progress (the render window's header and bar); True when the user pressed Esc."""
+        self.update_stats("", f"Shader Demo: sample {done} / {total}")
+        self.update_progress(done / total)
+        return cancel_requested(self)
 
     def _write_result(self, render_settings, pixels: np.ndarray, layer: str, view: str) -> None:
         """Write the frame, or with a border its part inside the border, to the Render Result's
@@ -108,7 +114,8 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         region = context.region
         try:
             camera = viewport_camera(region, context.region_data)
-            texture, _stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True)
+            texture, stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True,
+                                                   view_id=id(self))  # one engine per viewport
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
             return
@@ -124,9 +131,16 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         draw_texture_2d(texture, (0, 0), region.width, region.height)
         self.unbind_display_space_shader()
         gpu.state.blend_set("NONE")
+        if stats["samples"] < stats["samples_target"]:
+            self.tag_redraw()  # one more sample next redraw, until the count is reached
 
 
 _reported_viewport_errors: set[str] = set()
+
+
+def cancel_requested(engine) -> bool:
+    """Whether the user cancelled the render (Esc): asked between samples, which then stop."""
+    return bool(engine.test_break())
 
 
 def border_pixels(render_settings, width: int, height: int) -> tuple[int, int, int, int]:

@@ -24,6 +24,7 @@ SHADOW_FLOATS = 16 + 16 + 4 * 4 * MAX_CASCADES + 6 * 4
 NO_SPLIT = 3.0e38  # a cascade slot that ends nowhere (unused)
 FRAME_HEADER_FLOATS = 16 + 4 + 4 + 4  # view_projection, camera_position, ambient, counts
 COUNTS_OFFSET = 24
+VIEW_PROJECTION = slice(0, 16)  # the only part of FrameData a sample's jitter changes
 SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
@@ -47,7 +48,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light)."""
     slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
-    data[0:16] = column_major(camera.view_projection)
+    data[VIEW_PROJECTION] = column_major(camera.view_projection)
     if camera.is_orthographic:
         data[16:20] = [*camera.towards_viewer[:3], 0.0]
     else:
@@ -88,6 +89,13 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     return data.tobytes()
 
 
+def with_view_projection(raw: bytes, view_projection) -> bytes:
+    """FrameData bytes `raw` with another camera view_projection (a sample's jitter): the rest as packed."""
+    data = np.frombuffer(raw, np.float32).copy()
+    data[VIEW_PROJECTION] = column_major(view_projection)
+    return data.tobytes()
+
+
 def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_projection=None) -> bytes:
     """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave.
 
@@ -120,3 +128,9 @@ def uniform_buffer(raw: bytes):
     import gpu
 
     return gpu.types.GPUUniformBuf(gpu.types.Buffer("UBYTE", len(raw), raw))
+
+
+def object_uniform_buffers(objects, view_projection) -> list:
+    """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
+    each object's model-view-projection, so a sample makes them again."""
+    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, view_projection)) for o in objects]

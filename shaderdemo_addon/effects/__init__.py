@@ -19,6 +19,7 @@ def effect(name: str, label: str) -> Effect:
 
 
 EFFECTS = (
+    effect("sampling", "Sampling"),
     effect("wave", "Wave"),
     effect("tessellation", "Tessellation"),
     effect("shadows", "Shadows"),

@@ -13,7 +13,9 @@ import gpu
 import numpy as np
 
 from .. import effects
-from ..draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, pack_frame_data, pack_object_data, uniform_buffer
+from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_uniform_buffers, pack_frame_data,
+                               pack_object_data, uniform_buffer)
+from . import sampling
 from .frame_plan import FramePlan
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
@@ -22,6 +24,9 @@ from ..draw.shaders import ShaderCache
 from ..scene.boundary import UserError
 from ..scene.camera import CameraView
 from ..scene.snapshot import SceneSnapshot, all_objects, build_snapshot
+
+MAX_VIEWPORTS = 4  # viewports whose accumulated samples are kept (the least recently drawn goes first)
+
 
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets and every effect's TARGETS. Only targets a kept pass touches get allocated."""
@@ -58,15 +63,21 @@ class Renderer:
         self.effect_caches = {e.name: e.hook("Cache")() for e in effects.EFFECTS if e.hook("Cache") is not None}
         self.pool = TexturePool()
         self.last_stats: dict = {}
+        self.viewport_samples: dict = {}  # viewport id -> the Accumulation of its samples so far
+        self.scene_updates = 0  # depsgraph updates seen (blender/handlers.py): a viewport sum restarts
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
 
-    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False):
+    def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, between_samples=None,
+               view_id: int = 0):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
 
         purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
-        a viewport redraw, whose waves may follow the free-running clock (and keep it ticking)."""
+        a viewport redraw, whose waves may follow the free-running clock (and keep it ticking), and
+        which adds one sample to the viewport's accumulation (render/sampling.py); between_samples(done,
+        total) is told the progress and asked whether to stop (F12's Esc); `view_id` tells viewports apart (each
+        accumulates its own samples)."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
         if self.begin_frame is not None:
@@ -88,12 +99,13 @@ class Renderer:
                            resources=self._frame_resources(snapshot, plan))
         graph = FrameGraph(frame_targets(snapshot.values.target_format))
         for effect in effects.EFFECTS:
+            color = graph.color_input()
             for render_pass in effect.passes(snapshot, plan, graph):
-                graph.add(render_pass)
+                graph.add(render_pass, color)
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = graph.execute(ctx, self.pool, snapshot.values.background)
+            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -130,6 +142,26 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
+    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, between_samples, view_id: int) -> dict:
+        """The frame's samples (render/sampling.py): all of them at once, or in a viewport redraw one
+        more into the accumulation kept while the frame stays the same (viewport_key)."""
+        counts = snapshot.values.sampling
+        total = counts.render_samples if snapshot.values.purpose == "RENDER" else counts.viewport_samples
+        if snapshot.values.inspector.stage != "FINAL":
+            total = 1  # the inspector shows one sample's intermediate targets
+        if not interactive:
+            return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
+                                         snapshot.values.filter_size, between_samples=between_samples)
+        accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
+        self.viewport_samples[view_id] = accumulation  # the most recent last
+        while len(self.viewport_samples) > MAX_VIEWPORTS:
+            self.viewport_samples.pop(next(iter(self.viewport_samples))).free()
+        key = viewport_key(snapshot, ctx, plan, total, self.scene_updates)
+        if key != accumulation.key:
+            accumulation.restart(key)
+        return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
+                                     snapshot.values.filter_size, accumulation, per_call=1)
+
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
         settings = snapshot.values
@@ -146,9 +178,10 @@ class Renderer:
                 if look.image is not None and look.image.name not in images:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
         return FrameResources(
+            frame_raw=frame_raw,
             frame_ubo=uniform_buffer(frame_raw),
-            object_ubos=[uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, snapshot.camera.view_projection))
-                         for o in all_objects(snapshot)],
+            object_ubos=object_uniform_buffers(all_objects(snapshot), snapshot.camera.view_projection),
+            view_projection=snapshot.camera.view_projection,
             image_textures={name: tex for name, tex in images.items() if tex is not None},
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),
@@ -203,10 +236,21 @@ class Renderer:
         self.shaders.clear()
         self.forget_scene_data()
         self.pool.clear()
+        for accumulation in self.viewport_samples.values():
+            accumulation.free()
+        self.viewport_samples.clear()
         self._white_texture = None
         self._fullscreen_batch = None
         self._no_shadow = None
         self.last_stats = {}
+
+
+def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, total: int, updates: int) -> tuple:
+    """What a viewport accumulation shows: any change (view, lights, settings, a moving wave, an edit
+    Blender reported) starts it again."""
+    objects = tuple((ob.name, id(ob.entry), pack_object_data(ob.model, ob.normal_matrix, ob.wave)) for ob in snapshot.objects)
+    return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
+            tuple(m.key for m in plan.shadow_maps))
 
 
 def _live_object_uids() -> set[int]:

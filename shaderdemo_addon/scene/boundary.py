@@ -349,6 +349,9 @@ class OwnerValues:
         """A copy with some records replaced (a hook's own rule changed a value)."""
         return OwnerValues({**self._values, **changes})
 
+    def __repr__(self) -> str:  # its values: equal settings give equal text (the viewport's sample key)
+        return f"OwnerValues({self._values!r})"
+
 
 def settings_values(group, kind: str | None, owner: str, report: Report, effect_settings, subject: str = "") -> OwnerValues:
     """`group` (Scene/Object/Light.shaderdemo) checked field by field: its own fields by RULES[kind],
