@@ -98,10 +98,10 @@ def test_accuracy_report_runs_in_a_small_configuration(tmp_path):
     assert result.returncode == 0, result.stderr[-3000:]
     index = (tmp_path / "index.md").read_text()
     for heading in ("Lighting precision", "### Blur", "### Tessellation", "### Shadows", "### Sun cascades",
-                    "### Outlines", "Measured on:"):
+                    "### Outlines", "### Anti-aliasing", "Measured on:"):
         assert heading in index
     for plot_file in ("blur_accuracy.png", "tessellation_accuracy.png", "shadows_accuracy.png", "cascades_accuracy.png",
-                      "outlines_accuracy.png"):
+                      "outlines_accuracy.png", "antialiasing_accuracy.png"):
         assert (tmp_path / plot_file).stat().st_size > 1000
 
 

@@ -31,10 +31,10 @@ import gpu  # noqa: E402
 import numpy as np  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
-from benchmarks.accuracy import blur, cascades, lighting, outlines, shadows, tessellation  # noqa: E402
+from benchmarks.accuracy import antialiasing, blur, cascades, lighting, outlines, shadows, tessellation  # noqa: E402
 from benchmarks.accuracy.plot import display_to_linear  # noqa: E402
 
-STUDIES = (lighting, blur, tessellation, shadows, cascades, outlines)  # the order they run in and appear in index.md
+STUDIES = (lighting, blur, tessellation, shadows, cascades, outlines, antialiasing)  # the order they run in and appear in index.md
 BY_NAME = {study.NAME: study for study in STUDIES}
 
 
