@@ -17,7 +17,6 @@ import bpy  # noqa: E402  (after sys.path: runs Blender in background mode)
 @pytest.fixture(scope="session")
 def addon():
     import shaderdemo_addon
-    from shaderdemo_addon.draw import shaders
     from shaderdemo_addon.core import glsl_source
 
     glsl_source.add_folder(Path(__file__).resolve().parent / "glsl")  # the probes' GLSL (gpu_probe.py)

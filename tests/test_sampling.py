@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 import pytest
 
-from scene_helpers import cube, material, ortho_camera, sphere, sun
+from scene_helpers import cube, ortho_camera, sphere, sun
 from viewport_harness import Viewport
 
 from shaderdemo_addon.blender import engine
