@@ -114,6 +114,17 @@ CURVE_SAMPLES = (1, 2, 4, 8, 16, 32)
 CURVE_REFERENCE = 128
 
 
+def edge_pixels(reference):
+    """Where `reference` changes by more than 0.05 within the 3 x 3 pixels around a pixel (silhouettes,
+    outline and band edges, shadow borders): the pixels an edge-error RMSE is taken on."""
+    import numpy as np
+
+    height, width = reference.shape[:2]
+    padded = np.pad(reference[..., :3], ((1, 1), (1, 1), (0, 0)), mode="edge")
+    windows = np.stack([padded[dy:dy + height, dx:dx + width] for dy in range(3) for dx in range(3)])
+    return (windows.max(axis=0) - windows.min(axis=0)).max(axis=-1) > 0.05
+
+
 def error_curve(scene, width: int, height: int) -> list[dict]:
     """Edge error (RMSE of RGB on edge pixels against 128 samples) and F12 ms of each sample count, on the
     same scene at a smaller size. Edge pixels: where the reference changes by more than 0.05 within
@@ -127,9 +138,7 @@ def error_curve(scene, width: int, height: int) -> list[dict]:
         return result, (time.perf_counter() - start) * 1000.0
 
     reference, _ = image(CURVE_REFERENCE)
-    padded = np.pad(reference[..., :3], ((1, 1), (1, 1), (0, 0)), mode="edge")
-    windows = np.stack([padded[dy:dy + height, dx:dx + width] for dy in range(3) for dx in range(3)])
-    edges = (windows.max(axis=0) - windows.min(axis=0)).max(axis=-1) > 0.05
+    edges = edge_pixels(reference)
     rows = []
     for samples in CURVE_SAMPLES:
         result, ms = image(samples)

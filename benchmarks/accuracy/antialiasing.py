@@ -31,11 +31,8 @@ SAMPLES = (1, 2, 4, 8, 16, 32, 64)
 FINE = 8  # the coverage render's resolution factor
 
 
-def user_scene(width: int, height: int):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-    from bench_samples import build_scene
-
-    return build_scene(width, height)
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from bench_samples import build_scene, edge_pixels  # noqa: E402  (the user-like scene and the edge pixels of its curve)
 
 
 def _render(scene, width: int, height: int, samples: int, post_aa: bool = False) -> tuple[np.ndarray, float]:
@@ -44,13 +41,6 @@ def _render(scene, width: int, height: int, samples: int, post_aa: bool = False)
     start = time.perf_counter()
     image = sd.render_image(scene, width, height)
     return image, (time.perf_counter() - start) * 1000.0
-
-
-def edge_pixels(reference: np.ndarray) -> np.ndarray:
-    height, width = reference.shape[:2]
-    padded = np.pad(reference[..., :3], ((1, 1), (1, 1), (0, 0)), mode="edge")
-    windows = np.stack([padded[dy:dy + height, dx:dx + width] for dy in range(3) for dx in range(3)])
-    return (windows.max(axis=0) - windows.min(axis=0)).max(axis=-1) > 0.05
 
 
 def box_down(image: np.ndarray, factor: int) -> np.ndarray:
@@ -87,7 +77,7 @@ def run(args, out: Path) -> dict:
     reference_samples, counts = (32, (1, 8)) if args.quick else (256, SAMPLES)
     rows = []
     scenes = [(demos.slug(demo_id), demos.demo_scene(demo_id)) for demo_id in demos.DEMOS]
-    scenes.append(("user_suzanne", user_scene(width, height)))
+    scenes.append(("user_suzanne", build_scene(width, height)))
     for name, scene in scenes:
         rows += measure(name, scene, width, height, reference_samples, counts)
     return {"size": [width, height], "reference_samples": reference_samples, "gpu": gpu.platform.renderer_get(),
