@@ -13,7 +13,7 @@ import pytest
 from boundary_helpers import breaks_rule, resolve, setting_paths
 from scene_helpers import cube, link, ortho_camera, sphere, sun
 
-from shaderdemo_addon.scene import boundary
+from shaderdemo_addon.scene import boundary, render_passes
 from shaderdemo_addon.blender.demos import add_spot
 from shaderdemo_addon.effects import EFFECTS
 
@@ -66,6 +66,12 @@ def everything(addon):
     point.data.energy = 200.0
     point.data.shaderdemo.local_lights.use_specular = True
     point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"
+    view_layer = scene.view_layers[0]  # every render pass we make (scene/render_passes.py), a light group
+    for flag in (*render_passes.MADE, *render_passes.OURS):
+        setattr(view_layer.shaderdemo if flag in render_passes.OURS else view_layer, flag, True)
+    view_layer.shaderdemo.use_pass_shadow_factors = True
+    view_layer.lightgroups.add(name="key")
+    scene.objects["Sun"].lightgroup = "key"
     yield scene
     objects = list(scene.objects)
     data = [ob.data for ob in objects if ob.data is not None]

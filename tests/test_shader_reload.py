@@ -88,7 +88,8 @@ def drawn_labels(panel, scene=None) -> list[str]:
     from types import SimpleNamespace
 
     layout = LabelRecorder()
-    panel.draw(SimpleNamespace(layout=layout), SimpleNamespace(scene=scene))
+    view_layer = scene.view_layers[0] if scene is not None else None
+    panel.draw(SimpleNamespace(layout=layout), SimpleNamespace(scene=scene, view_layer=view_layer))
     return layout.labels
 
 

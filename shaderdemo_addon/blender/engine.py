@@ -16,6 +16,7 @@ from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer
 from ..scene.boundary import UserError, check_view
 from ..scene.camera import CameraView, camera_view_from_object
+from ..scene.render_passes import SHADOW_FACTOR_PREFIX, registered_passes
 
 
 class ShaderDemoRenderEngine(bpy.types.RenderEngine):
@@ -43,6 +44,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         for view in render_views(scene.render):
             try:
                 pixels = self.render_view(depsgraph, request, view)
+                passes = [(output, read_pixels(texture)) for output, texture in get_renderer().frame_passes]
             except Exception as error:  # never a bare traceback in the user's face
                 if request is not None:
                     request.error = error  # render_image raises it
@@ -57,7 +59,13 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
                     request.pixels = pixels  # render_image returns the first view
                 if (request.width, request.height) != (self.resolution_x, self.resolution_y) or scene.render.use_border:
                     return  # not the scene's frame: the Render Result stays empty
-            self._write_result(scene.render, pixels, view_layer.name, view)
+            self._write_result(scene.render, pixels, view_layer.name, view, passes)
+
+    def update_render_passes(self, scene=None, renderlayer=None):
+        """The passes the Render Result of a view layer holds (what the Render Layers node offers and
+        the multilayer EXR writes): Blender calls this when a pass setting changes and before a render."""
+        for format in registered_passes(renderlayer, scene):
+            self.register_pass(scene, renderlayer, format.name, len(format.channels), format.channels, format.kind)
 
     def render_view(self, depsgraph, request, view: str) -> np.ndarray:
         """One image: one view ('' when not multiview) of one view layer, bottom-up as the Render
@@ -90,18 +98,25 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
         self.update_progress(done / total)
         return cancel_requested(self)
 
-    def _write_result(self, render_settings, pixels: np.ndarray, layer: str, view: str) -> None:
+    def _write_result(self, render_settings, pixels: np.ndarray, layer: str, view: str, passes=()) -> None:
         """Write the frame, or with a border its part inside the border, to the Render Result's
-        `layer` and `view`. The result is always ended: one left open makes Blender's next render crash."""
+        `layer` and `view`: Combined and each render pass made (`passes`: (PassOutput, pixels)); a
+        registered Shadow_<light> whose light has no shadow map this frame is 1, unshadowed. The
+        result is always ended: one left open makes Blender's next render crash."""
         x0, y0, x1, y1 = border_pixels(render_settings, pixels.shape[1], pixels.shape[0])
         result = self.begin_result(0, 0, x1 - x0, y1 - y0, layer=layer, view=view)  # relative to the border
         try:
-            rect = result.layers[0].passes["Combined"].rect
-            region = np.ascontiguousarray(pixels[y0:y1, x0:x1])
-            if len(rect) != region.shape[0] * region.shape[1]:
-                raise UserError(f"the Render Result holds {len(rect)} pixels where the border has "
-                                f"{region.shape[0] * region.shape[1]}")
-            rect.foreach_set(region.ravel())
+            result_passes = result.layers[0].passes
+            _set_pass(result_passes["Combined"], pixels[y0:y1, x0:x1])
+            made = set()
+            for output, values in passes:
+                target = result_passes.get(output.name)
+                if target is not None:
+                    _set_pass(target, values[y0:y1, x0:x1, list(output.components)])
+                    made.add(output.name)
+            for target in result_passes:
+                if target.name.startswith(SHADOW_FACTOR_PREFIX) and target.name not in made:
+                    target.rect.foreach_set(np.ones(len(target.rect) * target.channels, np.float32))
         except UserError as error:
             self.report({"ERROR"}, f"Shader Demo: {error}")
         finally:
@@ -136,6 +151,15 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
 
 
 _reported_viewport_errors: set[str] = set()
+
+
+def _set_pass(render_pass, region: np.ndarray) -> None:
+    """A Render Result pass's pixels from (rows, columns, its channels) floats, bottom-up."""
+    rect = render_pass.rect
+    if len(rect) != region.shape[0] * region.shape[1] or render_pass.channels != region.shape[2]:
+        raise UserError(f"the Render Result's {render_pass.name} holds {len(rect)} pixels of {render_pass.channels} "
+                        f"channels where the frame has {region.shape[0] * region.shape[1]} of {region.shape[2]}")
+    rect.foreach_set(np.ascontiguousarray(region, dtype=np.float32).ravel())
 
 
 def cancel_requested(engine) -> bool:
@@ -200,7 +224,8 @@ def _stats_messages(stats: dict) -> list[str]:
 # Blender's own panels that make sense with this engine (light, camera, output, material colour...).
 _EXTRA_PANELS = ("EEVEE_MATERIAL_PT_context_material", "EEVEE_MATERIAL_PT_surface",
                  "EEVEE_MATERIAL_PT_viewport_settings", "MATERIAL_PT_viewport", "WORLD_PT_viewport_display",
-                 "EEVEE_WORLD_PT_surface")
+                 "EEVEE_WORLD_PT_surface", "VIEWLAYER_PT_layer_passes", "VIEWLAYER_PT_layer_passes_lightgroups",
+                 "EEVEE_WORLD_PT_mist")
 
 
 def compatible_panels() -> list:

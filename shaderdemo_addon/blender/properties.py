@@ -61,6 +61,32 @@ class ShaderDemoLightSettings(bpy.types.PropertyGroup):
     """Light.shaderdemo: only the effects' groups (below)."""
 
 
+def _passes_changed(self, _context) -> None:
+    """The Render Result's passes (and the Render Layers node's sockets) follow the settings."""
+    for view_layer in self.id_data.view_layers:
+        view_layer.update_render_passes()
+
+
+class ShaderDemoViewLayerSettings(bpy.types.PropertyGroup):
+    """ViewLayer.shaderdemo: the render passes of our own (scene/render_passes.py OURS), beside Blender's."""
+
+    use_pass_outline: BoolProperty(
+        name="Outline", update=_passes_changed, default=False,
+        description="The outlines alone (hull and screen-space), colour and alpha premultiplied, as they are "
+                    "drawn over the image")
+    use_pass_cel_band: BoolProperty(
+        name="Cel Band", update=_passes_changed, default=False,
+        description="The cel band of each cel-shaded pixel: 1 the brightest band, 2 the next...; 0 where no cel "
+                    "surface is")
+    use_pass_shadow_factors: BoolProperty(
+        name="Shadow Factors", update=_passes_changed, default=False,
+        description="A Shadow_<light> pass per shadow-casting light: the fraction of its light that reaches each "
+                    "surface (1 lit, 0 in its shadow)")
+    use_pass_pre_blur: BoolProperty(
+        name="Pre-Blur", update=_passes_changed, default=False,
+        description="The image before the blur (when the blur is on)")
+
+
 def _shader_folder_changed(_self, _context) -> None:
     from . import shader_reload
 
@@ -99,7 +125,7 @@ for _owner, _group in OWNER_GROUPS.items():  # <owner>.shaderdemo.<effect>: each
         _group.__annotations__[_effect.name] = PointerProperty(type=_settings.group)
 EFFECT_GROUPS = tuple(settings.group for effect in EFFECTS for settings in effect.settings.values())
 CLASSES = (*EFFECT_GROUPS, ShaderDemoSceneSettings, ShaderDemoObjectSettings, ShaderDemoLightSettings,
-           ShaderDemoPreferences)
+           ShaderDemoViewLayerSettings, ShaderDemoPreferences)
 
 
 def register() -> None:
@@ -108,9 +134,11 @@ def register() -> None:
     bpy.types.Scene.shaderdemo = PointerProperty(type=ShaderDemoSceneSettings)
     bpy.types.Object.shaderdemo = PointerProperty(type=ShaderDemoObjectSettings)
     bpy.types.Light.shaderdemo = PointerProperty(type=ShaderDemoLightSettings)
+    bpy.types.ViewLayer.shaderdemo = PointerProperty(type=ShaderDemoViewLayerSettings)
 
 
 def unregister() -> None:
+    del bpy.types.ViewLayer.shaderdemo
     del bpy.types.Light.shaderdemo
     del bpy.types.Object.shaderdemo
     del bpy.types.Scene.shaderdemo

@@ -62,6 +62,8 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
             sub.prop(props, "background_color", text="Color")
         else:
             sub.prop(scene.world, "color", text="World Color")
+        if scene.world is not None:
+            draw_light_group(col, scene.world, context)
 
         layout.prop(props, "target_format")
 
@@ -81,7 +83,14 @@ class VIEW3D_PT_shaderdemo_object(ShaderDemoPanel, bpy.types.Panel):
         settings = ob.shaderdemo
         layout.label(text=ob.name, icon="OBJECT_DATA")
         layout.prop(settings, "shading_model")
+        draw_light_group(layout, ob, context)
         draw_material(layout, ob.active_material)
+
+
+def draw_light_group(layout, owner, context) -> None:
+    """An object's, light's or World's Light Group (its Combined_<group> pass), one of the view layer's."""
+    layout.prop_search(owner, "lightgroup", context.view_layer, "lightgroups", text="Light Group",
+                       results_are_suggestions=True)
 
 
 def draw_material(layout, material) -> None:
@@ -127,6 +136,7 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
         col = layout.column()
         col.prop(light, "color")
         col.prop(light, "energy", text="Strength" if light.type == "SUN" else "Power")
+        draw_light_group(layout, context.active_object, context)
         if light.type == "SPOT":
             col = layout.column(heading="Cone")
             col.prop(light, "spot_size", text="Size")
@@ -268,6 +278,46 @@ class DATA_PT_shaderdemo_light(PropertiesPanel, bpy.types.Panel):
     mirrors = VIEW3D_PT_shaderdemo_light
 
 
+class PassesPanel:
+    """View Layer Properties > Passes with this engine: the passes it writes, as EEVEE's panels show theirs
+    (Blender's Light Groups panel is shown for it too: blender/engine.py)."""
+
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "view_layer"
+    bl_parent_id = "VIEWLAYER_PT_layer_passes"
+    COMPAT_ENGINES = {ENGINE_ID}
+    flags: tuple = ()  # (owner: "" the view layer, "shaderdemo" ours; property)
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = property_layout(self)
+        view_layer = context.view_layer
+        col = layout.column(heading="Include", align=True)
+        for owner, name in self.flags:
+            col.prop(getattr(view_layer, owner) if owner else view_layer, name)
+
+
+class VIEWLAYER_PT_shaderdemo_passes_data(PassesPanel, bpy.types.Panel):
+    bl_label = "Data"
+    flags = (("", "use_pass_combined"), ("", "use_pass_z"), ("", "use_pass_mist"), ("", "use_pass_normal"),
+             ("", "use_pass_position"), ("", "use_pass_object_index"), ("", "use_pass_material_index"))
+
+
+class VIEWLAYER_PT_shaderdemo_passes_light(PassesPanel, bpy.types.Panel):
+    bl_label = "Light"
+    flags = (("", "use_pass_shadow"), ("", "use_pass_emit"), ("", "use_pass_environment"))
+
+
+class VIEWLAYER_PT_shaderdemo_passes_ours(PassesPanel, bpy.types.Panel):
+    bl_label = "Shader Demo"
+    flags = (("shaderdemo", "use_pass_outline"), ("shaderdemo", "use_pass_cel_band"),
+             ("shaderdemo", "use_pass_shadow_factors"), ("shaderdemo", "use_pass_pre_blur"))
+
+
 # Each effect's settings: a sub-panel of its own under the owner's panel, in the N-panel and in the
 # Properties editor, its on/off toggle in the header (as EEVEE's), drawn by the effect's `draw`.
 PARENTS = {"Scene": (VIEW3D_PT_shaderdemo_scene, RENDER_PT_shaderdemo),
@@ -320,6 +370,7 @@ EFFECT_PANELS = tuple(effect_panel(effect, owner, settings, parent)
                       for effect in EFFECTS for o, settings in effect.settings.items() if o == owner)
 CLASSES = (VIEW3D_PT_shaderdemo_scene, VIEW3D_PT_shaderdemo_object, VIEW3D_PT_shaderdemo_light,
            RENDER_PT_shaderdemo, OBJECT_PT_shaderdemo, DATA_PT_shaderdemo_light, *EFFECT_PANELS,
+           VIEWLAYER_PT_shaderdemo_passes_data, VIEWLAYER_PT_shaderdemo_passes_light, VIEWLAYER_PT_shaderdemo_passes_ours,
            VIEW3D_PT_shaderdemo_stats, VIEW3D_PT_shaderdemo_shaders)  # sub-panels show in this order
 
 

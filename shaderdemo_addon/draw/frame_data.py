@@ -43,10 +43,13 @@ def finite_color(rgb) -> np.ndarray:
     return np.clip(np.asarray(rgb, dtype=np.float64), 0.0, MAX_LIGHT_VALUE)
 
 
-def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=()) -> bytes:
+def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=(), light_groups=(),
+                    world_group: str = "") -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
-    and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light)."""
+    and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light); each
+    light's (and the World's) index in `light_groups`, the group names the render passes write."""
     slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
+    groups = {name: index for index, name in enumerate(light_groups)}
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
     data[VIEW_PROJECTION] = column_major(camera.view_projection)
     if camera.is_orthographic:
@@ -55,20 +58,21 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         data[16:20] = [*camera.position[:3], 1.0]
     data[20:24] = [*finite_color(ambient[:3]), 1.0]
     suns, local_lights = suns[:MAX_SUNS], local_lights[:MAX_LOCAL_LIGHTS]
-    data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)), len(local_lights), 0]
+    data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)), len(local_lights),
+                                                               groups.get(world_group, -1)]
     if suns:
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
         block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
         block[:, 3] = [slots.get(id(s), -1) for s in suns]
         block[:, 4:7] = finite_color([s.color[:3] for s in suns])
-        block[:, 7] = 1.0
+        block[:, 7] = [groups.get(s.light_group, -1) for s in suns]
     if local_lights:
         block = data[LOCAL_LIGHTS_OFFSET:LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * len(local_lights)]
         block = block.reshape(-1, LOCAL_LIGHT_FLOATS)
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
-                     light.specular_strength, light.specular_hardness, slots.get(id(light), -1), 0.0, 0.0,
-                     0.0] for light in local_lights]
+                     light.specular_strength, light.specular_hardness, slots.get(id(light), -1),
+                     groups.get(light.light_group, -1), 0.0, 0.0] for light in local_lights]
     for shadow in shadows:
         block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]
         scale, offset = 32, 32 + 4 * MAX_CASCADES

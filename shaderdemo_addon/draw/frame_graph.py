@@ -20,7 +20,7 @@ from typing import Callable
 import gpu
 import numpy as np
 
-SCENE_COLOR = "scene_color"  # what the scene passes draw into; cleared to the background
+SCENE_COLOR = "scene_color"  # what the scene passes draw into; cleared to the background (TargetSpec.background)
 SCENE_DEPTH = "scene_depth"
 BYTES_PER_TEXEL = {"RGBA32F": 16, "RGBA16F": 8, "RGBA8": 4, "DEPTH_COMPONENT32F": 4, "R32F": 4, "RG32F": 8}
 
@@ -28,11 +28,13 @@ BYTES_PER_TEXEL = {"RGBA32F": 16, "RGBA16F": 8, "RGBA8": 4, "DEPTH_COMPONENT32F"
 @dataclass(frozen=True)
 class TargetSpec:
     """A render target: format, size as a fraction of the frame, and whether its first write
-    needs a clear (full-screen passes overwrite every texel and need none)."""
+    needs a clear (full-screen passes overwrite every texel and need none), to the frame's
+    background (`background`: the scene colour, a light group of the World) or else to 0."""
 
     format: str
     scale: float = 1.0
     clear: bool = True
+    background: bool = False
 
     @property
     def is_depth(self) -> bool:
@@ -208,7 +210,7 @@ class FrameGraph:
         for name, texture in ctx.textures.items():
             spec = self.targets.get(name)
             if name not in self.provided and spec is not None and (spec.is_depth or spec.clear):
-                clear_texture(texture, tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
+                clear_texture(texture, tuple(clear_color) if spec.background else (0.0, 0.0, 0.0, 0.0))
 
     def _allocate(self, name: str, ctx: FrameContext, pool: TexturePool, clear_color: tuple, stats: dict) -> None:
         spec = self.targets[name]
@@ -216,7 +218,7 @@ class FrameGraph:
         height = max(1, round(ctx.height * spec.scale))
         texture = pool.acquire(width, height, spec.format)
         if spec.is_depth or spec.clear:
-            clear_texture(texture, tuple(clear_color) if name == SCENE_COLOR else (0.0, 0.0, 0.0, 0.0))
+            clear_texture(texture, tuple(clear_color) if spec.background else (0.0, 0.0, 0.0, 0.0))
         ctx.textures[name] = texture
         stats["textures"].append({
             "name": name, "size": [width, height], "format": spec.format,

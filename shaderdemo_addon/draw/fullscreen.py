@@ -15,10 +15,11 @@ from .shaders import shader_info
 
 
 def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_constants=(), defines=(),
-                           uniform_block: tuple[str, str, str] | None = None) -> gpu.types.GPUShaderCreateInfo:
+                           uniform_block: tuple[str, str, str] | None = None,
+                           outputs: tuple[str, ...] = ("out_color",)) -> gpu.types.GPUShaderCreateInfo:
     """glsl/fullscreen_vert.glsl + `fragment`, FLOAT_2D samplers at slots 0.., push constants as
-    (type, name), defines as NAME or (NAME, value), and an optional (typedef source, struct,
-    instance name) uniform block at slot 0."""
+    (type, name), defines as NAME or (NAME, value), an optional (typedef source, struct,
+    instance name) uniform block at slot 0, and the vec4 outputs in slot order."""
     info = shader_info(defines)
     if uniform_block is not None:
         typedef, struct, instance = uniform_block
@@ -29,7 +30,8 @@ def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_c
     for kind, name in push_constants:
         info.push_constant(kind, name)
     info.vertex_in(0, "VEC2", "pos")
-    info.fragment_out(0, "VEC4", "out_color")
+    for slot, name in enumerate(outputs):
+        info.fragment_out(slot, "VEC4", name)
     info.vertex_source(load_glsl("fullscreen_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info

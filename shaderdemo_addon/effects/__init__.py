@@ -31,6 +31,7 @@ EFFECTS = (
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),
     effect("wireframe", "Wireframe"),
+    effect("render_passes", "Render Passes"),
     effect("fog", "Depth Fog"),
     effect("post_aa", "Post Anti-Aliasing"),
     effect("blur", "Blur"),

@@ -2,7 +2,8 @@
 never changed after build_snapshot. The effects' plan hooks fill it before any pass is added (the
 shadow maps this frame draws and reads, the surface outputs other effects read, the screen
 outlines' palette slots); the inspector's passes record the stages it can show; planning and
-passes add warnings."""
+passes add warnings; the render passes the frame is asked for (render_passes, from the view layer and
+the inspector) and where the effects that make them leave them (pass_outputs)."""
 
 from __future__ import annotations
 
@@ -15,6 +16,8 @@ class FramePlan:
     stages: list = field(default_factory=list)  # what the inspector can show (effects/inspector)
     surface_outputs: set = field(default_factory=set)  # lit's extra targets another effect reads this frame
     outline_ids: dict = field(default_factory=dict)  # object index -> screen-outline palette slot (edge_outline)
+    render_passes: set = field(default_factory=set)  # pass names asked this frame (scene/render_passes.py)
+    pass_outputs: list = field(default_factory=list)  # draw/pass_outputs.py PassOutput, as the effects made them
     warnings: list = field(default_factory=list)
 
     def shadow_slot(self, light) -> int:

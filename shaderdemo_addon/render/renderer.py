@@ -30,7 +30,7 @@ MAX_VIEWPORTS = 4  # viewports whose accumulated samples are kept (the least rec
 
 def frame_targets(color_format: str) -> dict[str, TargetSpec]:
     """The scene's targets and every effect's TARGETS. Only targets a kept pass touches get allocated."""
-    targets = {SCENE_COLOR: TargetSpec(color_format), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F")}
+    targets = {SCENE_COLOR: TargetSpec(color_format, background=True), SCENE_DEPTH: TargetSpec("DEPTH_COMPONENT32F")}
     for effect in effects.EFFECTS:
         targets.update(effect.targets)
     return targets
@@ -63,6 +63,7 @@ class Renderer:
         self.effect_caches = {e.name: e.hook("Cache")() for e in effects.EFFECTS if e.hook("Cache") is not None}
         self.pool = TexturePool()
         self.last_stats: dict = {}
+        self.frame_passes: list = []  # the last frame's render passes: (PassOutput, texture holding it)
         self.viewport_samples: dict = {}  # viewport id -> the Accumulation of its samples so far
         self.scene_updates = 0  # depsgraph updates seen (blender/handlers.py): a viewport sum restarts
         self._white_texture = None
@@ -87,7 +88,7 @@ class Renderer:
             cache.begin_frame()
         snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive)
         self.meshes.end_frame(_live_object_uids)
-        plan = FramePlan()  # beside the snapshot, which is not changed from here on
+        plan = FramePlan(render_passes=set(snapshot.values.passes.names))  # beside the snapshot, not changed from here on
         for effect in effects.EFFECTS:
             plan_hook = effect.hook("plan")
             if plan_hook is not None:
@@ -109,6 +110,7 @@ class Renderer:
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
+        self.frame_passes = [(output, ctx.textures[output.target]) for output in plan.pass_outputs]
         self.pool.end_frame()
         for effect in effects.EFFECTS:
             after_frame = effect.hook("after_frame")
@@ -134,6 +136,8 @@ class Renderer:
             waves=sum(o.waves for o in snapshot.objects),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),
+            render_passes=[output.name for output in plan.pass_outputs],
+            unsupported_passes=list(snapshot.values.passes.unsupported),
             skipped=snapshot.skipped,
             warnings=snapshot.warnings + plan.warnings + self.shaders.frame_warnings(),
             invalid_values=list(snapshot.report.issues),  # what the boundary replaced (also in warnings)
@@ -151,7 +155,8 @@ class Renderer:
             total = 1  # the inspector shows one sample's intermediate targets
         if not interactive:
             return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
-                                         snapshot.values.filter_size, between_samples=between_samples)
+                                         snapshot.values.filter_size, between_samples=between_samples,
+                                         pass_outputs=plan.pass_outputs)
         accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
         self.viewport_samples[view_id] = accumulation  # the most recent last
         while len(self.viewport_samples) > MAX_VIEWPORTS:
@@ -160,7 +165,8 @@ class Renderer:
         if key != accumulation.key:
             accumulation.restart(key)
         return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
-                                     snapshot.values.filter_size, accumulation, per_call=1)
+                                     snapshot.values.filter_size, accumulation, per_call=1,
+                                     pass_outputs=plan.pass_outputs)
 
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
@@ -171,7 +177,8 @@ class Renderer:
             plan.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
                                  f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
-                                    settings.saturate, plan.shadow_maps)
+                                    settings.saturate, plan.shadow_maps, settings.passes.light_groups,
+                                    settings.world_light_group)
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:
@@ -243,6 +250,7 @@ class Renderer:
         self._fullscreen_batch = None
         self._no_shadow = None
         self.last_stats = {}
+        self.frame_passes = []
 
 
 def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, total: int, updates: int) -> tuple:

@@ -4,6 +4,9 @@
 - SAMPLE passes before the first RESOLVE pass (surfaces, hulls, the screen-space outline, the
   wireframe) run once per sample with the camera jittered (effects/sampling: only the camera part of
   the frame's uniform block is re-packed), and their colour is added to a float32 accumulation.
+- Render passes for the compositor (draw/pass_outputs.py) are accumulated beside the colour: the
+  mean of the samples (AVERAGE), or the first sample's value (FIRST: depth and indices, which are
+  not averaged across edges).
 - RESOLVE passes (the blur) run once on the accumulated image, divided by the sample count.
 - SAMPLE passes after them (the light widgets, which draw over the blurred frame) draw per sample
   into a transparent overlay of their own, accumulated too and composited over the result, so their
@@ -25,6 +28,7 @@ import gpu
 from ..draw.frame_data import object_uniform_buffers, uniform_buffer, with_view_projection
 from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, TexturePool
 from ..draw.fullscreen import draw_fullscreen_into
+from ..draw.pass_outputs import AVERAGE, FIRST
 from ..effects.sampling import jittered, sample_offsets
 from ..scene.snapshot import all_objects
 
@@ -81,11 +85,12 @@ def frame_parts(graph: FrameGraph) -> FrameParts:
 
 def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_color: tuple, total: int,
                  filter_size: float, accumulation: Accumulation | None = None, per_call: int | None = None,
-                 between_samples=None) -> dict:
+                 between_samples=None, pass_outputs=()) -> dict:
     """Run the frame's passes for `total` samples (the viewport: `per_call` more samples into
     `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
     the image holds), `samples_target` and `samples_cancelled`: between_samples(done, total), asked
-    after each sample but the last, said stop."""
+    after each sample but the last, said stop. The targets of `pass_outputs` (PassOutput) hold
+    their passes' samples afterwards, averaged or the first."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
     if total <= 1:  # today's frame, exactly (and nothing accumulated: a viewport redraws it anew)
@@ -96,6 +101,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     first = accumulation.count
     count = max(0, min(total - first, total if per_call is None else per_call))
     cancelled, sample_ms = False, []
+    pass_targets = {o.target: o.samples for o in pass_outputs if o.samples in (AVERAGE, FIRST)}
     if count:
         graph.execute(ctx, pool, clear_color, parts.once, stats)
     raw = ctx.resources.frame_raw
@@ -117,6 +123,11 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)
         _scale_into(ctx, scene_color, accumulation.texture("color", ctx.width, ctx.height),
                     1.0, "NONE" if index == 0 else "ADDITIVE_PREMULT")
+        for name, samples in pass_targets.items():
+            if samples == AVERAGE or index == 0:
+                _scale_into(ctx, graph.target(name, ctx, pool, clear_color, stats),
+                            accumulation.texture(f"pass {name}", ctx.width, ctx.height), 1.0,
+                            "NONE" if index == 0 else "ADDITIVE_PREMULT")
         if parts.overlay:
             _clear(overlay)
             for name in parts.overlay_targets:
@@ -128,7 +139,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                 del ctx.textures[name]
         accumulation.count = index + 1
         sample_ms.append((time.perf_counter() - start) * 1000.0)
-    _resolve(graph, ctx, pool, clear_color, parts, accumulation, stats)
+    _resolve(graph, ctx, pool, clear_color, parts, accumulation, stats, pass_targets)
     ran = set(stats["passes"])
     stats["passes"] = [p.name for p in graph.passes if p.name in ran]  # in the frame's order, not the runs'
     stats.update(samples=accumulation.count, samples_target=total, samples_cancelled=cancelled,
@@ -136,15 +147,20 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     return stats
 
 
-def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Accumulation, stats: dict) -> None:
-    """The accumulated colour divided by the count where the scene passes leave it, the RESOLVE passes
-    on it, and the accumulated overlay over the result."""
+def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Accumulation, stats: dict,
+             pass_targets: dict) -> None:
+    """The accumulated colour divided by the count where the scene passes leave it (and each render
+    pass's accumulation into its target), the RESOLVE passes on it, and the accumulated overlay over the result."""
     start = time.perf_counter()
     scale = 1.0 / max(accumulation.count, 1)
     scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)
     _scale_into(ctx, accumulation.texture("color", ctx.width, ctx.height), scene_color, scale, "NONE")
+    for name, samples in pass_targets.items():
+        _scale_into(ctx, accumulation.texture(f"pass {name}", ctx.width, ctx.height),
+                    graph.target(name, ctx, pool, clear_color, stats), scale if samples == AVERAGE else 1.0, "NONE")
     stats["ms"]["samples_resolve"] = (time.perf_counter() - start) * 1000.0
-    for name in ("color", "overlay") if parts.overlay else ("color",):
+    accumulated = ["color", *(["overlay"] if parts.overlay else []), *(f"pass {n}" for n in pass_targets)]
+    for name in accumulated:
         texture = accumulation.texture(name, ctx.width, ctx.height)
         stats["textures"].append({"name": f"samples_{name}", "size": [texture.width, texture.height],
                                   "format": ACCUMULATION_FORMAT, "bytes": texture.width * texture.height * 16})

@@ -75,6 +75,11 @@ RULES: dict[str, dict[str, Rule]] = {
     "world": {
         "color": number(0.0, MAX_COLOR),
     },
+    "mist": {  # World.mist_settings, for the Mist pass
+        "start": number(0.0, MAX_DISTANCE),
+        "depth": number(0.0, MAX_DISTANCE),
+        "falloff": ANY,
+    },
     "object": {  # Object.shaderdemo
         "shading_model": ANY,
     },
@@ -301,6 +306,11 @@ def scene_settings(scene, report: Report) -> Checked:
 def render_settings(scene, report: Report) -> Checked:
     return report.cached(("render", scene.as_pointer()),
                          lambda: Checked(scene.render, "render", f"scene '{scene.name}' render", report))
+
+
+def mist_settings(world, report: Report) -> Checked:
+    return report.cached(("mist", world.as_pointer()),
+                         lambda: Checked(world.mist_settings, "mist", f"world '{world.name}' mist", report))
 
 
 def world_color(world, report: Report) -> tuple:

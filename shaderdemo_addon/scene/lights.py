@@ -20,6 +20,7 @@ class SunLight:
     casts_shadow: bool = False  # Blender's use_shadow
     shadow_resolution: int = 0  # per-light override, 0: the scene's
     uid: int = 0  # the light object's session_uid: what its cached shadow map is keyed by
+    light_group: str = ""  # Object > Shading > Light Group (the Combined_<group> pass it lights)
 
 
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
@@ -48,6 +49,7 @@ class LocalLight:
     casts_shadow: bool = False
     shadow_resolution: int = 0
     uid: int = 0
+    light_group: str = ""
 
     @property
     def falloff_code(self) -> int:
@@ -70,12 +72,13 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         return
     color = np.array(light.color, dtype=np.float64) * light.energy
     units = snapshot.values.light_units
+    group = getattr(ob.original, "lightgroup", "")
     if light.type == "SUN":
         snapshot.suns.append(SunLight(ob.name, z_axis / length, color * light_units.SUN_SCALE[units],
                                       world[:3, 3].copy(),
                                       casts_shadow=bool(light.use_shadow),
                                       shadow_resolution=int(light.shaderdemo.shadows.resolution),
-                                      uid=ob.original.session_uid))
+                                      uid=ob.original.session_uid, light_group=group))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"
@@ -91,7 +94,7 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         specular_hardness=float(settings.local_lights.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
         casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadows.resolution),
-        uid=ob.original.session_uid,
+        uid=ob.original.session_uid, light_group=group,
     ))
 
 

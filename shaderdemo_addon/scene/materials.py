@@ -6,7 +6,7 @@ snapshot keeps: the renderer uploads them."""
 from __future__ import annotations
 
 import warnings as python_warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -32,6 +32,7 @@ class MaterialLook:
     alpha_threshold: float = 0.5  # CLIP: drawn where alpha >= this
     source: str = "Viewport Display"  # what it was read from, for the material panel
     uv_map: str = ""  # the UV map the Image Texture names ('' = the active one)
+    pass_index: int = 0  # Material > Settings > Pass Index (the IndexMA pass)
 
     @property
     def blended(self) -> bool:
@@ -47,7 +48,8 @@ def material_look(material, report: boundary.Report | None = None) -> MaterialLo
     if material is None:
         return DEFAULT_LOOK
     report = report or boundary.Report()
-    return report.cached(("material look", material.as_pointer()), lambda: _read_look(material, report))
+    return report.cached(("material look", material.as_pointer()),
+                         lambda: replace(_read_look(material, report), pass_index=int(material.pass_index)))
 
 
 def _uses_nodes(material) -> bool:

@@ -19,6 +19,7 @@ from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
 from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
 from .point_clouds import point_cloud_arrays
+from .render_passes import NO_PASSES, PassRequest, pass_request
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
@@ -39,6 +40,8 @@ class DrawObject:
     index: int = 0  # the frame's per-object uniform block: snapshot.objects, then holdouts, then shadow_only
     camera: str = DRAW  # scene/visibility.py: DRAW, HOLDOUT or HIDDEN (from the camera; still casts shadows)
     visible_shadow: bool = True  # Ray Visibility > Shadow
+    pass_index: int = 0  # Object > Relations > Pass Index (the IndexOB pass)
+    light_group: str = ""  # Object > Shading > Light Group: where its emission goes (Combined_<group>)
 
     @property
     def waves(self) -> bool:
@@ -74,6 +77,9 @@ class FrameValues:
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
     filter_size: float = 1.5  # Scene.render.filter_size: the film filter's radius in pixels (effects/sampling)
+    passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (F12 only)
+    environment: tuple = (0.0, 0.0, 0.0, 1.0)  # the background before a transparent film (the Env pass)
+    world_light_group: str = ""  # the World's Light Group: the ambient's and the background's
 
     def __getattr__(self, name: str):
         """An effect's frame values: `values.blur`, `values.fog`."""
@@ -153,12 +159,13 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
     else:
         background = world_background
     render = boundary.render_settings(scene, report)
+    environment = background
     if render.film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     values = {effect.name: effect.frame_values(getattr(records, effect.name)) for effect, _ in scene_effects}
     return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
                          purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes,
-                       filter_size=float(render.filter_size))
+                       filter_size=float(render.filter_size), environment=tuple(environment))
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,
@@ -172,7 +179,11 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
     object_settings, light_settings = owned_by(effects, "Object"), owned_by(effects, "Light")
-    snapshot = SceneSnapshot(camera=camera, values=read_frame_values(scene, effects, purpose, report),
+    values = read_frame_values(scene, effects, purpose, report)
+    if purpose == "RENDER":
+        values = replace(values, passes=pass_request(depsgraph.view_layer, scene.world, report),
+                         world_light_group=getattr(scene.world, "lightgroup", "") if scene.world is not None else "")
+    snapshot = SceneSnapshot(camera=camera, values=values,
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
@@ -292,5 +303,6 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
-        camera=camera_use, visible_shadow=casts_shadow(original),
+        camera=camera_use, visible_shadow=casts_shadow(original), pass_index=int(original.pass_index),
+        light_group=getattr(original, "lightgroup", ""),
     ))

@@ -15,7 +15,7 @@ from .. import cel, lit
 from ..shadows import shadow_target
 
 
-def _families() -> dict:
+def surface_families() -> dict:
     """shading model -> (surface family, per-object uniforms)."""
     families = {model: (lit.SURFACE_FAMILY, lit.object_uniforms) for model in lit.SHADING_MODELS}
     families["CEL"] = (cel.SURFACE_FAMILY, cel.object_uniforms)
@@ -31,7 +31,7 @@ def back_to_front(snapshot, objects) -> list:
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     """One pass when some drawn object has a Blended material; none otherwise."""
-    families = _families()
+    families = surface_families()
     objects = [o for o in snapshot.objects if o.shading_model in families and o.entry.arrays.triangle_count
                and any(o.material(i).blended for i in o.entry.arrays.triangles_by_material)]
     if not objects:

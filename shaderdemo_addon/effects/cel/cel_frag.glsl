@@ -24,4 +24,5 @@ void main()
   surface_alpha_test(base.a); /* after fwidth, which needs every fragment of the quad */
   out_color = surface_final_color(color, base.a); /* + emission */
   write_surface_outputs(n, light, color); /* the light before the bands (clamped to [0, 1]) */
+  write_render_passes(n, base.rgb, color, true, 0.0, float(cel_band(intensity) + 1));
 }

@@ -2,6 +2,18 @@
  * from high to low; an intensity exactly at a threshold falls in the band below (`>`). Mirrored by
  * effects/cel/__init__.py: cel_reference. */
 
+/* The band an intensity falls in by the hard rule: 0 the brightest .. count - 1 (the Cel Band pass). */
+int cel_band(float intensity)
+{
+  int count = clamp(cel_band_count, 1, MAX_CEL_BANDS);
+  for (int i = 0; i < count - 1; i++) {
+    if (intensity > cel_thresholds[i]) {
+      return i;
+    }
+  }
+  return count - 1;
+}
+
 float cel_factor(float intensity, float soft_width)
 {
   int count = clamp(cel_band_count, 1, MAX_CEL_BANDS);

@@ -45,7 +45,10 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     info.vertex_in(2, "VEC2", "uv")
     info.vertex_in(3, "VEC4", "col")  # a colour attribute, in the batches of materials that use one
     info.vertex_out(interface)
-    info.fragment_out(0, "VEC4", "out_color")
+    if "RENDER_PASSES" in defines:  # a draw of the render passes alone (effects/render_passes)
+        render_pass_outputs(info, defines)
+    else:
+        info.fragment_out(0, "VEC4", "out_color")
     if "WRITE_NORMALS" in defines:
         info.fragment_out(1, "VEC4", "out_normal")
         info.push_constant("FLOAT", "outline_id")
@@ -56,6 +59,16 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
     info.vertex_source(load_glsl("lit_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info
+
+
+def render_pass_outputs(info, defines) -> None:
+    """The outputs of a render-pass draw, in the order of its defines: out_pass_<name> for each
+    WRITE_PASS_<NAME>, then out_group_<k> for each light group it writes (surface_lib.glsl)."""
+    info.push_constant("VEC4", "pass_ids")  # object pass index, material pass index, the object's light group
+    names = [f"out_{d[len('WRITE_'):].lower()}" for d in defines if isinstance(d, str) and d.startswith("WRITE_PASS_")]
+    groups = next((int(d[1]) for d in defines if isinstance(d, tuple) and d[0] == "LIGHT_GROUP_COUNT"), 0)
+    for slot, name in enumerate([*names, *(f"out_group_{k}" for k in range(groups))]):
+        info.fragment_out(slot, "VEC4", name)
 
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
@@ -87,26 +100,29 @@ class SurfaceFamily:
     defines: tuple = ()
 
 
-def surface_variant(family: SurfaceFamily, snapshot, plan) -> tuple[str, callable]:
+def surface_variant(family: SurfaceFamily, snapshot, plan, render_passes: tuple = ()) -> tuple[str, callable]:
     """(variant name, builder) for this frame: compile-time sun, local-light and shadow-map counts,
     shadow filter and which maps are cascaded (llvmpipe runs both sides of every branch and unrolls
     only constant loops: 2-6x faster), plus the normals, light and cascade outputs when a
-    screen-space outline or the inspector needs them."""
+    screen-space outline or the inspector needs them; or, given `render_passes` (the defines of a
+    render-pass draw, effects/render_passes), those outputs alone."""
     maps = plan.shadow_maps
     cascaded = sum(1 << m.slot for m in maps if m.cascaded)  # which slots take the cascade path
     bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
     return surface_variant_for(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
                                len(maps), maps[0].filter_code if maps else 0,  # one scene setting
-                               extra_targets(snapshot, plan), cascaded, bands, cascade_slot(plan))
+                               () if render_passes else extra_targets(snapshot, plan), cascaded, bands,
+                               cascade_slot(plan), render_passes)
 
 
 def surface_variant_for(family: SurfaceFamily, suns: int, local: int, shadows: int, shadow_filter: int,
                         outputs: tuple[str, ...] = (), cascaded: int = 0, blend_bands: bool = False,
-                        cascade_output_slot: int = -1) -> tuple[str, callable]:
+                        cascade_output_slot: int = -1, render_passes: tuple = ()) -> tuple[str, callable]:
     """(variant name, builder) of one member of a surface family: `outputs` as extra_targets() gives
     them, `cascaded` a bit per cascaded shadow slot, `blend_bands` the second lookup in cascade
-    bands, `cascade_output_slot` the map the cascade output shows."""
-    extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local))]
+    bands, `cascade_output_slot` the map the cascade output shows, `render_passes` the defines of a
+    render-pass draw."""
+    extra = [("SUN_COUNT", str(suns)), ("LOCAL_LIGHT_COUNT", str(local)), *render_passes]
     extra += [{NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}[target]
               for target in outputs]
     if CASCADE_TARGET in outputs:
@@ -122,6 +138,7 @@ def surface_variant_for(family: SurfaceFamily, suns: int, local: int, shadows: i
                 extra.append("SHADOW_BLEND_BANDS")  # the second lookup in the bands, only when there are bands
                 filter_name += ",bands"
     named = [t if t != CASCADE_TARGET else f"{t}={cascade_output_slot}" for t in outputs]
+    named += ["=".join(d) if isinstance(d, tuple) else d.lower() for d in render_passes]
     variant = f"{family.name}[suns={suns},local={local},shadows={shadows}{filter_name}{''.join(',' + t for t in named)}]"
     return variant, lambda: build_surface_shader(family.fragment, family.push_constants, (*family.defines, *extra))
 
@@ -224,8 +241,9 @@ def bind_surface_shader(ctx: FrameContext, variant: tuple, shadow_count: int):
 
 
 def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow_count: int = 0,
-                outline_ids=None, blended: bool = False) -> None:
-    """Draw one object's batches whose materials are (or, blended=False, are not) Blended."""
+                outline_ids=None, blended: bool = False, material_uniforms=None) -> None:
+    """Draw one object's batches whose materials are (or, blended=False, are not) Blended;
+    material_uniforms(shader, ob, look) sets what a pass needs per material (render passes)."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if shadow_count:
@@ -240,6 +258,8 @@ def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow
         if look.color_attribute is not None:
             batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
         set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
+        if material_uniforms is not None:
+            material_uniforms(shader, ob, look)
         batch.draw(shader)
         ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
 

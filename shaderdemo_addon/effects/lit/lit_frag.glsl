@@ -13,4 +13,5 @@ void main()
   out_color = surface_final_color(color, base.a);
   /* the light target is RGBA16F, whose largest finite value is 65504 */
   write_surface_outputs(n, (shading_model == SHADING_MODEL_LIT) ? min(light, vec3(65504.0)) : vec3(1.0), color);
+  write_render_passes(n, base.rgb, color, shading_model == SHADING_MODEL_LIT, 1.0, 0.0);
 }

@@ -6,7 +6,7 @@
 
 struct SunLight {
   vec4 direction; /* xyz: unit vector from the surface towards the light, w: shadow slot (-1 none) */
-  vec4 color;     /* rgb: light colour x strength */
+  vec4 color;     /* rgb: light colour x strength, w: its light group's index this frame (-1 none) */
 };
 
 /* Spot and point lights. A point light is a spot whose cone never closes. */
@@ -16,7 +16,7 @@ struct LocalLight {
   vec4 color;      /* rgb: colour x intensity, w: cone blend width in (1 - cos) units; 0 = hard edge */
   vec4 params;     /* x: range (< 0: none), y: fall-off (a LIGHT_FALLOFF_* code),
                       z: specular strength, w: specular hardness (>= 1) */
-  vec4 extra;      /* x: shadow slot (-1 none) */
+  vec4 extra;      /* x: shadow slot (-1 none), y: light group index this frame (-1 none) */
 };
 
 /* One light's shadow map (effects/shadows/__init__.py): a spot's single perspective map, a sun's single
@@ -43,7 +43,7 @@ struct FrameData {
   mat4 view_projection;
   vec4 camera_position;  /* xyz: eye (perspective) or unit vector towards the viewer (ortho); w: 1 or 0 */
   vec4 ambient;          /* rgb: ambient floor */
-  ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights */
+  ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights, w: the World's light group (-1 none) */
   SunLight suns[MAX_SUNS];
   LocalLight local_lights[MAX_LOCAL_LIGHTS];
   ShadowData shadows[MAX_SHADOWS];

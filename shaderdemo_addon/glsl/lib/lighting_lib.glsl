@@ -16,6 +16,52 @@
 #  define LOCAL_LIGHTS_IN_FRAME min(frame.counts.z, MAX_LOCAL_LIGHTS)
 #endif
 
+/* The render passes' view of the light (effects/render_passes): each light's diffuse and specular
+ * by light group (LIGHT_GROUP_FIRST .. + LIGHT_GROUP_COUNT of this draw) and over every light, and
+ * the diffuse light with and without the shadows (the Shadow pass). Compiled out otherwise. */
+#ifdef LIGHT_GROUP_COUNT
+vec3 group_diffuse[LIGHT_GROUP_COUNT];
+vec3 group_specular[LIGHT_GROUP_COUNT];
+#endif
+vec3 pass_diffuse = vec3(0.0);  /* every light's and the ambient's */
+vec3 pass_specular = vec3(0.0);
+vec3 pass_shadowed = vec3(0.0);  /* the lights' diffuse (no ambient), with and without shadows */
+vec3 pass_unshadowed = vec3(0.0);
+
+void pass_lights_begin()
+{
+#ifdef LIGHT_GROUP_COUNT
+  for (int k = 0; k < LIGHT_GROUP_COUNT; k++) {
+    group_diffuse[k] = vec3(0.0);
+    group_specular[k] = vec3(0.0);
+  }
+#endif
+}
+
+/* Light of one light group (`group` its index, -1 none) for the group passes. */
+void pass_group_add(float group, vec3 diffuse, vec3 specular)
+{
+#ifdef LIGHT_GROUP_COUNT
+  pass_diffuse += diffuse;
+  pass_specular += specular;
+  int k = int(floor(group + 0.5)) - LIGHT_GROUP_FIRST;
+  if (group > -0.5 && k >= 0 && k < LIGHT_GROUP_COUNT) {
+    group_diffuse[k] += diffuse;
+    group_specular[k] += specular;
+  }
+#endif
+}
+
+/* One light's share: diffuse with its shadow, specular, diffuse without the shadow. */
+void pass_light_add(float group, vec3 diffuse, vec3 specular, vec3 unshadowed)
+{
+  pass_group_add(group, diffuse, specular);
+#ifdef WRITE_PASS_SHADOW
+  pass_shadowed += diffuse;
+  pass_unshadowed += unshadowed;
+#endif
+}
+
 /* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert), times the
  * fraction of each sun that its shadow map says reaches the point. */
 vec3 sun_lambert(vec3 n, vec3 world_position)
@@ -25,7 +71,10 @@ vec3 sun_lambert(vec3 n, vec3 world_position)
     vec3 l = frame.suns[i].direction.xyz;
     float n_dot_l = max(dot(n, l), 0.0);
     if (n_dot_l > 0.0) {
-      sum += n_dot_l * frame.suns[i].color.rgb * shadow_visibility(int(frame.suns[i].direction.w));
+      vec3 unshadowed = n_dot_l * frame.suns[i].color.rgb;
+      vec3 lit = unshadowed * shadow_visibility(int(frame.suns[i].direction.w));
+      sum += lit;
+      pass_light_add(frame.suns[i].color.w, lit, vec3(0.0), unshadowed);
     }
   }
   return sum;
@@ -82,11 +131,13 @@ vec3 view_vector(vec3 world_position)
   return safe_normalize(towards, vec3(0.0, 0.0, 1.0));
 }
 
-/* Diffuse (rgb sum) and specular (rgb sum) of every spot and point light. */
+/* Diffuse (rgb sum) and specular (rgb sum) of every spot and point light. Every shading model
+ * calls this first of its light sums, so it also starts the render passes' sums. */
 void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specular)
 {
   diffuse = vec3(0.0);
   specular = vec3(0.0);
+  pass_lights_begin();
   const int count = LOCAL_LIGHTS_IN_FRAME;
   if (count == 0) {
     return;
@@ -105,11 +156,15 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
     float n_dot_l = max(dot(n, l), 0.0);
     float visible = shadow_visibility(int(light.extra.x));
     vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d) * visible);
-    diffuse += n_dot_l * radiance;
+    vec3 unshadowed = light.color.rgb * (cone * local_attenuation(light, d));
+    vec3 highlight = vec3(0.0);
     if (light.params.z > 0.0 && n_dot_l > 0.0) {
       vec3 h = safe_normalize(l + v, n);
-      specular += light.params.z * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
+      highlight = light.params.z * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
     }
+    diffuse += n_dot_l * radiance;
+    specular += highlight;
+    pass_light_add(light.extra.y, n_dot_l * radiance, highlight, n_dot_l * unshadowed);
   }
 }
 
@@ -120,6 +175,7 @@ vec3 lit_light(vec3 n, vec3 world_position, out vec3 specular)
   vec3 diffuse;
   local_lights(n, world_position, diffuse, specular);
   vec3 light = frame.ambient.rgb + sun_lambert(n, world_position) + diffuse;
+  pass_group_add(float(frame.counts.w), frame.ambient.rgb, vec3(0.0));
   return (frame.counts.y != 0) ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
 }
 

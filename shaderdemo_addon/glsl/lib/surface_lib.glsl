@@ -1,6 +1,10 @@
 /* What the surface families' fragment stages (lit_frag.glsl, cel_frag.glsl) share around their own
  * shading: the two-sided normal, the base colour, and the extra outputs other passes ask for. */
 
+#ifdef RENDER_PASSES
+vec4 out_color; /* a render-pass draw writes the passes alone (write_render_passes) */
+#endif
+
 vec3 surface_normal()
 {
   vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
@@ -120,5 +124,73 @@ void write_surface_outputs(vec3 n, vec3 shown_light, vec3 color)
 #endif
 #ifdef WRITE_CASCADE
   out_cascade = vec4(shadow_cascade_tint(v_world_position, color), 1.0); /* for the pass inspector */
+#endif
+}
+
+#ifdef LIGHT_GROUP_COUNT
+/* Light group k's part of the shaded colour: the colour times the group's share of the light
+ * (base x diffuse + specular, every light and the ambient counted: the groups add up to the colour
+ * when every light is in one), plus the emission (and an unlit colour) of an object in the group. */
+vec3 light_group_color(int k, vec3 base, vec3 shaded, bool lit, float specular_weight)
+{
+  vec3 own = vec3(0.0);
+  bool object_group = int(floor(pass_ids.z + 0.5)) == LIGHT_GROUP_FIRST + k && pass_ids.z > -0.5;
+  if (lit) {
+    vec3 total = base * pass_diffuse + specular_weight * pass_specular;
+    vec3 part = base * group_diffuse[k] + specular_weight * group_specular[k];
+    own = shaded * mix(vec3(0.0), part / max(total, vec3(1e-30)), greaterThan(total, vec3(1e-20)));
+  }
+  else if (object_group) {
+    own = shaded;
+  }
+  return own + (object_group ? emission.rgb : vec3(0.0));
+}
+#endif
+
+/* The render passes of a render-pass draw (effects/render_passes): `base` the base colour,
+ * `shaded` the colour before emission, `lit` whether light shades it (the shading model), of whose
+ * specular `specular_weight` is in it, `band` the cel band (1 the brightest; 0 not cel). */
+void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specular_weight, float band)
+{
+#ifdef WRITE_PASS_NORMAL
+  out_pass_normal = vec4(n, 1.0);
+#endif
+#ifdef WRITE_PASS_IDS
+  out_pass_ids = vec4(pass_ids.xy, band, 1.0);
+#endif
+#ifdef WRITE_PASS_EMISSION
+  out_pass_emission = vec4(emission.rgb, 1.0);
+#endif
+#ifdef WRITE_PASS_SHADOW
+  /* the lights' diffuse with their shadows over without (1: unshadowed, or no light) */
+  out_pass_shadow = vec4(mix(vec3(1.0), pass_shadowed / max(pass_unshadowed, vec3(1e-30)),
+                             greaterThan(pass_unshadowed, vec3(1e-20))), 1.0);
+#endif
+#ifdef WRITE_PASS_SHADOW_MAPS
+  out_pass_shadow_maps = vec4(shadow_visibility(0), shadow_visibility(1), shadow_visibility(2), shadow_visibility(3));
+#endif
+#ifdef LIGHT_GROUP_COUNT
+  out_group_0 = vec4(light_group_color(0, base, shaded, lit, specular_weight), 1.0);
+#  if LIGHT_GROUP_COUNT > 1
+  out_group_1 = vec4(light_group_color(1, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 2
+  out_group_2 = vec4(light_group_color(2, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 3
+  out_group_3 = vec4(light_group_color(3, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 4
+  out_group_4 = vec4(light_group_color(4, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 5
+  out_group_5 = vec4(light_group_color(5, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 6
+  out_group_6 = vec4(light_group_color(6, base, shaded, lit, specular_weight), 1.0);
+#  endif
+#  if LIGHT_GROUP_COUNT > 7
+  out_group_7 = vec4(light_group_color(7, base, shaded, lit, specular_weight), 1.0);
+#  endif
 #endif
 }
