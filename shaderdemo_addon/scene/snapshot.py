@@ -77,7 +77,7 @@ class FrameValues:
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
     filter_size: float = 1.5  # Scene.render.filter_size: the film filter's radius in pixels (effects/sampling)
-    passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (F12 only)
+    passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (none in the viewport)
     environment: tuple = (0.0, 0.0, 0.0, 1.0)  # the background before a transparent film (the Env pass)
     world_light_group: str = ""  # the World's Light Group: the ambient's and the background's
 
@@ -180,9 +180,11 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     report = boundary.Report()  # every value read from Blender goes through the boundary
     object_settings, light_settings = owned_by(effects, "Object"), owned_by(effects, "Light")
     values = read_frame_values(scene, effects, purpose, report)
-    if purpose == "RENDER":
-        values = replace(values, passes=pass_request(depsgraph.view_layer, scene.world, report),
-                         world_light_group=getattr(scene.world, "lightgroup", "") if scene.world is not None else "")
+    request = pass_request(depsgraph.view_layer, scene.world, report)
+    if purpose != "RENDER":  # the viewport writes no passes; its inspector may show one (of these groups)
+        request = replace(request, names=frozenset(), shadow_factors=False, unsupported=())
+    values = replace(values, passes=request,
+                     world_light_group=getattr(scene.world, "lightgroup", "") if scene.world is not None else "")
     snapshot = SceneSnapshot(camera=camera, values=values,
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)

@@ -71,7 +71,8 @@ def plan(snapshot, frame_plan, _cache) -> None:
     """The light groups' and shadow maps' passes join the asked names (the inspector adds its own);
     what the view layer asks that nobody makes is said once."""
     request = snapshot.values.passes
-    frame_plan.render_passes.update(LIGHT_GROUP_PREFIX + group for group in request.light_groups)
+    if snapshot.values.purpose == "RENDER":
+        frame_plan.render_passes.update(LIGHT_GROUP_PREFIX + group for group in request.light_groups)
     if request.shadow_factors:
         frame_plan.render_passes.update(SHADOW_FACTOR_PREFIX + m.source.name for m in frame_plan.shadow_maps)
     if request.unsupported:
