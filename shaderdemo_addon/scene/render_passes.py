@@ -100,16 +100,18 @@ def pass_request(view_layer, world, report: boundary.Report | None = None) -> Pa
 def registered_passes(view_layer, scene) -> list[PassFormat]:
     """Every pass the Render Result of `view_layer` holds for this engine (update_render_passes: what
     the Render Layers node offers): Combined, what it asks for, a Combined_<group> per light group,
-    a Shadow_<light> per shadow-casting light of the layer when the shadow factors are asked."""
+    a Shadow_<light> per shadow-casting light of the scene when the shadow factors are asked."""
     request = pass_request(view_layer, None)
     out = [COMBINED, *(request.formats[name] for name in sorted(request.formats))]
     out += [PassFormat(LIGHT_GROUP_PREFIX + group, "RGB", "COLOR") for group in request.light_groups]
     if request.shadow_factors:
-        out += [PassFormat(SHADOW_FACTOR_PREFIX + name, "X", "VALUE") for name in shadow_casting_lights(view_layer)]
+        out += [PassFormat(SHADOW_FACTOR_PREFIX + name, "X", "VALUE") for name in shadow_casting_lights(scene)]
     return out
 
 
-def shadow_casting_lights(view_layer) -> list[str]:
-    """Names of the layer's light objects whose light casts shadows (use_shadow), sorted."""
-    return sorted(ob.name for ob in view_layer.objects if ob.type == "LIGHT" and ob.data is not None
+def shadow_casting_lights(scene) -> list[str]:
+    """Names of the scene's light objects whose light casts shadows (use_shadow), sorted: the scene's, not
+    the view layer's, whose object list is not brought up to date before a render on 4.2 (one excluded
+    from the layer gets a pass of 1: unshadowed)."""
+    return sorted(ob.name for ob in scene.objects if ob.type == "LIGHT" and ob.data is not None
                   and getattr(ob.data, "use_shadow", False))

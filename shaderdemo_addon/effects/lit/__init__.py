@@ -67,8 +67,10 @@ def render_pass_outputs(info, defines) -> None:
     info.push_constant("VEC4", "pass_ids")  # object pass index, material pass index, the object's light group
     names = [f"out_{d[len('WRITE_'):].lower()}" for d in defines if isinstance(d, str) and d.startswith("WRITE_PASS_")]
     groups = next((int(d[1]) for d in defines if isinstance(d, tuple) and d[0] == "LIGHT_GROUP_COUNT"), 0)
-    for slot, name in enumerate([*names, *(f"out_group_{k}" for k in range(groups))]):
+    outputs = [*names, *(f"out_group_{k}" for k in range(groups))]
+    for slot, name in enumerate(outputs):
         info.fragment_out(slot, "VEC4", name)
+    info.define("FIRST_PASS_OUTPUT", outputs[0])
 
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks

@@ -130,7 +130,8 @@ void write_surface_outputs(vec3 n, vec3 shown_light, vec3 color)
 #ifdef LIGHT_GROUP_COUNT
 /* Light group k's part of the shaded colour: the colour times the group's share of the light
  * (base x diffuse + specular, every light and the ambient counted: the groups add up to the colour
- * when every light is in one), plus the emission (and an unlit colour) of an object in the group. */
+ * when every light is in one; where no light arrives, what is shaded anyway, as the cel bands' floor,
+ * is the World's), plus the emission (and an unlit colour) of an object in the group. */
 vec3 light_group_color(int k, vec3 base, vec3 shaded, bool lit, float specular_weight)
 {
   vec3 own = vec3(0.0);
@@ -138,7 +139,8 @@ vec3 light_group_color(int k, vec3 base, vec3 shaded, bool lit, float specular_w
   if (lit) {
     vec3 total = base * pass_diffuse + specular_weight * pass_specular;
     vec3 part = base * group_diffuse[k] + specular_weight * group_specular[k];
-    own = shaded * mix(vec3(0.0), part / max(total, vec3(1e-30)), greaterThan(total, vec3(1e-20)));
+    vec3 unlit = vec3((frame.counts.w == LIGHT_GROUP_FIRST + k) ? 1.0 : 0.0);
+    own = shaded * mix(unlit, part / max(total, vec3(1e-30)), greaterThan(total, vec3(1e-20)));
   }
   else if (object_group) {
     own = shaded;
@@ -192,5 +194,12 @@ void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specula
 #  if LIGHT_GROUP_COUNT > 7
   out_group_7 = vec4(light_group_color(7, base, shaded, lit, specular_weight), 1.0);
 #  endif
+#endif
+#ifdef RENDER_PASSES
+  /* Never taken (pass_ids.w is 0), but it keeps every input of the shading live, so a draw that writes
+   * only normals still has the uniforms the draw sets (a uniform compiled out cannot be set). */
+  if (pass_ids.w > 0.5) {
+    FIRST_PASS_OUTPUT.w = out_color.r;
+  }
 #endif
 }
