@@ -4,7 +4,9 @@ any width from 1 to 256 pixels, anti-aliased, in the nearest object's colour and
 lines (creases, depth steps, two outlined objects meeting) come from the frame's normals and
 depth. It runs, and the surface passes write normals (alpha: the object's palette slot), only
 when some object uses it. GLSL: outline_seed_frag.glsl, outline_flood_frag.glsl (the jump
-flood), outline_edges_frag.glsl (the composite), outline_palette.glsl.
+flood), outline_edges_frag.glsl (the composite), outline_palette.glsl. When the frame makes the
+Outline render pass (effects/outline: outline_pass_asked), the composite draws its lines into the
+pass's target too, premultiplied over the hulls there (the variant "outline_edges_pass").
 """
 
 from __future__ import annotations
@@ -15,11 +17,12 @@ import gpu
 import numpy as np
 
 from ...draw.frame_data import uniform_buffer
-from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
-from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
+from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer
+from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...core.glsl_source import glsl_define, load_glsl
 from ..lit import NORMALS_TARGET
+from ..outline import OUTLINE_PASS, outline_pass_asked
 
 DEPTH_THRESHOLD = 0.05  # a 5 % jump in view depth is an edge
 CREASE_ANGLE = math.radians(40.0)  # normals further apart than this are a crease
@@ -36,15 +39,17 @@ def _build_flood_shader() -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info("outline_flood_frag.glsl", ("seed_texture",), (("INT", "flood_step"),))
 
 
-def _build_edge_shader() -> gpu.types.GPUShaderCreateInfo:
+def _build_edge_shader(write_pass: bool = False) -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "outline_edges_frag.glsl", ("normal_texture", "depth_texture", "seed_texture"),
         (*PUSH_CONSTANTS, ("FLOAT", "depth_threshold"), ("FLOAT", "crease_cosine")),
-        uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"))
+        defines=("WRITE_PASS_OUTLINE",) if write_pass else (),
+        uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"),
+        outputs=("out_color", "out_outline") if write_pass else ("out_color",))
 
 
 SHADERS = {"outline_seeds": _build_seed_shader, "outline_flood": _build_flood_shader,
-           "outline_edges": _build_edge_shader}
+           "outline_edges": _build_edge_shader, "outline_edges_pass": lambda: _build_edge_shader(True)}
 
 
 def screen_outline_ids(snapshot) -> dict[int, int]:
@@ -83,8 +88,9 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         graph.declare(name, SEED_SPEC)
     steps = flood_steps(widest)
     nearest = SEEDS[len(steps) % 2]  # where the last flood pass writes
+    targets = (frame, OUTLINE_PASS) if outline_pass_asked(plan) else (frame,)
     return [RenderPass("outline_flood", lambda ctx: draw_flood(ctx, steps), writes=SEEDS, reads=(NORMALS_TARGET,)),
-            RenderPass("outline_edges", lambda ctx: draw_edges(ctx, ids, frame, nearest), writes=(frame,),
+            RenderPass("outline_edges", lambda ctx: draw_edges(ctx, ids, targets, nearest), writes=targets,
                        reads=(NORMALS_TARGET, SCENE_DEPTH, nearest))]
 
 
@@ -115,9 +121,9 @@ def draw_flood(ctx: FrameContext, steps: list[int]) -> None:
         draw_fullscreen(ctx, "outline_flood", target, bind_flood)
 
 
-def draw_edges(ctx: FrameContext, outline_ids: dict, frame: str, nearest: str) -> None:
-    """The outline colour over the frame, premultiplied: outside the silhouettes by distance,
-    inner lines inside them (the rest discarded)."""
+def draw_edges(ctx: FrameContext, outline_ids: dict, targets: tuple, nearest: str) -> None:
+    """The outline colour over the frame (targets[0]), premultiplied: outside the silhouettes by
+    distance, inner lines inside them (the rest discarded); over the Outline pass too (targets[1])."""
     def bind(shader):
         palette = uniform_buffer(pack_palette(ctx.snapshot, outline_ids))
         shader.uniform_block("palette", palette)
@@ -129,7 +135,10 @@ def draw_edges(ctx: FrameContext, outline_ids: dict, frame: str, nearest: str) -
         shader.uniform_float("crease_cosine", math.cos(CREASE_ANGLE))
         return palette
 
-    draw_fullscreen(ctx, "outline_edges", frame, bind, blend="ALPHA_PREMULT")
+    shader = ctx.shaders.get("outline_edges_pass" if len(targets) > 1 else "outline_edges")
+    draw_fullscreen_into(framebuffer(ctx, targets), ctx.textures[targets[0]], shader, ctx.resources.fullscreen_batch,
+                         bind, blend="ALPHA_PREMULT")
+    ctx.count_draw(1)
 
 
 def silhouette_distance(silhouette: np.ndarray, chunk: int = 1 << 22) -> np.ndarray:

@@ -12,6 +12,15 @@
 
 #define MAX_INNER_REACH 4
 
+/* The line's premultiplied colour over the frame, and over the Outline render pass when it is made. */
+void write_outline(vec4 color)
+{
+  out_color = color;
+#ifdef WRITE_PASS_OUTLINE
+  out_outline = color;
+#endif
+}
+
 float view_depth(ivec2 texel)
 {
   return view_depth(texelFetch(depth_texture, texel, 0).r);
@@ -33,7 +42,7 @@ void main()
     if (coverage <= 0.0) {
       discard;
     }
-    out_color = vec4(palette.entries[slot].rgb * coverage, coverage);
+    write_outline(vec4(palette.entries[slot].rgb * coverage, coverage));
     return;
   }
   float z_here = view_depth(p);
@@ -55,5 +64,5 @@ void main()
   if (!edge) {
     discard;
   }
-  out_color = vec4(palette.entries[id_here].rgb, 1.0);
+  write_outline(vec4(palette.entries[id_here].rgb, 1.0));
 }

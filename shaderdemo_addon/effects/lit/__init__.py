@@ -212,7 +212,10 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 
 
 def object_uniforms(shader, ob) -> None:
-    shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
+    try:
+        shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
+    except ValueError:  # compiled out of a render-pass draw that writes only what does not need it (IndexOB)
+        pass
 
 
 def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),

@@ -7,6 +7,12 @@ edge the push is mitred in screen space from the faces meeting there, so the out
 wide as asked on hard edges too (hull.py: hull_attributes; a cube's was 0.58-0.71 of it).
 Width is in world units or in screen pixels (converted at each vertex's depth). The screen-space alternative lives in
 effects/edge_outline/. GLSL: outline_vert.glsl, outline_frag.glsl.
+
+The Outline render pass (when the frame is asked for it: plan.render_passes): the outlines alone as
+they are drawn over the image, premultiplied colour and alpha, in OUTLINE_PASS (0 where none is
+drawn). The hulls write it as a second output of the same depth-tested draw (the shader variant
+"outline_hull_pass", used only then), so a hull behind another surface is not in it; the screen-space
+outline composites its lines into it too (effects/edge_outline).
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import numpy as np
 
 from ...draw.frame_data import scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...draw.pass_outputs import AVERAGE, PassOutput
 from ...core.glsl_source import load_glsl
 from ...scene.boundary import Report
 from .hull import hull_batches
@@ -25,10 +32,23 @@ from .settings import checked_pixel_width, in_pixels
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
 HULL_DEPTH = "outline_hull_depth"
+OUTLINE_PASS_NAME = "Outline"  # the render pass (scene/render_passes.py: OURS)
+OUTLINE_PASS = "pass_outline"  # its target: premultiplied colour and alpha of the outlines alone
+TARGETS = {OUTLINE_PASS: TargetSpec("RGBA32F")}  # cleared to 0
 
 
-def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
-    info = scene_shader_info()
+def outline_pass_asked(plan) -> bool:
+    """Whether this frame makes the Outline pass; the first effect to ask lists it in plan.pass_outputs
+    (averaged over the samples as Combined is)."""
+    if OUTLINE_PASS_NAME not in plan.render_passes:
+        return False
+    if not any(o.name == OUTLINE_PASS_NAME for o in plan.pass_outputs):
+        plan.pass_outputs.append(PassOutput(OUTLINE_PASS_NAME, OUTLINE_PASS, (0, 1, 2, 3), AVERAGE))
+    return True
+
+
+def _build_outline_shader(write_pass: bool = False) -> gpu.types.GPUShaderCreateInfo:
+    info = scene_shader_info(("WRITE_PASS_OUTLINE",) if write_pass else ())
     info.push_constant("VEC4", "outline_color")
     info.push_constant("VEC2", "viewport_size")
     info.push_constant("FLOAT", "outline_width")
@@ -43,12 +63,14 @@ def _build_outline_shader() -> gpu.types.GPUShaderCreateInfo:
     info.vertex_in(3, "VEC3", "hull_b")
     info.vertex_in(4, "VEC3", "hull_c")
     info.fragment_out(0, "VEC4", "out_color")
+    if write_pass:
+        info.fragment_out(1, "VEC4", "out_outline")
     info.vertex_source(load_glsl("outline_vert.glsl"))
     info.fragment_source(load_glsl("outline_frag.glsl"))
     return info
 
 
-SHADERS = {"outline_hull": _build_outline_shader}
+SHADERS = {"outline_hull": _build_outline_shader, "outline_hull_pass": lambda: _build_outline_shader(True)}
 
 
 def prepare_objects(objects, frame) -> list:
@@ -78,9 +100,14 @@ def hull_objects(snapshot) -> list:
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = hull_objects(snapshot)
-    if not objects:
-        return []
-    hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
+    asked = outline_pass_asked(plan)
+    if not objects:  # the pass, if asked, holds what it was cleared to until a screen outline draws
+        return [RenderPass("outline_pass", lambda ctx: None, writes=(OUTLINE_PASS,))] if asked else []
+    if asked:
+        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects, outline_pass=True),
+                            writes=(SCENE_COLOR, SCENE_DEPTH, OUTLINE_PASS))]
+    else:
+        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
     if snapshot.values.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
@@ -89,9 +116,11 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     return hulls
 
 
-def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str = SCENE_DEPTH) -> None:
-    shader = ctx.shaders.get("outline_hull")
-    fb = framebuffer(ctx, (color,), depth)
+def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str = SCENE_DEPTH,
+               outline_pass: bool = False) -> None:
+    """The hulls into `color` and `depth`; with `outline_pass` into OUTLINE_PASS too (the same draw)."""
+    shader = ctx.shaders.get("outline_hull_pass" if outline_pass else "outline_hull")
+    fb = framebuffer(ctx, (color, OUTLINE_PASS) if outline_pass else (color,), depth)
     with fb.bind():
         for ob in objects:
             mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back

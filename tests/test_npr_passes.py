@@ -1,0 +1,148 @@
+"""The NPR render passes through F12 into a multilayer EXR: Outline (hull and screen-space outlines alone,
+non-zero exactly where they change the image, averaged like Combined), Pre-Blur (the image the blur
+reads), Cel Band (the band index against cel_reference), and the pass inspector showing render passes."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+from exr_reader import layer_image, read_exr
+from scene_helpers import cube, ortho_camera, ortho_pixel_centres, sphere, sun, unit
+from test_view_layers import multilayer_exr
+
+from shaderdemo_addon.effects import cel
+
+MAGENTA, GREEN = (1.0, 0.0, 1.0), (0.0, 1.0, 0.0)
+
+
+def f12_passes(scene, path, **flags) -> dict:
+    """F12 of `scene` with the view layer's passes `flags` (ours: use_pass_outline, ...; Blender's:
+    use_pass_z, ...) on: {pass name: (H, W, C) array, row 0 at the top}."""
+    layer = scene.view_layers[0]
+    for flag, value in flags.items():
+        setattr(layer.shaderdemo if hasattr(layer.shaderdemo, flag) else layer, flag, value)
+    multilayer_exr(scene, path)
+    with bpy.context.temp_override(scene=scene, view_layer=layer):
+        bpy.ops.render.render(write_still=True)
+    channels = read_exr(path)
+    prefix = f"{layer.name}."
+    out = {}
+    for key in channels:
+        channel = key.split("/")[-1]
+        if channel.startswith(prefix):
+            name = channel[len(prefix):].rsplit(".", 1)[0]
+            out.setdefault(name, []).append(channel)
+    images = {}
+    for name, names in out.items():
+        if sorted(c[-1] for c in names) == sorted("RGBA"):
+            images[name] = layer_image(channels, f"{prefix}{name}.")
+        else:
+            images[name] = np.stack([channels[next(k for k in channels if k.split("/")[-1] == c)] for c in sorted(names)],
+                                    axis=-1)
+    return images
+
+
+def outlined_scene(scene):
+    """A hull-outlined sphere (magenta, 3 px) on the left, a screen-outlined cube (green, 4 px) on the
+    right, lit grey, over the fixture's blue background."""
+    ortho_camera(scene, 4.0)
+    scene.render.resolution_x, scene.render.resolution_y = 96, 64
+    ball = sphere(scene, "Ball", radius=0.7, segments=32, rings=16)
+    ball.location.x = -1.0
+    box = cube(scene, "Box", size=1.0)
+    box.location.x = 1.1
+    box.rotation_euler = (0.3, 0.4, 0.2)
+    sun(scene, "Key", (1, 1, 1), (0.4, 0.3, 1.0), 0.8)
+    for ob, mode, color, width in ((ball, "HULL", MAGENTA, 3.0), (box, "SCREEN", GREEN, 4.0)):
+        outline = ob.shaderdemo.outline
+        outline.mode, outline.color, outline.width_mode, outline.width = mode, color, "PIXELS", width
+    return ball, box
+
+
+def set_outlines(scene, on: bool) -> None:
+    for ob in scene.objects:
+        if ob.type == "MESH":
+            ob.shaderdemo.outline.enabled = on
+
+
+def outline_on_and_off(scene, tmp_path, samples: int) -> tuple[dict, dict]:
+    scene.shaderdemo.sampling.render_samples = samples
+    set_outlines(scene, False)
+    off = f12_passes(scene, tmp_path / "off.exr", use_pass_outline=True)
+    set_outlines(scene, True)
+    on = f12_passes(scene, tmp_path / "on.exr")
+    return on, off
+
+
+def test_outline_pass_is_the_outlines_alone_where_they_change_the_image(addon, scene, tmp_path):
+    """One sample: the Combined with outlines is the Outline pass premultiplied over the Combined
+    without (exactly, float32), it differs exactly where the pass's alpha is above 0, both kinds are
+    in it, and with the outlines off the pass is 0 everywhere."""
+    outlined_scene(scene)
+    on, off = outline_on_and_off(scene, tmp_path, 1)
+    assert not off["Outline"].any()  # nothing drawn: exactly 0
+    outline = on["Outline"]
+    alpha = outline[..., 3]
+    over = outline[..., :3] + (1.0 - alpha[..., None]) * off["Combined"][..., :3]
+    assert np.abs(on["Combined"][..., :3] - over).max() < 1e-6
+    changed = np.any(on["Combined"] != off["Combined"], axis=-1)
+    assert np.array_equal(changed, alpha > 0.0)
+    stats = addon.last_frame_stats()
+    assert "Outline" in stats["render_passes"] and "outline_hulls" in stats["passes"]
+    left, right = alpha[:, :48], alpha[:, 48:]
+    hull_rgb, screen_rgb = outline[:, :48, :3], outline[:, 48:, :3]
+    assert (left == 1.0).sum() > 50 and np.all(hull_rgb[left > 0] == np.array(MAGENTA) * left[left > 0][:, None])
+    assert (right == 1.0).sum() > 50 and ((right > 0) & (right < 1)).any()  # the screen outline is anti-aliased
+    assert np.abs(screen_rgb[right > 0] - np.array(GREEN) * right[right > 0][:, None]).max() < 1e-6
+
+
+def test_outline_pass_with_samples_is_averaged_like_combined(addon, scene, tmp_path):
+    """Eight samples: the pass is the mean of the samples' outlines, so over the background (the same
+    in every sample) the Combined is the pass over the Combined without, and only there do edges differ
+    by more than the samples' mixing; nothing outside the pass's alpha changes."""
+    outlined_scene(scene)
+    on, off = outline_on_and_off(scene, tmp_path, 8)
+    assert addon.last_frame_stats()["samples"] == 8
+    outline = on["Outline"]
+    alpha = outline[..., 3]
+    changed = np.any(np.abs(on["Combined"] - off["Combined"]) > 1e-6, axis=-1)
+    assert not (changed & (alpha == 0.0)).any()  # no change where no outline is
+    assert ((alpha > 0.0) & (alpha < 1.0)).sum() > 30  # edges covered by some samples only
+    assert changed[alpha > 0.02].all()
+    background = np.all(np.abs(off["Combined"][..., :3] - (0.1, 0.2, 0.3)) < 1e-7, axis=-1)
+    over = outline[..., :3] + (1.0 - alpha[..., None]) * off["Combined"][..., :3]
+    assert np.abs(on["Combined"][..., :3] - over)[background].max() < 1e-5
+    assert (background & (alpha > 0) & (alpha < 1)).sum() > 20
+
+
+def test_hull_outline_behind_another_object_is_not_in_the_pass(addon, scene, tmp_path):
+    """A cube in front of the hull-outlined sphere's rim (no outline of its own) hides that part of the
+    outline: the pass is 0 over the cube (IndexOB), and still changes the Combined exactly where it is
+    above 0; without the cube the hull is drawn there."""
+    ball, box = outlined_scene(scene)
+    ball.shaderdemo.outline.enabled = True
+    box.location, box.rotation_euler = (-0.2, 0.0, 2.0), (0.0, 0.0, 0.0)  # over the sphere's right rim
+    box.pass_index = 3
+    box.hide_render = True
+    alone = f12_passes(scene, tmp_path / "alone.exr", use_pass_outline=True, use_pass_object_index=True)
+    box.hide_render = False
+    on = f12_passes(scene, tmp_path / "front.exr")
+    cover = on["IndexOB"][..., 0] == 3.0
+    assert cover.sum() > 100
+    hidden = cover & (alone["Outline"][..., 3] > 0)
+    assert hidden.sum() > 10  # the outline runs under the cube
+    assert not on["Outline"][..., 3][cover].any()
+    ball.shaderdemo.outline.enabled = False
+    off = f12_passes(scene, tmp_path / "none.exr")
+    changed = np.any(on["Combined"] != off["Combined"], axis=-1)
+    assert np.array_equal(changed, on["Outline"][..., 3] > 0.0)
+
+
+def test_outline_pass_costs_nothing_unless_asked(addon, scene, tmp_path):
+    outlined_scene(scene)
+    set_outlines(scene, True)
+    f12_passes(scene, tmp_path / "plain.exr", use_pass_outline=False)
+    stats = addon.last_frame_stats()
+    assert "Outline" not in stats["render_passes"]
+    assert not any(t["name"] == "pass_outline" for t in stats["textures"])
