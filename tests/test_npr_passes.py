@@ -146,3 +146,58 @@ def test_outline_pass_costs_nothing_unless_asked(addon, scene, tmp_path):
     stats = addon.last_frame_stats()
     assert "Outline" not in stats["render_passes"]
     assert not any(t["name"] == "pass_outline" for t in stats["textures"])
+
+
+def blur_scene(scene):
+    """Lit sphere and cube with a spot light (its widget drawn in F12 when asked), four samples, a full
+    blur."""
+    ortho_camera(scene, 4.0)
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    sphere(scene, "Ball", radius=0.7, segments=32, rings=16).location.x = -0.8
+    cube(scene, "Box", size=0.9).location.x = 0.9
+    sun(scene, "Key", (1, 1, 1), (0.4, 0.3, 1.0), 0.8)
+    spot = bpy.data.objects.new("Spot", bpy.data.lights.new("Spot", "SPOT"))
+    scene.collection.objects.link(spot)
+    spot.location = (0.0, 1.0, 3.0)
+    scene.shaderdemo.sampling.render_samples = 4
+    blur = scene.shaderdemo.blur
+    blur.enabled, blur.sigma, blur.strength = True, 3.0, 1.0
+
+
+def test_pre_blur_is_the_image_the_blur_reads(addon, scene, tmp_path):
+    """Four samples: with the blur on, Pre-Blur equals the Combined of the same frame with the blur off and
+    differs from the blurred Combined; with the blur off it is the Combined. The light widgets (drawn
+    after the blur) and the inspector (after everything) are in neither."""
+    blur_scene(scene)
+    blurred = f12_passes(scene, tmp_path / "blurred.exr", use_pass_pre_blur=True)
+    assert addon.last_frame_stats()["samples"] == 4 and "Pre-Blur" in addon.last_frame_stats()["render_passes"]
+    scene.shaderdemo.blur.enabled = False
+    sharp = f12_passes(scene, tmp_path / "sharp.exr")
+    assert "pre_blur_copy" in addon.last_frame_stats()["passes"]
+    assert np.abs(blurred["Pre-Blur"] - sharp["Combined"]).max() < 1e-6
+    assert np.abs(sharp["Pre-Blur"] - sharp["Combined"]).max() < 1e-6
+    assert np.abs(blurred["Pre-Blur"] - blurred["Combined"]).max() > 0.1
+    scene.shaderdemo.widgets.in_render = True
+    for blur_on in (True, False):
+        scene.shaderdemo.blur.enabled = blur_on
+        with_widgets = f12_passes(scene, tmp_path / f"widgets_{blur_on}.exr")
+        assert "light_widgets" in addon.last_frame_stats()["passes"]
+        assert np.abs(with_widgets["Pre-Blur"] - sharp["Combined"]).max() < 1e-6, blur_on
+        reference = blurred["Combined"] if blur_on else sharp["Combined"]
+        assert np.abs(with_widgets["Combined"] - reference).max() > 0.1  # the widget lines are drawn
+    scene.shaderdemo.inspector.stage = "NORMALS"
+    scene.shaderdemo.sampling.render_samples = 1
+    inspected = f12_passes(scene, tmp_path / "inspected.exr")
+    scene.shaderdemo.inspector.stage = "FINAL"
+    scene.shaderdemo.widgets.in_render = False
+    plain = f12_passes(scene, tmp_path / "plain.exr")
+    assert np.abs(inspected["Pre-Blur"] - plain["Combined"]).max() < 1e-6
+    assert np.abs(inspected["Combined"] - plain["Combined"]).max() > 0.1
+
+
+def test_pre_blur_costs_nothing_unless_asked(addon, scene, tmp_path):
+    blur_scene(scene)
+    scene.shaderdemo.blur.enabled = False
+    f12_passes(scene, tmp_path / "plain.exr", use_pass_pre_blur=False)
+    stats = addon.last_frame_stats()
+    assert "pre_blur_copy" not in stats["passes"] and "Pre-Blur" not in stats["render_passes"]

@@ -11,6 +11,13 @@ derivatives allow it exactly (checked once per process).
 
 GLSL: blur_downscale_frag.glsl, blur_pass_frag.glsl, blur_composite_frag.glsl,
 blur_data.glsl, glsl/fullscreen_vert.glsl.
+
+The Pre-Blur render pass (when the frame is asked for it): the image the blur reads, read after the
+samples are resolved (PassOutput RESOLVED). With the blur on it is the blur's input target itself,
+which nothing writes after the blur (the widgets draw over the blur's output, the inspector into its
+own), so it costs nothing; with the blur off it is a copy of the colour at the blur's place in the
+chain (one RESOLVE pass, "pre_blur_copy": the light widgets after it then draw as an overlay, as they
+do over a blurred frame).
 """
 
 from __future__ import annotations
@@ -21,12 +28,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...draw.frame_graph import RESOLVE, FrameContext, RenderPass, TargetSpec, read_pixels
+from ...draw.pass_outputs import RESOLVED, PassOutput
 from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...core.glsl_source import glsl_define, load_glsl
 
 MAX_BLUR_TAPS = glsl_define("blur_data.glsl", "MAX_BLUR_TAPS")
 TAP_CHOICES = (5, 9, 13, 25)
 OUTPUT = "blur_output"
+PRE_BLUR_NAME = "Pre-Blur"  # the render pass (scene/render_passes.py: OURS)
+PRE_BLUR = "pass_pre_blur"  # with the blur off: the colour at its place, copied
 
 
 SHADERS = {
@@ -147,10 +157,33 @@ def frame_values(record) -> BlurValues | None:
                       float(record.strength))
 
 
+def pre_blur_passes(snapshot, plan, graph) -> list[RenderPass]:
+    """The Pre-Blur render pass, when asked: the blur's input as it is (blur on), or a copy of the
+    colour at the blur's place (off), read after the samples are resolved."""
+    if PRE_BLUR_NAME not in plan.render_passes:
+        return []
+    frame = graph.color_input()
+    if snapshot.values.blur is not None:
+        plan.pass_outputs.append(PassOutput(PRE_BLUR_NAME, frame, (0, 1, 2, 3), RESOLVED))
+        return []
+    graph.declare(PRE_BLUR, TargetSpec(snapshot.values.target_format, clear=False))
+    plan.pass_outputs.append(PassOutput(PRE_BLUR_NAME, PRE_BLUR, (0, 1, 2, 3), RESOLVED))
+
+    def copy(ctx: FrameContext) -> None:
+        def bind(shader):
+            shader.uniform_sampler("source", ctx.textures[frame])
+            shader.uniform_float("scale", 1.0)
+
+        draw_fullscreen(ctx, "sample_scale", PRE_BLUR, bind)  # effects/sampling's texel copy
+
+    return [RenderPass("pre_blur_copy", copy, writes=(PRE_BLUR,), reads=(frame,), stage=RESOLVE)]
+
+
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     settings = snapshot.values.blur
+    pre_blur = pre_blur_passes(snapshot, plan, graph)
     if settings is None:
-        return []
+        return pre_blur
     factor = settings.downscale
     color_format = snapshot.values.target_format
     frame = source = graph.color_input()
