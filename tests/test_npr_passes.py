@@ -201,3 +201,26 @@ def test_pre_blur_costs_nothing_unless_asked(addon, scene, tmp_path):
     f12_passes(scene, tmp_path / "plain.exr", use_pass_pre_blur=False)
     stats = addon.last_frame_stats()
     assert "pre_blur_copy" not in stats["passes"] and "Pre-Blur" not in stats["render_passes"]
+
+
+def test_cel_band_pass_is_the_band_of_the_analytic_light(addon, scene, tmp_path):
+    """A cel sphere lit by one sun: the Cel Band pass (1 the brightest band) is the band of cel_reference
+    for the analytic N.L at each pixel, away from the band borders; 0 off the sphere."""
+    ortho_camera(scene, 2.4)
+    ball = sphere(scene, color=(0.9, 0.8, 0.7, 1.0))
+    ball.shaderdemo.shading_model = "CEL"
+    key = sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 1.0)
+    scene.render.resolution_x = scene.render.resolution_y = 96
+    band = f12_passes(scene, tmp_path / "cel.exr", use_pass_cel_band=True)["Cel Band"][..., 0]
+    x, y = ortho_pixel_centres(96, 96, 2.4)
+    r2 = x * x + y * y
+    normals = np.stack([x, y, np.sqrt(np.clip(1 - r2, 0, None))], axis=-1)
+    intensity = np.clip(normals @ unit(np.array(key.matrix_world.to_3x3().col[2])), 0.0, 1.0)
+    thresholds, factors = np.array(cel.ORIGINAL_THRESHOLDS), np.array(cel.ORIGINAL_FACTORS)
+    factor = cel.cel_reference(intensity, thresholds, factors)
+    expected = 1 + np.argmin(np.abs(factor[..., None] - factors), axis=-1)  # the band whose factor it is
+    away = (r2 < 0.95**2) & (np.min(np.abs(intensity[..., None] - thresholds), axis=-1) > 0.01)
+    assert away.sum() > 0.5 * (r2 < 0.81).sum()
+    assert np.array_equal(band[away], expected[away].astype(np.float32))
+    assert set(np.unique(band[r2 < 0.81])) == {1.0, 2.0, 3.0, 4.0}
+    assert not band[r2 > 1.05**2].any()  # the background: not cel

@@ -55,7 +55,10 @@ def object_uniforms(shader, ob) -> None:
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
         # uniform_float takes at most 16 values of fixed shapes: arrays go through uniform_vector_float
         buffer = gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, values.tolist())
-        shader.uniform_vector_float(shader.uniform_from_name(name), buffer, 1, MAX_CEL_BANDS)
+        try:
+            shader.uniform_vector_float(shader.uniform_from_name(name), buffer, 1, MAX_CEL_BANDS)
+        except ValueError:  # compiled out of a render-pass draw that needs only the band (Cel Band alone)
+            pass
 
 
 def cel_reference(intensity: np.ndarray, thresholds, factors) -> np.ndarray:
