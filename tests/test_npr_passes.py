@@ -12,6 +12,8 @@ from scene_helpers import cube, ortho_camera, ortho_pixel_centres, sphere, sun, 
 from test_view_layers import multilayer_exr
 
 from shaderdemo_addon.effects import cel
+from shaderdemo_addon.effects.inspector import shown_pass
+from shaderdemo_addon.scene.render_passes import MADE, OURS
 
 MAGENTA, GREEN = (1.0, 0.0, 1.0), (0.0, 1.0, 0.0)
 
@@ -37,8 +39,9 @@ def f12_passes(scene, path, **flags) -> dict:
     for name, names in out.items():
         if sorted(c[-1] for c in names) == sorted("RGBA"):
             images[name] = layer_image(channels, f"{prefix}{name}.")
-        else:
-            images[name] = np.stack([channels[next(k for k in channels if k.split("/")[-1] == c)] for c in sorted(names)],
+        else:  # RGB, XYZ, a value: in the pass's channel order
+            ordered = sorted(names, key=lambda c: "RGBXYZ".find(c[-1]))
+            images[name] = np.stack([channels[next(k for k in channels if k.split("/")[-1] == c)] for c in ordered],
                                     axis=-1)
     return images
 
@@ -224,3 +227,106 @@ def test_cel_band_pass_is_the_band_of_the_analytic_light(addon, scene, tmp_path)
     assert np.array_equal(band[away], expected[away].astype(np.float32))
     assert set(np.unique(band[r2 < 0.81])) == {1.0, 2.0, 3.0, 4.0}
     assert not band[r2 > 1.05**2].any()  # the background: not cel
+
+
+def inspected_scene(scene):
+    """Every pass has something to show: a hull-outlined cel sphere (pass index 2) and a lit cube
+    (pass index 5, material index 1) on a floor, a shadowing sun in light group "key", the blur on."""
+    ortho_camera(scene, 4.0, location=(0.0, -6.0, 8.0), rotation=(0.6, 0.0, 0.0))
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    floor = cube(scene, "Floor", size=1.0)
+    floor.scale, floor.location = (4.0, 4.0, 0.1), (0.0, 0.0, -0.05)
+    ball = sphere(scene, "Ball", radius=0.6, segments=32, rings=16)
+    ball.location, ball.pass_index = (-0.8, 0.0, 0.6), 2
+    ball.shaderdemo.shading_model = "CEL"
+    ball.shaderdemo.outline.enabled, ball.shaderdemo.outline.color = True, MAGENTA
+    box = cube(scene, "Box", size=0.8)
+    box.location, box.pass_index = (0.9, 0.2, 0.4), 5
+    key = sun(scene, "Key", (1, 1, 1), (0.4, -0.3, 1.0), 0.8, shadow=True)
+    scene.view_layers[0].lightgroups.add(name="key")
+    key.lightgroup = "key"
+    scene.shaderdemo.blur.enabled, scene.shaderdemo.blur.strength = True, 0.5
+    return ball, box
+
+
+def test_the_render_pass_choices_are_every_pass_we_make():
+    named = {name for name, _, _ in shown_pass.FIXED.values()}
+    assert named == {f.name for f in (*MADE.values(), *OURS.values())}
+
+
+def test_the_inspector_shows_every_render_pass_in_f12(addon, scene, tmp_path):
+    """Each choice of the Render Pass stage, in F12 with the view layer asking for none of them: the pass
+    is made for the inspector (the stats list it, the last pass is the inspector's) and shown as its
+    display rule says, against the same pass written to the EXR by the view layer."""
+    inspected_scene(scene)
+    flags = {flag: True for flag in (*MADE, *OURS)}
+    written = f12_passes(scene, tmp_path / "passes.exr", use_pass_shadow_factors=True, **flags)
+    final = written["Combined"]
+    f12_passes(scene, tmp_path / "none.exr", use_pass_shadow_factors=False, **{flag: False for flag in flags})
+    inspector = scene.shaderdemo.inspector
+    inspector.stage, inspector.light_group = "RENDER_PASS", "key"
+    shown = {}
+    for choice, _, _ in shown_pass.ITEMS:
+        inspector.render_pass = choice
+        shown[choice] = f12_passes(scene, tmp_path / f"{choice}.exr")["Combined"]
+        stats = addon.last_frame_stats()
+        name = shown_pass.FIXED[choice][0] if choice in shown_pass.FIXED else \
+            {"LIGHT_GROUP": "Combined_key", "SHADOW_FACTOR": "Shadow_Key"}[choice]
+        assert stats["passes"][-1] == "inspect" and name in stats["render_passes"], (choice, stats["warnings"])
+        assert "RENDER_PASS" in stats["stages"] and np.isfinite(shown[choice]).all()
+        assert np.abs(shown[choice] - final).max() > 0.05, choice
+    for choice in ("OUTLINE", "PRE_BLUR"):  # colours with alpha, as they are
+        assert np.abs(shown[choice] - written[shown_pass.FIXED[choice][0]]).max() < 1e-6, choice
+    for choice, name in (("SHADOW", "Shadow"), ("EMIT", "Emit"), ("ENV", "Env"), ("LIGHT_GROUP", "Combined_key")):
+        assert np.abs(shown[choice][..., :3] - written[name][..., :3]).max() < 1e-6, choice
+        assert np.all(shown[choice][..., 3] == 1.0)
+    for choice, name in (("MIST", "Mist"), ("SHADOW_FACTOR", "Shadow_Key")):
+        grey = np.clip(written[name][..., 0], 0.0, 1.0)
+        assert np.abs(shown[choice][..., :3] - grey[..., None]).max() < 1e-6, choice
+    normal = written["Normal"]
+    surface = np.linalg.norm(normal, axis=-1) > 0.5
+    assert np.abs(shown["NORMAL"][..., :3][surface] - (normal[surface] * 0.5 + 0.5)).max() < 1e-6
+    depth = written["Depth"][..., 0]
+    grey = shown["DEPTH"][..., 0]
+    assert np.all(grey[depth >= 1e9] == 0.0) and (depth < 1e9).any()
+    near, far = np.argmin(np.where(depth < 1e9, depth, np.inf)), np.argmax(np.where(depth < 1e9, depth, -np.inf))
+    assert grey.flat[near] > grey.flat[far] > 0.0  # near bright
+    for choice, name in (("INDEXOB", "IndexOB"), ("INDEXMA", "IndexMA"), ("CEL_BAND", "Cel Band")):
+        index = written[name][..., 0]
+        colours = {value: np.unique(shown[choice][index == value][..., :3], axis=0) for value in np.unique(index)}
+        assert all(len(c) == 1 for c in colours.values()), choice  # one false colour per index
+        assert len({tuple(c[0]) for c in colours.values()}) == len(colours), choice  # distinct
+        if 0.0 in colours:
+            assert not colours[0.0].any()  # 0 is black
+    assert len(np.unique(written["IndexOB"][..., 0])) >= 3 and len(np.unique(written["Cel Band"][..., 0])) >= 3
+
+
+def test_the_viewport_inspector_shows_a_render_pass_and_otherwise_writes_none(addon, scene):
+    """In Rendered shading: the final image makes no render pass; the Render Pass stage makes the one it
+    shows (object indices as false colours, the light group's light); an unknown light group falls back
+    to the final image with a warning."""
+    from viewport_harness import Viewport
+
+    inspected_scene(scene)
+    viewport = Viewport(scene, 64, 48)
+    try:
+        final = viewport.draw()
+        assert addon.last_frame_stats()["render_passes"] == []
+        inspector = scene.shaderdemo.inspector
+        inspector.stage, inspector.render_pass = "RENDER_PASS", "INDEXOB"
+        indices = viewport.draw()
+        stats = addon.last_frame_stats()
+        assert stats["render_passes"] == ["IndexOB"] and stats["passes"][-1] == "inspect"
+        colours = np.unique(np.round(indices[..., :3].reshape(-1, 3), 3), axis=0)  # (the display's 1e-6 filtering)
+        assert len(colours) == 3  # the background (black), the ball, the box (the floor's index is 0 too)
+        inspector.render_pass, inspector.light_group = "LIGHT_GROUP", "key"
+        group = viewport.draw()
+        assert addon.last_frame_stats()["render_passes"] == ["Combined_key"]
+        assert np.abs(group - final).max() > 0.05
+        inspector.light_group = "nobody"
+        fallback = viewport.draw()
+        stats = addon.last_frame_stats()
+        assert "inspect" not in stats["passes"] and any("inspector" in w for w in stats["warnings"])
+        assert np.array_equal(fallback, final)
+    finally:
+        viewport.free()

@@ -1,7 +1,7 @@
 """Pass inspector: show an intermediate target of this frame full-frame (in the viewport and F12),
 remapped for display: depth to grey, normals to colour, the outline hulls over white. Students see how each effect is built,
-as the original's "first pass / second pass / final render" pictures did.
-GLSL: inspect_frag.glsl.
+as the original's "first pass / second pass / final render" pictures did. The Render Pass stage shows
+any render pass for the compositor the frame can make (shown_pass.py). GLSL: inspect_frag.glsl.
 """
 
 from __future__ import annotations
@@ -18,12 +18,15 @@ from ...core.glsl_source import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
 from ..shadows import shadow_target
+from .shown_pass import ask_shown_pass, display, shown_output, shown_pass_name
 
 SURFACE_PASSES = ("lit_objects", "cel_objects")
 # How inspect_frag.glsl shows a target (INSPECT_MODE_COLOR ... there): as is, a shadow map's depth as grey,
 # the scene depth as grey by view distance, normals as colour, coverage over white.
+# Render passes: Depth (view distance) as grey, a value as grey, indices as false colours, positions as colour.
 DISPLAY_MODES = glsl_enum("INSPECT_MODE", {"COLOR": 0, "SHADOW_DEPTH": 1, "SCENE_DEPTH": 2, "NORMALS": 3,
-                                          "COVERAGE": 4})
+                                          "COVERAGE": 4, "PASS_DEPTH": 5, "PASS_VALUE": 6, "PASS_INDEX": 7,
+                                          "PASS_POSITION": 8})
 
 
 class Stage(NamedTuple):
@@ -40,6 +43,11 @@ def _shown_shadow_map(snapshot, plan) -> str | None:
         return None
     index = min(max(snapshot.values.inspector.shadow_map - 1, 0), len(plan.shadow_maps) - 1)
     return shadow_target(plan.shadow_maps[index])
+
+
+def _shown_pass_target(snapshot, plan) -> str | None:
+    output = shown_output(snapshot, plan)
+    return output.target if output is not None else None
 
 
 STAGES = {
@@ -63,6 +71,8 @@ STAGES = {
                             "COLOR"),
     "BLUR_HORIZONTAL": Stage("Blur: Horizontal", "After the horizontal blur pass", lambda s, p: "blur_h", "COLOR"),
     "BLUR_VERTICAL": Stage("Blur: Vertical", "After the vertical blur pass", lambda s, p: "blur_v", "COLOR"),
+    "RENDER_PASS": Stage("Render Pass", "A render pass for the compositor (Pass picks it), made for this view "
+                         "if the view layer does not ask for it", _shown_pass_target, "COLOR"),
 }
 OUTPUT = "inspect_output"
 
@@ -70,7 +80,7 @@ OUTPUT = "inspect_output"
 def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "inspect_frag.glsl", ("source",),
-        (("INT", "mode"), ("VEC2", "inverse_size"), *PUSH_CONSTANTS, ("FLOAT", "far_distance")))
+        (("INT", "mode"), ("INT", "component"), ("VEC2", "inverse_size"), *PUSH_CONSTANTS, ("FLOAT", "far_distance")))
 
 
 SHADERS = {"inspect": _build_inspect_shader}
@@ -94,7 +104,10 @@ STAGE_SURFACE_OUTPUTS = {"NORMALS": NORMALS_TARGET, "LIGHT_INTENSITY": LIGHT_TAR
 
 
 def plan(snapshot, frame_plan, _cache) -> None:
-    """Ask the surface passes for the target the shown stage needs (the cascades': a sun's map)."""
+    """Ask the surface passes for the target the shown stage needs (the cascades': a sun's map), the
+    effects for the render pass it shows."""
+    if snapshot.values.inspector.stage == "RENDER_PASS":
+        ask_shown_pass(snapshot, frame_plan)
     output = STAGE_SURFACE_OUTPUTS.get(snapshot.values.inspector.stage)
     if output is not None and (output != CASCADE_TARGET or cascade_slot(frame_plan) >= 0):
         frame_plan.surface_outputs.add(output)
@@ -106,15 +119,19 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if stage == "FINAL":
         return []
     if stage not in plan.stages:
-        plan.warnings.append(f"inspector: '{STAGES[stage].label}' was not produced this frame; showing the final image")
+        shown = STAGES[stage].label if stage != "RENDER_PASS" else \
+            f"the render pass {shown_pass_name(snapshot, plan) or snapshot.values.inspector.render_pass}"
+        plan.warnings.append(f"inspector: '{shown}' was not produced this frame; showing the final image")
         return []
     source, mode = STAGES[stage].target(snapshot, plan), STAGES[stage].mode
+    mode, component = display(snapshot, plan) if stage == "RENDER_PASS" else (mode, -1)
     graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
     graph.push_color(OUTPUT)
-    return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode), writes=(OUTPUT,), reads=(source,))]
+    return [RenderPass("inspect", lambda ctx: draw_inspect(ctx, source, mode, component), writes=(OUTPUT,),
+                       reads=(source,))]
 
 
-def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
+def draw_inspect(ctx: FrameContext, source: str, mode: str, component: int = -1) -> None:
     corners = [o.world_bounds() for o in ctx.snapshot.objects]
     eye = ctx.snapshot.camera.position
     far = max((float(np.linalg.norm(c - eye, axis=1).max()) for c in corners), default=1.0)
@@ -122,6 +139,7 @@ def draw_inspect(ctx: FrameContext, source: str, mode: str) -> None:
     def bind(shader):
         shader.uniform_sampler("source", ctx.textures[source])
         shader.uniform_int("mode", DISPLAY_MODES[mode])
+        shader.uniform_int("component", component)
         shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
         bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("far_distance", far)
