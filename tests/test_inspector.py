@@ -28,7 +28,7 @@ def test_every_listed_stage_is_shown_and_differs_from_the_final_image(addon, sce
     final = addon.render_image(scene, 64, 64)
     stages = addon.last_frame_stats()["stages"]
     assert stages == ["FINAL", "SCENE_DEPTH", "NORMALS", "LIGHT_INTENSITY", "SHADOW_MAP", "SHADOW_CASCADES",
-                      "BLUR_DOWNSCALE", "BLUR_HORIZONTAL", "BLUR_VERTICAL"]  # no outline hull: nothing has one
+                      "BLUR_DOWNSCALE", "BLUR_HORIZONTAL", "BLUR_VERTICAL", "RENDER_PASS"]  # no outline hull: nothing has one
     for stage in stages[1:]:
         scene.shaderdemo.inspector.stage = stage
         shown = addon.render_image(scene, 64, 64)

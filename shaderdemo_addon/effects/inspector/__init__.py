@@ -87,12 +87,16 @@ SHADERS = {"inspect": _build_inspect_shader}
 
 
 def produced_stages(graph, snapshot, plan) -> list[str]:
-    """Stages whose target a kept pass of this frame writes (or that the frame was given), and
-    those a pass that ran writes when asked."""
+    """Stages whose target a kept pass of this frame writes (or that the frame was given), those a
+    pass that ran writes when asked, and the Render Pass stage when its pass can be made (the effects
+    make it when asked: shown_pass.py)."""
     written = {name for p in graph.passes for name in p.writes} | set(graph.provided)
     ran = {p.name for p in graph.passes}
     stages = ["FINAL"]
     for stage, info in STAGES.items():
+        if stage == "RENDER_PASS":
+            stages += [stage] if shown_pass_name(snapshot, plan) is not None else []
+            continue
         target = info.target(snapshot, plan) if info.target is not None else None
         if target is not None and (target in written or ran.intersection(info.on_demand)):
             stages.append(stage)
@@ -118,12 +122,12 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     stage = snapshot.values.inspector.stage
     if stage == "FINAL":
         return []
-    if stage not in plan.stages:
+    source, mode = STAGES[stage].target(snapshot, plan), STAGES[stage].mode
+    if stage not in plan.stages or source is None:
         shown = STAGES[stage].label if stage != "RENDER_PASS" else \
             f"the render pass {shown_pass_name(snapshot, plan) or snapshot.values.inspector.render_pass}"
         plan.warnings.append(f"inspector: '{shown}' was not produced this frame; showing the final image")
         return []
-    source, mode = STAGES[stage].target(snapshot, plan), STAGES[stage].mode
     mode, component = display(snapshot, plan) if stage == "RENDER_PASS" else (mode, -1)
     graph.declare(OUTPUT, TargetSpec("RGBA32F", 1.0, clear=False))
     graph.push_color(OUTPUT)
