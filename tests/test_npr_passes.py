@@ -330,3 +330,22 @@ def test_the_viewport_inspector_shows_a_render_pass_and_otherwise_writes_none(ad
         assert np.array_equal(fallback, final)
     finally:
         viewport.free()
+
+
+@pytest.mark.parametrize("flag", [*MADE, *OURS, "use_pass_shadow_factors", "light_group"])
+def test_each_pass_alone_renders(addon, scene, flag):
+    """Each pass asked alone (its surface draw then compiles only what it needs, so uniforms the others
+    use are compiled out) with lit, cel, blended and spot-lit surfaces: made, and no error."""
+    _, box = inspected_scene(scene)
+    layer = scene.view_layers[0]
+    if flag != "light_group":
+        layer.lightgroups.remove(layer.lightgroups[0])  # (a light group is made in every F12)
+        setattr(layer.shaderdemo if hasattr(layer.shaderdemo, flag) else layer, flag, True)
+    box.active_material.surface_render_method = "BLENDED"
+    spot = bpy.data.objects.new("Spot", bpy.data.lights.new("Spot", "SPOT"))  # shadowed, as Blender's default
+    scene.collection.objects.link(spot)
+    spot.location = (0.0, 0.0, 3.0)
+    addon.render_image(scene, 48, 32)  # raises what the frame raised
+    expected = {"use_pass_shadow_factors": ["Shadow_Key", "Shadow_Spot"], "light_group": ["Combined_key"]}
+    made = expected[flag] if flag in expected else [(MADE | OURS)[flag].name]
+    assert addon.last_frame_stats()["render_passes"] == made

@@ -147,8 +147,11 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     shadow_count = len(plan.shadow_maps)
 
     def material_uniforms(shader, ob, look) -> None:
-        shader.uniform_float("pass_ids", (float(ob.pass_index), float(look.pass_index),
-                                          float(groups.get(ob.light_group, -1)), 0.0))
+        try:  # compiled out of a draw that writes neither the indices nor a light group (Normal alone)
+            shader.uniform_float("pass_ids", (float(ob.pass_index), float(look.pass_index),
+                                              float(groups.get(ob.light_group, -1)), 0.0))
+        except ValueError:
+            pass
 
     def draw(ctx: FrameContext) -> None:
         fb = framebuffer(ctx, targets, SCENE_DEPTH)
