@@ -7,7 +7,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import layer_image, read_exr
+from exr_reader import read_exr
 from scene_helpers import cube, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 from test_view_layers import multilayer_exr
 
@@ -27,23 +27,14 @@ def f12_passes(scene, path, **flags) -> dict:
     multilayer_exr(scene, path)
     with bpy.context.temp_override(scene=scene, view_layer=layer):
         bpy.ops.render.render(write_still=True)
-    channels = read_exr(path)
     prefix = f"{layer.name}."
-    out = {}
-    for key in channels:
-        channel = key.split("/")[-1]
-        if channel.startswith(prefix):
-            name = channel[len(prefix):].rsplit(".", 1)[0]
-            out.setdefault(name, []).append(channel)
-    images = {}
-    for name, names in out.items():
-        if sorted(c[-1] for c in names) == sorted("RGBA"):
-            images[name] = layer_image(channels, f"{prefix}{name}.")
-        else:  # RGB, XYZ, a value: in the pass's channel order
-            ordered = sorted(names, key=lambda c: "RGBXYZ".find(c[-1]))
-            images[name] = np.stack([channels[next(k for k in channels if k.split("/")[-1] == c)] for c in ordered],
-                                    axis=-1)
-    return images
+    planes = {key.split("/")[-1][len(prefix):]: plane for key, plane in read_exr(path).items()
+              if key.split("/")[-1].startswith(prefix)}  # "Outline.A", "Depth.Z", ...
+    names = {}
+    for channel in planes:
+        names.setdefault(channel.rsplit(".", 1)[0], []).append(channel)
+    return {name: np.stack([planes[c] for c in sorted(channels, key=lambda c: "RGBAXYZ".find(c[-1]))], axis=-1)
+            for name, channels in names.items()}  # in the pass's channel order
 
 
 def outlined_scene(scene):
@@ -231,7 +222,7 @@ def test_cel_band_pass_is_the_band_of_the_analytic_light(addon, scene, tmp_path)
 
 def inspected_scene(scene):
     """Every pass has something to show: a hull-outlined cel sphere (pass index 2) and a lit cube
-    (pass index 5, material index 1) on a floor, a shadowing sun in light group "key", the blur on."""
+    (pass index 5) on a floor, a shadowing sun in light group "key", the blur on."""
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 8.0), rotation=(0.6, 0.0, 0.0))
     scene.render.resolution_x, scene.render.resolution_y = 64, 48
     floor = cube(scene, "Floor", size=1.0)
@@ -246,7 +237,7 @@ def inspected_scene(scene):
     scene.view_layers[0].lightgroups.add(name="key")
     key.lightgroup = "key"
     scene.shaderdemo.blur.enabled, scene.shaderdemo.blur.strength = True, 0.5
-    return ball, box
+    return ball, box, key
 
 
 def test_the_render_pass_choices_are_every_pass_we_make():
@@ -258,7 +249,7 @@ def test_the_inspector_shows_every_render_pass_in_f12(addon, scene, tmp_path):
     """Each choice of the Render Pass stage, in F12 with the view layer asking for none of them: the pass
     is made for the inspector (the stats list it, the last pass is the inspector's) and shown as its
     display rule says, against the same pass written to the EXR by the view layer."""
-    inspected_scene(scene)
+    _, _, key = inspected_scene(scene)
     flags = {flag: True for flag in (*MADE, *OURS)}
     written = f12_passes(scene, tmp_path / "passes.exr", use_pass_shadow_factors=True, **flags)
     final = written["Combined"]
@@ -271,7 +262,7 @@ def test_the_inspector_shows_every_render_pass_in_f12(addon, scene, tmp_path):
         shown[choice] = f12_passes(scene, tmp_path / f"{choice}.exr")["Combined"]
         stats = addon.last_frame_stats()
         name = shown_pass.FIXED[choice][0] if choice in shown_pass.FIXED else \
-            {"LIGHT_GROUP": "Combined_key", "SHADOW_FACTOR": "Shadow_Key"}[choice]
+            {"LIGHT_GROUP": "Combined_key", "SHADOW_FACTOR": f"Shadow_{key.name}"}[choice]
         assert stats["passes"][-1] == "inspect" and name in stats["render_passes"], (choice, stats["warnings"])
         assert "RENDER_PASS" in stats["stages"] and np.isfinite(shown[choice]).all()
         assert np.abs(shown[choice] - final).max() > 0.05, choice
@@ -280,7 +271,7 @@ def test_the_inspector_shows_every_render_pass_in_f12(addon, scene, tmp_path):
     for choice, name in (("SHADOW", "Shadow"), ("EMIT", "Emit"), ("ENV", "Env"), ("LIGHT_GROUP", "Combined_key")):
         assert np.abs(shown[choice][..., :3] - written[name][..., :3]).max() < 1e-6, choice
         assert np.all(shown[choice][..., 3] == 1.0)
-    for choice, name in (("MIST", "Mist"), ("SHADOW_FACTOR", "Shadow_Key")):
+    for choice, name in (("MIST", "Mist"), ("SHADOW_FACTOR", f"Shadow_{key.name}")):
         grey = np.clip(written[name][..., 0], 0.0, 1.0)
         assert np.abs(shown[choice][..., :3] - grey[..., None]).max() < 1e-6, choice
     normal = written["Normal"]
@@ -336,7 +327,7 @@ def test_the_viewport_inspector_shows_a_render_pass_and_otherwise_writes_none(ad
 def test_each_pass_alone_renders(addon, scene, flag):
     """Each pass asked alone (its surface draw then compiles only what it needs, so uniforms the others
     use are compiled out) with lit, cel, blended and spot-lit surfaces: made, and no error."""
-    _, box = inspected_scene(scene)
+    _, box, key = inspected_scene(scene)
     layer = scene.view_layers[0]
     if flag != "light_group":
         layer.lightgroups.remove(layer.lightgroups[0])  # (a light group is made in every F12)
@@ -346,6 +337,7 @@ def test_each_pass_alone_renders(addon, scene, flag):
     scene.collection.objects.link(spot)
     spot.location = (0.0, 0.0, 3.0)
     addon.render_image(scene, 48, 32)  # raises what the frame raised
-    expected = {"use_pass_shadow_factors": ["Shadow_Key", "Shadow_Spot"], "light_group": ["Combined_key"]}
+    expected = {"use_pass_shadow_factors": [f"Shadow_{key.name}", f"Shadow_{spot.name}"],
+                "light_group": ["Combined_key"]}
     made = expected[flag] if flag in expected else [(MADE | OURS)[flag].name]
     assert addon.last_frame_stats()["render_passes"] == made
