@@ -220,7 +220,7 @@ def test_cel_band_pass_is_the_band_of_the_analytic_light(addon, scene, tmp_path)
     assert not band[r2 > 1.05**2].any()  # the background: not cel
 
 
-def inspected_scene(scene):
+def inspected_scene(scene, light_group: bool = True):
     """Every pass has something to show: a hull-outlined cel sphere (pass index 2) and a lit cube
     (pass index 5) on a floor, a shadowing sun in light group "key", the blur on."""
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 8.0), rotation=(0.6, 0.0, 0.0))
@@ -234,8 +234,9 @@ def inspected_scene(scene):
     box = cube(scene, "Box", size=0.8)
     box.location, box.pass_index = (0.9, 0.2, 0.4), 5
     key = sun(scene, "Key", (1, 1, 1), (0.4, -0.3, 1.0), 0.8, shadow=True)
-    scene.view_layers[0].lightgroups.add(name="key")
-    key.lightgroup = "key"
+    if light_group:
+        scene.view_layers[0].lightgroups.add(name="key")
+        key.lightgroup = "key"
     scene.shaderdemo.blur.enabled, scene.shaderdemo.blur.strength = True, 0.5
     return ball, box, key
 
@@ -327,10 +328,9 @@ def test_the_viewport_inspector_shows_a_render_pass_and_otherwise_writes_none(ad
 def test_each_pass_alone_renders(addon, scene, flag):
     """Each pass asked alone (its surface draw then compiles only what it needs, so uniforms the others
     use are compiled out) with lit, cel, blended and spot-lit surfaces: made, and no error."""
-    _, box, key = inspected_scene(scene)
+    _, box, key = inspected_scene(scene, light_group=flag == "light_group")  # (a group is made in every F12)
     layer = scene.view_layers[0]
     if flag != "light_group":
-        layer.lightgroups.remove(layer.lightgroups[0])  # (a light group is made in every F12)
         setattr(layer.shaderdemo if hasattr(layer.shaderdemo, flag) else layer, flag, True)
     box.active_material.surface_render_method = "BLENDED"
     spot = bpy.data.objects.new("Spot", bpy.data.lights.new("Spot", "SPOT"))  # shadowed, as Blender's default
