@@ -29,7 +29,7 @@ SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
 FRAME_DATA_FLOATS = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
-OBJECT_DATA_FLOATS = 16 + 16 + 4 + 16  # model, normal_matrix, wave, model_view_projection
+OBJECT_DATA_FLOATS = 16 + 16 + 4 + 16 + 4  # model, normal_matrix, wave, model_view_projection, pass_data
 
 
 def column_major(matrix) -> np.ndarray:
@@ -100,8 +100,10 @@ def with_view_projection(raw: bytes, view_projection) -> bytes:
     return data.tobytes()
 
 
-def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_projection=None) -> bytes:
-    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave.
+def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_projection=None,
+                     pass_data=(0.0, -1.0)) -> bytes:
+    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave; `pass_data` the
+    object's pass index and light group index (-1 none).
 
     model_view_projection is the camera's view_projection x model multiplied here in float64 and
     rounded once (identity camera when None): object -> clip in one float32 product on the GPU. World
@@ -113,6 +115,7 @@ def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_proje
     data[32:36] = wave
     model = np.asarray(model, dtype=np.float64)
     data[36:52] = column_major(model if view_projection is None else np.asarray(view_projection, np.float64) @ model)
+    data[52:56] = [*pass_data, 0.0, 0.0]
     return data.tobytes()
 
 
@@ -134,7 +137,11 @@ def uniform_buffer(raw: bytes):
     return gpu.types.GPUUniformBuf(gpu.types.Buffer("UBYTE", len(raw), raw))
 
 
-def object_uniform_buffers(objects, view_projection) -> list:
+def object_uniform_buffers(objects, view_projection, light_groups=()) -> list:
     """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
-    each object's model-view-projection, so a sample makes them again."""
-    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, view_projection)) for o in objects]
+    each object's model-view-projection, so a sample makes them again; `light_groups`: the frame's
+    group names (an object's index among them)."""
+    groups = {name: index for index, name in enumerate(light_groups)}
+    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, view_projection,
+                                            (float(o.pass_index), float(groups.get(o.light_group, -1)))))
+            for o in objects]

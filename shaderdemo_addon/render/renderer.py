@@ -187,7 +187,8 @@ class Renderer:
         return FrameResources(
             frame_raw=frame_raw,
             frame_ubo=uniform_buffer(frame_raw),
-            object_ubos=object_uniform_buffers(all_objects(snapshot), snapshot.camera.view_projection),
+            object_ubos=object_uniform_buffers(all_objects(snapshot), snapshot.camera.view_projection,
+                                               settings.passes.light_groups),
             view_projection=snapshot.camera.view_projection,
             image_textures={name: tex for name, tex in images.items() if tex is not None},
             white_texture=self.white_texture(),

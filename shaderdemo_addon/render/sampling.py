@@ -117,7 +117,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         start = time.perf_counter()
         view_projection = jittered(camera.view_projection, offset, ctx.width, ctx.height)
         ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection)),
-                                object_ubos=object_uniform_buffers(objects, view_projection),
+                                object_ubos=object_uniform_buffers(objects, view_projection,
+                                                                   ctx.snapshot.values.passes.light_groups),
                                 view_projection=view_projection)
         graph.execute(ctx, pool, clear_color, parts.scene, stats)
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)

@@ -64,7 +64,6 @@ def build_surface_shader(fragment: str, push_constants=(), defines=()) -> gpu.ty
 def render_pass_outputs(info, defines) -> None:
     """The outputs of a render-pass draw, in the order of its defines: out_pass_<name> for each
     WRITE_PASS_<NAME>, then out_group_<k> for each light group it writes (surface_lib.glsl)."""
-    info.push_constant("VEC4", "pass_ids")  # object pass index, material pass index, the object's light group
     names = [f"out_{d[len('WRITE_'):].lower()}" for d in defines if isinstance(d, str) and d.startswith("WRITE_PASS_")]
     groups = next((int(d[1]) for d in defines if isinstance(d, tuple) and d[0] == "LIGHT_GROUP_COUNT"), 0)
     outputs = [*names, *(f"out_group_{k}" for k in range(groups))]
@@ -243,9 +242,8 @@ def bind_surface_shader(ctx: FrameContext, variant: tuple, shadow_count: int):
 
 
 def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow_count: int = 0,
-                outline_ids=None, blended: bool = False, material_uniforms=None) -> None:
-    """Draw one object's batches whose materials are (or, blended=False, are not) Blended;
-    material_uniforms(shader, ob, look) sets what a pass needs per material (render passes)."""
+                outline_ids=None, blended: bool = False) -> None:
+    """Draw one object's batches whose materials are (or, blended=False, are not) Blended."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if shadow_count:
@@ -260,8 +258,6 @@ def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow
         if look.color_attribute is not None:
             batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
         set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
-        if material_uniforms is not None:
-            material_uniforms(shader, ob, look)
         batch.draw(shader)
         ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
 

@@ -10,12 +10,12 @@ COLOR_CONSTANT, COLOR_IMAGE, COLOR_ATTRIBUTE = 0, 1, 2  # GLSL: MATERIAL_COLOR_C
 
 def material_mode(look: MaterialLook, has_image: bool, has_attribute: bool = False) -> int:
     """bits 0-1 the colour source, 2-3 the extension, 4 closest, 5 alpha from the image, 6-7 the
-    alpha mode (scene/materials.py BLEND_MODES order)."""
+    alpha mode (scene/materials.py BLEND_MODES order), 8 and up the material's pass index (IndexMA)."""
     color = COLOR_IMAGE if has_image and look.image_color else COLOR_ATTRIBUTE if has_attribute else COLOR_CONSTANT
     mode = color | (EXTENSIONS.index(look.extension) if look.extension in EXTENSIONS else 0) << 2
     mode |= int(look.closest) << 4
     mode |= int(has_image and look.alpha_from_image) << 5
-    return mode | BLEND_MODES.index(look.blend) << 6
+    return mode | BLEND_MODES.index(look.blend) << 6 | max(int(look.pass_index), 0) << 8
 
 
 def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False) -> None:

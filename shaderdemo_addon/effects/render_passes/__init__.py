@@ -143,12 +143,7 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     families = surface_families()
     variants = {model: lit.surface_variant(family, snapshot, plan, defines) for model, (family, _) in families.items()
                 if any(o.shading_model == model for o in objects)}
-    groups = {group: index for index, group in enumerate(snapshot.values.passes.light_groups)}
     shadow_count = len(plan.shadow_maps)
-
-    def material_uniforms(shader, ob, look) -> None:
-        shader.uniform_float("pass_ids", (float(ob.pass_index), float(look.pass_index),
-                                          float(groups.get(ob.light_group, -1)), 0.0))
 
     def draw(ctx: FrameContext) -> None:
         fb = framebuffer(ctx, targets, SCENE_DEPTH)
@@ -157,8 +152,7 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
             for ob in objects:
                 shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
-                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count,
-                                material_uniforms=material_uniforms)
+                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count)
 
     reads = (SCENE_DEPTH, *(shadow_target(m) for m in plan.shadow_maps))
     return RenderPass(name, draw, writes=targets, reads=reads)

@@ -13,7 +13,8 @@ vec3 surface_normal()
 
 /* material_mode, packed by effects/lit/material_uniforms.py: bits 0-1 the colour source
  * (MATERIAL_COLOR_*), bits 2-3 the image's extension (REPEAT, EXTEND, CLIP, MIRROR), bit 4 closest
- * interpolation, bit 5 alpha from the image, bits 6-7 the alpha mode (MATERIAL_ALPHA_*). */
+ * interpolation, bit 5 alpha from the image, bits 6-7 the alpha mode (MATERIAL_ALPHA_*), bits 8 and
+ * up the material's pass index. */
 #define MATERIAL_COLOR_CONSTANT 0
 #define MATERIAL_COLOR_IMAGE 1
 #define MATERIAL_COLOR_ATTRIBUTE 2
@@ -135,7 +136,8 @@ void write_surface_outputs(vec3 n, vec3 shown_light, vec3 color)
 vec3 light_group_color(int k, vec3 base, vec3 shaded, bool lit, float specular_weight)
 {
   vec3 own = vec3(0.0);
-  bool object_group = int(floor(pass_ids.z + 0.5)) == LIGHT_GROUP_FIRST + k && pass_ids.z > -0.5;
+  float group = object_data.pass_data.y;
+  bool object_group = int(floor(group + 0.5)) == LIGHT_GROUP_FIRST + k && group > -0.5;
   if (lit) {
     vec3 total = base * pass_diffuse + specular_weight * pass_specular;
     vec3 part = base * group_diffuse[k] + specular_weight * group_specular[k];
@@ -158,7 +160,7 @@ void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specula
   out_pass_normal = vec4(n, 1.0);
 #endif
 #ifdef WRITE_PASS_IDS
-  out_pass_ids = vec4(pass_ids.xy, band, 1.0);
+  out_pass_ids = vec4(object_data.pass_data.x, float(material_mode >> 8), band, 1.0);
 #endif
 #ifdef WRITE_PASS_EMISSION
   out_pass_emission = vec4(emission.rgb, 1.0);
@@ -196,9 +198,9 @@ void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specula
 #  endif
 #endif
 #ifdef RENDER_PASSES
-  /* Never taken (pass_ids.w is 0), but it keeps every input of the shading live, so a draw that writes
+  /* Never taken (pass_data.w is 0), but it keeps every input of the shading live, so a draw that writes
    * only normals still has the uniforms the draw sets (a uniform compiled out cannot be set). */
-  if (pass_ids.w > 0.5) {
+  if (object_data.pass_data.w > 0.5) {
     FIRST_PASS_OUTPUT.w = out_color.r;
   }
 #endif
