@@ -134,6 +134,17 @@ def _chunk_defines(chunk) -> tuple:
     return tuple(defines)
 
 
+def every_pass_variant(family, suns: int, local: int, shadows: int, shadow_filter: int) -> dict:
+    """Variant name -> builder of a surface family's render-pass draws: each output alone, every output
+    with light groups, a draw of 8 light groups (render/shader_variants.py: the GLSL validation)."""
+    surface = [(define, target) for define, target, _, _ in SURFACE_OUTPUTS] + [("WRITE_PASS_SHADOW_MAPS", SHADOW_MAPS)]
+    chunks = [[output] for output in surface] + [[(("LIGHT_GROUP", 0), "g")]]
+    chunks += [surface + [(("LIGHT_GROUP", k), "g") for k in range(MAX_OUTPUTS - len(surface))],
+               [(("LIGHT_GROUP", k), "g") for k in range(3, 3 + MAX_OUTPUTS)]]
+    return dict(lit.surface_variant_for(family, suns, local, shadows, shadow_filter, render_passes=_chunk_defines(c))
+                for c in chunks)
+
+
 def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     """One draw of `objects` writing `chunk`'s outputs (light groups last, consecutive: the shader
     writes out_group_0.. for LIGHT_GROUP_FIRST..)."""
