@@ -334,3 +334,31 @@ def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, t
         normals = passes_of(channels, "Normals")
         assert "Depth" not in normals and np.allclose(normals["Normal"][SIZE // 2, SIZE // 2], [0, 0, 1], atol=1e-3)
 
+
+
+def test_each_stereo_view_has_its_own_passes(addon, scene, tmp_path):
+    from test_multiview import stereo_scene
+
+    stereo_scene(scene, "PARALLEL")
+    scene.view_layers[0].use_pass_z = True
+    multilayer_exr(scene, tmp_path / "stereo.exr")
+    scene.render.image_settings.views_format = "INDIVIDUAL"
+    f12(scene, scene.view_layers[0], write_still=True)
+    depths = {view: passes_of(read_exr(tmp_path / f"stereo_{view}.exr"))["Depth"][..., 0] for view in "LR"}
+    for depth in depths.values():  # the cube's front face, 2.75 in front of both eyes
+        front = np.abs(depth - 2.75) < 1e-3
+        assert front.sum() > 20
+    columns = {view: np.argwhere(np.abs(depth - 2.75) < 1e-3)[:, 1].mean() for view, depth in depths.items()}
+    assert columns["L"] - columns["R"] > 1.0  # parallax: the near cube sits further right in the left eye
+
+
+def test_a_border_render_writes_the_border_of_each_pass(addon, scene, tmp_path):
+    ortho_camera(scene, 4.0)
+    cube(scene, "Box", size=1.0).pass_index = 2
+    full, _ = render_passes(scene, tmp_path, "full.exr", use_pass_z=True, use_pass_object_index=True)
+    render = scene.render
+    render.use_border, render.use_crop_to_border = True, True
+    render.border_min_x, render.border_max_x, render.border_min_y, render.border_max_y = 0.25, 0.75, 0.5, 1.0
+    border, _ = render_passes(scene, tmp_path, "border.exr")
+    for name in ("Depth", "IndexOB"):  # rows 0..31 are the top half (border y 0.5..1), columns 16..47
+        assert np.array_equal(border[name], full[name][:32, 16:48]), name
