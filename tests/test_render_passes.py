@@ -362,3 +362,17 @@ def test_a_border_render_writes_the_border_of_each_pass(addon, scene, tmp_path):
     border, _ = render_passes(scene, tmp_path, "border.exr")
     for name in ("Depth", "IndexOB"):  # rows 0..31 are the top half (border y 0.5..1), columns 16..47
         assert np.array_equal(border[name], full[name][:32, 16:48]), name
+
+
+def test_more_outputs_than_a_draw_takes_go_into_a_second_draw(addon, scene, tmp_path):
+    """Every surface pass and three light groups are 8 outputs: two draws of at most 6, the same passes."""
+    from shaderdemo_addon.scene import render_passes as catalogue
+
+    light_group_scene(scene, cel=True)
+    flags = {flag: True for flag in catalogue.MADE} | {flag: True for flag in catalogue.OURS}
+    passes, stats = render_passes(scene, tmp_path, use_pass_shadow_factors=True, **flags)
+    assert {"render_pass_surfaces", "render_pass_surfaces_2"} <= set(stats["passes"])
+    total = sum(passes[name] for name in GROUPS)
+    assert np.abs(total - passes["Combined"][..., :3]).max() < 1e-3
+    alone, _ = render_passes(scene, tmp_path, "normal.exr", **{flag: False for flag in flags})
+    assert np.array_equal(alone["Combined_key"], passes["Combined_key"])

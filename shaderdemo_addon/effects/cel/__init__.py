@@ -10,7 +10,7 @@ import gpu
 import numpy as np
 
 from ...draw.frame_graph import RenderPass
-from ..lit import SurfaceFamily, surface_pass
+from ..lit import SurfaceFamily, optional_uniform_int, surface_pass
 
 MAX_CEL_BANDS = 8
 ORIGINAL_THRESHOLDS = (0.95, 0.5, 0.05)
@@ -47,15 +47,17 @@ def object_uniforms(shader, ob) -> None:
     padded_thresholds[:len(thresholds)] = thresholds
     padded_factors = np.zeros(MAX_CEL_BANDS)
     padded_factors[:len(factors)] = factors
-    shader.uniform_int("cel_band_count", len(factors))
-    try:
-        shader.uniform_int("cel_soft", int(ob.values.cel.soft_edges))
-    except ValueError:  # compiled out where the light is constant (no lights): nothing to set
-        pass
+    # each may be compiled out: cel_soft where the light is constant (no lights), any of them in a render-pass
+    # draw that needs no band (effects/render_passes)
+    optional_uniform_int(shader, "cel_band_count", len(factors))
+    optional_uniform_int(shader, "cel_soft", int(ob.values.cel.soft_edges))
     for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
         # uniform_float takes at most 16 values of fixed shapes: arrays go through uniform_vector_float
         buffer = gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, values.tolist())
-        shader.uniform_vector_float(shader.uniform_from_name(name), buffer, 1, MAX_CEL_BANDS)
+        try:
+            shader.uniform_vector_float(shader.uniform_from_name(name), buffer, 1, MAX_CEL_BANDS)
+        except ValueError:  # compiled out (above)
+            pass
 
 
 def cel_reference(intensity: np.ndarray, thresholds, factors) -> np.ndarray:

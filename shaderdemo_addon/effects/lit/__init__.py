@@ -69,7 +69,6 @@ def render_pass_outputs(info, defines) -> None:
     outputs = [*names, *(f"out_group_{k}" for k in range(groups))]
     for slot, name in enumerate(outputs):
         info.fragment_out(slot, "VEC4", name)
-    info.define("FIRST_PASS_OUTPUT", outputs[0])
 
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
@@ -212,8 +211,18 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     return [surface_pass("lit_objects", SURFACE_FAMILY, objects, object_uniforms, snapshot, plan)]
 
 
+def optional_uniform_int(shader, name: str, value: int) -> None:
+    """Set an int uniform the variant may have compiled out: a render-pass draw (effects/render_passes)
+    writing only what does not need it leaves the shading out (IndexOB alone needs neither the shading
+    model nor the shadows), which is what keeps such a draw cheap."""
+    try:
+        shader.uniform_int(name, value)
+    except ValueError:
+        pass
+
+
 def object_uniforms(shader, ob) -> None:
-    shader.uniform_int("shading_model", SHADING_MODELS[ob.shading_model])
+    optional_uniform_int(shader, "shading_model", SHADING_MODELS[ob.shading_model])
 
 
 def draw_surfaces(ctx: FrameContext, variant: tuple, objects, object_uniforms, extra=(),
@@ -247,7 +256,7 @@ def draw_object(ctx: FrameContext, shader, ob, object_uniforms, extra=(), shadow
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if shadow_count:
-        shader.uniform_int("receive_shadows", int(ob.values.shadows.receive))
+        optional_uniform_int(shader, "receive_shadows", int(ob.values.shadows.receive))
     object_uniforms(shader, ob)
     if NORMALS_TARGET in extra:
         shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))

@@ -11,8 +11,10 @@
   (world), IndexOB and IndexMA (pass_index), Emit, Shadow (the lights' diffuse with their shadows
   over without), Cel Band (1 the brightest band; 0 not cel), a Shadow_<light> per shadow map,
   and a Combined_<group> per light group (the shaded colour times the group's share of the light,
-  the World's group with the background: the groups add up to the surfaces' colour). At most 8
-  outputs a draw; more take another draw.
+  the World's group with the background: the groups add up to the surfaces' colour). At most 6
+  outputs a draw (the gpu module's framebuffer limit); more take another draw. What a draw does not
+  write the compiler leaves out (its uniforms are set where they remain: lit.optional_uniform_int),
+  so the indices or normals alone do not pay for the shading.
 - Depth, Position and the indices are the first sample's (not averaged across edges, as Cycles'),
   the others the mean of the samples as Combined is (draw/pass_outputs.py).
 - The Outline and Pre-Blur passes are the outline's and the blur's (effects/outline, edge_outline, blur).
@@ -43,7 +45,7 @@ SURFACE_OUTPUTS = (
     ("WRITE_PASS_SHADOW", "pass_shadow", (("Shadow", (0, 1, 2)),), AVERAGE),
 )
 SHADOW_MAPS = "pass_shadow_maps"  # a shadow map's factor in the component of its slot
-MAX_OUTPUTS = 8  # colour attachments a draw can write
+MAX_OUTPUTS = 6  # colour attachments a framebuffer of the gpu module takes
 FALLOFF_EXPONENTS = {"QUADRATIC": 2.0, "LINEAR": 1.0, "INVERSE_QUADRATIC": 0.5}
 
 TARGETS = {

@@ -55,5 +55,5 @@ struct ObjectData {
   vec4 wave;           /* height (0: no wave), k, phase, mode: see wave_lib.glsl */
   mat4 model_view_projection; /* object -> clip, the camera's, multiplied in float64 (frame_data.py) */
   vec4 pass_data;      /* the render passes': x the object's pass index, y its light group index this
-                          frame (-1 none), zw 0 (surface_lib.glsl: write_render_passes) */
+                          frame (-1 none), zw unused (surface_lib.glsl: write_render_passes) */
 };

@@ -173,7 +173,7 @@ void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specula
 #ifdef WRITE_PASS_SHADOW_MAPS
   out_pass_shadow_maps = vec4(shadow_visibility(0), shadow_visibility(1), shadow_visibility(2), shadow_visibility(3));
 #endif
-#ifdef LIGHT_GROUP_COUNT
+#ifdef LIGHT_GROUP_COUNT /* at most 6 a draw (effects/render_passes: MAX_OUTPUTS) */
   out_group_0 = vec4(light_group_color(0, base, shaded, lit, specular_weight), 1.0);
 #  if LIGHT_GROUP_COUNT > 1
   out_group_1 = vec4(light_group_color(1, base, shaded, lit, specular_weight), 1.0);
@@ -190,18 +190,5 @@ void write_render_passes(vec3 n, vec3 base, vec3 shaded, bool lit, float specula
 #  if LIGHT_GROUP_COUNT > 5
   out_group_5 = vec4(light_group_color(5, base, shaded, lit, specular_weight), 1.0);
 #  endif
-#  if LIGHT_GROUP_COUNT > 6
-  out_group_6 = vec4(light_group_color(6, base, shaded, lit, specular_weight), 1.0);
-#  endif
-#  if LIGHT_GROUP_COUNT > 7
-  out_group_7 = vec4(light_group_color(7, base, shaded, lit, specular_weight), 1.0);
-#  endif
-#endif
-#ifdef RENDER_PASSES
-  /* Never taken (pass_data.w is 0), but it keeps every input of the shading live, so a draw that writes
-   * only normals still has the uniforms the draw sets (a uniform compiled out cannot be set). */
-  if (object_data.pass_data.w > 0.5) {
-    FIRST_PASS_OUTPUT.w = out_color.r;
-  }
 #endif
 }
