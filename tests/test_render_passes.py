@@ -376,3 +376,16 @@ def test_more_outputs_than_a_draw_takes_go_into_a_second_draw(addon, scene, tmp_
     assert np.abs(total - passes["Combined"][..., :3]).max() < 1e-3
     alone, _ = render_passes(scene, tmp_path, "normal.exr", **{flag: False for flag in flags})
     assert np.array_equal(alone["Combined_key"], passes["Combined_key"])
+
+
+def test_the_first_samples_passes_are_drawn_once(addon, scene, tmp_path):
+    """Depth and the indices keep the first sample: their draws run in it alone; Normal runs every sample."""
+    ortho_camera(scene, 4.0)
+    cube(scene, "Box", size=1.5).pass_index = 4
+    scene.shaderdemo.sampling.render_samples = 8
+    first, stats = render_passes(scene, tmp_path, use_pass_z=True, use_pass_object_index=True)
+    assert stats["pass_runs"]["render_pass_depth"] == stats["pass_runs"]["render_pass_surfaces"] == 1
+    assert stats["pass_runs"]["lit_objects"] == 8
+    _, averaged = render_passes(scene, tmp_path, "normal.exr", use_pass_normal=True)
+    assert averaged["pass_runs"]["render_pass_surfaces"] == 8
+    assert np.all((first["IndexOB"] == 0) | (first["IndexOB"] == 4))

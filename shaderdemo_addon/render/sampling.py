@@ -6,7 +6,7 @@
   the frame's uniform block is re-packed), and their colour is added to a float32 accumulation.
 - Render passes for the compositor (draw/pass_outputs.py) are accumulated beside the colour: the
   mean of the samples (AVERAGE), or the first sample's value (FIRST: depth and indices, which are
-  not averaged across edges).
+  not averaged across edges; a pass that makes only those runs in the first sample alone).
 - RESOLVE passes (the blur) run once on the accumulated image, divided by the sample count.
 - SAMPLE passes after them (the light widgets, which draw over the blurred frame) draw per sample
   into a transparent overlay of their own, accumulated too and composited over the result, so their
@@ -102,6 +102,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     count = max(0, min(total - first, total if per_call is None else per_call))
     cancelled, sample_ms = False, []
     pass_targets = {o.target: o.samples for o in pass_outputs if o.samples in (AVERAGE, FIRST)}
+    later_scene = [p for p in parts.scene if not _first_sample_only(p, pass_targets, graph)]
     if count:
         graph.execute(ctx, pool, clear_color, parts.once, stats)
     raw = ctx.resources.frame_raw
@@ -120,7 +121,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                                 object_ubos=object_uniform_buffers(objects, view_projection,
                                                                    ctx.snapshot.values.passes.light_groups),
                                 view_projection=view_projection)
-        graph.execute(ctx, pool, clear_color, parts.scene, stats)
+        graph.execute(ctx, pool, clear_color, parts.scene if index == 0 else later_scene, stats)
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)
         _scale_into(ctx, scene_color, accumulation.texture("color", ctx.width, ctx.height),
                     1.0, "NONE" if index == 0 else "ADDITIVE_PREMULT")
@@ -146,6 +147,15 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     stats.update(samples=accumulation.count, samples_target=total, samples_cancelled=cancelled,
                  sample_ms=sample_ms)
     return stats
+
+
+def _first_sample_only(render_pass, pass_targets: dict, graph: FrameGraph) -> bool:
+    """A pass whose only use is FIRST render passes (the depth, the indices) runs in the first sample
+    alone: it writes one of them, no averaged pass, nothing another pass reads."""
+    read = {name for p in graph.passes for name in p.reads}
+    writes = set(render_pass.writes)
+    return (any(pass_targets.get(name) == FIRST for name in writes)
+            and not any(pass_targets.get(name) == AVERAGE for name in writes) and not writes & read)
 
 
 def _resolve(graph, ctx, pool, clear_color, parts: FrameParts, accumulation: Accumulation, stats: dict,
