@@ -91,7 +91,7 @@ def pass_request(view_layer, world, report: boundary.Report | None = None) -> Pa
     unsupported += [f"AOV {aov.name}" for aov in getattr(view_layer, "aovs", ())]
     groups = tuple(dict.fromkeys(g.name for g in getattr(view_layer, "lightgroups", ()) if g.name))
     mist = (5.0, 25.0, "QUADRATIC")
-    if "Mist" in formats and world is not None:
+    if world is not None:  # also for the viewport's inspector, which may show the Mist unasked
         checked = boundary.mist_settings(world, report)
         mist = (float(checked.start), float(checked.depth), str(checked.falloff))
     return PassRequest(frozenset(formats), groups, _flag(ours, SHADOW_FACTORS), tuple(unsupported), mist, formats)
