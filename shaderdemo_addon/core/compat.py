@@ -7,6 +7,8 @@ checks a version itself. What differs (measured with the `bpy` wheels 4.2.23, 4.
 - The compositor: 5.0 renders `scene.compositing_node_group` (a node group whose output is a
   `NodeGroupOutput` socket; there is no Composite node); 4.x renders the scene's own
   `scene.node_tree` (after `scene.use_nodes = True`) through a `CompositorNodeComposite`.
+- A colour Mix node in the compositor: 5.0 has the shader editor's Mix (`ShaderNodeMix`, data type
+  RGBA, its sockets told apart by identifier); 4.x has `CompositorNodeMixRGB` (Fac, Image, Image).
 - The Blur node: 5.0 takes its type and size as input sockets (`Type`, `Size` in pixels);
   4.5 takes the size as a socket and the type as `filter_type`; 4.2 has both as properties
   (`filter_type`, `size_x`/`size_y`; its `Size` socket is a 0-1 factor on them).
@@ -77,6 +79,19 @@ def compositor_tree(scene, name: str) -> tuple[object, object, Callable[[], None
         scene.use_nodes = previous_use_nodes
 
     return tree, image_input, restore
+
+
+def compositor_mix(tree, blend_type: str = "MIX") -> tuple[object, object, object, object, object]:
+    """A colour Mix node (blend_type as Blender's: 'MIX', 'ADD', 'MULTIPLY', ...) added to a compositor
+    tree: (node, its factor input, its A and B colour inputs, its colour output)."""
+    if VERSION >= (5, 0, 0):
+        node = tree.nodes.new("ShaderNodeMix")
+        node.data_type, node.blend_type = "RGBA", blend_type
+        socket = {s.identifier: s for s in (*node.inputs, *node.outputs)}
+        return node, socket["Factor_Float"], socket["A_Color"], socket["B_Color"], socket["Result_Color"]
+    node = tree.nodes.new("CompositorNodeMixRGB")
+    node.blend_type = blend_type
+    return node, node.inputs[0], node.inputs[1], node.inputs[2], node.outputs[0]
 
 
 def set_gaussian_blur(node, size_px: int) -> None:

@@ -1,0 +1,116 @@
+"""The render passes in the compositor, as a user uses them: a node tree reading the Render Layers
+node's light groups and Mist, rendered by F12 (`bpy.ops.render.render(write_still=True)`), equals
+the same arithmetic done in numpy on the passes of the multilayer EXR the same scene writes without
+the compositor. Both trees are built with core/compat.py (5.0's compositing node group, 4.x's
+scene node tree)."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+from exr_reader import read_exr
+from scene_helpers import cube, ortho_camera, sphere, sun
+from test_render_paths import render_to_exr
+from test_view_layers import f12, multilayer_exr
+
+from shaderdemo_addon.core import compat
+
+TOLERANCE = 1e-4  # float32 passes through float32 compositing (CPU): rounding only
+FOG = (0.9, 0.8, 0.7, 1.0)
+MIST = (8.5, 2.0)  # start, depth (linear): the sphere's front at 9, its rim at 10 from the camera
+
+
+def lit_scene(scene, samples: int):
+    """A sphere in front of a cube lit by a warm key sun (group "key") and a cool fill (group "fill"),
+    a World whose Mist spans the sphere; the view layer asks for its light groups and Mist."""
+    ortho_camera(scene, 3.0)
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    scene.shaderdemo.sampling.render_samples = samples
+    sphere(scene, "Ball", radius=1.0, segments=48, rings=24, color=(0.8, 0.7, 0.6, 1.0))
+    back = cube(scene, "Back", size=2.0, color=(0.5, 0.6, 0.5, 1.0))
+    back.location = (1.2, 0.6, -1.5)
+    key = sun(scene, "Key", (1.0, 0.8, 0.6), (1.0, 1.0, 1.0), 1.2)
+    fill = sun(scene, "Fill", (0.3, 0.5, 1.0), (-1.0, -0.3, 0.5), 0.6)
+    key.lightgroup, fill.lightgroup = "key", "fill"
+    world = bpy.data.worlds.new("MistWorld")
+    world.mist_settings.start, world.mist_settings.depth = MIST
+    world.mist_settings.falloff = "LINEAR"
+    scene.world = world
+    layer = scene.view_layers[0]
+    for group in ("key", "fill"):
+        layer.lightgroups.add(name=group)
+    layer.use_pass_mist = True
+    return layer
+
+
+@pytest.fixture
+def mist_world():
+    """The World made by lit_scene goes with the test."""
+    before = set(bpy.data.worlds)
+    yield
+    bpy.data.batch_remove([w for w in bpy.data.worlds if w not in before])
+
+
+def passes_of(scene, layer, path) -> dict:
+    """The layer's passes from a multilayer EXR written by F12 without the compositor: name -> (H, W, C),
+    row 0 at the top."""
+    multilayer_exr(scene, path)
+    f12(scene, layer, write_still=True)
+    prefix = f"{layer.name}."
+    found: dict = {}
+    for key, plane in read_exr(path).items():
+        channel = key.split("/")[-1]
+        if channel.startswith(prefix):
+            name, _, component = channel[len(prefix):].rpartition(".")
+            found.setdefault(name, {})[component] = plane
+    order = "RGBAXYZ"
+    return {name: np.stack([planes[c] for c in sorted(planes, key=order.index)], axis=-1)
+            for name, planes in found.items()}
+
+
+def rebalance_and_fog_tree(scene, layer):
+    """The compositor tree: (2 x Combined_key + Combined_fill) mixed towards FOG by Mist."""
+    tree, output, restore = compat.compositor_tree(scene, "rebalance_and_fog")
+    layers = tree.nodes.new("CompositorNodeRLayers")
+    layers.scene, layers.layer = scene, layer.name
+    _, factor, a, b, doubled = compat.compositor_mix(tree, "ADD")
+    factor.default_value = 1.0
+    tree.links.new(layers.outputs["Combined_key"], a)
+    tree.links.new(layers.outputs["Combined_key"], b)
+    _, factor, a, b, rebalanced = compat.compositor_mix(tree, "ADD")
+    factor.default_value = 1.0
+    tree.links.new(doubled, a)
+    tree.links.new(layers.outputs["Combined_fill"], b)
+    _, factor, a, b, fogged = compat.compositor_mix(tree, "MIX")
+    tree.links.new(layers.outputs["Mist"], factor)
+    tree.links.new(rebalanced, a)
+    b.default_value = FOG
+    tree.links.new(fogged, output)
+    return restore
+
+
+@pytest.mark.parametrize("samples", [1, 4])
+def test_a_light_group_rebalance_with_mist_fog_in_the_compositor(addon, scene, tmp_path, mist_world, samples):
+    layer = lit_scene(scene, samples)
+    scene.render.use_compositing = True
+    scene.render.compositor_device = "CPU"
+    passes = passes_of(scene, layer, tmp_path / "passes.exr")
+    assert {"Combined", "Combined_key", "Combined_fill", "Mist"} <= set(passes)
+    restore = rebalance_and_fog_tree(scene, layer)
+    if hasattr(scene.render.image_settings, "media_type"):  # 5.0: back to one image (render_to_exr's EXR)
+        scene.render.image_settings.media_type = "IMAGE"
+    try:
+        composited = render_to_exr(scene, tmp_path / "composited.exr", as_active=True)
+    finally:
+        restore()
+    key, fill, mist = (passes[name][..., :3].astype(np.float64) for name in ("Combined_key", "Combined_fill", "Mist"))
+    expected = (2.0 * key + fill) * (1.0 - mist) + np.asarray(FOG[:3]) * mist
+    error = np.abs(composited[..., :3] - expected)
+    assert error.max() < TOLERANCE, f"max error {error.max():.2e} at {np.unravel_index(error.argmax(), error.shape)}"
+    # What makes the test mean something: the key is there, the mist varies across the sphere and the
+    # image is not the plain Combined.
+    ball = mist[..., 0] < 0.99
+    assert key[ball].max() > 0.3 and fill[ball].max() > 0.05
+    assert mist[ball].min() < 0.3 and mist[ball].max() > 0.6
+    assert np.abs(composited[..., :3] - passes["Combined"][..., :3]).max() > 0.2
