@@ -118,13 +118,14 @@ def one_f12(scene, samples: int) -> dict:
         try:
             ms = f12_ms(scene, "SHADERDEMO", samples)
         except RuntimeError as error:  # the operator's error: the engine reported a failed render
-            message = str(error).strip().splitlines()[-1]
-            return {"error": message.replace("Error: Shader Demo failed: ", "").replace(" (details on the console)", "")}
+            message = str(error).strip().splitlines()[-1].replace("Error: Shader Demo failed: ", "")
+            return {"error": message.replace(" (details on the console)", "")}
     stats = sd.last_frame_stats()
     pass_ms = {name: value for name, value in stats["ms"].items()
                if name.startswith("render_pass_") or name == "samples_resolve"}
+    runs = {name: stats["pass_runs"].get(name, 1) for name in pass_ms if name.startswith("render_pass_")}
     return {"f12_ms": ms, "total_ms": stats["total_ms"], "read_ms": times.read_ms, "write_ms": times.write_ms,
-            "pass_ms": pass_ms, "made": list(stats["render_passes"]),
+            "pass_ms": pass_ms, "pass_runs": runs, "made": list(stats["render_passes"]),
             "pass_targets": sorted(t["name"] for t in stats["textures"] if "pass" in t["name"])}
 
 
@@ -139,7 +140,7 @@ def summarise(label: str, asked: dict, runs: list[dict], shadowed) -> dict:
     return {"pass": label, "median_ms": statistics.median(f12), "min_ms": min(f12), "max_ms": max(f12), "runs_ms": f12,
             "renderer_total_ms": statistics.median(r["total_ms"] for r in runs),
             "pass_ms": {n: statistics.median(r["pass_ms"].get(n, 0.0) for r in runs) for n in sorted(names)},
-            "read_ms": statistics.median(r["read_ms"] for r in runs),
+            "pass_runs": last["pass_runs"], "read_ms": statistics.median(r["read_ms"] for r in runs),
             "write_ms": statistics.median(r["write_ms"] for r in runs),
             "outside_renderer_ms": statistics.median(r["f12_ms"] - r["total_ms"] for r in runs),
             "made": last["made"], "not_made": missing, "pass_targets": last["pass_targets"]}
@@ -149,18 +150,20 @@ def print_table(rows: list[dict], samples: int, width: int, height: int, repeats
     base = rows[0]
     print(f"\nF12 at {width}x{height}, {samples} sample{'s' if samples > 1 else ''}, median of {repeats} interleaved "
           f"(spread min-max); load average {load}")
-    print("| pass | F12 ms | spread | extra ms | GPU pass ms | resolve ms | read-back ms | Render Result write ms |")
+    print("| pass | F12 ms | spread | extra ms | GPU pass ms (runs) | resolve ms | read-back ms "
+          "| Render Result write ms |")
     print("|---|---|---|---|---|---|---|---|")
     for row in rows:
         if "failed" in row:
             print(f"| {row['pass']} (failed: {row['failed']}) | | | | | | | |")
             continue
         gpu_ms = sum(v for n, v in row["pass_ms"].items() if n.startswith("render_pass_"))
+        runs = "+".join(str(n) for n in row["pass_runs"].values())
         extra = "" if row is base else f"{row['median_ms'] - base['median_ms']:+.0f}"
         note = f" (not made: {', '.join(row['not_made'])})" if row["not_made"] else ""
+        gpu = f"{gpu_ms:.0f} ({runs})" if runs else "0"
         print(f"| {row['pass']}{note} | {row['median_ms']:.0f} | {row['min_ms']:.0f}-{row['max_ms']:.0f} | {extra} | "
-              f"{gpu_ms:.0f} | {row['pass_ms'].get('samples_resolve', 0.0):.0f} | {row['read_ms']:.0f} | "
-              f"{row['write_ms']:.0f} |")
+              f"{gpu} | {row['pass_ms'].get('samples_resolve', 0.0):.0f} | {row['read_ms']:.0f} | {row['write_ms']:.0f} |")
 
 
 def main(argv: list[str]) -> int:
