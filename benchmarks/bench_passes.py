@@ -161,9 +161,9 @@ def print_table(rows: list[dict], samples: int, width: int, height: int, repeats
         runs = "+".join(str(n) for n in row["pass_runs"].values())
         extra = "" if row is base else f"{row['median_ms'] - base['median_ms']:+.0f}"
         note = f" (not made: {', '.join(row['not_made'])})" if row["not_made"] else ""
-        gpu = f"{gpu_ms:.0f} ({runs})" if runs else "0"
+        gpu, resolve = f"{gpu_ms:.0f} ({runs})" if runs else "0", row["pass_ms"].get("samples_resolve", 0.0)
         print(f"| {row['pass']}{note} | {row['median_ms']:.0f} | {row['min_ms']:.0f}-{row['max_ms']:.0f} | {extra} | "
-              f"{gpu} | {row['pass_ms'].get('samples_resolve', 0.0):.0f} | {row['read_ms']:.0f} | {row['write_ms']:.0f} |")
+              f"{gpu} | {resolve:.0f} | {row['read_ms']:.0f} | {row['write_ms']:.0f} |")
 
 
 def main(argv: list[str]) -> int:
