@@ -1,7 +1,7 @@
-"""The render passes in the compositor, as a user uses them: a node tree reading the Render Layers
-node's light groups and Mist, rendered by F12 (`bpy.ops.render.render(write_still=True)`), equals
-the same arithmetic done in numpy on the passes of the multilayer EXR the same scene writes without
-the compositor. Both trees are built with core/compat.py (5.0's compositing node group, 4.x's
+"""The render passes in the compositor, as a user uses them: node trees reading the Render Layers
+node's light groups, Mist and Object Index, rendered by F12 (`bpy.ops.render.render(write_still=True)`),
+equal the same arithmetic done in numpy on the passes of the multilayer EXR the same scene writes
+without the compositor. The trees are built with core/compat.py (5.0's compositing node group, 4.x's
 scene node tree)."""
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ def lit_scene(scene, samples: int):
     ortho_camera(scene, 3.0)
     scene.render.resolution_x, scene.render.resolution_y = 64, 48
     scene.shaderdemo.sampling.render_samples = samples
-    sphere(scene, "Ball", radius=1.0, segments=48, rings=24, color=(0.8, 0.7, 0.6, 1.0))
+    sphere(scene, "Ball", radius=1.0, segments=48, rings=24, color=(0.8, 0.7, 0.6, 1.0)).pass_index = 1
     back = cube(scene, "Back", size=2.0, color=(0.5, 0.6, 0.5, 1.0))
     back.location = (1.2, 0.6, -1.5)
     key = sun(scene, "Key", (1.0, 0.8, 0.6), (1.0, 1.0, 1.0), 1.2)
@@ -65,52 +65,78 @@ def passes_of(scene, layer, path) -> dict:
             name, _, component = channel[len(prefix):].rpartition(".")
             found.setdefault(name, {})[component] = plane
     order = "RGBAXYZ"
-    return {name: np.stack([planes[c] for c in sorted(planes, key=order.index)], axis=-1)
+    return {name: np.stack([planes[c] for c in sorted(planes, key=order.index)], axis=-1).astype(np.float64)
             for name, planes in found.items()}
 
 
-def rebalance_and_fog_tree(scene, layer):
-    """The compositor tree: (2 x Combined_key + Combined_fill) mixed towards FOG by Mist."""
-    tree, output, restore = compat.compositor_tree(scene, "rebalance_and_fog")
-    layers = tree.nodes.new("CompositorNodeRLayers")
-    layers.scene, layers.layer = scene, layer.name
-    _, factor, a, b, doubled = compat.compositor_mix(tree, "ADD")
-    factor.default_value = 1.0
-    tree.links.new(layers.outputs["Combined_key"], a)
-    tree.links.new(layers.outputs["Combined_key"], b)
-    _, factor, a, b, rebalanced = compat.compositor_mix(tree, "ADD")
-    factor.default_value = 1.0
-    tree.links.new(doubled, a)
-    tree.links.new(layers.outputs["Combined_fill"], b)
-    _, factor, a, b, fogged = compat.compositor_mix(tree, "MIX")
-    tree.links.new(layers.outputs["Mist"], factor)
-    tree.links.new(rebalanced, a)
-    b.default_value = FOG
-    tree.links.new(fogged, output)
-    return restore
+def composited(scene, layer, tmp_path, build) -> tuple[dict, np.ndarray]:
+    """The layer's passes (passes_of), then F12's output through the compositor tree that
+    build(tree, render_layers_node) wires (it returns the socket of the final image), row 0 at the top."""
+    scene.render.use_compositing = True
+    scene.render.compositor_device = "CPU"
+    passes = passes_of(scene, layer, tmp_path / "passes.exr")
+    tree, output, restore = compat.compositor_tree(scene, "passes_test")
+    try:
+        layers = tree.nodes.new("CompositorNodeRLayers")
+        layers.scene, layers.layer = scene, layer.name
+        tree.links.new(build(tree, layers), output)
+        if hasattr(scene.render.image_settings, "media_type"):  # 5.0: back to one image (render_to_exr's EXR)
+            scene.render.image_settings.media_type = "IMAGE"
+        image = render_to_exr(scene, tmp_path / "composited.exr", as_active=True)
+    finally:
+        restore()
+    return passes, image[..., :3].astype(np.float64)
+
+
+def mix(tree, blend: str, factor, a, b):
+    """A Mix node of `blend` (compat.compositor_mix): each of factor/a/b a socket to link or a value."""
+    node_inputs = compat.compositor_mix(tree, blend)
+    for socket, value in zip(node_inputs[1:4], (factor, a, b)):
+        if isinstance(value, bpy.types.NodeSocket):
+            tree.links.new(value, socket)
+        else:
+            socket.default_value = value
+    return node_inputs[4]
+
+
+def rebalance_and_fog(tree, layers):
+    """(2 x Combined_key + Combined_fill) mixed towards FOG by Mist."""
+    key = layers.outputs["Combined_key"]
+    rebalanced = mix(tree, "ADD", 1.0, mix(tree, "ADD", 1.0, key, key), layers.outputs["Combined_fill"])
+    return mix(tree, "MIX", layers.outputs["Mist"], rebalanced, FOG)
+
+
+def assert_close(image, expected) -> None:
+    error = np.abs(image - expected)
+    assert error.max() < TOLERANCE, f"max error {error.max():.2e} at {np.unravel_index(error.argmax(), error.shape)}"
 
 
 @pytest.mark.parametrize("samples", [1, 4])
 def test_a_light_group_rebalance_with_mist_fog_in_the_compositor(addon, scene, tmp_path, mist_world, samples):
     layer = lit_scene(scene, samples)
-    scene.render.use_compositing = True
-    scene.render.compositor_device = "CPU"
-    passes = passes_of(scene, layer, tmp_path / "passes.exr")
+    passes, image = composited(scene, layer, tmp_path, rebalance_and_fog)
     assert {"Combined", "Combined_key", "Combined_fill", "Mist"} <= set(passes)
-    restore = rebalance_and_fog_tree(scene, layer)
-    if hasattr(scene.render.image_settings, "media_type"):  # 5.0: back to one image (render_to_exr's EXR)
-        scene.render.image_settings.media_type = "IMAGE"
-    try:
-        composited = render_to_exr(scene, tmp_path / "composited.exr", as_active=True)
-    finally:
-        restore()
-    key, fill, mist = (passes[name][..., :3].astype(np.float64) for name in ("Combined_key", "Combined_fill", "Mist"))
-    expected = (2.0 * key + fill) * (1.0 - mist) + np.asarray(FOG[:3]) * mist
-    error = np.abs(composited[..., :3] - expected)
-    assert error.max() < TOLERANCE, f"max error {error.max():.2e} at {np.unravel_index(error.argmax(), error.shape)}"
+    key, fill, mist = (passes[name][..., :3] for name in ("Combined_key", "Combined_fill", "Mist"))
+    assert_close(image, (2.0 * key + fill) * (1.0 - mist) + np.asarray(FOG[:3]) * mist)
     # What makes the test mean something: the key is there, the mist varies across the sphere and the
     # image is not the plain Combined.
     ball = mist[..., 0] < 0.99
     assert key[ball].max() > 0.3 and fill[ball].max() > 0.05
     assert mist[ball].min() < 0.3 and mist[ball].max() > 0.6
-    assert np.abs(composited[..., :3] - passes["Combined"][..., :3]).max() > 0.2
+    assert np.abs(image - passes["Combined"][..., :3]).max() > 0.2
+
+
+def test_an_object_index_mask_in_the_compositor(addon, scene, tmp_path, mist_world):
+    """An ID Mask of the ball's pass index (1) paints FOG over Combined exactly where the ball is."""
+    layer = lit_scene(scene, 4)
+    layer.use_pass_object_index = True
+
+    def build(tree, layers):
+        _, index, mask = compat.compositor_id_mask(tree, 1)
+        tree.links.new(layers.outputs["IndexOB"], index)
+        return mix(tree, "MIX", mask, layers.outputs["Image"], FOG)
+
+    passes, image = composited(scene, layer, tmp_path, build)
+    ball = passes["IndexOB"][..., 0] == 1.0
+    assert_close(image, np.where(ball[..., None], np.asarray(FOG[:3]), passes["Combined"][..., :3]))
+    assert 0.3 < ball.mean() < 0.8 and set(np.unique(passes["IndexOB"])) == {0.0, 1.0}

@@ -9,6 +9,9 @@ checks a version itself. What differs (measured with the `bpy` wheels 4.2.23, 4.
   `scene.node_tree` (after `scene.use_nodes = True`) through a `CompositorNodeComposite`.
 - A colour Mix node in the compositor: 5.0 has the shader editor's Mix (`ShaderNodeMix`, data type
   RGBA, its sockets told apart by identifier); 4.x has `CompositorNodeMixRGB` (Fac, Image, Image).
+  Alpha Over: 5.0 names its inputs Background, Foreground (a Straight Alpha socket, off); 4.x has
+  two `Image` inputs (background first) and `use_premultiply` (off). ID Mask: 5.0 takes its index
+  and anti-aliasing as sockets, 4.x as properties (`index`, `use_antialiasing`).
 - The Blur node: 5.0 takes its type and size as input sockets (`Type`, `Size` in pixels);
   4.5 takes the size as a socket and the type as `filter_type`; 4.2 has both as properties
   (`filter_type`, `size_x`/`size_y`; its `Size` socket is a 0-1 factor on them).
@@ -92,6 +95,28 @@ def compositor_mix(tree, blend_type: str = "MIX") -> tuple[object, object, objec
     node = tree.nodes.new("CompositorNodeMixRGB")
     node.blend_type = blend_type
     return node, node.inputs[0], node.inputs[1], node.inputs[2], node.outputs[0]
+
+
+def compositor_alpha_over(tree) -> tuple[object, object, object, object]:
+    """An Alpha Over node (a premultiplied foreground over the background, factor 1) added to a
+    compositor tree: (node, its background input, its foreground input, its output)."""
+    node = tree.nodes.new("CompositorNodeAlphaOver")
+    if VERSION >= (5, 0, 0):
+        return node, node.inputs["Background"], node.inputs["Foreground"], node.outputs[0]
+    node.use_premultiply = False
+    return node, node.inputs[1], node.inputs[2], node.outputs[0]
+
+
+def compositor_id_mask(tree, index: int) -> tuple[object, object, object]:
+    """An ID Mask node of pass index `index`, not anti-aliased (1 exactly where the index is), added to
+    a compositor tree: (node, its ID value input, its Alpha output)."""
+    node = tree.nodes.new("CompositorNodeIDMask")
+    if VERSION >= (5, 0, 0):
+        node.inputs["Index"].default_value = index
+        node.inputs["Anti-Alias"].default_value = False
+    else:
+        node.index, node.use_antialiasing = index, False
+    return node, node.inputs[0], node.outputs[0]
 
 
 def set_gaussian_blur(node, size_px: int) -> None:
