@@ -22,6 +22,7 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -166,6 +167,15 @@ def print_table(rows: list[dict], samples: int, width: int, height: int, repeats
               f"{gpu} | {resolve:.0f} | {row['read_ms']:.0f} | {row['write_ms']:.0f} |")
 
 
+def commit() -> str:
+    """The repository's commit the numbers are of ('' outside a git checkout)."""
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"], capture_output=True, text=True,
+                              timeout=10).stdout.strip()
+    except OSError:
+        return ""
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", default="960x540")
@@ -212,7 +222,7 @@ def main(argv: list[str]) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench_passes.json").write_text(json.dumps({
         "size": [width, height], "repeats": args.repeats, "gpu": gpu.platform.renderer_get(),
-        "blender": bpy.app.version_string, "load_average": loads, "cpus": os.cpu_count(),
+        "blender": bpy.app.version_string, "commit": commit(), "load_average": loads, "cpus": os.cpu_count(),
         "rows": {str(samples): rows for samples, rows in results.items()}}, indent=2))
     sd.unregister()
     return 0
