@@ -38,7 +38,8 @@ CASES = {
 
 # On main 06bac6e a surface draw's uniforms the GLSL compiler drops from a render-pass variant that does
 # not need them (shading_model, receive_shadows, cel_band_count, cel_factors, pass_ids) make its
-# draw fail; effects/render_passes and lit/cel are being fixed (not here): these cases say so until then.
+# draw fail; effects/render_passes, effects/lit and effects/cel are being fixed elsewhere: these cases
+# say so until then.
 KNOWN_FAILING = {"Normal", "IndexOB", "Emit", "Shadow", "Cel Band", "Shadow factors"}
 
 
