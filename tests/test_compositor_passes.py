@@ -1,5 +1,5 @@
 """The render passes in the compositor, as a user uses them: node trees reading the Render Layers
-node's light groups, Mist and Object Index, rendered by F12 (`bpy.ops.render.render(write_still=True)`),
+node's light groups, Mist, Object Index and Outline, rendered by F12 (`bpy.ops.render.render(write_still=True)`),
 equal the same arithmetic done in numpy on the passes of the multilayer EXR the same scene writes
 without the compositor. The trees are built with core/compat.py (5.0's compositing node group, 4.x's
 scene node tree)."""
@@ -99,11 +99,15 @@ def mix(tree, blend: str, factor, a, b):
     return node_inputs[4]
 
 
-def rebalance_and_fog(tree, layers):
-    """(2 x Combined_key + Combined_fill) mixed towards FOG by Mist."""
+def rebalanced(tree, layers):
+    """2 x Combined_key + Combined_fill."""
     key = layers.outputs["Combined_key"]
-    rebalanced = mix(tree, "ADD", 1.0, mix(tree, "ADD", 1.0, key, key), layers.outputs["Combined_fill"])
-    return mix(tree, "MIX", layers.outputs["Mist"], rebalanced, FOG)
+    return mix(tree, "ADD", 1.0, mix(tree, "ADD", 1.0, key, key), layers.outputs["Combined_fill"])
+
+
+def rebalance_and_fog(tree, layers):
+    """The rebalanced light groups mixed towards FOG by Mist."""
+    return mix(tree, "MIX", layers.outputs["Mist"], rebalanced(tree, layers), FOG)
 
 
 def assert_close(image, expected) -> None:
@@ -140,3 +144,28 @@ def test_an_object_index_mask_in_the_compositor(addon, scene, tmp_path, mist_wor
     ball = passes["IndexOB"][..., 0] == 1.0
     assert_close(image, np.where(ball[..., None], np.asarray(FOG[:3]), passes["Combined"][..., :3]))
     assert 0.3 < ball.mean() < 0.8 and set(np.unique(passes["IndexOB"])) == {0.0, 1.0}
+
+
+def test_the_outline_over_the_rebalanced_light_groups_in_the_compositor(addon, scene, tmp_path, mist_world):
+    """The Outline pass (premultiplied) put back by Alpha Over on the image rebalanced from its light
+    groups: the outlines of the hull-outlined ball (3 px) and the screen-outlined cube (2 px), kept
+    unchanged while the lighting under them is changed."""
+    layer = lit_scene(scene, 4)
+    layer.shaderdemo.use_pass_outline = True
+    for name, mode, color, width in (("Ball", "HULL", (1.0, 0.0, 1.0), 3.0),
+                                     ("Back", "SCREEN", (0.0, 1.0, 0.2), 2.0)):
+        outline = bpy.data.objects[name].shaderdemo.outline
+        outline.enabled, outline.mode, outline.color, outline.width_mode, outline.width = \
+            True, mode, color, "PIXELS", width
+
+    def build(tree, layers):
+        _, background, foreground, over = compat.compositor_alpha_over(tree)
+        tree.links.new(rebalanced(tree, layers), background)
+        tree.links.new(layers.outputs["Outline"], foreground)
+        return over
+
+    passes, image = composited(scene, layer, tmp_path, build)
+    outline, key, fill = passes["Outline"], passes["Combined_key"][..., :3], passes["Combined_fill"][..., :3]
+    alpha = outline[..., 3:4]
+    assert_close(image, outline[..., :3] + (1.0 - alpha) * (2.0 * key + fill))
+    assert (alpha == 1.0).sum() > 40 and ((alpha > 0.0) & (alpha < 1.0)).any() and (alpha == 0.0).mean() > 0.5

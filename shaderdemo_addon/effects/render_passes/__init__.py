@@ -134,6 +134,17 @@ def _chunk_defines(chunk) -> tuple:
     return tuple(defines)
 
 
+def every_pass_variant(family, suns: int, local: int, shadows: int, shadow_filter: int) -> dict:
+    """Variant name -> builder of a surface family's render-pass draws: each output alone, every output
+    with light groups, a draw of 8 light groups (render/shader_variants.py: the GLSL validation)."""
+    surface = [(define, target) for define, target, _, _ in SURFACE_OUTPUTS] + [("WRITE_PASS_SHADOW_MAPS", SHADOW_MAPS)]
+    chunks = [[output] for output in surface] + [[(("LIGHT_GROUP", 0), "g")]]
+    chunks += [surface + [(("LIGHT_GROUP", k), "g") for k in range(MAX_OUTPUTS - len(surface))],
+               [(("LIGHT_GROUP", k), "g") for k in range(3, 3 + MAX_OUTPUTS)]]
+    return dict(lit.surface_variant_for(family, suns, local, shadows, shadow_filter, render_passes=_chunk_defines(c))
+                for c in chunks)
+
+
 def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     """One draw of `objects` writing `chunk`'s outputs (light groups last, consecutive: the shader
     writes out_group_0.. for LIGHT_GROUP_FIRST..)."""
@@ -143,12 +154,7 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     families = surface_families()
     variants = {model: lit.surface_variant(family, snapshot, plan, defines) for model, (family, _) in families.items()
                 if any(o.shading_model == model for o in objects)}
-    groups = {group: index for index, group in enumerate(snapshot.values.passes.light_groups)}
     shadow_count = len(plan.shadow_maps)
-
-    def material_uniforms(shader, ob, look) -> None:
-        shader.uniform_float("pass_ids", (float(ob.pass_index), float(look.pass_index),
-                                          float(groups.get(ob.light_group, -1)), 0.0))
 
     def draw(ctx: FrameContext) -> None:
         fb = framebuffer(ctx, targets, SCENE_DEPTH)
@@ -157,8 +163,7 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
             for ob in objects:
                 shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
-                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count,
-                                material_uniforms=material_uniforms)
+                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count)
 
     reads = (SCENE_DEPTH, *(shadow_target(m) for m in plan.shadow_maps))
     return RenderPass(name, draw, writes=targets, reads=reads)
