@@ -4,7 +4,8 @@ Position, world Normal of known faces, Mist from the World's settings, Object an
 Emit, Env, Shadow and Shadow_<light>; light groups adding up to Combined (and equal to a render with
 only their lights where the shading is linear); several samples average what Combined averages and
 keep the first sample's depth and indices; passes we do not make listed once, never an error; an
-animation's every frame and several view layers each hold their passes; what a frame runs for none."""
+animation's every frame, several view layers, stereo views and a border each hold their passes;
+first-sample passes drawn once (what a frame runs for none: tests/test_pass_cost.py)."""
 
 from __future__ import annotations
 
@@ -303,14 +304,6 @@ def test_passes_we_do_not_make_are_listed_once(addon, scene, tmp_path):
     assert [w for w in stats["warnings"] if "does not make" in w] == [
         "render passes Shader Demo does not make (left out of the Render Result): Vector, AO"]
     assert set(passes) == {"Combined", "Depth"}
-
-
-def test_no_pass_asked_runs_nothing_for_them(addon, scene, tmp_path):
-    ortho_camera(scene, 4.0)
-    cube(scene, "Box", size=1.0)
-    _, stats = render_passes(scene, tmp_path)
-    assert stats["render_passes"] == [] and not any(p.startswith("render_pass") for p in stats["passes"])
-    assert not any(t["name"].startswith("pass_") for t in stats["textures"])
 
 
 def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, tmp_path):
