@@ -29,7 +29,7 @@ from ...draw.frame_data import uniform_buffer
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.fullscreen import draw_fullscreen_into, fullscreen_shader_info
 from ...draw.pass_outputs import AVERAGE, FIRST, PassOutput
-from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth, view_depth_reference
+from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...scene.render_passes import LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX
 from .. import lit
 from ..blended import surface_families
@@ -196,16 +196,3 @@ def draw_depth_passes(ctx: FrameContext, mist: tuple) -> None:
     draw_fullscreen_into(fb, ctx.textures[DEPTH_POSITION], ctx.shaders.get("render_pass_depth"),
                          ctx.resources.fullscreen_batch, bind)
     ctx.count_draw(1)
-
-
-def depth_passes_reference(window_depth, projection, mist: tuple, view_distance=None) -> dict:
-    """float64 mirror of render_pass_depth_frag.glsl's Depth and Mist for a window-depth image;
-    `view_distance`: the distance from the camera when it is not the depth (perspective)."""
-    window_depth = np.asarray(window_depth, dtype=np.float64)
-    z = view_depth_reference(window_depth, projection)
-    distance = z if view_distance is None else np.asarray(view_distance, dtype=np.float64)
-    start, depth, falloff = mist
-    t = np.clip((distance - start) / depth, 0.0, 1.0) if depth > 0 else (distance >= start).astype(np.float64)
-    background = window_depth >= 1.0
-    return {"Depth": np.where(background, 1e10, z),
-            "Mist": np.where(background, 1.0, t ** FALLOFF_EXPONENTS[falloff])}

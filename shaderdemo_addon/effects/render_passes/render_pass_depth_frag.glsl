@@ -3,8 +3,8 @@
  * 1e10 and position 0 where nothing was drawn); out_mist_environment = (the World where nothing was
  * drawn, else 0; Mist). Mist, as Cycles and EEVEE: t = (distance - start) / depth in [0, 1] to the
  * power of the falloff (2 quadratic, 1 linear, 0.5 inverse quadratic), the distance from the camera
- * (along its axis for an orthographic one), 1 where nothing was drawn. Mirrored in float64 by
- * effects/render_passes: depth_passes_reference. */
+ * (along its axis for an orthographic one), 1 where nothing was drawn. Tested against the analytic
+ * values of planes (tests/test_render_passes.py). */
 #include "depth_lib.glsl"
 
 void main()
