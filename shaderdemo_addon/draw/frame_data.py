@@ -43,13 +43,19 @@ def finite_color(rgb) -> np.ndarray:
     return np.clip(np.asarray(rgb, dtype=np.float64), 0.0, MAX_LIGHT_VALUE)
 
 
+def light_group_indices(light_groups) -> dict:
+    """Group name -> its index in the frame's light groups (what the shaders compare; -1 for a name
+    not among them, by .get(name, -1))."""
+    return {name: index for index, name in enumerate(light_groups)}
+
+
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=(), light_groups=(),
                     world_group: str = "") -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
     and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light); each
     light's (and the World's) index in `light_groups`, the group names the render passes write."""
     slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
-    groups = {name: index for index, name in enumerate(light_groups)}
+    groups = light_group_indices(light_groups)
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
     data[VIEW_PROJECTION] = column_major(camera.view_projection)
     if camera.is_orthographic:
@@ -141,7 +147,7 @@ def object_uniform_buffers(objects, view_projection, light_groups=()) -> list:
     """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
     each object's model-view-projection, so a sample makes them again; `light_groups`: the frame's
     group names (an object's index among them)."""
-    groups = {name: index for index, name in enumerate(light_groups)}
+    groups = light_group_indices(light_groups)
     return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, view_projection,
                                             (float(o.pass_index), float(groups.get(o.light_group, -1)))))
             for o in objects]

@@ -102,7 +102,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     count = max(0, min(total - first, total if per_call is None else per_call))
     cancelled, sample_ms = False, []
     pass_targets = {o.target: o.samples for o in pass_outputs if o.samples in (AVERAGE, FIRST)}
-    later_scene = [p for p in parts.scene if not _first_sample_only(p, pass_targets, graph)]
+    read = {name for p in graph.passes for name in p.reads}
+    later_scene = [p for p in parts.scene if not _first_sample_only(p, pass_targets, read)]
     if count:
         graph.execute(ctx, pool, clear_color, parts.once, stats)
     raw = ctx.resources.frame_raw
@@ -149,10 +150,9 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     return stats
 
 
-def _first_sample_only(render_pass, pass_targets: dict, graph: FrameGraph) -> bool:
+def _first_sample_only(render_pass, pass_targets: dict, read: set) -> bool:
     """A pass whose only use is FIRST render passes (the depth, the indices) runs in the first sample
-    alone: it writes one of them, no averaged pass, nothing another pass reads."""
-    read = {name for p in graph.passes for name in p.reads}
+    alone: it writes one of them, no averaged pass, nothing a pass reads (`read`)."""
     writes = set(render_pass.writes)
     return (any(pass_targets.get(name) == FIRST for name in writes)
             and not any(pass_targets.get(name) == AVERAGE for name in writes) and not writes & read)

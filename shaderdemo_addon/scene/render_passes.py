@@ -56,6 +56,7 @@ OURS = {
 SHADOW_FACTORS = "use_pass_shadow_factors"  # one Shadow_<light> per shadow-casting light
 LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX = "Combined_", "Shadow_"
 COMBINED = PassFormat("Combined", "RGBA", "COLOR")
+DEFAULT_MIST = (5.0, 25.0, "QUADRATIC")  # a World's Mist settings as Blender makes them (start, depth, falloff)
 
 
 @dataclass(frozen=True)
@@ -63,12 +64,15 @@ class PassRequest:
     """What one view layer asks this frame: the pass names we make (ours and Blender's), its light
     groups (`Combined_<group>` each), whether each shadowed light has its factor, and what we do not make."""
 
-    names: frozenset = frozenset()
+    formats: dict = field(default_factory=dict)  # name -> PassFormat of every pass asked that we make
     light_groups: tuple = ()  # the view layer's light group names, in its order
     shadow_factors: bool = False
     unsupported: tuple = ()  # pass names asked for that no effect makes
-    mist: tuple = (5.0, 25.0, "QUADRATIC")  # the World's Mist: start, depth, falloff
-    formats: dict = field(default_factory=dict, compare=False)  # name -> PassFormat of every asked pass
+    mist: tuple = DEFAULT_MIST  # the World's Mist: start, depth, falloff
+
+    @property
+    def names(self) -> frozenset:
+        return frozenset(self.formats)
 
 
 NO_PASSES = PassRequest()
@@ -90,11 +94,11 @@ def pass_request(view_layer, world, report: boundary.Report | None = None) -> Pa
     unsupported += [name for flag, name in NOT_MADE_EEVEE.items() if _flag(getattr(view_layer, "eevee", None), flag)]
     unsupported += [f"AOV {aov.name}" for aov in getattr(view_layer, "aovs", ())]
     groups = tuple(dict.fromkeys(g.name for g in getattr(view_layer, "lightgroups", ()) if g.name))
-    mist = (5.0, 25.0, "QUADRATIC")
+    mist = DEFAULT_MIST
     if world is not None:  # also for the viewport's inspector, which may show the Mist unasked
         checked = boundary.mist_settings(world, report)
         mist = (float(checked.start), float(checked.depth), str(checked.falloff))
-    return PassRequest(frozenset(formats), groups, _flag(ours, SHADOW_FACTORS), tuple(unsupported), mist, formats)
+    return PassRequest(formats, groups, _flag(ours, SHADOW_FACTORS), tuple(unsupported), mist)
 
 
 def registered_passes(view_layer, scene) -> list[PassFormat]:

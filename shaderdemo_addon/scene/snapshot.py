@@ -182,7 +182,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     values = read_frame_values(scene, effects, purpose, report)
     request = pass_request(depsgraph.view_layer, scene.world, report)
     if purpose != "RENDER":  # the viewport writes no passes; its inspector may show one (of these groups)
-        request = replace(request, names=frozenset(), shadow_factors=False, unsupported=())
+        request = replace(request, formats={}, shadow_factors=False, unsupported=())
     values = replace(values, passes=request,
                      world_light_group=getattr(scene.world, "lightgroup", "") if scene.world is not None else "")
     snapshot = SceneSnapshot(camera=camera, values=values,

@@ -22,6 +22,22 @@ def surface_families() -> dict:
     return families
 
 
+def family_variants(snapshot, plan, objects, render_passes: tuple = ()) -> dict:
+    """shading model -> its surface family's variant this frame (lit.surface_variant), for the models
+    among `objects`."""
+    return {model: lit.surface_variant(family, snapshot, plan, render_passes)
+            for model, (family, _) in surface_families().items() if any(o.shading_model == model for o in objects)}
+
+
+def draw_by_family(ctx, variants: dict, objects, shadow_count: int, blended: bool) -> None:
+    """Each of `objects` by its own family's variant (family_variants) into the bound framebuffer: its
+    Blended materials, or (blended=False) the others."""
+    families = surface_families()
+    for ob in objects:
+        shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
+        lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count, blended=blended)
+
+
 def back_to_front(snapshot, objects) -> list:
     """`objects` from the farthest to the nearest: the view depth of their world bounds' centres."""
     view = snapshot.camera.view
@@ -37,8 +53,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not objects:
         return []
     ordered = back_to_front(snapshot, objects)
-    variants = {model: lit.surface_variant(family, snapshot, plan) for model, (family, _) in families.items()
-                if any(o.shading_model == model for o in ordered)}
+    variants = family_variants(snapshot, plan, ordered)
     shadow_count = len(plan.shadow_maps)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
 
@@ -47,9 +62,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         with fb.bind():
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False,
                            blend="ALPHA_PREMULT")
-            for ob in ordered:
-                shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
-                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count, blended=True)
+            draw_by_family(ctx, variants, ordered, shadow_count, blended=True)
             set_pass_state(fb, ctx.width, ctx.height)  # leave blending off for the passes after
 
     return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads))]

@@ -32,7 +32,7 @@ from ...draw.pass_outputs import AVERAGE, FIRST, PassOutput
 from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...scene.render_passes import LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX
 from .. import lit
-from ..blended import surface_families
+from ..blended import draw_by_family, family_variants, surface_families
 from ..shadows import shadow_target
 
 DEPTH_POSITION, MIST_ENVIRONMENT = "pass_depth_position", "pass_mist_environment"
@@ -138,7 +138,7 @@ def _chunk_defines(chunk) -> tuple:
 
 def every_pass_variant(family, suns: int, local: int, shadows: int, shadow_filter: int) -> dict:
     """Variant name -> builder of a surface family's render-pass draws: each output alone, every output
-    with light groups, a draw of 8 light groups (render/shader_variants.py: the GLSL validation)."""
+    with light groups, a draw of MAX_OUTPUTS light groups (render/shader_variants.py: the GLSL validation)."""
     surface = [(define, target) for define, target, _, _ in SURFACE_OUTPUTS] + [("WRITE_PASS_SHADOW_MAPS", SHADOW_MAPS)]
     chunks = [[output] for output in surface] + [[(("LIGHT_GROUP", 0), "g")]]
     chunks += [surface + [(("LIGHT_GROUP", k), "g") for k in range(MAX_OUTPUTS - len(surface))],
@@ -150,12 +150,8 @@ def every_pass_variant(family, suns: int, local: int, shadows: int, shadow_filte
 def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     """One draw of `objects` writing `chunk`'s outputs (light groups last, consecutive: the shader
     writes out_group_0.. for LIGHT_GROUP_FIRST..)."""
-    chunk = [c for c in chunk if isinstance(c[0], str)] + [c for c in chunk if not isinstance(c[0], str)]
-    defines = _chunk_defines(chunk)
     targets = tuple(target for _, target in chunk)
-    families = surface_families()
-    variants = {model: lit.surface_variant(family, snapshot, plan, defines) for model, (family, _) in families.items()
-                if any(o.shading_model == model for o in objects)}
+    variants = family_variants(snapshot, plan, objects, _chunk_defines(chunk))
     shadow_count = len(plan.shadow_maps)
 
     def draw(ctx: FrameContext) -> None:
@@ -163,9 +159,7 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
         with fb.bind():
             # the surfaces drawn already wrote the depth: only what is in front is written
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
-            for ob in objects:
-                shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
-                lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count)
+            draw_by_family(ctx, variants, objects, shadow_count, blended=False)
 
     reads = (SCENE_DEPTH, *(shadow_target(m) for m in plan.shadow_maps))
     return RenderPass(name, draw, writes=targets, reads=reads)
