@@ -12,8 +12,10 @@ round by round (so that the machine's load shifts hit all alike), median and spr
 renderer: the read-back of Combined and of every pass (`read_pixels`) and the Render Result write
 (`_write_result`: begin_result, foreach_set per pass, end_result), timed by wrapping those two in
 this process (the code that runs is the engine's own). A pass the view layer asks for that the
-frame's stats["render_passes"] lacks is listed "not made". Prints a table per sample count and
-writes DIR/bench_passes.json.
+frame's stats["render_passes"] lacks is listed "not made". Like with like: Workbench's F12 of the
+same scene at the same sample count (*Render* anti-aliasing, `scene.display.render_aa`: Off for 1
+sample) without and with its one render pass, Depth, interleaved in the same rounds. Prints a table
+per sample count and the Workbench comparison, and writes DIR/bench_passes.json.
 """
 
 from __future__ import annotations
@@ -113,6 +115,17 @@ class EngineTimes:
         engine_module.ShaderDemoRenderEngine._write_result = self._write
 
 
+WORKBENCH_ROWS = (("Workbench, no passes", {}), ("Workbench, Depth", {"flags": ["use_pass_z"]}))
+
+
+def workbench_f12(scene, samples: int) -> dict:
+    """One timed Workbench F12 at `samples` (Render AA; 1 sample: Off), back to our engine after."""
+    try:
+        return {"f12_ms": f12_ms(scene, "BLENDER_WORKBENCH", "OFF" if samples == 1 else str(samples))}
+    finally:
+        scene.render.engine = "SHADERDEMO"
+
+
 def one_f12(scene, samples: int) -> dict:
     """One timed F12; {"error": message} when the render failed (the row is then listed as failed)."""
     with EngineTimes() as times:
@@ -167,6 +180,18 @@ def print_table(rows: list[dict], samples: int, width: int, height: int, repeats
               f"{gpu} | {resolve:.0f} | {row['read_ms']:.0f} | {row['write_ms']:.0f} |")
 
 
+def print_workbench(rows: list[dict], workbench: dict, samples: int) -> None:
+    """Depth, the one pass both engines make, at equal samples: each engine's extra ms over its own F12."""
+    ours = {row["pass"]: row["median_ms"] for row in rows if "median_ms" in row}
+    base, depth = (statistics.median(workbench[label]) for label, _ in WORKBENCH_ROWS)
+    print(f"\nDepth at {samples} sample{'s' if samples > 1 else ''}, both engines (median ms)")
+    print("| engine | F12, no passes | F12, Depth | Depth's extra ms |")
+    print("|---|---|---|---|")
+    print(f"| Workbench | {base:.0f} | {depth:.0f} | {depth - base:+.0f} |")
+    print(f"| Shader Demo | {ours['no passes (baseline)']:.0f} | {ours['Depth']:.0f} | "
+          f"{ours['Depth'] - ours['no passes (baseline)']:+.0f} |")
+
+
 def commit() -> str:
     """The repository's commit the numbers are of ('' outside a git checkout)."""
     try:
@@ -197,9 +222,13 @@ def main(argv: list[str]) -> int:
     shadowed = sorted(ob.name for ob in scene.objects if ob.type == "LIGHT" and ob.data.use_shadow)
     asked_rows = rows_asked()
     loads = [os.getloadavg()]
-    results = {}
+    results, workbench_results = {}, {}
     for samples in (int(s) for s in args.samples.split(",")):
         runs = {label: [] for label, _ in asked_rows}
+        workbench = {label: [] for label, _ in WORKBENCH_ROWS}
+        for _, asked in WORKBENCH_ROWS:  # warm-up
+            ask(scene, asked)
+            workbench_f12(scene, samples)
         for label, asked in asked_rows:  # warm-up: each configuration's shaders and targets
             ask(scene, asked)
             warm = one_f12(scene, samples)
@@ -213,17 +242,24 @@ def main(argv: list[str]) -> int:
                 ask(scene, asked)
                 runs[label].append(one_f12(scene, samples))
                 print(f"  {samples} x {label:24} {runs[label][-1].get('f12_ms', float('nan')):8.1f} ms", flush=True)
+            for label, asked in WORKBENCH_ROWS:
+                ask(scene, asked)
+                workbench[label].append(workbench_f12(scene, samples)["f12_ms"])
+                print(f"  {samples} x {label:24} {workbench[label][-1]:8.1f} ms", flush=True)
         loads.append(os.getloadavg())
         results[samples] = [summarise(label, asked, runs[label], shadowed) for label, asked in asked_rows]
+        workbench_results[samples] = workbench
     load = f"{min(l[0] for l in loads):.1f}-{max(l[0] for l in loads):.1f} (1 min, sampled between runs)"
     for samples, rows in results.items():
         print_table(rows, samples, width, height, args.repeats, load)
+        print_workbench(rows, workbench_results[samples], samples)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench_passes.json").write_text(json.dumps({
         "size": [width, height], "repeats": args.repeats, "gpu": gpu.platform.renderer_get(),
         "blender": bpy.app.version_string, "commit": commit(), "load_average": loads, "cpus": os.cpu_count(),
-        "rows": {str(samples): rows for samples, rows in results.items()}}, indent=2))
+        "rows": {str(samples): rows for samples, rows in results.items()},
+        "workbench_ms": {str(samples): runs for samples, runs in workbench_results.items()}}, indent=2))
     sd.unregister()
     return 0
 
