@@ -85,13 +85,15 @@ def cpu_frame_modifier(scene, grid, frame: int) -> float:
 
 
 def cpu_wave_only(grid, frame: int) -> float:
-    from shaderdemo_addon.effects.wave import wave_uniform
+    from shaderdemo_addon.draw.composition import composition
     from shaderdemo_addon.draw.frame_data import pack_object_data
+    from shaderdemo_addon.effects.wave import wave_uniform
     from shaderdemo_addon.scene.snapshot import normal_matrix
 
     model = np.array(grid.matrix_world)
     start = time.perf_counter()
-    pack_object_data(model, normal_matrix(model), wave_uniform(grid.shaderdemo, frame / 24.0))
+    effects = composition().block({"wave": wave_uniform(grid.shaderdemo, frame / 24.0)})
+    pack_object_data(model, normal_matrix(model), effect_data=effects)
     return (time.perf_counter() - start) * 1000.0
 
 

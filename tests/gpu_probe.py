@@ -7,6 +7,7 @@ import gpu
 import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
+from shaderdemo_addon.draw.composition import composition
 from shaderdemo_addon.draw.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
 from shaderdemo_addon.draw.probe import run_point_probe
 from shaderdemo_addon.core.glsl_source import load_glsl
@@ -58,7 +59,7 @@ def wave_probe_shader():
 def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tuple[np.ndarray, np.ndarray]:
     """wave_displace() run on the GPU for each (position, normal): what the shader computes."""
     def bind(shader):
-        ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), wave_params))
+        ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), effect_data=composition().block({"wave": wave_params})))
         shader.uniform_block("object_data", ubo)
         return ubo
 

@@ -43,7 +43,10 @@ def everything(addon):
     ball = sphere(scene, "Ball", segments=12, rings=6)
     ball.location.z = 1.0
     s = ball.shaderdemo
-    s.wave.enabled = s.tessellation.enabled = s.outline.enabled = True
+    for effect in EFFECTS:  # every object effect with a toggle on (wave, tessellation, outline, ...: the registry's)
+        settings = effect.settings.get("Object")
+        if settings is not None and settings.toggle is not None:
+            setattr(getattr(s, effect.name), settings.toggle, True)
     s.tessellation.edge_factor = s.tessellation.inside_factor = 2.0
     box = cube(scene, "Box", size=0.8)
     box.location = (1.4, 0.0, 0.6)
@@ -297,9 +300,9 @@ def test_an_unlisted_field_is_checked_by_blenders_own_limits(addon, everything):
     assert report.issues[0]["property"] == "edge_factor" and report.issues[0]["value"] == "1e+09"
 
 
-# Effects the sweep scene turns on that add no pass of their own in it, and what shows they ran.
+# Effects the sweep scene turns on that add no pass of their own in it and fill no slot, and what shows
+# they ran (a slot filler shows in the stats' `slot_fillers`: it is drawn inside others' passes).
 SEEN_IN_STATS = {
-    "wave": lambda stats: stats["waves"] == 1,  # drawn inside the surface and hull passes
     "tessellation": lambda stats: stats["tessellated"] == ["Ball"],  # on the CPU, before the draws
     "local_lights": lambda stats: stats["local_lights"] == 2,  # in the surface passes
     "sampling": lambda stats: stats["samples"] == stats["samples_target"] >= 1,  # runs the others' passes per sample
@@ -327,7 +330,9 @@ def test_the_sweep_scene_runs_every_pass(addon, everything, monkeypatch):
     addon.render_image(everything, SIZE, SIZE)
     stats = addon.last_frame_stats()
     drawing = {name for name, names in added.items() if names}
-    assert drawing | set(SEEN_IN_STATS) == {e.name for e in EFFECTS} and not drawing & set(SEEN_IN_STATS), added
+    filling = {name for names in stats["slot_fillers"].values() for name in names}
+    assert drawing | filling | set(SEEN_IN_STATS) == {e.name for e in EFFECTS}, (added, stats["slot_fillers"])
+    assert not (drawing | filling) & set(SEEN_IN_STATS), added
     assert all(check(stats) for check in SEEN_IN_STATS.values()), stats
     assert [n for names in added.values() for n in names] == stats["passes"]  # each ran, in the order added
     assert {m["light"] for m in stats["shadow_maps"] if m["rendered"]} == {"Sun", "Spot"}

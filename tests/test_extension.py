@@ -49,7 +49,7 @@ def test_zip_builds_validates_installs_and_renders(tmp_path):
         prefs = bpy.context.preferences.addons["bl_ext.user_default.shaderdemo"].preferences
         lit_frag = os.path.join(folder, "lit_frag.glsl")
         text = open(lit_frag).read()
-        open(lit_frag, "w").write(text.replace("out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);"))
+        open(lit_frag, "w").write(text.replace("out_color = surface_final_color(color, s.base.a);", "out_color = vec4(color, 0.5);"))
         edited = ext.render_image(scene, 64, 36)
         live = {{"pref": prefs.shader_dir == folder, "alpha": [float(image[18, 32, 3]), float(edited[18, 32, 3])],
                 "folder": ext.last_frame_stats()["shader_folder"] == folder}}

@@ -152,7 +152,8 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
             return
         stats = addon.last_frame_stats()
         assert np.isfinite(image).all()
-        flagged = {(i["owner"], i["property"]) for i in stats["invalid_values"]}
+        # a screen-space outline's width is checked again in pixels ("outline.width (pixels)"): the same field
+        flagged = {(i["owner"], i["property"].removesuffix(" (pixels)")) for i in stats["invalid_values"]}
         warnings = "\n".join(stats["warnings"])
         skipped_lights = {i["owner"] for i in stats["invalid_values"] if i["outcome"].endswith("not used")}
         skipped = {note["object"]: note["reason"] for note in stats["skipped"]}

@@ -110,7 +110,7 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
     assert np.array_equal(before, again)
 
     # A constant in the lit fragment shader: the next render follows it.
-    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, s.base.a);", "out_color = vec4(color, 0.5);")
     edited, stats = frame(addon, scene)
     assert stats["shader_files_changed"] == ["lit_frag.glsl"]
     assert stats["shaders_compiled"] == [LIT] and stats["shaders_reloaded"] == [LIT]
@@ -159,7 +159,7 @@ def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere,
 
     lit_sphere.render.resolution_x = lit_sphere.render.resolution_y = SIZE
     before = render_to_exr(lit_sphere, tmp_path / "before.exr")
-    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, s.base.a);", "out_color = vec4(color, 0.5);")
     after = render_to_exr(lit_sphere, tmp_path / "after.exr")
     assert before[CENTRE][3] == 1.0 and after[CENTRE][3] == 0.5
     insert_line(shader_folder / "lighting_lib.glsl", 2, "float broken = ;")
@@ -169,7 +169,7 @@ def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere,
 
 
 @pytest.mark.parametrize("file_name, line, code, stage, message", [
-    ("wave_lib.glsl", 3, "float wave_oops = undeclared_thing;", "vertex", "undeclared_thing"),
+    ("vertex_slot.glsl", 5, "float slot_oops = undeclared_thing;", "vertex", "undeclared_thing"),
     ("lighting_lib.glsl", 2, "vec3 broken_call() { return sun_lambert(); }", "fragment", "sun_lambert"),
     ("frame_data.glsl", 2, "struct Broken { float x }; ", "typedef", "syntax error"),
     ("lit_frag.glsl", 3, "#error oops here", "fragment", "#error oops here"),  # Mesa: "preprocessor error: ..."
@@ -285,7 +285,7 @@ def test_viewport_checks_at_most_every_interval_and_watches_only_while_shown(add
         _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == [] and stats["shaders_compiled"] == []
     assert shader_reload.watch_running()  # a Shader Demo viewport frame starts the file watch
-    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, base.a);", "out_color = vec4(color, 0.5);")
+    edit(shader_folder / "lit_frag.glsl", "out_color = surface_final_color(color, s.base.a);", "out_color = vec4(color, 0.5);")
     renderer.shaders.last_check = time.monotonic()  # as if checked a moment ago
     _texture, stats = renderer.render(depsgraph, view, "VIEWPORT", interactive=True)
     assert stats["shader_files_changed"] == []  # not yet: at most every CHECK_INTERVAL
@@ -428,7 +428,10 @@ def test_comment_stripping_matches_what_blender_echoes():
 def test_a_user_copy_that_redefines_a_code_python_owns(addon, lit_sphere, shader_folder):
     # The enums' codes are Python's (glsl_source.glsl_enum), defined by the create-info ahead of our texts:
     # a copy that repeats one as it is still builds (an old copy of a file that had its own #define);
-    # one that changes it is an error at its own line, and the frame keeps the last good build.
+    # one that changes it is an error at its own line, and the frame keeps the last good build. The sphere
+    # waves, so its variant has the wave's filler of the vertex slot, wave_lib.glsl.
+    wave = lit_sphere.objects["Sphere"].shaderdemo.wave
+    wave.enabled, wave.height = True, 0.05
     good, _stats = frame(addon, lit_sphere)
     insert_line(shader_folder / "wave_lib.glsl", 3, "#define WAVE_MODE_RADIAL 3")
     same, stats = frame(addon, lit_sphere)

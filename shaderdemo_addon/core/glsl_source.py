@@ -167,9 +167,11 @@ def _read(name: str, included_from) -> tuple[str, str]:
                                 "include", parent_path))
 
 
-def load_glsl(name: str) -> GlslText:
+def load_glsl(name: str, prelude=()) -> GlslText:
     """Source of a .glsl file with its `#include "file"` lines expanded (once each), knowing the
-    file and line of every line. Reads the user folder's copy of each file when it has one."""
+    file and line of every line. Reads the user folder's copy of each file when it has one.
+    `prelude`: files expanded first, as if `name` began by including them (the slot fillers a
+    shader variant composes in: draw/composition.py)."""
     seen: set[str] = set()
     lines: list[str] = []
     origins: list[tuple] = []
@@ -187,7 +189,8 @@ def load_glsl(name: str) -> GlslText:
                 lines.append(line)
                 origins.append((file_name, path, number))
 
-    expand(name, None)
+    for file_name in (*prelude, name):
+        expand(file_name, None)
     return GlslText("\n".join(lines) + "\n", origins)
 
 

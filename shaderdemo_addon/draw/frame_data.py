@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.glsl_source import glsl_define, load_glsl
+from .composition import OBJECT_HEADER_FLOATS, VERTEX_SLOTS, composition, slot_defines, slot_files
 from .shaders import shader_info
 
 MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
@@ -29,7 +30,6 @@ SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
 FRAME_DATA_FLOATS = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
-OBJECT_DATA_FLOATS = 16 + 16 + 4 + 16 + 4  # model, normal_matrix, wave, model_view_projection, pass_data
 
 
 def column_major(matrix) -> np.ndarray:
@@ -106,34 +106,45 @@ def with_view_projection(raw: bytes, view_projection) -> bytes:
     return data.tobytes()
 
 
-def pack_object_data(model, normal_matrix, wave=(0.0, 0.0, 0.0, 0.0), view_projection=None,
-                     pass_data=(0.0, -1.0)) -> bytes:
-    """ObjectData bytes; `wave` is (height, k, phase, mode), height 0 for no wave; `pass_data` the
-    object's pass index and light group index (-1 none).
+def pack_object_data(model, normal_matrix, view_projection=None, pass_data=(0.0, -1.0), effect_data=None) -> bytes:
+    """ObjectData bytes; `pass_data` the object's pass index and light group index (-1 none);
+    `effect_data` the object effects' members (draw/composition.py: Composition.object_floats; zeros
+    when None).
 
     model_view_projection is the camera's view_projection x model multiplied here in float64 and
     rounded once (identity camera when None): object -> clip in one float32 product on the GPU. World
     coordinates far from the origin never meet the rotated projection in float32, which is what made
     two planes 2 cm apart at 60 m swap depending on the view direction (docs/manual.md, "Depth")."""
-    data = np.empty(OBJECT_DATA_FLOATS, np.float32)
+    effects = np.zeros(composition().effect_floats) if effect_data is None else effect_data
+    data = np.empty(OBJECT_HEADER_FLOATS + len(effects), np.float32)
     data[0:16] = column_major(model)
     data[16:32] = column_major(normal_matrix)
-    data[32:36] = wave
     model = np.asarray(model, dtype=np.float64)
-    data[36:52] = column_major(model if view_projection is None else np.asarray(view_projection, np.float64) @ model)
-    data[52:56] = [*pass_data, 0.0, 0.0]
+    data[32:48] = column_major(model if view_projection is None else np.asarray(view_projection, np.float64) @ model)
+    data[48:52] = [*pass_data, 0.0, 0.0]
+    data[52:] = effects
     return data.tobytes()
 
 
-def scene_shader_info(defines=(), frame: bool = True):
+def scene_shader_info(defines=(), frame: bool = True, fillers=None):
     """shader_info(defines) with the scene's uniform blocks: FrameData `frame` at slot 0 (frame=False:
-    its types only, for shaders that read no frame data) and ObjectData `object_data` at slot 1."""
-    info = shader_info(defines)
+    its types only, for shaders that read no frame data) and ObjectData `object_data` at slot 1, with
+    the object effects' members; and the calls of `fillers`' slots (None: every vertex-slot filler,
+    for the object shaders that are not surface variants: hulls, edges, shadow casters)."""
+    fillers = composition().slot_fillers(VERTEX_SLOTS) if fillers is None else fillers
+    info = shader_info((*defines, composition().object_data_define, *slot_defines(fillers)))
     info.typedef_source(load_glsl("frame_data.glsl"))  # read per build: live editing
     if frame:
         info.uniform_buf(0, "FrameData", "frame")
     info.uniform_buf(1, "ObjectData", "object_data")
     return info
+
+
+def object_vertex_glsl(name: str, fillers=None):
+    """The vertex stage `name` (which calls vertex_slot.glsl's slot_vertex) after the GLSL files of
+    `fillers`' vertex slot (None: every vertex-slot filler, as scene_shader_info)."""
+    fillers = composition().slot_fillers(VERTEX_SLOTS) if fillers is None else fillers
+    return load_glsl(name, prelude=slot_files(fillers, VERTEX_SLOTS))
 
 
 def uniform_buffer(raw: bytes):
@@ -143,11 +154,16 @@ def uniform_buffer(raw: bytes):
     return gpu.types.GPUUniformBuf(gpu.types.Buffer("UBYTE", len(raw), raw))
 
 
-def object_uniform_buffers(objects, view_projection, light_groups=()) -> list:
+def object_effect_blocks(objects) -> list[np.ndarray]:
+    """The object effects' part of each object's ObjectData (by DrawObject.index), once a frame."""
+    return [composition().object_floats(o) for o in objects]
+
+
+def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups=()) -> list:
     """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
-    each object's model-view-projection, so a sample makes them again; `light_groups`: the frame's
-    group names (an object's index among them)."""
+    each object's model-view-projection, so a sample makes them again; `effect_blocks`: the frame's
+    object_effect_blocks; `light_groups`: the frame's group names (an object's index among them)."""
     groups = light_group_indices(light_groups)
-    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, o.wave, view_projection,
-                                            (float(o.pass_index), float(groups.get(o.light_group, -1)))))
-            for o in objects]
+    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, view_projection,
+                                            (float(o.pass_index), float(groups.get(o.light_group, -1))), effects))
+            for o, effects in zip(objects, effect_blocks)]

@@ -98,6 +98,7 @@ class FrameResources:
     shadow_textures: list  # the MAX_SHADOWS sampler slots: this frame's maps, 1x1 depth elsewhere
     frame_raw: bytes = b""  # frame_ubo's bytes (a sample re-packs only the camera: frame_data.with_view_projection)
     view_projection: object = None  # the camera's world -> clip this sample (jittered), in the object blocks too
+    object_effect_blocks: list = field(default_factory=list)  # the object effects' part of each ObjectData, once a frame
 
 
 @dataclass

@@ -1,11 +1,13 @@
 """The effect registry: every effect once, in draw order (each adds its passes to the frame graph
 in turn, and the post chain runs in this order). Properties, panels, the boundary, the snapshot,
-the renderer and the shader list iterate it (effects/base.py: the contract; docs/architecture.md:
-adding an effect)."""
+the renderer and the shader list iterate it, and the object shaders are composed from it: its
+effects' ObjectData members and slot fillers (draw/composition.py; effects/base.py: the contract;
+docs/architecture.md: adding an effect)."""
 
 from importlib import import_module
 from importlib.util import find_spec
 
+from ..draw import composition
 from .base import Effect
 
 
@@ -38,3 +40,4 @@ EFFECTS = (
     effect("widgets", "Light Widgets"),
     effect("inspector", "Pass Inspector"),
 )
+composition.use(composition.compose(EFFECTS))  # the effects' ObjectData members and slot fillers

@@ -76,6 +76,15 @@ HOOKS = {
     "plan": "plan(snapshot, plan, cache): fill the frame plan before any pass is added (the shadow maps, "
             "lit's extra outputs another effect reads: plan.surface_outputs)",
     "passes": "passes(snapshot, plan, graph) -> [RenderPass]: only what the frame needs",
+    "OBJECT_DATA": "tuple of (GLSL type, name), VEC4 or MAT4: the effect's members of every object's uniform "
+                   "block (ObjectData), after the frame's own (draw/composition.py)",
+    "object_data": "object_data(ob) -> the floats of its OBJECT_DATA members for one drawn object (zeros when "
+                   "it does not apply), packed once a frame",
+    "SLOT_FILLERS": "tuple of draw.composition.SlotFiller: GLSL functions the surface families and object "
+                    "shaders call in a named slot (vertex, normal, lit_terms, after_lighting) for the objects "
+                    "that use them",
+    "frame_stats": "frame_stats(snapshot, plan) -> dict: keys the effect adds to the frame's stats (the wave's "
+                   "`waves`)",
     "after_frame": "after_frame(snapshot, interactive): after a frame was drawn (the wave's redraw clock)",
     "stop": "stop(): when the renderer stops (unregister)",
 }

@@ -13,8 +13,9 @@ import gpu
 import numpy as np
 
 from .. import effects
-from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_uniform_buffers, pack_frame_data,
-                               pack_object_data, uniform_buffer)
+from ..draw.composition import composition
+from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_effect_blocks, object_uniform_buffers,
+                               pack_frame_data, uniform_buffer)
 from . import sampling
 from .frame_plan import FramePlan
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
@@ -133,7 +134,7 @@ class Renderer:
             suns_present=len(snapshot.suns),
             local_lights=min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
             local_lights_present=len(snapshot.local_lights),
-            waves=sum(o.waves for o in snapshot.objects),
+            slot_fillers=slot_fillers(snapshot),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),
             render_passes=[output.name for output in plan.pass_outputs],
@@ -143,6 +144,10 @@ class Renderer:
             invalid_values=list(snapshot.report.issues),  # what the boundary replaced (also in warnings)
             total_ms=(time.perf_counter() - start) * 1000.0,
         )
+        for effect in effects.EFFECTS:
+            frame_stats = effect.hook("frame_stats")
+            if frame_stats is not None:
+                stats.update(frame_stats(snapshot, plan))
         self.last_stats = stats
         return texture, stats
 
@@ -184,10 +189,13 @@ class Renderer:
             for look in ob.materials:
                 if look.image is not None and look.image.name not in images:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
+        objects = all_objects(snapshot)
+        effect_blocks = object_effect_blocks(objects)
         return FrameResources(
             frame_raw=frame_raw,
             frame_ubo=uniform_buffer(frame_raw),
-            object_ubos=object_uniform_buffers(all_objects(snapshot), snapshot.camera.view_projection,
+            object_effect_blocks=effect_blocks,
+            object_ubos=object_uniform_buffers(objects, snapshot.camera.view_projection, effect_blocks,
                                                settings.passes.light_groups),
             view_projection=snapshot.camera.view_projection,
             image_textures={name: tex for name, tex in images.items() if tex is not None},
@@ -257,9 +265,20 @@ class Renderer:
 def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, total: int, updates: int) -> tuple:
     """What a viewport accumulation shows: any change (view, lights, settings, a moving wave, an edit
     Blender reported) starts it again."""
-    objects = tuple((ob.name, id(ob.entry), pack_object_data(ob.model, ob.normal_matrix, ob.wave)) for ob in snapshot.objects)
+    objects = tuple((ob.name, id(ob.entry), ob.model.tobytes(), block.tobytes())
+                    for ob, block in zip(snapshot.objects, ctx.resources.object_effect_blocks))
     return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
             tuple(m.key for m in plan.shadow_maps))
+
+
+def slot_fillers(snapshot: SceneSnapshot) -> dict:
+    """slot -> the effects whose fillers the frame's drawn objects use (draw/composition.py)."""
+    used: dict[str, list] = {}
+    for ob in snapshot.objects:
+        for filler in composition().fillers_of(ob):
+            if filler.effect not in used.setdefault(filler.slot, []):
+                used[filler.slot].append(filler.effect)
+    return used
 
 
 def _live_object_uids() -> set[int]:

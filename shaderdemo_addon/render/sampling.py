@@ -120,6 +120,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         view_projection = jittered(camera.view_projection, offset, ctx.width, ctx.height)
         ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection)),
                                 object_ubos=object_uniform_buffers(objects, view_projection,
+                                                                   ctx.resources.object_effect_blocks,
                                                                    ctx.snapshot.values.passes.light_groups),
                                 view_projection=view_projection)
         graph.execute(ctx, pool, clear_color, parts.scene if index == 0 else later_scene, stats)

@@ -23,7 +23,6 @@ from .render_passes import NO_PASSES, PassRequest, pass_request
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
-NO_WAVE = np.zeros(4)  # (height, k, phase, mode): an object that does not wave (effects/wave sets it)
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,24 +34,23 @@ class DrawObject:
     normal_matrix: np.ndarray  # 4x4 whose 3x3 is the cofactor matrix of the model's 3x3
     materials: list[MaterialLook]
     shading_model: str  # 'LIT' or 'UNLIT'
-    wave: np.ndarray = field(default_factory=lambda: NO_WAVE)  # (height, k, phase, mode); height 0: no wave
     values: object = None  # boundary.OwnerValues: its shading model and each object effect's frozen record
     index: int = 0  # the frame's per-object uniform block: snapshot.objects, then holdouts, then shadow_only
     camera: str = DRAW  # scene/visibility.py: DRAW, HOLDOUT or HIDDEN (from the camera; still casts shadows)
     visible_shadow: bool = True  # Ray Visibility > Shadow
     pass_index: int = 0  # Object > Relations > Pass Index (the IndexOB pass)
     light_group: str = ""  # Object > Shading > Light Group: where its emission goes (Combined_<group>)
-
-    @property
-    def waves(self) -> bool:
-        return self.wave[0] != 0.0
+    # what effects' prepare_objects hooks computed for it this frame, by effect name (the wave's uniform)
+    state: dict = field(default_factory=dict)
+    # how far the vertex slot's fillers may move its vertices, per object-space axis (the wave's height in Z)
+    vertex_reach: tuple = (0.0, 0.0, 0.0)
 
     def world_bounds(self) -> np.ndarray:
-        """(8, 3) world corners of the object-space bounds, widened by the wave's height in Z
-        (anything that moves vertices in a shader must widen the bounds used for fitting)."""
+        """(8, 3) world corners of the object-space bounds, widened by vertex_reach (anything that
+        moves vertices in a shader must widen the bounds used for fitting)."""
         low, high = self.entry.arrays.bounds.astype(np.float64)
-        reach = abs(self.wave[0])
-        low, high = low - [0.0, 0.0, reach], high + [0.0, 0.0, reach]
+        reach = np.asarray(self.vertex_reach, dtype=np.float64)
+        low, high = low - reach, high + reach
         corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
                             for z in (low[2], high[2])])
         return corners @ self.model[:3, :3].T + self.model[:3, 3]

@@ -22,20 +22,20 @@ def surface_families() -> dict:
     return families
 
 
-def family_variants(snapshot, plan, objects, render_passes: tuple = ()) -> dict:
-    """shading model -> its surface family's variant this frame (lit.surface_variant), for the models
-    among `objects`."""
-    return {model: lit.surface_variant(family, snapshot, plan, render_passes)
-            for model, (family, _) in surface_families().items() if any(o.shading_model == model for o in objects)}
-
-
-def draw_by_family(ctx, variants: dict, objects, shadow_count: int, blended: bool) -> None:
-    """Each of `objects` by its own family's variant (family_variants) into the bound framebuffer: its
-    Blended materials, or (blended=False) the others."""
+def object_variants(snapshot, plan, objects, render_passes=None) -> list:
+    """The surface variant that draws each of `objects` this frame (lit.surface_variant): its shading
+    model's family, its slot fillers; `render_passes` (lit.PassWrites) for a render-pass draw."""
     families = surface_families()
-    for ob in objects:
-        shader = lit.bind_surface_shader(ctx, variants[ob.shading_model], shadow_count)
-        lit.draw_object(ctx, shader, ob, families[ob.shading_model][1], (), shadow_count, blended=blended)
+    return [lit.surface_variant(families[o.shading_model][0], snapshot, plan, o, render_passes) for o in objects]
+
+
+def draw_by_family(ctx, variants: list, objects, blended: bool) -> None:
+    """Each of `objects` by its variant (object_variants) into the bound framebuffer: its Blended
+    materials, or (blended=False) the others."""
+    families = surface_families()
+    for variant, ob in zip(variants, objects):
+        shader = lit.bind_surface_shader(ctx, variant)
+        lit.draw_object(ctx, shader, variant, ob, families[ob.shading_model][1], blended=blended)
 
 
 def back_to_front(snapshot, objects) -> list:
@@ -53,8 +53,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not objects:
         return []
     ordered = back_to_front(snapshot, objects)
-    variants = family_variants(snapshot, plan, ordered)
-    shadow_count = len(plan.shadow_maps)
+    variants = object_variants(snapshot, plan, ordered)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
 
     def draw(ctx) -> None:
@@ -62,7 +61,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         with fb.bind():
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False,
                            blend="ALPHA_PREMULT")
-            draw_by_family(ctx, variants, ordered, shadow_count, blended=True)
+            draw_by_family(ctx, variants, ordered, blended=True)
             set_pass_state(fb, ctx.width, ctx.height)  # leave blending off for the passes after
 
     return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads))]

@@ -10,7 +10,8 @@ import gpu
 import numpy as np
 
 from ...draw.frame_graph import RenderPass
-from ..lit import SurfaceFamily, optional_uniform_int, surface_pass
+from ..lit import optional_uniform_int, surface_pass
+from ..lit.surface_variants import SurfaceFamily
 
 MAX_CEL_BANDS = 8
 ORIGINAL_THRESHOLDS = (0.95, 0.5, 0.05)

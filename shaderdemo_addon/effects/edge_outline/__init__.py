@@ -21,7 +21,7 @@ from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpe
 from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
 from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...core.glsl_source import glsl_define, load_glsl
-from ..lit import NORMALS_TARGET
+from ..lit.surface_variants import NORMALS_TARGET
 from ..outline import OUTLINE_PASS, outline_pass_asked
 
 DEPTH_THRESHOLD = 0.05  # a 5 % jump in view depth is an edge

@@ -15,7 +15,7 @@ from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpe
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
 from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...core.glsl_source import glsl_enum
-from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
+from ..lit.surface_variants import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
 from ..shadows import shadow_target
 from .shown_pass import ask_shown_pass, display, shown_output, shown_pass_name

@@ -1,17 +1,20 @@
 #include "lighting_lib.glsl"
 #include "surface_lib.glsl"
 
-/* SHADING_MODEL_LIT: lit_color (suns, spots, points, ambient). SHADING_MODEL_UNLIT: base colour. Then + emission. */
+/* SHADING_MODEL_LIT: lit_color, the lit terms beside the specular; SHADING_MODEL_UNLIT: base + lit terms. */
 void main()
 {
-  vec3 n = surface_normal();
-  vec4 base = surface_base_color();
+  SurfacePoint s = surface_point();
+  slot_normal(s);
   vec3 specular;
-  vec3 light = lit_light(n, v_world_position, specular);
-  vec3 color = (shading_model == SHADING_MODEL_LIT) ? lit_color(light, specular, base.rgb) : base.rgb;
-  surface_alpha_test(base.a);
-  out_color = surface_final_color(color, base.a);
+  vec3 light = lit_light(s.normal, s.position, specular);
+  vec3 terms = slot_lit_terms(s);
+  vec3 color = (shading_model == SHADING_MODEL_LIT) ? lit_color(light, specular + terms, s.base.rgb) :
+                                                      s.base.rgb + terms;
+  slot_after_lighting(s, color);
+  surface_alpha_test(s.base.a);
+  out_color = surface_final_color(color, s.base.a);
   /* the light target is RGBA16F, whose largest finite value is 65504 */
-  write_surface_outputs(n, (shading_model == SHADING_MODEL_LIT) ? min(light, vec3(65504.0)) : vec3(1.0), color);
-  write_render_passes(n, base.rgb, color, shading_model == SHADING_MODEL_LIT, 1.0, 0.0);
+  write_surface_outputs(s.normal, (shading_model == SHADING_MODEL_LIT) ? min(light, vec3(65504.0)) : vec3(1.0), color);
+  write_render_passes(s.normal, s.base.rgb, color, shading_model == SHADING_MODEL_LIT, 1.0, 0.0);
 }

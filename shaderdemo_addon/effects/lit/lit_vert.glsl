@@ -1,11 +1,11 @@
-#include "wave_lib.glsl"
+#include "vertex_slot.glsl"
 
-/* Object space (waved) -> world -> clip; normals by the cofactor matrix. */
+/* Object space (moved by the vertex slot) -> world -> clip; normals by the cofactor matrix. */
 void main()
 {
   vec3 position = pos;
   vec3 normal = nor;
-  wave_displace(position, normal);
+  slot_vertex(position, normal);
   vec4 world = object_data.model * vec4(position, 1.0);
   v_world_position = world.xyz;
   v_normal = mat3(object_data.normal_matrix) * normal;

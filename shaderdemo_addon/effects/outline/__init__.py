@@ -22,7 +22,7 @@ import dataclasses
 import gpu
 import numpy as np
 
-from ...draw.frame_data import scene_shader_info
+from ...draw.frame_data import object_vertex_glsl, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.pass_outputs import AVERAGE, PassOutput
 from ...core.glsl_source import load_glsl
@@ -65,7 +65,7 @@ def _build_outline_shader(write_pass: bool = False) -> gpu.types.GPUShaderCreate
     info.fragment_out(0, "VEC4", "out_color")
     if write_pass:
         info.fragment_out(1, "VEC4", "out_outline")
-    info.vertex_source(load_glsl("outline_vert.glsl"))
+    info.vertex_source(object_vertex_glsl("outline_vert.glsl"))
     info.fragment_source(load_glsl("outline_frag.glsl"))
     return info
 

@@ -1,7 +1,7 @@
-#include "wave_lib.glsl"
+#include "vertex_slot.glsl"
 #include "common_lib.glsl"
 
-/* Inverted hull: the object's own vertices (waved like its surface) pushed out so that the
+/* Inverted hull: the object's own vertices (moved like its surface) pushed out so that the
  * outline is `outline_width` wide (world units, or pixels at any distance) on every silhouette
  * edge, with no gaps: every corner at one position moves to the same place.
  *
@@ -92,7 +92,7 @@ void main()
 {
   vec3 position = pos;
   vec3 normal = hull.xyz;
-  wave_displace(position, normal);
+  slot_vertex(position, normal);
   vec4 world = object_data.model * vec4(position, 1.0);
   vec3 n = world_normal(normal);
   vec4 clip = frame.view_projection * world;

@@ -13,7 +13,7 @@
   and a Combined_<group> per light group (the shaded colour times the group's share of the light,
   the World's group with the background: the groups add up to the surfaces' colour). At most 6
   outputs a draw (the gpu module's framebuffer limit); more take another draw. What a draw does not
-  write the compiler leaves out (its uniforms are set where they remain: lit.optional_uniform_int),
+  write the compiler leaves out (its uniforms are set where they remain: effects/lit optional_uniform_int),
   so the indices or normals alone do not pay for the shading.
 - Depth, Position and the indices are the first sample's (not averaged across edges, as Cycles'),
   the others the mean of the samples as Combined is (draw/pass_outputs.py).
@@ -31,18 +31,18 @@ from ...draw.fullscreen import draw_fullscreen_into, fullscreen_shader_info
 from ...draw.pass_outputs import AVERAGE, FIRST, PassOutput
 from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
 from ...scene.render_passes import LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX
-from .. import lit
-from ..blended import draw_by_family, family_variants, surface_families
+from ..lit.surface_variants import PassWrites, ShadowKey, SurfaceVariant
+from ..blended import draw_by_family, object_variants, surface_families
 from ..shadows import shadow_target
 
 DEPTH_POSITION, MIST_ENVIRONMENT = "pass_depth_position", "pass_mist_environment"
-# A surface output: its define (surface_lib.glsl writes out_pass_<name>), its target, its passes
+# A surface output: its name (surface_lib.glsl writes out_pass_<name> under WRITE_PASS_<NAME>), its target, its passes
 # (name, components) and how they take the samples.
 SURFACE_OUTPUTS = (
-    ("WRITE_PASS_NORMAL", "pass_normal", (("Normal", (0, 1, 2)),), AVERAGE),
-    ("WRITE_PASS_IDS", "pass_ids", (("IndexOB", (0,)), ("IndexMA", (1,)), ("Cel Band", (2,))), FIRST),
-    ("WRITE_PASS_EMISSION", "pass_emission", (("Emit", (0, 1, 2)),), AVERAGE),
-    ("WRITE_PASS_SHADOW", "pass_shadow", (("Shadow", (0, 1, 2)),), AVERAGE),
+    ("NORMAL", "pass_normal", (("Normal", (0, 1, 2)),), AVERAGE),
+    ("IDS", "pass_ids", (("IndexOB", (0,)), ("IndexMA", (1,)), ("Cel Band", (2,))), FIRST),
+    ("EMISSION", "pass_emission", (("Emit", (0, 1, 2)),), AVERAGE),
+    ("SHADOW", "pass_shadow", (("Shadow", (0, 1, 2)),), AVERAGE),
 )
 SHADOW_MAPS = "pass_shadow_maps"  # a shadow map's factor in the component of its slot
 MAX_OUTPUTS = 6  # colour attachments a framebuffer of the gpu module takes
@@ -105,17 +105,18 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 
 
 def _surface_outputs(snapshot, plan, graph, asked) -> list[tuple]:
-    """The surface draws' outputs this frame, in order: (define, target); their passes are added to
+    """The surface draws' outputs this frame, in order: (output, target), an output a WRITE_PASS_ name or
+    ("LIGHT_GROUP", index); their passes are added to
     plan.pass_outputs, the light groups' targets declared."""
     outputs = []
-    for define, target, names, samples in SURFACE_OUTPUTS:
+    for output, target, names, samples in SURFACE_OUTPUTS:
         made = [(name, components) for name, components in names if name in asked]
         if made:
-            outputs.append((define, target))
+            outputs.append((output, target))
             plan.pass_outputs.extend(PassOutput(name, target, components, samples) for name, components in made)
     maps = [m for m in plan.shadow_maps if SHADOW_FACTOR_PREFIX + m.source.name in asked]
     if maps:
-        outputs.append(("WRITE_PASS_SHADOW_MAPS", SHADOW_MAPS))
+        outputs.append(("SHADOW_MAPS", SHADOW_MAPS))
         plan.pass_outputs.extend(PassOutput(SHADOW_FACTOR_PREFIX + m.source.name, SHADOW_MAPS, (m.slot,)) for m in maps)
     world_group = snapshot.values.world_light_group
     for index, group in enumerate(snapshot.values.passes.light_groups):
@@ -127,39 +128,37 @@ def _surface_outputs(snapshot, plan, graph, asked) -> list[tuple]:
     return outputs
 
 
-def _chunk_defines(chunk) -> tuple:
-    """The defines of one surface draw: its WRITE_PASS_* in order, then its run of light groups."""
-    defines = ["RENDER_PASSES", *(d for d, _ in chunk if isinstance(d, str))]
-    groups = [d[1] for d, _ in chunk if isinstance(d, tuple)]
-    if groups:
-        defines += [("LIGHT_GROUP_FIRST", str(groups[0])), ("LIGHT_GROUP_COUNT", str(len(groups)))]
-    return tuple(defines)
+def _chunk_writes(chunk) -> PassWrites:
+    """What one surface draw writes: its passes in order, then its run of light groups."""
+    groups = [output[1] for output, _ in chunk if isinstance(output, tuple)]
+    return PassWrites(tuple(output for output, _ in chunk if isinstance(output, str)),
+                      groups[0] if groups else 0, len(groups))
 
 
 def every_pass_variant(family, suns: int, local: int, shadows: int, shadow_filter: int) -> dict:
     """Variant name -> builder of a surface family's render-pass draws: each output alone, every output
     with light groups, a draw of MAX_OUTPUTS light groups (render/shader_variants.py: the GLSL validation)."""
-    surface = [(define, target) for define, target, _, _ in SURFACE_OUTPUTS] + [("WRITE_PASS_SHADOW_MAPS", SHADOW_MAPS)]
+    surface = [(output, target) for output, target, _, _ in SURFACE_OUTPUTS] + [("SHADOW_MAPS", SHADOW_MAPS)]
     chunks = [[output] for output in surface] + [[(("LIGHT_GROUP", 0), "g")]]
     chunks += [surface + [(("LIGHT_GROUP", k), "g") for k in range(MAX_OUTPUTS - len(surface))],
                [(("LIGHT_GROUP", k), "g") for k in range(3, 3 + MAX_OUTPUTS)]]
-    return dict(lit.surface_variant_for(family, suns, local, shadows, shadow_filter, render_passes=_chunk_defines(c))
-                for c in chunks)
+    shadow_key = ShadowKey(shadows, shadow_filter)
+    variants = [SurfaceVariant(family, suns, local, shadow_key, render_passes=_chunk_writes(c)) for c in chunks]
+    return {variant.name: variant.build for variant in variants}
 
 
 def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     """One draw of `objects` writing `chunk`'s outputs (light groups last, consecutive: the shader
     writes out_group_0.. for LIGHT_GROUP_FIRST..)."""
     targets = tuple(target for _, target in chunk)
-    variants = family_variants(snapshot, plan, objects, _chunk_defines(chunk))
-    shadow_count = len(plan.shadow_maps)
+    variants = object_variants(snapshot, plan, objects, _chunk_writes(chunk))
 
     def draw(ctx: FrameContext) -> None:
         fb = framebuffer(ctx, targets, SCENE_DEPTH)
         with fb.bind():
             # the surfaces drawn already wrote the depth: only what is in front is written
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
-            draw_by_family(ctx, variants, objects, shadow_count, blended=False)
+            draw_by_family(ctx, variants, objects, blended=False)
 
     reads = (SCENE_DEPTH, *(shadow_target(m) for m in plan.shadow_maps))
     return RenderPass(name, draw, writes=targets, reads=reads)

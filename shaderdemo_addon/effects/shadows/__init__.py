@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 import gpu
 import numpy as np
 
-from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, scene_shader_info
+from ...draw.composition import composition
+from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, object_vertex_glsl, scene_shader_info
 from ...core.cache_lifetime import ExpiresUnusedEntries
 from ...draw.frame_graph import FRAME, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
@@ -38,7 +39,7 @@ def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
     info = scene_shader_info(frame=False)
     info.push_constant("MAT4", "light_view_projection")
     info.vertex_in(0, "VEC3", "pos")
-    info.vertex_source(load_glsl("shadow_depth_vert.glsl"))
+    info.vertex_source(object_vertex_glsl("shadow_depth_vert.glsl"))
     info.fragment_source(load_glsl("shadow_depth_frag.glsl"))
     return info
 
@@ -259,12 +260,12 @@ _CORNER_BITS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 
 
 
 def world_boxes(objects) -> np.ndarray:
-    """(N, 8, 3) world corners of the objects' bounds, widened by their waves' heights in Z: what
+    """(N, 8, 3) world corners of the objects' bounds, widened by their vertex_reach: what
     DrawObject.world_bounds gives, for all objects at once (1000 objects: 15 ms -> 1 ms)."""
     bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64)  # (N, 2, 3)
-    reach = np.abs([o.wave[0] for o in objects])
-    bounds[:, 0, 2] -= reach
-    bounds[:, 1, 2] += reach
+    reach = np.array([o.vertex_reach for o in objects], dtype=np.float64)  # (N, 3)
+    bounds[:, 0] -= reach
+    bounds[:, 1] += reach
     local = bounds[:, 0, None, :] + _CORNER_BITS[None] * (bounds[:, 1] - bounds[:, 0])[:, None, :]
     models = np.array([o.model for o in objects])
     return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
@@ -294,7 +295,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
     settings = snapshot.values.shadows
-    caster_key = tuple((o.entry.version, o.model.tobytes(), o.wave.tobytes()) for o in casters)
+    caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o)) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []

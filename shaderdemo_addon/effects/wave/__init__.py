@@ -1,9 +1,12 @@
 """Wave: a vertex-stage sine displacement along object-space Z with analytic normals.
 
-No pass of its own: the surface, wireframe, shadow and outline vertex stages include
-wave_lib.glsl; prepare_objects gives each waving object its uniform, and only those change per
-frame. The phase is wrapped on the CPU in float64, so frame 10^6 is as smooth as frame 1. In the
-viewport a Free Running clock keeps a redraw timer alive while something waves (after_frame).
+No pass of its own: it fills the vertex slot (draw/composition.py) with wave_lib.glsl's
+wave_displace, so the surface, wireframe, shadow and outline vertex stages all move alike, and a
+surface variant drawing no waving object leaves it out. prepare_objects gives each waving object
+its uniform (its `state`, packed into its ObjectData member `wave` by object_data) and widens its
+bounds by the height; only those change per frame. The phase is wrapped on the CPU in float64, so
+frame 10^6 is as smooth as frame 1. In the viewport a Free Running clock keeps a redraw timer alive
+while something waves (after_frame).
 """
 
 from __future__ import annotations
@@ -16,9 +19,10 @@ import bpy
 import numpy as np
 
 from ...core.glsl_source import glsl_enum
-from ...scene.snapshot import NO_WAVE
+from ...draw.composition import SlotFiller
 
 MODES = glsl_enum("WAVE_MODE", {"X": 0, "Y": 1, "CROSSED": 2, "RADIAL": 3})  # GLSL: WAVE_MODE_X, ... (wave_lib.glsl)
+NO_WAVE = np.zeros(4)  # (height, k, phase, mode): an object that does not wave
 FREE_CLOCK_HZ = 30.0
 _clock_start = time.monotonic()
 
@@ -37,21 +41,48 @@ def wave_uniform(settings, seconds: float) -> np.ndarray:
     return np.array([settings.wave.height, k, phase, MODES[settings.wave.direction]], dtype=np.float64)
 
 
+def object_wave(ob) -> np.ndarray:
+    """An object's (height, k, phase, mode) this frame (NO_WAVE: it does not wave)."""
+    return ob.state.get("wave", NO_WAVE)
+
+
+def waves(ob) -> bool:
+    return object_wave(ob)[0] != 0.0
+
+
+OBJECT_DATA = (("VEC4", "wave"),)  # ObjectData.wave, read by wave_lib.glsl
+
+
+def object_data(ob) -> np.ndarray:
+    return object_wave(ob)
+
+
+SLOT_FILLERS = (SlotFiller("vertex", "wave_displace", "wave_lib.glsl", waves),)
+
+
 def prepare_objects(objects, frame) -> list:
-    """Each waving object with its (height, k, phase, mode) at this frame's time: the scene's, or
-    the free-running clock in an interactive viewport redraw."""
+    """Each waving object with its (height, k, phase, mode) at this frame's time, the scene's or the
+    free-running clock's in an interactive viewport redraw, and its bounds widened by the height."""
     free = frame.interactive and frame.values.wave.clock == "FREE"
     seconds = free_time() if free else frame.seconds
     result = []
     for ob in objects:
         wave = wave_uniform(ob.values, seconds)
-        result.append(ob if wave is NO_WAVE else replace(ob, wave=wave))
+        if wave is NO_WAVE:
+            result.append(ob)
+            continue
+        reach = np.maximum(ob.vertex_reach, (0.0, 0.0, abs(wave[0])))
+        result.append(replace(ob, state={**ob.state, "wave": wave}, vertex_reach=tuple(reach)))
     return result
+
+
+def frame_stats(snapshot, plan) -> dict:
+    return {"waves": sum(waves(o) for o in snapshot.objects)}
 
 
 def after_frame(snapshot, interactive: bool) -> None:
     if interactive:
-        request_free_clock(snapshot.values.wave.clock == "FREE" and any(o.waves for o in snapshot.objects))
+        request_free_clock(snapshot.values.wave.clock == "FREE" and any(waves(o) for o in snapshot.objects))
 
 
 def stop() -> None:

@@ -1,5 +1,5 @@
-/* Sine-wave displacement along object-space Z. Mirrored in float64 by effects/wave/__init__.py.
- * object_data.wave = (height, k = 2 pi / wavelength, phase in [0, 2 pi), mode: a WAVE_MODE_* code). */
+/* Sine-wave displacement along object-space Z: the wave's filler of the vertex slot. Mirrored in float64 by
+ * effects/wave/__init__.py. object_data.wave = (height, k = 2 pi / wavelength, phase in [0, 2 pi), mode). */
 
 /* (f, df/dx, df/dy) of the displacement at object-space p. */
 vec3 wave_height_and_gradient(vec2 p, vec4 wave)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import gpu
 
-from ...draw.frame_data import scene_shader_info
+from ...draw.frame_data import object_vertex_glsl, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import load_glsl
@@ -22,7 +22,7 @@ def build_wire_shader() -> gpu.types.GPUShaderCreateInfo:
     info.push_constant("FLOAT", "depth_bias")
     info.vertex_in(0, "VEC3", "pos")
     info.fragment_out(0, "VEC4", "out_color")
-    info.vertex_source(load_glsl("wire_vert.glsl"))
+    info.vertex_source(object_vertex_glsl("wire_vert.glsl"))
     info.fragment_source(load_glsl("wire_frag.glsl"))
     return info
 

@@ -49,11 +49,16 @@ struct FrameData {
   ShadowData shadows[MAX_SHADOWS];
 };
 
+/* One drawn object. OBJECT_EFFECT_DATA: the members object effects add (each effect's OBJECT_DATA,
+ * vec4 and mat4 only, in registry order: draw/composition.py), e.g. `vec4 wave;` of effects/wave. */
+#ifndef OBJECT_EFFECT_DATA
+#  define OBJECT_EFFECT_DATA
+#endif
 struct ObjectData {
   mat4 model;
   mat4 normal_matrix;  /* cofactor of the model matrix (upper 3x3 used) */
-  vec4 wave;           /* height (0: no wave), k, phase, mode: see wave_lib.glsl */
   mat4 model_view_projection; /* object -> clip, the camera's, multiplied in float64 (frame_data.py) */
   vec4 pass_data;      /* the render passes': x the object's pass index, y its light group index this
                           frame (-1 none), zw unused (surface_lib.glsl: write_render_passes) */
+  OBJECT_EFFECT_DATA
 };

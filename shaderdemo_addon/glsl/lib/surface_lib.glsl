@@ -1,5 +1,8 @@
 /* What the surface families' fragment stages (lit_frag.glsl, cel_frag.glsl) share around their own
- * shading: the two-sided normal, the base colour, and the extra outputs other passes ask for. */
+ * shading: the point they shade (its two-sided normal, view and base colour), the slots effects fill,
+ * and the extra outputs other passes ask for. */
+
+#include "surface_slots.glsl"
 
 #ifdef RENDER_PASSES
 vec4 out_color; /* a render-pass draw writes the passes alone (write_render_passes) */
@@ -84,6 +87,17 @@ vec4 surface_base_color()
   }
   base.a = clamp(base.a, 0.0, 1.0);
   return base;
+}
+
+/* The point this fragment shades, before the slots change it (surface_slots.glsl). */
+SurfacePoint surface_point()
+{
+  SurfacePoint s;
+  s.position = v_world_position;
+  s.normal = surface_normal();
+  s.view = view_vector(v_world_position);
+  s.base = surface_base_color();
+  return s;
 }
 
 /* A stable per-pixel threshold in [0, 1) for dithered (hashed) alpha. */

@@ -1,0 +1,32 @@
+/* The surface families' named slots (draw/composition.py; docs/architecture.md, "Surface slots").
+ * Each SLOT_<NAME> holds the calls of the fillers the variant was built with, in registry order;
+ * their functions are in the fillers' own files, which the variant puts before the family's text.
+ * lit_frag.glsl and cel_frag.glsl call the slots and know no filler. */
+
+#include "surface_point.glsl"
+
+/* The shading normal (normal maps, bump). */
+void slot_normal(inout SurfacePoint s)
+{
+#ifdef SLOT_NORMAL
+  SLOT_NORMAL
+#endif
+}
+
+/* Terms added to the lit colour, as the specular is (a rim light): inside the family's clamp. */
+vec3 slot_lit_terms(SurfacePoint s)
+{
+  vec3 terms = vec3(0.0);
+#ifdef SLOT_LIT_TERMS
+  SLOT_LIT_TERMS
+#endif
+  return terms;
+}
+
+/* What changes the colour after lighting, before the material's emission is added. */
+void slot_after_lighting(SurfacePoint s, inout vec3 color)
+{
+#ifdef SLOT_AFTER_LIGHTING
+  SLOT_AFTER_LIGHTING
+#endif
+}
