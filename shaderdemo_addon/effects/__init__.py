@@ -29,6 +29,7 @@ EFFECTS = (
     effect("lit", "Lit"),
     effect("local_lights", "Spot and Point"),
     effect("cel", "Cel Bands"),
+    effect("rim", "Rim Light"),
     effect("blended", "Blended Materials"),
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),
