@@ -6,7 +6,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from shaderdemo_addon.effects.cel import MAX_CEL_BANDS
+from shaderdemo_addon.effects.cel import MAX_CEL_BANDS, cel_block
 from shaderdemo_addon.draw.composition import composition
 from shaderdemo_addon.draw.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
 from shaderdemo_addon.draw.probe import run_point_probe
@@ -23,10 +23,8 @@ def probe_shader():
         interface.flat("VEC4", "probe_first")
         interface.flat("VEC4", "probe_second")
         info = scene_shader_info((("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),))
-        for name in ("width", "height", "cel_band_count"):
+        for name in ("width", "height"):
             info.push_constant("INT", name)
-        info.push_constant("FLOAT", "cel_thresholds", MAX_CEL_BANDS)
-        info.push_constant("FLOAT", "cel_factors", MAX_CEL_BANDS)
         for slot, name in enumerate(("a", "b", "c")):
             info.vertex_in(slot, "VEC4", name)
         info.vertex_out(interface)
@@ -82,15 +80,10 @@ def run(a: np.ndarray, b: np.ndarray, c: np.ndarray, thresholds, factors) -> tup
 
     def bind(shader):
         frame_ubo = uniform_buffer(pack_frame_data(NoCamera, [0.0] * 3, [], [], True))
-        object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4)))
+        bands = cel_block(thresholds, factors, soft=False)  # the cel effect's ObjectData members
+        object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), effect_data=composition().block({"cel": bands})))
         shader.uniform_block("frame", frame_ubo)
         shader.uniform_block("object_data", object_ubo)
-        shader.uniform_int("cel_band_count", len(factors))
-        for name, values in (("cel_thresholds", thresholds), ("cel_factors", factors)):
-            padded = np.zeros(MAX_CEL_BANDS)
-            padded[:len(values)] = values
-            shader.uniform_vector_float(shader.uniform_from_name(name),
-                                        gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, padded.tolist()), 1, MAX_CEL_BANDS)
         return frame_ubo, object_ubo
 
     first, second = run_point_probe(probe_shader(), {"a": a, "b": b, "c": c}, 2, bind)

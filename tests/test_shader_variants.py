@@ -74,7 +74,7 @@ def test_every_slot_has_a_call_and_the_object_block_has_every_effects_members():
     assert set(SLOT_CALLS) == {"vertex", "normal", "lit_terms", "after_lighting"}
     name, members = composition().object_data_define
     assert name == "OBJECT_EFFECT_DATA"
-    declared = [(e.name, t, n) for e in EFFECTS for t, n in (e.hook("OBJECT_DATA") or ())]
-    assert members == " ".join(f"{t.lower()} {n};" for _, t, n in declared)
-    assert ("wave", "VEC4", "wave") in declared
-    assert composition().effect_floats == sum({"VEC4": 4, "MAT4": 16}[t] for _, t, _ in declared)
+    declared = [(e.name, *member, 1)[:4] for e in EFFECTS for member in (e.hook("OBJECT_DATA") or ())]
+    assert members == " ".join(f"{t.lower()} {n}{f'[{c}]' if c > 1 else ''};" for _, t, n, c in declared)
+    assert ("wave", "VEC4", "wave", 1) in declared and ("cel", "VEC4", "cel_factors", 2) in declared
+    assert composition().effect_floats == sum({"VEC4": 4, "MAT4": 16}[t] * c for _, t, _, c in declared)

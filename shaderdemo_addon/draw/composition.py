@@ -26,7 +26,7 @@ SLOT_CALLS = {
     "after_lighting": "{}(s, color);",  # void f(SurfacePoint s, inout vec3 color): before the emission
 }
 VERTEX_SLOTS = ("vertex",)
-FLOATS = {"VEC4": 4, "MAT4": 16}  # ObjectData members are vec4 or mat4: std140 needs no padding
+FLOATS = {"VEC4": 4, "MAT4": 16}  # ObjectData members are vec4 or mat4 (or arrays of them): std140 needs no padding
 OBJECT_HEADER_FLOATS = 16 + 16 + 16 + 4  # model, normal_matrix, model_view_projection, pass_data
 
 
@@ -48,11 +48,20 @@ class SlotFiller:
 
 @dataclass(frozen=True)
 class ObjectField:
-    """A member an effect adds to ObjectData: GLSL type (VEC4 or MAT4) and name."""
+    """A member an effect adds to ObjectData: GLSL type (VEC4 or MAT4), name, array length (1: none)."""
 
     effect: str
     type: str
     name: str
+    count: int = 1
+
+    @property
+    def floats(self) -> int:
+        return FLOATS[self.type] * self.count
+
+    @property
+    def declaration(self) -> str:
+        return f"{self.type.lower()} {self.name}{f'[{self.count}]' if self.count > 1 else ''};"
 
 
 @dataclass(frozen=True)
@@ -70,7 +79,7 @@ class Composition:
     @property
     def object_data_define(self) -> tuple[str, str]:
         """The define frame_data.glsl's ObjectData ends with: the effects' members, in order."""
-        return ("OBJECT_EFFECT_DATA", " ".join(f"{f.type.lower()} {f.name};" for f in self.fields))
+        return ("OBJECT_EFFECT_DATA", " ".join(f.declaration for f in self.fields))
 
     def object_floats(self, ob) -> np.ndarray:
         """The effects' part of an object's ObjectData, in member order."""
@@ -105,13 +114,14 @@ def compose(effects) -> Composition:
     """The registry's composition: each effect's OBJECT_DATA and SLOT_FILLERS, in registry order."""
     fields, packers, fillers = [], [], []
     for effect in effects:
-        members = effect.hook("OBJECT_DATA") or ()
-        for glsl_type, name in members:
-            if glsl_type not in FLOATS:
-                raise ValueError(f"effect '{effect.name}': ObjectData member {name} is {glsl_type}, not VEC4 or MAT4")
-            fields.append(ObjectField(effect.name, glsl_type, name))
+        members = [ObjectField(effect.name, *member) for member in effect.hook("OBJECT_DATA") or ()]
+        for member in members:
+            if member.type not in FLOATS:
+                raise ValueError(f"effect '{effect.name}': ObjectData member {member.name} is {member.type}, "
+                                 "not VEC4 or MAT4")
+        fields += members
         if members:
-            packers.append((effect.name, effect.hook("object_data"), sum(FLOATS[t] for t, _ in members)))
+            packers.append((effect.name, effect.hook("object_data"), sum(m.floats for m in members)))
         fillers.extend(replace(f, effect=effect.name) for f in effect.hook("SLOT_FILLERS") or ())
     return Composition(tuple(fields), tuple(packers), tuple(fillers))
 

@@ -76,8 +76,8 @@ HOOKS = {
     "plan": "plan(snapshot, plan, cache): fill the frame plan before any pass is added (the shadow maps, "
             "lit's extra outputs another effect reads: plan.surface_outputs)",
     "passes": "passes(snapshot, plan, graph) -> [RenderPass]: only what the frame needs",
-    "OBJECT_DATA": "tuple of (GLSL type, name), VEC4 or MAT4: the effect's members of every object's uniform "
-                   "block (ObjectData), after the frame's own (draw/composition.py)",
+    "OBJECT_DATA": "tuple of (GLSL type, name) or (type, name, array length), VEC4 or MAT4: the effect's members "
+                   "of every object's uniform block (ObjectData), after the frame's own (draw/composition.py)",
     "object_data": "object_data(ob) -> the floats of its OBJECT_DATA members for one drawn object (zeros when "
                    "it does not apply), packed once a frame",
     "SLOT_FILLERS": "tuple of draw.composition.SlotFiller: GLSL functions the surface families and object "

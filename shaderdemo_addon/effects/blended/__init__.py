@@ -16,26 +16,23 @@ from ..shadows import shadow_target
 
 
 def surface_families() -> dict:
-    """shading model -> (surface family, per-object uniforms)."""
-    families = {model: (lit.SURFACE_FAMILY, lit.object_uniforms) for model in lit.SHADING_MODELS}
-    families["CEL"] = (cel.SURFACE_FAMILY, cel.object_uniforms)
-    return families
+    """shading model -> its surface family."""
+    return {**{model: lit.SURFACE_FAMILY for model in lit.SHADING_MODELS}, "CEL": cel.SURFACE_FAMILY}
 
 
 def object_variants(snapshot, plan, objects, render_passes=None) -> list:
     """The surface variant that draws each of `objects` this frame (lit.surface_variant): its shading
     model's family, its slot fillers; `render_passes` (lit.PassWrites) for a render-pass draw."""
     families = surface_families()
-    return [lit.surface_variant(families[o.shading_model][0], snapshot, plan, o, render_passes) for o in objects]
+    return [lit.surface_variant(families[o.shading_model], snapshot, plan, o, render_passes) for o in objects]
 
 
 def draw_by_family(ctx, variants: list, objects, blended: bool) -> None:
     """Each of `objects` by its variant (object_variants) into the bound framebuffer: its Blended
     materials, or (blended=False) the others."""
-    families = surface_families()
     for variant, ob in zip(variants, objects):
         shader = lit.bind_surface_shader(ctx, variant)
-        lit.draw_object(ctx, shader, variant, ob, families[ob.shading_model][1], blended=blended)
+        lit.draw_object(ctx, shader, variant, ob, blended=blended)
 
 
 def back_to_front(snapshot, objects) -> list:

@@ -6,11 +6,10 @@ nothing of it. GLSL: cel_frag.glsl (+ lit_vert.glsl, lighting_lib.glsl).
 
 from __future__ import annotations
 
-import gpu
 import numpy as np
 
 from ...draw.frame_graph import RenderPass
-from ..lit import optional_uniform_int, surface_pass
+from ..lit import surface_pass
 from ..lit.surface_variants import SurfaceFamily
 
 MAX_CEL_BANDS = 8
@@ -18,11 +17,12 @@ ORIGINAL_THRESHOLDS = (0.95, 0.5, 0.05)
 ORIGINAL_FACTORS = (1.0, 0.7, 0.35, 0.2)
 
 
-SURFACE_FAMILY = SurfaceFamily(
-    "cel", "cel_frag.glsl",
-    (("INT", "cel_band_count"), ("INT", "cel_soft"), ("FLOAT", "cel_thresholds", MAX_CEL_BANDS),
-     ("FLOAT", "cel_factors", MAX_CEL_BANDS)),
-    defines=(("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),))
+SURFACE_FAMILY = SurfaceFamily("cel", "cel_frag.glsl", defines=(("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),))
+# ObjectData: thresholds and factors, four a vec4 (cel_lib.glsl: CEL_THRESHOLD, CEL_FACTOR); cel_bands x the
+# band count, y soft edges (1/0). In the object block, not push constants: the family's would reach 124 of
+# the 128 bytes Blender guarantees.
+OBJECT_DATA = (("VEC4", "cel_thresholds", MAX_CEL_BANDS // 4), ("VEC4", "cel_factors", MAX_CEL_BANDS // 4),
+               ("VEC4", "cel_bands"))
 
 
 def bands(settings) -> tuple[np.ndarray, np.ndarray]:
@@ -39,26 +39,24 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model == "CEL" and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, object_uniforms, snapshot, plan)]
+    return [surface_pass("cel_objects", SURFACE_FAMILY, objects, snapshot, plan)]
 
 
-def object_uniforms(shader, ob) -> None:
+def object_data(ob) -> np.ndarray:
+    """cel_thresholds, cel_factors (padded with zeros to MAX_CEL_BANDS) and cel_bands of a Cel object;
+    zeros for the others, which do not read them."""
+    if ob.shading_model != "CEL":
+        return np.zeros(2 * MAX_CEL_BANDS + 4)
     thresholds, factors = bands(ob.values)
-    padded_thresholds = np.zeros(MAX_CEL_BANDS)
-    padded_thresholds[:len(thresholds)] = thresholds
-    padded_factors = np.zeros(MAX_CEL_BANDS)
-    padded_factors[:len(factors)] = factors
-    # each may be compiled out: cel_soft where the light is constant (no lights), any of them in a render-pass
-    # draw that needs no band (effects/render_passes)
-    optional_uniform_int(shader, "cel_band_count", len(factors))
-    optional_uniform_int(shader, "cel_soft", int(ob.values.cel.soft_edges))
-    for name, values in (("cel_thresholds", padded_thresholds), ("cel_factors", padded_factors)):
-        # uniform_float takes at most 16 values of fixed shapes: arrays go through uniform_vector_float
-        buffer = gpu.types.Buffer("FLOAT", MAX_CEL_BANDS, values.tolist())
-        try:
-            shader.uniform_vector_float(shader.uniform_from_name(name), buffer, 1, MAX_CEL_BANDS)
-        except ValueError:  # compiled out (above)
-            pass
+    return cel_block(thresholds, factors, ob.values.cel.soft_edges)
+
+
+def cel_block(thresholds, factors, soft: bool) -> np.ndarray:
+    block = np.zeros(2 * MAX_CEL_BANDS + 4)
+    block[:len(thresholds)] = thresholds
+    block[MAX_CEL_BANDS:MAX_CEL_BANDS + len(factors)] = factors
+    block[2 * MAX_CEL_BANDS:2 * MAX_CEL_BANDS + 2] = [len(factors), float(soft)]
+    return block
 
 
 def cel_reference(intensity: np.ndarray, thresholds, factors) -> np.ndarray:

@@ -19,7 +19,7 @@ void main()
   float intensity = max(light.r, max(light.g, light.b));
   vec3 hue = (intensity > 1e-6) ? light / intensity : vec3(1.0);
   /* fwidth in uniform control flow; a width of 0 (flat surfaces) gives the hard rule. */
-  float soft_width = (cel_soft != 0) ? 0.75 * fwidth(intensity) : 0.0;
+  float soft_width = (object_data.cel_bands.y > 0.5) ? 0.75 * fwidth(intensity) : 0.0;
   vec3 color = s.base.rgb * hue * cel_factor(intensity, soft_width) + slot_lit_terms(s);
   slot_after_lighting(s, color);
   surface_alpha_test(s.base.a); /* after fwidth, which needs every fragment of the quad */

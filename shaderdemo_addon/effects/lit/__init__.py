@@ -20,8 +20,13 @@ from ..shadows import shadow_target
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
 
-SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl", (("INT", "shading_model"),))
+SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
+OBJECT_DATA = (("VEC4", "lit_shading"),)  # x: the object's SHADING_MODELS code (lit_frag.glsl)
+
+
+def object_data(ob) -> np.ndarray:
+    return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0])
 
 
 def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple[SurfaceVariant, list]]:
@@ -33,14 +38,14 @@ def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple
     return list(groups.items())
 
 
-def surface_pass(name: str, family: SurfaceFamily, objects, object_uniforms, snapshot, plan) -> RenderPass:
+def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
     groups = variant_groups(family, snapshot, plan, objects)
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
-    return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, object_uniforms, extra, plan.outline_ids),
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
 
 
@@ -65,27 +70,13 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = [o for o in snapshot.objects if o.shading_model in SHADING_MODELS and o.entry.arrays.triangle_count]
     if not objects:
         return []
-    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, object_uniforms, snapshot, plan)]
+    return [surface_pass("lit_objects", SURFACE_FAMILY, objects, snapshot, plan)]
 
 
-def optional_uniform_int(shader, name: str, value: int) -> None:
-    """Set an int uniform the variant may have compiled out: a render-pass draw (effects/render_passes)
-    writing only what does not need it leaves the shading out (IndexOB alone needs neither the shading
-    model nor the shadows), which is what keeps such a draw cheap."""
-    try:
-        shader.uniform_int(name, value)
-    except ValueError:
-        pass
-
-
-def object_uniforms(shader, ob) -> None:
-    optional_uniform_int(shader, "shading_model", SHADING_MODELS[ob.shading_model])
-
-
-def draw_surfaces(ctx: FrameContext, groups, object_uniforms, extra=(), outline_ids=None) -> None:
+def draw_surfaces(ctx: FrameContext, groups, extra=(), outline_ids=None) -> None:
     """Draw the opaque, clipped and dithered materials of each group's objects with its variant
-    (variant_groups), one draw per material; object_uniforms(shader, ob) sets what the shading model
-    needs per object. Blended materials are drawn later, back to front (effects/blended)."""
+    (variant_groups), one draw per material; what a shading model needs per object is in its object
+    block (OBJECT_DATA). Blended materials are drawn later, back to front (effects/blended)."""
     fb = framebuffer(ctx, (SCENE_COLOR, *extra), SCENE_DEPTH)
     with fb.bind():
         # LESS: where two surfaces' depths are equal in float32 (closer than it can tell apart), the first
@@ -94,7 +85,7 @@ def draw_surfaces(ctx: FrameContext, groups, object_uniforms, extra=(), outline_
         for variant, objects in groups:
             shader = bind_surface_shader(ctx, variant)
             for ob in objects:
-                draw_object(ctx, shader, variant, ob, object_uniforms, extra, outline_ids, blended=False)
+                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False)
 
 
 def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
@@ -107,14 +98,11 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
     return shader
 
 
-def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, object_uniforms, extra=(),
-                outline_ids=None, blended: bool = False) -> None:
+def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
+                blended: bool = False) -> None:
     """Draw one object's batches whose materials are (or, blended=False, are not) Blended."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
-    if variant.shadows.count:
-        optional_uniform_int(shader, "receive_shadows", int(ob.values.shadows.receive))
-    object_uniforms(shader, ob)
     if NORMALS_TARGET in extra:
         shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
     for material_index, batch in mesh_gpu.triangle_batches.items():

@@ -4,6 +4,7 @@
 /* SHADING_MODEL_LIT: lit_color, the lit terms beside the specular; SHADING_MODEL_UNLIT: base + lit terms. */
 void main()
 {
+  int shading_model = int(object_data.lit_shading.x + 0.5); /* effects/lit: OBJECT_DATA */
   SurfacePoint s = surface_point();
   slot_normal(s);
   vec3 specular;

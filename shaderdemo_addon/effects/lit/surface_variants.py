@@ -121,7 +121,6 @@ class SurfaceVariant:
         info.push_constant("VEC4", "base_color")  # material_uniforms.py: the material's inputs
         info.push_constant("VEC4", "emission")  # rgb: added after lighting; w: the alpha clip threshold
         info.push_constant("INT", "material_mode")
-        info.push_constant("INT", "receive_shadows")
         for constant in self.family.push_constants:
             info.push_constant(*constant)
         info.sampler(0, "FLOAT_2D", "base_texture")

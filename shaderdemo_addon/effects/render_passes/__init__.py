@@ -13,8 +13,8 @@
   and a Combined_<group> per light group (the shaded colour times the group's share of the light,
   the World's group with the background: the groups add up to the surfaces' colour). At most 6
   outputs a draw (the gpu module's framebuffer limit); more take another draw. What a draw does not
-  write the compiler leaves out (its uniforms are set where they remain: effects/lit optional_uniform_int),
-  so the indices or normals alone do not pay for the shading.
+  write the compiler leaves out (the per-object values it reads are in the object block, not uniforms a
+  draw must find), so the indices or normals alone do not pay for the shading.
 - Depth, Position and the indices are the first sample's (not averaged across edges, as Cycles'),
   the others the mean of the samples as Combined is (draw/pass_outputs.py).
 - The Outline and Pre-Blur passes are the outline's and the blur's (effects/outline, edge_outline, blur).

@@ -45,6 +45,11 @@ def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
 
 
 SHADERS = {"shadow_depth": _build_depth_shader}
+OBJECT_DATA = (("VEC4", "shadow_receiver"),)  # x: 1 where the object receives shadows (shadow_lib.glsl)
+
+
+def object_data(ob) -> np.ndarray:
+    return np.array([float(ob.values.shadows.receive), 0.0, 0.0, 0.0])
 
 
 @dataclass(frozen=True)

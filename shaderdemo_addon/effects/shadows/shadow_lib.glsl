@@ -222,7 +222,7 @@ void compute_shadows(vec3 world_position, vec3 normal)
   for (int i = 0; i < MAX_SHADOWS; i++) {
     shadow_visible[i] = 1.0;
   }
-  if (receive_shadows != 0) {
+  if (object_data.shadow_receiver.x > 0.5) { /* effects/shadows: OBJECT_DATA */
     shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal,
                                               (SHADOW_CASCADED & 1) != 0);
 #  if SHADOW_COUNT > 1
