@@ -31,7 +31,7 @@ sys.path.insert(0, str(REPO / "tests"))
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
-import light_unit_cases as cases  # noqa: E402
+from helpers import light_unit_cases as cases  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 
 WORLD_CASE = {"kind": "WORLD", "color": (0.2, 0.3, 0.4), "strength": 1.5, "label": "world (0.2, 0.3, 0.4) x 1.5"}

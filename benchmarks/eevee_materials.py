@@ -27,7 +27,7 @@ sys.path.insert(0, str(REPO / "tests"))
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
-import material_cases as cases  # noqa: E402
+from helpers import material_cases as cases  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.core import compat  # noqa: E402
 from shaderdemo_addon.scene import boundary, materials  # noqa: E402

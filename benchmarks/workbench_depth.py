@@ -24,7 +24,7 @@ sys.path.insert(0, str(REPO / "tests"))
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
-import depth_cases  # noqa: E402
+from helpers import depth_cases  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 
 

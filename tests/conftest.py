@@ -1,4 +1,7 @@
-"""One Blender (bpy) process and one GPU context for the whole test session."""
+"""One Blender (bpy) process and one GPU context for the whole test session, for every folder of
+tests/ (the one conftest.py: docs/testing.md, "Layout"). The fixtures every test may ask for: addon,
+scene, fresh_shaders, glslang_validator. What is not a fixture is in tests/helpers/ (`helpers` on
+sys.path from here)."""
 
 from __future__ import annotations
 
@@ -9,7 +12,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # tests/: the helpers package
+pytest.register_assert_rewrite("helpers")  # asserts in the helpers report like the tests' own
 
 import bpy  # noqa: E402  (after sys.path: runs Blender in background mode)
 
@@ -47,6 +51,16 @@ def scene(addon):
     bpy.data.batch_remove([d for d in data if d.users == 0])
     bpy.data.batch_remove([tree for tree in bpy.data.node_groups if tree.users == 0])
     bpy.data.scenes.remove(scene)
+
+
+@pytest.fixture
+def fresh_shaders(addon):
+    """The renderer's shader cache, emptied (helpers.renders.fresh_shader_cache): the test's first
+    frame compiles every shader it draws. For a fresh cache in the middle of a test, call
+    fresh_shader_cache() itself."""
+    from helpers.renders import fresh_shader_cache
+
+    return fresh_shader_cache()
 
 
 def _install_glslang() -> str:

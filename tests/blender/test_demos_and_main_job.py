@@ -5,12 +5,10 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import bpy
 import numpy as np
-
-REPO = Path(__file__).resolve().parent.parent
+from helpers.paths import REPO
 
 
 def test_open_demo_operator_builds_once(addon):

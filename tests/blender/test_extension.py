@@ -11,8 +11,7 @@ import textwrap
 from pathlib import Path
 
 import numpy as np
-
-REPO = Path(__file__).resolve().parent.parent
+from helpers.paths import REPO
 
 
 def run_bpy(code: str, home: Path, timeout: int = 180) -> subprocess.CompletedProcess:

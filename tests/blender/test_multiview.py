@@ -6,36 +6,8 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import cube, link, sphere, sun
-from exr_reader import layer_image, read_exr
-
-INTEROCULAR = 0.4
-
-
-def perspective_camera(scene, name="StereoCamera", location=(0.0, -6.0, 0.0)):
-    data = bpy.data.cameras.new(name)
-    camera = link(scene, name, data)
-    camera.location, camera.rotation_euler = location, (np.pi / 2, 0.0, 0.0)  # looking along +Y
-    return camera
-
-
-def stereo_scene(scene, mode: str):
-    scene.render.resolution_x, scene.render.resolution_y = 64, 48
-    camera = perspective_camera(scene)
-    scene.camera = camera
-    camera.data.stereo.convergence_mode = mode
-    camera.data.stereo.interocular_distance = INTEROCULAR
-    camera.data.stereo.convergence_distance = 6.0
-    camera.data.stereo.pivot = "CENTER"  # the eyes either side of the camera (Blender's default: LEFT)
-    scene.render.use_multiview = True
-    scene.render.views_format = "STEREO_3D"
-    scene.render.image_settings.views_format = "INDIVIDUAL"
-    sun(scene, "Key", (1.0, 1.0, 1.0), (0.3, -1.0, 0.5))
-    far = sphere(scene, "AtConvergence", radius=0.4, segments=24, rings=12, color=(0.9, 0.3, 0.2, 1.0))
-    far.location = (0.0, 0.0, 0.0)  # 6 m in front: the convergence distance
-    near = cube(scene, "Near", size=0.5, color=(0.2, 0.8, 0.3, 1.0))
-    near.location = (-0.6, -3.0, 0.0)  # clear of the sphere in both views
-    return camera
+from helpers.exr import layer_image, read_exr
+from helpers.scenes import INTEROCULAR, perspective_camera, stereo_scene
 
 
 def f12_views(scene, tmp_path) -> dict[str, np.ndarray]:
@@ -45,7 +17,7 @@ def f12_views(scene, tmp_path) -> dict[str, np.ndarray]:
     settings.exr_codec = "NONE"
     with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
         bpy.ops.render.render(write_still=True)  # individual files: stereo_L.exr, stereo_R.exr
-    # Read by tests/exr_reader.py: 4.2 loads a file with a multiView attribute as an empty stereo image.
+    # Read by tests/helpers/exr.py: 4.2 loads a file with a multiView attribute as an empty stereo image.
     return {view: layer_image(read_exr(tmp_path / f"stereo_{view}.exr"), "") for view in ("L", "R")}
 
 

@@ -7,7 +7,8 @@ import math
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import BACKGROUND, cube, link, ortho_camera, sphere, sun
+from helpers.renders import load_exr, render_to_exr
+from helpers.scenes import BACKGROUND, cube, link, ortho_camera, sphere, sun
 
 
 def lit_scene(scene):
@@ -19,32 +20,6 @@ def lit_scene(scene):
     sun(scene, "Key", (1.0, 0.9, 0.8), (0.4, 0.3, 1.0), 0.8)
     sun(scene, "Fill", (0.2, 0.4, 1.0), (-1.0, 0.2, 0.3), 0.5)
     return ob
-
-
-def render_to_exr(scene, path, as_active: bool = False) -> np.ndarray:
-    """F12 through Blender's operator, written as 32-bit EXR and read back, row 0 at the top.
-    Like a script, with the operator's scene= (which renders the active scene's frame), or
-    `as_active`: with `scene` as the context scene, as the user's F12 of the scene on screen."""
-    scene.render.filepath = str(path)
-    settings = scene.render.image_settings
-    settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
-    if as_active:
-        with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
-            bpy.ops.render.render(write_still=True)
-    else:
-        bpy.ops.render.render(write_still=True, scene=scene.name)
-    return load_exr(path)
-
-
-def load_exr(path) -> np.ndarray:
-    image = bpy.data.images.load(str(path))
-    try:
-        width, height = image.size
-        pixels = np.empty(width * height * 4, np.float32)
-        image.pixels.foreach_get(pixels)
-    finally:
-        bpy.data.images.remove(image)
-    return pixels.reshape(height, width, 4)[::-1]
 
 
 def test_f12_equals_render_image(addon, scene, tmp_path):

@@ -10,7 +10,7 @@ from types import SimpleNamespace
 import bpy
 import numpy as np
 import pytest
-from test_render_paths import load_exr, render_to_exr
+from helpers.renders import load_exr, render_to_exr
 
 from shaderdemo_addon.blender import ui
 from shaderdemo_addon.effects import EFFECTS

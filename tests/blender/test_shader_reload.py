@@ -10,7 +10,9 @@ from pathlib import Path
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import ortho_camera, sphere, sun
+from helpers.panels import drawn_labels
+from helpers.renders import fresh_shader_cache
+from helpers.scenes import ortho_camera, sphere, sun
 
 from shaderdemo_addon.blender import shader_reload
 from shaderdemo_addon.draw import shaders
@@ -68,29 +70,6 @@ def insert_line(path: Path, line: int, code: str) -> str:
     lines.insert(line - 1, code)
     rewrite(path, "\n".join(lines))
     return text
-
-
-class LabelRecorder:
-    """Stands in for a panel's UILayout (there is no window headless): every sub-layout is itself,
-    and label texts are kept."""
-
-    def __init__(self) -> None:
-        self.labels: list[str] = []
-
-    def label(self, text="", **_kwargs):
-        self.labels.append(text)
-
-    def __getattr__(self, _name):
-        return lambda *args, **kwargs: self
-
-
-def drawn_labels(panel, scene=None) -> list[str]:
-    from types import SimpleNamespace
-
-    layout = LabelRecorder()
-    view_layer = scene.view_layers[0] if scene is not None else None
-    panel.draw(SimpleNamespace(layout=layout), SimpleNamespace(scene=scene, view_layer=view_layer))
-    return layout.labels
 
 
 def frame(addon, scene):
@@ -155,7 +134,7 @@ def test_edit_error_and_fix_in_a_user_copy(addon, lit_sphere, shader_folder):
 
 
 def test_f12_picks_up_an_edit_and_keeps_the_image_on_an_error(addon, lit_sphere, shader_folder, tmp_path):
-    from test_render_paths import render_to_exr
+    from helpers.renders import render_to_exr
 
     lit_sphere.render.resolution_x = lit_sphere.render.resolution_y = SIZE
     before = render_to_exr(lit_sphere, tmp_path / "before.exr")
@@ -220,7 +199,7 @@ def test_a_shader_that_never_compiled_draws_the_packaged_version(addon, lit_sphe
     monkeypatch.delenv(shader_reload.ENV_VAR)
     packaged, _stats = frame(addon, lit_sphere)
     monkeypatch.setenv(shader_reload.ENV_VAR, str(shader_folder))
-    get_renderer().shaders.clear()  # nothing compiled yet: there is no last good build
+    fresh_shader_cache()  # nothing compiled yet: there is no last good build
     insert_line(shader_folder / "lit_frag.glsl", 5, "  this is not glsl")
     image, stats = frame(addon, lit_sphere)
     assert np.array_equal(image, packaged)

@@ -6,15 +6,13 @@ animation render, one after another."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import bpy
 import numpy as np
-from test_render_paths import load_exr, render_to_exr
+from helpers.renders import load_exr, render_to_exr
+from helpers.paths import DATA
 
 from shaderdemo_addon.blender import versioning
-
-DATA = Path(__file__).resolve().parent / "data"
 
 
 def value_at(group, path: str):

@@ -7,19 +7,9 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import layer_image, read_exr
-from scene_helpers import cube, ortho_camera, sphere
-
-
-def multilayer_exr(scene, path) -> None:
-    """F12 output as an uncompressed 32-bit multilayer EXR (5.0: a media type; before: a file format)."""
-    settings = scene.render.image_settings
-    if hasattr(settings, "media_type"):
-        settings.media_type = "MULTI_LAYER_IMAGE"
-    else:
-        settings.file_format = "OPEN_EXR_MULTILAYER"
-    settings.color_depth, settings.exr_codec = "32", "NONE"
-    scene.render.filepath = str(path)
+from helpers.exr import layer_image, read_exr
+from helpers.renders import f12, multilayer_exr
+from helpers.scenes import cube, ortho_camera, sphere
 
 
 def in_collection(scene, name: str, ob):
@@ -64,11 +54,6 @@ def coverage(image: np.ndarray) -> tuple[float, float]:
     """Share of opaque pixels in the left and right halves (row 0 at the top)."""
     half = image.shape[1] // 2
     return float((image[:, :half, 3] > 0.5).mean()), float((image[:, half:, 3] > 0.5).mean())
-
-
-def f12(scene, view_layer, **kwargs) -> None:
-    with bpy.context.temp_override(scene=scene, view_layer=view_layer):
-        bpy.ops.render.render(**kwargs)
 
 
 def test_each_view_layer_in_its_own_layer_of_a_multilayer_exr(addon, scene, tmp_path):

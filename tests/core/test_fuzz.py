@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-import gpu_probe
+from helpers import gpu_probe
 from shaderdemo_addon.effects import cel, local_lights
 from shaderdemo_addon.effects.shadows import linear_depth_reference
 

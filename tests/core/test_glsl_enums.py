@@ -6,7 +6,6 @@ with a number."""
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import pytest
 
@@ -14,8 +13,8 @@ import shaderdemo_addon  # noqa: F401  (imports every module, so every enum is r
 from shaderdemo_addon.draw import shaders
 from shaderdemo_addon.core import glsl_source
 from shaderdemo_addon.core.shader_log import comment_free_lines
+from helpers.paths import REPO
 
-REPO = Path(__file__).resolve().parent.parent
 # Every GLSL of the repository: the package's, the tests' probes, the benchmarks' copy pass.
 GLSL_FILES = sorted(p for folder in ("shaderdemo_addon", "tests/glsl", "benchmarks/glsl")
                     for p in (REPO / folder).rglob("*.glsl"))

@@ -7,14 +7,14 @@ closer than that, the first drawn stays (the depth test is LESS), as in Workbenc
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
-import depth_cases
+from helpers import depth_cases
 import numpy as np
 import pytest
-from test_render_paths import render_to_exr
+from helpers.renders import render_to_exr
+from helpers.paths import DATA
 
-WORKBENCH = json.loads((Path(__file__).parent / "data" / "workbench_depth.json").read_text())
+WORKBENCH = json.loads((DATA / "workbench_depth.json").read_text())
 RESOLVABLE = 0.5  # separation in float32 spacings from which both engines are right in every case
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bpy
 import numpy as np
-from scene_helpers import BACKGROUND, cube, ortho_camera, sphere, sun
+from helpers.scenes import BACKGROUND, cube, ortho_camera, sphere, sun
 
 
 def test_lights_only_scene_runs_only_the_lighting_pass(addon, scene):

@@ -9,9 +9,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from pathlib import Path
+from helpers.paths import REPO
 
-REPO = Path(__file__).resolve().parent.parent
 
 # F12 of a cel scene and of a plain one (the render context's state cache then holds the lit
 # shader); a GLSL edit rebuilds the cel shader in a viewport-path frame (Python's context), which

@@ -7,7 +7,7 @@ import itertools
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import link, material, ortho_camera, sun
+from helpers.scenes import link, material, ortho_camera, sun
 
 from shaderdemo_addon.effects import blur
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import cube, ortho_camera, sun
-from viewport_harness import Viewport
+from helpers.scenes import cube, ortho_camera, sun
+from helpers.viewport import Viewport
 
 from scripts import shadow_truth
 from shaderdemo_addon.effects.shadows import cascades
@@ -201,7 +201,7 @@ def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
     ortho_camera(scene, 6.0)
     box = cube(scene, size=1.0)
     box.location = (0.0, 0.0, 0.5)
-    from test_shadows import floor
+    from helpers.scenes import floor
     floor(scene, half=12.0)  # 24 units across, 6 in view
     key = sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 0.8, shadow=True)
     addon.render_image(scene, 32, 32)
@@ -216,7 +216,7 @@ def test_flat_receivers_and_a_camera_that_sees_no_receiver(addon, scene):
 
 
 def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
-    from test_shader_reload import drawn_labels
+    from helpers.panels import drawn_labels
 
     from shaderdemo_addon.blender import ui
 

@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 import pytest
 from mathutils import Euler
-from scene_helpers import cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
+from helpers.scenes import cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 
 from shaderdemo_addon.effects import cel
 
@@ -225,20 +225,16 @@ def test_screen_space_outline_finds_silhouette_and_creases(addon, scene):
     assert inner.sum() > 20
 
 
-def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene):
+def test_no_outline_no_outline_pass_and_no_cel_no_cel_shader(addon, scene, fresh_shaders):
     ortho_camera(scene)
     ball = sphere(scene, segments=16, rings=8)
     sun(scene, "Key", (1, 1, 1), (0, 0, 1))
-    from shaderdemo_addon.render.renderer import get_renderer
-
-    addon.unregister()
-    addon.register()  # a fresh renderer: nothing compiled yet
-    addon.render_image(scene, 32, 32)
+    addon.render_image(scene, 32, 32)  # fresh_shaders: nothing compiled yet
     stats = addon.last_frame_stats()
     assert stats["passes"] == ["lit_objects"] and stats["draw_calls"] == 1
     assert {t["name"] for t in stats["textures"]} == {"scene_color", "scene_depth"}
     assert [name.split("[")[0] for name in stats["shaders_compiled"]] == ["lit"]  # one variant of the lit shader
-    assert not [name for name in get_renderer().shaders.compiled_names if "cel" in name or "outline" in name]
+    assert not [name for name in fresh_shaders.compiled_names if "cel" in name or "outline" in name]
     ball.shaderdemo.shading_model = "CEL"
     addon.render_image(scene, 32, 32)
     assert [name.split("[")[0] for name in addon.last_frame_stats()["shaders_compiled"]] == ["cel"]

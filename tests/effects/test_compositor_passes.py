@@ -9,10 +9,9 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
-from scene_helpers import cube, ortho_camera, sphere, sun
-from test_render_paths import render_to_exr
-from test_view_layers import f12, multilayer_exr
+from helpers.exr import read_exr
+from helpers.renders import f12, multilayer_exr, render_to_exr
+from helpers.scenes import cube, ortho_camera, sphere, sun
 
 from shaderdemo_addon.core import compat
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import BACKGROUND, cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
+from helpers.scenes import BACKGROUND, cube, link, material, mesh_object, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 
 from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.scene.lights import SunLight

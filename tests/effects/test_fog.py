@@ -9,8 +9,8 @@ import math
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import BACKGROUND, link, ortho_camera, sun
-from test_render_paths import render_to_exr
+from helpers.scenes import BACKGROUND, link, ortho_camera, sun
+from helpers.renders import render_to_exr
 
 from shaderdemo_addon.effects.fog import FogValues, fog_amount_reference, fog_reference
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bmesh
 import numpy as np
-from scene_helpers import cube, mesh_object, ortho_camera, sun, unit
+from helpers.scenes import cube, mesh_object, ortho_camera, sun, unit
 
 from shaderdemo_addon.blender.demos import set_material_color
 from shaderdemo_addon.effects.lit import shade_reference

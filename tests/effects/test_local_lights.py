@@ -8,7 +8,7 @@ import bpy
 import numpy as np
 import pytest
 from mathutils import Vector
-from scene_helpers import link, material, ortho_camera, ortho_pixel_centres, sun, unit
+from helpers.scenes import link, material, ortho_camera, ortho_pixel_centres, sun, unit
 
 from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.scene.lights import LocalLight

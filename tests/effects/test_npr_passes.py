@@ -7,9 +7,9 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
-from scene_helpers import cube, ortho_camera, ortho_pixel_centres, sphere, sun, unit
-from test_view_layers import multilayer_exr
+from helpers.exr import read_exr
+from helpers.scenes import cube, ortho_camera, ortho_pixel_centres, sphere, sun, unit
+from helpers.renders import multilayer_exr
 
 from shaderdemo_addon.effects import cel
 from shaderdemo_addon.effects.inspector import shown_pass
@@ -297,7 +297,7 @@ def test_the_viewport_inspector_shows_a_render_pass_and_otherwise_writes_none(ad
     """In Rendered shading: the final image makes no render pass; the Render Pass stage makes the one it
     shows (object indices as false colours, the light group's light); an unknown light group falls back
     to the final image with a warning."""
-    from viewport_harness import Viewport
+    from helpers.viewport import Viewport
 
     inspected_scene(scene)
     viewport = Viewport(scene, 64, 48)

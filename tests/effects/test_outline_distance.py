@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from scene_helpers import ortho_camera, sphere, sun
+from helpers.scenes import ortho_camera, sphere, sun
 
 from shaderdemo_addon.effects.edge_outline import flood_steps, silhouette_distance
 

@@ -1,14 +1,14 @@
 """The inverted hull on concave, flat-shaded and crease-rich meshes (a flat-shaded Suzanne, a
 bevelled block with a pocket and a groove) and on a cube and a sphere, three angles each, pixel
 and world widths, against the exact distance to the silhouette of the same render without the
-outline (tests/outline_helpers.py): no spike past width + 2 px (the mitre limit), nothing inside
+outline (tests/helpers/outlines.py): no spike past width + 2 px (the mitre limit), nothing inside
 the silhouette but a self-occluding contour's own outline (the depth offset), the ring closed."""
 
 from __future__ import annotations
 
 import pytest
-from outline_helpers import ANGLES, BLUE_BACKGROUND, MAGENTA, MESHES, depth_steps, inspector_far, outline_quality
-from scene_helpers import ortho_camera, sun
+from helpers.outlines import ANGLES, BLUE_BACKGROUND, MAGENTA, MESHES, depth_steps, inspector_far, outline_quality
+from helpers.scenes import ortho_camera, sun
 
 WIDTH, SCALE = 160, 120
 ASKED_PX = 3.0

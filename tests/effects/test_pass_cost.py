@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import bpy
 import pytest
-from scene_helpers import cube, ortho_camera, sphere, sun
-from test_view_layers import f12
+from helpers.scenes import cube, ortho_camera, sphere, sun
+from helpers.renders import f12
 
 import shaderdemo_addon as sd
 

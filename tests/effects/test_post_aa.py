@@ -9,8 +9,8 @@ import math
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import link, material, ortho_camera
-from test_render_paths import render_to_exr
+from helpers.scenes import link, material, ortho_camera
+from helpers.renders import render_to_exr
 
 from shaderdemo_addon.effects import post_aa
 

@@ -5,7 +5,7 @@ Emit, Env, Shadow and Shadow_<light>; light groups adding up to Combined (and eq
 only their lights where the shading is linear); several samples average what Combined averages and
 keep the first sample's depth and indices; passes we do not make listed once, never an error; an
 animation's every frame, several view layers, stereo views and a border each hold their passes;
-first-sample passes drawn once (what a frame runs for none: tests/test_pass_cost.py)."""
+first-sample passes drawn once (what a frame runs for none: tests/effects/test_pass_cost.py)."""
 
 from __future__ import annotations
 
@@ -14,9 +14,9 @@ import math
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
-from scene_helpers import cube, link, material, ortho_camera, ortho_pixel_centres, sun, unit
-from test_view_layers import f12, multilayer_exr
+from helpers.exr import read_exr
+from helpers.scenes import cube, link, material, ortho_camera, ortho_pixel_centres, sun, unit
+from helpers.renders import f12, multilayer_exr
 
 from shaderdemo_addon.blender.demos import add_mesh
 
@@ -234,7 +234,7 @@ def set_world_color(world, rgb) -> None:
 def light_group_scene(scene, cel: bool = False):
     """Two lit boxes and a cel sphere (when `cel`), a key sun and a fill spot in group 'key', a rim sun
     in 'rim', the World (ambient) in 'world': every light in a group."""
-    from scene_helpers import sphere
+    from helpers.scenes import sphere
     from shaderdemo_addon.blender.demos import add_spot
 
     scene.shaderdemo.light_units = "BLENDER"
@@ -330,7 +330,7 @@ def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, t
 
 
 def test_each_stereo_view_has_its_own_passes(addon, scene, tmp_path):
-    from test_multiview import stereo_scene
+    from helpers.scenes import stereo_scene
 
     stereo_scene(scene, "PARALLEL")
     scene.view_layers[0].use_pass_z = True

@@ -4,21 +4,15 @@ from __future__ import annotations
 
 import math
 
-import bmesh
 import bpy
 import numpy as np
 import pytest
 from mathutils import Vector
 from mathutils.bvhtree import BVHTree
-from scene_helpers import cube, mesh_object, ortho_camera, ortho_pixel_centres, sun, unit
+from helpers.scenes import cube, floor, ortho_camera, ortho_pixel_centres, sun, unit
 
 SIZE = 128
 SCALE = 6.0
-
-
-def floor(scene, half=3.0, name="Floor"):
-    return mesh_object(scene, name, lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=half),
-                       color=(1.0, 1.0, 1.0, 1.0), smooth=False)
 
 
 def floor_and_cube(scene, direction=(0.6, 0.3, 1.0)):

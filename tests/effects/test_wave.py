@@ -8,8 +8,8 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
-import gpu_probe
-from scene_helpers import mesh_object, ortho_camera, sun
+from helpers import gpu_probe
+from helpers.scenes import mesh_object, ortho_camera, sun
 
 from shaderdemo_addon.effects import wave
 
@@ -152,7 +152,7 @@ def test_wave_widens_bounds(addon, scene):
 
 
 def test_free_clock_timer_only_while_a_free_running_wave_is_shown(addon, scene):
-    from viewport_harness import Viewport
+    from helpers.viewport import Viewport
 
     ortho_camera(scene)
     water = grid(scene)

@@ -3,7 +3,7 @@
 #include "wave_lib.glsl"
 
 /* One point per input: evaluates the shared GLSL functions on the inputs (a, b, c) and writes
- * the results into two float targets, for tests/test_fuzz.py to compare with float64. */
+ * the results into two float targets, for tests/core/test_fuzz.py to compare with float64. */
 void main()
 {
   LocalLight light;

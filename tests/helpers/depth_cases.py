@@ -1,4 +1,4 @@
-"""The depth-precision sweep shared by tests/test_depth_precision.py and benchmarks/workbench_depth.py:
+"""The depth-precision sweep shared by tests/draw/test_depth_precision.py and benchmarks/workbench_depth.py:
 a red plane in front of a green one, `gap` apart, `distance` from a perspective camera with clip
 start/end, looking along +Y or -Z, drawn in either order; the share of pixels that show the front
 plane (1.0: right everywhere)."""

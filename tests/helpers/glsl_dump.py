@@ -1,4 +1,4 @@
-"""Run under bpy by tests/test_glsl_validation.py: compile every shader the code can build with Mesa
+"""Run under bpy by tests/render/test_glsl_validation.py: compile every shader the code can build with Mesa
 writing each stage as compiled (MESA_SHADER_DUMP_PATH, read by Mesa at each compile), one folder per
 shader, and print {"folder": name} as JSON. Usage: python glsl_dump.py OUT_DIR"""
 
@@ -7,7 +7,7 @@ import os
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))  # the repository
 
 import bpy  # noqa: E402, F401  (Blender in background mode)
 

@@ -1,7 +1,7 @@
 """The light-unit cases: one light over a white diffuse plane, the value at the plane's origin.
 
 Shared by benchmarks/eevee_light_units.py (which renders them with EEVEE once and prints the
-numbers) and tests/test_light_units.py (which holds those numbers and renders the same scenes
+numbers) and tests/scene/test_light_units.py (which holds those numbers and renders the same scenes
 with our engine). The camera is orthographic, 1 cm across, straight above the origin, so every
 pixel of the tiny image sees the same point of the plane, even where a spot's edge is steep.
 """

@@ -1,7 +1,7 @@
 """Node-material cases a user builds: one plane filling an orthographic view, lit by a white sun of
 strength pi straight above (Blender's units: a diffuse albedo renders as itself), a black World,
 the Standard view transform. Shared by benchmarks/eevee_materials.py (which renders them with EEVEE
-once and prints the numbers) and tests/test_materials.py (which holds them and renders with ours).
+once and prints the numbers) and tests/scene/test_materials.py (which holds them and renders with ours).
 
 Each case builds its material from `bpy.data.materials.new` + node tree (Principled defaults the
 user changed: roughness 1 and Specular IOR Level 0 where a lit colour is compared, so the diffuse
@@ -15,7 +15,7 @@ import math
 
 import bpy
 import numpy as np
-from scene_helpers import link, ortho_camera
+from .scenes import link, ortho_camera
 
 SIZE = 32  # pixels a side; a grid block is 8x8 pixels
 GRID = 4

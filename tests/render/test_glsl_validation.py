@@ -12,16 +12,15 @@ import os
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
-from pathlib import Path
+from helpers.paths import HELPERS, REPO
 
-HERE = Path(__file__).resolve().parent
 STAGES = {"VS": "vert", "FS": "frag", "CS": "comp"}
 
 
 def test_every_shader_variant_passes_the_reference_compiler(glslang_validator, tmp_path):
     (tmp_path / "startup").mkdir()  # Blender's own shaders at start-up (Mesa reads the variable per compile)
-    env = dict(os.environ, PYTHONPATH=str(HERE.parent), MESA_SHADER_DUMP_PATH=str(tmp_path / "startup"))
-    result = subprocess.run([sys.executable, str(HERE / "glsl_dump.py"), str(tmp_path)], env=env,
+    env = dict(os.environ, PYTHONPATH=str(REPO), MESA_SHADER_DUMP_PATH=str(tmp_path / "startup"))
+    result = subprocess.run([sys.executable, str(HELPERS / "glsl_dump.py"), str(tmp_path)], env=env,
                             capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr[-3000:]
     report = json.loads([line for line in result.stdout.splitlines() if line.startswith("{")][-1])

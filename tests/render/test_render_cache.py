@@ -12,9 +12,10 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import cube, link, ortho_camera, sphere, sun
-from test_render_paths import load_exr, render_to_exr
-from viewport_harness import Viewport
+from helpers.scenes import cube, link, ortho_camera, sphere, sun
+from helpers.renders import load_exr, render_to_exr
+from helpers.viewport import Viewport
+from helpers.paths import REPO, TESTS
 
 from shaderdemo_addon.blender.demos import set_material_color
 from shaderdemo_addon.render.renderer import get_renderer
@@ -458,7 +459,7 @@ def test_hull_smoothing_matches_the_unique_rows_grouping(addon):
 
 
 def test_last_frame_panel_says_what_the_cache_did(addon, scene):
-    from test_shader_reload import drawn_labels
+    from helpers.panels import drawn_labels
 
     from shaderdemo_addon.blender import ui
 
@@ -477,8 +478,8 @@ import sys
 sys.path[:0] = [{repo!r}, {tests!r}]
 import bpy, numpy as np
 import shaderdemo_addon as sd
-from scene_helpers import cube, ortho_camera, sphere, sun
-from test_render_paths import render_to_exr
+from helpers.scenes import cube, ortho_camera, sphere, sun
+from helpers.renders import render_to_exr
 from pathlib import Path
 sd.register()
 sd.blender.gpu_context.ensure()
@@ -505,10 +506,8 @@ def test_targets_cleared_in_another_gpu_context_are_cleared_again(tmp_path):
     frame returned that frame bit for bit. A fresh process, as the first frames of a session are."""
     import subprocess
     import sys
-    from pathlib import Path
 
-    tests = Path(__file__).resolve().parent
-    code = FRESH_PROCESS_CONTEXTS.format(repo=str(tests.parent), tests=str(tests), tmp=str(tmp_path))
+    code = FRESH_PROCESS_CONTEXTS.format(repo=str(REPO), tests=str(TESTS), tmp=str(tmp_path))
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=240)
     diff = [line for line in result.stdout.splitlines() if line.startswith("DIFF")]
     assert result.returncode == 0 and diff, result.stdout[-2000:] + result.stderr[-2000:]

@@ -12,8 +12,8 @@ import bpy
 import numpy as np
 import pytest
 
-from scene_helpers import cube, ortho_camera, sphere, sun
-from viewport_harness import Viewport
+from helpers.scenes import cube, ortho_camera, sphere, sun
+from helpers.viewport import Viewport
 
 from shaderdemo_addon.blender import engine
 from shaderdemo_addon.effects.sampling import sample_offsets

@@ -1,7 +1,9 @@
 """The docs and comments name what exists, and what they enumerate is read from the repository, not
 kept by hand: every path named in README.md, docs/*.md, GLSL comments and Python docstrings and
-comments exists; the manual lists every setting path the registry declares, and nothing else;
-docs/testing.md lists every test file, and states no test count or suite time (they go stale)."""
+comments exists (a path in an output folder, out/ or dist/, is one a command of the repository writes:
+the same answer before and after the commands ran); the manual lists every setting path the registry
+declares, and nothing else; docs/testing.md names every test folder and helper, every test file says
+what it checks, and the page states no test count or suite time (they go stale)."""
 
 from __future__ import annotations
 
@@ -14,9 +16,9 @@ import tokenize
 from functools import lru_cache
 from pathlib import Path, PurePosixPath
 
-from boundary_helpers import setting_paths
+from helpers.boundary import setting_paths
+from helpers.paths import REPO
 
-REPO = Path(__file__).resolve().parent.parent
 PACKAGE = REPO / "shaderdemo_addon"
 TESTS = REPO / "tests"
 OWNERS = ("Scene", "Object", "Light")
@@ -36,16 +38,21 @@ LINK = re.compile(r"\]\(([^)\s#]*)#([^)\s]+)\)")
 
 
 @lru_cache(maxsize=None)
+def output_folders() -> frozenset[str]:
+    """The output folders .gitignore names at the top (/dist/, /out/, /report/): what the commands
+    write, present or not (render_demos.sh makes out/), never the repository's files."""
+    return frozenset(line.strip("/") for line in (REPO / ".gitignore").read_text().split()
+                     if line.startswith("/") and line.endswith("/"))
+
+
+@lru_cache(maxsize=None)
 def repository_files() -> tuple[Path, ...]:
-    """Every file of the checkout: not hidden folders (.git, venvs, caches) nor the output folders
-    .gitignore names at the top (/dist/, /out/, ...)."""
-    ignored = {line.strip("/") for line in (REPO / ".gitignore").read_text().split()
-               if line.startswith("/") and line.endswith("/")}
+    """Every file of the checkout: not hidden folders (.git, venvs, caches) nor the output folders."""
     found = []
     for folder, subfolders, files in os.walk(REPO):
         top = Path(folder) == REPO
         subfolders[:] = [d for d in subfolders if not d.startswith(".") and d != "__pycache__"
-                         and not (top and d in ignored)]
+                         and not (top and d in output_folders())]
         found += [Path(folder) / name for name in files]
     return tuple(sorted(found))
 
@@ -53,9 +60,30 @@ def repository_files() -> tuple[Path, ...]:
 @lru_cache(maxsize=None)
 def folder_names() -> frozenset[str]:
     """What a path's first segment must be for a token with a '/' to be taken as a path (else it is
-    prose: 'on/off', '1/4', 'OUT/<name>.md')."""
+    prose: 'on/off', '1/4', 'OUT/<name>.md'). The output folders always are, whether they exist yet or
+    not, so that a token means the same on a fresh clone and after the commands ran."""
     names = {p.name for path in repository_files() for p in path.relative_to(REPO).parents if p.name}
-    return frozenset(names | {p.name for p in REPO.iterdir()} | {".", ".."})
+    present = {p.name for p in REPO.iterdir()} - output_folders()
+    return frozenset(names | present | output_folders() | {".", ".."})
+
+
+@lru_cache(maxsize=None)
+def folders_commands_write() -> frozenset[str]:
+    """The output folders a command of the repository writes by default: a Python file of scripts/ or
+    benchmarks/ holds the folder's name as a string in its code (`REPO / "out"`, `--out-dir` ... "dist")."""
+    written = set()
+    for path in repository_files():
+        if path.suffix == ".py" and path.relative_to(REPO).parts[0] in ("scripts", "benchmarks"):
+            written.update(node.value for node in ast.walk(ast.parse(path.read_text()))
+                           if isinstance(node, ast.Constant) and node.value in output_folders())
+    return frozenset(written)
+
+
+def made_by_a_command(token: str) -> bool:
+    """A path in an output folder (`out/benchmarks/`, `dist/shaderdemo-0.1.0.zip`) is right when a
+    command writes that folder; what it holds is the command's, so not looked for on disk (out/ may
+    hold anything or not exist)."""
+    return token.split("/")[0] in folders_commands_write()
 
 
 @lru_cache(maxsize=None)
@@ -119,7 +147,17 @@ def path_exists(token: str, folder: Path) -> bool:
         matches = base.glob(pattern) if "*" in pattern else [base / pattern] if (base / pattern).exists() else []
         if any(m.is_dir() or not is_folder for m in matches):
             return True
-    return False
+    return is_test_file_by_name(token)
+
+
+def is_test_file_by_name(token: str) -> bool:
+    """`tests/<file>` with no folder names the one file of that name in tests/'s folders (tests/test_fog.py:
+    tests/effects/test_fog.py): the form of the add-on's and the benchmarks' comments, and of history
+    quoted in the docs, from before the folders. A path with a folder must be the file's own."""
+    parts = token.split("/")
+    if len(parts) != 2 or parts[0] != "tests" or not parts[1] or any(c in token for c in "<>*"):
+        return False
+    return len([p for p in repository_files() if p.name == parts[1] and TESTS in p.parents]) == 1
 
 
 @lru_cache(maxsize=None)
@@ -156,8 +194,13 @@ def missing_names() -> list[str]:
     missing = []
     for path, text in named_texts():
         where = path.relative_to(REPO)
-        missing += [f"{where}: {t}" for t in sorted(set(path_tokens(text)))
-                    if t not in NOT_REPOSITORY_FILES and not path_exists(t, path.parent)]
+        for t in sorted(set(path_tokens(text))):
+            if t in NOT_REPOSITORY_FILES:
+                continue
+            if "/" in t and t.split("/")[0] in output_folders():
+                missing += [] if made_by_a_command(t) else [f"{where}: {t} (no command writes {t.split('/')[0]}/)"]
+            elif not path_exists(t, path.parent):
+                missing.append(f"{where}: {t}")
         missing += [f"{where}: {d}" for d in sorted(set(DOTTED_NAME.findall(text))) if not dotted_name_exists(d)]
     return missing
 
@@ -193,6 +236,17 @@ def test_the_path_rule_sees_moved_files():
     assert list(path_tokens("on/off, 1/4, OUT/<name>.md, https://example.org/a.py, //render/frame_")) == []
     assert not dotted_name_exists("shaderdemo_addon.render.shaders") and dotted_name_exists(
         "shaderdemo_addon.draw.shaders.ShaderCache")
+    # A test file by its name alone, from before the folders; a wrong folder or name is still caught.
+    assert path_exists("tests/test_fog.py", REPO) and path_exists("tests/effects/test_fog.py", REPO)
+    assert not path_exists("tests/scene/test_fog.py", REPO) and not path_exists("tests/test_no_such.py", REPO)
+    assert path_exists("tests/material_cases.py", REPO) and not path_exists("tests/conftest.py/x", REPO)
+    # Output folders are paths with or without the folder on disk, made by a command, not looked up.
+    assert {"out", "dist", "report"} <= output_folders() <= folder_names()
+    assert list(path_tokens("JSON to out/benchmarks/, the zip dist/shaderdemo-0.1.0.zip")) == [
+        "out/benchmarks/", "dist/shaderdemo-0.1.0.zip"]
+    assert made_by_a_command("out/benchmarks/") and made_by_a_command("report/blur.md")
+    assert not made_by_a_command("docs/benchmarks.md") and not path_exists("docs/no_such_page.md", REPO)
+    assert not any(path.relative_to(REPO).parts[0] in output_folders() for path in repository_files())
 
 
 def manual_setting_paths() -> set[str]:
@@ -220,16 +274,24 @@ def test_the_manual_lists_every_setting_path():
 
 def test_every_test_file_says_what_it_checks():
     """The test files are listed by the file system, not by docs/testing.md: each one's docstring says
-    what it checks; the page names no test file that does not exist and every helper that does."""
+    what it checks; the page names no test file that does not exist, every folder of test files
+    (`tests/<folder>/`; none at the top of tests/) and every helper module and conftest.py (by its path
+    in tests/ or in the repository: `tests/helpers/scenes.py`)."""
     import ast
 
     text = (REPO / "docs" / "testing.md").read_text()
-    tests = {p.name: p for p in TESTS.glob("test_*.py")}
+    tests = {p.relative_to(TESTS).as_posix(): p for p in sorted(TESTS.rglob("test_*.py"))}
     undocumented = [name for name, path in tests.items() if not (ast.get_docstring(ast.parse(path.read_text())) or "").strip()]
     assert undocumented == []
-    assert set(re.findall(r"\btest_\w+\.py\b", text)) <= set(tests), "names of test files that do not exist"
-    helpers = {p.name for p in TESTS.glob("*.py")} - set(tests)
-    assert {name for name in helpers if f"`{name}`" not in text} == set(), "helpers the page does not name"
+    assert set(re.findall(r"\btest_\w+\.py\b", text)) <= {p.name for p in tests.values()}, "names of test files that do not exist"
+    assert [name for name in tests if "/" not in name] == [], "test files at the top of tests/, in no layer's folder"
+    folders = {f"tests/{name.rsplit('/', 1)[0]}/" for name in tests}
+    assert {folder for folder in folders if f"`{folder}`" not in text} == set(), "test folders the page does not name"
+    helpers = {p.relative_to(TESTS).as_posix() for p in TESTS.rglob("*.py")
+               if p.relative_to(TESTS).parts[0] not in ("data", "__pycache__") and "__pycache__" not in p.parts} - set(tests)
+    assert "conftest.py" in helpers and "helpers/scenes.py" in helpers
+    assert {name for name in helpers if f"`{name}`" not in text and f"`tests/{name}`" not in text} == set(), (
+        "helpers the page does not name")
 
 
 def test_testing_md_states_no_test_count_or_suite_time():

@@ -1,14 +1,16 @@
 """The package's layout: its folders are layers that import downwards only, no module imports one that
-imports it back, no module is over MAX_LINES, and the bpy-free parts import without Blender."""
+imports it back, no module is over MAX_LINES, and the bpy-free parts import without Blender. And the
+tests' own (docs/testing.md, "Layout"): no test module imports another one (what tests share is in
+tests/helpers/)."""
 
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
 from pathlib import Path
-
-PACKAGE = Path(__file__).resolve().parent.parent / "shaderdemo_addon"
+from helpers.paths import PACKAGE, TESTS
 
 
 def module_name(path: Path) -> str:
@@ -152,3 +154,39 @@ def test_bpy_free_parts_import_without_blender():
             "print(t.triangles_per_input(4.0, 4.0, 'INTEGER'))\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0 and result.stdout.strip() == "16", result.stderr[-2000:]
+
+
+# The tests' layout: what test files share lives in tests/helpers/ (or is a conftest.py fixture), so no
+# test module imports another, which would run the other's module-level code, tie the two files' folders
+# together and make a helper look like a test.
+CODE_IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+([\w.]+)[ \t]+import[ \t]+([^#\n]+)|import[ \t]+([^#\n]+))", re.M)
+
+
+def imported_test_modules(source: str) -> list[str]:
+    """The test_* modules `source` imports: its import statements (at the top or inside a function,
+    relative ones too) and the import lines of the Python it holds in strings (code a subprocess runs)."""
+    names = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.ImportFrom):
+            names += [node.module or ""] + [".".join(filter(None, (node.module, a.name))) for a in node.names]
+        elif isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            for module, imported, plain in CODE_IMPORT.findall(node.value):
+                listed = [n.split(" as ")[0].strip(" ()\\") for n in (imported or plain).split(",")]
+                names += [".".join(filter(None, (module, n))) for n in listed] + ([module] if module else [])
+    return sorted({n for n in names if any(part.startswith("test_") for part in n.split("."))})
+
+
+def test_no_test_module_imports_another():
+    """Every .py under tests/ (test files, helpers, conftest.py, data scripts) imports no test_* module;
+    the rule sees every way of writing one (and not a helper's import)."""
+    sample = ('from test_a IMPORT f\nIMPORT tests.blender.test_b as b\nfrom helpers.scenes IMPORT cube\n'
+              'def g():\n    from . IMPORT test_c\n    from tests.scene IMPORT (test_d, x)\n'
+              'CODE = """\nIMPORT bpy, test_e\nfrom test_f IMPORT h\n"""\n').replace("IMPORT", "import")  # (not this file's)
+    assert imported_test_modules(sample) == ["test_a", "test_a.f", "test_c", "test_e", "test_f", "test_f.h",
+                                             "tests.blender.test_b", "tests.scene.test_d"]
+    paths = sorted(TESTS.rglob("*.py"))
+    assert len([p for p in paths if p.name.startswith("test_")]) > 40
+    found = {str(p.relative_to(TESTS)): imported_test_modules(p.read_text()) for p in paths}
+    assert {path: names for path, names in found.items() if names} == {}

@@ -10,8 +10,8 @@ import math
 import bpy
 import numpy as np
 import pytest
-from boundary_helpers import breaks_rule, resolve, setting_paths
-from scene_helpers import cube, link, ortho_camera, sphere, sun
+from helpers.boundary import breaks_rule, resolve, setting_paths
+from helpers.scenes import cube, link, ortho_camera, sphere, sun
 
 from shaderdemo_addon.scene import boundary, render_passes
 from shaderdemo_addon.blender.demos import add_spot
@@ -232,7 +232,7 @@ def test_the_issue_cases(addon, everything):
     # every bad value fell back to its default, and the defaults are what the scene had: the same frame
     assert np.array_equal(image, good)
     # and the Last Frame panel lists them (drawn headless, as in test_shader_reload)
-    from test_shader_reload import drawn_labels
+    from helpers.panels import drawn_labels
 
     from shaderdemo_addon.blender import ui
 
@@ -270,7 +270,7 @@ def test_a_camera_that_cannot_make_an_image_is_a_user_error(addon, everything, k
 
 
 def test_nan_lens_in_the_viewport_is_reported_not_raised(addon, everything):
-    from viewport_harness import Viewport
+    from helpers.viewport import Viewport
 
     camera = everything.camera.data
     camera.type, camera.lens = "PERSP", math.nan

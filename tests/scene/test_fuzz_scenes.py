@@ -2,7 +2,7 @@
 settings, with NaN, +-inf, huge, tiny, negative and out-of-range values written through ID properties and
 RNA) and each one renders: no exception but a UserError for a camera that cannot make an image, no NaN or
 Inf pixel, and every value outside its rule named (owner and property) in the frame's `invalid_values`
-and warnings. CI runs 100 scenes (4x the bounded profile of tests/test_fuzz.py); `HYPOTHESIS_PROFILE=long` runs 2000.
+and warnings. CI runs 100 scenes (4x the bounded profile of tests/core/test_fuzz.py); `HYPOTHESIS_PROFILE=long` runs 2000.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import os
 import bmesh
 import bpy
 import numpy as np
-from boundary_helpers import breaks_rule, resolve, setting_paths
+from helpers.boundary import breaks_rule, resolve, setting_paths
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import cube, ortho_camera, sun
-from test_render_paths import render_to_exr
+from helpers.scenes import cube, ortho_camera, sun
+from helpers.renders import render_to_exr
 
 PLANE = np.array([0.8, 0.2, 0.2])
 FRONT = np.array([0.1, 0.9, 0.1])
@@ -78,7 +78,7 @@ def test_holdouts_are_holes_and_hidden_objects_cast_shadows(addon, scene, tmp_pa
 
 
 def test_the_last_frame_panel_counts_holdouts_and_hidden_objects(addon, scene, tmp_path):
-    from test_shader_reload import drawn_labels
+    from helpers.panels import drawn_labels
 
     from shaderdemo_addon.blender import ui
 

@@ -11,7 +11,7 @@ import pytest
 from mathutils import Vector
 from mathutils.bvhtree import BVHTree
 
-import light_unit_cases as cases
+from helpers import light_unit_cases as cases
 
 from shaderdemo_addon.core import compat
 
@@ -290,7 +290,7 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
 
 
 def test_the_panel_shows_the_units_and_where_the_ambient_comes_from(addon, units_plane):
-    from test_shader_reload import drawn_labels
+    from helpers.panels import drawn_labels
 
     from shaderdemo_addon.blender import ui
 

@@ -10,10 +10,10 @@ import bpy
 import numpy as np
 import pytest
 
-import material_cases as cases
-from test_render_paths import render_to_exr
+from helpers import material_cases as cases
+from helpers.renders import render_to_exr
 
-# EEVEE's pixels for tests/material_cases.py (benchmarks/eevee_materials.py on Blender 5.0.1, llvmpipe,
+# EEVEE's pixels for tests/helpers/material_cases.py (benchmarks/eevee_materials.py on Blender 5.0.1, llvmpipe,
 # 32x32, 16 samples, filter 0; EEVEE is not run here): RGBA means for 'mean' cases, the 4x4 grid of
 # block centres (rgb, rows bottom-up) for 'grid' ones. EEVEE keeps half floats: 0.8 -> 0.80029.
 EEVEE = {
@@ -203,7 +203,7 @@ def test_a_missing_colour_attribute_is_named(addon, material_scene, tmp_path):
 
 
 def test_the_panel_shows_what_the_material_gives(addon, material_scene):
-    from test_shader_reload import LabelRecorder
+    from helpers.panels import LabelRecorder
 
     from shaderdemo_addon.blender import ui
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import BACKGROUND, link, material, ortho_camera
-from test_render_paths import render_to_exr
+from helpers.scenes import BACKGROUND, link, material, ortho_camera
+from helpers.renders import render_to_exr
 
 SIZE, SCALE = 96, 3.0  # pixels, ortho scale: 1/32 world unit per pixel
 

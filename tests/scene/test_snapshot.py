@@ -9,7 +9,7 @@ import dataclasses
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import cube, ortho_camera, sphere, sun
+from helpers.scenes import cube, ortho_camera, sphere, sun
 
 from shaderdemo_addon.render import renderer as renderer_module
 from shaderdemo_addon.scene import boundary, mesh_cache

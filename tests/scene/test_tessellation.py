@@ -8,7 +8,7 @@ import bmesh
 import bpy
 import numpy as np
 import pytest
-from scene_helpers import mesh_object, ortho_camera, sun
+from helpers.scenes import mesh_object, ortho_camera, sun
 
 from shaderdemo_addon.scene import tessellation
 from shaderdemo_addon.scene.mesh_read import extract_mesh
