@@ -7,7 +7,7 @@ import bpy
 import numpy as np
 import pytest
 from helpers.exr import layer_image, read_exr
-from helpers.scenes import INTEROCULAR, perspective_camera, stereo_scene
+from helpers.stereo import INTEROCULAR, perspective_camera, stereo_scene
 
 
 def f12_views(scene, tmp_path) -> dict[str, np.ndarray]:

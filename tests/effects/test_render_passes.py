@@ -330,7 +330,7 @@ def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, t
 
 
 def test_each_stereo_view_has_its_own_passes(addon, scene, tmp_path):
-    from helpers.scenes import stereo_scene
+    from helpers.stereo import stereo_scene
 
     stereo_scene(scene, "PARALLEL")
     scene.view_layers[0].use_pass_z = True
