@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Callable
 
 import gpu
@@ -100,9 +101,52 @@ class FrameResources:
     view_projection: object = None  # the camera's world -> clip this sample (jittered), in the object blocks too
 
 
+@dataclass(frozen=True, eq=False)
+class SampleCamera:
+    """Which sample of the frame a pass draws, and the camera it is drawn with: this sample's
+    projection (jittered by a sub-pixel offset in a frame of several samples: render/sampling.py) and
+    the camera's own. FRAME and RESOLVE passes, and a frame of one sample, see index 0 and the
+    camera's own projection for both. float64 4x4 matrices, row-major; the view is every sample's."""
+
+    index: int  # 0 .. count - 1
+    count: int  # the frame's samples (1: nothing is jittered)
+    view: np.ndarray  # world -> view
+    projection: np.ndarray  # view -> clip, this sample's
+    view_projection: np.ndarray  # world -> clip, this sample's (what its surfaces were drawn with)
+    camera_projection: np.ndarray  # view -> clip, the camera's own (un-jittered)
+    camera_view_projection: np.ndarray  # world -> clip, the camera's own
+    offset: tuple = (0.0, 0.0)  # this sample's jitter in pixels (x right, y up)
+
+    @classmethod
+    def of_camera(cls, camera, index: int = 0, count: int = 1) -> "SampleCamera":
+        """A sample seen through the camera's own projection (scene/camera.py CameraView)."""
+        return cls(index, count, camera.view, camera.projection, camera.view_projection, camera.projection,
+                   camera.view_projection)
+
+    @property
+    def jittered(self) -> bool:
+        return tuple(self.offset) != (0.0, 0.0)
+
+    @cached_property
+    def view_to_world(self) -> np.ndarray:
+        """inverse(view): the camera's axes and position."""
+        return np.linalg.inv(np.asarray(self.view, dtype=np.float64))
+
+    @cached_property
+    def inverse_view_projection(self) -> np.ndarray:
+        """inverse(this sample's view-projection): clip -> world."""
+        return np.linalg.inv(np.asarray(self.view_projection, dtype=np.float64))
+
+    @cached_property
+    def camera_inverse_view_projection(self) -> np.ndarray:
+        """inverse(the camera's own view-projection)."""
+        return np.linalg.inv(np.asarray(self.camera_view_projection, dtype=np.float64))
+
+
 @dataclass
 class FrameContext:
-    """What a pass may use: the snapshot, shaders, meshes, targets and the counters."""
+    """What a pass may use: the snapshot, shaders, meshes, targets and the counters; `sample`: the
+    sample it draws and that sample's camera (set by render/sampling.py before any pass runs)."""
 
     snapshot: object
     shaders: object
@@ -113,6 +157,7 @@ class FrameContext:
     draw_calls: int = 0
     triangles: int = 0
     resources: FrameResources | None = None  # the GPU objects the frame's passes share
+    sample: SampleCamera | None = None  # the sample being drawn, its index and projections
 
     def count_draw(self, triangles: int) -> None:
         self.draw_calls += 1

@@ -10,21 +10,28 @@ from typing import Callable
 import gpu
 
 from .frame_graph import FrameContext, framebuffer, set_pass_state
-from ..core.glsl_source import load_glsl
+from ..core.glsl_source import GlslText, load_glsl
 from .shaders import shader_info
 
 
 def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_constants=(), defines=(),
                            uniform_block: tuple[str, str, str] | None = None,
-                           outputs: tuple[str, ...] = ("out_color",)) -> gpu.types.GPUShaderCreateInfo:
+                           outputs: tuple[str, ...] = ("out_color",),
+                           uniform_blocks: tuple[tuple[str, str, str], ...] = ()) -> gpu.types.GPUShaderCreateInfo:
     """glsl/fullscreen_vert.glsl + `fragment`, FLOAT_2D samplers at slots 0.., push constants as
-    (type, name), defines as NAME or (NAME, value), an optional (typedef source, struct,
-    instance name) uniform block at slot 0, and the vec4 outputs in slot order."""
+    (type, name), defines as NAME or (NAME, value), (typedef source, struct, instance name) uniform
+    blocks at slots 0.. (`uniform_block`, then `uniform_blocks`: e.g. depth_reconstruction.depth_block()
+    for depth_lib.glsl), and the vec4 outputs in slot order."""
     info = shader_info(defines)
-    if uniform_block is not None:
-        typedef, struct, instance = uniform_block
-        info.typedef_source(typedef)
-        info.uniform_buf(0, struct, instance)
+    blocks = ((uniform_block,) if uniform_block is not None else ()) + tuple(uniform_blocks)
+    typedefs = [typedef for typedef, _, _ in blocks]
+    if len(typedefs) == 1:
+        info.typedef_source(typedefs[0])
+    elif typedefs:  # a create-info has one typedef text: joined, each line's origin kept
+        info.typedef_source(GlslText("".join(t if t.endswith("\n") else t + "\n" for t in typedefs),
+                                     [o for t in typedefs for o in _origins(t)]))
+    for slot, (_, struct, instance) in enumerate(blocks):
+        info.uniform_buf(slot, struct, instance)
     for index, name in enumerate(samplers):
         info.sampler(index, "FLOAT_2D", name)
     for kind, name in push_constants:
@@ -35,6 +42,12 @@ def fullscreen_shader_info(fragment: str, samplers: tuple[str, ...] = (), push_c
     info.vertex_source(load_glsl("fullscreen_vert.glsl"))
     info.fragment_source(load_glsl(fragment))
     return info
+
+
+def _origins(text: str) -> tuple:
+    """Each line's origin of a typedef text (none known for a plain string)."""
+    origins = getattr(text, "origins", None)
+    return tuple(origins) if origins else (None,) * len(text.splitlines())
 
 
 def draw_fullscreen(ctx: FrameContext, shader_name: str, target: str, bind: Callable, blend: str = "NONE") -> None:

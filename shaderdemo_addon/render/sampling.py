@@ -26,7 +26,7 @@ from dataclasses import dataclass, replace
 import gpu
 
 from ..draw.frame_data import object_uniform_buffers, uniform_buffer, with_view_projection
-from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, TexturePool
+from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, SampleCamera, TexturePool
 from ..draw.fullscreen import draw_fullscreen_into
 from ..draw.pass_outputs import AVERAGE, FIRST
 from ..effects.sampling import jittered, sample_offsets
@@ -90,9 +90,13 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
     the image holds), `samples_target` and `samples_cancelled`: between_samples(done, total), asked
     after each sample but the last, said stop. The targets of `pass_outputs` (PassOutput) hold
-    their passes' samples afterwards, averaged or the first."""
+    their passes' samples afterwards, averaged or the first. Every pass sees the sample it draws in
+    `ctx.sample` (SampleCamera: its index, the count, its jittered projection and the camera's own);
+    FRAME and RESOLVE passes see index 0 and the camera's own projection."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
+    camera = ctx.snapshot.camera
+    ctx.sample = SampleCamera.of_camera(camera, 0, max(total, 1))
     if total <= 1:  # today's frame, exactly (and nothing accumulated: a viewport redraws it anew)
         stats = graph.execute(ctx, pool, clear_color, stats=stats)
         stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[])
@@ -108,7 +112,6 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         graph.execute(ctx, pool, clear_color, parts.once, stats)
     raw = ctx.resources.frame_raw
     objects = all_objects(ctx.snapshot)
-    camera = ctx.snapshot.camera
     overlay = pool.acquire(ctx.width, ctx.height, ACCUMULATION_FORMAT) if parts.overlay and count else None
     for index, offset in zip(range(first, first + count), sample_offsets(first, count, filter_size)):
         if index > first:
@@ -118,6 +121,9 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
             graph.clear_targets(ctx, clear_color)
         start = time.perf_counter()
         view_projection = jittered(camera.view_projection, offset, ctx.width, ctx.height)
+        ctx.sample = SampleCamera(index, total, camera.view, jittered(camera.projection, offset, ctx.width, ctx.height),
+                                  view_projection, camera.projection, camera.view_projection,
+                                  (float(offset[0]), float(offset[1])))
         ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection)),
                                 object_ubos=object_uniform_buffers(objects, view_projection,
                                                                    ctx.snapshot.values.passes.light_groups),
@@ -142,6 +148,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                 del ctx.textures[name]
         accumulation.count = index + 1
         sample_ms.append((time.perf_counter() - start) * 1000.0)
+    ctx.sample = SampleCamera.of_camera(camera, 0, total)
     _resolve(graph, ctx, pool, clear_color, parts, accumulation, stats, pass_targets)
     ran = set(stats["passes"])
     stats["passes"] = [p.name for p in graph.passes if p.name in ran]  # in the frame's order, not the runs'

@@ -19,7 +19,7 @@ import numpy as np
 from ...draw.frame_data import uniform_buffer
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer
 from ...draw.fullscreen import draw_fullscreen, draw_fullscreen_into, fullscreen_shader_info
-from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
+from ...draw.depth_reconstruction import bind_depth, depth_block
 from ...core.glsl_source import glsl_define, load_glsl
 from ..lit import NORMALS_TARGET
 from ..outline import OUTLINE_PASS, outline_pass_asked
@@ -42,9 +42,9 @@ def _build_flood_shader() -> gpu.types.GPUShaderCreateInfo:
 def _build_edge_shader(write_pass: bool = False) -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "outline_edges_frag.glsl", ("normal_texture", "depth_texture", "seed_texture"),
-        (*PUSH_CONSTANTS, ("FLOAT", "depth_threshold"), ("FLOAT", "crease_cosine")),
+        (("FLOAT", "depth_threshold"), ("FLOAT", "crease_cosine")),
         defines=("WRITE_PASS_OUTLINE",) if write_pass else (),
-        uniform_block=(load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"),
+        uniform_blocks=((load_glsl("outline_palette.glsl"), "OutlinePalette", "palette"), depth_block()),
         outputs=("out_color", "out_outline") if write_pass else ("out_color",))
 
 
@@ -130,10 +130,9 @@ def draw_edges(ctx: FrameContext, outline_ids: dict, targets: tuple, nearest: st
         shader.uniform_sampler("normal_texture", ctx.textures[NORMALS_TARGET])
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
         shader.uniform_sampler("seed_texture", ctx.textures[nearest])
-        bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("depth_threshold", DEPTH_THRESHOLD)
         shader.uniform_float("crease_cosine", math.cos(CREASE_ANGLE))
-        return palette
+        return palette, bind_depth(shader, ctx)
 
     shader = ctx.shaders.get("outline_edges_pass" if len(targets) > 1 else "outline_edges")
     draw_fullscreen_into(framebuffer(ctx, targets), ctx.textures[targets[0]], shader, ctx.resources.fullscreen_batch,

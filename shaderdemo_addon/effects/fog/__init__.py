@@ -13,14 +13,14 @@ import numpy as np
 from ...core.glsl_source import glsl_enum
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
-from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth, view_depth_reference
+from ...draw.depth_reconstruction import bind_depth, depth_block, view_depth_reference
 
 FALLOFFS = glsl_enum("FOG_FALLOFF", {"LINEAR": 0, "EXPONENTIAL": 1})  # GLSL: FOG_FALLOFF_LINEAR, ...
 
 SHADERS = {"fog": lambda: fullscreen_shader_info(
     "fog_frag.glsl", ("depth_texture",),
-    (*PUSH_CONSTANTS, ("VEC3", "fog_color"), ("FLOAT", "fog_start"), ("FLOAT", "fog_end"), ("FLOAT", "density"),
-     ("INT", "falloff"), ("INT", "fog_background")))}
+    (("VEC3", "fog_color"), ("FLOAT", "fog_start"), ("FLOAT", "fog_end"), ("FLOAT", "density"),
+     ("INT", "falloff"), ("INT", "fog_background")), uniform_blocks=(depth_block(),))}
 
 
 @dataclass(frozen=True)
@@ -53,13 +53,13 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 def draw_fog(ctx: FrameContext, frame: str, fog: FogValues) -> None:
     def bind(shader):
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
-        bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("fog_color", fog.color)
         shader.uniform_float("fog_start", fog.start)
         shader.uniform_float("fog_end", fog.end)
         shader.uniform_float("density", fog.density)
         shader.uniform_int("falloff", FALLOFFS[fog.falloff])
         shader.uniform_int("fog_background", int(fog.background))
+        return bind_depth(shader, ctx)
 
     draw_fullscreen(ctx, "fog", frame, bind, blend="ALPHA_PREMULT")
 

@@ -13,7 +13,7 @@ from typing import Callable, NamedTuple
 
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec
 from ...draw.fullscreen import draw_fullscreen, fullscreen_shader_info
-from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
+from ...draw.depth_reconstruction import bind_depth, depth_block
 from ...core.glsl_source import glsl_enum
 from ..lit import CASCADE_TARGET, LIGHT_TARGET, NORMALS_TARGET, cascade_slot
 from ..outline import HULL_TARGET
@@ -80,7 +80,8 @@ OUTPUT = "inspect_output"
 def _build_inspect_shader() -> gpu.types.GPUShaderCreateInfo:
     return fullscreen_shader_info(
         "inspect_frag.glsl", ("source",),
-        (("INT", "mode"), ("INT", "component"), ("VEC2", "inverse_size"), *PUSH_CONSTANTS, ("FLOAT", "far_distance")))
+        (("INT", "mode"), ("INT", "component"), ("VEC2", "inverse_size"), ("FLOAT", "far_distance")),
+        uniform_blocks=(depth_block(),))
 
 
 SHADERS = {"inspect": _build_inspect_shader}
@@ -145,7 +146,7 @@ def draw_inspect(ctx: FrameContext, source: str, mode: str, component: int = -1)
         shader.uniform_int("mode", DISPLAY_MODES[mode])
         shader.uniform_int("component", component)
         shader.uniform_float("inverse_size", (1.0 / ctx.width, 1.0 / ctx.height))
-        bind_view_depth(shader, ctx.snapshot.camera.projection)
         shader.uniform_float("far_distance", far)
+        return bind_depth(shader, ctx)
 
     draw_fullscreen(ctx, "inspect", OUTPUT, bind)

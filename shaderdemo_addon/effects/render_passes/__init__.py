@@ -29,7 +29,7 @@ from ...draw.frame_data import uniform_buffer
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.fullscreen import draw_fullscreen_into, fullscreen_shader_info
 from ...draw.pass_outputs import AVERAGE, FIRST, PassOutput
-from ...draw.view_depth import PUSH_CONSTANTS, bind_view_depth
+from ...draw.depth_reconstruction import bind_depth, depth_block
 from ...scene.render_passes import LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX
 from .. import lit
 from ..blended import draw_by_family, family_variants, surface_families
@@ -60,8 +60,8 @@ TARGETS = {
 DEPTH_PASSES = {"Depth": (DEPTH_POSITION, (3,), FIRST), "Position": (DEPTH_POSITION, (0, 1, 2), FIRST),
                 "Mist": (MIST_ENVIRONMENT, (3,), AVERAGE), "Env": (MIST_ENVIRONMENT, (0, 1, 2), AVERAGE)}
 SHADERS = {"render_pass_depth": lambda: fullscreen_shader_info(
-    "render_pass_depth_frag.glsl", ("depth_texture",), PUSH_CONSTANTS,
-    uniform_block=(load_glsl("render_pass_data.glsl"), "DepthPassData", "pass_data"),
+    "render_pass_depth_frag.glsl", ("depth_texture",),
+    uniform_blocks=((load_glsl("render_pass_data.glsl"), "DepthPassData", "pass_data"), depth_block()),
     outputs=("out_depth_position", "out_mist_environment"))}
 
 
@@ -165,26 +165,21 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     return RenderPass(name, draw, writes=targets, reads=reads)
 
 
-def depth_pass_block(inverse_view_projection, camera, mist: tuple, environment) -> bytes:
+def depth_pass_block(camera, mist: tuple, environment) -> bytes:
     """DepthPassData (render_pass_data.glsl) bytes."""
-    data = np.zeros(28, np.float32)
-    data[0:16] = np.asarray(inverse_view_projection, dtype=np.float64).ravel()  # rows
-    data[16:20] = [*np.asarray(camera.position, dtype=np.float64)[:3], 0.0 if camera.is_orthographic else 1.0]
-    data[20:24] = [mist[0], mist[1], FALLOFF_EXPONENTS.get(mist[2], 2.0), 0.0]
-    data[24:28] = [*environment[:3], 1.0]
+    data = np.zeros(8, np.float32)
+    data[0:4] = [mist[0], mist[1], FALLOFF_EXPONENTS.get(mist[2], 2.0), 0.0 if camera.is_orthographic else 1.0]
+    data[4:8] = [*environment[:3], 1.0]
     return data.tobytes()
 
 
 def draw_depth_passes(ctx: FrameContext, mist: tuple) -> None:
-    camera = ctx.snapshot.camera
-    inverse = np.linalg.inv(np.asarray(ctx.resources.view_projection, dtype=np.float64))  # this sample's
-    block = uniform_buffer(depth_pass_block(inverse, camera, mist, ctx.snapshot.values.environment))
+    block = uniform_buffer(depth_pass_block(ctx.snapshot.camera, mist, ctx.snapshot.values.environment))
 
     def bind(shader):
         shader.uniform_sampler("depth_texture", ctx.textures[SCENE_DEPTH])
-        bind_view_depth(shader, camera.projection)
         shader.uniform_block("pass_data", block)
-        return block
+        return block, bind_depth(shader, ctx)  # this sample's projection: what the depth was drawn with
 
     fb = framebuffer(ctx, (DEPTH_POSITION, MIST_ENVIRONMENT))
     draw_fullscreen_into(fb, ctx.textures[DEPTH_POSITION], ctx.shaders.get("render_pass_depth"),

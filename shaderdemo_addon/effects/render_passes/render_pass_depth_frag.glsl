@@ -3,8 +3,9 @@
  * 1e10 and position 0 where nothing was drawn); out_mist_environment = (the World where nothing was
  * drawn, else 0; Mist). Mist, as Cycles and EEVEE: t = (distance - start) / depth in [0, 1] to the
  * power of the falloff (2 quadratic, 1 linear, 0.5 inverse quadratic), the distance from the camera
- * (along its axis for an orthographic one), 1 where nothing was drawn. Tested against the analytic
- * values of planes (tests/test_render_passes.py). */
+ * (along its axis for an orthographic one), 1 where nothing was drawn. Positions by depth_lib.glsl
+ * with this sample's (jittered) projection. Tested against the analytic values of planes
+ * (tests/test_render_passes.py). */
 #include "depth_lib.glsl"
 
 void main()
@@ -15,15 +16,11 @@ void main()
     out_mist_environment = vec4(pass_data.environment.rgb, 1.0);
     return;
   }
-  vec2 ndc = gl_FragCoord.xy / vec2(textureSize(depth_texture, 0)) * 2.0 - 1.0;
-  vec4 clip = vec4(ndc, window_depth * 2.0 - 1.0, 1.0); /* of this sample's (jittered) view-projection */
-  vec4 point = vec4(dot(pass_data.inverse_view_projection[0], clip), dot(pass_data.inverse_view_projection[1], clip),
-                    dot(pass_data.inverse_view_projection[2], clip), dot(pass_data.inverse_view_projection[3], clip));
-  vec3 world = point.xyz / (abs(point.w) > 1e-30 ? point.w : 1.0);
-  float z = view_depth(window_depth);
-  float distance = (pass_data.camera.w > 0.5) ? length(world - pass_data.camera.xyz) : z;
+  vec3 view = view_position(gl_FragCoord.xy, window_depth);
+  float z = -view.z;
+  float distance = (pass_data.mist.w > 0.5) ? length(view) : z;
   vec4 mist = pass_data.mist;
   float t = (mist.y > 0.0) ? clamp((distance - mist.x) / mist.y, 0.0, 1.0) : (distance >= mist.x ? 1.0 : 0.0);
-  out_depth_position = vec4(world, z);
+  out_depth_position = vec4(world_from_view(view), z);
   out_mist_environment = vec4(0.0, 0.0, 0.0, pow(t, mist.z));
 }
