@@ -19,6 +19,10 @@ from .frame_data import uniform_buffer
 
 DEPTH_DATA_FLOATS = 10 * 4
 MIN_DENOMINATOR = 1e-30  # depth_lib.glsl: view_depth's guard (behind the far plane: the far plane)
+# The farthest view depth reconstructed: a projection whose far plane rounded away in float32 (clip start
+# 1e-5, end 1e6: P22 = -1, the far plane at infinity) puts window depth 1 here, where a point's squared
+# length is still finite in float32.
+MAX_VIEW_DEPTH = 1e18
 
 
 def depth_block() -> tuple[str, str, str]:
@@ -40,7 +44,7 @@ class ProjectionTerms(NamedTuple):
 def projection_terms(projection) -> ProjectionTerms:
     p = np.asarray(projection, dtype=np.float64)
     zw = np.array([p[2, 2], p[2, 3], p[3, 2], p[3, 3]])
-    ends = [float(_solved_depth(ndc, zw)) for ndc in (-1.0, 1.0)]
+    ends = [min(float(_solved_depth(ndc, zw)), MAX_VIEW_DEPTH) for ndc in (-1.0, 1.0)]
     return ProjectionTerms(p[0].copy(), p[1].copy(), zw, np.linalg.inv(p[:2, :2]).ravel(),
                            (min(ends), max(ends)))
 
