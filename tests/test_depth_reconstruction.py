@@ -10,11 +10,11 @@ bound by draw/depth_reconstruction.py: bind_depth) and the sample a pass is draw
   known distance, three tilted planes 5 to 53 away) against the analytic ray-plane intersections, for
   perspective and orthographic cameras with lens shift; background pixels are finite (the far plane's
   points).
-- Over the 8-sample F12 the probe pass sees sample indices 0..7 of 8, each with its jittered
-  projection (the Halton offsets of effects/sampling) and the camera's own, and its reconstruction
-  matches that sample's geometry (the camera's own projection would be off by a fraction of a pixel);
-  the Position and Depth passes of the same F12 are those of sample 0's jittered projection;
-  FRAME/RESOLVE-stage passes see index 0 and the un-jittered camera.
+- Over the 8-sample F12 the probe pass sees sample indices 0..7 of 8 (0..3 of 4 in a 4-sample viewport
+  frame), each with its jittered projection (the Halton offsets of effects/sampling) and the camera's
+  own, and its reconstruction matches that sample's geometry (the camera's own projection would be
+  off by a fraction of a pixel); the Position and Depth passes of the same F12 are those of sample
+  0's jittered projection; FRAME/RESOLVE-stage passes see index 0 and the un-jittered camera.
 
 Tolerances (eps = 2^-24, d the view depth, n / f the clip start / end, |p| + |eye| the sizes of the
 point in the view and of the camera's position, which bound float32's rounding):
@@ -421,3 +421,14 @@ def test_each_sample_of_an_f12_reconstructs_with_its_own_projection(scene, probe
     assert_within("Position pass vs geometry", np.linalg.norm(position - truth["world"], axis=-1)[covered],
                   bound[covered], distance)
     assert (depth[truth["background"]] == 1e10).all()
+
+
+def test_a_viewport_frame_of_several_samples_tells_each_pass_its_sample(addon, scene, probe):
+    scene.shaderdemo.sampling.viewport_samples = 4
+    cam = camera(scene, "PERSP")
+    planes = layout(scene, "tilted", cam)
+    addon.render_image(scene, viewport=True)
+    runs = [r for r in probe if r["stage"] == "sample"]
+    assert [(r["sample"].index, r["sample"].count) for r in runs] == [(i, 4) for i in range(4)]
+    for record, offset in zip(runs, sample_offsets(0, 4, scene.render.filter_size)):
+        check_reconstruction(record, cam, planes, offset)
