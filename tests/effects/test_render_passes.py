@@ -14,7 +14,7 @@ import math
 import bpy
 import numpy as np
 import pytest
-from helpers.exr import read_exr
+from helpers.exr import passes_of, read_exr
 from helpers.scenes import cube, link, material, ortho_camera, ortho_pixel_centres, sun, unit
 from helpers.renders import f12, multilayer_exr
 
@@ -26,19 +26,6 @@ SIZE = 64
 @pytest.fixture(autouse=True)
 def small(scene):
     scene.render.resolution_x = scene.render.resolution_y = SIZE
-
-
-def passes_of(channels: dict, layer: str = "ViewLayer") -> dict[str, np.ndarray]:
-    """{pass name: (H, W, channels) float32, row 0 at the top} of one view layer of a read EXR."""
-    planes: dict[str, dict[str, np.ndarray]] = {}
-    for key, plane in channels.items():
-        name = key.split("/")[-1]
-        if not name.startswith(layer + "."):
-            continue
-        pass_name, _, channel = name[len(layer) + 1:].rpartition(".")
-        planes.setdefault(pass_name, {})[channel] = plane
-    order = "RGBAXYZUVW"
-    return {name: np.stack([c[k] for k in sorted(c, key=order.index)], axis=-1) for name, c in planes.items()}
 
 
 def render_passes(scene, tmp_path, name="passes.exr", **flags) -> tuple[dict, dict]:

@@ -91,3 +91,16 @@ def layer_image(channels: dict[str, np.ndarray], prefix: str) -> np.ndarray:
     if set(found) != set("RGBA"):
         raise KeyError(f"no RGBA channels '{prefix}R/G/B/A' among {sorted(channels)}")
     return np.stack([found[c] for c in "RGBA"], axis=-1)
+
+
+def passes_of(channels: dict, layer: str = "ViewLayer") -> dict[str, np.ndarray]:
+    """{pass name: (H, W, channels) float32, row 0 at the top} of one view layer of a read EXR."""
+    planes: dict[str, dict[str, np.ndarray]] = {}
+    for key, plane in channels.items():
+        name = key.split("/")[-1]
+        if not name.startswith(layer + "."):
+            continue
+        pass_name, _, channel = name[len(layer) + 1:].rpartition(".")
+        planes.setdefault(pass_name, {})[channel] = plane
+    order = "RGBAXYZUVW"
+    return {name: np.stack([c[k] for k in sorted(c, key=order.index)], axis=-1) for name, c in planes.items()}
