@@ -70,7 +70,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
         block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
         block[:, 3] = [slots.get(id(s), -1) for s in suns]
-        block[:, 4:7] = finite_color([s.color[:3] for s in suns])
+        block[:, 4:7] = finite_color([s.color[:3] * s.diffuse_factor for s in suns])  # a sun has no highlight
         block[:, 7] = [groups.get(s.light_group, -1) for s in suns]
     if local_lights:
         block = data[LOCAL_LIGHTS_OFFSET:LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * len(local_lights)]
@@ -78,7 +78,8 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
                      light.specular_strength, light.specular_hardness, slots.get(id(light), -1),
-                     groups.get(light.light_group, -1), 0.0, 0.0] for light in local_lights]
+                     groups.get(light.light_group, -1), light.diffuse_factor, light.specular_factor]
+                    for light in local_lights]
     for shadow in shadows:
         block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]
         scale, offset = 32, 32 + 4 * MAX_CASCADES

@@ -96,6 +96,17 @@ RULES: dict[str, dict[str, Rule]] = {
         "shadow_soft_size": number(0.0, MAX_DISTANCE),
         "use_custom_distance": ANY,
         "cutoff_distance": number(0.0, MAX_DISTANCE),
+        "use_temperature": ANY,  # 4.5+ (with temperature, temperature_color and exposure)
+        "exposure": number(-32.0, 32.0),  # the light x 2^exposure
+        "diffuse_factor": number(0.0, MAX_COLOR),
+        "specular_factor": number(0.0, MAX_COLOR),
+        "angle": number(0.0, math.pi),  # a sun's (soft shadows are not drawn: lights.py warns)
+        "shadow_filter_radius": number(0.0, MAX_BIAS),
+        "use_square": ANY,
+    },
+    "light_temperature": {  # read only with use_temperature on: the blackbody colour is part of the light's
+        "temperature": number(None, None, CLAMP, SKIP),  # Blender's 800 .. 20000 K
+        "temperature_color": LIGHT_VALUE,  # Blender's blackbody of it (Light.temperature_color)
     },
     "camera": {  # a camera that breaks one of these cannot make an image: UserError
         "type": ANY,
@@ -392,6 +403,8 @@ def light_values(ob, report: Report, effect_settings) -> Checked | None:
     def make():
         try:
             values = Checked(light, "light", owner, report, "light")
+            if getattr(values, "use_temperature", False):
+                values.temperature_color = Checked(light, "light_temperature", owner, report, "light").temperature_color
             values.shaderdemo = settings_values(light.shaderdemo, None, owner, report, effect_settings, "light")
         except Skip:
             return None

@@ -1,5 +1,13 @@
 """The frame's lights as plain data: suns, spot and point lights in the form the shaders and the
-float64 references use, in the scene's light units."""
+float64 references use, in the scene's light units.
+
+What a light says and how it is drawn (docs/manual.md, "What a light says"): its colour x power
+(strength) x the blackbody colour of its Temperature when Use Temperature is on (Blender's own,
+Light.temperature_color: 4.5+) x 2^Exposure (4.5+); its Diffuse and Specular factors scale the
+diffuse light and the highlight apart; Cast Shadow, Custom Distance and its light linking
+(light_linking.py) are honoured. What it says that is not drawn is a warning of the frame
+(`not_drawn`), never a silently different image; volume and transmission factors are not
+warned about: nothing here draws volumes or transmission, so no image differs by them."""
 
 from __future__ import annotations
 
@@ -8,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import boundary, light_units
+from .light_linking import LinkSet, link_set
 from ..core.glsl_source import glsl_enum
 
 
@@ -15,12 +24,15 @@ from ..core.glsl_source import glsl_enum
 class SunLight:
     name: str
     direction_to_light: np.ndarray  # unit, world space
-    color: np.ndarray  # rgb: colour x strength (/ pi in Blender light units)
+    color: np.ndarray  # rgb: colour x blackbody x strength x 2^exposure (/ pi in Blender light units)
     position: np.ndarray = field(default_factory=lambda: np.zeros(3))  # where its widget is drawn
     casts_shadow: bool = False  # Blender's use_shadow
     shadow_resolution: int = 0  # per-light override, 0: the scene's
     uid: int = 0  # the light object's session_uid: what its cached shadow map is keyed by
     light_group: str = ""  # Object > Shading > Light Group (the Combined_<group> pass it lights)
+    diffuse_factor: float = 1.0  # Blender's Diffuse factor (a sun has no highlight: packed into its colour)
+    receivers: LinkSet | None = None  # Light Linking > Receivers (None: every object)
+    blockers: LinkSet | None = None  # Light Linking > Blockers (None: every caster)
 
 
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
@@ -36,7 +48,7 @@ class LocalLight:
     kind: str  # 'SPOT' or 'POINT'
     position: np.ndarray
     axis: np.ndarray  # unit aim: the light's -Z
-    color: np.ndarray  # rgb: colour x energy x INTENSITY_PER_WATT
+    color: np.ndarray  # rgb: colour x blackbody x energy x 2^exposure x INTENSITY_PER_WATT
     radius: float  # inverse-square never divides by less than radius^2
     one_minus_cos_half: float  # 1 - cos(spot_size / 2); POINT_LIGHT_CONE for points
     blend_width: float  # one_minus_cos_half x spot_blend; 0 = hard edge
@@ -50,6 +62,10 @@ class LocalLight:
     shadow_resolution: int = 0
     uid: int = 0
     light_group: str = ""
+    diffuse_factor: float = 1.0  # Blender's Diffuse factor: the diffuse light's
+    specular_factor: float = 1.0  # Blender's Specular factor: the highlight's (with specular_strength)
+    receivers: LinkSet | None = None
+    blockers: LinkSet | None = None
 
     @property
     def falloff_code(self) -> int:
@@ -70,15 +86,22 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
     if not np.isfinite(world).all() or length < 1e-12:
         snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
         return
-    color = np.array(light.color, dtype=np.float64) * light.energy
+    color = np.array(light.color, dtype=np.float64) * light.energy * 2.0 ** float(getattr(light, "exposure", 0.0))
+    if getattr(light, "use_temperature", False):  # 4.5+; its blackbody colour checked by the boundary
+        color = color * np.array(light.temperature_color, dtype=np.float64)
     units = snapshot.values.light_units
     group = getattr(ob.original, "lightgroup", "")
+    links = dict(receivers=link_set(ob, "receiver"), blockers=link_set(ob, "blocker"))
+    for warning in not_drawn(ob.name, light, ob.data):
+        if warning not in snapshot.warnings:  # once for the instances of one light
+            snapshot.warnings.append(warning)
     if light.type == "SUN":
         snapshot.suns.append(SunLight(ob.name, z_axis / length, color * light_units.SUN_SCALE[units],
                                       world[:3, 3].copy(),
                                       casts_shadow=bool(light.use_shadow),
                                       shadow_resolution=int(light.shaderdemo.shadows.resolution),
-                                      uid=ob.original.session_uid, light_group=group))
+                                      uid=ob.original.session_uid, light_group=group,
+                                      diffuse_factor=float(light.diffuse_factor), **links))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"
@@ -94,8 +117,38 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         specular_hardness=float(settings.local_lights.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
         casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadows.resolution),
-        uid=ob.original.session_uid, light_group=group,
+        uid=ob.original.session_uid, light_group=group, diffuse_factor=float(light.diffuse_factor),
+        specular_factor=float(light.specular_factor), **links,
     ))
+
+
+# What a light says that is not drawn, off its default (a default is never warned about): a sun's
+# Angle above its default and a spot's Radius with a shadow drawn (soft shadows: the shadow is hard), a
+# shadow's Filter (EEVEE's: the scene's Shadow filter is used), a spot's Square cone (it is round).
+# EEVEE's shadow-map quality settings (resolution limit, jitter) do not change what is shadowed: not warned.
+def not_drawn(name: str, light, data) -> list[str]:
+    """Warnings naming the light and each property of `light` (the checked values of the light
+    datablock `data`) that is not drawn."""
+    out = []
+
+    def warn(prop: str, shown: str, what: str, instead: str) -> None:
+        out.append(f"light '{name}': {prop} = {shown} ({what}) is not drawn: {instead}")
+
+    shadow = bool(light.use_shadow) and light.type in {"SUN", "SPOT"}  # the lights whose shadow is drawn
+
+    def default(prop: str) -> float:
+        return float(data.bl_rna.properties[prop].default)
+
+    if shadow and light.type == "SUN" and light.angle > default("angle") + 1e-6:
+        warn("angle", f"{np.degrees(light.angle):.3g} deg", "a soft shadow", "its shadow is hard")
+    if shadow and light.type == "SPOT" and light.shadow_soft_size > 0.0:
+        warn("shadow_soft_size", f"{light.shadow_soft_size:g}", "a soft shadow", "its shadow is hard")
+    if shadow and light.shadow_filter_radius != default("shadow_filter_radius"):
+        warn("shadow_filter_radius", f"{light.shadow_filter_radius:g}", "EEVEE's shadow filter",
+             "the scene's Shadow filter is used")
+    if light.type == "SPOT" and light.use_square:
+        warn("use_square", "True", "a square cone", "the cone is round")
+    return out
 
 
 def _track_target(original, depsgraph) -> np.ndarray | None:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_units
+from . import boundary, light_linking, light_units
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
@@ -44,6 +44,9 @@ class DrawObject:
     state: dict = field(default_factory=dict)
     # how far the vertex slot's fillers may move its vertices, per object-space axis (the wave's height in Z)
     vertex_reach: tuple = (0.0, 0.0, 0.0)
+    uid: int = 0  # the original object's session_uid (an instance's: the object it instances): light linking's key
+    # the frame's lights that light it (light linking's receivers): bit i of (suns, spot and point lights)
+    light_masks: tuple = (light_linking.ALL, light_linking.ALL)
 
     def world_bounds(self) -> np.ndarray:
         """(8, 3) world corners of the object-space bounds, widened by vertex_reach (anything that
@@ -234,6 +237,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         prepare = effect.hook("prepare_objects")
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
+    snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
     _split_by_camera(snapshot)
     return snapshot
 
@@ -304,5 +308,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
         camera=camera_use, visible_shadow=casts_shadow(original), pass_index=int(original.pass_index),
-        light_group=getattr(original, "lightgroup", ""),
+        light_group=getattr(original, "lightgroup", ""), uid=original.session_uid,
     ))

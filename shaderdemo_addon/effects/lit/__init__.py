@@ -22,11 +22,16 @@ SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHA
 
 SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
-OBJECT_DATA = (("VEC4", "lit_shading"),)  # x: the object's SHADING_MODELS code (lit_frag.glsl)
+# lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's lights that
+# light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
+# x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_links, local_light_links)
+OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
 
 
 def object_data(ob) -> np.ndarray:
-    return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0])
+    suns, local = ob.light_masks
+    return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0,
+                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(local & 0xFFFF), 0.0])
 
 
 def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple[SurfaceVariant, list]]:
@@ -129,7 +134,7 @@ def shade_reference(normals, base_rgb, suns, ambient, saturate: bool = True,
     light = np.broadcast_to(np.asarray(ambient, dtype=np.float64), normals.shape).copy()
     for sun in suns:
         n_dot_l = np.clip(normals @ np.asarray(sun.direction_to_light, dtype=np.float64), 0.0, None)
-        light += n_dot_l[..., None] * np.asarray(sun.color, dtype=np.float64)
+        light += n_dot_l[..., None] * np.asarray(sun.color, dtype=np.float64) * sun.diffuse_factor
     specular = np.zeros_like(light)
     for local in local_lights:
         diffuse, highlight = local_light_reference(normals, positions, view_dirs, local)

@@ -46,7 +46,8 @@ def attenuation(d: np.ndarray, light) -> np.ndarray:
 
 
 def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndarray, np.ndarray]:
-    """(diffuse, specular) rgb of one LocalLight at each point, in float64."""
+    """(diffuse, specular) rgb of one LocalLight at each point, in float64: the diffuse x its Diffuse
+    factor, the highlight x its Specular factor."""
     normals = np.asarray(normals, dtype=np.float64)
     positions = np.asarray(positions, dtype=np.float64)
     axis = np.asarray(light.axis, dtype=np.float64)
@@ -60,12 +61,12 @@ def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndar
         cone = spot_cone(0.5 * np.sum(chord * chord, axis=-1), light.one_minus_cos_half, light.blend_width)
     n_dot_l = np.clip(np.sum(normals * l, axis=-1), 0.0, None)
     radiance = (cone * attenuation(d, light))[..., None] * finite_color(light.color)
-    diffuse = n_dot_l[..., None] * radiance
+    diffuse = n_dot_l[..., None] * radiance * light.diffuse_factor
     specular = np.zeros_like(diffuse)
     if light.specular_strength > 0:
         h = _normalize(l + np.asarray(view_dirs, dtype=np.float64), normals)
         n_dot_h = np.clip(np.sum(normals * h, axis=-1), 0.0, None)
         lit = (n_dot_l > 0)[..., None]
-        specular = np.where(lit, light.specular_strength * n_dot_h[..., None] ** max(light.specular_hardness, 1.0)
-                            * radiance, 0.0)
+        strength = light.specular_strength * light.specular_factor
+        specular = np.where(lit, strength * n_dot_h[..., None] ** max(light.specular_hardness, 1.0) * radiance, 0.0)
     return diffuse, specular

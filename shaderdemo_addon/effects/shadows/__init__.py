@@ -298,13 +298,19 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
         warnings.append(f"{len(lights)} lights cast shadows: only the first {MAX_SHADOWS} do")
     receiver_boxes = cascades.solid_boxes(world_boxes(receivers))
     caster_boxes = world_boxes(casters)
-    receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
+    receiver_corners = receiver_boxes.reshape(-1, 3)
     settings = snapshot.values.shadows
     caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o)) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []
     for light in lights[:MAX_SHADOWS]:
+        # light linking's blockers (scene/light_linking.py): only they draw into this light's map
+        blocking = np.array([i for i, o in enumerate(casters) if light.blockers is None or light.blockers.links(o.uid)],
+                            dtype=np.int64)
+        if blocking.size == 0:
+            continue  # nothing casts this light's shadow: no map, the light reaches everything
+        light_boxes = caster_boxes[blocking]
         resolution = light.shadow_resolution or settings.resolution
         is_sun = hasattr(light, "direction_to_light")  # a SunLight
         if is_sun:
@@ -313,24 +319,24 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
             # the cascades share the map: 2 take half of it each, 3-4 a quarter (its memory and fill stay)
             resolution = min(resolution, limit) // (2 if count > 1 else 1)
             depends_on = b"".join((snapshot.camera.view.tobytes(), snapshot.camera.projection.tobytes(),
-                                   receiver_boxes.tobytes(), caster_boxes.tobytes(),
+                                   receiver_boxes.tobytes(), light_boxes.tobytes(),
                                    np.asarray(light.direction_to_light, dtype=np.float64).tobytes(),
                                    repr((resolution, settings.cascades, settings.filter,
                                          settings.bias, SUN_FIT, cascades.SNAP)).encode()))
             fits = cache.fit((snapshot.scene_uid, light.uid), depends_on,
-                             lambda: fit_sun(light, snapshot, receiver_boxes, caster_boxes, resolution))
+                             lambda: fit_sun(light, snapshot, receiver_boxes, light_boxes, resolution))
             if not fits:
                 continue  # the camera sees nothing that receives: no map needed
             light_view = sun_view(light.direction_to_light)
-            local = caster_boxes @ light_view[:3, :3].T + light_view[:3, 3]
+            local = light_boxes @ light_view[:3, :3].T + light_view[:3, 3]
             low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
-            members = [np.nonzero(np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1))[0] for c in fits]
+            members = [blocking[np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1)] for c in fits]
         else:
-            matrix, near, far, texel_span = fit_spot(light, receiver_corners, caster_corners)
+            matrix, near, far, texel_span = fit_spot(light, receiver_corners, light_boxes.reshape(-1, 3))
             fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
                                         texel_world=texel_span / resolution, start=0.0, end=NO_SPLIT, blend=0.0,
                                         rect=(), projection=np.eye(4))]  # one map: read through view_projection
-            members = [np.arange(len(casters))]
+            members = [blocking]
         if not all(np.isfinite(c.view_projection).all() for c in fits):
             warnings.append(f"light '{light.name}': its shadow could not be fitted and is skipped")
             continue

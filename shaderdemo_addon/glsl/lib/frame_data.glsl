@@ -6,7 +6,8 @@
 
 struct SunLight {
   vec4 direction; /* xyz: unit vector from the surface towards the light, w: shadow slot (-1 none) */
-  vec4 color;     /* rgb: light colour x strength, w: its light group's index this frame (-1 none) */
+  vec4 color;     /* rgb: light colour x strength x its Diffuse factor (a sun has no highlight),
+                     w: its light group's index this frame (-1 none) */
 };
 
 /* Spot and point lights. A point light is a spot whose cone never closes. */
@@ -16,7 +17,8 @@ struct LocalLight {
   vec4 color;      /* rgb: colour x intensity, w: cone blend width in (1 - cos) units; 0 = hard edge */
   vec4 params;     /* x: range (< 0: none), y: fall-off (a LIGHT_FALLOFF_* code),
                       z: specular strength, w: specular hardness (>= 1) */
-  vec4 extra;      /* x: shadow slot (-1 none), y: light group index this frame (-1 none) */
+  vec4 extra;      /* x: shadow slot (-1 none), y: light group index this frame (-1 none),
+                      z: Diffuse factor (the diffuse light x), w: Specular factor (the highlight x) */
 };
 
 /* One light's shadow map (effects/shadows/__init__.py): a spot's single perspective map, a sun's single

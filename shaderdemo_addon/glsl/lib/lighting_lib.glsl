@@ -62,12 +62,30 @@ void pass_light_add(float group, vec3 diffuse, vec3 specular, vec3 unshadowed)
 #endif
 }
 
+/* Light linking's receivers (scene/light_linking.py): whether the frame's sun / spot or point light i
+ * lights this object. Its block's light_links holds 16 bits a component, exact in a float (effects/lit). */
+bool link_bit(float bits, int i)
+{
+  return ((uint(max(bits, 0.0) + 0.5) >> uint(i)) & 1u) != 0u;
+}
+bool sun_links(int i)
+{
+  return link_bit((i < 16) ? object_data.light_links.x : object_data.light_links.y, i & 15);
+}
+bool local_light_links(int i)
+{
+  return link_bit(object_data.light_links.z, i & 15);
+}
+
 /* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert), times the
- * fraction of each sun that its shadow map says reaches the point. */
+ * fraction of each sun that its shadow map says reaches the point; the suns that light the object. */
 vec3 sun_lambert(vec3 n, vec3 world_position)
 {
   vec3 sum = vec3(0.0);
   for (int i = 0; i < SUNS_IN_FRAME; i++) {
+    if (!sun_links(i)) {
+      continue;
+    }
     vec3 l = frame.suns[i].direction.xyz;
     float n_dot_l = max(dot(n, l), 0.0);
     if (n_dot_l > 0.0) {
@@ -131,8 +149,9 @@ vec3 view_vector(vec3 world_position)
   return safe_normalize(towards, vec3(0.0, 0.0, 1.0));
 }
 
-/* Diffuse (rgb sum) and specular (rgb sum) of every spot and point light. Every shading model
- * calls this first of its light sums, so it also starts the render passes' sums. */
+/* Diffuse (rgb sum, x each light's Diffuse factor) and specular (rgb sum, x its Specular factor) of
+ * every spot and point light that lights the object. Every shading model calls this first of its
+ * light sums, so it also starts the render passes' sums. */
 void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specular)
 {
   diffuse = vec3(0.0);
@@ -144,6 +163,9 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
   }
   vec3 v = view_vector(world_position);
   for (int i = 0; i < count; i++) {
+    if (!local_light_links(i)) {
+      continue;
+    }
     LocalLight light = frame.local_lights[i];
     vec3 to_light = light.position.xyz - world_position;
     float d = length(to_light);
@@ -160,11 +182,12 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
     vec3 highlight = vec3(0.0);
     if (light.params.z > 0.0 && n_dot_l > 0.0) {
       vec3 h = safe_normalize(l + v, n);
-      highlight = light.params.z * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
+      highlight = (light.params.z * light.extra.w) * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
     }
-    diffuse += n_dot_l * radiance;
+    float lambert = n_dot_l * light.extra.z; /* x the Diffuse factor */
+    diffuse += lambert * radiance;
     specular += highlight;
-    pass_light_add(light.extra.y, n_dot_l * radiance, highlight, n_dot_l * unshadowed);
+    pass_light_add(light.extra.y, lambert * radiance, highlight, lambert * unshadowed);
   }
 }
 
