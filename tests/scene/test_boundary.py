@@ -160,12 +160,14 @@ def test_every_light_setting(addon, everything, name, light_name):
     sweep(addon, everything, everything.objects[light_name].data.shaderdemo, name, "Light", f"light '{light_name}'")
 
 
-BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
-SPOT_ONLY = {"spot_size", "spot_blend"}
+BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance",
+                        "diffuse_factor", "specular_factor", "shadow_filter_radius", "angle"]
+BLENDER_LIGHT_VALUES += ["exposure"] if "exposure" in bpy.types.Light.bl_rna.properties else []  # 4.5+
+ONLY = {"spot_size": "Spot", "spot_blend": "Spot", "angle": "Sun"}
 
 
 @pytest.mark.parametrize("light_name,name", [(light, name) for light in ("Sun", "Spot", "Point")
-                                             for name in BLENDER_LIGHT_VALUES if light == "Spot" or name not in SPOT_ONLY])
+                                             for name in BLENDER_LIGHT_VALUES if ONLY.get(name, light) == light])
 def test_every_blender_light_value(addon, everything, name, light_name):
     """Blender's own light properties take no ID properties, but RNA lets NaN through their setters."""
     light = everything.objects[light_name].data

@@ -29,7 +29,8 @@ INTS = st.one_of(st.sampled_from([0, -1, 1, 3, 8, 9, 1000, 2**31 - 1, -(2**31)])
 SCENE_FIELDS = setting_paths("Scene")
 OBJECT_FIELDS = setting_paths("Object")
 LIGHT_SETTING_FIELDS = setting_paths("Light")
-LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance"]
+LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance", "exposure",
+                "diffuse_factor", "specular_factor", "angle", "shadow_filter_radius"]  # (those this light has)
 CAMERA_VALUES = ["lens", "sensor_width", "clip_start", "clip_end", "ortho_scale", "shift_x"]
 SHAPES = {
     "cube": lambda bm: bmesh.ops.create_cube(bm, size=1.0, calc_uvs=True),
