@@ -7,8 +7,10 @@ A sun's map holds 1-4 cascades fitted to what the camera sees (cascades.py), one
 the shader picks the cascade by the point's view distance and fades between neighbours in a
 blend band. A spot has one perspective map along its cone.
 
-Only when needed: no map for a light without use_shadow, none at all when nothing
-receives or casts, none for a sun when the camera sees no receiver, and a map is
+A light's map is drawn from its light-linking blockers alone (scene/light_linking.py: every
+caster when it has none). Only when needed: no map for a light without use_shadow or whose
+blockers hold no caster, none at all when nothing receives or casts, none for a sun when the
+camera sees no receiver, and a map is
 re-rendered only when its light, its fit (for a sun: the camera) or a caster changed
 (a static scene re-uses it across frames).
 """

@@ -1,0 +1,147 @@
+"""What the light-property terms and light linking cost a frame: the surface pass's GPU-synced
+milliseconds on one scene, plain, with every light's Temperature, Exposure and factors set, and
+with light linking (each light's receivers half of the objects, blockers a third), this checkout
+against another's (the "before"), in interleaved rounds of separate processes.
+
+    .venv/bin/python benchmarks/bench_light_terms.py [--before DIR] [--rounds 3] [--frames 7] [--size 512]
+
+The scene: 16 UV spheres (2k triangles each) on a floor, 3 suns (one shadowed), a shadowed spot and 4
+point lights, Blender units, 1 sample. Each process renders every variant `--frames` times after a
+warm-up and keeps the median of `lit_objects` (the frame graph's pass time, read-back synced) and of
+the whole frame; `--before DIR` runs DIR's add-on in the other processes (e.g. a checkout of main),
+alternating with this one. Prints a table; writes DIR/bench_light_terms.json.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+VARIANTS = ("plain", "properties", "linked")
+
+
+def run_one(repo: str, frames: int, size: int) -> dict:
+    """In this process: the variants' median milliseconds with `repo`'s add-on."""
+    sys.path.insert(0, repo)
+    import bpy
+    import bmesh
+
+    import shaderdemo_addon as sd
+
+    sd.register()
+    sd.blender.gpu_context.ensure()
+    scene = bpy.data.scenes.new("bench_light_terms")
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.shaderdemo.light_units = "BLENDER"
+    scene.shaderdemo.sampling.render_samples = 1
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    camera.location, camera.rotation_euler = (0.0, -9.0, 7.0), (math.radians(52), 0.0, 0.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    objects = []
+    for index in range(17):
+        mesh = bpy.data.meshes.new(f"M{index}")
+        bm = bmesh.new()
+        if index == 16:
+            bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=6.0)
+        else:
+            bmesh.ops.create_uvsphere(bm, u_segments=32, v_segments=32, radius=0.5)
+        bm.to_mesh(mesh)
+        bm.free()
+        ob = bpy.data.objects.new(f"O{index}", mesh)
+        if index < 16:
+            ob.location = (-3.0 + 2.0 * (index % 4), -3.0 + 2.0 * (index // 4), 0.5)
+        scene.collection.objects.link(ob)
+        objects.append(ob)
+    lights = []
+    for index, (kind, location, energy, shadow) in enumerate(
+            [("SUN", (1, -1, 5), 2.0, True), ("SUN", (-2, 1, 5), 1.0, False), ("SUN", (0, 3, 5), 0.5, False),
+             ("SPOT", (0, -4, 6), 800.0, True), ("POINT", (-3, -3, 2), 100.0, False),
+             ("POINT", (3, -3, 2), 100.0, False), ("POINT", (-3, 3, 2), 100.0, False),
+             ("POINT", (3, 3, 2), 100.0, False)]):
+        data = bpy.data.lights.new(f"L{index}", kind)
+        data.energy, data.use_shadow = energy, shadow
+        if kind == "SPOT":
+            data.spot_size = math.radians(80)
+        ob = bpy.data.objects.new(f"L{index}", data)
+        ob.location = location
+        ob.rotation_euler = (math.radians(20), 0.0, 0.0)
+        scene.collection.objects.link(ob)
+        lights.append(ob)
+
+    def frame_ms():
+        sd.render_image(scene)
+        stats = sd.last_frame_stats()
+        return stats["ms"].get("lit_objects", float("nan")), stats.get("total_ms", float("nan"))
+
+    result = {}
+    for variant in VARIANTS:
+        if variant == "properties":
+            for ob in lights:
+                data = ob.data
+                data.diffuse_factor, data.specular_factor = 0.8, 0.5
+                if hasattr(data, "use_temperature"):
+                    data.use_temperature, data.temperature, data.exposure = True, 3500.0, 0.5
+        if variant == "linked" and hasattr(lights[0], "light_linking"):
+            for index, ob in enumerate(lights):
+                receivers = bpy.data.collections.new(f"R{index}")
+                blockers = bpy.data.collections.new(f"B{index}")
+                for k, target in enumerate(objects):
+                    if (k + index) % 2 == 0 or target is objects[-1]:
+                        receivers.objects.link(target)
+                    if (k + index) % 3 == 0:
+                        blockers.objects.link(target)
+                ob.light_linking.receiver_collection, ob.light_linking.blocker_collection = receivers, blockers
+        frame_ms()  # warm-up: compiles, uploads, shadow maps
+        samples = [frame_ms() for _ in range(frames)]
+        result[variant] = {"lit_ms": statistics.median(s[0] for s in samples),
+                           "frame_ms": statistics.median(s[1] for s in samples)}
+    sd.unregister()
+    return result
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--before", help="another checkout's folder: its add-on in the alternate processes")
+    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--frames", type=int, default=7)
+    parser.add_argument("--size", type=int, default=512)
+    parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
+    parser.add_argument("--child", help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    if args.child:
+        print("RESULT " + json.dumps(run_one(args.child, args.frames, args.size)), flush=True)
+        return 0
+    checkouts = {"after": str(REPO)} if not args.before else {"before": args.before, "after": str(REPO)}
+    runs: dict[str, list] = {name: [] for name in checkouts}
+    for round_index in range(args.rounds):
+        for name, repo in checkouts.items():
+            done = subprocess.run([sys.executable, __file__, "--child", repo, "--frames", str(args.frames),
+                                   "--size", str(args.size)], capture_output=True, text=True, check=True)
+            line = next(l for l in done.stdout.splitlines() if l.startswith("RESULT "))
+            runs[name].append(json.loads(line[len("RESULT "):]))
+            print(f"round {round_index + 1} {name}: {runs[name][-1]}", flush=True)
+    print(f"\n| checkout | variant | lit_objects ms (median of rounds) | frame ms |")
+    print("|---|---|---|---|")
+    table = {}
+    for name, results in runs.items():
+        for variant in VARIANTS:
+            lit = statistics.median(r[variant]["lit_ms"] for r in results)
+            whole = statistics.median(r[variant]["frame_ms"] for r in results)
+            table[f"{name} {variant}"] = {"lit_ms": lit, "frame_ms": whole}
+            print(f"| {name} | {variant} | {lit:.1f} | {whole:.1f} |")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench_light_terms.json").write_text(json.dumps({"runs": runs, "table": table}, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
