@@ -9,7 +9,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
+from exr_files import layer_passes
 from scene_helpers import cube, ortho_camera, sphere, sun
 from test_render_paths import render_to_exr
 from test_view_layers import f12, multilayer_exr
@@ -57,16 +57,7 @@ def passes_of(scene, layer, path) -> dict:
     row 0 at the top."""
     multilayer_exr(scene, path)
     f12(scene, layer, write_still=True)
-    prefix = f"{layer.name}."
-    found: dict = {}
-    for key, plane in read_exr(path).items():
-        channel = key.split("/")[-1]
-        if channel.startswith(prefix):
-            name, _, component = channel[len(prefix):].rpartition(".")
-            found.setdefault(name, {})[component] = plane
-    order = "RGBAXYZ"
-    return {name: np.stack([planes[c] for c in sorted(planes, key=order.index)], axis=-1).astype(np.float64)
-            for name, planes in found.items()}
+    return {name: pixels.astype(np.float64) for name, pixels in layer_passes(path, layer.name).items()}
 
 
 def composited(scene, layer, tmp_path, build) -> tuple[dict, np.ndarray]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
+from exr_files import layer_passes
 from scene_helpers import cube, ortho_camera, ortho_pixel_centres, sphere, sun, unit
 from test_view_layers import multilayer_exr
 
@@ -27,14 +27,7 @@ def f12_passes(scene, path, **flags) -> dict:
     multilayer_exr(scene, path)
     with bpy.context.temp_override(scene=scene, view_layer=layer):
         bpy.ops.render.render(write_still=True)
-    prefix = f"{layer.name}."
-    planes = {key.split("/")[-1][len(prefix):]: plane for key, plane in read_exr(path).items()
-              if key.split("/")[-1].startswith(prefix)}  # "Outline.A", "Depth.Z", ...
-    names = {}
-    for channel in planes:
-        names.setdefault(channel.rsplit(".", 1)[0], []).append(channel)
-    return {name: np.stack([planes[c] for c in sorted(channels, key=lambda c: "RGBAXYZ".find(c[-1]))], axis=-1)
-            for name, channels in names.items()}  # in the pass's channel order
+    return layer_passes(path, layer.name)  # each pass in its channel order
 
 
 def outlined_scene(scene):

@@ -14,7 +14,7 @@ import math
 import bpy
 import numpy as np
 import pytest
-from exr_reader import read_exr
+from exr_files import layer_passes
 from scene_helpers import cube, link, material, ortho_camera, ortho_pixel_centres, sun, unit
 from test_view_layers import f12, multilayer_exr
 
@@ -28,19 +28,6 @@ def small(scene):
     scene.render.resolution_x = scene.render.resolution_y = SIZE
 
 
-def passes_of(channels: dict, layer: str = "ViewLayer") -> dict[str, np.ndarray]:
-    """{pass name: (H, W, channels) float32, row 0 at the top} of one view layer of a read EXR."""
-    planes: dict[str, dict[str, np.ndarray]] = {}
-    for key, plane in channels.items():
-        name = key.split("/")[-1]
-        if not name.startswith(layer + "."):
-            continue
-        pass_name, _, channel = name[len(layer) + 1:].rpartition(".")
-        planes.setdefault(pass_name, {})[channel] = plane
-    order = "RGBAXYZUVW"
-    return {name: np.stack([c[k] for k in sorted(c, key=order.index)], axis=-1) for name, c in planes.items()}
-
-
 def render_passes(scene, tmp_path, name="passes.exr", **flags) -> tuple[dict, dict]:
     """F12 of `scene` with the view layer's pass flags set: ({pass: pixels}, the frame's stats)."""
     from shaderdemo_addon.render.renderer import last_frame_stats
@@ -51,7 +38,7 @@ def render_passes(scene, tmp_path, name="passes.exr", **flags) -> tuple[dict, di
         setattr(owner, flag, value)
     multilayer_exr(scene, tmp_path / name)
     f12(scene, view_layer, write_still=True)
-    return passes_of(read_exr(tmp_path / name), view_layer.name), last_frame_stats()
+    return layer_passes(tmp_path / name, view_layer.name), last_frame_stats()
 
 
 def plane(scene, name, size, z, color=(0.8, 0.8, 0.8, 1.0)):
@@ -320,11 +307,11 @@ def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, t
     multilayer_exr(scene, tmp_path / "frame_")
     scene.frame_start, scene.frame_end = 1, 2
     f12(scene, first_layer, animation=True)
-    frames = [read_exr(tmp_path / f"frame_{n:04d}.exr") for n in (1, 2)]
-    depths = [passes_of(c, first_layer.name)["Depth"][SIZE // 2, SIZE // 2, 0] for c in frames]
+    frames = [tmp_path / f"frame_{n:04d}.exr" for n in (1, 2)]
+    depths = [layer_passes(path, first_layer.name)["Depth"][SIZE // 2, SIZE // 2, 0] for path in frames]
     assert np.allclose(depths, [9.5, 7.5], rtol=1e-4)
-    for channels in frames:
-        normals = passes_of(channels, "Normals")
+    for path in frames:
+        normals = layer_passes(path, "Normals")
         assert "Depth" not in normals and np.allclose(normals["Normal"][SIZE // 2, SIZE // 2], [0, 0, 1], atol=1e-3)
 
 
@@ -337,7 +324,7 @@ def test_each_stereo_view_has_its_own_passes(addon, scene, tmp_path):
     multilayer_exr(scene, tmp_path / "stereo.exr")
     scene.render.image_settings.views_format = "INDIVIDUAL"
     f12(scene, scene.view_layers[0], write_still=True)
-    depths = {view: passes_of(read_exr(tmp_path / f"stereo_{view}.exr"))["Depth"][..., 0] for view in "LR"}
+    depths = {view: layer_passes(tmp_path / f"stereo_{view}.exr", "ViewLayer")["Depth"][..., 0] for view in "LR"}
     for depth in depths.values():  # the cube's front face, 2.75 in front of both eyes
         front = np.abs(depth - 2.75) < 1e-3
         assert front.sum() > 20

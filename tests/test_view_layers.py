@@ -7,18 +7,19 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from exr_reader import layer_image, read_exr
+from exr_files import read_passes
 from scene_helpers import cube, ortho_camera, sphere
 
 
 def multilayer_exr(scene, path) -> None:
-    """F12 output as an uncompressed 32-bit multilayer EXR (5.0: a media type; before: a file format)."""
+    """F12 output as a 32-bit multilayer EXR at Blender's default codec, ZIP (the startup file's; a scene
+    made by bpy.data.scenes.new starts at NONE), read by exr_files.py (5.0: a media type; before: a file format)."""
     settings = scene.render.image_settings
     if hasattr(settings, "media_type"):
         settings.media_type = "MULTI_LAYER_IMAGE"
     else:
         settings.file_format = "OPEN_EXR_MULTILAYER"
-    settings.color_depth, settings.exr_codec = "32", "NONE"
+    settings.color_depth, settings.exr_codec = "32", "ZIP"
     scene.render.filepath = str(path)
 
 
@@ -75,14 +76,14 @@ def test_each_view_layer_in_its_own_layer_of_a_multilayer_exr(addon, scene, tmp_
     layer_a, _ = two_layer_scene(scene)
     multilayer_exr(scene, tmp_path / "layers.exr")
     f12(scene, layer_a, write_still=True)
-    channels = read_exr(tmp_path / "layers.exr")
-    a, b = layer_image(channels, "A.Combined."), layer_image(channels, "B.Combined.")
+    channels = read_passes(tmp_path / "layers.exr")
+    a, b = channels["A", "Combined"], channels["B", "Combined"]
     # The cube covers 1.2 of the 4-wide left half: ~0.3 x 0.6 of it; the sphere ~0.14 of the right half.
     left_a, right_a = coverage(a)
     left_b, right_b = coverage(b)
     assert left_a > 0.15 and right_a == 0.0, (left_a, right_a)
     assert left_b == 0.0 and right_b > 0.08, (left_b, right_b)
-    assert not any(key.split("/")[-1].startswith("C.") for key in channels)  # Use off: not rendered
+    assert not any(layer == "C" for layer, _ in channels)  # Use off: not rendered
     assert np.isclose(a[16, 16, :3], b[16, 48, :3], atol=0.5).all()  # both lit, neither black
     assert a[16, 16, :3].max() > 0.05 and b[16, 48, :3].max() > 0.05
 
@@ -97,14 +98,14 @@ def test_animation_render_writes_every_layer_of_every_frame(addon, scene, tmp_pa
     cube_ob.location.y = 0.5
     cube_ob.keyframe_insert("location", frame=2)
     f12(scene, layer_a, animation=True)
-    first, second = (read_exr(tmp_path / f"frame_{n:04d}.exr") for n in (1, 2))
+    first, second = (read_passes(tmp_path / f"frame_{n:04d}.exr") for n in (1, 2))
     for channels in (first, second):
-        assert coverage(layer_image(channels, "A.Combined."))[1] == 0.0
-        assert coverage(layer_image(channels, "B.Combined."))[0] == 0.0
-        assert coverage(layer_image(channels, "B.Combined."))[1] > 0.08
-    moved = np.abs(layer_image(first, "A.Combined.")[..., 3] - layer_image(second, "A.Combined.")[..., 3]).max()
+        assert coverage(channels["A", "Combined"])[1] == 0.0
+        assert coverage(channels["B", "Combined"])[0] == 0.0
+        assert coverage(channels["B", "Combined"])[1] > 0.08
+    moved = np.abs(first["A", "Combined"][..., 3] - second["A", "Combined"][..., 3]).max()
     assert moved == 1.0  # the keyframed cube moved in layer A between the frames
-    assert np.array_equal(layer_image(first, "B.Combined."), layer_image(second, "B.Combined."))
+    assert np.array_equal(first["B", "Combined"], second["B", "Combined"])
 
 
 def test_single_layer_draws_only_the_context_layer(addon, scene, tmp_path):
@@ -112,11 +113,10 @@ def test_single_layer_draws_only_the_context_layer(addon, scene, tmp_path):
     scene.render.use_single_layer = True
     multilayer_exr(scene, tmp_path / "single.exr")
     f12(scene, layer_b, write_still=True)
-    channels = read_exr(tmp_path / "single.exr")
-    a_layer = [key for key in channels if key.split("/")[-1].startswith("A.")]
-    if a_layer:  # Blender keeps the layer in the file: it is empty
-        assert layer_image(channels, "A.Combined.")[..., 3].max() == 0.0
-    assert coverage(layer_image(channels, "B.Combined."))[1] > 0.08
+    channels = read_passes(tmp_path / "single.exr")
+    if any(layer == "A" for layer, _ in channels):  # Blender keeps the layer in the file: it is empty
+        assert channels["A", "Combined"][..., 3].max() == 0.0
+    assert coverage(channels["B", "Combined"])[1] > 0.08
 
 
 def test_render_image_draws_the_context_view_layer(addon, scene):
