@@ -1,7 +1,11 @@
-"""Render every demo scene (or the scenes of a .blend) to PNGs, a contact sheet and a timing table.
+"""Render every demo scene (or the scenes of a .blend) to PNGs (or multilayer EXRs), a contact sheet and a timing table.
 
     python scripts/render_all.py [--out DIR] [--size WxH] [--blend FILE] [--demos a,b,...] [--frames N] [--stages]
+                                 [--format PNG|EXR] [--exr-codec CODEC]
     blender -b [FILE] --python scripts/render_all.py -- [same args]
+
+--format EXR writes each scene through Blender's own render pipeline (F12, the scene's output set to a
+32-bit multilayer EXR): every view layer that renders, with the passes it asks for, every view in one file.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+EXR_CODECS = ["ZIP", "NONE", "PIZ", "DWAA", "DWAB", "ZIPS", "RLE", "PXR24", "B44", "B44A"]  # Blender's, 4.2-5.0
 
 
 def parse_args(argv: list[str]) -> argparse.Namespace:
@@ -29,6 +34,10 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--frames", type=int, default=5, help="timed frames per demo after one warm-up (default: 5)")
     parser.add_argument("--stages", action="store_true",
                         help="also write every intermediate stage of each demo (pass inspector) and a sheet per demo")
+    parser.add_argument("--format", default="PNG", type=str.upper, choices=["PNG", "EXR"],
+                        help="PNG (default): the image; EXR: a multilayer EXR of F12 with the view layers' passes")
+    parser.add_argument("--exr-codec", default="ZIP", type=str.upper, choices=EXR_CODECS,
+                        help="the EXR's codec (default: ZIP, Blender's default, lossless; DWAA/DWAB are lossy)")
     args = parser.parse_args(argv)
     try:
         width, height = (int(v) for v in args.size.lower().split("x"))
@@ -94,8 +103,11 @@ def main(argv: list[str]) -> int:
             image = addon.render_image(scene, args.width, args.height)
             frames.append(addon.last_frame_stats())
         stats = frames[-1]
-        path = out / f"{file_name(name)}.png"
-        addon.image_io.save_png(image, path, scene)
+        if args.format == "EXR":
+            path, written = write_exr(addon, scene, out / f"{file_name(name)}.exr", args)
+        else:
+            path, written = out / f"{file_name(name)}.png", {}
+            addon.image_io.save_png(image, path, scene)
         tiles.append((name, image))
         timings[name] = {
             "scene": scene.name, "size": stats["size"], "passes": stats["passes"],
@@ -103,7 +115,7 @@ def main(argv: list[str]) -> int:
             "frame_ms_median": statistics.median(f["total_ms"] for f in frames),
             "first_frame_ms": first_ms, "triangles": stats["triangles"], "draw_calls": stats["draw_calls"],
             "texture_bytes": sum(t["bytes"] for t in stats["textures"]), "frames_timed": len(frames),
-            "skipped": stats["skipped"], "warnings": stats["warnings"],
+            "skipped": stats["skipped"], "warnings": stats["warnings"], "file": path.name, **written,
         }
         print(f"{timings[name]['frame_ms_median']:.1f} ms  -> {path.name}", flush=True)
         if args.stages:
@@ -118,8 +130,55 @@ def main(argv: list[str]) -> int:
                           "blender": bpy.app.version_string}, "demos": timings}
     (out / "timings.json").write_text(json.dumps(report, indent=2))
     print_table(timings)
-    print(f"render_all: wrote {len(jobs)} images, {sheet_path.name} and timings.json to {out}")
+    print(f"render_all: wrote {len(jobs)} {'multilayer EXRs' if args.format == 'EXR' else 'images'}, "
+          f"{sheet_path.name} and timings.json to {out}")
     return 0
+
+
+def written_layers(addon, scene, context_layer) -> dict[str, dict[str, str]]:
+    """{view layer: {pass: its channel letters}} of a multilayer EXR of `scene`: each view layer F12 renders
+    (only the context's with Single Layer), with the passes the engine registers for it (Combined, what the
+    layer asks for that Shader Demo makes, Combined_<group>, Shadow_<light>), channels named
+    `<view layer>.<pass>.<letter>` in the file."""
+    import importlib
+
+    render_passes = importlib.import_module(f"{addon.__name__}.scene.render_passes")
+    layers = [context_layer] if scene.render.use_single_layer else [v for v in scene.view_layers if v.use]
+    return {layer.name: {f.name: f.channels for f in render_passes.registered_passes(layer, scene)}
+            for layer in layers}
+
+
+def write_exr(addon, scene, path: Path, args) -> tuple[Path, dict]:
+    """F12 of `scene` at the asked size into `path` as Blender writes it (bpy.ops.render.render(write_still=True),
+    the output set to a 32-bit multilayer EXR with --exr-codec, every view in one file); the scene's own
+    settings are put back after. Returns the path and what timings.json says of the file."""
+    import bpy
+
+    render = scene.render
+    settings = render.image_settings
+    context_layer = bpy.context.view_layer if scene == bpy.context.scene else scene.view_layers[0]
+    changes = [(render, "resolution_x", args.width), (render, "resolution_y", args.height),
+               (render, "resolution_percentage", 100), (render, "filepath", str(path)),
+               (render, "use_file_extension", True)]
+    if hasattr(settings, "media_type"):  # 5.0: the media type chooses multilayer; before: the file format
+        changes.append((settings, "media_type", "MULTI_LAYER_IMAGE"))
+    changes += [(settings, "file_format", "OPEN_EXR_MULTILAYER"), (settings, "color_depth", "32"),
+                (settings, "exr_codec", args.exr_codec), (settings, "views_format", "MULTIVIEW")]
+    previous = [(owner, name, getattr(owner, name)) for owner, name, _ in changes]
+    try:
+        for owner, name, value in changes:
+            setattr(owner, name, value)
+        with bpy.context.temp_override(scene=scene, view_layer=context_layer):
+            result = bpy.ops.render.render(write_still=True)
+        if result != {"FINISHED"} or not path.is_file():
+            raise RuntimeError(f"F12 of '{scene.name}' wrote no {path.name}")
+        views = [v.name for v in render.views if v.use] if render.use_multiview else []
+        written = {"format": "OPEN_EXR_MULTILAYER", "exr_codec": args.exr_codec, "frame": scene.frame_current,
+                   "views": views, "layers": written_layers(addon, scene, context_layer)}
+    finally:
+        for owner, name, value in previous:
+            setattr(owner, name, value)
+    return path, written
 
 
 def write_stages(addon, scene, name: str, out: Path, width: int, height: int, final) -> None:
