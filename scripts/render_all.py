@@ -151,7 +151,7 @@ def written_layers(addon, scene, context_layer) -> dict[str, dict[str, str]]:
 def write_exr(addon, scene, path: Path, args) -> tuple[Path, dict]:
     """F12 of `scene` at the asked size into `path` as Blender writes it (bpy.ops.render.render(write_still=True),
     the output set to a 32-bit multilayer EXR with --exr-codec, every view in one file); the scene's own
-    settings are put back after. Returns the path and what timings.json says of the file."""
+    settings are put back after. Returns the path and what DIR/timings.json says of the file."""
     import bpy
 
     render = scene.render

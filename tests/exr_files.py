@@ -64,7 +64,8 @@ def read_views(path, layers: Iterable[str] | None = None) -> dict[str, dict[tupl
     return {view: {key: _stacked(p) for key, p in passes.items()} for view, passes in planes.items()}
 
 
-def read_passes(path, layers: Iterable[str] | None = None, view: str | None = None) -> dict[tuple[str, str], np.ndarray]:
+def read_passes(path, layers: Iterable[str] | None = None,
+                view: str | None = None) -> dict[tuple[str, str], np.ndarray]:
     """{(view layer, pass): (H, W, C) float32, row 0 at the top} of a multilayer EXR: its one view, or
     `view` of a multiview file."""
     views = read_views(path, layers)

@@ -23,6 +23,7 @@ from shaderdemo_addon.blender.demos import add_camera, add_plane
 REPO = Path(__file__).resolve().parent.parent
 FRAMES = 4
 FARM = ([4, 2], [3, 1])  # two workers, each given its frames last first
+PASSES = ("Combined", "Depth", "Shadow", "Outline")
 
 # A farm worker: a fresh Blender that opens the file and renders a scene's frames, through Blender's
 # render pipeline as the command line does (-a: the scene's range; -f N: RE_RenderAnim of N to N).
@@ -106,7 +107,7 @@ def test_frames_rendered_alone_in_any_order_equal_the_animations(addon, scene, t
     for index, frames in enumerate(FARM):
         for n in frames:
             alone = read_passes(tmp_path / f"worker{index}" / f"frame_{n:04d}.exr")
-            assert set(alone) == set(animation[n]) == {("ViewLayer", p) for p in ("Combined", "Depth", "Shadow", "Outline")}
+            assert set(alone) == set(animation[n]) == {("ViewLayer", p) for p in PASSES}
             for key_, pixels in alone.items():
                 difference = np.abs(pixels - animation[n][key_])
                 assert np.array_equal(pixels, animation[n][key_]), (n, key_, float(difference.max()),

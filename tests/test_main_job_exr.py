@@ -1,7 +1,8 @@
 """The main job's EXR output (`render_all.py --format EXR --blend FILE`): a multilayer EXR per scene as
 Blender's F12 writes it, holding every view layer and the passes each asks for under Blender's names
-(`<view layer>.<pass>.<channel>`, read back with the OpenEXR library), listed in timings.json, with the
-numbers, bit for bit, of an F12 of the same scene in this process; an unknown codec is refused before anything renders."""
+(`<view layer>.<pass>.<channel>`, read back with the OpenEXR library), listed in the job's timings,
+with the numbers, bit for bit, of an F12 of the same scene in this process; an unknown codec is
+refused before anything renders."""
 
 from __future__ import annotations
 
@@ -38,10 +39,10 @@ def test_render_all_writes_the_passes_of_a_blend_files_view_layers(addon, scene,
     assert written["file"] == f"{scene.name}.exr" and written["exr_codec"] == "ZIP" and written["views"] == []
     assert compression(path) == {"ZIP_COMPRESSION"}
 
-    # timings.json names what the file holds, which is what the view layers ask for
+    # the timings name what the file holds, which is what the view layers ask for
     passes = read_passes(path, written["layers"])
-    assert {key: pixels.shape[-1] for key, pixels in passes.items()} == \
-        {(name, p): len(letters) for name, layer_passes in written["layers"].items() for p, letters in layer_passes.items()}
+    listed = {(name, p): len(letters) for name, layer in written["layers"].items() for p, letters in layer.items()}
+    assert {key: pixels.shape[-1] for key, pixels in passes.items()} == listed
     asked = {"Combined", "Depth", "Mist", "Normal", "Position", "IndexOB", "IndexMA", "Shadow", "Emit", "Env",
              "Outline", "Cel Band", "Pre-Blur", "Combined_key", "Combined_fill", "Shadow_Key.001"}
     assert set(written["layers"]) == {"ViewLayer", "Second.Layer"}
