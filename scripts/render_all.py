@@ -172,7 +172,8 @@ def write_exr(addon, scene, path: Path, args) -> tuple[Path, dict]:
             result = bpy.ops.render.render(write_still=True)
         if result != {"FINISHED"} or not path.is_file():
             raise RuntimeError(f"F12 of '{scene.name}' wrote no {path.name}")
-        views = [v.name for v in render.views if v.use] if render.use_multiview else []
+        views = [v.name for v in render.views if v.use and (render.views_format != "STEREO_3D" or
+                                                           v.name in ("left", "right"))] if render.use_multiview else []
         written = {"format": "OPEN_EXR_MULTILAYER", "exr_codec": args.exr_codec, "frame": scene.frame_current,
                    "views": views, "layers": written_layers(addon, scene, context_layer)}
     finally:

@@ -28,6 +28,7 @@ def render_to_exr(scene, path, as_active: bool = False) -> np.ndarray:
     scene.render.filepath = str(path)
     settings = scene.render.image_settings
     settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
+    settings.exr_codec = "ZIP"  # Blender's default (a scene made by bpy.data.scenes.new starts at NONE)
     if as_active:
         with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
             bpy.ops.render.render(write_still=True)
