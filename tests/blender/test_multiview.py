@@ -6,7 +6,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from helpers.exr import layer_image, read_exr
+from helpers.exr import read_image
 from helpers.stereo import INTEROCULAR, perspective_camera, stereo_scene
 
 
@@ -14,11 +14,11 @@ def f12_views(scene, tmp_path) -> dict[str, np.ndarray]:
     scene.render.filepath = str(tmp_path / "stereo.exr")
     settings = scene.render.image_settings
     settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
-    settings.exr_codec = "NONE"
+    settings.exr_codec = "ZIP"  # Blender's default (a new scene starts at NONE)
     with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
         bpy.ops.render.render(write_still=True)  # individual files: stereo_L.exr, stereo_R.exr
-    # Read by tests/helpers/exr.py: 4.2 loads a file with a multiView attribute as an empty stereo image.
-    return {view: layer_image(read_exr(tmp_path / f"stereo_{view}.exr"), "") for view in ("L", "R")}
+    # Read with OpenEXR (tests/helpers/exr.py): 4.2 loads a file with a multiView attribute as an empty stereo image.
+    return {view: read_image(tmp_path / f"stereo_{view}.exr") for view in ("L", "R")}
 
 
 def centroid(image: np.ndarray, color) -> np.ndarray:

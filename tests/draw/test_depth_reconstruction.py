@@ -38,7 +38,7 @@ import bpy
 import gpu
 import numpy as np
 import pytest
-from helpers.exr import passes_of, read_exr
+from helpers.exr import layer_passes
 from helpers.renders import f12, multilayer_exr
 from helpers.scenes import link
 from mathutils import Matrix, Vector
@@ -410,7 +410,7 @@ def test_each_sample_of_an_f12_reconstructs_with_its_own_projection(scene, probe
         assert (record["sample"].index, record["sample"].count, record["sample"].jittered) == (0, 8, False)
         assert np.allclose(record["sample"].projection, view.projection, rtol=0.0, atol=1e-12)
     # The Depth and Position passes are the first sample's, drawn with its jittered projection
-    passes = passes_of(read_exr(tmp_path / "samples.exr"))
+    passes = layer_passes(tmp_path / "samples.exr", "ViewLayer")
     truth = analytic(cam, planes, offsets[0])
     bound = geometry_bound(truth, runs[0]["sample"].projection, view.position, kind == "ORTHO")
     covered = truth["covered"]
