@@ -93,7 +93,7 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         specular_strength=float(settings.local_lights.specular_strength) if settings.local_lights.use_specular else 0.0,
         specular_hardness=float(settings.local_lights.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
-        casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadows.resolution),
+        casts_shadow=bool(light.use_shadow), shadow_resolution=int(settings.shadows.resolution),
         uid=ob.original.session_uid, light_group=group,
     ))
 

@@ -45,6 +45,7 @@ class ShadowKey:
     filter: int = 0  # a shadows.FILTER_CODES code (one scene setting)
     cascaded: int = 0  # a bit per slot whose map takes the cascade path
     blend_bands: bool = False  # the second lookup in cascade bands, only when there are bands
+    cube: int = 0  # a bit per slot whose map is a point light's six faces
 
 
 @dataclass(frozen=True)
@@ -93,6 +94,8 @@ class SurfaceVariant:
                 out.append(("SHADOW_CASCADED", str(self.shadows.cascaded)))
                 if self.shadows.blend_bands:
                     out.append("SHADOW_BLEND_BANDS")
+            if self.shadows.cube:
+                out.append(("SHADOW_CUBE", str(self.shadows.cube)))
         return tuple(out)
 
     @property
@@ -103,6 +106,8 @@ class SurfaceVariant:
             if self.shadows.cascaded:
                 parts.append(f"cascaded={self.shadows.cascaded}")
                 parts += ["bands"] if self.shadows.blend_bands else []
+            if self.shadows.cube:
+                parts.append(f"cube={self.shadows.cube}")
         parts += [t if t != CASCADE_TARGET else f"{t}={self.cascade_output_slot}" for t in self.outputs]
         if self.render_passes is not None:
             parts += ["=".join(d) if isinstance(d, tuple) else d.lower() for d in self.render_passes.defines()]
@@ -158,7 +163,8 @@ def shadow_key(plan) -> ShadowKey:
         return ShadowKey()
     cascaded = sum(1 << m.slot for m in maps if m.cascaded)
     bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
-    return ShadowKey(len(maps), maps[0].filter_code, cascaded, bands and cascaded != 0)
+    cube = sum(1 << m.slot for m in maps if m.is_point)
+    return ShadowKey(len(maps), maps[0].filter_code, cascaded, bands and cascaded != 0, cube)
 
 
 def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passes: PassWrites | None = None) -> SurfaceVariant:
@@ -198,6 +204,12 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
                     keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter, cascaded, bands)))
                 keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[-1], cascaded, bands),
                                         (*output_sets[-1], CASCADE_TARGET), 0))
+    for shadows in shadow_counts:  # point lights' maps: the first slot, or all, with a sun's cascades beside them
+        for cube in sorted({1, (1 << shadows) - 1}):
+            keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filters[-1], cube=cube)))
+            cascaded = ((1 << shadows) - 1) & ~cube
+            keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[0], cascaded, cascaded != 0, cube),
+                                    output_sets[-1]))
     for filler in fillers:
         keys.add(SurfaceVariant(family, 1, 1, fillers=(filler,)))
     if fillers:

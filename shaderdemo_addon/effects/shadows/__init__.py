@@ -28,7 +28,7 @@ from ...core.cache_lifetime import ExpiresUnusedEntries
 from ...draw.frame_graph import FRAME, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
-from . import cascades
+from . import cascades, point_faces
 
 FILTER_CODES = glsl_enum("SHADOW_FILTER", {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3})  # GLSL: SHADOW_FILTER_PCF3
 MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
@@ -89,19 +89,23 @@ class ShadowMap:
     needs_render: bool = True
     casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
     is_sun: bool = False
+    is_point: bool = False  # six faces (point_faces.py), tiles of a 3 x 2 map
     light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
     source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
 
     @property
+    def columns(self) -> int:
+        return point_faces.COLUMNS if self.is_point else min(len(self.cascades), 2)
+
+    @property
     def size(self) -> tuple[int, int]:
-        """The map's (width, height) in texels: the cascades' tiles."""
-        columns = min(len(self.cascades), 2)
+        """The map's (width, height) in texels: the cascades' (or a point light's faces') tiles."""
         rows = 2 if len(self.cascades) > 2 else 1
-        return self.resolution * columns, self.resolution * rows
+        return self.resolution * self.columns, self.resolution * rows
 
     def tile_origin(self, index: int) -> tuple[int, int]:
-        return (index % 2) * self.resolution, (index // 2) * self.resolution
+        return (index % self.columns) * self.resolution, (index // self.columns) * self.resolution
 
     @property
     def cascaded(self) -> bool:
@@ -325,6 +329,12 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
             local = caster_boxes @ light_view[:3, :3].T + light_view[:3, 3]
             low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
             members = [np.nonzero(np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1))[0] for c in fits]
+        elif light.kind == "POINT":
+            # six faces share the map, 3 x 2: half the Shadow Map resolution each (a spot's memory x 1.5)
+            resolution = min(resolution // 2, limit // point_faces.COLUMNS)
+            fits = point_faces.point_faces(light, np.concatenate([receiver_corners, caster_corners]), resolution,
+                                           _perspective)
+            members = [np.arange(len(casters))] * point_faces.FACES
         else:
             matrix, near, far, texel_span = fit_spot(light, receiver_corners, caster_corners)
             fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
@@ -340,6 +350,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
+                           is_point=not is_sun and light.kind == "POINT",
                            light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
                            view_distance=view_distance,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun

@@ -137,6 +137,36 @@ float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec
   return shadow_compare(map, uv, receiver, s.tile[0]);
 }
 
+/* A point light's map: six 90-degree faces as tiles, 3 columns x 2 rows (effects/shadows/point_faces.py).
+ * The face is the dominant axis a of the point's offset d from the light (2a, or 2a + 1 when d_a < 0),
+ * read at (d_(a+1), d_(a+2)) / |d_a|; the distance along that axis is the face's depth. Biases are in
+ * texels at that distance (depth[0].z: a texel at unit distance). */
+float shadow_cube_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, float sin_theta,
+                         float tan_theta)
+{
+  float side = s.tile[0].z;
+  vec3 offset = world_position - s.light.xyz;
+  float distance = max(max(abs(offset.x), abs(offset.y)), abs(offset.z));
+  /* normal offset: look the point up a little off the surface, more at grazing angles */
+  vec3 d = offset + normal * (s.bias.z * s.depth[0].z * distance * sin_theta);
+  vec3 a = abs(d);
+  int axis = (a.x >= a.y && a.x >= a.z) ? 0 : ((a.y >= a.z) ? 1 : 2);
+  float major = (axis == 0) ? a.x : ((axis == 1) ? a.y : a.z);
+  float far = s.depth[0].y;
+  if (major <= 1e-30 || major > far) {
+    return 1.0; /* at the light, or past every receiver */
+  }
+  float along = (axis == 0) ? d.x : ((axis == 1) ? d.y : d.z);
+  vec2 across = (axis == 0) ? d.yz : ((axis == 1) ? d.zx : d.xy);
+  int face = 2 * axis + ((along < 0.0) ? 1 : 0);
+  vec2 uv = clamp(across / major * 0.5 + 0.5, 0.0, 1.0);
+  vec4 tile = vec4(float(face % 3) * side, float(face / 3) * side, side, 0.0);
+  float near = s.depth[0].x;
+  float texel_world = s.depth[0].z * major;
+  float receiver = shadow_window_depth(near, far, 1.0, major - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  return shadow_compare(map, uv, receiver, tile);
+}
+
 /* One cascade of a sun: light space (the sun's rotation) scaled and offset into its clip space.
  * Its values are selected from constant-index reads (see the top of this file). */
 float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_position, vec3 light_normal,
@@ -165,7 +195,7 @@ float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_posit
 }
 
 /* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
-float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded)
+float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded, bool cube)
 {
   vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
   float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
@@ -174,6 +204,9 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   }
   float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
   float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
+  if (cube) {
+    return shadow_cube_lookup(map, s, world_position, normal, sin_theta, tan_theta);
+  }
   if (!cascaded) {
     return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta);
   }
@@ -211,6 +244,9 @@ vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
 }
 #endif
 
+#ifndef SHADOW_CUBE
+#  define SHADOW_CUBE 0 /* bit i: slot i is a point light's six faces (compile-time, as SHADOW_CASCADED) */
+#endif
 #ifndef SHADOW_CASCADED
 #  define SHADOW_CASCADED 0
 #endif
@@ -224,18 +260,22 @@ void compute_shadows(vec3 world_position, vec3 normal)
   }
   if (object_data.shadow_receiver.x > 0.5) { /* effects/shadows: OBJECT_DATA */
     shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal,
-                                              (SHADOW_CASCADED & 1) != 0);
+                                              (SHADOW_CASCADED & 1) != 0,
+                                              (SHADOW_CUBE & 1) != 0);
 #  if SHADOW_COUNT > 1
     shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal,
-                                              (SHADOW_CASCADED & 2) != 0);
+                                              (SHADOW_CASCADED & 2) != 0,
+                                              (SHADOW_CUBE & 2) != 0);
 #  endif
 #  if SHADOW_COUNT > 2
     shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal,
-                                              (SHADOW_CASCADED & 4) != 0);
+                                              (SHADOW_CASCADED & 4) != 0,
+                                              (SHADOW_CUBE & 4) != 0);
 #  endif
 #  if SHADOW_COUNT > 3
     shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal,
-                                              (SHADOW_CASCADED & 8) != 0);
+                                              (SHADOW_CASCADED & 8) != 0,
+                                              (SHADOW_CUBE & 8) != 0);
 #  endif
   }
 #endif
