@@ -7,7 +7,8 @@ Blender's startup scene with a 20 m floor at z = -1 (tests/helpers/point_shadow_
 the floor in the cube's shadow from the startup point light, EEVEE's and ours, and their intersection
 over union; the floor's mean in the lower half of the frame. A 1000 W point light 3 m over a floor with
 a box between them: the floor's value under the box. F12 through bpy.ops.render.render, 32-bit EXR.
-Ours is timed: the frame with the point light's shadow against the same frame with it off. Prints a
+Ours is timed at 960x540: F12 with the point light's shadow against the same frame with it off,
+interleaved (the map re-used, as while nothing moves), and the six faces' depth pass when it is drawn. Prints a
 table, writes DIR/eevee_point_shadows.json; --write-test-data writes EEVEE's region to
 tests/data/eevee_point_shadow_region.npz.
 """
@@ -32,6 +33,8 @@ import numpy as np  # noqa: E402
 from helpers import point_shadow_cases as cases  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.core import compat  # noqa: E402
+
+TIMING_SIZE = (960, 540)
 
 
 def f12(scene, engine: str, folder: Path) -> np.ndarray:
@@ -75,6 +78,7 @@ def main(argv) -> int:
     result["iou"] = float(both.sum() / max(either.sum(), 1))
     times = {"shadow": [], "no_shadow": []}
     light = scene.objects["Light"].data
+    scene.render.resolution_x, scene.render.resolution_y = TIMING_SIZE
     for _ in range(5):
         for key, use in (("shadow", True), ("no_shadow", False)):
             light.use_shadow = use
@@ -82,6 +86,12 @@ def main(argv) -> int:
             f12(scene, "SHADERDEMO", folder)
             times[key].append((time.perf_counter() - start) * 1000.0)
     light.use_shadow = True
+    depth_ms = []
+    for _ in range(3):  # the six faces' depth pass, drawn again (the map is otherwise re-used while nothing moves)
+        sd.render.renderer.get_renderer().forget_scene_data()
+        f12(scene, "SHADERDEMO", folder)
+        depth_ms.append(sd.last_frame_stats()["ms"]["shadow_depth:Light"])
+    result["depth_pass_ms"] = statistics.median(depth_ms)
     result["f12_ms"] = {key: statistics.median(v) for key, v in times.items()}
     result["f12_ms_spread"] = {key: [min(v), max(v)] for key, v in times.items()}
     bpy.data.objects.remove(floor)
@@ -98,8 +108,10 @@ def main(argv) -> int:
     for label in ("EEVEE", "Shader Demo"):
         r = result[label]
         print(f"| {label} | {r['shadow_pixels']} | {r['lower_half_mean']:.4f} | {r['under_box']:.4f} |")
-    print(f"Shader Demo F12 with the point light's shadow {result['f12_ms']['shadow']:.0f} ms, without "
-          f"{result['f12_ms']['no_shadow']:.0f} ms (medians of 5)")
+    print(f"Shader Demo F12 at {TIMING_SIZE[0]}x{TIMING_SIZE[1]} with the point light's shadow "
+          f"{result['f12_ms']['shadow']:.0f} ms, without "
+          f"{result['f12_ms']['no_shadow']:.0f} ms (medians of 5, the map re-used); its six faces' depth pass "
+          f"{result['depth_pass_ms']:.0f} ms when drawn")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "eevee_point_shadows.json").write_text(json.dumps(result, indent=2))

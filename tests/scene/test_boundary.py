@@ -335,7 +335,7 @@ def test_the_sweep_scene_runs_every_pass(addon, everything, monkeypatch):
     assert not (drawing | filling) & set(SEEN_IN_STATS), added
     assert all(check(stats) for check in SEEN_IN_STATS.values()), stats
     assert [n for names in added.values() for n in names] == stats["passes"]  # each ran, in the order added
-    assert {m["light"] for m in stats["shadow_maps"] if m["rendered"]} == {"Sun", "Spot"}
+    assert {m["light"] for m in stats["shadow_maps"] if m["rendered"]} == {"Sun", "Spot", "Point"}
     assert stats["warnings"] == [] and stats["invalid_values"] == []
 
 
