@@ -180,8 +180,8 @@ def main(argv: list[str]) -> int:
     rows = [{"config": label, "median_ms": statistics.median(values), "min_ms": min(values), "max_ms": max(values),
              "runs_ms": values} for label, values in times.items()]
     by = {r["config"]: r["median_ms"] for r in rows}
-    print(f"\nF12 at {width}x{height}, {profile['triangles'] // max(profile['runs'].get('cel_objects', 1), 1):,} "
-          f"triangles drawn a sample (surfaces and hulls), median of {args.repeats} interleaved (spread min-max), {gpu.platform.renderer_get()}")
+    print(f"\nF12 at {width}x{height}, {profile['triangles']:,} "
+          f"triangles drawn an image (every pass once: surfaces, hulls, shadow maps), median of {args.repeats} interleaved (spread min-max), {gpu.platform.renderer_get()}")
     print("| configuration | F12 ms | spread | vs Workbench at equal samples |")
     print("|---|---|---|---|")
     peers = {"ours, 1 sample": "Workbench, Render AA off", "ours, 8 samples": "Workbench, 8 samples"}

@@ -217,24 +217,32 @@ class FrameGraph:
             for name in (*render_pass.reads, *render_pass.writes):
                 if name not in ctx.textures:
                     self._allocate(name, ctx, pool, clear_color, stats)
+            draws, triangles = ctx.draw_calls, ctx.triangles
             render_pass.run(ctx)
             _sync(ctx.textures[render_pass.writes[0]])
             if render_pass.name not in stats["ms"]:
                 stats["passes"].append(render_pass.name)
+                stats["pass_draw_calls"][render_pass.name] = ctx.draw_calls - draws  # one run's (every run's)
+                stats["pass_triangles"][render_pass.name] = ctx.triangles - triangles
             stats["ms"][render_pass.name] = stats["ms"].get(render_pass.name, 0.0) + (time.perf_counter() - start) * 1000.0
             stats["pass_runs"][render_pass.name] = stats["pass_runs"].get(render_pass.name, 0) + 1
         gpu.state.depth_test_set("NONE")
         gpu.state.depth_mask_set(False)
         gpu.state.face_culling_set("NONE")
         gpu.state.blend_set("NONE")
-        stats["draw_calls"] = ctx.draw_calls
-        stats["triangles"] = ctx.triangles
+        # What one image takes, as a user reads it: every pass once (a sample's surfaces, the frame's
+        # shadow maps, the resolve), whatever the sample count; all the samples' draws beside it.
+        stats["draw_calls"] = sum(stats["pass_draw_calls"].values())
+        stats["triangles"] = sum(stats["pass_triangles"].values())
+        stats["draw_calls_all_samples"] = ctx.draw_calls
+        stats["triangles_all_samples"] = ctx.triangles
         return stats
 
     def begin(self, ctx: FrameContext) -> dict:
         """The frame's statistics, started: the provided targets bound, a background pass added when
         nothing draws the output."""
-        stats = {"passes": [], "ms": {}, "pass_runs": {}, "textures": [], "draw_calls": 0, "triangles": 0}
+        stats = {"passes": [], "ms": {}, "pass_runs": {}, "pass_draw_calls": {}, "pass_triangles": {}, "textures": [],
+                 "draw_calls": 0, "triangles": 0, "draw_calls_all_samples": 0, "triangles_all_samples": 0}
         for name, texture in self.provided.items():
             ctx.textures[name] = texture
             stats["textures"].append({"name": name, "size": [texture.width, texture.height],

@@ -19,6 +19,7 @@ from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_e
 from . import sampling
 from .frame_plan import FramePlan
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
+from ..scene.material_nodes import MISSING_IMAGE
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
 from ..draw.shaders import ShaderCache
@@ -67,7 +68,7 @@ class Renderer:
         self.frame_passes: list = []  # the last frame's render passes: (PassOutput, texture holding it)
         self.viewport_samples: dict = {}  # viewport id -> the Accumulation of its samples so far
         self.scene_updates = 0  # depsgraph updates seen (blender/handlers.py): a viewport sum restarts
-        self._white_texture = None
+        self._texels: dict = {}  # one-texel textures: white (no image), magenta (a missing image)
         self._fullscreen_batch = None
         self._no_shadow = None
 
@@ -204,23 +205,28 @@ class Renderer:
             shadow_textures=self.shadow_textures(plan.shadow_maps),
         )
 
-    @staticmethod
-    def _image_texture(image, warnings: list):
+    def _image_texture(self, image, warnings: list):
+        """The image's texture; one magenta texel (what EEVEE draws) when it cannot be loaded."""
         if not image.has_data and image.source == "FILE":
             try:
                 image.reload()
             except RuntimeError:
                 pass
         if image.size[0] == 0 or image.size[1] == 0:
-            warnings.append(f"image '{image.name}' could not be loaded; the material's colour is drawn without it")
-            return None
+            warnings.append(f"image '{image.name}' could not be loaded: it is drawn magenta (1, 0, 1), as EEVEE "
+                            "draws a missing image")
+            return self.one_texel("missing", MISSING_IMAGE)
         return gpu.texture.from_image(image)
 
     def white_texture(self):
-        if self._white_texture is None:
-            self._white_texture = gpu.types.GPUTexture(
-                (1, 1), format="RGBA8", data=gpu.types.Buffer("FLOAT", 4, [1.0, 1.0, 1.0, 1.0]))
-        return self._white_texture
+        return self.one_texel("white", (1.0, 1.0, 1.0))
+
+    def one_texel(self, name: str, rgb) -> object:
+        """A 1x1 texture of one opaque colour, made once."""
+        if name not in self._texels:
+            self._texels[name] = gpu.types.GPUTexture(
+                (1, 1), format="RGBA8", data=gpu.types.Buffer("FLOAT", 4, [*rgb, 1.0]))
+        return self._texels[name]
 
     def shadow_textures(self, maps) -> list:
         """The four shadow-map sampler slots: this frame's maps, a 1x1 depth texture elsewhere."""
@@ -255,7 +261,7 @@ class Renderer:
         for accumulation in self.viewport_samples.values():
             accumulation.free()
         self.viewport_samples.clear()
-        self._white_texture = None
+        self._texels.clear()
         self._fullscreen_batch = None
         self._no_shadow = None
         self.last_stats = {}

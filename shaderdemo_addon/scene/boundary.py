@@ -85,6 +85,9 @@ RULES: dict[str, dict[str, Rule]] = {
     },
     "material": {
         "diffuse_color": number(0.0, (MAX_COLOR, MAX_COLOR, MAX_COLOR, 1.0)),
+        "use_backface_culling": ANY,  # Settings > Backface Culling > Camera
+        "use_backface_culling_shadow": ANY,  # > Shadow
+        "use_transparency_overlap": ANY,  # Show Backface (Blended)
     },
     "light": {  # Light datablock (Blender's own properties)
         "type": ANY,
@@ -211,8 +214,9 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
         bounds = _BOUNDS.get((info, rule))
         if bounds is None:
             count = info.length or 1
-            bounds = _BOUNDS[(info, rule)] = (_per_component(rule.low, info.low, count),
-                                               _per_component(rule.high, info.high, count))
+            single = info.kind == "FLOAT"  # Blender keeps it as a float32: so are the rule's bounds
+            bounds = _BOUNDS[(info, rule)] = (_per_component(rule.low, info.low, count, single),
+                                               _per_component(rule.high, info.high, count, single))
         if info.length:
             raw = tuple(raw)
             if all(low <= v <= high for v, low, high in zip(raw, *bounds)):
@@ -228,8 +232,7 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
                  info.default, subject)
         return info.default
     values = [float(v) for v in raw] if info.length else [float(raw)]
-    lows = _per_component(rule.low, info.low, len(values))
-    highs = _per_component(rule.high, info.high, len(values))
+    lows, highs = bounds
     defaults = list(info.default) if info.length else [info.default]
     result, problem, action = [], None, None
     for value, low, high, default in zip(values, lows, highs, defaults):
@@ -251,12 +254,13 @@ def check_value(struct, name: str, rule: Rule | None, owner: str, report: Report
     return used
 
 
-def _per_component(value, fallback: float, count: int) -> list[float]:
+def _per_component(value, fallback: float, count: int, single: bool = False) -> list[float]:
+    """The bound of each component: the rule's (rounded to float32 when the property is one, so a
+    property's own minimum of 0.01, stored as 0.0099999998, is within a rule of 0.01) or Blender's."""
     if value is None:
         return [fallback] * count
-    if isinstance(value, tuple):
-        return [float(v) for v in value][:count]
-    return [float(value)] * count
+    values = [float(v) for v in value][:count] if isinstance(value, tuple) else [float(value)] * count
+    return [float(np.float32(v)) if single and math.isfinite(v) else v for v in values]
 
 
 def _replace(report, owner, name, value, problem, action, used, subject) -> None:
@@ -403,6 +407,15 @@ def light_values(ob, report: Report, effect_settings) -> Checked | None:
 def material_color(material, report: Report) -> tuple:
     return report.cached(("material", material.as_pointer()), lambda: check_value(
         material, "diffuse_color", RULES["material"]["diffuse_color"], f"material '{material.name}'", report))
+
+
+MATERIAL_FLAGS = ("use_backface_culling", "use_backface_culling_shadow", "use_transparency_overlap")
+
+
+def material_flags(material, report: Report) -> Checked:
+    """A material's Backface Culling (camera, shadow) and Show Backface, checked once per frame."""
+    return report.cached(("material flags", material.as_pointer()), lambda: Checked(
+        material, "material", f"material '{material.name}'", report, fields=MATERIAL_FLAGS))
 
 
 def camera_values(camera_eval, render) -> Checked:

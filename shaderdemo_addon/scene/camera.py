@@ -16,6 +16,7 @@ class CameraView:
     position: np.ndarray  # world-space eye position
     width: int
     height: int
+    name: str = ""  # the camera object's (its depth of field is named in the warnings); '' for a viewport's view
 
     @property
     def view_projection(self) -> np.ndarray:
@@ -50,7 +51,7 @@ def camera_view_from_object(depsgraph, camera_eval, width: int, height: int, wor
     world = np.array(camera_eval.matrix_world if world is None else world, dtype=np.float64)
     view = CameraView(
         view=np.linalg.inv(world), projection=projection,
-        position=world[:3, 3].copy(), width=width, height=height,
+        position=world[:3, 3].copy(), width=width, height=height, name=camera_eval.name,
     )
     boundary.check_view(view.view, view.projection, f"camera '{camera_eval.name}'")
     return view

@@ -57,6 +57,7 @@ class Shade:
     surface: Color | None
     alpha: Alpha
     emission: np.ndarray
+    unread: tuple = ()  # what of the shader is not drawn (principled_unread), named in a warning
 
     def straight(self) -> tuple[Color | None, Alpha, np.ndarray]:
         """(surface, alpha, emission) not premultiplied: what the shader takes."""
@@ -248,10 +249,11 @@ def shade(node) -> Shade:
     if kind == "BSDF_PRINCIPLED":
         base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
         emission = _emission(node, "Emission Color", "Emission Strength")
+        unread = principled_unread(node)
         if alpha.source is not None or alpha.clip is not None:
-            return Shade(base, alpha, emission)  # straight
+            return Shade(base, alpha, emission, unread)  # straight
         a = min(max(alpha.factor, 0.0), 1.0)
-        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a)
+        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread)
     if kind == "BSDF_DIFFUSE":
         return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK)
     if kind in {"EMISSION", "BACKGROUND"}:
@@ -266,6 +268,42 @@ def shade(node) -> Shade:
         first, second = (_linked_shade(s) for s in node.inputs[0:2])
         return _combine(node, first, second, 1.0, 1.0)
     raise Unsupported(node)
+
+
+# Principled inputs whose effect is not drawn (the surface is Lambert: base colour, alpha, emission),
+# named when they are above 0 or linked: (input, what it does).
+PRINCIPLED_LAYERS = (("Metallic", "metallic"), ("Transmission Weight", "transmission (glass)"),
+                     ("Coat Weight", "coat"), ("Sheen Weight", "sheen"),
+                     ("Subsurface Weight", "subsurface scattering"), ("Anisotropic", "anisotropy"))
+DEFAULT_SPECULAR = 0.5  # the Principled's Specular IOR Level: a default material's highlight is not warned
+GLOSSY_ROUGHNESS = 0.2  # below this roughness a Principled's specular is named (mirror-like highlights)
+
+
+def principled_unread(node) -> tuple:
+    """What of a Principled BSDF our Lambert surfaces do not draw, in words: its metallic,
+    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Normal or
+    Coat Normal (a Normal Map or Bump node); its specular when above the default Specular IOR Level
+    of 0.5 or glossier than roughness 0.2 (the default material's broad highlight is not named)."""
+    out = []
+    for name, what in PRINCIPLED_LAYERS:
+        socket = node.inputs.get(name)
+        if socket is not None and (socket.is_linked or float(socket.default_value) > 0.0):
+            shown = "linked" if socket.is_linked else f"{float(socket.default_value):g}"
+            out.append(f"its Principled {what} ('{name}' {shown}) is not drawn")
+    for name in ("Normal", "Coat Normal"):
+        socket = node.inputs.get(name)
+        if socket is not None and socket.is_linked:
+            found = source_socket(socket) if not socket.links[0].is_muted else None
+            if found is not None:
+                out.append(f"its '{name}' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
+    level, roughness = (node.inputs.get(n) for n in ("Specular IOR Level", "Roughness"))
+    if level is not None and roughness is not None and (level.is_linked or roughness.is_linked or (
+            float(level.default_value) > 0.0 and (float(level.default_value) > DEFAULT_SPECULAR + 1e-6
+                                                  or float(roughness.default_value) < GLOSSY_ROUGHNESS))):
+        shown = "linked" if level.is_linked or roughness.is_linked else (
+            f"Specular IOR Level {float(level.default_value):g}, Roughness {float(roughness.default_value):g}")
+        out.append(f"its Principled specular ({shown}) is not drawn: the surface is diffuse")
+    return tuple(out)
 
 
 def _linked_shade(socket) -> Shade:
@@ -290,16 +328,17 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     transparency = w1 * (1.0 - first.alpha.factor) + w2 * (1.0 - second.alpha.factor)
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))
     emission = w1 * first.emission + w2 * second.emission
+    unread = tuple(dict.fromkeys((*(first.unread if w1 > 0.0 else ()), *(second.unread if w2 > 0.0 else ()))))
     sides = [(s.surface, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
     if not sides:
-        return Shade(None, alpha, emission)
+        return Shade(None, alpha, emission, unread)
     if len(sides) == 1:
         color, weight = sides[0]
-        return Shade(Color(color.factor * weight, color.source), alpha, emission)
+        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread)
     (c1, w1), (c2, w2) = sides
     if c1.source is None and c2.source is None:
-        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission)
+        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread)
     if c1.source is not None and c2.source is not None or np.any((c2 if c1.source else c1).factor):
         raise Unsupported(node, "mixes two surfaces one of which has an image or attribute")
     textured, weight = (c1, w1) if c1.source is not None else (c2, w2)  # the other is black
-    return Shade(Color(textured.factor * weight, textured.source), alpha, emission)
+    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread)

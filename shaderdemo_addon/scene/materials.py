@@ -33,6 +33,12 @@ class MaterialLook:
     source: str = "Viewport Display"  # what it was read from, for the material panel
     uv_map: str = ""  # the UV map the Image Texture names ('' = the active one)
     pass_index: int = 0  # Material > Settings > Pass Index (the IndexMA pass)
+    drawn: bool = True  # False: nothing of it is drawn (its Material Output has only a Volume)
+    backface_culling: bool = False  # Settings > Backface Culling > Camera: back faces not drawn
+    shadow_backface_culling: bool = False  # > Shadow: back faces (seen from the light) cast no shadow
+    show_backface: bool = True  # Show Backface (Blended): off, only the object's nearest surface blends
+    unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
+    name: str = ""  # the material's name ('' for the default look)
 
     @property
     def blended(self) -> bool:
@@ -48,8 +54,18 @@ def material_look(material, report: boundary.Report | None = None) -> MaterialLo
     if material is None:
         return DEFAULT_LOOK
     report = report or boundary.Report()
-    return report.cached(("material look", material.as_pointer()),
-                         lambda: replace(_read_look(material, report), pass_index=int(material.pass_index)))
+    return report.cached(("material look", material.as_pointer()), lambda: _look(material, report))
+
+
+def _look(material, report: boundary.Report) -> MaterialLook:
+    flags = boundary.material_flags(material, report)
+    look = replace(_read_look(material, report), pass_index=int(material.pass_index), name=material.name,
+                   backface_culling=bool(flags.use_backface_culling),
+                   shadow_backface_culling=bool(flags.use_backface_culling_shadow),
+                   show_backface=bool(flags.use_transparency_overlap))
+    if look.unread:
+        report.warnings.append(f"material '{material.name}': {'; '.join(look.unread)}")
+    return look
 
 
 def _uses_nodes(material) -> bool:
@@ -84,13 +100,21 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
     output = _output_node(tree)
     if output is None:
         return _fallback(material, display, report, "it has no Material Output node")
+    volume, displacement = (_linked(output, name) for name in ("Volume", "Displacement"))
+    unread = (VOLUME_NOT_DRAWN,) if volume else ()
+    unread += (DISPLACEMENT_NOT_DRAWN,) if displacement else ()
     try:
         found = _surface_source(output)
+        if found is None and volume:  # a volume alone: nothing of it is drawn (not a black box)
+            return MaterialLook((0.0, 0.0, 0.0, 0.0), source="a Volume output only (not drawn)", drawn=False)
         if found is None:  # nothing connected: EEVEE renders black
-            return MaterialLook((0.0, 0.0, 0.0, 1.0), source="nothing connected to the Material Output")
-        surface, alpha, emission = shade(found).straight()
+            return MaterialLook((0.0, 0.0, 0.0, 1.0), source="nothing connected to the Material Output",
+                                unread=unread)
+        shaded = shade(found)
+        surface, alpha, emission = shaded.straight()
+        unread += shaded.unread
     except Unsupported as unsupported:
-        return _fallback(material, display, report, str(unsupported))
+        return replace(_fallback(material, display, report, str(unsupported)), unread=unread)
     blend, threshold = _blend_mode(material)
     if alpha.clip is not None:  # a Math Greater Than on the alpha
         blend, threshold = "CLIP", _unit(alpha.clip, 0.5)
@@ -129,7 +153,21 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         source=f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "")
         + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
         uv_map=uv_map,
+        unread=unread,
     )
+
+
+VOLUME_NOT_DRAWN = "its Volume output is not drawn (volumes are not drawn; its surface is)"
+DISPLACEMENT_NOT_DRAWN = "its Displacement output is not drawn (neither moved nor bump-shaded)"
+
+
+def _linked(output, name: str) -> bool:
+    """Whether the Material Output's input `name` gets something (an unmuted link from an unmuted node)."""
+    socket = output.inputs.get(name)
+    try:
+        return socket is not None and source_socket(socket) is not None
+    except Unsupported:  # a muted node: nothing
+        return False
 
 
 def _surface_source(output):

@@ -1,6 +1,12 @@
 """Point clouds (a Point Cloud object, or Geometry Nodes' Mesh to Points / Distribute Points output) as
-drawable meshes: a small sphere (an icosahedron subdivided once, 42 corners, 80 triangles, smooth
-normals) of each point's radius, with its material index. Made with numpy for all points at once."""
+drawable meshes, in the shape Blender's own rasterisers draw them (Workbench and EEVEE: the draw
+module's `pointcloud_get_pos_nor_radius` and its `half_octahedron_tris`): each point a half octahedron
+facing the camera, a tip towards the eye and four corners at `radius` along the camera's sideways
+axes, so its silhouette is a square of diagonal 2 x radius (area 2 r^2, 0.64 of the disc's), normals
+from the centre to each corner. Made with numpy for all points at once, for the frame's camera.
+
+Blender takes a point's world radius as radius x the mean of |the model matrix's row sums| (its
+`dot(abs(mat3(ModelMatrix) * r.www), 1/3)`), and so does this."""
 
 from __future__ import annotations
 
@@ -9,36 +15,11 @@ import numpy as np
 from .mesh_read import MeshArrays, RawMesh, arrays_from_raw
 
 DEFAULT_RADIUS = 0.01  # a point cloud without a radius attribute (Blender's own default)
-MAX_POINTS = 200_000  # 16M triangles at most; more points are drawn up to this many, with a note
-
-
-def _icosphere() -> tuple[np.ndarray, np.ndarray]:
-    """(42, 3) unit vertices and (80, 3) counter-clockwise (outward) faces."""
-    t = (1.0 + 5.0 ** 0.5) / 2.0
-    verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t), (0, -1, -t), (0, 1, -t),
-             (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
-    faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4), (11, 10, 2),
-             (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8), (3, 8, 9), (4, 9, 5),
-             (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    verts = [np.array(v, dtype=np.float64) / np.linalg.norm(v) for v in verts]
-    middle: dict[tuple[int, int], int] = {}
-
-    def midpoint(a: int, b: int) -> int:
-        edge = (min(a, b), max(a, b))
-        if edge not in middle:
-            point = verts[a] + verts[b]
-            verts.append(point / np.linalg.norm(point))
-            middle[edge] = len(verts) - 1
-        return middle[edge]
-
-    finer = []
-    for a, b, c in faces:
-        ab, bc, ca = midpoint(a, b), midpoint(b, c), midpoint(c, a)
-        finer += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
-    return np.array(verts, dtype=np.float32), np.array(finer, dtype=np.int32)
-
-
-SPHERE_VERTS, SPHERE_FACES = _icosphere()
+MAX_POINTS = 200_000  # 800k triangles at most; more points are drawn up to this many, with a note
+# The shape of one point: corner 0 the tip (towards the eye), 1-4 the square's corners; counter-
+# clockwise seen from the eye (Blender's half_octahedron_tris).
+SHAPE_TRIANGLES = np.array([(0, 1, 2), (0, 2, 3), (0, 3, 4), (0, 4, 1)], dtype=np.int32)
+CORNERS = 5
 
 
 def _attribute(data, name: str, prop: str, width: int, dtype, count: int) -> np.ndarray | None:
@@ -50,8 +31,32 @@ def _attribute(data, name: str, prop: str, width: int, dtype, count: int) -> np.
     return values.reshape(count, width) if width > 1 else values
 
 
-def point_cloud_arrays(data, notes: list) -> MeshArrays:
-    """Spheres of the point cloud `data` (a bpy PointCloud); `notes` gets what was not drawn."""
+def _unit(vectors: np.ndarray, fallback: np.ndarray) -> np.ndarray:
+    """Rows of `vectors` normalised; `fallback` (a unit row) where a row has no length."""
+    length = np.linalg.norm(vectors, axis=1, keepdims=True)
+    return np.where(length > 1e-12, vectors / np.maximum(length, 1e-30), fallback)
+
+
+def facing_shapes(centres: np.ndarray, radii: np.ndarray, eye: np.ndarray | None, view_to_world: np.ndarray):
+    """(points, 5, 3) world corners and unit normals of each point's shape (float64), facing `eye`
+    (a world position; None: an orthographic camera, every point facing the view's +Z)."""
+    towards_eye = view_to_world[:3, 2] / max(np.linalg.norm(view_to_world[:3, 2]), 1e-30)
+    sideways = view_to_world[:3, 0] / max(np.linalg.norm(view_to_world[:3, 0]), 1e-30)
+    up = view_to_world[:3, 1] / max(np.linalg.norm(view_to_world[:3, 1]), 1e-30)
+    z = np.broadcast_to(towards_eye, centres.shape) if eye is None else _unit(eye - centres, towards_eye)
+    y = _unit(np.cross(sideways, z), up)
+    x = np.cross(y, z)
+    normals = np.stack([z, x, y, -x, -y], axis=1)
+    return centres[:, None, :] + radii[:, None, None] * normals, normals
+
+
+def point_cloud_arrays(data, notes: list, model: np.ndarray | None = None, eye: np.ndarray | None = None,
+                       view_to_world: np.ndarray | None = None) -> MeshArrays:
+    """The shapes of the point cloud `data` (a bpy PointCloud) drawn with object matrix `model`, facing
+    the camera (`eye`: its world position, None when orthographic; `view_to_world`: its world matrix);
+    `notes` gets what was not drawn."""
+    model = np.eye(4) if model is None else np.asarray(model, dtype=np.float64)
+    view_to_world = np.eye(4) if view_to_world is None else np.asarray(view_to_world, dtype=np.float64)
     count = len(data.points)
     if count > MAX_POINTS:
         notes.append(f"{count} points: only the first {MAX_POINTS} are drawn")
@@ -66,11 +71,27 @@ def point_cloud_arrays(data, notes: list) -> MeshArrays:
     if bad.any():
         notes.append(f"{int(bad.sum())} points with a negative or non-finite radius drawn with radius 0")
         radius = np.where(bad, 0.0, radius).astype(np.float32)
-    n_verts, n_faces = len(SPHERE_VERTS), len(SPHERE_FACES)
-    corners = (positions[:, None, :] + radius[:, None, None] * SPHERE_VERTS[None]).reshape(-1, 3)
-    tri_corners = (np.arange(count, dtype=np.int32)[:, None, None] * n_verts + SPHERE_FACES[None]).reshape(-1, 3)
-    raw = RawMesh(positions=corners.astype(np.float32), corner_verts=np.arange(count * n_verts, dtype=np.int32),
-                  normals=np.tile(SPHERE_VERTS, (count, 1)), uvs=np.zeros((count * n_verts, 2), np.float32),
-                  tri_faces=np.arange(count * n_faces, dtype=np.int32), tri_materials=np.repeat(materials, n_faces),
+    linear = model[:3, :3]
+    determinant = np.linalg.det(linear) if np.isfinite(linear).all() else 0.0
+    if count and not abs(determinant) > 1e-30:
+        count = 0  # a flat or non-finite transform: nothing to see (the snapshot names a non-finite one)
+    positions, radius, materials = positions[:count], radius[:count], materials[:count]
+    centres = positions.astype(np.float64) @ linear.T + model[:3, 3]
+    world_radius = radius.astype(np.float64) * float(np.abs(linear.sum(axis=1)).mean())
+    corners, normals = facing_shapes(centres, world_radius, eye, view_to_world)
+    if count:  # back into object space: the draw applies the model matrix (and its cofactor to normals)
+        corners = (corners.reshape(-1, 3) - model[:3, 3]) @ np.linalg.inv(linear).T
+        normals = _unit(normals.reshape(-1, 3) @ linear, np.array([0.0, 0.0, 1.0]))
+    # A mirrored matrix reverses the winding: made in world space, the shape is wound as a mesh of a
+    # mirrored object is (seen from its back), which the cofactor normals and the two-sided flip expect.
+    shape = SHAPE_TRIANGLES[:, ::-1] if determinant < 0.0 else SHAPE_TRIANGLES
+    tri_corners = (np.arange(count, dtype=np.int32)[:, None, None] * CORNERS + shape[None]).reshape(-1, 3)
+    n_corners = count * CORNERS
+    raw = RawMesh(positions=np.asarray(corners, np.float64).reshape(-1, 3).astype(np.float32),
+                  corner_verts=np.arange(n_corners, dtype=np.int32),
+                  normals=np.asarray(normals, np.float64).reshape(-1, 3).astype(np.float32),
+                  uvs=np.zeros((n_corners, 2), np.float32),
+                  tri_faces=np.arange(count * len(SHAPE_TRIANGLES), dtype=np.int32),
+                  tri_materials=np.repeat(materials, len(SHAPE_TRIANGLES)),
                   edges=np.zeros((0, 2), np.int32), tri_corners=tri_corners)
     return arrays_from_raw(raw)

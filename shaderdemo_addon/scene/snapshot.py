@@ -19,6 +19,8 @@ from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
 from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
 from .point_clouds import point_cloud_arrays
+from .unsupported import (LIGHT_PROBES, NOT_DRAWN_TYPES, frame_notes, hair_notes, layer_world, light_notes,
+                          transparent_shadow_notes, volume_note)
 from .render_passes import NO_PASSES, PassRequest, pass_request
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
@@ -54,6 +56,11 @@ class DrawObject:
         corners = np.array([[x, y, z] for x in (low[0], high[0]) for y in (low[1], high[1])
                             for z in (low[2], high[2])])
         return corners @ self.model[:3, :3].T + self.model[:3, 3]
+
+    @property
+    def mirrored(self) -> bool:
+        """A negative scale (its model's 3x3 determinant below 0): its faces' winding is reversed on screen."""
+        return float(np.linalg.det(self.model[:3, :3])) < 0.0
 
     def material(self, index: int) -> MaterialLook:
         if not self.materials:
@@ -133,16 +140,20 @@ def owned_by(effects, owner: str) -> list:
     return [(effect, effect.settings[owner]) for effect in effects if owner in effect.settings]
 
 
-def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.Report | None = None) -> FrameValues:
+def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.Report | None = None,
+                      view_layer=None) -> FrameValues:
     """The scene's settings for one frame: its own (the World or the ambient, the background) and
-    each scene effect's frame values, every value through the boundary."""
+    each scene effect's frame values, every value through the boundary. The World is the view layer's
+    World Override when it has one; with the layer's Sky off (Filter > Environment) there is none, as
+    EEVEE renders it: a black background that lights nothing."""
     report = report or boundary.Report()
     props = boundary.scene_settings(scene, report)
     scene_effects = owned_by(effects, "Scene")
     records = boundary.settings_values(scene.shaderdemo, None, f"scene '{scene.name}'", report, scene_effects)
     units = light_units.scene_light_units(scene, props.light_units)
     notes = ()
-    world = scene.world
+    sky = view_layer is None or bool(boundary.check_value(view_layer, "use_sky", None, "view layer", report))
+    world = (layer_world(scene, view_layer) if view_layer is not None else scene.world) if sky else None
     if units == light_units.BLENDER:  # the World as EEVEE lights and shows it; HDR
         color, note = light_units.world_color(world, lambda w: boundary.world_color(w, report))
         color = boundary.computed_color(color, f"world '{world.name}'" if world is not None else "world",
@@ -151,7 +162,8 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
         world_background = (*color, 1.0)
     else:
         ambient, saturate = np.array(props.ambient_color, dtype=np.float64), props.saturate
-        world_background = (*boundary.world_color(world, report), 1.0) if world is not None else None
+        world_background = (*boundary.world_color(world, report), 1.0) if world is not None else (
+            None if sky else (0.0, 0.0, 0.0, 1.0))
     if props.use_background_override or world_background is None:
         background = tuple(props.background_color)
     else:
@@ -177,16 +189,23 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
     object_settings, light_settings = owned_by(effects, "Object"), owned_by(effects, "Light")
-    values = read_frame_values(scene, effects, purpose, report)
-    request = pass_request(depsgraph.view_layer, scene.world, report)
+    view_layer = depsgraph.view_layer
+    world = layer_world(scene, view_layer)
+    values = read_frame_values(scene, effects, purpose, report, view_layer)
+    request = pass_request(view_layer, world, report)
     if purpose != "RENDER":  # the viewport writes no passes; its inspector may show one (of these groups)
         request = replace(request, formats={}, shadow_factors=False, unsupported=())
     values = replace(values, passes=request,
-                     world_light_group=getattr(scene.world, "lightgroup", "") if scene.world is not None else "")
+                     world_light_group=getattr(world, "lightgroup", "") if world is not None else "")
     snapshot = SceneSnapshot(camera=camera, values=values,
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
+    camera_object = scene.objects.get(camera.name) if camera.name else None
+    snapshot.warnings.extend(frame_notes(scene, view_layer, camera_object, purpose, report))
+    override = view_layer.material_override  # View Layer > Material Override: every object drawn with it
+    surfaces = bool(boundary.check_value(view_layer, "use_solid", None, f"view layer '{view_layer.name}'", report))
+    probes = False
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
@@ -199,22 +218,37 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             continue
         if instance.is_instance:
             instancers.add(instance.parent.original.name)
+        if ob.type == "MESH" and not instance.is_instance and ob.particle_systems and instance.show_particles:
+            snapshot.skipped.extend(hair_notes(ob, view_layer))
+        if not instance.show_self:  # Object > Instancing > Show Instancer off: its instances only
+            continue
         if ob.type == "LIGHT":
             add_light(snapshot, ob, np.array(instance.matrix_world, dtype=np.float64), depsgraph, light_settings)
+            snapshot.warnings.extend(light_notes(ob, report))
+        elif ob.type == "VOLUME":
+            snapshot.warnings.append(volume_note(ob, original))
+        elif ob.type in NOT_DRAWN_TYPES:
+            snapshot.skipped.append({"object": original.name, "reason": NOT_DRAWN_TYPES[ob.type]})
+        elif ob.type == "LIGHT_PROBE":
+            probes = True
+        elif not surfaces:
+            continue
         elif ob.type == "MESH":
             if instance.is_instance and instance.instance_object.type in CURVE_LIKE_TYPES:
                 meshed.add(instance.instance_object.original.name)
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
-                        layer.camera(original, instance))
+                        layer.camera(original, instance), override=override)
         elif ob.type == "POINTCLOUD":
             notes = []
-            entry = CacheEntry(signature=(), arrays=point_cloud_arrays(ob.data, notes), name=original.name)
+            matrix = np.array(instance.matrix_world, dtype=np.float64)
+            eye = None if camera.is_orthographic else camera.position
+            arrays = point_cloud_arrays(ob.data, notes, matrix, eye, np.linalg.inv(camera.view))
+            entry = CacheEntry(signature=(), arrays=arrays, name=original.name)
             snapshot.skipped.extend({"object": original.name, "reason": note} for note in notes)
-            _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64), mesh_cache,
-                        sources.source(ob, original), original.shaderdemo, object_settings,
-                        layer.camera(original, instance), entry)
+            _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original),
+                        original.shaderdemo, object_settings, layer.camera(original, instance), entry, override)
         elif ob.type == "CURVES":
             snapshot.skipped.append({"object": original.name, "reason": HAIR})
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
@@ -223,11 +257,15 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     for ob, original, matrix, camera_use in curve_like:
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
-                        object_settings, camera_use)
+                        object_settings, camera_use, override=override)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
     quiet = instancers | metaball_family_members({o.name for _, o, _, _ in curve_like if o.type == "META"})
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
+    if probes:
+        snapshot.warnings.append(LIGHT_PROBES)
+    shadowed = any(light.casts_shadow for light in (*snapshot.suns, *snapshot.local_lights))
+    snapshot.warnings.extend(transparent_shadow_notes(snapshot.objects, shadowed))
     frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings,
                         snapshot.report)
     for effect in effects:
@@ -235,6 +273,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
     _split_by_camera(snapshot)
+    snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once
     return snapshot
 
 
@@ -280,8 +319,9 @@ HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as 
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
-                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None) -> None:
-    """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's spheres)."""
+                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None, override=None) -> None:
+    """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's
+    shapes), drawn with its materials or the view layer's Material Override (`override`)."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
     if entry is None:
@@ -299,7 +339,16 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     if not np.isfinite(model).all():
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return
-    materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
+    if override is not None:  # every slot, and an object without slots, as EEVEE draws it
+        materials = [material_look(override, snapshot.report)] * max(len(ob.material_slots), 1)
+    else:
+        materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
+    volumes = [look.name for look in materials if not look.drawn]
+    for name in dict.fromkeys(volumes):
+        snapshot.warnings.append(f"object '{original.name}': material '{name}' has only a Volume output: volumes "
+                                 "are not drawn, so nothing of its faces is")
+    if materials and len(volumes) == len(materials):
+        return
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),

@@ -1,6 +1,7 @@
-"""What the frame draws of a user's objects, and stats that say so truly, through F12: point clouds as
-spheres of their radius in their material's colour, hair skipped with a note, a metaball family drawn
-once without notes for its members, local lights counted as drawn and as present."""
+"""What the frame draws of a user's objects, and stats that say so truly, through F12: point clouds in
+the shape Blender's own engines draw them (a camera-facing square of diagonal 2 x radius) in their
+material's colour, hair skipped with a note, a metaball family drawn once without notes for its
+members, local lights counted as drawn and as present."""
 
 from __future__ import annotations
 
@@ -41,7 +42,9 @@ def points_object(scene, name: str, points, radius: float, color):
     return ob
 
 
-def test_point_clouds_are_spheres_of_their_radius_in_their_material(addon, scene, tmp_path):
+def test_point_clouds_are_drawn_as_blenders_own_engines_draw_them(addon, scene, tmp_path):
+    """Each point a half octahedron facing the camera, as Workbench and EEVEE draw it: a square of
+    diagonal 2 x radius on the screen's axes (|dx| + |dy| < r), in its material's colour."""
     ortho_camera(scene, SCALE)
     scene.render.resolution_x = scene.render.resolution_y = SIZE
     centres = [(-0.6, 0.4, 0.0), (0.7, -0.3, 0.2)]
@@ -50,12 +53,13 @@ def test_point_clouds_are_spheres_of_their_radius_in_their_material(addon, scene
     stats = addon.last_frame_stats()
     assert stats["objects"] == 1 and not stats["skipped"]
     x, y = pixel_world()
-    distance = np.min([np.hypot(x - cx, y - cy) for cx, cy, _ in centres], axis=0)
-    inside, outside = distance < 0.3 * 0.93, distance > 0.3 + 1e-3  # the 80-face sphere's inner radius 0.95
+    distance = np.min([np.abs(x - cx) + np.abs(y - cy) for cx, cy, _ in centres], axis=0)  # L1: the square
+    inside, outside = distance < 0.3 - 1e-3, distance > 0.3 + 1e-3
     assert np.abs(image[inside] - [0.9, 0.2, 0.1, 1.0]).max() <= 1e-6
     assert np.abs(image[outside] - BACKGROUND).max() <= 1e-6
     drawn = np.all(np.abs(image - [0.9, 0.2, 0.1, 1.0]) <= 1e-6, axis=-1)
-    assert abs(drawn.mean() - 2 * np.pi * 0.3 ** 2 / SCALE ** 2) < 0.1 * drawn.mean()  # the discs' area
+    assert abs(drawn.mean() - 2 * 2 * 0.3 ** 2 / SCALE ** 2) < 0.03 * drawn.mean()  # two squares of area 2 r^2
+    assert stats["triangles"] == 2 * 4  # four triangles a point
 
 
 def test_hair_is_skipped_with_a_note(addon, scene, tmp_path):

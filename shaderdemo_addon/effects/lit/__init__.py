@@ -7,6 +7,7 @@ GLSL: lit_vert.glsl, lit_frag.glsl (here), glsl/lib/lighting_lib.glsl (lit_color
 
 from __future__ import annotations
 
+import gpu
 import numpy as np
 
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
@@ -100,20 +101,39 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
 
 def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
                 blended: bool = False) -> None:
-    """Draw one object's batches whose materials are (or, blended=False, are not) Blended."""
+    """Draw one object's batches whose materials are (or, blended=False, are not) Blended, each with its
+    material's Backface Culling; a Blended one with Show Backface off only where it is the object's
+    nearest surface (a depth-only draw first, then the colour where the depth is equal, as EEVEE's
+    prepass does). Materials that draw nothing (a Volume output alone) are left out."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if NORMALS_TARGET in extra:
         shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
     for material_index, batch in mesh_gpu.triangle_batches.items():
         look = ob.material(material_index)
-        if look.blended != blended:
+        if look.blended != blended or not look.drawn:
             continue
         if look.color_attribute is not None:
             batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
         set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
+        gpu.state.face_culling_set(back_faces(ob) if look.backface_culling else "NONE")
+        triangles = len(ob.entry.arrays.triangles_by_material[material_index])
+        if blended and not look.show_backface:
+            gpu.state.color_mask_set(False, False, False, False)
+            gpu.state.depth_mask_set(True)
+            batch.draw(shader)
+            ctx.count_draw(triangles)
+            gpu.state.color_mask_set(True, True, True, True)
+            gpu.state.depth_mask_set(False)
         batch.draw(shader)
-        ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
+        ctx.count_draw(triangles)
+    gpu.state.face_culling_set("NONE")
+
+
+def back_faces(ob) -> str:
+    """The culling mode that drops an object's back faces: 'BACK', or 'FRONT' for a mirrored object
+    (a negative scale turns its faces' winding around on screen, as Blender's draw code reverses)."""
+    return "FRONT" if ob.mirrored else "BACK"
 
 
 def shade_reference(normals, base_rgb, suns, ambient, saturate: bool = True,

@@ -300,7 +300,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     caster_boxes = world_boxes(casters)
     receiver_corners, caster_corners = receiver_boxes.reshape(-1, 3), caster_boxes.reshape(-1, 3)
     settings = snapshot.values.shadows
-    caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o)) for o in casters)
+    caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o),
+                        tuple((m.drawn, m.shadow_backface_culling) for m in o.materials)) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []
@@ -394,8 +395,15 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             for ob in shadow.casters[cascade.index]:
                 shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
                 for material, batch in mesh_buffers(ctx.meshes, ob.entry, ob.name).triangle_batches.items():
+                    look = ob.material(material)
+                    if not look.drawn:  # a volume casts no surface shadow
+                        continue
+                    # Backface Culling > Shadow: faces turned away from the light cast nothing
+                    gpu.state.face_culling_set(("FRONT" if ob.mirrored else "BACK") if look.shadow_backface_culling
+                                               else "NONE")
                     batch.draw(shader)
                     ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+                gpu.state.face_culling_set("NONE")
             if shadow.is_sun:
                 fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
                 shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)

@@ -1,0 +1,126 @@
+"""What of a scene Shader Demo does not draw, named in the frame's warnings (or its `skipped` list) so
+no image is silently wrong: camera depth of field, motion blur, Freestyle, a view layer's samples,
+world volumes, light features the lights do not take (temperature, exposure, diffuse factor, light
+linking, a point light's shadow), particle hair, volumes, Grease Pencil, light probes, opaque
+shadows of transparent materials. docs/manual.md's "Every scene feature" table lists what each
+feature becomes; the materials' own (Principled layers, normal inputs, volumes) are named by
+scene/materials.py. Every value is read through the boundary (its Blender limits)."""
+
+from __future__ import annotations
+
+from . import boundary
+
+GREASE_PENCIL = "Grease Pencil objects are not drawn"
+NOT_DRAWN_TYPES = {"GREASEPENCIL": GREASE_PENCIL, "GPENCIL": GREASE_PENCIL}
+LIGHT_PROBES = "light probes are not used (there is no indirect light: the World's colour is the ambient)"
+
+
+def _value(struct, name: str, owner: str, report: boundary.Report, default=None):
+    """struct.name through the boundary (Blender's own limits); `default` where the version has none."""
+    if struct is None or struct.bl_rna.properties.get(name) is None:
+        return default
+    return boundary.check_value(struct, name, None, owner, report)
+
+
+def frame_notes(scene, view_layer, camera_object, purpose: str, report: boundary.Report) -> list[str]:
+    """The frame's camera, render and view layer settings that are not drawn, one line each."""
+    notes = []
+    render = scene.render
+    scene_owner, layer_owner = f"scene '{scene.name}'", f"view layer '{view_layer.name}'"
+    if camera_object is not None and camera_object.type == "CAMERA":
+        dof = camera_object.data.dof
+        if _value(dof, "use_dof", f"camera '{camera_object.name}'", report, False):
+            notes.append(f"camera '{camera_object.name}': depth of field (Camera > Depth of Field) is not drawn: "
+                         "everything is in focus")
+    if _value(render, "use_motion_blur", scene_owner, report, False) and \
+            _value(view_layer, "use_motion_blur", layer_owner, report, True):
+        notes.append(f"{scene_owner}: motion blur (Render > Motion Blur) is not drawn: each frame is one instant")
+    if _value(render, "use_freestyle", scene_owner, report, False) and \
+            _value(view_layer, "use_freestyle", layer_owner, report, True):
+        notes.append(f"{scene_owner}: Freestyle lines are not drawn (the Outline effect draws lines of its own)")
+    samples = _value(view_layer, "samples", layer_owner, report, 0)
+    if purpose == "RENDER" and samples:
+        notes.append(f"{layer_owner}: its Samples override ({samples}) is not read: Shader Demo's Sampling > "
+                     "Render is used")
+    world = layer_world(scene, view_layer)
+    if world is not None and world_volume(world):
+        notes.append(f"world '{world.name}': its Volume (world fog) is not drawn")
+    return notes
+
+
+def layer_world(scene, view_layer):
+    """The World a view layer renders: its World Override, else the scene's."""
+    override = getattr(view_layer, "world_override", None)
+    return override if override is not None else scene.world
+
+
+def world_volume(world) -> bool:
+    tree = world.node_tree
+    if tree is None:
+        return False
+    outputs = [n for n in tree.nodes if n.type == "OUTPUT_WORLD" and n.target in {"ALL", "EEVEE"}]
+    output = next((n for n in outputs if n.is_active_output), outputs[0] if outputs else None)
+    volume = output.inputs.get("Volume") if output is not None else None
+    return volume is not None and volume.is_linked and not volume.links[0].is_muted
+
+
+def volume_note(ob, original) -> str:
+    """The warning for a volume (a Volume object, or Geometry Nodes' Mesh to Volume), naming its materials."""
+    names = [slot.material.name for slot in ob.material_slots if slot.material is not None]
+    materials = f" (material {', '.join(repr(n) for n in names)})" if names else ""
+    return f"object '{original.name}': its volume{materials} is not drawn (volumes are not drawn)"
+
+
+def light_notes(ob, report: boundary.Report) -> list[str]:
+    """What of light object `ob` the frame's lights do not take (scene/lights.py)."""
+    light, owner = ob.data, f"light '{ob.name}'"
+    notes = []
+    if _value(light, "use_temperature", owner, report, False):
+        notes.append(f"{owner}: its colour temperature ({_value(light, 'temperature', owner, report):g} K) is not "
+                     "applied: its Color is used")
+    exposure = _value(light, "exposure", owner, report, 0.0)
+    if exposure:
+        notes.append(f"{owner}: its Exposure ({exposure:g}) is not applied")
+    diffuse = _value(light, "diffuse_factor", owner, report, 1.0)
+    if diffuse != 1.0:
+        notes.append(f"{owner}: its Diffuse factor ({diffuse:g}) is not applied")
+    if light.type == "POINT" and _value(light, "use_shadow", owner, report, False):
+        notes.append(f"{owner}: point lights cast no shadow here (its Shadow is on)")
+    linking = getattr(ob.original, "light_linking", None)
+    if linking is not None and (linking.receiver_collection is not None or linking.blocker_collection is not None):
+        notes.append(f"{owner}: its light linking (receivers, blockers) is not applied: it lights and is "
+                     "blocked by everything")
+    return notes
+
+
+def hair_notes(ob, view_layer) -> list[dict]:
+    """skipped entries for the particle hair of mesh object `ob` (its Particle Systems of type Hair,
+    shown in renders), when the view layer renders hair (Filter > Strands, `use_strand`)."""
+    if not getattr(view_layer, "use_strand", True):
+        return []
+    out = []
+    modifiers = {m.particle_system.name: m for m in ob.modifiers if m.type == "PARTICLE_SYSTEM"}
+    for system in ob.particle_systems:
+        modifier = modifiers.get(system.name)
+        if system.settings.type == "HAIR" and system.settings.render_type == "PATH" and (
+                modifier is None or modifier.show_render):
+            out.append({"object": ob.original.name,
+                        "reason": f"particle system '{system.name}' (hair, {len(system.particles)} strands) is not "
+                                  "drawn"})
+    return out
+
+
+def transparent_shadow_notes(objects, shadowed: bool) -> list[str]:
+    """One line per material of a shadow-casting object whose alpha is below 1 (or from an image), when
+    a light casts shadows: its shadow is the whole surface's (EEVEE's Transparent Shadows are not drawn)."""
+    if not shadowed:
+        return []
+    names = {}
+    for ob in objects:
+        if not ob.visible_shadow or not ob.values.shadows.cast:
+            continue
+        for look in ob.materials:
+            if look.drawn and (look.base_color[3] < 1.0 or look.alpha_from_image or look.blend == "CLIP"):
+                names.setdefault(look.name, None)
+    return [f"material '{name}': its shadow is cast by the whole surface (transparent shadows are not drawn)"
+            for name in names]
