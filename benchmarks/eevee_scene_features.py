@@ -16,7 +16,6 @@ reference).
 from __future__ import annotations
 
 import argparse
-import base64
 import json
 import sys
 import tempfile
@@ -35,15 +34,6 @@ import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.core import compat  # noqa: E402
 
 ENGINES = {"eevee": compat.EEVEE_ENGINE, "workbench": "BLENDER_WORKBENCH", "ours": "SHADERDEMO"}
-
-
-def pack_mask(mask: np.ndarray) -> str:
-    return base64.b64encode(np.packbits(mask.astype(bool).ravel()).tobytes()).decode()
-
-
-def unpack_mask(text: str, shape: tuple) -> np.ndarray:
-    bits = np.unpackbits(np.frombuffer(base64.b64decode(text), np.uint8))
-    return bits[: shape[0] * shape[1]].reshape(shape).astype(bool)
 
 
 def rounded(values) -> list:
@@ -105,7 +95,7 @@ def main() -> None:
             reference = cases.coverage(images["workbench"])
             row["iou_with_workbench"] = {label: round(cases.iou(cases.coverage(images[label]), reference), 4)
                                          for label in ("eevee", "ours")}
-            masks[name] = {"shape": list(reference.shape), "workbench": pack_mask(reference)}
+            masks[name] = {"shape": list(reference.shape), "workbench": cases.pack_mask(reference)}
         results[name] = row
         print(f"{name:28s} EEVEE {row['eevee']}  Workbench {row['workbench']}  ours {row['ours']}"
               + (f"  IoU with Workbench {row['iou_with_workbench']}" if keep_mask else ""), flush=True)

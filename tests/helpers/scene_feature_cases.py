@@ -11,6 +11,7 @@ light units (a diffuse albedo renders as itself), a black World, the Standard vi
 
 from __future__ import annotations
 
+import base64
 import math
 
 import bpy
@@ -31,6 +32,16 @@ def coverage(image: np.ndarray) -> np.ndarray:
 def iou(a: np.ndarray, b: np.ndarray) -> float:
     union = np.logical_or(a, b).sum()
     return float(np.logical_and(a, b).sum() / union) if union else 1.0
+
+
+def pack_mask(mask: np.ndarray) -> str:
+    """A boolean image as text (its bits, base64): how tests/data/scene_features.json keeps Workbench's."""
+    return base64.b64encode(np.packbits(mask.astype(bool).ravel()).tobytes()).decode()
+
+
+def unpack_mask(text: str, shape) -> np.ndarray:
+    bits = np.unpackbits(np.frombuffer(base64.b64decode(text), np.uint8))
+    return bits[: shape[0] * shape[1]].reshape(tuple(shape)).astype(bool)
 
 
 def one_sample(scene, size: int) -> None:
