@@ -88,6 +88,7 @@ RULES: dict[str, dict[str, Rule]] = {
         "use_backface_culling": ANY,  # Settings > Backface Culling > Camera
         "use_backface_culling_shadow": ANY,  # > Shadow
         "use_transparency_overlap": ANY,  # Show Backface (Blended)
+        "use_transparent_shadow": ANY,  # Transparent Shadows
     },
     "light": {  # Light datablock (Blender's own properties)
         "type": ANY,
@@ -409,11 +410,13 @@ def material_color(material, report: Report) -> tuple:
         material, "diffuse_color", RULES["material"]["diffuse_color"], f"material '{material.name}'", report))
 
 
-MATERIAL_FLAGS = ("use_backface_culling", "use_backface_culling_shadow", "use_transparency_overlap")
+MATERIAL_FLAGS = ("use_backface_culling", "use_backface_culling_shadow", "use_transparency_overlap",
+                  "use_transparent_shadow")
 
 
 def material_flags(material, report: Report) -> Checked:
-    """A material's Backface Culling (camera, shadow) and Show Backface, checked once per frame."""
+    """A material's Backface Culling (camera, shadow), Show Backface and Transparent Shadows, checked once
+    per frame."""
     return report.cached(("material flags", material.as_pointer()), lambda: Checked(
         material, "material", f"material '{material.name}'", report, fields=MATERIAL_FLAGS))
 

@@ -37,6 +37,7 @@ class MaterialLook:
     backface_culling: bool = False  # Settings > Backface Culling > Camera: back faces not drawn
     shadow_backface_culling: bool = False  # > Shadow: back faces (seen from the light) cast no shadow
     show_backface: bool = True  # Show Backface (Blended): off, only the object's nearest surface blends
+    transparent_shadow: bool = True  # Transparent Shadows (EEVEE's, not drawn: the whole surface casts)
     unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
     name: str = ""  # the material's name ('' for the default look)
 
@@ -62,7 +63,8 @@ def _look(material, report: boundary.Report) -> MaterialLook:
     look = replace(_read_look(material, report), pass_index=int(material.pass_index), name=material.name,
                    backface_culling=bool(flags.use_backface_culling),
                    shadow_backface_culling=bool(flags.use_backface_culling_shadow),
-                   show_backface=bool(flags.use_transparency_overlap))
+                   show_backface=bool(flags.use_transparency_overlap),
+                   transparent_shadow=bool(flags.use_transparent_shadow))
     if look.unread:
         report.warnings.append(f"material '{material.name}': {'; '.join(look.unread)}")
     return look

@@ -111,8 +111,9 @@ def hair_notes(ob, view_layer) -> list[dict]:
 
 
 def transparent_shadow_notes(objects, shadowed: bool) -> list[str]:
-    """One line per material of a shadow-casting object whose alpha is below 1 (or from an image), when
-    a light casts shadows: its shadow is the whole surface's (EEVEE's Transparent Shadows are not drawn)."""
+    """One line per material of a shadow-casting object whose alpha is below 1 (or from an image, or
+    clipped) and whose Transparent Shadows is on, when a light casts shadows: its shadow is the whole
+    surface's (EEVEE's transparent shadows are not drawn; with the setting off EEVEE's is the same)."""
     if not shadowed:
         return []
     names = {}
@@ -120,7 +121,8 @@ def transparent_shadow_notes(objects, shadowed: bool) -> list[str]:
         if not ob.visible_shadow or not ob.values.shadows.cast:
             continue
         for look in ob.materials:
-            if look.drawn and (look.base_color[3] < 1.0 or look.alpha_from_image or look.blend == "CLIP"):
+            if look.drawn and look.transparent_shadow and (
+                    look.base_color[3] < 1.0 or look.alpha_from_image or look.blend == "CLIP"):
                 names.setdefault(look.name, None)
     return [f"material '{name}': its shadow is cast by the whole surface (transparent shadows are not drawn)"
             for name in names]

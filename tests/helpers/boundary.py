@@ -43,6 +43,7 @@ def breaks_rule(struct, name, kind) -> bool:
     rules = boundary.RULES[kind] if isinstance(kind, str) else kind
     rule = rules.get(name) or boundary.ANY
     values = [float(v) for v in read] if info.length else [float(read)]
-    lows = boundary._per_component(rule.low, info.low, len(values))
-    highs = boundary._per_component(rule.high, info.high, len(values))
+    single = info.kind == "FLOAT"  # a float32 property: its rule's bounds are float32 too
+    lows = boundary._per_component(rule.low, info.low, len(values), single)
+    highs = boundary._per_component(rule.high, info.high, len(values), single)
     return any(not math.isfinite(v) or v < lo or v > hi for v, lo, hi in zip(values, lows, highs))

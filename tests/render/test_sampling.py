@@ -16,6 +16,7 @@ from helpers.scenes import cube, ortho_camera, sphere, sun
 from helpers.viewport import Viewport
 
 from shaderdemo_addon.blender import engine
+from shaderdemo_addon.render.renderer import get_renderer
 from shaderdemo_addon.effects.sampling import sample_offsets
 from shaderdemo_addon.scene.snapshot import read_frame_values
 from shaderdemo_addon import effects
@@ -123,6 +124,31 @@ def test_static_work_runs_once_per_frame(addon, scene):
     again = addon.last_frame_stats()
     assert again["extracted"] == [] and "shadow_depth:Shadowed" not in again["pass_runs"]  # cached across frames
     assert again["pass_runs"]["lit_objects"] == 16
+
+
+def test_triangles_and_draws_are_one_images(addon, scene):
+    """Finding 10: Last Frame's triangles and draw calls were summed over the samples (a 14-triangle scene
+    showed 121 at 8 samples). They are one image's: every pass once (a sample's surfaces, the frame's shadow
+    maps, the resolve), the same at 1 and at 8 samples, the sum of the per-pass numbers; all the samples'
+    draws (and the accumulation's) are `*_all_samples`."""
+    ortho_camera(scene)
+    cube(scene, "Box")  # 12 triangles
+    floor = cube(scene, "Floor", size=4.0)
+    floor.location.z = -2.0
+    sun(scene, "Shadowed", (0.5, 0.5, 0.5), (0.5, -0.3, 1.0), shadow=True)
+    counts = {}
+    for samples in (1, 8):
+        scene.shaderdemo.sampling.render_samples = samples
+        get_renderer().forget_scene_data()  # the shadow map drawn in both frames
+        bpy.ops.render.render(write_still=False, scene=scene.name)
+        stats = addon.last_frame_stats()
+        counts[samples] = stats["triangles"], stats["draw_calls"]
+        assert stats["triangles"] == sum(stats["pass_triangles"].values())
+        assert stats["draw_calls"] == sum(stats["pass_draw_calls"].values())
+        assert stats["pass_triangles"]["lit_objects"] == 24 and stats["pass_draw_calls"]["lit_objects"] == 2
+        runs = stats["pass_runs"]
+        assert stats["triangles_all_samples"] >= sum(stats["pass_triangles"][p] * runs[p] for p in runs)
+    assert counts[1] == counts[8] == (48, 4)  # the box and the floor, in the surfaces and the shadow map
 
 
 def test_blur_resolves_once_and_widgets_per_sample(addon, scene):

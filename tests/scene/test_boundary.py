@@ -61,12 +61,14 @@ def everything(addon):
         material.use_nodes = True
     material.node_tree.nodes["Principled BSDF"].inputs["Alpha"].default_value = 0.5
     material.surface_render_method = "BLENDED"
+    material.use_transparent_shadow = False  # an opaque shadow, as ours (else named in the warnings)
     sun(scene, "Sun", (1.0, 0.9, 0.8), (0.3, -0.4, 1.0), 1.0, shadow=True)
     spot = add_spot(scene, "Spot", (-2.0, -2.0, 4.0), (0.0, 0.0, 0.0), power=400.0, distance=12.0, shadow=True)
     spot.data.shaderdemo.local_lights.use_specular = True
     point = link(scene, "Point", bpy.data.lights.new("Point", "POINT"))
     point.location = (1.0, -2.0, 2.0)
     point.data.energy = 200.0
+    point.data.use_shadow = False  # point lights cast no shadow map here (else named in the warnings)
     point.data.shaderdemo.local_lights.use_specular = True
     point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"
     view_layer = scene.view_layers[0]  # every render pass we make (scene/render_passes.py), a light group
@@ -257,7 +259,8 @@ def test_a_camera_that_cannot_make_an_image_is_a_user_error(addon, everything, k
             setattr(camera, name, value)
             read = getattr(camera, name)
             rule = boundary.RULES["camera"][name]
-            bad = not math.isfinite(read) or not rule.low <= read <= rule.high
+            low, high = (float(np.float32(v)) for v in (rule.low, rule.high))  # a float32 property's bounds
+            bad = not math.isfinite(read) or not low <= read <= high
             if name == "clip_end":
                 bad = bad or read <= camera.clip_start
             if name == "clip_start":
@@ -358,3 +361,28 @@ def test_a_non_finite_world_background_node_in_blender_units(addon, everything):
         everything.shaderdemo.light_units = units
         everything.world, everything.shaderdemo.use_background_override = None, True
         bpy.data.worlds.remove(world)
+
+
+def test_a_float_propertys_own_minimum_passes_its_rule(addon, scene):
+    """Finding 10: the Wavelength at its own UI minimum (0.01, which Blender keeps as the float32
+    0.0099999998) was rejected as out of range by the rule's float64 0.01 and replaced by the default 2:
+    the wave drawn was another. A rule's bounds are compared in the property's float32; a shorter
+    wavelength set through the ID property is still replaced, with a warning."""
+    plane = link(scene, "Water", bpy.data.meshes.new("Water"))
+    plane.data.from_pydata([(x, y, 0.0) for y in np.linspace(-1, 1, 41) for x in np.linspace(-1, 1, 41)], [],
+                           [(j * 41 + i, j * 41 + i + 1, (j + 1) * 41 + i + 1, (j + 1) * 41 + i)
+                            for j in range(40) for i in range(40)])
+    ortho_camera(scene, 3.0, (0.0, -4.0, 4.0), (math.radians(45), 0.0, 0.0))  # from above at 45 degrees
+    sun(scene, "Sun", (1.0, 1.0, 1.0), (1.0, -0.5, 1.0))
+    wave = plane.shaderdemo.wave
+    wave.enabled, wave.height = True, 0.3
+    wave.length = boundary.MIN_WAVELENGTH  # through RNA, as the UI's minimum
+    assert wave.length != boundary.MIN_WAVELENGTH  # float32 0.0099999998
+    shortest = addon.render_image(scene, 32, 32)
+    stats = addon.last_frame_stats()
+    assert stats["invalid_values"] == [] and not any("length" in w for w in stats["warnings"])
+    wave.length = 2.0
+    assert not np.allclose(addon.render_image(scene, 32, 32), shortest)  # not the default's wave
+    wave["length"] = 0.001  # an ID property below the rule: replaced by the default, named
+    assert np.allclose(addon.render_image(scene, 32, 32), addon.render_image(scene, 32, 32))
+    assert [v["property"] for v in addon.last_frame_stats()["invalid_values"]] == ["wave.length"]
