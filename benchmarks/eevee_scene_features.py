@@ -7,7 +7,8 @@ Every case is rendered by EEVEE, Workbench and Shader Demo at one unjittered sam
 32-bit EXR read back): point clouds of small and varying radii (covered share of the frame, and the
 IoU of the covered pixels with Workbench's), Backface Culling, Show Backface, Shadow Backface
 Culling, the view layer's Material Override, volume-only materials, a fog box, Mesh to Volume,
-particle hair (covered share) and an Image Texture whose file is missing. Prints a table and the
+particle hair (covered share), an Image Texture whose file is missing, the view layer's World
+Override, Sky and Surfaces, and a default Principled's highlight (which ours does not draw). Prints a table and the
 constants for the test; writes DIR/eevee_scene_features.json, and with --write-test-data the covered
 pixels of Workbench's point-cloud images into tests/data/scene_features.json (the test's IoU
 reference).
@@ -63,6 +64,7 @@ def case_table(folder: Path) -> dict:
         "world override": (cases.world_override, lambda i: rounded(cases.corner_and_centre(i)), False),
         "no sky": (cases.no_sky, lambda i: rounded(cases.corner_and_centre(i)), False),
         "no surfaces": (cases.no_surfaces, lambda i: rounded(cases.corner_and_centre(i)), False),
+        "default principled": (cases.default_principled, lambda i: rounded(cases.centre(i)), False),
     })
     return table
 

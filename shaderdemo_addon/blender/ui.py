@@ -162,7 +162,7 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
         if "samples" in stats:
             cancelled = ", cancelled" if stats.get("samples_cancelled") else ""
             col.label(text=f"Samples {stats['samples']} / {stats['samples_target']}{cancelled}")
-        col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws")
+        col.label(text=f"{stats['triangles']:,} triangles, {stats['draw_calls']} draws an image")
         memory = sum(t["bytes"] for t in stats["textures"]) / 2**20
         col.label(text=f"{len(stats['textures'])} targets, {memory:.1f} MiB")
         cached = stats.get("cached", {})

@@ -367,3 +367,17 @@ def no_surfaces(scene):
 def corner_and_centre(image: np.ndarray) -> list:
     """RGBA of the corner (the World) and of the centre (the plane)."""
     return [image[:4, :4].reshape(-1, 4).mean(axis=0).tolist(), centre(image)]
+
+
+def default_principled(scene):
+    """The lit plane with a new material's Principled as Blender makes it (Roughness 0.5, Specular IOR Level
+    0.5) under the sun as Blender makes it (Specular 1): what EEVEE's highlight of a sun straight above,
+    seen from straight above, makes of the diffuse 0.8 that ours draws."""
+    plane = material_cases.base_scene(scene)
+    next(o for o in scene.objects if o.type == "LIGHT").data.specular_factor = 1.0
+    material = bpy.data.materials.new("Default")
+    if material.node_tree is None or not material.node_tree.nodes:
+        material.use_nodes = True
+    plane.data.materials.append(material)
+    one_sample(scene, 32)
+    scene.render.film_transparent = False
