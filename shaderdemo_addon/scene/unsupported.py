@@ -75,6 +75,8 @@ def light_notes(ob, report: boundary.Report) -> list[str]:
     """What of light object `ob` the frame's lights do not take (scene/lights.py)."""
     light, owner = ob.data, f"light '{ob.name}'"
     notes = []
+    if light.type not in {"SUN", "SPOT", "POINT"}:  # not drawn at all (scene/lights.py says so)
+        return notes
     if _value(light, "use_temperature", owner, report, False):
         notes.append(f"{owner}: its colour temperature ({_value(light, 'temperature', owner, report):g} K) is not "
                      "applied: its Color is used")

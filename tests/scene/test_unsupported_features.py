@@ -119,9 +119,11 @@ FEATURES = {
     "light diffuse factor": (lambda s: _light(s, "Dim", "SPOT", diffuse_factor=0.5), "light 'Dim': its Diffuse factor (0.5)"),
     "light linking": (_light_linking, "light 'Linked': its light linking"),
 }
-if bpy.app.version >= (4, 5, 0):  # Blender 4.5+ lights: colour temperature, exposure
+LIGHT_PROPERTIES = bpy.types.Light.bl_rna.properties
+if "use_temperature" in LIGHT_PROPERTIES:  # lights of newer Blenders (not 4.2)
     FEATURES["light temperature"] = (lambda s: _light(s, "Warm", "SPOT", use_temperature=True, temperature=2000.0),
                                      "light 'Warm': its colour temperature (2000 K)")
+if "exposure" in LIGHT_PROPERTIES:
     FEATURES["light exposure"] = (lambda s: _light(s, "Bright", "SPOT", exposure=1.0), "light 'Bright': its Exposure (1)")
 
 
