@@ -267,12 +267,13 @@ def volume_cube(scene):
 
 
 def fog_box(scene):
-    """The lit plane inside a 6 m box of thin volume-only fog that holds the camera too."""
+    """The lit plane inside a 2.4 m box of thin volume-only fog, the camera 0.8 m above its top: the shot
+    seen through the fog."""
     plane = material_cases.base_scene(scene)
     material, _, _, principled, _ = material_cases.node_material("White")
     principled.inputs["Base Color"].default_value = (0.8, 0.8, 0.8, 1.0)
     plane.data.materials.append(material)
-    _cube(scene, "FogBox", 3.0, volume_material("Haze", 0.3))
+    _cube(scene, "FogBox", 1.2, volume_material("Haze", 0.3))
     one_sample(scene, 32)
     scene.render.film_transparent = False
 

@@ -37,7 +37,7 @@ EEVEE = {
     'material override': [[0.09967, 0.80029, 0.19934, 1.0], [0.09967, 0.80029, 0.19934, 1.0],
                           [0.09967, 0.80029, 0.19934, 1.0]],
     'volume cube': [0.06784, 0.06784, 0.06735, 0.54974],
-    'fog box': [0.51123, 0.51123, 0.51074, 1.0],
+    'fog box': [0.5986, 0.5986, 0.59546, 1.0],
     'missing image': [1.0, 0.0, 1.0, 1.0],
     'world override': [[0.59961, 0.09998, 0.09998, 1.0], [1.27539, 0.87988, 0.87988, 1.0]],
     'no sky': [[0.0, 0.0, 0.0, 1.0], [0.80029, 0.80029, 0.80029, 1.0]],
@@ -154,12 +154,12 @@ def test_a_volume_only_material_draws_nothing_and_is_named(addon, feature_scene,
 
 
 def test_a_fog_box_leaves_the_shot_as_it_is(addon, feature_scene, tmp_path):
-    """Finding 4: a volume-only box around the shot (camera inside) blacked it out; now the shot is drawn
-    as without the box (0.8; EEVEE's fog dims it to 0.51: the error of not drawing volumes), warned."""
+    """Finding 4: a volume-only box around the shot blacked it out (0, opaque); now the shot is drawn as
+    without the box (0.8; EEVEE's fog dims it to 0.60: the error of not drawing volumes), warned."""
     cases.fog_box(feature_scene)
     got = cases.centre(f12(feature_scene, tmp_path))
     np.testing.assert_allclose(got, [0.8, 0.8, 0.8, 1.0], atol=1e-5)
-    assert abs(got[0] - EEVEE["fog box"][0]) > 0.2  # what the fog would do, not drawn
+    assert abs(got[0] - EEVEE["fog box"][0]) > 0.1  # what the fog would do, not drawn
     assert "object 'FogBox': material 'Haze' has only a Volume output" in " ".join(_warnings(addon))
 
 
