@@ -141,8 +141,6 @@ class VIEW3D_PT_shaderdemo_light(ShaderDemoPanel, bpy.types.Panel):
             col = layout.column(heading="Cone")
             col.prop(light, "spot_size", text="Size")
             col.prop(light, "spot_blend", text="Blend")
-        if light.type == "POINT":
-            layout.label(text="Point lights cast no shadow map here", icon="INFO")
 
 
 class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):

@@ -68,7 +68,6 @@ def everything(addon):
     point = link(scene, "Point", bpy.data.lights.new("Point", "POINT"))
     point.location = (1.0, -2.0, 2.0)
     point.data.energy = 200.0
-    point.data.use_shadow = False  # point lights cast no shadow map here (else named in the warnings)
     point.data.shaderdemo.local_lights.use_specular = True
     point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"
     view_layer = scene.view_layers[0]  # every render pass we make (scene/render_passes.py), a light group
