@@ -72,6 +72,14 @@ class LocalLight:
         return FALLOFF_CODES[self.falloff]
 
 
+# Read only while Use Temperature is on: the blackbody colour is part of the light's colour, so a
+# temperature that is not a number leaves the light out, as a colour that is not one does.
+TEMPERATURE_RULES = {
+    "temperature": boundary.number(None, None, boundary.CLAMP, boundary.SKIP),  # Blender's 800 .. 20000 K
+    "temperature_color": boundary.LIGHT_VALUE,  # Blender's blackbody of it (Light.temperature_color)
+}
+
+
 def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> None:
     """Add light object `ob` (world matrix `world`) to the snapshot's suns or local lights, its values
     checked at the boundary (`light_settings`: the effects' (effect, Settings) on lights)."""
@@ -87,8 +95,12 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         snapshot.warnings.append(f"light '{ob.name}' has a degenerate transform and was ignored")
         return
     color = np.array(light.color, dtype=np.float64) * light.energy * 2.0 ** float(getattr(light, "exposure", 0.0))
-    if getattr(light, "use_temperature", False):  # 4.5+; its blackbody colour checked by the boundary
-        color = color * np.array(light.temperature_color, dtype=np.float64)
+    if getattr(light, "use_temperature", False):  # 4.5+: Blender's blackbody colour, through the boundary
+        try:
+            tint = boundary.Checked(ob.data, TEMPERATURE_RULES, f"light '{ob.name}'", snapshot.report, "light")
+        except boundary.Skip:  # a temperature that is not a number: the light is not used, with a warning
+            return
+        color = color * np.array(tint.temperature_color, dtype=np.float64)
     units = snapshot.values.light_units
     group = getattr(ob.original, "lightgroup", "")
     links = dict(receivers=link_set(ob, "receiver"), blockers=link_set(ob, "blocker"))
@@ -116,14 +128,14 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         specular_strength=float(settings.local_lights.specular_strength) if settings.local_lights.use_specular else 0.0,
         specular_hardness=float(settings.local_lights.specular_hardness),
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
-        casts_shadow=bool(light.use_shadow) and spot, shadow_resolution=int(settings.shadows.resolution),
+        casts_shadow=bool(light.use_shadow), shadow_resolution=int(settings.shadows.resolution),
         uid=ob.original.session_uid, light_group=group, diffuse_factor=float(light.diffuse_factor),
         specular_factor=float(light.specular_factor), **links,
     ))
 
 
 # What a light says that is not drawn, off its default (a default is never warned about): a sun's
-# Angle above its default and a spot's Radius with a shadow drawn (soft shadows: the shadow is hard), a
+# Angle above its default and a spot's or point's Radius with a shadow drawn (soft shadows: hard), a
 # shadow's Filter (EEVEE's: the scene's Shadow filter is used), a spot's Square cone (it is round).
 # EEVEE's shadow-map quality settings (resolution limit, jitter) do not change what is shadowed: not warned.
 def not_drawn(name: str, light, data) -> list[str]:
@@ -134,14 +146,14 @@ def not_drawn(name: str, light, data) -> list[str]:
     def warn(prop: str, shown: str, what: str, instead: str) -> None:
         out.append(f"light '{name}': {prop} = {shown} ({what}) is not drawn: {instead}")
 
-    shadow = bool(light.use_shadow) and light.type in {"SUN", "SPOT"}  # the lights whose shadow is drawn
+    shadow = bool(light.use_shadow)  # sun, spot and point lights: their shadow is drawn
 
     def default(prop: str) -> float:
         return float(data.bl_rna.properties[prop].default)
 
     if shadow and light.type == "SUN" and light.angle > default("angle") + 1e-6:
         warn("angle", f"{np.degrees(light.angle):.3g} deg", "a soft shadow", "its shadow is hard")
-    if shadow and light.type == "SPOT" and light.shadow_soft_size > 0.0:
+    if shadow and light.type in {"SPOT", "POINT"} and light.shadow_soft_size > 0.0:
         warn("shadow_soft_size", f"{light.shadow_soft_size:g}", "a soft shadow", "its shadow is hard")
     if shadow and light.shadow_filter_radius != default("shadow_filter_radius"):
         warn("shadow_filter_radius", f"{light.shadow_filter_radius:g}", "EEVEE's shadow filter",

@@ -14,8 +14,8 @@ import math
 import bpy
 import numpy as np
 import pytest
-from helpers.exr import passes_of, read_exr
-from helpers.scenes import cube, link, material, ortho_camera, ortho_pixel_centres, sun, unit
+from helpers.exr import layer_passes
+from helpers.scenes import cube, link, material, ortho_camera, ortho_pixel_centres, sun
 from helpers.renders import f12, multilayer_exr
 
 from shaderdemo_addon.blender.demos import add_mesh
@@ -38,7 +38,7 @@ def render_passes(scene, tmp_path, name="passes.exr", **flags) -> tuple[dict, di
         setattr(owner, flag, value)
     multilayer_exr(scene, tmp_path / name)
     f12(scene, view_layer, write_still=True)
-    return passes_of(read_exr(tmp_path / name), view_layer.name), last_frame_stats()
+    return layer_passes(tmp_path / name, view_layer.name), last_frame_stats()
 
 
 def plane(scene, name, size, z, color=(0.8, 0.8, 0.8, 1.0)):
@@ -307,11 +307,11 @@ def test_an_animation_writes_the_passes_of_every_frame_and_layer(addon, scene, t
     multilayer_exr(scene, tmp_path / "frame_")
     scene.frame_start, scene.frame_end = 1, 2
     f12(scene, first_layer, animation=True)
-    frames = [read_exr(tmp_path / f"frame_{n:04d}.exr") for n in (1, 2)]
-    depths = [passes_of(c, first_layer.name)["Depth"][SIZE // 2, SIZE // 2, 0] for c in frames]
+    frames = [tmp_path / f"frame_{n:04d}.exr" for n in (1, 2)]
+    depths = [layer_passes(path, first_layer.name)["Depth"][SIZE // 2, SIZE // 2, 0] for path in frames]
     assert np.allclose(depths, [9.5, 7.5], rtol=1e-4)
-    for channels in frames:
-        normals = passes_of(channels, "Normals")
+    for path in frames:
+        normals = layer_passes(path, "Normals")
         assert "Depth" not in normals and np.allclose(normals["Normal"][SIZE // 2, SIZE // 2], [0, 0, 1], atol=1e-3)
 
 
@@ -324,7 +324,7 @@ def test_each_stereo_view_has_its_own_passes(addon, scene, tmp_path):
     multilayer_exr(scene, tmp_path / "stereo.exr")
     scene.render.image_settings.views_format = "INDIVIDUAL"
     f12(scene, scene.view_layers[0], write_still=True)
-    depths = {view: passes_of(read_exr(tmp_path / f"stereo_{view}.exr"))["Depth"][..., 0] for view in "LR"}
+    depths = {view: layer_passes(tmp_path / f"stereo_{view}.exr", "ViewLayer")["Depth"][..., 0] for view in "LR"}
     for depth in depths.values():  # the cube's front face, 2.75 in front of both eyes
         front = np.abs(depth - 2.75) < 1e-3
         assert front.sum() > 20

@@ -13,6 +13,7 @@ def render_to_exr(scene, path, as_active: bool = False) -> np.ndarray:
     scene.render.filepath = str(path)
     settings = scene.render.image_settings
     settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
+    settings.exr_codec = "ZIP"  # Blender's default (a scene made by bpy.data.scenes.new starts at NONE)
     if as_active:
         with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
             bpy.ops.render.render(write_still=True)
@@ -33,13 +34,14 @@ def load_exr(path) -> np.ndarray:
 
 
 def multilayer_exr(scene, path) -> None:
-    """F12 output as an uncompressed 32-bit multilayer EXR (5.0: a media type; before: a file format)."""
+    """F12 output as a 32-bit multilayer EXR at Blender's default codec, ZIP (the startup file's; a scene
+    made by bpy.data.scenes.new starts at NONE), read by tests/helpers/exr.py (5.0: a media type; before: a file format)."""
     settings = scene.render.image_settings
     if hasattr(settings, "media_type"):
         settings.media_type = "MULTI_LAYER_IMAGE"
     else:
         settings.file_format = "OPEN_EXR_MULTILAYER"
-    settings.color_depth, settings.exr_codec = "32", "NONE"
+    settings.color_depth, settings.exr_codec = "32", "ZIP"
     scene.render.filepath = str(path)
 
 

@@ -30,7 +30,7 @@ from ...core.cache_lifetime import ExpiresUnusedEntries
 from ...draw.frame_graph import FRAME, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
-from . import cascades
+from . import cascades, point_faces
 
 FILTER_CODES = glsl_enum("SHADOW_FILTER", {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3})  # GLSL: SHADOW_FILTER_PCF3
 MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
@@ -91,19 +91,23 @@ class ShadowMap:
     needs_render: bool = True
     casters: tuple = ()  # per cascade: the casters whose bounds reach its tile
     is_sun: bool = False
+    is_point: bool = False  # six faces (point_faces.py), tiles of a 3 x 2 map
     light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
     source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
 
     @property
+    def columns(self) -> int:
+        return point_faces.COLUMNS if self.is_point else min(len(self.cascades), 2)
+
+    @property
     def size(self) -> tuple[int, int]:
-        """The map's (width, height) in texels: the cascades' tiles."""
-        columns = min(len(self.cascades), 2)
+        """The map's (width, height) in texels: the cascades' (or a point light's faces') tiles."""
         rows = 2 if len(self.cascades) > 2 else 1
-        return self.resolution * columns, self.resolution * rows
+        return self.resolution * self.columns, self.resolution * rows
 
     def tile_origin(self, index: int) -> tuple[int, int]:
-        return (index % 2) * self.resolution, (index // 2) * self.resolution
+        return (index % self.columns) * self.resolution, (index // self.columns) * self.resolution
 
     @property
     def cascaded(self) -> bool:
@@ -302,7 +306,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
     caster_boxes = world_boxes(casters)
     receiver_corners = receiver_boxes.reshape(-1, 3)
     settings = snapshot.values.shadows
-    caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o)) for o in casters)
+    caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o),
+                        tuple((m.drawn, m.shadow_backface_culling) for m in o.materials)) for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []
@@ -333,6 +338,12 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
             local = light_boxes @ light_view[:3, :3].T + light_view[:3, 3]
             low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
             members = [blocking[np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1)] for c in fits]
+        elif light.kind == "POINT":
+            # six faces share the map, 3 x 2: half the Shadow Map resolution each (a spot's memory x 1.5)
+            resolution = min(resolution // 2, limit // point_faces.COLUMNS)
+            fits = point_faces.point_faces(light, np.concatenate([receiver_corners, light_boxes.reshape(-1, 3)]),
+                                           resolution, _perspective)
+            members = [blocking] * point_faces.FACES
         else:
             matrix, near, far, texel_span = fit_spot(light, receiver_corners, light_boxes.reshape(-1, 3))
             fits = [cascades.CascadeFit(index=0, view_projection=matrix, near=near, far=far, world_size=texel_span,
@@ -348,6 +359,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
+                           is_point=not is_sun and light.kind == "POINT",
                            light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
                            view_distance=view_distance,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
@@ -402,8 +414,15 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             for ob in shadow.casters[cascade.index]:
                 shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
                 for material, batch in mesh_buffers(ctx.meshes, ob.entry, ob.name).triangle_batches.items():
+                    look = ob.material(material)
+                    if not look.drawn:  # a volume casts no surface shadow
+                        continue
+                    # Backface Culling > Shadow: faces turned away from the light cast nothing
+                    gpu.state.face_culling_set(("FRONT" if ob.mirrored else "BACK") if look.shadow_backface_culling
+                                               else "NONE")
                     batch.draw(shader)
                     ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+                gpu.state.face_culling_set("NONE")
             if shadow.is_sun:
                 fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost
                 shadow.cascade_ms.append((time.perf_counter() - start) * 1000.0)
