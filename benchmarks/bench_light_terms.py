@@ -7,8 +7,8 @@ against another's (the "before"), in interleaved rounds of separate processes.
 
 The scene: 16 UV spheres (2k triangles each) on a floor, 3 suns (one shadowed), a shadowed spot and 4
 point lights, Blender units, 1 sample. Each process renders every variant `--frames` times after a
-warm-up and keeps the median of `lit_objects` (the frame graph's pass time, read-back synced) and of
-the whole frame; `--before DIR` runs DIR's add-on in the other processes (e.g. a checkout of main),
+warm-up and keeps the median and the fastest of `lit_objects` (the frame graph's pass time, read-back
+synced: the fastest is the least disturbed by other load on a shared machine) and the median frame; `--before DIR` runs DIR's add-on in the other processes (e.g. a checkout of main),
 alternating with this one. Prints a table; writes DIR/bench_light_terms.json.
 """
 
@@ -102,7 +102,8 @@ def run_one(repo: str, frames: int, size: int) -> dict:
         frame_ms()  # warm-up: compiles, uploads, shadow maps
         samples = [frame_ms() for _ in range(frames)]
         result[variant] = {"lit_ms": statistics.median(s[0] for s in samples),
-                           "frame_ms": statistics.median(s[1] for s in samples)}
+                           "frame_ms": statistics.median(s[1] for s in samples),
+                           "lit_min_ms": min(s[0] for s in samples)}  # the least disturbed by other load
     sd.unregister()
     return result
 
@@ -128,15 +129,16 @@ def main(argv: list[str]) -> int:
             line = next(l for l in done.stdout.splitlines() if l.startswith("RESULT "))
             runs[name].append(json.loads(line[len("RESULT "):]))
             print(f"round {round_index + 1} {name}: {runs[name][-1]}", flush=True)
-    print(f"\n| checkout | variant | lit_objects ms (median of rounds) | frame ms |")
-    print("|---|---|---|---|")
+    print("\n| checkout | variant | lit_objects ms: median | fastest | frame ms: median |")
+    print("|---|---|---|---|---|")
     table = {}
     for name, results in runs.items():
         for variant in VARIANTS:
             lit = statistics.median(r[variant]["lit_ms"] for r in results)
+            fastest = min(r[variant]["lit_min_ms"] for r in results)
             whole = statistics.median(r[variant]["frame_ms"] for r in results)
-            table[f"{name} {variant}"] = {"lit_ms": lit, "frame_ms": whole}
-            print(f"| {name} | {variant} | {lit:.1f} | {whole:.1f} |")
+            table[f"{name} {variant}"] = {"lit_ms": lit, "lit_min_ms": fastest, "frame_ms": whole}
+            print(f"| {name} | {variant} | {lit:.1f} | {fastest:.1f} | {whole:.1f} |")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench_light_terms.json").write_text(json.dumps({"runs": runs, "table": table}, indent=2))
