@@ -9,11 +9,12 @@ strength-3 sun straight above light_unit_cases' white plane, with Temperature (8
 a colour), Exposure, Diffuse and Specular factors (the specular on a black glossy plane, where EEVEE's
 value is its specular alone: what the tests hold is how it scales), Custom Distance; a blocker over
 the plane with Cast Shadow on and off; and light linking: receiver collections (the floor and a box
-under the light, for a sun, a spot and a point) and blocker collections (the blocker, sun and spot),
-with included, excluded, child-collection and empty entries. Each is an 8x8 EEVEE render (1 sample,
-light threshold 1e-6) of a 1 cm orthographic view, read from 32-bit EXR; its mean rgb is EEVEE's
-value. Cases a Blender does not have the properties for (Temperature, Exposure before 4.5) are left
-out. Prints a table and the Python constants; writes DIR/eevee_light_properties.json.
+under the light) and blocker collections (the blocker), for a sun, a spot and a point, with included,
+excluded, child-collection and empty entries. Each is an 8x8 EEVEE render (1 sample, light threshold
+1e-6) of a 1 cm orthographic view, read from 32-bit EXR; its mean rgb is EEVEE's value. Cases a
+Blender does not have the properties for (Temperature, Exposure before 4.5) are left out. Measured
+on 4.2.23 and 4.5.17 too (docs/benchmarks.md): EEVEE 4.2 ignores light linking, and neither 4.x draws
+the sun's shadow of this 1 cm view. Prints a table and the Python constants; writes DIR/eevee_light_properties.json.
 """
 
 from __future__ import annotations

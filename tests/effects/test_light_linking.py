@@ -1,7 +1,8 @@
 """Light linking as Blender defines it (scene/light_linking.py): a light's receiver collection decides
 which objects it lights (included, excluded, through child collections, an empty collection), its
-blocker collection which objects cast its shadow, for suns, spots and points, on Lit and Cel surfaces,
-against EEVEE's numbers of benchmarks/eevee_light_properties.py (also through F12 and the viewport);
+blocker collection which objects cast its shadow, for suns, spots and points (their six-face maps too),
+on Lit and Cel surfaces, against EEVEE's numbers of benchmarks/eevee_light_properties.py (also through
+F12 and the viewport);
 an unlinked light is exactly as if it were not there for that object, at any of the 32 sun and 16
 spot/point slots; instances follow the object they instance; a light no blocker reaches draws no map."""
 
@@ -78,6 +79,16 @@ EEVEE = {  # benchmarks/eevee_light_properties.py on Blender 5.0.1, llvmpipe (ru
     'sun, blockers: blocker included @ box': (0.955078, 0.955078, 0.955078),
     'spot, blockers: blocker included @ floor': (0, 0, 0),
     'spot, blockers: blocker included @ box': (2.55566, 2.55566, 2.55566),
+    'point, blockers: no collection @ floor': (0, 0, 0),
+    'point, blockers: no collection @ box': (2.55566, 2.55566, 2.55566),
+    'point, blockers: empty collection @ floor': (0, 0, 0),
+    'point, blockers: empty collection @ box': (2.55566, 2.55566, 2.55566),
+    'point, blockers: floor included @ floor': (2.8125, 2.8125, 2.8125),
+    'point, blockers: floor included @ box': (2.55566, 2.55566, 2.55566),
+    'point, blockers: blocker excluded @ floor': (2.8125, 2.8125, 2.8125),
+    'point, blockers: blocker excluded @ box': (2.55566, 2.55566, 2.55566),
+    'point, blockers: blocker included @ floor': (0, 0, 0),
+    'point, blockers: blocker included @ box': (2.55566, 2.55566, 2.55566),
 }
 # A lit probe within 1 % of EEVEE (EEVEE rounds: half floats, one exponent for the three channels); a
 # dark one at most 1e-6 (EEVEE: 0). Ours is the probe's median: a sun's single map fitted to a 1 cm view
@@ -114,8 +125,7 @@ def remove(ob) -> None:
     bpy.data.lights.remove(data)
 
 
-RUNS = [(case, kind) for case in cases.linking_cases() for kind in case["kinds"]
-        if case["side"] == "receiver" or kind in {"SUN", "SPOT"}]
+RUNS = [(case, kind) for case in cases.linking_cases() for kind in case["kinds"]]
 
 
 @pytest.mark.parametrize("case,kind", RUNS, ids=[c["labels"][k] for c, k in RUNS])

@@ -167,7 +167,7 @@ def linking_cases() -> list[dict]:
         ("blocker included", {"Blocker": "INCLUDE"}),
     ]
     out = [dict(side="receiver", name=name, links=links, kinds=("SUN", "SPOT", "POINT")) for name, links in receiver]
-    out += [dict(side="blocker", name=name, links=links, kinds=("SUN", "SPOT")) for name, links in blocker]
+    out += [dict(side="blocker", name=name, links=links, kinds=("SUN", "SPOT", "POINT")) for name, links in blocker]
     for case in out:
         case["labels"] = {kind: f"{kind.lower()}, {case['side']}s: {case['name']}" for kind in case["kinds"]}
     return out

@@ -62,17 +62,19 @@ void pass_light_add(float group, vec3 diffuse, vec3 specular, vec3 unshadowed)
 #endif
 }
 
-/* Light linking's receivers (scene/light_linking.py): whether the frame's sun / spot or point light i
- * lights this object. Its block's light_links holds 16 bits a component, exact in a float (effects/lit). */
-bool link_bit(float bits, int i)
+/* Light linking's receivers (scene/light_linking.py): 1 where the frame's sun / spot or point light i
+ * lights this object, else 0. Its block's light_links holds 16 bits a component, exact in a float
+ * (effects/lit). A factor, not a branch: llvmpipe runs both sides of a branch under a mask, and a
+ * `continue` masked the rest of every light's loop body (measured: +14 % of the surface pass). */
+float link_bit(float bits, int i)
 {
-  return ((uint(max(bits, 0.0) + 0.5) >> uint(i)) & 1u) != 0u;
+  return float((uint(max(bits, 0.0) + 0.5) >> uint(i)) & 1u);
 }
-bool sun_links(int i)
+float sun_link(int i)
 {
   return link_bit((i < 16) ? object_data.light_links.x : object_data.light_links.y, i & 15);
 }
-bool local_light_links(int i)
+float local_light_link(int i)
 {
   return link_bit(object_data.light_links.z, i & 15);
 }
@@ -83,11 +85,8 @@ vec3 sun_lambert(vec3 n, vec3 world_position)
 {
   vec3 sum = vec3(0.0);
   for (int i = 0; i < SUNS_IN_FRAME; i++) {
-    if (!sun_links(i)) {
-      continue;
-    }
     vec3 l = frame.suns[i].direction.xyz;
-    float n_dot_l = max(dot(n, l), 0.0);
+    float n_dot_l = max(dot(n, l), 0.0) * sun_link(i);
     if (n_dot_l > 0.0) {
       vec3 unshadowed = n_dot_l * frame.suns[i].color.rgb;
       vec3 lit = unshadowed * shadow_visibility(int(frame.suns[i].direction.w));
@@ -163,9 +162,6 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
   }
   vec3 v = view_vector(world_position);
   for (int i = 0; i < count; i++) {
-    if (!local_light_links(i)) {
-      continue;
-    }
     LocalLight light = frame.local_lights[i];
     vec3 to_light = light.position.xyz - world_position;
     float d = length(to_light);
@@ -173,8 +169,8 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
     vec3 l = safe_normalize(to_light, -axis);
     /* 1 - cos(angle between -l and axis) = |(-l) - axis|^2 / 2, exact near 0. */
     vec3 chord = -l - axis;
-    float cone = (light.direction.w > 2.0) ? 1.0 :
-                 spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w);
+    float cone = ((light.direction.w > 2.0) ? 1.0 :
+                  spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w)) * local_light_link(i);
     float n_dot_l = max(dot(n, l), 0.0);
     float visible = shadow_visibility(int(light.extra.x));
     vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d) * visible);
