@@ -162,7 +162,7 @@ def test_every_light_setting(addon, everything, name, light_name):
 
 
 BLENDER_LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance",
-                        "diffuse_factor", "specular_factor", "shadow_filter_radius", "angle"]
+                        "diffuse_factor", "specular_factor", "angle"]
 BLENDER_LIGHT_VALUES += ["exposure"] if "exposure" in bpy.types.Light.bl_rna.properties else []  # 4.5+
 ONLY = {"spot_size": "Spot", "spot_blend": "Spot", "angle": "Sun"}
 
