@@ -25,7 +25,7 @@ SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
 # lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's lights that
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
-# x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_links, local_light_links)
+# x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_link, local_light_link)
 OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
 
 
