@@ -14,8 +14,9 @@ from . import ENGINE_ID, gpu_context
 from .render_api import pending_request, take_request
 from ..draw.frame_graph import read_pixels
 from ..render.renderer import get_renderer
-from ..scene.boundary import UserError, check_view
-from ..scene.camera import CameraView, camera_view_from_object
+from ..scene.boundary import Report, UserError
+from ..scene.camera import CameraView, camera_view_from_object, check_view, lens_of
+from ..scene.motion import MotionSource
 from ..scene.render_passes import SHADOW_FACTOR_PREFIX, registered_passes
 
 
@@ -84,10 +85,18 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
             world = np.array(self.camera_model_matrix(camera_eval), dtype=np.float64)
             shift_x = self.camera_shift_x(camera_eval)
             view_camera = camera_view_from_object(depsgraph, camera_eval, width, height, world, shift_x)
+
+            def camera_world():
+                return self.camera_model_matrix(camera.evaluated_get(depsgraph))
         else:
             view_camera = camera_view_from_object(depsgraph, camera_eval, width, height)
+
+            def camera_world():
+                return camera.evaluated_get(depsgraph).matrix_world
         renderer = get_renderer()
-        texture, stats = renderer.render(depsgraph, view_camera, "RENDER", between_samples=self._between_samples)
+        motion = MotionSource(self.frame_set, camera_world, camera)  # motion blur: the scene at other times
+        texture, stats = renderer.render(depsgraph, view_camera, "RENDER", between_samples=self._between_samples,
+                                         motion_source=motion)
         for message in _stats_messages(stats):
             self.report({"WARNING"}, message)
         return read_pixels(texture)
@@ -128,7 +137,7 @@ class ShaderDemoRenderEngine(bpy.types.RenderEngine):
     def view_draw(self, context, depsgraph):
         region = context.region
         try:
-            camera = viewport_camera(region, context.region_data)
+            camera = viewport_camera(region, context.region_data, viewport_lens(context, depsgraph))
             texture, stats = get_renderer().render(depsgraph, camera, "VIEWPORT", interactive=True,
                                                    view_id=id(self))  # one engine per viewport
         except UserError as error:
@@ -204,13 +213,30 @@ def _renders_layer(scene, view_layer) -> bool:
     return active is None or active.name == view_layer.name
 
 
-def viewport_camera(region, region_3d) -> CameraView:
-    """The viewport's own view and projection (camera view included: window_matrix has it)."""
+def viewport_camera(region, region_3d, lens=None) -> CameraView:
+    """The viewport's own view and projection (camera view included: window_matrix has it); `lens`:
+    the camera's depth of field when looking through it (viewport_lens)."""
     view = np.array(region_3d.view_matrix, dtype=np.float64)
     projection = np.array(region_3d.window_matrix, dtype=np.float64)
     check_view(view, projection, "the viewport's view")  # e.g. looking through a camera with a NaN lens
     return CameraView(view=view, projection=projection, position=np.linalg.inv(view)[:3, 3], width=region.width,
-                      height=region.height)
+                      height=region.height, lens=lens)
+
+
+def viewport_lens(context, depsgraph):
+    """The depth of field a viewport shows: the camera's when the view looks through it (camera view,
+    as Cycles' viewport), else none. No motion blur: the viewport evaluates no other time."""
+    region_3d = context.region_data
+    if getattr(region_3d, "view_perspective", None) != "CAMERA":
+        return None
+    space = getattr(context, "space_data", None)
+    camera = space.camera if space is not None and getattr(space, "use_local_camera", False) else context.scene.camera
+    if camera is None or camera.type != "CAMERA":
+        return None
+    view = np.array(region_3d.view_matrix, dtype=np.float64)
+    if not np.isfinite(view).all() or abs(np.linalg.det(view)) < 1e-300:
+        return None  # viewport_camera says why
+    return lens_of(camera.evaluated_get(depsgraph), depsgraph, np.linalg.inv(view), Report())
 
 
 def _stats_messages(stats: dict) -> list[str]:

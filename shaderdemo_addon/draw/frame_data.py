@@ -99,10 +99,13 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     return data.tobytes()
 
 
-def with_view_projection(raw: bytes, view_projection) -> bytes:
-    """FrameData bytes `raw` with another camera view_projection (a sample's jitter): the rest as packed."""
+def with_view_projection(raw: bytes, view_projection, camera_position=None) -> bytes:
+    """FrameData bytes `raw` with another camera view_projection (a sample's jitter, lens point and time)
+    and, given, its camera_position (the eye, or an orthographic view's direction towards the viewer)."""
     data = np.frombuffer(raw, np.float32).copy()
     data[VIEW_PROJECTION] = column_major(view_projection)
+    if camera_position is not None:
+        data[16:19] = np.asarray(camera_position, dtype=np.float64)[:3]
     return data.tobytes()
 
 
@@ -159,11 +162,19 @@ def object_effect_blocks(objects) -> list[np.ndarray]:
     return [composition().object_floats(o) for o in objects]
 
 
-def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups=()) -> list:
+def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups=(), transforms=None,
+                           sample_blocks=None) -> list:
     """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
     each object's model-view-projection, so a sample makes them again; `effect_blocks`: the frame's
-    object_effect_blocks; `light_groups`: the frame's group names (an object's index among them)."""
+    object_effect_blocks; `light_groups`: the frame's group names (an object's index among them);
+    `transforms` (index -> (model, normal matrix)) and `sample_blocks` (index -> effect floats): the
+    objects a sample draws elsewhere or otherwise than the frame's snapshot (motion blur)."""
     groups = light_group_indices(light_groups)
-    return [uniform_buffer(pack_object_data(o.model, o.normal_matrix, view_projection,
-                                            (float(o.pass_index), float(groups.get(o.light_group, -1))), effects))
-            for o, effects in zip(objects, effect_blocks)]
+    transforms, sample_blocks = transforms or {}, sample_blocks or {}
+    blocks = []
+    for o, effects in zip(objects, effect_blocks):
+        model, normal = transforms.get(o.index, (o.model, o.normal_matrix))
+        blocks.append(uniform_buffer(pack_object_data(model, normal, view_projection,
+                                                      (float(o.pass_index), float(groups.get(o.light_group, -1))),
+                                                      sample_blocks.get(o.index, effects))))
+    return blocks

@@ -104,10 +104,12 @@ class FrameResources:
 
 @dataclass(frozen=True, eq=False)
 class SampleCamera:
-    """Which sample of the frame a pass draws, and the camera it is drawn with: this sample's
-    projection (jittered by a sub-pixel offset in a frame of several samples: render/sampling.py) and
-    the camera's own. FRAME and RESOLVE passes, and a frame of one sample, see index 0 and the
-    camera's own projection for both. float64 4x4 matrices, row-major; the view is every sample's."""
+    """Which sample of the frame a pass draws, and the camera it is drawn with: this sample's view and
+    projection (jittered by a sub-pixel offset in a frame of several samples: render/sampling.py; with
+    depth of field, the view moved onto the sample's lens point and the projection sheared to keep the
+    focus plane; with motion blur, the camera where it is at the sample's time: render/sample_cameras.py)
+    and the camera's own projection. FRAME and RESOLVE passes, and a frame of one sample, see index 0
+    and the camera's own view and projection. float64 4x4 matrices, row-major."""
 
     index: int  # 0 .. count - 1
     count: int  # the frame's samples (1: nothing is jittered)
@@ -117,6 +119,8 @@ class SampleCamera:
     camera_projection: np.ndarray  # view -> clip, the camera's own (un-jittered)
     camera_view_projection: np.ndarray  # world -> clip, the camera's own
     offset: tuple = (0.0, 0.0)  # this sample's jitter in pixels (x right, y up)
+    lens: tuple = (0.0, 0.0)  # this sample's point of the aperture, scene units (the camera's x, y)
+    time: float | None = None  # this sample's fraction of the shutter (0 open, 1 close); None: no motion blur
 
     @classmethod
     def of_camera(cls, camera, index: int = 0, count: int = 1) -> "SampleCamera":

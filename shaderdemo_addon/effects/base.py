@@ -83,6 +83,9 @@ HOOKS = {
     "SLOT_FILLERS": "tuple of draw.composition.SlotFiller: GLSL functions the surface families and object "
                     "shaders call in a named slot (vertex, normal, lit_terms, after_lighting) for the objects "
                     "that use them",
+    "state_at": "state_at(ob, seconds) -> dict | None: an object's `state` entries at another time of the "
+                "frame's shutter (motion blur: the wave's phase at each sample's time), None when its state does "
+                "not follow the clock",
     "frame_stats": "frame_stats(snapshot, plan) -> dict: keys the effect adds to the frame's stats (the wave's "
                    "`waves`)",
     "after_frame": "after_frame(snapshot, interactive): after a frame was drawn (the wave's redraw clock)",

@@ -18,6 +18,7 @@ from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_e
                                pack_frame_data, uniform_buffer)
 from . import sampling
 from .frame_plan import FramePlan
+from .sample_cameras import frame_samples
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
@@ -72,14 +73,15 @@ class Renderer:
         self._no_shadow = None
 
     def render(self, depsgraph, camera: CameraView, purpose: str, interactive: bool = False, between_samples=None,
-               view_id: int = 0):
+               view_id: int = 0, motion_source=None):
         """Draw one frame; returns (colour texture, stats). Raises UserError for bad input.
 
         purpose 'RENDER' or 'VIEWPORT' picks visibility and widget settings; `interactive` is
         a viewport redraw, whose waves may follow the free-running clock (and keep it ticking), and
         which adds one sample to the viewport's accumulation (render/sampling.py); between_samples(done,
         total) is told the progress and asked whether to stop (F12's Esc); `view_id` tells viewports apart (each
-        accumulates its own samples)."""
+        accumulates its own samples); `motion_source` (scene/motion.py MotionSource: F12's frame_set) lets
+        a render with Motion Blur walk the scene at the shutter's times."""
         start = time.perf_counter()
         width, height = validate_size(camera.width, camera.height)
         if self.begin_frame is not None:
@@ -87,9 +89,11 @@ class Renderer:
         self.meshes.begin_frame()
         for cache in self.effect_caches.values():
             cache.begin_frame()
-        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive)
+        snapshot = build_snapshot(depsgraph, camera, self.meshes, purpose, effects.EFFECTS, interactive, motion_source)
         self.meshes.end_frame(_live_object_uids)
         plan = FramePlan(render_passes=set(snapshot.values.passes.names))  # beside the snapshot, not changed from here on
+        samples = frame_samples(snapshot, self._sample_count(snapshot), plan.warnings)
+        plan.changing = samples.changing
         for effect in effects.EFFECTS:
             plan_hook = effect.hook("plan")
             if plan_hook is not None:
@@ -107,7 +111,7 @@ class Renderer:
         previous_viewport = gpu.state.viewport_get()
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
-            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id)
+            stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id, samples)
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -151,17 +155,23 @@ class Renderer:
         self.last_stats = stats
         return texture, stats
 
-    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, between_samples, view_id: int) -> dict:
+    @staticmethod
+    def _sample_count(snapshot) -> int:
+        """The frame's samples: the render's or the viewport's count; 1 for the pass inspector."""
+        counts = snapshot.values.sampling
+        if snapshot.values.inspector.stage != "FINAL":
+            return 1  # the inspector shows one sample's intermediate targets
+        return counts.render_samples if snapshot.values.purpose == "RENDER" else counts.viewport_samples
+
+    def _draw_samples(self, graph, ctx, snapshot, plan, interactive: bool, between_samples, view_id: int,
+                      samples) -> dict:
         """The frame's samples (render/sampling.py): all of them at once, or in a viewport redraw one
         more into the accumulation kept while the frame stays the same (viewport_key)."""
-        counts = snapshot.values.sampling
-        total = counts.render_samples if snapshot.values.purpose == "RENDER" else counts.viewport_samples
-        if snapshot.values.inspector.stage != "FINAL":
-            total = 1  # the inspector shows one sample's intermediate targets
+        total = samples.total
         if not interactive:
             return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
                                          snapshot.values.filter_size, between_samples=between_samples,
-                                         pass_outputs=plan.pass_outputs)
+                                         pass_outputs=plan.pass_outputs, camera_samples=samples)
         accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
         self.viewport_samples[view_id] = accumulation  # the most recent last
         while len(self.viewport_samples) > MAX_VIEWPORTS:
@@ -171,7 +181,7 @@ class Renderer:
             accumulation.restart(key)
         return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
                                      snapshot.values.filter_size, accumulation, per_call=1,
-                                     pass_outputs=plan.pass_outputs)
+                                     pass_outputs=plan.pass_outputs, camera_samples=samples)
 
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""
@@ -268,7 +278,7 @@ def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, to
     objects = tuple((ob.name, id(ob.entry), ob.model.tobytes(), block.tobytes())
                     for ob, block in zip(snapshot.objects, ctx.resources.object_effect_blocks))
     return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
-            tuple(m.key for m in plan.shadow_maps))
+            tuple(m.key for m in plan.shadow_maps), repr(snapshot.camera.lens))
 
 
 def slot_fillers(snapshot: SceneSnapshot) -> dict:

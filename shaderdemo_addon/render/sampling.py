@@ -1,9 +1,12 @@
 """Several samples per pixel: a frame's passes in three parts (RenderPass.stage, draw/frame_graph.py).
 
-- FRAME passes (shadow depth) run once, before the samples: nothing they draw sees the camera.
+- FRAME passes (shadow depth) run once, before the samples: nothing they draw sees the camera (a
+  shadow map of objects that move during the shutter is drawn per sample instead: effects/shadows).
 - SAMPLE passes before the first RESOLVE pass (surfaces, hulls, the screen-space outline, the
   wireframe) run once per sample with the camera jittered (effects/sampling: only the camera part of
-  the frame's uniform block is re-packed), and their colour is added to a float32 accumulation.
+  the frame's uniform block is re-packed), through its lens point and at its shutter time
+  (render/sample_cameras.py: depth of field, motion blur), and their colour is added to a float32
+  accumulation.
 - Render passes for the compositor (draw/pass_outputs.py) are accumulated beside the colour: the
   mean of the samples (AVERAGE), or the first sample's value (FIRST: depth and indices, which are
   not averaged across edges; a pass that makes only those runs in the first sample alone).
@@ -29,8 +32,9 @@ from ..draw.frame_data import object_uniform_buffers, uniform_buffer, with_view_
 from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, SampleCamera, TexturePool
 from ..draw.fullscreen import draw_fullscreen_into
 from ..draw.pass_outputs import AVERAGE, FIRST
-from ..effects.sampling import jittered, sample_offsets
+from ..effects.sampling import sample_offsets
 from ..scene.snapshot import all_objects
+from .sample_cameras import FrameSamples, sample_view
 
 ACCUMULATION_FORMAT = "RGBA32F"
 
@@ -85,14 +89,15 @@ def frame_parts(graph: FrameGraph) -> FrameParts:
 
 def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_color: tuple, total: int,
                  filter_size: float, accumulation: Accumulation | None = None, per_call: int | None = None,
-                 between_samples=None, pass_outputs=()) -> dict:
+                 between_samples=None, pass_outputs=(), camera_samples: FrameSamples | None = None) -> dict:
     """Run the frame's passes for `total` samples (the viewport: `per_call` more samples into
     `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
     the image holds), `samples_target` and `samples_cancelled`: between_samples(done, total), asked
     after each sample but the last, said stop. The targets of `pass_outputs` (PassOutput) hold
     their passes' samples afterwards, averaged or the first. Every pass sees the sample it draws in
     `ctx.sample` (SampleCamera: its index, the count, its jittered projection and the camera's own);
-    FRAME and RESOLVE passes see index 0 and the camera's own projection."""
+    FRAME and RESOLVE passes see index 0 and the camera's own projection. `camera_samples`: what the
+    samples vary besides the jitter (render/sample_cameras.py: the lens, the shutter; None: nothing)."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
     camera = ctx.snapshot.camera
@@ -102,6 +107,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[])
         return stats
     parts = frame_parts(graph)
+    varying = camera_samples if camera_samples is not None and camera_samples.total == total else FrameSamples(total)
     first = accumulation.count
     count = max(0, min(total - first, total if per_call is None else per_call))
     cancelled, sample_ms = False, []
@@ -120,14 +126,15 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                 break
             graph.clear_targets(ctx, clear_color)
         start = time.perf_counter()
-        view_projection = jittered(camera.view_projection, offset, ctx.width, ctx.height)
-        ctx.sample = SampleCamera(index, total, camera.view, jittered(camera.projection, offset, ctx.width, ctx.height),
-                                  view_projection, camera.projection, camera.view_projection,
-                                  (float(offset[0]), float(offset[1])))
-        ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection)),
+        sample = sample_view(varying, ctx.snapshot, index, offset, ctx.width, ctx.height)
+        ctx.sample = sample.camera
+        view_projection = sample.camera.view_projection
+        eye = sample.eye if varying.varies else None  # (the frame's own, already packed, otherwise)
+        ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection, eye)),
                                 object_ubos=object_uniform_buffers(objects, view_projection,
                                                                    ctx.resources.object_effect_blocks,
-                                                                   ctx.snapshot.values.passes.light_groups),
+                                                                   ctx.snapshot.values.passes.light_groups,
+                                                                   sample.transforms, sample.effect_blocks),
                                 view_projection=view_projection)
         graph.execute(ctx, pool, clear_color, parts.scene if index == 0 else later_scene, stats)
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)

@@ -33,6 +33,7 @@ MAX_BIAS = 1.0e3  # shadow-map texels
 MIN_WAVELENGTH = 0.01  # object units: the property's minimum too (shorter waves are noise on any mesh)
 MAX_WAVE = 1.0e4  # height (object units) and speed (waves per second)
 MAX_SPECULAR = 1.0e4
+MAX_SHUTTER = 1.0e4  # frames a shutter may stay open
 
 
 @dataclass(frozen=True)
@@ -112,6 +113,16 @@ RULES: dict[str, dict[str, Rule]] = {
         "pixel_aspect_x": number(None, None, FAIL, FAIL),
         "pixel_aspect_y": number(None, None, FAIL, FAIL),
     },
+    "camera_dof": {  # Camera.dof (scene/camera.py: the thin lens); a bad value: its default, with a warning
+        "use_dof": ANY, "focus_distance": number(0.0, MAX_DISTANCE), "aperture_fstop": number(0.0, MAX_DISTANCE),
+        "aperture_blades": ANY, "aperture_rotation": ANY, "aperture_ratio": number(0.01, 1.0e3),
+    },
+    "motion_blur": {  # Scene.render (scene/motion.py); the shutter in frames
+        "use_motion_blur": ANY, "motion_blur_shutter": number(0.0, MAX_SHUTTER), "motion_blur_position": ANY,
+    },
+    "object_motion": {  # Object.cycles, Cycles' per-object motion blur (scene/motion.py)
+        "use_motion_blur": ANY, "motion_steps": ANY,
+    },
 }
 # The camera fields each projection type uses (the others are not read).
 CAMERA_FIELDS = {"PERSP": ("lens", "sensor_width", "sensor_height"), "ORTHO": ("ortho_scale",),
@@ -186,6 +197,15 @@ class Report:
         self.issues.append({"owner": owner, "property": name, "value": _format(value), "problem": problem,
                             "used": None if used is None else _format(used), "outcome": outcome})
         self.warnings.append(f"{owner}: {name} = {_format(value)} {problem}: {outcome}")
+
+    def extend(self, other: "Report") -> None:
+        """Add another report's issues (a camera read before the frame's report existed)."""
+        for issue in other.issues:
+            if (issue["owner"], issue["property"]) not in self._seen:
+                self._seen.add((issue["owner"], issue["property"]))
+                self.issues.append(issue)
+                self.warnings.append(f"{issue['owner']}: {issue['property']} = {issue['value']} {issue['problem']}: "
+                                     f"{issue['outcome']}")
 
     def cached(self, key: tuple, make):
         """One check per thing per frame (instances share their original's settings)."""
@@ -403,30 +423,3 @@ def light_values(ob, report: Report, effect_settings) -> Checked | None:
 def material_color(material, report: Report) -> tuple:
     return report.cached(("material", material.as_pointer()), lambda: check_value(
         material, "diffuse_color", RULES["material"]["diffuse_color"], f"material '{material.name}'", report))
-
-
-def camera_values(camera_eval, render) -> Checked:
-    """The camera's projection settings; raises UserError for one that cannot make an image."""
-    data = camera_eval.data
-    owner = f"camera '{camera_eval.name}'"
-    kind = data.type if data.type in CAMERA_FIELDS else "PERSP"
-    values = Checked(data, "camera", owner, None, fields=("type", *CAMERA_FIELDS[kind], *CAMERA_COMMON))
-    if values.clip_end <= values.clip_start:
-        raise UserError(f"{owner}: clip_end = {_format(values.clip_end)} is not beyond clip_start = "
-                          f"{_format(values.clip_start)}: the camera cannot make an image")
-    Checked(render, "camera_render", f"{owner} (scene render settings)", None)
-    matrix = np.array(camera_eval.matrix_world, dtype=np.float64)
-    if not np.isfinite(matrix).all() or abs(np.linalg.det(matrix[:3, :3])) < 1e-30:
-        raise UserError(f"{owner}: matrix_world = {_format(tuple(matrix[:3, 3].tolist()))} (location) with a "
-                          f"{'non-finite' if not np.isfinite(matrix).all() else 'singular'} transform: the camera "
-                          f"cannot make an image")
-    return values
-
-
-def check_view(view: np.ndarray, projection: np.ndarray, name: str) -> None:
-    """The last check of a camera view (F12's or the viewport's): matrices finite and invertible."""
-    for label, matrix in (("view matrix", view), ("projection", projection)):
-        if not np.isfinite(matrix).all():
-            raise UserError(f"{name}: its {label} is not finite: the camera cannot make an image")
-        if abs(np.linalg.det(matrix)) < 1e-300:
-            raise UserError(f"{name}: its {label} is singular: the camera cannot make an image")

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_units
+from . import boundary, light_units, motion
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
@@ -44,6 +44,12 @@ class DrawObject:
     state: dict = field(default_factory=dict)
     # how far the vertex slot's fillers may move its vertices, per object-space axis (the wave's height in Z)
     vertex_reach: tuple = (0.0, 0.0, 0.0)
+    # motion blur (scene/motion.py): its transform across the shutter (None: it stays at `model`), its
+    # motion steps (ob.cycles.motion_steps; 0: motion blur is off for it, ob.cycles.use_motion_blur) and
+    # what it is at every time of the frame (motion.instance_key, () when the frame has no motion blur)
+    motion: object = None
+    motion_blur: int = 1
+    instance: tuple = ()
 
     def world_bounds(self) -> np.ndarray:
         """(8, 3) world corners of the object-space bounds, widened by vertex_reach (anything that
@@ -99,6 +105,7 @@ class SceneSnapshot:
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
     report: boundary.Report = field(default_factory=boundary.Report)  # values the boundary replaced
+    motion: object = None  # scene/motion.py FrameMotion: the shutter and the camera's motion (None: no blur)
 
 
 @dataclass(frozen=True)
@@ -167,12 +174,14 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,
-                   interactive: bool = False) -> SceneSnapshot:
+                   interactive: bool = False, motion_source: motion.MotionSource | None = None) -> SceneSnapshot:
     """Walk the evaluated depsgraph once: drawable objects (cached meshes), lights, settings; then
     each effect's prepare_objects hook, in registry order, before the snapshot freezes.
 
     purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
     `effects` is the registry: each effect's settings are read (through the boundary) and frozen.
+    `motion_source` (a render's frame_set): with the scene's Motion Blur on and more than one sample, the
+    scene is walked again at the shutter's times for the transforms (scene/motion.py).
     """
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
@@ -187,6 +196,13 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
+    if camera.report is not None:
+        report.extend(camera.report)  # what reading the camera's lens replaced
+    shutter = None
+    sampling = getattr(values, "sampling", None)
+    if motion_source is not None and purpose == "RENDER" and sampling is not None and sampling.render_samples > 1:
+        shutter = motion.read_shutter(scene, scene.render, report)
+    moves = (lambda instance: motion.instance_motion(instance, report)) if shutter is not None else (lambda _: None)
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
@@ -207,27 +223,32 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
-                        layer.camera(original, instance))
+                        layer.camera(original, instance), motion_of=moves(instance))
         elif ob.type == "POINTCLOUD":
             notes = []
             entry = CacheEntry(signature=(), arrays=point_cloud_arrays(ob.data, notes), name=original.name)
             snapshot.skipped.extend({"object": original.name, "reason": note} for note in notes)
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64), mesh_cache,
                         sources.source(ob, original), original.shaderdemo, object_settings,
-                        layer.camera(original, instance), entry)
+                        layer.camera(original, instance), entry, motion_of=moves(instance))
         elif ob.type == "CURVES":
             snapshot.skipped.append({"object": original.name, "reason": HAIR})
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                               layer.camera(original, instance)))
-    for ob, original, matrix, camera_use in curve_like:
+                               layer.camera(original, instance), moves(instance)))
+    for ob, original, matrix, camera_use, motion_of in curve_like:
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
-                        object_settings, camera_use)
+                        object_settings, camera_use, motion_of=motion_of)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
-    quiet = instancers | metaball_family_members({o.name for _, o, _, _ in curve_like if o.type == "META"})
+    quiet = instancers | metaball_family_members({o.name for _, o, _, _, _ in curve_like if o.type == "META"})
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
+    if shutter is not None:
+        snapshot = replace(snapshot, motion=motion.frame_motion(depsgraph, motion_source, shutter, snapshot.objects,
+                                                                report))
+        snapshot.objects[:] = [ob if ob.instance not in snapshot.motion.objects else
+                               replace(ob, motion=snapshot.motion.objects[ob.instance]) for ob in snapshot.objects]
     frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings,
                         snapshot.report)
     for effect in effects:
@@ -280,8 +301,10 @@ HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as 
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
-                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None) -> None:
-    """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's spheres)."""
+                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None,
+                motion_of: tuple | None = None) -> None:
+    """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's spheres);
+    `motion_of`: (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion)."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
     if entry is None:
@@ -305,4 +328,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
         camera=camera_use, visible_shadow=casts_shadow(original), pass_index=int(original.pass_index),
         light_group=getattr(original, "lightgroup", ""),
+        **({} if motion_of is None else {"instance": motion_of[0], "motion_blur": motion_of[1]}),
     ))

@@ -10,7 +10,9 @@ blend band. A spot has one perspective map along its cone.
 Only when needed: no map for a light without use_shadow, none at all when nothing
 receives or casts, none for a sun when the camera sees no receiver, and a map is
 re-rendered only when its light, its fit (for a sun: the camera) or a caster changed
-(a static scene re-uses it across frames).
+(a static scene re-uses it across frames). With motion blur, a map with a caster that moves during the
+shutter (render/sample_cameras.py: FramePlan.changing) is drawn once per sample, with the casters where
+they are at that sample's time, and the boxes it is fitted to cover each moving object's whole path.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ import numpy as np
 from ...draw.composition import composition
 from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, object_vertex_glsl, scene_shader_info
 from ...core.cache_lifetime import ExpiresUnusedEntries
-from ...draw.frame_graph import FRAME, FrameContext, RenderPass, TargetSpec, set_pass_state
+from ...draw.frame_graph import FRAME, SAMPLE, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
 from . import cascades
@@ -92,6 +94,7 @@ class ShadowMap:
     light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
     source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
+    per_sample: bool = False  # a caster moves during the shutter: drawn again for every sample
 
     @property
     def size(self) -> tuple[int, int]:
@@ -273,7 +276,15 @@ def world_boxes(objects) -> np.ndarray:
     bounds[:, 1] += reach
     local = bounds[:, 0, None, :] + _CORNER_BITS[None] * (bounds[:, 1] - bounds[:, 0])[:, None, :]
     models = np.array([o.model for o in objects])
-    return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
+    boxes = local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
+    for i, ob in enumerate(objects):
+        if ob.motion is not None:  # the box around its corners along the whole shutter
+            steps = len(ob.motion.translations)
+            path = np.concatenate([local[i] @ m[:3, :3].T + m[:3, 3]
+                                   for m in (ob.motion.at(t) for t in np.linspace(0.0, 1.0, 4 * (steps - 1) + 1))])
+            low, high = path.min(axis=0), path.max(axis=0)
+            boxes[i] = low + _CORNER_BITS * (high - low)
+    return boxes
 
 
 Cache = ShadowCache  # the renderer keeps one across frames and hands it to plan()
@@ -282,12 +293,13 @@ Cache = ShadowCache  # the renderer keeps one across frames and hands it to plan
 def plan(snapshot, frame_plan, cache: ShadowCache) -> None:
     """The frame's shadow maps, in slot order, into the plan (lit, the inspector and the depth
     passes read them there)."""
-    frame_plan.shadow_maps = plan_maps(snapshot, cache, frame_plan.warnings)
+    frame_plan.shadow_maps = plan_maps(snapshot, cache, frame_plan.warnings, frame_plan.changing)
 
 
-def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
+def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
-    sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone."""
+    sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone;
+    `changing`: the objects drawn differently per sample (a map they cast into is drawn per sample)."""
     receivers = [o for o in snapshot.objects if o.values.shadows.receive and o.entry.arrays.triangle_count]
     casters = [o for o in (*snapshot.objects, *snapshot.holdouts, *snapshot.shadow_only)
                if o.values.shadows.cast and o.visible_shadow and o.entry.arrays.triangle_count]
@@ -337,11 +349,14 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list) -> list[ShadowMap]:
         slot = len(maps)
         key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
                tuple(m.tobytes() for m in members), caster_key)
+        per_sample = any(casters[i].index in changing for m in members for i in m)
+        if per_sample:
+            key += (object(),)  # it ends holding the last sample's casters: never reused
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
                            light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
-                           view_distance=view_distance,
+                           view_distance=view_distance, per_sample=per_sample,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
                                                                  else light.position)[:3]))
         shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, shadow.size,
@@ -371,7 +386,8 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         graph.provide(name, shadow.texture, TargetSpec(DEPTH_FORMAT))
         if shadow.needs_render:
             result.append(RenderPass(f"shadow_depth:{shadow.light}", lambda ctx, s=shadow: draw_depth(ctx, s),
-                                     writes=(name,), stage=FRAME))  # the camera's jitter moves no light
+                                     writes=(name,),  # the camera's jitter moves no light; the shutter may move a caster
+                                     stage=SAMPLE if shadow.per_sample else FRAME))
     return result
 
 

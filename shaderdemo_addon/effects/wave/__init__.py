@@ -5,7 +5,8 @@ wave_displace, so the surface, wireframe, shadow and outline vertex stages all m
 surface variant drawing no waving object leaves it out. prepare_objects gives each waving object
 its uniform (its `state`, packed into its ObjectData member `wave` by object_data) and widens its
 bounds by the height; only those change per frame. The phase is wrapped on the CPU in float64, so
-frame 10^6 is as smooth as frame 1. In the viewport a Free Running clock keeps a redraw timer alive
+frame 10^6 is as smooth as frame 1. With motion blur, each sample's phase is the wave's at that sample's
+time (state_at). In the viewport a Free Running clock keeps a redraw timer alive
 while something waves (after_frame).
 """
 
@@ -74,6 +75,14 @@ def prepare_objects(objects, frame) -> list:
         reach = np.maximum(ob.vertex_reach, (0.0, 0.0, abs(wave[0])))
         result.append(replace(ob, state={**ob.state, "wave": wave}, vertex_reach=tuple(reach)))
     return result
+
+
+def state_at(ob, seconds: float):
+    """A waving object's uniform at another time of the shutter (motion blur: each sample's own phase);
+    None for an object that does not wave or whose wave stands still."""
+    if not waves(ob) or ob.values.wave.speed == 0.0:
+        return None
+    return {"wave": wave_uniform(ob.values, seconds)}
 
 
 def frame_stats(snapshot, plan) -> dict:
