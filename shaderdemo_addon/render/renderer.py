@@ -18,7 +18,7 @@ from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_e
                                pack_frame_data, uniform_buffer)
 from . import sampling
 from .frame_plan import FramePlan
-from .sample_cameras import frame_samples
+from .sample_cameras import frame_samples, frame_stats as camera_effect_stats
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
@@ -141,6 +141,7 @@ class Renderer:
             slot_fillers=slot_fillers(snapshot),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),
+            camera_effects=camera_effect_stats(samples, snapshot),  # depth of field, motion blur
             render_passes=[output.name for output in plan.pass_outputs],
             unsupported_passes=list(snapshot.values.passes.unsupported),
             skipped=snapshot.skipped,

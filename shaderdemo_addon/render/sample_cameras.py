@@ -23,6 +23,7 @@ from ..draw.composition import composition
 from ..draw.frame_graph import SampleCamera
 from ..effects.sampling import jittered
 from ..effects.sampling.camera_samples import lens_points, sample_eye, shutter_uniforms, thin_lens
+from ..scene.motion import TransformBatch
 from ..scene.snapshot import all_objects, normal_matrix
 
 
@@ -38,6 +39,7 @@ class FrameSamples:
     camera_motion: object = None  # TransformSteps of the camera's world matrix
     moving: dict = field(default_factory=dict)  # object index -> TransformSteps
     timed: dict = field(default_factory=dict)  # object index -> the effects whose state_at follows the clock
+    batch: object = None  # the moving objects' TransformBatch, in the order of `moving`
 
     @property
     def changing(self) -> frozenset:
@@ -47,6 +49,19 @@ class FrameSamples:
     @property
     def varies(self) -> bool:
         return self.lens is not None or self.shutter is not None
+
+
+def frame_stats(samples: FrameSamples, snapshot) -> dict:
+    """The stats' `camera_effects`: what the frame's samples vary and what that cost once a frame."""
+    motion = snapshot.motion
+    return {"depth_of_field": samples.lens is not None, "motion_blur": samples.shutter is not None,
+            "aperture_radius": samples.lens.radius if samples.lens is not None else 0.0,
+            "focus_distance": samples.lens.focus if samples.lens is not None else None,
+            "motion_steps": motion.shutter.steps if motion is not None else 0,
+            "moving_objects": len(samples.moving), "timed_objects": len(samples.timed),
+            "camera_moves": samples.camera_motion is not None,
+            "deforming": list(motion.deforming) if motion is not None else [],
+            "motion_ms": motion.ms if motion is not None else 0.0}
 
 
 def frame_samples(snapshot, total: int, warnings: list) -> FrameSamples:
@@ -71,7 +86,8 @@ def frame_samples(snapshot, total: int, warnings: list) -> FrameSamples:
             timed[ob.index] = names
     if not moving and not timed and motion.camera is None:
         return FrameSamples(total, lens)  # nothing moves: the frame as without motion blur, to the bit
-    return FrameSamples(total, lens, motion.shutter, motion.camera, moving, timed)
+    batch = TransformBatch.of(list(moving.values())) if moving else None
+    return FrameSamples(total, lens, motion.shutter, motion.camera, moving, timed, batch)
 
 
 @dataclass(frozen=True, eq=False)
@@ -96,9 +112,9 @@ def sample_view(samples: FrameSamples, snapshot, index: int, offset, width: int,
         time = float(samples.shutter.fractions(shutter_uniforms(index, 1, samples.total))[0])
         if samples.camera_motion is not None:
             view = np.linalg.inv(samples.camera_motion.at(time))
-        for number, steps in samples.moving.items():
-            model = steps.at(time)
-            transforms[number] = (model, normal_matrix(model))
+        if samples.batch is not None:
+            for number, model in zip(samples.moving, samples.batch.at(time)):
+                transforms[number] = (model, normal_matrix(model))
         if samples.timed:
             blocks = _effect_blocks(snapshot, samples, samples.shutter.frame_time(time) / samples.shutter.fps)
     if samples.lens is not None:

@@ -23,6 +23,7 @@ at each time through the engine's frame_set, handed in as a MotionSource.
 from __future__ import annotations
 
 import math
+import time as clock
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -190,6 +191,48 @@ class TransformSteps:
         return out
 
 
+@dataclass(frozen=True, eq=False)
+class TransformBatch:
+    """Many objects' TransformSteps (the same step count) stacked, interpolated at once: a sample's
+    transforms of every moving object in one set of numpy operations (1000 objects: ~1 ms, not 75)."""
+
+    translations: np.ndarray  # (objects, steps, 3)
+    rotations: np.ndarray  # (objects, steps, 4)
+    scales: np.ndarray  # (objects, steps, 3, 3)
+
+    @classmethod
+    def of(cls, steps: list) -> "TransformBatch":
+        return cls(np.array([s.translations for s in steps]), np.array([s.rotations for s in steps]),
+                   np.array([s.scales for s in steps]))
+
+    def at(self, fraction: float) -> np.ndarray:
+        """(objects, 4, 4) transforms at a fraction of the shutter, as TransformSteps.at."""
+        count, steps = self.translations.shape[:2]
+        position = min(max(float(fraction), 0.0), 1.0) * (steps - 1)
+        step = min(int(position), steps - 2)
+        t = position - step
+        a, b = self.rotations[:, step], self.rotations[:, step + 1]
+        cos = np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)
+        angle = np.arccos(cos)
+        sin = np.sin(angle)
+        near = cos > 0.9995
+        safe = np.where(near, 1.0, sin)
+        wa = np.where(near, 1.0 - t, np.sin((1.0 - t) * angle) / safe)
+        wb = np.where(near, t, np.sin(t * angle) / safe)
+        q = wa[:, None] * a + wb[:, None] * b
+        q /= np.linalg.norm(q, axis=1, keepdims=True)
+        w, x, y, z = q.T
+        rotation = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                             2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                             2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1)
+        scale = (1.0 - t) * self.scales[:, step] + t * self.scales[:, step + 1]
+        out = np.zeros((count, 4, 4))
+        out[:, :3, :3] = rotation.reshape(count, 3, 3) @ scale
+        out[:, :3, 3] = (1.0 - t) * self.translations[:, step] + t * self.translations[:, step + 1]
+        out[:, 3, 3] = 1.0
+        return out
+
+
 def steps_of(matrices) -> TransformSteps | None:
     """TransformSteps of evaluated matrices, None when they are all the same (nothing moves)."""
     first = matrices[0]
@@ -284,6 +327,7 @@ class FrameMotion:
     camera: TransformSteps | None = None
     objects: dict = field(default_factory=dict)
     deforming: tuple = ()
+    ms: float = 0.0  # walking the scene at the shutter's times (the frame_set calls included)
 
 
 def frame_motion(depsgraph, source: MotionSource, shutter: Shutter, objects, report: boundary.Report) -> FrameMotion:
@@ -300,7 +344,9 @@ def frame_motion(depsgraph, source: MotionSource, shutter: Shutter, objects, rep
         return FrameMotion(shutter)
     shutter = Shutter(shutter.length, shutter.centre, shutter.fps, max(evaluated_steps(s) for s in settings),
                       shutter.table)
+    start = clock.perf_counter()
     found = gather(depsgraph, source, shutter, {ob.instance for ob in blurred})
+    ms = (clock.perf_counter() - start) * 1000.0
     moving = {}
     for ob in blurred:
         steps = steps_of([ob.model if m is None else m for m in found.matrices[ob.instance]])
@@ -312,4 +358,4 @@ def frame_motion(depsgraph, source: MotionSource, shutter: Shutter, objects, rep
         report.warnings.append(f"motion blur: {shown} change shape during the shutter: drawn with the frame's "
                                f"shape (only transforms are blurred)")
     camera = steps_of(found.camera) if camera_steps else None
-    return FrameMotion(shutter, camera, moving, deforming)
+    return FrameMotion(shutter, camera, moving, deforming, ms)

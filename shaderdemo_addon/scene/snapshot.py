@@ -200,9 +200,10 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         report.extend(camera.report)  # what reading the camera's lens replaced
     shutter = None
     sampling = getattr(values, "sampling", None)
-    if motion_source is not None and purpose == "RENDER" and sampling is not None and sampling.render_samples > 1:
+    if motion_source is not None and purpose == "RENDER" and sampling is not None:
         shutter = motion.read_shutter(scene, scene.render, report)
-    moves = (lambda instance: motion.instance_motion(instance, report)) if shutter is not None else (lambda _: None)
+    walk = shutter is not None and sampling.render_samples > 1
+    moves = (lambda instance: motion.instance_motion(instance, report)) if walk else (lambda _: None)
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
@@ -244,7 +245,9 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
     quiet = instancers | metaball_family_members({o.name for _, o, _, _, _ in curve_like if o.type == "META"})
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
-    if shutter is not None:
+    if shutter is not None and sampling.render_samples <= 1:
+        snapshot = replace(snapshot, motion=motion.FrameMotion(shutter))  # (a warning: it needs more samples)
+    elif shutter is not None:
         snapshot = replace(snapshot, motion=motion.frame_motion(depsgraph, motion_source, shutter, snapshot.objects,
                                                                 report))
         snapshot.objects[:] = [ob if ob.instance not in snapshot.motion.objects else

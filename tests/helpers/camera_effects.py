@@ -71,6 +71,14 @@ def edge_profile(image, channel=0, background=None, foreground=None):
     return (rows - low) / (high - low)
 
 
+def edge_band(image, channel=0):
+    """The middle rows (as edge_profile averages them), each normalised by the row band's own ends."""
+    h = image.shape[0]
+    rows = image[h // 2 - EDGE_ROW_BAND:h // 2 + EDGE_ROW_BAND, :, channel].astype(np.float64)
+    low, high = rows[:, :4].mean(), rows[:, -4:].mean()
+    return (rows - low) / (high - low)
+
+
 def width_10_90(profile) -> float:
     """The 10-90 % width of a rising edge in pixels (linear between pixel centres)."""
     p = np.maximum.accumulate(np.asarray(profile, dtype=np.float64))

@@ -35,10 +35,12 @@ class EngineStandIn:
 
 
 class Viewport:
-    """One viewport looking through `camera` (default: the scene camera)."""
+    """One viewport looking through `camera` (default: the scene camera); `perspective` is its
+    RegionView3D.view_perspective ('CAMERA': the camera view, which shows the camera's depth of field)."""
 
-    def __init__(self, scene, width: int, height: int, camera=None) -> None:
+    def __init__(self, scene, width: int, height: int, camera=None, perspective: str = "PERSP") -> None:
         self.scene, self.width, self.height, self.camera = scene, width, height, camera
+        self.perspective = perspective
         self.engine = EngineStandIn()
         self.offscreen = gpu.types.GPUOffScreen(width, height, format="RGBA32F")
 
@@ -50,7 +52,8 @@ class Viewport:
             scene=self.scene, region=SimpleNamespace(width=self.width, height=self.height),
             region_data=SimpleNamespace(view_matrix=camera.matrix_world.inverted(),
                                         window_matrix=camera.calc_matrix_camera(depsgraph, x=self.width,
-                                                                                y=self.height)))
+                                                                                y=self.height),
+                                        view_perspective=self.perspective))
         buffer = gpu.types.Buffer("FLOAT", self.width * self.height * 4)
         with self.offscreen.bind():
             fb = gpu.state.active_framebuffer_get()
