@@ -1,6 +1,7 @@
 """Depth of field and motion blur next to Cycles (CPU) at the same sample counts, and what they cost.
 
     .venv/bin/python benchmarks/cycles_camera_effects.py [--size 96] [--reference 1024] [--out DIR] [--quick]
+        [--parts dof,motion,cost,evaluation] [--cost-size 480x270] [--repeats 3]
 
 1. Depth of field (tests/helpers/camera_effects.py: edge_scene): a white half-plane at 2, 4, 6, 8 and
    16 m in front of a 50 mm camera at f/0.4 focused at 8 m (the issue's numbers); the 10-90 % width of
@@ -231,14 +232,29 @@ def cost(width: int, height: int, samples: int, repeats: int) -> dict:
              "sample_ms": statistics.median(r["sample_ms"] for r in runs),
              "motion_ms": statistics.median(r["motion_ms"] for r in runs),
              "shadow_runs": runs[-1]["shadow_runs"], "warnings": runs[-1]["warnings"]} for name, runs in results.items()]
+    camera.data.dof.use_dof, scene.render.use_motion_blur = True, True  # Cycles, the same scene, once
+    for_cycles_timing(scene, samples)
+    start = time.perf_counter()
+    with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+        bpy.ops.render.render()
+    cycles_ms = (time.perf_counter() - start) * 1000.0
     print(f"\nCost: F12 at {width}x{height}, {samples} samples, median of {repeats} interleaved (Suzanne and the "
           f"camera keyed for motion blur; the shadowed sun's map is drawn per sample when a caster moves)")
     print("| configuration | F12 ms | ms a sample | once a frame: walk at the shutter's times ms | shadow map draws |")
     print("|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['config']} | {r['ms']:.0f} | {r['sample_ms']:.1f} | {r['motion_ms']:.1f} | {r['shadow_runs']} |")
+    print(f"| Cycles (CPU), both, {samples} samples, its own lighting, one run | {cycles_ms:.0f} | | | |")
     bpy.data.scenes.remove(scene)
-    return {"rows": rows}
+    return {"rows": rows, "cycles_both_ms": cycles_ms}
+
+
+def for_cycles_timing(scene, samples: int) -> None:
+    """Cycles on the CPU at `samples`, no denoising or adaptive sampling, default bounces (its materials
+    as they are: Principled BSDFs lit by the scene's lights)."""
+    scene.render.engine = "CYCLES"
+    cycles = scene.cycles
+    cycles.device, cycles.samples, cycles.use_denoising, cycles.use_adaptive_sampling = "CPU", samples, False, False
 
 
 def evaluation(counts=(10, 100, 1000), samples: int = 16) -> dict:
@@ -259,7 +275,7 @@ def evaluation(counts=(10, 100, 1000), samples: int = 16) -> dict:
         scene.render.resolution_x = scene.render.resolution_y = 64
         sd.render_image(scene)  # warm
         times = []
-        for _ in range(3):
+        for _ in range(5):
             sd.render_image(scene)
             stats = sd.last_frame_stats()["camera_effects"]
             times.append(stats["motion_ms"] / (stats["motion_steps"] + 1))  # each time, and back to the frame
@@ -267,10 +283,13 @@ def evaluation(counts=(10, 100, 1000), samples: int = 16) -> dict:
         for k, matrix in enumerate(keyed):
             matrix[0, 3] = float(k)
         batch = TransformBatch.of([TransformSteps.of(keyed) for _ in range(count)])
-        start = time.perf_counter()
-        for model in batch.at(0.37):  # what a sample does: every transform and its normal matrix
-            normal_matrix(model)
-        interpolate = (time.perf_counter() - start) * 1000.0
+        runs = []
+        for _ in range(9):
+            start = time.perf_counter()
+            for model in batch.at(0.37):  # what a sample does: every transform and its normal matrix
+                normal_matrix(model)
+            runs.append((time.perf_counter() - start) * 1000.0)
+        interpolate = statistics.median(runs)
         per_step = statistics.median(times)
         rows.append({"objects": count, "ms_per_evaluated_time": per_step, "interpolate_all_ms": interpolate,
                      "evaluate_every_sample_ms": per_step * (samples + 1), "evaluate_3_times_ms": per_step * 4,
@@ -294,8 +313,10 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--cost-size", default="480x270")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--quick", action="store_true", help="1, 8 and 32 samples, Cycles' reference at 256")
+    parser.add_argument("--parts", default="dof,motion,cost,evaluation", help="which of the four to run")
     parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
     args = parser.parse_args(argv)
+    parts = set(args.parts.split(","))
     counts = (1, 8, 32) if args.quick else SAMPLES
     reference = 256 if args.quick else args.reference
     sd.register()
@@ -305,12 +326,16 @@ def main(argv: list[str]) -> int:
     print(f"GPU: {gpu.platform.renderer_get()}; Blender {bpy.app.version_string}")
     result = {"blender": bpy.app.version_string, "size": args.size, "samples": counts, "reference": reference}
     with tempfile.TemporaryDirectory() as folder:
-        result["depth_of_field"] = depth_of_field(args.size, reference, counts, Path(folder))
-        result["motion_blur"] = motion_blur(args.size, counts, Path(folder))
+        if "dof" in parts:
+            result["depth_of_field"] = depth_of_field(args.size, reference, counts, Path(folder))
+        if "motion" in parts:
+            result["motion_blur"] = motion_blur(args.size, counts, Path(folder))
     width, height = (int(v) for v in args.cost_size.lower().split("x"))
     sys.path.insert(0, str(REPO / "benchmarks"))
-    result["cost"] = cost(width, height, 16, args.repeats)
-    result["evaluation"] = evaluation()
+    if "cost" in parts:
+        result["cost"] = cost(width, height, 16, args.repeats)
+    if "evaluation" in parts:
+        result["evaluation"] = evaluation()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "cycles_camera_effects.json").write_text(json.dumps(result, indent=1, default=float))

@@ -68,10 +68,13 @@ def frame_samples(snapshot, total: int, warnings: list) -> FrameSamples:
     """The frame's FrameSamples for `total` samples; a warning where a setting needs more than one."""
     lens, motion = snapshot.camera.lens, snapshot.motion
     if total <= 1:
-        if lens is not None:
-            warnings.append("depth of field needs more than 1 sample (Sampling > Render): drawn as a pinhole")
-        if motion is not None:
-            warnings.append("motion blur needs more than 1 sample (Sampling > Render): drawn at the frame's time")
+        if snapshot.values.inspector.stage == "FINAL":  # (the inspector shows one sample on purpose)
+            where = "Render" if snapshot.values.purpose == "RENDER" else "Viewport"
+            if lens is not None:
+                warnings.append(f"depth of field needs more than 1 sample (Sampling > {where}): drawn as a pinhole")
+            if motion is not None:
+                warnings.append(f"motion blur needs more than 1 sample (Sampling > {where}): drawn at the "
+                                f"frame's time")
         return FrameSamples(max(total, 1))
     if motion is None:
         return FrameSamples(total, lens)

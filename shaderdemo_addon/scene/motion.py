@@ -12,9 +12,9 @@ every object of a frame drawn with one sample, is drawn as the frame's snapshot 
 
 Only transforms are evaluated at the other times: a mesh is drawn with its shape at the frame (an
 armature's or shape key's deformation is not blurred; the frame's stats say which objects deform
-during the shutter). Evaluating the depsgraph at a sub-frame (RenderEngine.frame_set) costs about
-0.1 ms plus the instance walk in a small scene (benchmarks/cycles_camera_effects.py measures it);
-the interpolation a few microseconds per moving object and sample.
+during the shutter). Evaluating the depsgraph at a sub-frame (RenderEngine.frame_set) and walking its
+instances costs about 0.1 ms in a small scene, 20-30 ms with 1000 keyed objects; interpolating all
+their transforms for one sample about 5 ms (benchmarks/cycles_camera_effects.py; docs/benchmarks.md).
 
 The numbers (decompose, TransformSteps, shutter tables) are plain numpy; `gather` walks the depsgraph
 at each time through the engine's frame_set, handed in as a MotionSource.
@@ -194,7 +194,8 @@ class TransformSteps:
 @dataclass(frozen=True, eq=False)
 class TransformBatch:
     """Many objects' TransformSteps (the same step count) stacked, interpolated at once: a sample's
-    transforms of every moving object in one set of numpy operations (1000 objects: ~1 ms, not 75)."""
+    transforms of every moving object in one set of numpy operations (1000 objects: a few ms with their
+    normal matrices, ~75 ms one TransformSteps.at at a time)."""
 
     translations: np.ndarray  # (objects, steps, 3)
     rotations: np.ndarray  # (objects, steps, 4)
