@@ -358,5 +358,9 @@ def frame_motion(depsgraph, source: MotionSource, shutter: Shutter, objects, rep
         shown = ", ".join(f"'{name}'" for name in deforming[:5]) + (", ..." if len(deforming) > 5 else "")
         report.warnings.append(f"motion blur: {shown} change shape during the shutter: drawn with the frame's "
                                f"shape (only transforms are blurred)")
-    camera = steps_of(found.camera) if camera_steps else None
+    invertible = all(abs(np.linalg.det(m[:3, :3])) > 1e-30 for m in found.camera if np.isfinite(m).all())
+    camera = steps_of(found.camera) if camera_steps and invertible else None
+    if camera_steps and not invertible:
+        report.warnings.append("motion blur: the camera's matrix is singular at a time of the shutter: "
+                               "the camera is drawn as at the frame")
     return FrameMotion(shutter, camera, moving, deforming, ms)
