@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_linking, light_units
+from . import boundary, light_linking, light_units, motion
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
@@ -49,6 +49,12 @@ class DrawObject:
     uid: int = 0  # the original object's session_uid (an instance's: the object it instances): light linking's key
     # the frame's lights that light it (light linking's receivers): bit i of (suns, spot and point lights)
     light_masks: tuple = (light_linking.ALL, light_linking.ALL)
+    # motion blur (scene/motion.py): its transform across the shutter (None: it stays at `model`), its
+    # motion steps (ob.cycles.motion_steps; 0: motion blur is off for it, ob.cycles.use_motion_blur) and
+    # what it is at every time of the frame (motion.instance_key, () when the frame has no motion blur)
+    motion: object = None
+    motion_blur: int = 1
+    instance: tuple = ()
 
     def world_bounds(self) -> np.ndarray:
         """(8, 3) world corners of the object-space bounds, widened by vertex_reach (anything that
@@ -109,6 +115,7 @@ class SceneSnapshot:
     skipped: list[dict] = field(default_factory=list)  # {"object": name, "reason": text}
     warnings: list[str] = field(default_factory=list)
     report: boundary.Report = field(default_factory=boundary.Report)  # values the boundary replaced
+    motion: object = None  # scene/motion.py FrameMotion: the shutter and the camera's motion (None: no blur)
 
 
 @dataclass(frozen=True)
@@ -182,12 +189,14 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,
-                   interactive: bool = False) -> SceneSnapshot:
+                   interactive: bool = False, motion_source: motion.MotionSource | None = None) -> SceneSnapshot:
     """Walk the evaluated depsgraph once: drawable objects (cached meshes), lights, settings; then
     each effect's prepare_objects hook, in registry order, before the snapshot freezes.
 
     purpose 'RENDER' honours hide_render (F12, render_image); 'VIEWPORT' honours viewport hiding.
     `effects` is the registry: each effect's settings are read (through the boundary) and frozen.
+    `motion_source` (a render's frame_set): with the scene's Motion Blur on and more than one sample, the
+    scene is walked again at the shutter's times for the transforms (scene/motion.py).
     """
     scene = depsgraph.scene_eval
     report = boundary.Report()  # every value read from Blender goes through the boundary
@@ -204,11 +213,18 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                              scene_uid=scene.original.session_uid, seconds=boundary.scene_seconds(scene, report),
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
-    camera_object = scene.objects.get(camera.name) if camera.name else None
-    snapshot.warnings.extend(frame_notes(scene, view_layer, camera_object, purpose, report))
+    snapshot.warnings.extend(frame_notes(scene, view_layer, purpose, report))
     override = view_layer.material_override  # View Layer > Material Override: every object drawn with it
     surfaces = bool(boundary.check_value(view_layer, "use_solid", None, f"view layer '{view_layer.name}'", report))
     probes = False
+    if camera.report is not None:
+        report.extend(camera.report)  # what reading the camera's lens replaced
+    shutter = None
+    sampling = getattr(values, "sampling", None)
+    if motion_source is not None and purpose == "RENDER" and sampling is not None:
+        shutter = motion.read_shutter(scene, scene.render, report)
+    walk = shutter is not None and sampling.render_samples > 1
+    moves = (lambda instance: motion.instance_motion(instance, report)) if walk else (lambda _: None)
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
@@ -241,7 +257,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
-                        layer.camera(original, instance), override=override)
+                        layer.camera(original, instance), override=override, motion_of=moves(instance))
         elif ob.type == "POINTCLOUD":
             notes = []
             matrix = np.array(instance.matrix_world, dtype=np.float64)
@@ -250,24 +266,32 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             entry = CacheEntry(signature=(), arrays=arrays, name=original.name)
             snapshot.skipped.extend({"object": original.name, "reason": note} for note in notes)
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original),
-                        original.shaderdemo, object_settings, layer.camera(original, instance), entry, override)
+                        original.shaderdemo, object_settings, layer.camera(original, instance), entry, override,
+                        motion_of=moves(instance))
         elif ob.type == "CURVES":
             snapshot.skipped.append({"object": original.name, "reason": HAIR})
         elif ob.type in CURVE_LIKE_TYPES and not instance.is_instance:
             curve_like.append((ob, original, np.array(instance.matrix_world, dtype=np.float64),
-                               layer.camera(original, instance)))
-    for ob, original, matrix, camera_use in curve_like:
+                               layer.camera(original, instance), moves(instance)))
+    for ob, original, matrix, camera_use, motion_of in curve_like:
         if original.name not in meshed:
             _add_object(snapshot, ob, original, matrix, mesh_cache, sources.source(ob, original), ob.shaderdemo,
-                        object_settings, camera_use, override=override)
+                        object_settings, camera_use, override=override, motion_of=motion_of)
     # A Geometry Nodes object whose output is only instances has an empty mesh of its own: not worth a note.
     # Neither has one whose metaball is polygonised with its family's basis (Mball.001 with Mball).
-    quiet = instancers | metaball_family_members({o.name for _, o, _, _ in curve_like if o.type == "META"})
+    quiet = instancers | metaball_family_members({o.name for _, o, _, _, _ in curve_like if o.type == "META"})
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
     if probes:
         snapshot.warnings.append(LIGHT_PROBES)
     shadowed = any(light.casts_shadow for light in (*snapshot.suns, *snapshot.local_lights))
     snapshot.warnings.extend(transparent_shadow_notes(snapshot.objects, shadowed))
+    if shutter is not None and sampling.render_samples <= 1:
+        snapshot = replace(snapshot, motion=motion.FrameMotion(shutter))  # (a warning: it needs more samples)
+    elif shutter is not None:
+        snapshot = replace(snapshot, motion=motion.frame_motion(depsgraph, motion_source, shutter, snapshot.objects,
+                                                                report))
+        snapshot.objects[:] = [ob if ob.instance not in snapshot.motion.objects else
+                               replace(ob, motion=snapshot.motion.objects[ob.instance]) for ob in snapshot.objects]
     frame = ObjectFrame(snapshot.values, snapshot.seconds, interactive, mesh_cache, snapshot.warnings,
                         snapshot.report)
     for effect in effects:
@@ -322,9 +346,11 @@ HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as 
 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
-                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None, override=None) -> None:
+                object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None, override=None,
+                motion_of: tuple | None = None) -> None:
     """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's
-    shapes), drawn with its materials or the view layer's Material Override (`override`)."""
+    shapes), drawn with its materials or the view layer's Material Override (`override`); `motion_of`:
+    (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion)."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
     if entry is None:
@@ -357,4 +383,5 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),
         camera=camera_use, visible_shadow=casts_shadow(original), pass_index=int(original.pass_index),
         light_group=getattr(original, "lightgroup", ""), uid=original.session_uid,
+        **({} if motion_of is None else {"instance": motion_of[0], "motion_blur": motion_of[1]}),
     ))

@@ -1,5 +1,5 @@
 """What of a scene Shader Demo does not draw, named in the frame's warnings (or its `skipped` list) so
-no image is silently wrong: camera depth of field, motion blur, Freestyle, a view layer's samples,
+no image is silently wrong: Freestyle, a view layer's samples,
 world volumes, particle hair, volumes, Grease Pencil, light probes, opaque shadows of transparent
 materials (what a light says that is not drawn is named by scene/lights.py: not_drawn).
 docs/manual.md's "Every scene feature" table lists what each feature becomes; the materials' own (Principled layers, normal inputs, volumes) are named by
@@ -21,19 +21,11 @@ def _value(struct, name: str, owner: str, report: boundary.Report, default=None)
     return boundary.check_value(struct, name, None, owner, report)
 
 
-def frame_notes(scene, view_layer, camera_object, purpose: str, report: boundary.Report) -> list[str]:
+def frame_notes(scene, view_layer, purpose: str, report: boundary.Report) -> list[str]:
     """The frame's camera, render and view layer settings that are not drawn, one line each."""
     notes = []
     render = scene.render
     scene_owner, layer_owner = f"scene '{scene.name}'", f"view layer '{view_layer.name}'"
-    if camera_object is not None and camera_object.type == "CAMERA":
-        dof = camera_object.data.dof
-        if _value(dof, "use_dof", f"camera '{camera_object.name}'", report, False):
-            notes.append(f"camera '{camera_object.name}': depth of field (Camera > Depth of Field) is not drawn: "
-                         "everything is in focus")
-    if _value(render, "use_motion_blur", scene_owner, report, False) and \
-            _value(view_layer, "use_motion_blur", layer_owner, report, True):
-        notes.append(f"{scene_owner}: motion blur (Render > Motion Blur) is not drawn: each frame is one instant")
     if _value(render, "use_freestyle", scene_owner, report, False) and \
             _value(view_layer, "use_freestyle", layer_owner, report, True):
         notes.append(f"{scene_owner}: Freestyle lines are not drawn (the Outline effect draws lines of its own)")

@@ -103,8 +103,6 @@ FEATURES = {
     "particle hair": (cases.particle_hair, "Furry: particle system 'Fur' (hair, 300 strands) is not drawn"),
     "Grease Pencil": (_grease_pencil, "Sketch: Grease Pencil objects are not drawn"),
     "light probe": (lambda s: link(s, "Probe", bpy.data.lightprobes.new("Probe", "SPHERE")), "light probes are not used"),
-    "depth of field": (lambda s: setattr(s.camera.data.dof, "use_dof", True), "depth of field (Camera > Depth of Field)"),
-    "motion blur": (lambda s: setattr(s.render, "use_motion_blur", True), "motion blur (Render > Motion Blur)"),
     "Freestyle": (lambda s: setattr(s.render, "use_freestyle", True), "Freestyle lines are not drawn"),
     "view layer samples": (lambda s: setattr(s.view_layers[0], "samples", 4), "its Samples override (4) is not read"),
     "world volume": (_world_volume, "its Volume (world fog) is not drawn"),
