@@ -151,12 +151,15 @@ def not_drawn(name: str, light, data) -> list[str]:
     def default(prop: str) -> float:
         return float(data.bl_rna.properties[prop].default)
 
-    if shadow and light.type == "SUN" and light.angle > default("angle") + 1e-6:
-        warn("angle", f"{np.degrees(light.angle):.3g} deg", "a soft shadow", "its shadow is hard")
+    # read (so checked at the boundary, a bad value named) whether or not a shadow is drawn
+    angle = light.angle if light.type == "SUN" else 0.0
+    filter_radius = light.shadow_filter_radius
+    if shadow and light.type == "SUN" and angle > default("angle") + 1e-6:
+        warn("angle", f"{np.degrees(angle):.3g} deg", "a soft shadow", "its shadow is hard")
     if shadow and light.type in {"SPOT", "POINT"} and light.shadow_soft_size > 0.0:
         warn("shadow_soft_size", f"{light.shadow_soft_size:g}", "a soft shadow", "its shadow is hard")
-    if shadow and light.shadow_filter_radius != default("shadow_filter_radius"):
-        warn("shadow_filter_radius", f"{light.shadow_filter_radius:g}", "EEVEE's shadow filter",
+    if shadow and filter_radius != default("shadow_filter_radius"):
+        warn("shadow_filter_radius", f"{filter_radius:g}", "EEVEE's shadow filter",
              "the scene's Shadow filter is used")
     if light.type == "SPOT" and light.use_square:
         warn("use_square", "True", "a square cone", "the cone is round")
