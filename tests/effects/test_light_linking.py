@@ -12,6 +12,7 @@ import bpy
 import numpy as np
 import pytest
 from helpers import light_property_cases as cases
+from helpers.scenes import in_blender_units, remove_light
 from helpers.renders import render_to_exr
 from helpers.viewport import Viewport
 
@@ -100,9 +101,7 @@ RELATIVE = 0.01
 def linking(scene):
     """light_property_cases' floor, box and (hidden) blocker, in the Blender units."""
     cases.linking_scene(scene)
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.use_background_override = False
-    return scene
+    return in_blender_units(scene)
 
 
 def probe(addon, scene, where: str) -> np.ndarray:
@@ -119,12 +118,6 @@ def check(ours, label: str, lit: bool) -> None:
         assert ours.max() <= 1e-6, (label, ours)
 
 
-def remove(ob) -> None:
-    data = ob.data
-    bpy.data.objects.remove(ob)
-    bpy.data.lights.remove(data)
-
-
 RUNS = [(case, kind) for case in cases.linking_cases() for kind in case["kinds"]]
 
 
@@ -139,7 +132,7 @@ def test_linking_matches_eevee(addon, linking, case, kind):
     made = cases.set_links(linking, light, case["side"], case["links"])
     for where in ("floor", "box"):
         check(probe(addon, linking, where), f"{case['labels'][kind]} @ {where}", cases.expected_lit(case, where))
-    remove(light)
+    remove_light(light)
     cases.remove_links(made)
 
 
@@ -153,14 +146,14 @@ def test_receivers_and_blockers_through_f12(addon, linking, tmp_path):
         cases.look_at(linking, where)
         image = render_to_exr(linking, tmp_path / f"{where}.exr", as_active=True)
         check(np.median(image[..., :3].reshape(-1, 3), axis=0), label, where == "floor")
-    remove(sun)
+    remove_light(sun)
     cases.remove_links(made)
     spot = cases.add_linking_light(linking, "SPOT", "blocker")
     made = cases.set_links(linking, spot, "blocker", {"Blocker": "EXCLUDE"})
     cases.look_at(linking, "floor")
     image = render_to_exr(linking, tmp_path / "blocker.exr", as_active=True)
     check(np.median(image[..., :3].reshape(-1, 3), axis=0), "spot, blockers: blocker excluded @ floor", True)
-    remove(spot)
+    remove_light(spot)
     cases.remove_links(made)
 
 
@@ -199,7 +192,7 @@ def test_an_unlinked_light_is_as_if_absent_in_every_slot(addon, linking):
     assert 0.5 * everything["box"].min() < linked["box"].min() < everything["box"].min() - 0.05
     cases.remove_links(made)
     for light in suns + points:
-        remove(light)
+        remove_light(light)
 
 
 def test_cel_surfaces_follow_their_links(addon, linking):
@@ -217,7 +210,7 @@ def test_cel_surfaces_follow_their_links(addon, linking):
     assert probe(addon, linking, "floor").max() == 0.0  # (hidden: nothing lights the floor)
     sun.hide_render = False
     assert probe(addon, linking, "floor").min() > 0.9  # the floor, included, is lit
-    remove(sun)
+    remove_light(sun)
     cases.remove_links(made)
 
 
@@ -235,7 +228,7 @@ def test_instances_follow_the_object_they_instance(addon, linking):
     made = cases.set_links(linking, sun, "receiver", {"LinkBox": "EXCLUDE"})
     assert probe(addon, linking, "floor").max() <= 1e-6
     assert addon.last_frame_stats()["objects"] >= 3
-    remove(sun)
+    remove_light(sun)
     cases.remove_links(made)
     bpy.data.objects.remove(instance)
     bpy.data.collections.remove(source)
@@ -257,5 +250,5 @@ def test_no_blocker_no_map_and_the_viewport_follows(addon, linking):
         assert addon.last_frame_stats()["shadow_maps"] == []
     finally:
         viewport.free()
-    remove(spot)
+    remove_light(spot)
     cases.remove_links(made)

@@ -77,5 +77,19 @@ def floor(scene, half=3.0, name="Floor"):
                        color=(1.0, 1.0, 1.0, 1.0), smooth=False)
 
 
-__all__ = ["BACKGROUND", "Euler", "cube", "floor", "link", "material", "mesh_object", "ortho_camera",
-           "ortho_pixel_centres", "sphere", "sun", "unit"]
+def in_blender_units(scene):
+    """`scene` in the Blender light units with the World's background (EEVEE's comparisons); returns it."""
+    scene.shaderdemo.light_units = "BLENDER"
+    scene.shaderdemo.use_background_override = False
+    return scene
+
+
+def remove_light(ob) -> None:
+    """Remove a light object and its light datablock."""
+    data = ob.data
+    bpy.data.objects.remove(ob)
+    bpy.data.lights.remove(data)
+
+
+__all__ = ["BACKGROUND", "Euler", "cube", "floor", "in_blender_units", "link", "material", "mesh_object",
+           "ortho_camera", "ortho_pixel_centres", "remove_light", "sphere", "sun", "unit"]

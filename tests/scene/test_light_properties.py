@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from helpers import light_property_cases as cases
 from helpers import light_unit_cases as unit_cases
+from helpers.scenes import in_blender_units, remove_light
 from helpers.renders import render_to_exr
 
 # EEVEE's mean rgb of every case of light_property_cases.py (8x8 renders, 1 sample, 32-bit EXR).
@@ -69,19 +70,11 @@ TEMPERATURE = pytest.mark.skipif(not cases.has("use_temperature"), reason="Tempe
 def plane(scene):
     """light_unit_cases' white plane and tiny camera in the Blender units."""
     unit_cases.plane_scene(scene)
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.use_background_override = False
-    return scene
+    return in_blender_units(scene)
 
 
 def value(addon, scene) -> np.ndarray:
     return addon.render_image(scene)[..., :3].reshape(-1, 3).mean(axis=0).astype(np.float64)
-
-
-def remove(ob) -> None:
-    data = ob.data
-    bpy.data.objects.remove(ob)
-    bpy.data.lights.remove(data)
 
 
 def white_cases():
@@ -99,7 +92,7 @@ def test_light_properties_match_eevee(addon, plane, case):
     tint = tuple(light.data.temperature_color) if case["props"].get("use_temperature") else (1.0, 1.0, 1.0)
     ours = value(addon, plane)
     assert not addon.last_frame_stats()["warnings"]
-    remove(light)
+    remove_light(light)
     expected = np.array(EEVEE[case["label"]])
     assert np.all(np.abs(ours - expected) <= eevee_tolerance(expected)), (case["label"], ours, expected)
     rule = np.array(cases.property_analytic(case, tint))
@@ -117,7 +110,7 @@ def test_specular_factor_scales_the_highlight_alone(addon, plane):
         light.data.shaderdemo.local_lights.use_specular = True
         light.data.shaderdemo.local_lights.specular_strength = 1.0
         values[case["label"]] = value(addon, plane)
-        remove(light)
+        remove_light(light)
     one = values["point, glossy, specular 1"]
     assert one.min() > 1.0  # a highlight straight under the light, seen from straight above
     reference = np.array(EEVEE["point, glossy, specular 1"])
@@ -154,7 +147,7 @@ def test_cast_shadow_matches_eevee(addon, plane, case):
     cases.add_blocker(plane)
     light = cases.add_shadow_light(plane, case)
     ours = np.median(addon.render_image(plane)[..., :3].reshape(-1, 3), axis=0)
-    remove(light)
+    remove_light(light)
     expected = np.array(EEVEE[case["label"]])
     assert np.all(np.abs(ours - expected) <= eevee_tolerance(expected)), (case["label"], ours, expected)
     assert (expected.max() < 1e-3) == case["use_shadow"]
@@ -166,7 +159,7 @@ def test_temperature_through_f12(addon, plane, tmp_path):
     case = next(c for c in cases.property_cases() if c["label"] == "point, 3000 K, exposure 1, diffuse 0.5")
     light = cases.add_property_light(plane, case)
     image = render_to_exr(plane, tmp_path / "temperature.exr", as_active=True)
-    remove(light)
+    remove_light(light)
     ours = image[..., :3].reshape(-1, 3).mean(axis=0)
     expected = np.array(EEVEE[case["label"]])
     assert np.all(np.abs(ours - expected) <= eevee_tolerance(expected)), (ours, expected)
@@ -242,4 +235,4 @@ def test_what_is_not_drawn_is_named(addon, plane):
     value(addon, plane)
     assert addon.last_frame_stats()["warnings"] == [w for w in warnings if "use_square" in w]
     for ob in (sun, spot):
-        remove(ob)
+        remove_light(ob)

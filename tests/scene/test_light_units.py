@@ -11,6 +11,7 @@ import pytest
 from mathutils import Vector
 from mathutils.bvhtree import BVHTree
 
+from helpers.scenes import in_blender_units, remove_light
 from helpers import light_unit_cases as cases
 
 from shaderdemo_addon.core import compat
@@ -98,20 +99,12 @@ WORLD_TOLERANCE = 0.011
 def units_plane(scene):
     """The benchmark's white plane and tiny camera in the fixture's scene, in the Blender units."""
     cases.plane_scene(scene)
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.use_background_override = False
-    return scene
+    return in_blender_units(scene)
 
 
 def origin_value(addon, scene) -> np.ndarray:
     image = addon.render_image(scene)
     return image[..., :3].reshape(-1, 3).mean(axis=0)
-
-
-def remove(ob) -> None:
-    data = ob.data
-    bpy.data.objects.remove(ob)
-    bpy.data.lights.remove(data)
 
 
 def test_blender_units_match_eevee_within_one_percent(addon, units_plane):
@@ -121,7 +114,7 @@ def test_blender_units_match_eevee_within_one_percent(addon, units_plane):
     for case in cases.cases():
         light = cases.add_light(units_plane, case)
         value = origin_value(addon, units_plane)
-        remove(light)
+        remove_light(light)
         expected = EEVEE[case["label"]]
         assert np.ptp(value) < 1e-6 * max(expected, 1.0)  # white light: grey
         ratio = float(value.mean()) / expected
@@ -174,7 +167,7 @@ def test_original_units_keep_the_demo_program_numbers(addon, units_plane):
     assert np.allclose(origin_value(addon, units_plane), 0.2 + 3.0 * 0.5, atol=1e-5)
     units_plane.shaderdemo.saturate = True
     assert np.allclose(origin_value(addon, units_plane), 1.0, atol=1e-6)
-    remove(sun)
+    remove_light(sun)
     units_plane.shaderdemo.saturate = False
     for distance in (3.0, 5.0):
         point = cases.add_light(units_plane, dict(kind="POINT", energy=1000.0, distance=distance, incidence=0.0,
@@ -183,7 +176,7 @@ def test_original_units_keep_the_demo_program_numbers(addon, units_plane):
         point.data.shaderdemo.local_lights.falloff = "INVERSE_SQUARE"  # the per-light choice holds in either units
         assert np.allclose(origin_value(addon, units_plane), 0.2 + 1000.0 / (4 * math.pi**2 * distance**2),
                            rtol=1e-5)
-        remove(point)
+        remove_light(point)
 
 
 def test_the_fall_off_choice_stays_per_light(addon, units_plane):
