@@ -21,25 +21,43 @@ import numpy as np
 # surface_slots.glsl, vertex_slot.glsl), in registry order
 SLOT_CALLS = {
     "vertex": "{}(position, normal);",  # void f(inout vec3 position, inout vec3 normal): object space
+    "vertex_outputs": "{}();",  # void f(): a surface's vertex stage writes the filler's own varyings
     "normal": "{}(s);",  # void f(inout SurfacePoint s): the shading normal
     "lit_terms": "terms += {}(s);",  # vec3 f(SurfacePoint s): added to the lit colour, as the specular is
     "after_lighting": "{}(s, color);",  # void f(SurfacePoint s, inout vec3 color): before the emission
 }
-VERTEX_SLOTS = ("vertex",)
+VERTEX_SLOTS = ("vertex",)  # what every object stage calls (surface, hull, edges, shadow casters)
+SURFACE_VERTEX_SLOTS = ("vertex", "vertex_outputs")  # what a surface variant's vertex stage calls
 FLOATS = {"VEC4": 4, "MAT4": 16}  # ObjectData members are vec4 or mat4 (or arrays of them): std140 needs no padding
 OBJECT_HEADER_FLOATS = 16 + 16 + 16 + 4  # model, normal_matrix, model_view_projection, pass_data
 
 
 @dataclass(frozen=True)
+class FillerInputs:
+    """What a surface variant declares for a filler beyond the object block: per-material push constants
+    ((type, name)), samplers (names), vertex attributes ((type, name): a second vertex buffer of the
+    batches that carry them, draw/mesh_buffers.py) and varyings ((type, name), smooth)."""
+
+    push_constants: tuple = ()
+    samplers: tuple = ()
+    vertex_inputs: tuple = ()
+    varyings: tuple = ()
+
+
+@dataclass(frozen=True)
 class SlotFiller:
     """One effect's part of a slot: `function` (defined in the GLSL file `glsl`) called there for
-    objects `used_by(ob)` says need it (a DrawObject: its settings, its prepared state)."""
+    objects `used_by(ob)` says need it (a DrawObject: its settings, its prepared state). A filler of a
+    material's inputs also declares `inputs` and sets them per material: `set_material(shader, look,
+    resources)` before each of the object's material draws."""
 
     slot: str
     function: str
     glsl: str
     used_by: Callable[[object], bool]
     effect: str = ""  # the effect's name, set by the registry
+    inputs: FillerInputs = FillerInputs()
+    set_material: Callable | None = None
 
     def __post_init__(self) -> None:
         if self.slot not in SLOT_CALLS:

@@ -144,11 +144,11 @@ def scene_shader_info(defines=(), frame: bool = True, fillers=None):
     return info
 
 
-def object_vertex_glsl(name: str, fillers=None):
-    """The vertex stage `name` (which calls vertex_slot.glsl's slot_vertex) after the GLSL files of
-    `fillers`' vertex slot (None: every vertex-slot filler, as scene_shader_info)."""
+def object_vertex_glsl(name: str, fillers=None, slots=VERTEX_SLOTS):
+    """The vertex stage `name` (which calls vertex_slot.glsl's slots) after the GLSL files of
+    `fillers`' `slots` (None: every vertex-slot filler, as scene_shader_info)."""
     fillers = composition().slot_fillers(VERTEX_SLOTS) if fillers is None else fillers
-    return load_glsl(name, prelude=slot_files(fillers, VERTEX_SLOTS))
+    return load_glsl(name, prelude=slot_files(fillers, slots))
 
 
 def uniform_buffer(raw: bytes):

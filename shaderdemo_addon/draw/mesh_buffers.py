@@ -36,20 +36,29 @@ class MeshBuffers:
     vertex_buffer: gpu.types.GPUVertBuf | None = None
     index_buffers: dict[int, gpu.types.GPUIndexBuf] = field(default_factory=dict)
     _edge_batch: gpu.types.GPUBatch | None = None
-    _color_batches: dict = field(default_factory=dict)  # (material, attribute) -> batch with a `col` buffer
+    _material_batches: dict = field(default_factory=dict)  # (material, colour, tangents) -> batch
 
-    def color_batch(self, arrays: MeshArrays, material: int, name: str) -> gpu.types.GPUBatch | None:
-        """The material's triangles with the colour attribute `name` ('' = the mesh's default) as the
-        `col` vertex attribute, in a second vertex buffer; None when the mesh has no such attribute."""
-        name = name or arrays.default_color
-        if name not in arrays.corner_colors or material not in self.index_buffers:
+    def material_batch(self, arrays: MeshArrays, material: int, color: str | None = None,
+                       tangents: str | None = None) -> gpu.types.GPUBatch | None:
+        """The material's triangles with, in a second vertex buffer, the colour attribute `color` ('' = the
+        mesh's default) as `col` and the tangents of the UV map `tangents` ('' = the render one) as `tan`,
+        those the mesh has (scene/mesh_read.py); None when it has neither."""
+        if material not in self.index_buffers:
             return None
-        key = (material, name)
-        if key not in self._color_batches:
+        color = None if color is None else (color or arrays.default_color)
+        extra = {}
+        if color is not None and color in arrays.corner_colors:
+            extra["col"] = arrays.corner_colors[color]
+        if tangents is not None and arrays.corner_tangents.get(tangents) is not None:
+            extra["tan"] = arrays.corner_tangents[tangents]
+        if not extra:
+            return None
+        key = (material, color if "col" in extra else None, tangents if "tan" in extra else None)
+        if key not in self._material_batches:
             batch = gpu.types.GPUBatch(type="TRIS", buf=self.vertex_buffer, elem=self.index_buffers[material])
-            batch.vertbuf_add(vertex_buffer({"col": arrays.corner_colors[name]}))
-            self._color_batches[key] = batch
-        return self._color_batches[key]
+            batch.vertbuf_add(vertex_buffer(extra))
+            self._material_batches[key] = batch
+        return self._material_batches[key]
 
     def edge_batch(self, arrays: MeshArrays) -> gpu.types.GPUBatch | None:
         """Lines over the mesh's vertices (None without edges); uploaded when first drawn."""

@@ -30,6 +30,7 @@ EFFECTS = (
     effect("local_lights", "Spot and Point"),
     effect("cel", "Cel Bands"),
     effect("rim", "Rim Light"),
+    effect("normal_map", "Normal Maps"),
     effect("blended", "Blended Materials"),
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),

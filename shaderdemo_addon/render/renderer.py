@@ -199,8 +199,9 @@ class Renderer:
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:
-                if look.image is not None and look.image.name not in images:
-                    images[look.image.name] = self._image_texture(look.image, plan.warnings)
+                for image in look.images:
+                    if image.name not in images:
+                        images[image.name] = self._image_texture(image, plan.warnings)
         objects = all_objects(snapshot)
         effect_blocks = object_effect_blocks(objects)
         return FrameResources(

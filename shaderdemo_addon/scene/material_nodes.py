@@ -58,6 +58,7 @@ class Shade:
     alpha: Alpha
     emission: np.ndarray
     unread: tuple = ()  # what of the shader is not drawn (principled_unread), named in a warning
+    normal: object = None  # a normal_inputs.SurfaceNormal: what its Normal input perturbs the normal with
 
     def straight(self) -> tuple[Color | None, Alpha, np.ndarray]:
         """(surface, alpha, emission) not premultiplied: what the shader takes."""
@@ -249,13 +250,15 @@ def shade(node) -> Shade:
     if kind == "BSDF_PRINCIPLED":
         base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
         emission = _emission(node, "Emission Color", "Emission Strength")
-        unread = principled_unread(node)
+        normal, normal_unread = _normal(node)
+        unread = principled_unread(node) + normal_unread
         if alpha.source is not None or alpha.clip is not None:
-            return Shade(base, alpha, emission, unread)  # straight
+            return Shade(base, alpha, emission, unread, normal)  # straight
         a = min(max(alpha.factor, 0.0), 1.0)
-        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread)
+        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread, normal)
     if kind == "BSDF_DIFFUSE":
-        return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK)
+        normal, unread = _normal(node)
+        return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK, unread, normal)
     if kind in {"EMISSION", "BACKGROUND"}:
         return Shade(None, Alpha(1.0), _emission(node, "Color", "Strength"))
     if kind == "BSDF_TRANSPARENT":
@@ -270,6 +273,17 @@ def shade(node) -> Shade:
     raise Unsupported(node)
 
 
+def _normal(node) -> tuple:
+    """(its Normal input as a SurfaceNormal or None, what of it is not read): a Normal input this reader
+    does not know leaves the mesh's normals and is named, the rest of the material is drawn."""
+    from .normal_inputs import surface_normal  # normal_inputs reads nodes with this module's functions
+
+    try:
+        return surface_normal(node), ()
+    except Unsupported as unsupported:
+        return None, (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
+
+
 # Principled inputs whose effect is not drawn (the surface is Lambert: base colour, alpha, emission),
 # named when they are above 0 or linked: (input, what it does).
 PRINCIPLED_LAYERS = (("Metallic", "metallic"), ("Transmission Weight", "transmission (glass)"),
@@ -281,8 +295,8 @@ GLOSSY_ROUGHNESS = 0.2  # below this roughness a Principled's specular is named 
 
 def principled_unread(node) -> tuple:
     """What of a Principled BSDF our Lambert surfaces do not draw, in words: its metallic,
-    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Normal or
-    Coat Normal (a Normal Map or Bump node); its specular when above the default Specular IOR Level
+    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Coat Normal
+    (its Normal is read: _normal); its specular when above the default Specular IOR Level
     of 0.5 or glossier than roughness 0.2 (the default material's broad highlight is not named)."""
     out = []
     for name, what in PRINCIPLED_LAYERS:
@@ -290,12 +304,11 @@ def principled_unread(node) -> tuple:
         if socket is not None and (socket.is_linked or float(socket.default_value) > 0.0):
             shown = "linked" if socket.is_linked else f"{float(socket.default_value):g}"
             out.append(f"its Principled {what} ('{name}' {shown}) is not drawn")
-    for name in ("Normal", "Coat Normal"):
-        socket = node.inputs.get(name)
-        if socket is not None and socket.is_linked:
-            found = source_socket(socket) if not socket.links[0].is_muted else None
-            if found is not None:
-                out.append(f"its '{name}' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
+    socket = node.inputs.get("Coat Normal")
+    if socket is not None and socket.is_linked:
+        found = source_socket(socket) if not socket.links[0].is_muted else None
+        if found is not None:
+            out.append(f"its 'Coat Normal' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
     level, roughness = (node.inputs.get(n) for n in ("Specular IOR Level", "Roughness"))
     if level is not None and roughness is not None and (level.is_linked or roughness.is_linked or (
             float(level.default_value) > 0.0 and (float(level.default_value) > DEFAULT_SPECULAR + 1e-6
@@ -329,16 +342,20 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))
     emission = w1 * first.emission + w2 * second.emission
     unread = tuple(dict.fromkeys((*(first.unread if w1 > 0.0 else ()), *(second.unread if w2 > 0.0 else ()))))
+    normals = list(dict.fromkeys(s.normal for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0))
+    normal = next((n for n in normals if n is not None), None)
+    if len(normals) > 1:
+        unread += (f"node '{node.name}' mixes shaders of different Normal inputs: one normal is drawn for both",)
     sides = [(s.surface, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
     if not sides:
-        return Shade(None, alpha, emission, unread)
+        return Shade(None, alpha, emission, unread, normal)
     if len(sides) == 1:
         color, weight = sides[0]
-        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread)
+        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread, normal)
     (c1, w1), (c2, w2) = sides
     if c1.source is None and c2.source is None:
-        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread)
+        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread, normal)
     if c1.source is not None and c2.source is not None or np.any((c2 if c1.source else c1).factor):
         raise Unsupported(node, "mixes two surfaces one of which has an image or attribute")
     textured, weight = (c1, w1) if c1.source is not None else (c2, w2)  # the other is black
-    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread)
+    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread, normal)

@@ -40,10 +40,18 @@ class MaterialLook:
     transparent_shadow: bool = True  # Transparent Shadows (EEVEE's, not drawn: the whole surface casts)
     unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
     name: str = ""  # the material's name ('' for the default look)
+    normal: object = None  # scene/normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
+    normal_uv_map: str = ""  # the UV map the normal's Image Texture names ('' = the active one)
 
     @property
     def blended(self) -> bool:
         return self.blend == "BLEND"
+
+    @property
+    def images(self) -> tuple:
+        """The images its shaders read: the base colour's (or alpha's) and the normal input's."""
+        normal_image = None if self.normal is None else self.normal.image
+        return tuple(image for image in (self.image, normal_image) if image is not None)
 
 
 DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR)
@@ -141,6 +149,13 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         uv_map = _uv_map(texture_node) if texture_node is not None else ""
     except Unsupported as unsupported:
         return _fallback(material, display, report, str(unsupported))
+    normal, normal_uv_map = shaded.normal, ""
+    if normal is not None and normal.image_node is not None:
+        try:
+            normal_uv_map = _uv_map(normal.image_node)
+        except Unsupported as unsupported:
+            normal = None
+            unread += (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
     return MaterialLook(
         base_color=(*base.tolist(), alpha_factor),
         image=texture_node.image if texture_node is not None else None,
@@ -156,6 +171,8 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
         uv_map=uv_map,
         unread=unread,
+        normal=normal,
+        normal_uv_map=normal_uv_map,
     )
 
 

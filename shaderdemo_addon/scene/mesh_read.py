@@ -28,6 +28,10 @@ class MeshArrays:
     corner_vertices: np.ndarray | None = None  # (corners,) mesh vertex of each corner
     corner_colors: dict = field(default_factory=dict)  # colour attribute name -> (corners, 4) float32, linear
     default_color: str = ""  # the mesh's render colour attribute (a Color Attribute node without a name)
+    uv_map: str = ""  # the name of the UV map corner_uvs holds (the active render one)
+    # UV map name ('' the active render one) -> (corners, 4) tangents and bitangent sign, or None when the mesh
+    # cannot give them: read for the meshes a tangent-space normal map needs (scene/tangents.py)
+    corner_tangents: dict = field(default_factory=dict)
 
     _weld: tuple[np.ndarray, np.ndarray] | None = None
     _smooth_normals: np.ndarray | None = None
@@ -71,6 +75,7 @@ class RawMesh:
     tri_corners: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int32))  # read_triangles
     colors: dict = field(default_factory=dict)  # point or corner colour attribute name -> (corners, 4) float32
     default_color: str = ""
+    uv_map: str = ""  # the name of the UV map `uvs` holds
 
     def fingerprint(self) -> bytes:
         """A SHA-256 digest of everything a MeshArrays is made of (triangles by the faces they
@@ -118,7 +123,8 @@ def read_mesh(mesh, triangles: bool = True) -> RawMesh:
     face_material = attributes.get("material_index")
     tri_materials = (_read(face_material.data, "value", len(mesh.polygons), np.int32)[tri_faces]
                      if face_material is not None and face_material.domain == "FACE" else np.zeros(n_tris, np.int32))
-    raw = RawMesh(positions, corner_verts, normals, uvs, tri_faces, tri_materials, edges)
+    raw = RawMesh(positions, corner_verts, normals, uvs, tri_faces, tri_materials, edges,
+                  uv_map=uv_layer.name if uv_layer is not None else "")
     read_colors(mesh, raw)
     if triangles:
         read_triangles(mesh, raw)
@@ -186,6 +192,7 @@ def arrays_from_raw(raw: RawMesh) -> MeshArrays:
         corner_vertices=corner_verts,
         corner_colors={name: np.where(np.isfinite(c), c, 0.0).astype(np.float32) for name, c in raw.colors.items()},
         default_color=raw.default_color,
+        uv_map=raw.uv_map,
     )
 
 

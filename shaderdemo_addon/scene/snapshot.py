@@ -22,6 +22,7 @@ from .point_clouds import point_cloud_arrays
 from .unsupported import (LIGHT_PROBES, NOT_DRAWN_TYPES, frame_notes, hair_notes, layer_world,
                           transparent_shadow_notes, volume_note)
 from .render_passes import NO_PASSES, PassRequest, pass_request
+from .tangents import read_tangents
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
 CURVE_LIKE_TYPES = {"CURVE", "SURFACE", "FONT", "META"}
@@ -378,6 +379,10 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
                                  "are not drawn, so nothing of its faces is")
     if materials and len(volumes) == len(materials):
         return
+    tangent_maps = {look.normal.uv_map for look in materials if look.normal is not None and look.normal.needs_tangents}
+    for uv in read_tangents(entry.arrays, ob, sorted(tangent_maps)) if tangent_maps else ():
+        snapshot.warnings.append(f"object '{original.name}': its mesh has no UV map '{uv or '(active render)'}' to "
+                                 "give a tangent-space Normal Map tangents: the mesh's normals are drawn")
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),

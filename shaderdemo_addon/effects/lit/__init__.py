@@ -118,9 +118,15 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
         look = ob.material(material_index)
         if look.blended != blended or not look.drawn:
             continue
-        if look.color_attribute is not None:
-            batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
-        set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
+        tangents = look.normal.uv_map if look.normal is not None and look.normal.needs_tangents else None
+        if look.color_attribute is not None or tangents is not None:
+            batch = mesh_gpu.material_batch(ob.entry.arrays, material_index, look.color_attribute, tangents) or batch
+        has_attribute = look.color_attribute is not None and \
+            (look.color_attribute or ob.entry.arrays.default_color) in ob.entry.arrays.corner_colors
+        set_material_uniforms(shader, look, ctx.resources, has_attribute)
+        for filler in variant.fillers:
+            if filler.set_material is not None:
+                filler.set_material(shader, look, ctx.resources)
         gpu.state.face_culling_set(back_faces(ob) if look.backface_culling else "NONE")
         triangles = len(ob.entry.arrays.triangles_by_material[material_index])
         if blended and not look.show_backface:

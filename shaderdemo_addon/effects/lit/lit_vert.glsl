@@ -12,4 +12,5 @@ void main()
   v_uv = uv;
   v_color = col;
   gl_Position = object_data.model_view_projection * vec4(position, 1.0);
+  slot_vertex_outputs();
 }

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import gpu
 
 from ...core.glsl_source import load_glsl
-from ...draw.composition import SLOT_CALLS, VERTEX_SLOTS, SlotFiller, composition, slot_files
+from ...draw.composition import SLOT_CALLS, SURFACE_VERTEX_SLOTS, SlotFiller, composition, slot_files
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, object_vertex_glsl, scene_shader_info
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
@@ -23,7 +23,8 @@ CASCADE_TARGET = "scene_cascade"  # the shading tinted by the first sun's cascad
 SURFACE_OUTPUTS = (NORMALS_TARGET, LIGHT_TARGET, CASCADE_TARGET)  # in fragment-output order
 OUTPUT_DEFINES = {NORMALS_TARGET: "WRITE_NORMALS", LIGHT_TARGET: "WRITE_LIGHT", CASCADE_TARGET: "WRITE_CASCADE"}
 OUTPUT_NAMES = {NORMALS_TARGET: "out_normal", LIGHT_TARGET: "out_light", CASCADE_TARGET: "out_cascade"}
-FRAGMENT_SLOTS = tuple(slot for slot in SLOT_CALLS if slot not in VERTEX_SLOTS)
+FRAGMENT_SLOTS = tuple(slot for slot in SLOT_CALLS if slot not in SURFACE_VERTEX_SLOTS)
+FIRST_FILLER_ATTRIBUTE = 4  # vertex inputs 0-3: pos, nor, uv, col
 
 
 @dataclass(frozen=True)
@@ -122,6 +123,9 @@ class SurfaceVariant:
         interface.smooth("VEC3", "v_normal")
         interface.smooth("VEC2", "v_uv")
         interface.smooth("VEC4", "v_color")
+        inputs = [f.inputs for f in self.fillers]
+        for kind, name in dict.fromkeys(v for i in inputs for v in i.varyings):
+            interface.smooth(kind, name)
         info = scene_shader_info(self.defines(), fillers=self.fillers)
         info.push_constant("VEC4", "base_color")  # material_uniforms.py: the material's inputs
         info.push_constant("VEC4", "emission")  # rgb: added after lighting; w: the alpha clip threshold
@@ -135,13 +139,20 @@ class SurfaceVariant:
         info.vertex_in(1, "VEC3", "nor")
         info.vertex_in(2, "VEC2", "uv")
         info.vertex_in(3, "VEC4", "col")  # a colour attribute, in the batches of materials that use one
+        for location, (kind, name) in enumerate(dict.fromkeys(v for i in inputs for v in i.vertex_inputs),
+                                                FIRST_FILLER_ATTRIBUTE):
+            info.vertex_in(location, kind, name)
+        for constant in dict.fromkeys(c for i in inputs for c in i.push_constants):
+            info.push_constant(*constant)
+        for slot, name in enumerate(dict.fromkeys(n for i in inputs for n in i.samplers), 1 + self.shadows.count):
+            info.sampler(slot, "FLOAT_2D", name)
         info.vertex_out(interface)
         outputs = self.render_passes.outputs() if self.render_passes is not None else ["out_color"]
         if NORMALS_TARGET in self.outputs:
             info.push_constant("FLOAT", "outline_id")
         for slot, name in enumerate([*outputs, *(OUTPUT_NAMES[t] for t in self.outputs)]):
             info.fragment_out(slot, "VEC4", name)
-        info.vertex_source(object_vertex_glsl("lit_vert.glsl", self.fillers))
+        info.vertex_source(object_vertex_glsl("lit_vert.glsl", self.fillers, SURFACE_VERTEX_SLOTS))
         info.fragment_source(load_glsl(self.family.fragment, prelude=slot_files(self.fillers, FRAGMENT_SLOTS)))
         return info
 

@@ -2,6 +2,7 @@
  * shading: the point they shade (its two-sided normal, view and base colour), the slots effects fill,
  * and the extra outputs other passes ask for. */
 
+#include "image_lib.glsl"
 #include "surface_slots.glsl"
 
 #ifdef RENDER_PASSES
@@ -31,41 +32,10 @@ int material_alpha_mode()
   return (material_mode >> 6) & 3;
 }
 
-/* One texel of the image with Blender's Image Texture extension (the sampler only clamps). */
-vec4 image_texel(ivec2 p, ivec2 size, int extension)
-{
-  if (extension == 0) { /* REPEAT */
-    p = ((p % size) + size) % size;
-  }
-  else if (extension == 2) { /* CLIP: transparent black outside */
-    if (any(lessThan(p, ivec2(0))) || any(greaterThanEqual(p, size))) {
-      return vec4(0.0);
-    }
-  }
-  else if (extension == 3) { /* MIRROR */
-    ivec2 period = 2 * size;
-    p = ((p % period) + period) % period;
-    p = ivec2(mix(vec2(p), vec2(period - 1 - p), greaterThanEqual(p, size)));
-  }
-  p = clamp(p, ivec2(0), size - 1); /* EXTEND */
-  return texelFetch(base_texture, p, 0);
-}
-
-/* The image at uv, bilinear (or closest) over texels wrapped by the extension. */
+/* The material's image at uv (image_lib.glsl), with its extension and interpolation. */
 vec4 image_color(vec2 uv)
 {
-  ivec2 size = max(textureSize(base_texture, 0), ivec2(1));
-  int extension = (material_mode >> 2) & 3;
-  vec2 x = uv * vec2(size);
-  if (((material_mode >> 4) & 1) != 0) {
-    return image_texel(ivec2(floor(x)), size, extension);
-  }
-  x -= 0.5;
-  ivec2 p = ivec2(floor(x));
-  vec2 f = x - floor(x);
-  vec4 bottom = mix(image_texel(p, size, extension), image_texel(p + ivec2(1, 0), size, extension), f.x);
-  vec4 top = mix(image_texel(p + ivec2(0, 1), size, extension), image_texel(p + ivec2(1, 1), size, extension), f.x);
-  return mix(bottom, top, f.y);
+  return image_lookup(base_texture, uv, (material_mode >> 2) & 3, ((material_mode >> 4) & 1) != 0);
 }
 
 /* The material's colour and alpha: base_color, times the image or the colour attribute when it

@@ -8,3 +8,12 @@ void slot_vertex(inout vec3 position, inout vec3 normal)
   SLOT_VERTEX
 #endif
 }
+
+/* A surface variant's vertex stage (lit_vert.glsl), after its own outputs: the fillers' varyings,
+ * e.g. effects/normal_map's tangent. No other object stage has them. */
+void slot_vertex_outputs()
+{
+#ifdef SLOT_VERTEX_OUTPUTS
+  SLOT_VERTEX_OUTPUTS
+#endif
+}
