@@ -15,14 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .node_links import Unsupported, constant_value, source_socket
+from .normal_inputs import surface_normal
+
 MISSING_IMAGE = (1.0, 0.0, 1.0)  # what EEVEE shows for an Image Texture without an image
-
-
-class Unsupported(Exception):
-    """A node (or a use of one) this reader cannot turn into our material inputs."""
-
-    def __init__(self, node, why: str = ""):
-        super().__init__(f"node '{node.name}' ({node.bl_idname}){': ' + why if why else ''}")
 
 
 @dataclass(frozen=True)
@@ -70,21 +66,6 @@ class Shade:
         return surface, self.alpha, self.emission * scale
 
 
-def source_socket(socket):
-    """(node, output socket) feeding `socket` through reroutes; None when nothing (unmuted) does."""
-    while socket is not None and socket.is_linked:
-        link = socket.links[0]
-        if link.is_muted or not link.is_valid:
-            return None
-        node = link.from_node
-        if node.mute:
-            raise Unsupported(node, "muted")
-        if node.type != "REROUTE":
-            return node, link.from_socket
-        socket = node.inputs[0]
-    return None
-
-
 def _input(node, *names):
     """The input of `node` with the first of these identifiers (a Mix node's A_Color, not its
     A_Float: all are named "A") or names."""
@@ -101,17 +82,6 @@ def _input(node, *names):
         if inputs.get(name) is not None:
             return inputs[name]
     raise Unsupported(node, f"no input {names[0]}")
-
-
-def constant_value(socket) -> float:
-    """A float input that must be a constant here (linked from a Value node is fine)."""
-    found = source_socket(socket)
-    if found is None:
-        return float(socket.default_value)
-    node, _ = found
-    if node.type == "VALUE":
-        return float(node.outputs[0].default_value)
-    raise Unsupported(node, f"feeds '{socket.name}', which is read as a constant only")
 
 
 def color_value(socket) -> Color:
@@ -276,8 +246,6 @@ def shade(node) -> Shade:
 def _normal(node) -> tuple:
     """(its Normal input as a SurfaceNormal or None, what of it is not read): a Normal input this reader
     does not know leaves the mesh's normals and is named, the rest of the material is drawn."""
-    from .normal_inputs import surface_normal  # normal_inputs reads nodes with this module's functions
-
     try:
         return surface_normal(node), ()
     except Unsupported as unsupported:

@@ -150,7 +150,7 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
     except Unsupported as unsupported:
         return _fallback(material, display, report, str(unsupported))
     normal, normal_uv_map = shaded.normal, ""
-    if normal is not None and normal.image_node is not None:
+    if normal is not None:
         try:
             normal_uv_map = _uv_map(normal.image_node)
         except Unsupported as unsupported:

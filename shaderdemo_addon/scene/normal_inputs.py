@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .material_nodes import Unsupported, constant_value, source_socket
+from .node_links import Unsupported, constant_value, source_socket
 
 # Normal Map > Space, in GLSL code order (normal_map_lib.glsl NORMAL_SPACE_*); BLENDER_* read their
 # colour as Blender's own baker writes it (y and z flipped)
@@ -21,14 +21,13 @@ FLAT_TANGENT_COLOR = (0.5, 0.5, 1.0)  # the tangent-space colour of the mesh's o
 
 @dataclass(frozen=True)
 class SurfaceNormal:
-    """What perturbs the shading normal of a material: a Normal Map (its `image`'s colour, or the constant
-    `color` when no image feeds it) or a Bump (its `image`'s height: the colour's luminance, or its
-    alpha). `image_node` is the Image Texture (its image, extension, interpolation, UV map)."""
+    """What perturbs the shading normal of a material: a Normal Map (its `image`'s colour) or a Bump (its
+    `image`'s height: the colour's luminance, or its alpha). `image_node` is the Image Texture (its
+    image, extension, interpolation, UV map)."""
 
     kind: str  # NORMAL_MAP or BUMP
     strength: float
-    image_node: object | None = None
-    color: tuple = FLAT_TANGENT_COLOR  # a Normal Map's Color when nothing feeds it
+    image_node: object
     space: str = "TANGENT"  # a Normal Map's Space
     uv_map: str = ""  # a tangent-space Normal Map's UV map ('' the mesh's active render one)
     directx: bool = False  # a Normal Map's Convention is DirectX (its green channel points down)
@@ -38,7 +37,7 @@ class SurfaceNormal:
 
     @property
     def image(self):
-        return None if self.image_node is None else self.image_node.image
+        return self.image_node.image
 
     @property
     def needs_tangents(self) -> bool:
@@ -46,7 +45,8 @@ class SurfaceNormal:
 
 
 def surface_normal(node) -> SurfaceNormal | None:
-    """The Normal input of a Principled or Diffuse BSDF: None when nothing (unmuted) feeds it."""
+    """The Normal input of a Principled or Diffuse BSDF: None when nothing (unmuted) feeds it, or what
+    does changes nothing (a Normal Map of the flat colour, a Bump of a constant height)."""
     socket = node.inputs.get("Normal")
     found = source_socket(socket) if socket is not None else None
     if found is None:
@@ -78,25 +78,27 @@ def _image_texture(node, socket, wanted: set[str]):
     return source, output.identifier
 
 
-def _normal_map(node) -> SurfaceNormal:
+def _normal_map(node) -> SurfaceNormal | None:
     strength = _finite(node, "Strength", constant_value(node.inputs["Strength"]), 0.0, 1e3)
     image_node, _ = _image_texture(node, node.inputs["Color"], {"Color"})
     color = tuple(float(c) for c in node.inputs["Color"].default_value[:3])
     if node.space not in NORMAL_SPACES:
         raise Unsupported(node, f"its space {node.space}")
-    if image_node is None and not (node.space == "TANGENT" and color == FLAT_TANGENT_COLOR):
+    if image_node is None:  # the flat colour changes nothing; another constant is a fixed normal
+        if node.space == "TANGENT" and color == FLAT_TANGENT_COLOR:
+            return None
         raise Unsupported(node, "has a constant Color (an Image Texture's is read)")
-    return SurfaceNormal(NORMAL_MAP, strength, image_node, color, node.space, node.uv_map,
+    return SurfaceNormal(NORMAL_MAP, strength, image_node, node.space, node.uv_map,
                          getattr(node, "convention", "OPENGL") == "DIRECTX")
 
 
-def _bump(node) -> SurfaceNormal:
+def _bump(node) -> SurfaceNormal | None:
     if source_socket(node.inputs["Normal"]) is not None:
         raise Unsupported(node, "has a Normal input linked (a Bump of the mesh's normal is read)")
     height = node.inputs["Height"]
     image_node, output = _image_texture(node, height, {"Color", "Alpha"})
     if image_node is None:  # a constant height: no slope, the normal unchanged
-        return SurfaceNormal(BUMP, 0.0)
+        return None
     strength = _finite(node, "Strength", constant_value(node.inputs["Strength"]), 0.0, 1.0)
     distance = _finite(node, "Distance", constant_value(node.inputs["Distance"]), -1e3, 1e3)
     width_socket = node.inputs.get("Filter Width")

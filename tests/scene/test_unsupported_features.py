@@ -16,12 +16,14 @@ from helpers.scenes import link
 
 
 def _principled(scene, name: str, x: float, **inputs):
-    """A small plane at x with a Principled material whose inputs are set (`Normal_Map`: a Normal Map
-    node into its Normal)."""
+    """A small plane at x with a Principled material whose inputs are set (`Noise_Bump`: a Bump of a
+    Noise Texture into its Normal)."""
     material, nodes, links, principled, _ = material_cases.node_material(name)
     for key, value in inputs.items():
-        if key == "Normal_Map":
-            links.new(nodes.new("ShaderNodeNormalMap").outputs[0], principled.inputs["Normal"])
+        if key == "Noise_Bump":
+            bump = nodes.new("ShaderNodeBump")
+            links.new(nodes.new("ShaderNodeTexNoise").outputs[0], bump.inputs["Height"])
+            links.new(bump.outputs[0], principled.inputs["Normal"])
         else:
             principled.inputs[key.replace("_", " ")].default_value = value
     return _plane(scene, name, x, material)
@@ -89,7 +91,8 @@ FEATURES = {
                               "material 'Skin': its Principled subsurface scattering"),
     "Principled glossy specular": (lambda s: _principled(s, "Gloss", -0.15, Roughness=0.05, Specular_IOR_Level=0.5),
                                    "material 'Gloss': its Principled specular"),
-    "Normal Map node": (lambda s: _principled(s, "Bumpy", 0.0, Normal_Map=True), "material 'Bumpy': its 'Normal' input"),
+    "Bump of a procedural texture": (lambda s: _principled(s, "Bumpy", 0.0, Noise_Bump=True),
+                                     "material 'Bumpy': its 'Normal' input (node 'Noise Texture'"),
     "Volume beside a surface": (lambda s: _plane(s, "Smoky", 0.15, _surface_and("Volume", "Smoky")),
                                 "material 'Smoky': its Volume output is not drawn"),
     "Displacement": (lambda s: _plane(s, "Rough", 0.3, _surface_and("Displacement", "Rough")),

@@ -27,7 +27,7 @@ OBJECT_DATA = (("VEC4", "normal_map_object"),)  # x: -1 for a mirrored object (t
 def drawn_normal(look):
     """The material's SurfaceNormal when it changes the normal (None: no Normal input, or strength 0)."""
     normal = look.normal
-    return normal if normal is not None and normal.strength > 0.0 and normal.image_node is not None else None
+    return normal if normal is not None and normal.strength > 0.0 else None
 
 
 def has_normal_input(ob) -> bool:
@@ -48,7 +48,13 @@ def normal_code(normal) -> int:
 
 
 def set_normal_input(shader, look, resources) -> None:
-    """One material's normal_input and image (a white texel and NO_NORMAL_INPUT without one)."""
+    """One material's normal_input and image (a white texel and NO_NORMAL_INPUT without one); nothing for
+    a draw whose outputs need no normal (an Unlit surface's colour, the index passes: the compiler dropped
+    them)."""
+    try:
+        shader.uniform_from_name("normal_input")
+    except ValueError:
+        return
     normal = drawn_normal(look)
     texture = resources.image_textures.get(normal.image.name) if normal is not None else None
     if normal is None or texture is None:
