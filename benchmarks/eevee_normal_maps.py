@@ -9,6 +9,9 @@ of a generated image). Each is a 64x64 F12 of EEVEE and of ours (16 samples each
 the table gives, over the pixels both cover fully, EEVEE's and our mean and spread (std) and the mean
 and 99th-percentile absolute difference, and the same without the normal input (how much the normal
 map changes the image). Writes DIR/eevee_normal_maps.npz (EEVEE's images, float16) and .json.
+
+--timing ROUNDS: what a normal input costs ours instead: F12 of the sphere without one, with a
+tangent-space map and with a bump, at 512x512 and 8 samples, in interleaved rounds (median and spread, ms).
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import argparse
 import json
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
@@ -58,12 +62,44 @@ def compare(ours: np.ndarray, eevee: np.ndarray, plain: np.ndarray) -> dict:
             "p99_abs": float(np.quantile(difference, 0.99)), "change_by_map": float(np.abs(b - p).mean())}
 
 
+def timing(rounds: int) -> None:
+    """Ours' F12 ms of three cases at 512x512, 8 samples, in interleaved rounds (the first F12 of each,
+    which compiles its shaders, not counted)."""
+    names = ("no normal input", "tangent", "bump")
+    scenes = {}
+    for name in names:
+        scene = bpy.data.scenes.new(f"timing {name}")
+        scene.shaderdemo.light_units = "BLENDER"
+        scene.shaderdemo.sampling.render_samples = 8
+        cases.build(scene, name)
+        scene.render.resolution_x = scene.render.resolution_y = 512
+        scene.render.engine = "SHADERDEMO"
+        scenes[name] = scene
+    times = {name: [] for name in names}
+    for round_index in range(rounds + 1):
+        for name in names:
+            start = time.perf_counter()
+            bpy.ops.render.render(scene=scenes[name].name)
+            if round_index:
+                times[name].append((time.perf_counter() - start) * 1000.0)
+    base = np.median(times[names[0]])
+    for name in names:
+        t = np.array(times[name])
+        print(f"{name:18s} median {np.median(t):7.1f} ms  min {t.min():7.1f}  max {t.max():7.1f}  "
+              f"x{np.median(t) / base:.3f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", type=Path, default=REPO / "tests" / "data")
     parser.add_argument("--cases", default="")
+    parser.add_argument("--timing", type=int, default=0)
     args = parser.parse_args()
     sd.register()
+    if args.timing:
+        timing(args.timing)
+        sd.unregister()
+        return
     rows, images = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

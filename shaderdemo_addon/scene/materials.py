@@ -40,7 +40,7 @@ class MaterialLook:
     transparent_shadow: bool = True  # Transparent Shadows (EEVEE's, not drawn: the whole surface casts)
     unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
     name: str = ""  # the material's name ('' for the default look)
-    normal: object = None  # scene/normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
+    normal: object = None  # a normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
     normal_uv_map: str = ""  # the UV map the normal's Image Texture names ('' = the active one)
 
     @property
