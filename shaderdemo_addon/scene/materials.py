@@ -156,6 +156,9 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         except Unsupported as unsupported:
             normal = None
             unread += (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
+    source = f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "") \
+        + (f" + attribute '{attribute or 'default'}'" if attribute is not None else "") \
+        + (f" + {normal.kind.replace('_', ' ').lower()} '{normal.image.name}'" if normal is not None else "")
     return MaterialLook(
         base_color=(*base.tolist(), alpha_factor),
         image=texture_node.image if texture_node is not None else None,
@@ -167,8 +170,7 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         emission=tuple(emission.tolist()),
         blend=blend,
         alpha_threshold=threshold,
-        source=f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "")
-        + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
+        source=source,
         uv_map=uv_map,
         unread=unread,
         normal=normal,

@@ -28,10 +28,12 @@ EEVEE = np.load(DATA / "eevee_normal_maps.npz")
 # and EEVEE's anti-aliasing and sphere differ by that); the normal maps change the image by 0.019-0.23.
 MEAN_TOLERANCE = 0.004
 SIZE = 64
-# A float image's GPU texture is half float: the references round the texels with numpy, whose rounding
-# differs from Blender's by one half-float step (4.9e-4 at 0.7) in a few texels: 6.5e-4 in the normal at most
-# (measured), against 1e-7 elsewhere.
-HALF_FLOAT_TOLERANCE = 1e-3
+# The plane tests' images are 8 bits a channel of k / 255, texels the references know exactly: float32 shading
+# against float64, 1e-7 measured
+REFERENCE_TOLERANCE = 1e-5
+# Blender 4.2's Bump has no Filter Width: its slope is over a whole pixel, the 5.0.1 EEVEE images' over a tenth
+# (0.0041 measured on 4.2.23)
+BUMP_WIDTH_TOLERANCE = 0.006
 
 
 def covered_difference(a: np.ndarray, b: np.ndarray) -> float:
@@ -58,10 +60,20 @@ def plain(addon, tmp_path_factory):
 def test_each_case_matches_eevee_and_differs_from_no_normal_input(addon, plain, tmp_path, name):
     ours = render_to_exr(case_scene(name), tmp_path / "ours.exr")
     eevee = EEVEE[name].astype(np.float32)
-    assert covered_difference(ours, eevee) < MEAN_TOLERANCE
+    legacy_bump = "bump" in name and not bump_has_filter_width()
+    assert covered_difference(ours, eevee) < (BUMP_WIDTH_TOLERANCE if legacy_bump else MEAN_TOLERANCE)
     if name != "no normal input":
         assert covered_difference(ours, plain) > 0.015  # the normal input is drawn
     assert not any("Normal" in w for w in last_frame_stats()["warnings"])
+
+
+def bump_has_filter_width() -> bool:
+    material = bpy.data.materials.new("Probe")
+    if material.node_tree is None:
+        material.use_nodes = True
+    found = "Filter Width" in material.node_tree.nodes.new("ShaderNodeBump").inputs
+    bpy.data.materials.remove(material)
+    return found
 
 
 def textured_plane(scene, material, size: float = 2.0, uvs: bool = True):
@@ -85,7 +97,7 @@ def image_material(kind: str, pixels: np.ndarray, **settings):
         material.use_nodes = True
     nodes, links = material.node_tree.nodes, material.node_tree.links
     texture = nodes.new("ShaderNodeTexImage")
-    texture.image = cases.new_image(f"pixels {kind}", pixels)
+    texture.image = cases.new_image(f"pixels {kind}", pixels, float_buffer=False)
     texture.interpolation = settings.get("interpolation", "Closest")
     texture.extension = settings.get("extension", "REPEAT")
     principled = nodes["Principled BSDF"]
@@ -118,7 +130,7 @@ def normal_pass(scene, tmp_path) -> np.ndarray:
 def random_colors(seed: int = 3) -> np.ndarray:
     rng = np.random.default_rng(seed)
     rgb = np.concatenate([rng.uniform(0.1, 0.9, (SIZE, SIZE, 2)), rng.uniform(0.55, 1.0, (SIZE, SIZE, 1))], axis=-1)
-    return np.concatenate([rgb, np.ones((SIZE, SIZE, 1))], axis=-1)
+    return np.concatenate([np.round(rgb * 255.0) / 255.0, np.ones((SIZE, SIZE, 1))], axis=-1)
 
 
 @pytest.mark.parametrize("strength", [1.0, 0.4])
@@ -127,12 +139,11 @@ def test_tangent_space_normals_match_the_reference(scene, tmp_path, strength):
     textured_plane(scene, image_material("TANGENT", pixels, strength=strength))
     ortho_camera(scene, scale=2.0)
     normals = normal_pass(scene, tmp_path)
-    # Blender's rows bottom-up, the pass's top-down; a float image's GPU texture is half float
-    texels = pixels[::-1, :, :3].astype(np.float16).astype(np.float64)
+    texels = pixels[::-1, :, :3]  # Blender's rows bottom-up, the pass's top-down
     n = np.broadcast_to([0.0, 0.0, 1.0], texels.shape)
     tangent = np.broadcast_to([1.0, 0.0, 0.0, 1.0], texels.shape[:2] + (4,))  # a grid's u runs along +x
     expected = tangent_normal_reference(n, tangent, texels, strength)
-    assert np.abs(normals - expected).max() < HALF_FLOAT_TOLERANCE
+    assert np.abs(normals - expected).max() < REFERENCE_TOLERANCE
     assert np.abs(normals - n).mean() > 0.1  # the map tilts the normal
 
 
@@ -142,18 +153,17 @@ def test_object_space_normals_follow_the_objects_rotation(scene, tmp_path):
     plane.rotation_euler = (0.0, 0.0, math.pi / 2)  # the map's object-space x is the world's y
     ortho_camera(scene, scale=2.0)
     normals = normal_pass(scene, tmp_path)
-    texels = np.rot90(pixels[::-1, :, :3], k=1).astype(np.float16).astype(np.float64)  # turned with the plane
+    texels = np.rot90(pixels[::-1, :, :3], k=1)  # the image turned with the plane
     object_normals = 2.0 * texels - 1.0
     world = np.stack([-object_normals[..., 1], object_normals[..., 0], object_normals[..., 2]], axis=-1)
     world /= np.linalg.norm(world, axis=-1, keepdims=True)
     front = world[..., 2] > 0.05  # normals the camera side keeps (a back-facing one is flipped: not compared)
     error = np.abs(normals - world).max(axis=-1)[front]
-    assert error.max() < HALF_FLOAT_TOLERANCE
+    assert error.max() < REFERENCE_TOLERANCE
 
 
 def test_bump_of_a_height_ramp_matches_the_reference(scene, tmp_path):
-    u = (np.arange(SIZE) + 0.5) / SIZE
-    ramp = np.broadcast_to(0.2 + 0.6 * u[None, :], (SIZE, SIZE))  # linear in u: bilinear is exact inside
+    ramp = np.broadcast_to((40.0 + 2.0 * np.arange(SIZE))[None, :] / 255.0, (SIZE, SIZE))  # linear: bilinear is exact
     pixels = np.stack([ramp, ramp, ramp, np.ones_like(ramp)], axis=-1)
     material = image_material("BUMP", pixels, interpolation="Linear", extension="EXTEND", distance=0.1,
                               strength=0.8)
@@ -163,11 +173,11 @@ def test_bump_of_a_height_ramp_matches_the_reference(scene, tmp_path):
     pixel = 2.0 / SIZE
     width = material.node_tree.nodes["Bump"].inputs["Filter Width"].default_value \
         if "Filter Width" in material.node_tree.nodes["Bump"].inputs else 1.0
-    height_step = 0.6 / SIZE * width  # the height `width` of a pixel to the right; none upwards
+    height_step = 2.0 / 255.0 * width  # the height `width` of a pixel (a texel) to the right; none upwards
     expected = bump_normal_reference((0.0, 0.0, 1.0), (pixel, 0.0, 0.0), (0.0, pixel, 0.0), 0.5,
                                      0.5 + height_step, 0.5, 0.1, 0.8, width)
     inside = normals[4:-4, 4:-4]
-    assert np.abs(inside - expected).max() < 2e-3
+    assert np.abs(inside - expected).max() < REFERENCE_TOLERANCE
     assert expected[0] < -0.01  # the slope tilts it against the rising height
 
 

@@ -44,9 +44,10 @@ def tangent_colors(size: int = SIZE, slope: float = 0.6) -> np.ndarray:
     return 0.5 + 0.5 * n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
-def new_image(name: str, rgba: np.ndarray):
-    """A float Non-Color image of (size, size, 4) pixels, row 0 at the bottom as Blender stores them."""
-    image = bpy.data.images.new(name, rgba.shape[1], rgba.shape[0], alpha=True, float_buffer=True)
+def new_image(name: str, rgba: np.ndarray, float_buffer: bool = True):
+    """A Non-Color image of (size, size, 4) pixels, row 0 at the bottom as Blender stores them: float, or
+    8 bits a channel (exact texels for pixels of k / 255)."""
+    image = bpy.data.images.new(name, rgba.shape[1], rgba.shape[0], alpha=True, float_buffer=float_buffer)
     image.colorspace_settings.name = "Non-Color"
     image.pixels.foreach_set(np.ascontiguousarray(rgba, np.float32).ravel())
     image.pack()
