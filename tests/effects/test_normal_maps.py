@@ -226,3 +226,13 @@ def test_a_scene_without_normal_inputs_compiles_none_of_it(scene, tmp_path):
     scene.objects["Plane"].data.materials[0] = image_material("TANGENT", random_colors())
     render_to_exr(scene, tmp_path / "mapped.exr", as_active=True)
     assert "normal_map" in str(last_frame_stats()["slot_fillers"])
+
+
+def test_a_tessellated_mesh_keeps_its_normals_under_a_tangent_space_map_and_says_so(scene, tmp_path):
+    plane = textured_plane(scene, image_material("TANGENT", random_colors()))
+    ortho_camera(scene, scale=2.0)
+    plane.shaderdemo.tessellation.enabled = True
+    plane.shaderdemo.tessellation.edge_factor = plane.shaderdemo.tessellation.inside_factor = 2.0
+    normals = normal_pass(scene, tmp_path)
+    assert np.abs(normals - [0.0, 0.0, 1.0]).max() < 1e-5  # the subdivided corners have no tangents
+    assert any(f"object '{plane.name}'" in w and "tessellated mesh" in w for w in last_frame_stats()["warnings"])
