@@ -48,6 +48,11 @@ class MaterialLook:
         return self.blend == "BLEND"
 
     @property
+    def tangent_uv_map(self) -> str | None:
+        """The UV map whose tangents its batches carry ('' the render one), None when it needs none."""
+        return self.normal.uv_map if self.normal is not None and self.normal.needs_tangents else None
+
+    @property
     def images(self) -> tuple:
         """The images its shaders read: the base colour's (or alpha's) and the normal input's."""
         normal_image = None if self.normal is None else self.normal.image

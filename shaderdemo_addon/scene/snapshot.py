@@ -379,7 +379,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
                                  "are not drawn, so nothing of its faces is")
     if materials and len(volumes) == len(materials):
         return
-    tangent_maps = {look.normal.uv_map for look in materials if look.normal is not None and look.normal.needs_tangents}
+    tangent_maps = {look.tangent_uv_map for look in materials} - {None}
     for uv in read_tangents(entry.arrays, ob, sorted(tangent_maps)) if tangent_maps else ():
         snapshot.warnings.append(f"object '{original.name}': its mesh has no UV map '{uv or '(active render)'}' to "
                                  "give a tangent-space Normal Map tangents: the mesh's normals are drawn")

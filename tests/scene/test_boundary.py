@@ -10,6 +10,7 @@ import math
 import bpy
 import numpy as np
 import pytest
+from helpers import normal_map_cases
 from helpers.boundary import breaks_rule, resolve, setting_paths
 from helpers.scenes import cube, link, ortho_camera, sphere, sun
 
@@ -40,6 +41,8 @@ def everything(addon):
     ortho_camera(scene, 4.0, location=(0.0, -6.0, 6.0), rotation=(math.radians(45), 0.0, 0.0))
     floor = cube(scene, "Floor", size=1.0)
     floor.scale = (4.0, 4.0, 0.05)
+    floor.data.uv_layers.new(name="UVMap")  # a unit square on each face
+    floor.data.materials[0] = normal_map_cases.normal_material({})  # a tangent-space Normal Map: the normal slot
     ball = sphere(scene, "Ball", segments=12, rings=6)
     ball.location.z = 1.0
     s = ball.shaderdemo

@@ -118,9 +118,9 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
         look = ob.material(material_index)
         if look.blended != blended or not look.drawn:
             continue
-        tangents = look.normal.uv_map if look.normal is not None and look.normal.needs_tangents else None
-        if look.color_attribute is not None or tangents is not None:
-            batch = mesh_gpu.material_batch(ob.entry.arrays, material_index, look.color_attribute, tangents) or batch
+        if look.color_attribute is not None or look.tangent_uv_map is not None:
+            batch = mesh_gpu.material_batch(ob.entry.arrays, material_index, look.color_attribute,
+                                            look.tangent_uv_map) or batch
         has_attribute = look.color_attribute is not None and \
             (look.color_attribute or ob.entry.arrays.default_color) in ob.entry.arrays.corner_colors
         set_material_uniforms(shader, look, ctx.resources, has_attribute)
