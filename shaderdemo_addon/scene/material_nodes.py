@@ -15,14 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .node_links import Unsupported, constant_value, source_socket
+from .normal_inputs import surface_normal
+
 MISSING_IMAGE = (1.0, 0.0, 1.0)  # what EEVEE shows for an Image Texture without an image
-
-
-class Unsupported(Exception):
-    """A node (or a use of one) this reader cannot turn into our material inputs."""
-
-    def __init__(self, node, why: str = ""):
-        super().__init__(f"node '{node.name}' ({node.bl_idname}){': ' + why if why else ''}")
 
 
 @dataclass(frozen=True)
@@ -58,6 +54,7 @@ class Shade:
     alpha: Alpha
     emission: np.ndarray
     unread: tuple = ()  # what of the shader is not drawn (principled_unread), named in a warning
+    normal: object = None  # a normal_inputs.SurfaceNormal: what its Normal input perturbs the normal with
 
     def straight(self) -> tuple[Color | None, Alpha, np.ndarray]:
         """(surface, alpha, emission) not premultiplied: what the shader takes."""
@@ -67,21 +64,6 @@ class Shade:
         scale = 1.0 / coverage if coverage > 0.0 else 0.0
         surface = None if self.surface is None else Color(self.surface.factor * scale, self.surface.source)
         return surface, self.alpha, self.emission * scale
-
-
-def source_socket(socket):
-    """(node, output socket) feeding `socket` through reroutes; None when nothing (unmuted) does."""
-    while socket is not None and socket.is_linked:
-        link = socket.links[0]
-        if link.is_muted or not link.is_valid:
-            return None
-        node = link.from_node
-        if node.mute:
-            raise Unsupported(node, "muted")
-        if node.type != "REROUTE":
-            return node, link.from_socket
-        socket = node.inputs[0]
-    return None
 
 
 def _input(node, *names):
@@ -100,17 +82,6 @@ def _input(node, *names):
         if inputs.get(name) is not None:
             return inputs[name]
     raise Unsupported(node, f"no input {names[0]}")
-
-
-def constant_value(socket) -> float:
-    """A float input that must be a constant here (linked from a Value node is fine)."""
-    found = source_socket(socket)
-    if found is None:
-        return float(socket.default_value)
-    node, _ = found
-    if node.type == "VALUE":
-        return float(node.outputs[0].default_value)
-    raise Unsupported(node, f"feeds '{socket.name}', which is read as a constant only")
 
 
 def color_value(socket) -> Color:
@@ -249,13 +220,15 @@ def shade(node) -> Shade:
     if kind == "BSDF_PRINCIPLED":
         base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
         emission = _emission(node, "Emission Color", "Emission Strength")
-        unread = principled_unread(node)
+        normal, normal_unread = _normal(node)
+        unread = principled_unread(node) + normal_unread
         if alpha.source is not None or alpha.clip is not None:
-            return Shade(base, alpha, emission, unread)  # straight
+            return Shade(base, alpha, emission, unread, normal)  # straight
         a = min(max(alpha.factor, 0.0), 1.0)
-        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread)
+        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread, normal)
     if kind == "BSDF_DIFFUSE":
-        return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK)
+        normal, unread = _normal(node)
+        return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK, unread, normal)
     if kind in {"EMISSION", "BACKGROUND"}:
         return Shade(None, Alpha(1.0), _emission(node, "Color", "Strength"))
     if kind == "BSDF_TRANSPARENT":
@@ -270,6 +243,15 @@ def shade(node) -> Shade:
     raise Unsupported(node)
 
 
+def _normal(node) -> tuple:
+    """(its Normal input as a SurfaceNormal or None, what of it is not read): a Normal input this reader
+    does not know leaves the mesh's normals and is named, the rest of the material is drawn."""
+    try:
+        return surface_normal(node), ()
+    except Unsupported as unsupported:
+        return None, (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
+
+
 # Principled inputs whose effect is not drawn (the surface is Lambert: base colour, alpha, emission),
 # named when they are above 0 or linked: (input, what it does).
 PRINCIPLED_LAYERS = (("Metallic", "metallic"), ("Transmission Weight", "transmission (glass)"),
@@ -281,8 +263,8 @@ GLOSSY_ROUGHNESS = 0.2  # below this roughness a Principled's specular is named 
 
 def principled_unread(node) -> tuple:
     """What of a Principled BSDF our Lambert surfaces do not draw, in words: its metallic,
-    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Normal or
-    Coat Normal (a Normal Map or Bump node); its specular when above the default Specular IOR Level
+    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Coat Normal
+    (its Normal is read: _normal); its specular when above the default Specular IOR Level
     of 0.5 or glossier than roughness 0.2 (the default material's broad highlight is not named)."""
     out = []
     for name, what in PRINCIPLED_LAYERS:
@@ -290,12 +272,11 @@ def principled_unread(node) -> tuple:
         if socket is not None and (socket.is_linked or float(socket.default_value) > 0.0):
             shown = "linked" if socket.is_linked else f"{float(socket.default_value):g}"
             out.append(f"its Principled {what} ('{name}' {shown}) is not drawn")
-    for name in ("Normal", "Coat Normal"):
-        socket = node.inputs.get(name)
-        if socket is not None and socket.is_linked:
-            found = source_socket(socket) if not socket.links[0].is_muted else None
-            if found is not None:
-                out.append(f"its '{name}' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
+    socket = node.inputs.get("Coat Normal")
+    if socket is not None and socket.is_linked:
+        found = source_socket(socket) if not socket.links[0].is_muted else None
+        if found is not None:
+            out.append(f"its 'Coat Normal' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
     level, roughness = (node.inputs.get(n) for n in ("Specular IOR Level", "Roughness"))
     if level is not None and roughness is not None and (level.is_linked or roughness.is_linked or (
             float(level.default_value) > 0.0 and (float(level.default_value) > DEFAULT_SPECULAR + 1e-6
@@ -329,16 +310,20 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))
     emission = w1 * first.emission + w2 * second.emission
     unread = tuple(dict.fromkeys((*(first.unread if w1 > 0.0 else ()), *(second.unread if w2 > 0.0 else ()))))
+    normals = list(dict.fromkeys(s.normal for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0))
+    normal = next((n for n in normals if n is not None), None)
+    if len(normals) > 1:
+        unread += (f"node '{node.name}' mixes shaders of different Normal inputs: one normal is drawn for both",)
     sides = [(s.surface, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
     if not sides:
-        return Shade(None, alpha, emission, unread)
+        return Shade(None, alpha, emission, unread, normal)
     if len(sides) == 1:
         color, weight = sides[0]
-        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread)
+        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread, normal)
     (c1, w1), (c2, w2) = sides
     if c1.source is None and c2.source is None:
-        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread)
+        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread, normal)
     if c1.source is not None and c2.source is not None or np.any((c2 if c1.source else c1).factor):
         raise Unsupported(node, "mixes two surfaces one of which has an image or attribute")
     textured, weight = (c1, w1) if c1.source is not None else (c2, w2)  # the other is black
-    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread)
+    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread, normal)

@@ -40,10 +40,23 @@ class MaterialLook:
     transparent_shadow: bool = True  # Transparent Shadows (EEVEE's, not drawn: the whole surface casts)
     unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
     name: str = ""  # the material's name ('' for the default look)
+    normal: object = None  # a normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
+    normal_uv_map: str = ""  # the UV map the normal's Image Texture names ('' = the active one)
 
     @property
     def blended(self) -> bool:
         return self.blend == "BLEND"
+
+    @property
+    def tangent_uv_map(self) -> str | None:
+        """The UV map whose tangents its batches carry ('' the render one), None when it needs none."""
+        return self.normal.uv_map if self.normal is not None and self.normal.needs_tangents else None
+
+    @property
+    def images(self) -> tuple:
+        """The images its shaders read: the base colour's (or alpha's) and the normal input's."""
+        normal_image = None if self.normal is None else self.normal.image
+        return tuple(image for image in (self.image, normal_image) if image is not None)
 
 
 DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR)
@@ -141,6 +154,16 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         uv_map = _uv_map(texture_node) if texture_node is not None else ""
     except Unsupported as unsupported:
         return _fallback(material, display, report, str(unsupported))
+    normal, normal_uv_map = shaded.normal, ""
+    if normal is not None:
+        try:
+            normal_uv_map = _uv_map(normal.image_node)
+        except Unsupported as unsupported:
+            normal = None
+            unread += (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
+    source = f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "") \
+        + (f" + attribute '{attribute or 'default'}'" if attribute is not None else "") \
+        + (f" + {normal.kind.replace('_', ' ').lower()} '{normal.image.name}'" if normal is not None else "")
     return MaterialLook(
         base_color=(*base.tolist(), alpha_factor),
         image=texture_node.image if texture_node is not None else None,
@@ -152,10 +175,11 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         emission=tuple(emission.tolist()),
         blend=blend,
         alpha_threshold=threshold,
-        source=f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "")
-        + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
+        source=source,
         uv_map=uv_map,
         unread=unread,
+        normal=normal,
+        normal_uv_map=normal_uv_map,
     )
 
 
