@@ -49,13 +49,18 @@ FRAME, SAMPLE, RESOLVE = "frame", "sample", "resolve"  # RenderPass.stage (rende
 class RenderPass:
     """One pass. `stage` says how often it runs in a frame of several samples (render/sampling.py):
     FRAME once, before the samples (it does not see the camera's jitter: shadow maps); SAMPLE once
-    per jittered sample (surfaces, outlines, widgets); RESOLVE once, on the accumulated image (blur)."""
+    per jittered sample (surfaces, outlines, widgets); RESOLVE once, on the accumulated image (blur).
+    `sparse`: a later sample may draw it only where the first sample's image changes
+    (render/sparse_samples.py): it draws depth-tested geometry (a fragment at the near plane's depth
+    is never drawn over) into the scene colour and depth and draws the same at every sample but for the
+    jitter. A pass that is not sparse makes every sample shade every pixel."""
 
     name: str
     run: Callable[["FrameContext"], None]
     writes: tuple[str, ...]
     reads: tuple[str, ...] = ()
     stage: str = SAMPLE
+    sparse: bool = False
 
 
 class TexturePool:
@@ -253,7 +258,7 @@ class FrameGraph:
                                       "format": self.targets[name].format,
                                       "bytes": texture.width * texture.height * BYTES_PER_TEXEL.get(texture.format, 4)})
         if not any(self.output in p.writes for p in self.passes):
-            self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,)))
+            self.passes.insert(0, RenderPass("background", lambda c: None, writes=(self.output,), sparse=True))
             self.color_before.insert(0, self.output)
         return stats
 

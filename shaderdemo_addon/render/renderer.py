@@ -173,7 +173,8 @@ class Renderer:
         if not interactive:
             return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
                                          snapshot.values.filter_size, between_samples=between_samples,
-                                         pass_outputs=plan.pass_outputs, camera_samples=samples)
+                                         pass_outputs=plan.pass_outputs, camera_samples=samples,
+                                         full_samples=tuple(plan.full_samples))
         accumulation = self.viewport_samples.pop(view_id, None) or sampling.Accumulation()
         self.viewport_samples[view_id] = accumulation  # the most recent last
         while len(self.viewport_samples) > MAX_VIEWPORTS:
@@ -183,7 +184,8 @@ class Renderer:
             accumulation.restart(key)
         return sampling.draw_samples(graph, ctx, self.pool, snapshot.values.background, total,
                                      snapshot.values.filter_size, accumulation, per_call=1,
-                                     pass_outputs=plan.pass_outputs, camera_samples=samples)
+                                     pass_outputs=plan.pass_outputs, camera_samples=samples,
+                                     full_samples=tuple(plan.full_samples))
 
     def _frame_resources(self, snapshot: SceneSnapshot, plan: FramePlan) -> FrameResources:
         """Uniform buffers and textures the passes of this frame share."""

@@ -29,11 +29,13 @@ from dataclasses import dataclass, replace
 import gpu
 
 from ..draw.frame_data import object_uniform_buffers, uniform_buffer, with_view_projection
-from ..draw.frame_graph import FRAME, RESOLVE, SAMPLE, FrameContext, FrameGraph, SampleCamera, TexturePool
+from ..draw.frame_graph import (FRAME, RESOLVE, SAMPLE, SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph,
+                                SampleCamera, TexturePool)
 from ..draw.fullscreen import draw_fullscreen_into
 from ..draw.pass_outputs import AVERAGE, FIRST
 from ..effects.sampling import sample_offsets
 from ..scene.snapshot import all_objects
+from . import sparse_samples
 from .sample_cameras import FrameSamples, sample_view
 
 ACCUMULATION_FORMAT = "RGBA32F"
@@ -46,20 +48,21 @@ class Accumulation:
     def __init__(self) -> None:
         self.key = None
         self.count = 0
+        self.sparse = None  # render/sparse_samples.py SparseSamples: what later samples reuse of the first
         self._textures: dict[str, object] = {}
 
     def restart(self, key) -> None:
-        self.key, self.count = key, 0
+        self.key, self.count, self.sparse = key, 0, None
 
-    def texture(self, name: str, width: int, height: int):
+    def texture(self, name: str, width: int, height: int, fmt: str = ACCUMULATION_FORMAT):
         texture = self._textures.get(name)
         if texture is None or (texture.width, texture.height) != (width, height):
-            texture = self._textures[name] = gpu.types.GPUTexture((width, height), format=ACCUMULATION_FORMAT)
+            texture = self._textures[name] = gpu.types.GPUTexture((width, height), format=fmt)
         return texture
 
     def free(self) -> None:
         self._textures.clear()
-        self.key, self.count = None, 0
+        self.key, self.count, self.sparse = None, 0, None
 
 
 @dataclass
@@ -89,7 +92,8 @@ def frame_parts(graph: FrameGraph) -> FrameParts:
 
 def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_color: tuple, total: int,
                  filter_size: float, accumulation: Accumulation | None = None, per_call: int | None = None,
-                 between_samples=None, pass_outputs=(), camera_samples: FrameSamples | None = None) -> dict:
+                 between_samples=None, pass_outputs=(), camera_samples: FrameSamples | None = None,
+                 full_samples: tuple = ()) -> dict:
     """Run the frame's passes for `total` samples (the viewport: `per_call` more samples into
     `accumulation`, none once it holds `total`); returns the frame's stats with `samples` (how many
     the image holds), `samples_target` and `samples_cancelled`: between_samples(done, total), asked
@@ -97,14 +101,17 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     their passes' samples afterwards, averaged or the first. Every pass sees the sample it draws in
     `ctx.sample` (SampleCamera: its index, the count, its jittered projection and the camera's own);
     FRAME and RESOLVE passes see index 0 and the camera's own projection. `camera_samples`: what the
-    samples vary besides the jitter (render/sample_cameras.py: the lens, the shutter; None: nothing)."""
+    samples vary besides the jitter (render/sample_cameras.py: the lens, the shutter; None: nothing).
+    Later samples shade only what changes unless something needs every pixel (render/sparse_samples.py;
+    `full_samples`: the effects' reasons, FramePlan.full_samples); `sparse_samples` in the stats says
+    which, and the fraction of pixels they shade."""
     stats = graph.begin(ctx)
     accumulation = accumulation if accumulation is not None else Accumulation()
     camera = ctx.snapshot.camera
     ctx.sample = SampleCamera.of_camera(camera, 0, max(total, 1))
     if total <= 1:  # today's frame, exactly (and nothing accumulated: a viewport redraws it anew)
         stats = graph.execute(ctx, pool, clear_color, stats=stats)
-        stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[])
+        stats.update(samples=1, samples_target=1, samples_cancelled=False, sample_ms=[], sparse_samples=None)
         return stats
     parts = frame_parts(graph)
     varying = camera_samples if camera_samples is not None and camera_samples.total == total else FrameSamples(total)
@@ -114,6 +121,12 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     pass_targets = {o.target: o.samples for o in pass_outputs if o.samples in (AVERAGE, FIRST)}
     read = {name for p in graph.passes for name in p.reads}
     later_scene = [p for p in parts.scene if not _first_sample_only(p, pass_targets, read)]
+    full = sparse_samples.full_reason(parts, later_scene, pass_targets, varying.varies, tuple(full_samples))
+    reuse = sparse_samples.plan_reuse(total, filter_size) if full is None else None
+    if full is None and reuse is None:
+        full = "the film filter spreads the samples' jitters too far apart"
+    if first == 0 or full is not None:
+        accumulation.sparse = None
     if count:
         graph.execute(ctx, pool, clear_color, parts.once, stats)
     raw = ctx.resources.frame_raw
@@ -126,6 +139,10 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                 break
             graph.clear_targets(ctx, clear_color)
         start = time.perf_counter()
+        if index > 0 and accumulation.sparse is not None:
+            for name in (SCENE_COLOR, SCENE_DEPTH):
+                graph.target(name, ctx, pool, clear_color, stats)
+            sparse_samples.reuse_first(ctx, accumulation, accumulation.sparse, offset)
         sample = sample_view(varying, ctx.snapshot, index, offset, ctx.width, ctx.height)
         ctx.sample = sample.camera
         view_projection = sample.camera.view_projection
@@ -138,6 +155,9 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                                 view_projection=view_projection)
         graph.execute(ctx, pool, clear_color, parts.scene if index == 0 else later_scene, stats)
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)
+        if index == 0 and reuse is not None:
+            accumulation.sparse = sparse_samples.find_changes(
+                ctx, accumulation, reuse, scene_color, graph.target(SCENE_DEPTH, ctx, pool, clear_color, stats))
         _scale_into(ctx, scene_color, accumulation.texture("color", ctx.width, ctx.height),
                     1.0, "NONE" if index == 0 else "ADDITIVE_PREMULT")
         for name, samples in pass_targets.items():
@@ -161,7 +181,9 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     ran = set(stats["passes"])
     stats["passes"] = [p.name for p in graph.passes if p.name in ran]  # in the frame's order, not the runs'
     stats.update(samples=accumulation.count, samples_target=total, samples_cancelled=cancelled,
-                 sample_ms=sample_ms)
+                 sample_ms=sample_ms, sparse_samples={
+                     "shaded": accumulation.sparse.shaded if accumulation.sparse is not None else 1.0,
+                     "full": full})
     return stats
 
 

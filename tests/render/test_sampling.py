@@ -1,6 +1,11 @@
 """Samples per pixel (effects/sampling, render/sampling.py): convergence to pixel coverage, one sample is
 the unjittered image, static work once per frame, exact premultiplied alpha, F12 and -a, cancelling
-between samples, the boundary, and the viewport's accumulation."""
+between samples, the boundary, and the viewport's accumulation. Later samples shade only what changes
+(render/sparse_samples.py): against every pixel shaded in every sample the edges are the same samples
+and the rest is within the rule's bilinear bound; the edge error against 64 samples stays where
+every-pixel shading has it; what makes every sample shade every pixel (depth of field, render passes,
+a pass that is not sparse, an effect's own reason, a wide film filter) does, named in the stats; F12
+and the viewport's accumulation reuse the first sample too."""
 
 from __future__ import annotations
 
@@ -17,7 +22,8 @@ from helpers.viewport import Viewport
 
 from shaderdemo_addon.blender import engine
 from shaderdemo_addon.render.renderer import get_renderer
-from shaderdemo_addon.effects.sampling import sample_offsets
+from shaderdemo_addon.effects.sampling import SPARSE_COLOR_CURVATURE, sample_offsets
+from shaderdemo_addon.render import sparse_samples
 from shaderdemo_addon.scene.snapshot import read_frame_values
 from shaderdemo_addon import effects
 
@@ -187,6 +193,7 @@ def test_f12_and_animation_render_samples(addon, scene, monkeypatch):
         with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
             bpy.ops.render.render(write_still=True)
         assert addon.last_frame_stats()["samples"] == 8
+        assert addon.last_frame_stats()["sparse_samples"]["full"] is None  # later samples shade the edges
         still = read_exr(folder + "/still.exr")
         assert np.abs(still - expected).max() < 1e-6
         scene.frame_start, scene.frame_end = 1, 2
@@ -295,3 +302,104 @@ def test_a_blurred_frame_with_nothing_in_it(addon, scene):
     image = render(addon, scene, 4, 16)
     assert addon.last_frame_stats()["samples"] == 4
     assert np.allclose(image, [0.1, 0.2, 0.3, 1.0], atol=1e-6)
+
+@pytest.fixture
+def every_pixel(monkeypatch):
+    """Render with every sample shading every pixel (the path before sparse samples)."""
+    def shade_all(addon, scene, samples):
+        monkeypatch.setattr(sparse_samples, "ENABLED", False)
+        try:
+            return render(addon, scene, samples)
+        finally:
+            monkeypatch.setattr(sparse_samples, "ENABLED", True)
+    return shade_all
+
+
+def changed_pixels(image):
+    """Pixels whose 5 x 5 neighbourhood changes by more than 0.05 (edges and shading edges)."""
+    height, width = image.shape[:2]
+    padded = np.pad(image[..., :3], ((2, 2), (2, 2), (0, 0)), mode="edge")
+    windows = np.stack([padded[dy:dy + height, dx:dx + width] for dy in range(5) for dx in range(5)])
+    return (windows.max(axis=0) - windows.min(axis=0)).max(axis=-1) > 0.05
+
+
+def test_later_samples_shade_the_edges_and_reuse_the_rest(addon, scene, every_pixel):
+    edge_scene(scene)
+    sparse = render(addon, scene, 8)
+    stats = addon.last_frame_stats()
+    assert stats["sparse_samples"]["full"] is None
+    assert 0.05 < stats["sparse_samples"]["shaded"] < 0.75, stats["sparse_samples"]
+    assert stats["pass_runs"]["lit_objects"] == 8
+    full = every_pixel(addon, scene, 8)
+    assert addon.last_frame_stats()["sparse_samples"] == {"shaded": 1.0, "full": pytest.approx(
+        "sparse samples are off (render/sparse_samples.py: ENABLED)")}
+    assert np.isfinite(sparse).all()
+    edges = changed_pixels(full)
+    assert edges.sum() > 100
+    # the edges are the same samples (float16 targets, summed in another order at most)
+    assert np.abs(sparse[edges] - full[edges]).max() < 2e-3
+    # the rest: the first sample's image read bilinearly, whose error the colour rule bounds (1/8 of the
+    # curvature it lets through) in each sample
+    assert np.abs(sparse[~edges] - full[~edges]).max() <= SPARSE_COLOR_CURVATURE / 8 + 1e-3
+
+
+def test_the_edge_error_against_64_samples_stays(addon, scene, every_pixel):
+    edge_scene(scene)
+    one = render(addon, scene, 1)
+    reference = every_pixel(addon, scene, 64)
+    edges = changed_pixels(reference)
+    error_full = rmse(every_pixel(addon, scene, 8), reference, edges)
+    error_sparse = rmse(render(addon, scene, 8), reference, edges)
+    assert error_sparse <= error_full * 1.02 + 1e-4, (error_sparse, error_full)
+    assert error_sparse <= 0.35 * rmse(one, reference, edges)
+    assert rmse(render(addon, scene, 64), reference, edges) < 0.1 * error_full
+
+
+def test_what_shades_every_pixel_is_named(addon, scene, monkeypatch):
+    edge_scene(scene)
+    camera = scene.camera
+    camera.data.dof.use_dof, camera.data.dof.aperture_fstop = True, 1.0
+    render(addon, scene, 4)
+    assert "depth of field" in addon.last_frame_stats()["sparse_samples"]["full"]
+    camera.data.dof.use_dof = False
+    scene.view_layers[0].use_pass_normal = True
+    render(addon, scene, 4)
+    assert "render passes" in addon.last_frame_stats()["sparse_samples"]["full"]
+    scene.view_layers[0].use_pass_normal = False
+    scene.shaderdemo.fog.enabled = True  # a post effect drawn per sample over every pixel
+    render(addon, scene, 4)
+    assert "fog" in addon.last_frame_stats()["sparse_samples"]["full"]
+    scene.shaderdemo.fog.enabled = False
+    from shaderdemo_addon.render import renderer
+
+    plain = renderer.FramePlan
+
+    def with_reason(**kwargs):  # an effect whose look changes per sample (a soft shadow jittered per sample)
+        plan = plain(**kwargs)
+        plan.full_samples.append("soft shadows: jittered per sample")
+        return plan
+
+    monkeypatch.setattr(renderer, "FramePlan", with_reason)
+    render(addon, scene, 4)
+    assert addon.last_frame_stats()["sparse_samples"]["full"] == "soft shadows: jittered per sample"
+    monkeypatch.setattr(renderer, "FramePlan", plain)
+    scene.render.filter_size = 10.0  # 16 samples' jitters up to 5 px apart: more than the reuse reaches
+    render(addon, scene, 16)
+    assert "film filter" in addon.last_frame_stats()["sparse_samples"]["full"]
+
+
+def test_the_viewport_reuses_the_first_sample(addon, scene):
+    edge_scene(scene)
+    scene.shaderdemo.sampling.viewport_samples = 4
+    viewport = Viewport(scene, SIZE, SIZE)
+    try:
+        viewport.draw()
+        assert "light_widgets" in addon.last_frame_stats()["sparse_samples"]["full"]  # drawn over every pixel
+        scene.shaderdemo.widgets.enabled = False
+        shaded = []
+        for _ in range(4):
+            viewport.draw()
+            shaded.append(addon.last_frame_stats()["sparse_samples"])
+        assert all(s["full"] is None and s["shaded"] < 0.75 for s in shaded), shaded
+    finally:
+        viewport.free()

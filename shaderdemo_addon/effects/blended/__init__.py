@@ -61,4 +61,4 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
             draw_by_family(ctx, variants, ordered, blended=True)
             set_pass_state(fb, ctx.width, ctx.height)  # leave blending off for the passes after
 
-    return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads))]
+    return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads), sparse=True)]

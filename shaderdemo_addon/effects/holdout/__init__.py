@@ -19,7 +19,7 @@ HOLE = (0.0, 0.0, 0.0, 0.0)
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not any(o.entry.arrays.triangle_count for o in snapshot.holdouts):
         return []
-    return [RenderPass("holdouts", draw_holdouts, writes=(SCENE_COLOR, SCENE_DEPTH))]
+    return [RenderPass("holdouts", draw_holdouts, writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
 
 
 def draw_holdouts(ctx: FrameContext) -> None:

@@ -52,7 +52,7 @@ def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> R
     plan.warnings.extend(missing_attribute_warnings(objects))
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
-                      writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
+                      writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads, sparse=not extra)
 
 
 def missing_attribute_warnings(objects) -> list[str]:

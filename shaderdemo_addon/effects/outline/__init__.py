@@ -107,7 +107,8 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects, outline_pass=True),
                             writes=(SCENE_COLOR, SCENE_DEPTH, OUTLINE_PASS))]
     else:
-        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH))]
+        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH),
+                            sparse=True)]
     if snapshot.values.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))

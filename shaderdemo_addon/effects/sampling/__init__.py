@@ -23,7 +23,19 @@ import numpy as np
 
 from ...draw.fullscreen import fullscreen_shader_info
 
-SHADERS = {"sample_scale": lambda: fullscreen_shader_info("sample_scale_frag.glsl", ("source",), (("FLOAT", "scale"),))}
+# render/sparse_samples.py's rule: a second difference of depth beyond this fraction of the first
+# differences is a coverage edge or crease; of colour beyond this (any channel, linear) a shading edge
+SPARSE_DEPTH_RELATIVE, SPARSE_DEPTH_FLOOR, SPARSE_COLOR_CURVATURE = 0.25, 1e-6, 0.01
+_SPARSE_DEFINES = (("SPARSE_DEPTH_RELATIVE", repr(SPARSE_DEPTH_RELATIVE)), ("SPARSE_DEPTH_FLOOR", repr(SPARSE_DEPTH_FLOOR)),
+                   ("SPARSE_COLOR_CURVATURE", repr(SPARSE_COLOR_CURVATURE)))
+SHADERS = {
+    "sample_scale": lambda: fullscreen_shader_info("sample_scale_frag.glsl", ("source",), (("FLOAT", "scale"),)),
+    "sample_changes": lambda: fullscreen_shader_info("sample_changes_frag.glsl", ("depth", "color"),
+                                                     defines=_SPARSE_DEFINES),
+    "sample_dilate": lambda: fullscreen_shader_info("sample_dilate_frag.glsl", ("source",), (("INT", "reach"),)),
+    "sample_reuse": lambda: fullscreen_shader_info("sample_reuse_frag.glsl", ("first", "changes"),
+                                                   (("VEC2", "shift"),), defines=("FULLSCREEN_AT_NEAR_PLANE",)),
+}
 BH = (0.35875, -0.48829, 0.14128, -0.01168)  # Blackman-Harris: sum of a_n cos(2 pi n s), s in [0, 1]
 _CDF_POINTS = 4097
 

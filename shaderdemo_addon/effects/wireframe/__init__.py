@@ -33,7 +33,7 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not snapshot.values.wireframe.enabled or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
         return []
-    return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH))]
+    return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
 
 
 def draw_wireframe(ctx: FrameContext) -> None:
