@@ -73,6 +73,7 @@ vec4 image_color(vec2 uv)
 vec4 surface_base_color()
 {
   vec4 base = base_color;
+#ifndef SURFACE_NO_IMAGE /* compiled out where no material of the object has an image (surface_variants.py) */
   if ((material_mode & 3) == MATERIAL_COLOR_IMAGE || ((material_mode >> 5) & 1) != 0) {
     vec4 image = image_color(v_uv);
     if ((material_mode & 3) == MATERIAL_COLOR_IMAGE) {
@@ -82,7 +83,9 @@ vec4 surface_base_color()
       base.a *= image.a;
     }
   }
-  else if ((material_mode & 3) == MATERIAL_COLOR_ATTRIBUTE) {
+  else
+#endif
+  if ((material_mode & 3) == MATERIAL_COLOR_ATTRIBUTE) {
     base.rgb *= v_color.rgb;
   }
   base.a = clamp(base.a, 0.0, 1.0);
@@ -109,12 +112,14 @@ float alpha_hash(vec2 pixel)
 /* Alpha Clip and Dithered drop the fragment where it is not covered; Blended keeps it. */
 void surface_alpha_test(float alpha)
 {
+#ifndef SURFACE_NO_ALPHA_TEST /* compiled out where no material of the object clips or dithers: no discard */
   int mode = material_alpha_mode();
   if ((mode == MATERIAL_ALPHA_CLIP && alpha < emission.w) ||
       (mode == MATERIAL_ALPHA_HASHED && alpha <= alpha_hash(gl_FragCoord.xy)))
   {
     discard;
   }
+#endif
 }
 
 /* The shaded colour plus emission, premultiplied by alpha when the material is blended (drawn
