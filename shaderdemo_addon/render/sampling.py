@@ -122,7 +122,7 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
     read = {name for p in graph.passes for name in p.reads}
     later_scene = [p for p in parts.scene if not _first_sample_only(p, pass_targets, read)]
     full = sparse_samples.full_reason(parts, later_scene, pass_targets, varying.varies, tuple(full_samples))
-    reuse = sparse_samples.plan_reuse(total, filter_size) if full is None else None
+    reuse = sparse_samples.plan_reuse(total, filter_size, parts) if full is None else None
     if full is None and reuse is None:
         full = "the film filter spreads the samples' jitters too far apart"
     if first == 0 or full is not None:
@@ -154,6 +154,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
                                                                    sample.transforms, sample.effect_blocks),
                                 view_projection=view_projection)
         graph.execute(ctx, pool, clear_color, parts.scene if index == 0 else later_scene, stats)
+        if index > 0 and accumulation.sparse is not None and accumulation.sparse.restore_depth:
+            sparse_samples.restore_depth(ctx, accumulation, accumulation.sparse, offset)
         scene_color = graph.target(parts.scene_color, ctx, pool, clear_color, stats)  # (the background alone)
         if index == 0 and reuse is not None:
             accumulation.sparse = sparse_samples.find_changes(

@@ -37,6 +37,7 @@ class SparseSamples:
     first_offset: tuple
     reach: int
     shaded: float = 1.0
+    restore_depth: bool = False  # a pass after the samples' surfaces tests against their depth
 
 
 def full_reason(parts, later_scene: list, pass_targets: dict, varies: bool, asked: tuple) -> str | None:
@@ -55,18 +56,19 @@ def full_reason(parts, later_scene: list, pass_targets: dict, varies: bool, aske
         return f"{', '.join(full)} draw(s) every pixel per sample"
     if parts.scene_color != SCENE_COLOR:
         return "a post effect moves the colour before the samples are summed"
-    written = {name for p in later_scene for name in p.writes} - {SCENE_COLOR}
+    written = {name for p in later_scene for name in p.writes} - {SCENE_COLOR, SCENE_DEPTH}
     readers = [p.name for p in (*parts.resolve, *parts.overlay) if set(p.reads) & written]
     if readers:
         return f"{', '.join(readers)} read(s) what the surfaces wrote besides the colour"
     return None
 
 
-def plan_reuse(total: int, filter_size: float) -> SparseSamples | None:
+def plan_reuse(total: int, filter_size: float, parts) -> SparseSamples | None:
     """The reuse of a frame of `total` samples (None when its jitters lie more than MAX_REACH apart)."""
     offsets = sample_offsets(0, total, filter_size)
     reach = int(math.ceil(float(np.abs(offsets - offsets[0]).max()) - 1e-9)) if total > 1 else 0
-    return SparseSamples(tuple(float(v) for v in offsets[0]), reach) if reach <= MAX_REACH else None
+    restore = any(SCENE_DEPTH in p.reads for p in (*parts.resolve, *parts.overlay))
+    return SparseSamples(tuple(float(v) for v in offsets[0]), reach, 1.0, restore) if reach <= MAX_REACH else None
 
 
 def find_changes(ctx: FrameContext, accumulation, reuse: SparseSamples, color, depth) -> SparseSamples:
@@ -89,8 +91,14 @@ def find_changes(ctx: FrameContext, accumulation, reuse: SparseSamples, color, d
         shader.uniform_sampler("source", color)
         shader.uniform_float("scale", 1.0)
 
-    for name, target, bind in (("sample_changes", kinks, changes), ("sample_dilate", mask, dilate),
-                               ("sample_scale", first, copy)):
+    def copy_depth(shader):
+        shader.uniform_sampler("source", depth)
+        shader.uniform_float("scale", 1.0)
+
+    draws = [("sample_changes", kinks, changes), ("sample_dilate", mask, dilate), ("sample_scale", first, copy)]
+    if reuse.restore_depth:
+        draws.append(("sample_scale", accumulation.texture("first_depth", width, height, "R32F"), copy_depth))
+    for name, target, bind in draws:
         draw_fullscreen_into(gpu.types.GPUFrameBuffer(color_slots=(target,)), target, ctx.shaders.get(name),
                              ctx.resources.fullscreen_batch, bind)
         ctx.count_draw(1)
@@ -99,22 +107,33 @@ def find_changes(ctx: FrameContext, accumulation, reuse: SparseSamples, color, d
     with fb.bind():
         fb.read_color(0, 0, width, height, 4, 0, "UBYTE", data=buffer)
     shaded = float(np.count_nonzero(np.frombuffer(buffer, dtype=np.uint8)[::4] > 127)) / (width * height)
-    return SparseSamples(reuse.first_offset, reuse.reach, shaded)
+    return SparseSamples(reuse.first_offset, reuse.reach, shaded, reuse.restore_depth)
 
 
 def reuse_first(ctx: FrameContext, accumulation, reuse: SparseSamples, offset) -> None:
     """Before a later sample's surfaces: the first sample's colour at this sample's jitter, at the near
     plane, where nothing changes (sample_reuse_frag.glsl)."""
-    color, depth = ctx.textures[SCENE_COLOR], ctx.textures[SCENE_DEPTH]
+    _draw_unchanged(ctx, accumulation, reuse, offset, "sample_reuse", "first", (ctx.textures[SCENE_COLOR],))
+
+
+def restore_depth(ctx: FrameContext, accumulation, reuse: SparseSamples, offset) -> None:
+    """After a later sample's surfaces, when a pass after them tests against the depth: the first sample's
+    depth at this sample's jitter where nothing changed (sample_depth_frag.glsl), not the near plane."""
+    _draw_unchanged(ctx, accumulation, reuse, offset, "sample_depth", "first_depth", ())
+
+
+def _draw_unchanged(ctx: FrameContext, accumulation, reuse: SparseSamples, offset, shader_name: str, source: str,
+                    colors: tuple) -> None:
     shift = (reuse.first_offset[0] - float(offset[0]), reuse.first_offset[1] - float(offset[1]))
+    fmt = "R32F" if source == "first_depth" else "RGBA32F"
 
     def bind(shader):
-        shader.uniform_sampler("first", accumulation.texture("first", ctx.width, ctx.height))
+        shader.uniform_sampler(source, accumulation.texture(source, ctx.width, ctx.height, fmt))
         shader.uniform_sampler("changes", accumulation.texture("changes", ctx.width, ctx.height, MASK_FORMAT))
         shader.uniform_float("shift", shift)
 
-    fb = gpu.types.GPUFrameBuffer(depth_slot=depth, color_slots=(color,))
-    shader = ctx.shaders.get("sample_reuse")
+    fb = gpu.types.GPUFrameBuffer(depth_slot=ctx.textures[SCENE_DEPTH], color_slots=colors)
+    shader = ctx.shaders.get(shader_name)
     with fb.bind():
         set_pass_state(fb, ctx.width, ctx.height, depth_test="ALWAYS", depth_write=True)
         shader.bind()

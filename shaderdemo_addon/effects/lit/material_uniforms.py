@@ -23,7 +23,16 @@ def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: 
     the image could not be loaded: its colour alone is used, with the renderer's warning);
     has_attribute: the batch drawn carries the colour attribute the material reads."""
     texture = resources.image_textures.get(look.image.name) if look.image is not None else None
-    shader.uniform_float("base_color", look.base_color)
-    shader.uniform_float("emission", (*look.emission, look.alpha_threshold))
-    shader.uniform_int("material_mode", material_mode(look, texture is not None, has_attribute))
+    _set_if_read(shader.uniform_float, "base_color", look.base_color)
+    _set_if_read(shader.uniform_float, "emission", (*look.emission, look.alpha_threshold))
+    _set_if_read(shader.uniform_int, "material_mode", material_mode(look, texture is not None, has_attribute))
     shader.uniform_sampler("base_texture", texture if texture is not None else resources.white_texture)
+
+
+def _set_if_read(setter, name: str, value) -> None:
+    """Set a push constant the shader reads: a variant without the alpha test (surface_variants.py), or a
+    body edited by the user, may not read one, the compiler drops it, and setting it would raise."""
+    try:
+        setter(name, value)
+    except ValueError:
+        pass

@@ -80,8 +80,8 @@ class SurfaceVariant:
     cascade_output_slot: int = -1  # the map the cascade output shows (with CASCADE_TARGET only)
     fillers: tuple[SlotFiller, ...] = ()  # in registry order
     render_passes: PassWrites | None = None
-    images: bool = True  # False: no material of its objects has an image (the image path compiled out)
-    alpha_test: bool = True  # False: none clips or dithers (no discard: llvmpipe tests and writes depth early)
+    images: bool = False  # True: a material of its objects has an image (else the image path is compiled out)
+    alpha_test: bool = False  # True: one clips or dithers (else no discard: llvmpipe tests and writes depth early)
 
     def defines(self) -> tuple:
         out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
@@ -114,8 +114,8 @@ class SurfaceVariant:
         parts += [t if t != CASCADE_TARGET else f"{t}={self.cascade_output_slot}" for t in self.outputs]
         if self.render_passes is not None:
             parts += ["=".join(d) if isinstance(d, tuple) else d.lower() for d in self.render_passes.defines()]
+        parts += (["image"] if self.images else []) + (["alpha_test"] if self.alpha_test else [])
         parts += [f"+{f.function}" for f in self.fillers]
-        parts += ([] if self.images else ["no_image"]) + ([] if self.alpha_test else ["no_alpha_test"])
         return f"{self.family.name}[{','.join(parts)}]"
 
     def build(self) -> gpu.types.GPUShaderCreateInfo:
@@ -175,14 +175,24 @@ def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passe
     """The variant that draws `ob` (its slot fillers; None: no filler) this frame: the frame's light and
     shadow-map counts, the normals, light and cascade outputs when a screen-space outline or the
     inspector needs them; or, given `render_passes`, those passes alone. The image path and the alpha
-    test are compiled in only when one of `ob`'s materials has an image, or clips or dithers."""
+    test are compiled in only when one of `ob`'s materials has an image, or may discard (may_discard); a
+    render-pass draw keeps the alpha test (a draw of the normals alone reads the material's colour only
+    there, and every material uniform it is given must stay in the shader)."""
     outputs = () if render_passes is not None else extra_targets(plan)
     looks = [ob.material(i) for i in ob.entry.arrays.triangles_by_material] if ob is not None else None
     return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
                           shadow_key(plan), outputs, cascade_slot(plan) if CASCADE_TARGET in outputs else -1,
                           composition().fillers_of(ob) if ob is not None else (), render_passes,
                           looks is None or any(look.image is not None for look in looks),
-                          looks is None or any(look.blend in ("CLIP", "HASHED") for look in looks))
+                          looks is None or render_passes is not None or any(may_discard(look) for look in looks))
+
+
+def may_discard(look) -> bool:
+    """Whether the alpha test can drop a fragment of the material: it clips or dithers (Blender 5.0's
+    default render method is Dithered) an alpha that can be below 1 (surface_lib.glsl: alpha is the
+    colour's, times the image's when alpha comes from it)."""
+    return look.blend in ("CLIP", "HASHED") and (
+        float(look.base_color[3]) < 1.0 or (look.image is not None and bool(look.alpha_from_image)))
 
 
 def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, shadow_filters) -> dict:
@@ -202,7 +212,7 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
         for shadow_filter in shadow_filters:
             keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter)))
             keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filter), output_sets[-1]))
-    for images, alpha_test in ((False, False), (False, True), (True, False)):
+    for images, alpha_test in ((True, True), (False, True), (True, False)):
         keys.add(SurfaceVariant(family, 1, 1, images=images, alpha_test=alpha_test))
     for outputs in output_sets:
         keys.add(SurfaceVariant(family, 1, 1, ShadowKey(), outputs))

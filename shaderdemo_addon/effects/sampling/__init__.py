@@ -35,6 +35,8 @@ SHADERS = {
     "sample_dilate": lambda: fullscreen_shader_info("sample_dilate_frag.glsl", ("source",), (("INT", "reach"),)),
     "sample_reuse": lambda: fullscreen_shader_info("sample_reuse_frag.glsl", ("first", "changes"),
                                                    (("VEC2", "shift"),), defines=("FULLSCREEN_AT_NEAR_PLANE",)),
+    "sample_depth": lambda: fullscreen_shader_info("sample_depth_frag.glsl", ("first_depth", "changes"),
+                                                   (("VEC2", "shift"),)),
 }
 BH = (0.35875, -0.48829, 0.14128, -0.01168)  # Blackman-Harris: sum of a_n cos(2 pi n s), s in [0, 1]
 _CDF_POINTS = 4097
