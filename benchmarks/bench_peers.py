@@ -1,13 +1,24 @@
-"""Our engine next to what a Blender user would use instead, per demo, in one run.
+"""Our engine next to what a Blender user would use instead, in one run.
 
     .venv/bin/python benchmarks/bench_peers.py [--size 960x540] [--frames 3] [--out DIR] [--demos a,b]
+        [--rounds 3] [--configs ours,Workbench] [--curves] [--memory] [--skip-demos] [--skip-samples]
 
-For each demo scene: our frame time (render_image, median, after one warm-up) against an F12
-render of the same scene with EEVEE (1 sample) and Workbench, with the nearest built-in set-up
-switched on for the peers: a Wave modifier for the wave, Subdivision Surface (level 2) for
-tessellation, the compositor's Blur node for the blur, a Solidify inverted hull (flipped
-normals, back-face culled outline material) for the cel outline, and the engines' own shadows.
-Prints a table (with ratios) and writes DIR/bench_peers.json.
+1. Equal samples, F12 with F12 (`bpy.ops.render.render`, wall clock, interleaved rounds in one process,
+   medians and spread min-max; load average beside every table): on a user-like scene (peer_scene.py: a
+   Cel subdivided Suzanne with a hull outline and a Lit sphere on a 12 m floor, a shadowed sun, an
+   unshadowed spot and point light), ours at 1 and 8 samples (and at 8 with every pixel shaded in every
+   sample: render/sparse_samples.py off), against Workbench as a user first meets it (its default:
+   studio light, no shadows, no outline), Workbench matched (shadows and the object outline on), both
+   with Render AA (`scene.display.render_aa`) OFF for 1 sample and '8' for 8, EEVEE at 1 and 8, and the
+   F12 floor (a RenderEngine that writes one flat image: what the pipeline costs by itself).
+2. --curves: the same ratios against resolution (to 3840x2160), triangles and light count.
+3. --memory: the memory a 1 M-triangle scene adds after 3 F12s, each engine in its own process.
+4. Per demo (unless --skip-demos): our frame time (render_image) against an F12 of the same scene with
+   EEVEE (1 sample) and Workbench, with the nearest built-in set-up switched on for the peers: a Wave
+   modifier for the wave, Subdivision Surface (level 2) for tessellation, the compositor's Blur node for
+   the blur, a Solidify inverted hull (flipped normals, back-face culled outline material) for the cel
+   outline, and the engines' own shadows.
+Prints tables (with ratios) and writes DIR/bench_peers.json.
 """
 
 from __future__ import annotations
@@ -26,6 +37,7 @@ import bpy  # noqa: E402
 
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.core import compat  # noqa: E402
+from benchmarks import peer_scene  # noqa: E402
 
 
 def timed_render(scene, frames: int) -> float:
@@ -82,31 +94,19 @@ def peer_setup(scene) -> list:
     return undo
 
 
-def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--size", default="960x540")
-    parser.add_argument("--frames", type=int, default=3)
-    parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
-    parser.add_argument("--demos", help="comma-separated demo names (default: all)")
-    args = parser.parse_args(argv)
-    width, height = (int(v) for v in args.size.lower().split("x"))
-    sd.register()
-    sd.blender.gpu_context.ensure()
-    import gpu
-
-    ids = [sd.demos.demo_id_from_slug(n) for n in args.demos.split(",")] if args.demos else list(sd.demos.DEMOS)
+def demo_rows(ids, width: int, height: int, frames: int) -> list[dict]:
     rows = []
     for demo_id in ids:
         scene = sd.demos.demo_scene(demo_id)
         scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
-        row = {"demo": sd.demos.slug(demo_id), "ours_ms": ours(scene, width, height, args.frames)}
+        row = {"demo": sd.demos.slug(demo_id), "ours_ms": ours(scene, width, height, frames)}
         undo = peer_setup(scene)
         try:
             for engine, key in ((compat.EEVEE_ENGINE, "eevee_ms"), ("BLENDER_WORKBENCH", "workbench_ms")):
                 scene.render.engine = engine
                 if engine == compat.EEVEE_ENGINE:
                     scene.eevee.taa_render_samples = 1
-                row[key] = timed_render(scene, args.frames)
+                row[key] = timed_render(scene, frames)
         finally:
             scene.render.engine = "SHADERDEMO"
             for step in reversed(undo):
@@ -116,17 +116,53 @@ def main(argv: list[str]) -> int:
         rows.append(row)
         print(f"  {row['demo']:18} ours {row['ours_ms']:7.1f} ms  EEVEE {row['eevee_ms']:7.1f} ms  "
               f"Workbench {row['workbench_ms']:7.1f} ms", flush=True)
-    print(f"\nDemo frames at {width}x{height}, median of {args.frames}, {gpu.platform.renderer_get()}")
+    print(f"\nDemo frames at {width}x{height}, median of {frames}; {peer_scene.load()}")
     print("| demo | ours ms | EEVEE (1 sample) ms | x | Workbench ms | x |")
     print("|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['demo']} | {r['ours_ms']:.1f} | {r['eevee_ms']:.0f} | {r['vs_eevee']:.0f}x | "
               f"{r['workbench_ms']:.0f} | {r['vs_workbench']:.1f}x |")
+    return rows
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", default="960x540")
+    parser.add_argument("--frames", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=3, help="interleaved rounds of the equal-samples table")
+    parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
+    parser.add_argument("--demos", help="comma-separated demo names (default: all)")
+    parser.add_argument("--skip-demos", action="store_true")
+    parser.add_argument("--skip-samples", action="store_true", help="no equal-samples table")
+    parser.add_argument("--configs", default="", help="equal samples: only the configurations whose label starts "
+                                                      "with one of these, comma-separated (e.g. 'ours,Workbench')")
+    parser.add_argument("--curves", action="store_true", help="resolution, triangle and light curves")
+    parser.add_argument("--memory", action="store_true", help="memory of a 1 M-triangle scene, a process each")
+    parser.add_argument("--memory-child", help=argparse.SUPPRESS)
+    parser.add_argument("--triangles", type=int, default=1_000_000, help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    width, height = (int(v) for v in args.size.lower().split("x"))
+    if args.memory_child:
+        print(json.dumps(peer_scene.memory_child(args.memory_child, args.triangles)))
+        return 0
+    sd.register()
+    sd.blender.gpu_context.ensure()
+    import gpu
+
+    result = {"size": [width, height], "frames": args.frames, "gpu": gpu.platform.renderer_get()}
+    if not args.skip_samples:
+        result["equal_samples"] = peer_scene.equal_samples(width, height, args.rounds, args.configs)
+    if args.curves:
+        result["curves"] = peer_scene.curves(args.rounds)
+    if not args.skip_demos:
+        ids = [sd.demos.demo_id_from_slug(n) for n in args.demos.split(",")] if args.demos else list(sd.demos.DEMOS)
+        result["rows"] = demo_rows(ids, width, height, args.frames)
+    sd.unregister()
+    if args.memory:
+        result["memory"] = peer_scene.memory(args.triangles)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "bench_peers.json").write_text(json.dumps({"size": [width, height], "frames": args.frames,
-                                                      "gpu": gpu.platform.renderer_get(), "rows": rows}, indent=2))
-    sd.unregister()
+    (out / "bench_peers.json").write_text(json.dumps(result, indent=2))
     return 0
 
 

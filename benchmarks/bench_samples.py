@@ -29,10 +29,8 @@ import bmesh  # noqa: E402
 import shaderdemo_addon as sd  # noqa: E402
 
 
-def build_scene(width: int, height: int):
-    scene = bpy.data.scenes.new("bench_samples")
-    scene.render.engine = "SHADERDEMO"
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
+def add_suzanne(scene, levels: int = 3, location=(0.0, 0.0, 1.0)):
+    """A smooth Suzanne subdivided `levels` times (3: 63k triangles), Cel with a hull outline."""
     mesh = bpy.data.meshes.new("Suzanne")
     bm = bmesh.new()
     bmesh.ops.create_monkey(bm)
@@ -42,14 +40,22 @@ def build_scene(width: int, height: int):
     monkey = bpy.data.objects.new("Suzanne", mesh)
     scene.collection.objects.link(monkey)
     subdivision = monkey.modifiers.new("Subdivision", "SUBSURF")
-    subdivision.levels = subdivision.render_levels = 3
-    monkey.location.z = 1.0
+    subdivision.levels = subdivision.render_levels = levels
+    monkey.location = location
     monkey.rotation_euler = (math.radians(-20.0), 0.0, math.radians(20.0))
     look = bpy.data.materials.new("Skin")
     look.diffuse_color = (0.8, 0.55, 0.3, 1.0)
     mesh.materials.append(look)
     monkey.shaderdemo.shading_model = "CEL"
     monkey.shaderdemo.outline.enabled = True
+    return monkey
+
+
+def build_scene(width: int, height: int):
+    scene = bpy.data.scenes.new("bench_samples")
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
+    add_suzanne(scene)
     floor_mesh = bpy.data.meshes.new("Floor")
     bm = bmesh.new()
     bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=4.0)
