@@ -1,7 +1,8 @@
 """Shader variants made from typed keys and the registry: no variant's push constants pass Blender's
 128-byte minimum (what Blender warns about when a create-info is made, caught from its console for every
 shader the code can build); every slot filler of the registry is in the validated variants without being
-listed; a variant's defines, slot calls and ObjectData members come from its key and the registry."""
+listed; a variant's defines, slot calls and ObjectData members come from its key and the registry; the
+image path and the alpha test are compiled in only for the materials that need them."""
 
 from __future__ import annotations
 
@@ -10,8 +11,9 @@ import gpu
 from shaderdemo_addon.core.shader_log import console_capture
 from shaderdemo_addon.draw.composition import SLOT_CALLS, SlotFiller, composition, slot_defines
 from shaderdemo_addon.effects import EFFECTS, cel, lit
-from shaderdemo_addon.effects.lit.surface_variants import PassWrites, ShadowKey, SurfaceVariant
+from shaderdemo_addon.effects.lit.surface_variants import PassWrites, ShadowKey, SurfaceVariant, may_discard
 from shaderdemo_addon.render.shader_variants import every_shader
+from shaderdemo_addon.scene.materials import MaterialLook
 
 PUSH_CONSTANT_WARNING = "Push constants have a minimum supported size"
 
@@ -78,3 +80,22 @@ def test_every_slot_has_a_call_and_the_object_block_has_every_effects_members():
     assert members == " ".join(f"{t.lower()} {n}{f'[{c}]' if c > 1 else ''};" for _, t, n, c in declared)
     assert ("wave", "VEC4", "wave", 1) in declared and ("cel", "VEC4", "cel_factors", 2) in declared
     assert composition().effect_floats == sum({"VEC4": 4, "MAT4": 16}[t] * c for _, t, _, c in declared)
+
+
+def test_the_image_path_and_the_alpha_test_compile_only_where_a_material_needs_them():
+    """A constant-colour opaque material's variant runs no image code and no discard (its name is the
+    plain one); an image, or a clip or dither of an alpha below 1, compiles them in. Blender 5.0's default
+    render method is Dithered: at alpha 1 it never discards, so it needs no test."""
+    plain = SurfaceVariant(lit.SURFACE_FAMILY, 1, 0)
+    assert {"SURFACE_NO_IMAGE", "SURFACE_NO_ALPHA_TEST"} <= set(plain.defines())
+    assert plain.name == "lit[suns=1,local=0,shadows=0]"
+    full = SurfaceVariant(lit.SURFACE_FAMILY, 1, 0, images=True, alpha_test=True)
+    assert not {"SURFACE_NO_IMAGE", "SURFACE_NO_ALPHA_TEST"} & set(full.defines())
+    assert full.name == "lit[suns=1,local=0,shadows=0,image,alpha_test]"
+    image = object()  # may_discard reads only whether there is one
+    assert not may_discard(MaterialLook((0.8, 0.8, 0.8, 1.0), blend="HASHED"))
+    assert not may_discard(MaterialLook((0.8, 0.8, 0.8, 0.5)))  # opaque: alpha is not drawn
+    assert not may_discard(MaterialLook((0.8, 0.8, 0.8, 0.5), blend="BLEND"))  # blended: kept, premultiplied
+    assert may_discard(MaterialLook((0.8, 0.8, 0.8, 0.99), blend="HASHED"))
+    assert may_discard(MaterialLook((0.8, 0.8, 0.8, 1.0), image=image, alpha_from_image=True, blend="CLIP"))
+    assert not may_discard(MaterialLook((0.8, 0.8, 0.8, 1.0), image=image, image_color=True, blend="CLIP"))

@@ -85,7 +85,6 @@ class SurfaceVariant:
 
     def defines(self) -> tuple:
         out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
-        out += ([] if self.images else ["SURFACE_NO_IMAGE"]) + ([] if self.alpha_test else ["SURFACE_NO_ALPHA_TEST"])
         if self.render_passes is not None:
             out += self.render_passes.defines()
         out += [OUTPUT_DEFINES[target] for target in self.outputs]
@@ -99,6 +98,7 @@ class SurfaceVariant:
                     out.append("SHADOW_BLEND_BANDS")
             if self.shadows.cube:
                 out.append(("SHADOW_CUBE", str(self.shadows.cube)))
+        out += ([] if self.images else ["SURFACE_NO_IMAGE"]) + ([] if self.alpha_test else ["SURFACE_NO_ALPHA_TEST"])
         return tuple(out)
 
     @property
