@@ -81,7 +81,7 @@ class SurfaceVariant:
     fillers: tuple[SlotFiller, ...] = ()  # in registry order
     render_passes: PassWrites | None = None
     images: bool = False  # True: a material of its objects has an image (else the image path is compiled out)
-    alpha_test: bool = False  # True: one clips or dithers (else no discard: llvmpipe tests and writes depth early)
+    alpha_test: bool = False  # True: one may discard (may_discard; else no discard: llvmpipe tests depth early)
 
     def defines(self) -> tuple:
         out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]

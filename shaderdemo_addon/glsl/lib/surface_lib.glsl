@@ -112,7 +112,7 @@ float alpha_hash(vec2 pixel)
 /* Alpha Clip and Dithered drop the fragment where it is not covered; Blended keeps it. */
 void surface_alpha_test(float alpha)
 {
-#ifndef SURFACE_NO_ALPHA_TEST /* compiled out where no material of the object clips or dithers: no discard */
+#ifndef SURFACE_NO_ALPHA_TEST /* compiled out where no material of the object may discard (surface_variants.py) */
   int mode = material_alpha_mode();
   if ((mode == MATERIAL_ALPHA_CLIP && alpha < emission.w) ||
       (mode == MATERIAL_ALPHA_HASHED && alpha <= alpha_hash(gl_FragCoord.xy)))
