@@ -43,6 +43,7 @@ vec4 image_color(vec2 uv)
 vec4 surface_base_color()
 {
   vec4 base = base_color;
+#ifndef SURFACE_NO_IMAGE /* compiled out where no material of the object has an image (surface_variants.py) */
   if ((material_mode & 3) == MATERIAL_COLOR_IMAGE || ((material_mode >> 5) & 1) != 0) {
     vec4 image = image_color(v_uv);
     if ((material_mode & 3) == MATERIAL_COLOR_IMAGE) {
@@ -52,7 +53,9 @@ vec4 surface_base_color()
       base.a *= image.a;
     }
   }
-  else if ((material_mode & 3) == MATERIAL_COLOR_ATTRIBUTE) {
+  else
+#endif
+  if ((material_mode & 3) == MATERIAL_COLOR_ATTRIBUTE) {
     base.rgb *= v_color.rgb;
   }
   base.a = clamp(base.a, 0.0, 1.0);
@@ -79,12 +82,14 @@ float alpha_hash(vec2 pixel)
 /* Alpha Clip and Dithered drop the fragment where it is not covered; Blended keeps it. */
 void surface_alpha_test(float alpha)
 {
+#ifndef SURFACE_NO_ALPHA_TEST /* compiled out where no material of the object may discard (surface_variants.py) */
   int mode = material_alpha_mode();
   if ((mode == MATERIAL_ALPHA_CLIP && alpha < emission.w) ||
       (mode == MATERIAL_ALPHA_HASHED && alpha <= alpha_hash(gl_FragCoord.xy)))
   {
     discard;
   }
+#endif
 }
 
 /* The shaded colour plus emission, premultiplied by alpha when the material is blended (drawn
