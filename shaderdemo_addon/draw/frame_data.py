@@ -29,7 +29,8 @@ VIEW_PROJECTION = slice(0, 16)  # the only part of FrameData a sample's jitter c
 SUNS_OFFSET = FRAME_HEADER_FLOATS
 LOCAL_LIGHTS_OFFSET = SUNS_OFFSET + SUN_FLOATS * MAX_SUNS
 SHADOWS_OFFSET = LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * MAX_LOCAL_LIGHTS
-FRAME_DATA_FLOATS = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
+WORLD_SH_OFFSET = SHADOWS_OFFSET + SHADOW_FLOATS * MAX_SHADOWS
+FRAME_DATA_FLOATS = WORLD_SH_OFFSET + 4 * 8 + 4 * 2  # world_sh[8], world_sun[2]
 
 
 def column_major(matrix) -> np.ndarray:
@@ -50,10 +51,12 @@ def light_group_indices(light_groups) -> dict:
 
 
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=(), light_groups=(),
-                    world_group: str = "") -> bytes:
+                    world_group: str = "", world=None) -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
     and the frame's shadow maps (effects/shadows/ ShadowMap, each with its slot and its light); each
-    light's (and the World's) index in `light_groups`, the group names the render passes write."""
+    light's (and the World's) index in `light_groups`, the group names the render passes write;
+    `world` the World's light (effects/world WorldLight: its (9, 3) `diffuse` coefficients and `sun`,
+    scene/world_maps.py; None: a uniform World, `ambient` alone)."""
     slots = {id(shadow.source): shadow.slot for shadow in shadows}  # a light's map, -1: none
     groups = light_group_indices(light_groups)
     data = np.zeros(FRAME_DATA_FLOATS, np.float32)
@@ -63,6 +66,14 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     else:
         data[16:20] = [*camera.position[:3], 1.0]
     data[20:24] = [*finite_color(ambient[:3]), 1.0]
+    if world is not None:
+        coefficients = np.clip(np.nan_to_num(np.asarray(world.diffuse, dtype=np.float64)), -MAX_LIGHT_VALUE,
+                               MAX_LIGHT_VALUE)
+        data[20:23] = np.maximum(coefficients[0], 0.0)
+        data[WORLD_SH_OFFSET:WORLD_SH_OFFSET + 32].reshape(8, 4)[:, :3] = coefficients[1:9]
+        if world.sun is not None:
+            data[WORLD_SH_OFFSET + 32:WORLD_SH_OFFSET + 35] = world.sun.direction
+            data[WORLD_SH_OFFSET + 36:WORLD_SH_OFFSET + 39] = finite_color(world.sun.irradiance / np.pi)
     suns, local_lights = suns[:MAX_SUNS], local_lights[:MAX_LOCAL_LIGHTS]
     data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)), len(local_lights),
                                                                groups.get(world_group, -1)]

@@ -25,6 +25,7 @@ EFFECTS = (
     effect("wave", "Wave"),
     effect("tessellation", "Tessellation"),
     effect("shadows", "Shadows"),
+    effect("world", "World Light"),
     effect("holdout", "Holdout"),
     effect("lit", "Lit"),
     effect("local_lights", "Spot and Point"),

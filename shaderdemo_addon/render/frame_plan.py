@@ -18,6 +18,7 @@ class FramePlan:
     outline_ids: dict = field(default_factory=dict)  # object index -> screen-outline palette slot (edge_outline)
     render_passes: set = field(default_factory=set)  # pass names asked this frame (scene/render_passes.py)
     pass_outputs: list = field(default_factory=list)  # draw/pass_outputs.py PassOutput, as the effects made them
+    world: object = None  # effects/world WorldLight: the World's maps (None: a uniform World)
     changing: frozenset = frozenset()  # objects drawn differently per sample (motion blur: render/sample_cameras.py)
     warnings: list = field(default_factory=list)
 

@@ -195,7 +195,7 @@ class Renderer:
                                  f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
                                     settings.saturate, plan.shadow_maps, settings.passes.light_groups,
-                                    settings.world_light_group)
+                                    settings.world_light_group, plan.world)
         images = {}
         for ob in snapshot.objects:
             for look in ob.materials:

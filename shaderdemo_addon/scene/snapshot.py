@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_linking, light_units, motion
+from . import boundary, light_linking, light_units, motion, world_nodes
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
@@ -94,6 +94,8 @@ class FrameValues:
     passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (none in the viewport)
     environment: tuple = (0.0, 0.0, 0.0, 1.0)  # the background before a transparent film (the Env pass)
     world_light_group: str = ""  # the World's Light Group: the ambient's and the background's
+    world_source: object = None  # scene/world_nodes.py WorldSource: a World that is not one colour (Blender units)
+    world_background: bool = False  # the background is the World's (no override, not a transparent film)
 
     def __getattr__(self, name: str):
         """An effect's frame values: `values.blur`, `values.fog`."""
@@ -164,11 +166,13 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
     notes = ()
     sky = view_layer is None or bool(boundary.check_value(view_layer, "use_sky", None, "view layer", report))
     world = (layer_world(scene, view_layer) if view_layer is not None else scene.world) if sky else None
+    source = None
     if units == light_units.BLENDER:  # the World as EEVEE lights and shows it; HDR
         color, note = light_units.world_color(world, lambda w: boundary.world_color(w, report))
         color = boundary.computed_color(color, f"world '{world.name}'" if world is not None else "world",
                                         "Background colour x strength", report)
-        ambient, saturate, notes = color, False, (note,) if note else ()
+        source = world_nodes.world_source(world)  # an image or a tree to bake: effects/world draws it
+        ambient, saturate, notes = color, False, (note,) if note and source is None else ()
         world_background = (*color, 1.0)
     else:
         ambient, saturate = np.array(props.ambient_color, dtype=np.float64), props.saturate
@@ -183,9 +187,11 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
     if render.film_transparent:
         background = (0.0, 0.0, 0.0, 0.0)  # premultiplied, as Blender's Render Result is
     values = {effect.name: effect.frame_values(getattr(records, effect.name)) for effect, _ in scene_effects}
+    drawn = source is not None and not props.use_background_override and not render.film_transparent
     return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
                          purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes,
-                       filter_size=float(render.filter_size), environment=tuple(environment))
+                       filter_size=float(render.filter_size), environment=tuple(environment), world_source=source,
+                       world_background=drawn)
 
 
 def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose: str, effects,

@@ -44,11 +44,13 @@ struct ShadowData {
 struct FrameData {
   mat4 view_projection;
   vec4 camera_position;  /* xyz: eye (perspective) or unit vector towards the viewer (ortho); w: 1 or 0 */
-  vec4 ambient;          /* rgb: ambient floor */
+  vec4 ambient;          /* rgb: ambient floor (the World's diffuse light's constant term) */
   ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights, w: the World's light group (-1 none) */
   SunLight suns[MAX_SUNS];
   LocalLight local_lights[MAX_LOCAL_LIGHTS];
   ShadowData shadows[MAX_SHADOWS];
+  vec4 world_sh[8];      /* rgb: the World's diffuse harmonics after the constant term (world_light_lib.glsl) */
+  vec4 world_sun[2];     /* the sun taken out of the World: xyz direction towards it, then rgb irradiance / pi */
 };
 
 /* One drawn object. OBJECT_EFFECT_DATA: the members object effects add (each effect's OBJECT_DATA,

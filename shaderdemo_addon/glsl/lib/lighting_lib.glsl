@@ -2,6 +2,7 @@
 
 #include "common_lib.glsl"
 #include "shadow_lib.glsl"
+#include "world_light_lib.glsl"
 
 /* Light counts: compile-time when the frame's variant defines them (llvmpipe unrolls constant
  * loops and skips dead code: 2-6x faster measured), else read from the frame block. */
@@ -187,14 +188,16 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
   }
 }
 
-/* The LIT model's light: saturate(ambient + diffuse), not saturated when HDR; and the specular. */
+/* The LIT model's light: saturate(ambient + diffuse), not saturated when HDR; and the specular. The
+ * ambient is the World's diffuse light along n (world_light_lib.glsl). */
 vec3 lit_light(vec3 n, vec3 world_position, out vec3 specular)
 {
   compute_shadows(world_position, n);
   vec3 diffuse;
   local_lights(n, world_position, diffuse, specular);
-  vec3 light = frame.ambient.rgb + sun_lambert(n, world_position) + diffuse;
-  pass_group_add(float(frame.counts.w), frame.ambient.rgb, vec3(0.0));
+  vec3 ambient = world_ambient(n);
+  vec3 light = ambient + sun_lambert(n, world_position) + diffuse;
+  pass_group_add(float(frame.counts.w), ambient, vec3(0.0));
   return (frame.counts.y != 0) ? clamp(light, 0.0, 1.0) : clamp(light, 0.0, 1e30);
 }
 

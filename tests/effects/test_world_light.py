@@ -1,0 +1,219 @@
+"""The World as light: an Environment Texture (its Mapping) and the default Sky Texture light a white
+diffuse sphere as EEVEE does (tests/data/eevee_world_light.*, benchmarks/eevee_world_light.py), the
+GPU's ambient equals the float64 harmonics (scene/world_maps.py) and its background the World's map
+along each view ray; the harmonics themselves against analytic integrals; and the hard cases: a black
+World, an image of NaN/Inf/huge values, a missing image (magenta, warned), strength 0, a World with no
+nodes, a transparent film, a uniform World (no maps, no cost)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import bpy
+import numpy as np
+import pytest
+
+from helpers import world_cases
+from helpers.paths import TESTS
+from helpers.renders import render_to_exr
+
+from shaderdemo_addon.effects import world as world_effect
+from shaderdemo_addon.render import renderer
+from shaderdemo_addon.scene import world_maps, world_nodes
+
+EEVEE_IMAGES = np.load(TESTS / "data" / "eevee_world_light.npz")
+EEVEE_NUMBERS = json.loads((TESTS / "data" / "eevee_world_light.json").read_text())
+# Over the sphere (its edge left out), of the mean colour: the Sky within the brief's 3 %; an HDRI
+# within 12 % (measured 9.6-11.7 %): EEVEE's own L1 harmonics of this HDRI are 0.88x the exact
+# projection (our Cycles bake of the same World gives our image path's numbers: docs/benchmarks.md).
+MEAN_TOLERANCE = {"sky": 0.03, "hdri": 0.12, "hdri_rotated": 0.12}
+
+
+@pytest.fixture
+def sphere(scene):
+    world_cases.sphere_scene(scene)
+    yield scene
+    scene.world = None
+
+
+def sphere_normals() -> tuple[np.ndarray, np.ndarray]:
+    """(mask, normals on it) of the orthographic sphere view, row 0 at the top."""
+    size = world_cases.SIZE
+    centres = ((np.arange(size) + 0.5) / size * 2.0 - 1.0) * world_cases.SCALE / 2.0
+    x, z = np.meshgrid(centres, -centres)
+    mask = world_cases.sphere_mask()
+    normals = np.stack([x, -np.sqrt(np.clip(1.0 - x * x - z * z, 0.0, 1.0)), z], axis=-1)
+    return mask, normals[mask]
+
+
+def world_light(addon):
+    return addon.last_frame_stats()["world_light"]
+
+
+def cached_maps(world):
+    """The WorldLight the renderer made of `world` (effects/world WorldCache)."""
+    return renderer.get_renderer().effect_caches["world"].entries[world_nodes.world_source(world).key]
+
+
+@pytest.mark.parametrize("case", world_cases.CASES)
+def test_f12_within_eevee(sphere, addon, tmp_path, case):
+    sphere.world = world_cases.case_world(case)
+    image = render_to_exr(sphere, tmp_path / "world.exr", as_active=True)
+    assert np.all(np.isfinite(image))
+    errors = world_cases.sphere_errors(image, EEVEE_IMAGES[case], world_cases.sphere_mask())
+    assert errors["mean_error"] < MEAN_TOLERANCE[case], errors
+    stored = next(row for row in EEVEE_NUMBERS["cases"] if row["case"] == case)["L1"]["mean_error"]
+    assert errors["mean_error"] == pytest.approx(stored, abs=0.01)  # what the benchmark measured
+    assert world_light(addon)["kind"] == ("BAKE" if case == "sky" else "IMAGE")
+
+
+def test_gpu_ambient_equals_the_float64_harmonics(sphere, addon):
+    """The sphere's pixels: the harmonics and the extracted sun of the same World, in float64."""
+    sphere.world = world_cases.environment_world(rotation_z=math.radians(30.0), strength=0.7)
+    image = addon.render_image(sphere)
+    cached = cached_maps(sphere.world)
+    mask, normals = sphere_normals()
+    expected = world_maps.diffuse_reference(cached.diffuse, normals)
+    if cached.sun is not None:
+        expected += np.maximum(normals @ cached.sun.direction, 0.0)[:, None] * cached.sun.irradiance / np.pi
+    # the mesh's interpolated normals (96 x 48 segments) differ from the exact sphere's by < 1e-3 rad
+    np.testing.assert_allclose(image[mask][:, :3], expected, rtol=5e-3, atol=2e-3)
+
+
+def test_background_is_the_world_along_each_ray(sphere, addon):
+    """Orthographic: every background pixel is the map along the camera's axis (+Y), as in EEVEE and
+    Cycles; perspective: each pixel the map along its own ray."""
+    sphere.world = world_cases.environment_world()
+    image = addon.render_image(sphere)
+    cached = cached_maps(sphere.world)
+    source = world_nodes.world_source(sphere.world)
+    world, _ = world_effect.world_map(source)
+    along_axis = world_maps.sample_bilinear(world, world_maps.direction_to_uv(np.array([0.0, 1.0, 0.0])))
+    np.testing.assert_allclose(image[0, 0, :3], along_axis, rtol=1e-4)
+    np.testing.assert_allclose(image[-1, -1, :3], along_axis, rtol=1e-4)
+    assert image[0, 0, 3] == 1.0
+    camera = sphere.camera.data
+    camera.type, camera.angle = "PERSP", math.radians(90.0)
+    image = addon.render_image(sphere)
+    size = world_cases.SIZE
+    half = (np.arange(size) + 0.5) / size * 2.0 - 1.0  # 90 degrees: tan(45) = 1 at the frame's edge
+    rays = np.stack([half[None, :].repeat(size, 0), np.ones((size, size)), -half[:, None].repeat(size, 1)], -1)
+    expected = world_maps.sample_bilinear(world, world_maps.direction_to_uv(rays))
+    corners = (slice(0, 6), slice(0, 6))
+    np.testing.assert_allclose(image[corners][..., :3], expected[corners], rtol=2e-3, atol=1e-4)
+    assert cached is not None
+
+
+def test_maps_are_cached_and_follow_the_world(sphere, addon):
+    sphere.world = world_cases.environment_world()
+    addon.render_image(sphere)
+    assert world_light(addon)["built"]
+    addon.render_image(sphere)
+    assert not world_light(addon)["built"]  # the next frame: from the cache
+    sphere.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 2.0
+    addon.render_image(sphere)
+    assert world_light(addon)["built"]  # a changed World: made again
+
+
+def test_transparent_film_has_no_background(sphere, addon):
+    sphere.world = world_cases.environment_world()
+    sphere.render.film_transparent = True
+    image = addon.render_image(sphere)
+    assert image[0, 0, 3] == 0.0 and np.all(image[0, 0, :3] == 0.0)
+    assert "world_background" not in addon.last_frame_stats()["passes"]
+    mask, _ = sphere_normals()
+    assert np.all(image[mask][:, 3] == 1.0) and image[mask][:, :3].mean() > 0.5  # still lit
+
+
+def test_uniform_world_makes_no_maps(sphere, addon):
+    world = world_cases.new_world("Uniform")
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.2, 0.3, 0.4, 1.0)
+    sphere.world = world
+    image = addon.render_image(sphere)
+    stats = addon.last_frame_stats()
+    assert stats["world_light"] is None and "world_background" not in stats["passes"]
+    mask, _ = sphere_normals()
+    np.testing.assert_allclose(image[mask][:, :3], np.broadcast_to((0.2, 0.3, 0.4), (mask.sum(), 3)), atol=1e-6)
+
+
+def synthetic_image(name: str, values) -> bpy.types.Image:
+    image = bpy.data.images.new(name, 8, 4, float_buffer=True)
+    pixels = np.ones((4, 8, 4), np.float32)
+    pixels[..., :3] = values
+    image.pixels.foreach_set(pixels.ravel())
+    return image
+
+
+@pytest.mark.parametrize("kind", ["black", "strength0", "nan_inf_huge", "missing", "no_nodes"])
+def test_hard_worlds(sphere, addon, kind):
+    """No NaN or Inf leaves a shader; a missing image is magenta, as Blender draws it, and warned."""
+    if kind == "no_nodes":
+        world = world_cases.new_world("Empty")
+        world.node_tree.nodes.clear()
+    elif kind == "missing":
+        image = bpy.data.images.new("MissingWorld", 4, 4)
+        image.source, image.filepath = "FILE", str(TESTS / "data" / "no_such_world.exr")  # as a moved file
+        world = world_cases.environment_world("Missing", image=image)
+    else:
+        values = {"black": 0.0, "strength0": 5.0,
+                  "nan_inf_huge": np.array([np.nan, np.inf, 3.0e38], np.float32)}[kind]
+        world = world_cases.environment_world(kind, image=synthetic_image(kind, values),
+                                              strength=0.0 if kind == "strength0" else 1.0)
+    sphere.world = world
+    image = addon.render_image(sphere)
+    stats = addon.last_frame_stats()
+    assert np.all(np.isfinite(image))
+    mask, _ = sphere_normals()
+    if kind in {"black", "strength0", "no_nodes"}:
+        assert np.all(image[..., :3] == 0.0)
+    elif kind == "missing":
+        np.testing.assert_allclose(image[mask][:, :3].mean(axis=0), (1.0, 0.0, 1.0), atol=1e-3)
+        assert any("could not be loaded" in w and "magenta" in w for w in stats["warnings"])
+    else:
+        assert image[..., :3].max() <= world_maps.MAX_RADIANCE * 10
+
+
+def test_harmonics_against_analytic_integrals():
+    """A radiance of 1 + 0.5 z + 0.3 x: projected and convolved exactly (L1), E / pi = 1 + (0.5 z +
+    0.3 x) x 2/3; the basis' band-2 pattern 3z^2 - 1 goes through the L2 cosine factor 1/4."""
+    width = 512
+    directions = world_maps.texel_directions(width, width // 2)
+    linear = 1.0 + 0.5 * directions[..., 2] + 0.3 * directions[..., 0]
+    world = np.repeat(linear[..., None], 3, axis=-1)
+    normals = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.6, 0.0, -0.8]])
+    got = world_maps.diffuse_reference(world_maps.diffuse_coefficients(world_maps.project_sh(world), 1), normals)
+    expected = 1.0 + (0.5 * normals[:, 2] + 0.3 * normals[:, 0]) * 2.0 / 3.0
+    np.testing.assert_allclose(got[:, 0], expected, rtol=1e-4)
+    quadratic = np.repeat((3.0 * directions[..., 2] ** 2 - 1.0)[..., None], 3, axis=-1) + 1.0
+    got = world_maps.diffuse_reference(world_maps.diffuse_coefficients(world_maps.project_sh(quadratic), 2), normals)
+    np.testing.assert_allclose(got[:, 0], 1.0 + (3.0 * normals[:, 2] ** 2 - 1.0) / 4.0, rtol=1e-4, atol=1e-4)
+    assert np.isclose(world_maps.texel_solid_angles(width, width // 2).sum() * width, 4.0 * np.pi)
+
+
+def test_sun_extraction_keeps_the_energy():
+    width = 256
+    world = np.full((width // 2, width, 3), 0.5)
+    world[100, 40] = 5000.0
+    clamped, sun = world_maps.extract_sun(world, 10.0)
+    omega = world_maps.texel_solid_angles(width, width // 2)[..., None]
+    total = (world * omega).sum(axis=(0, 1))
+    np.testing.assert_allclose((clamped * omega).sum(axis=(0, 1)) + sun.irradiance, total)
+    np.testing.assert_allclose(sun.direction, world_maps.texel_directions(width, width // 2)[100, 40], atol=1e-9)
+    assert world_maps.extract_sun(world, 0.0)[1] is None  # Sun Threshold 0: no sun, as EEVEE
+
+
+def test_radiance_levels_reference():
+    """A uniform World is that colour at every roughness; a bright spot spreads as roughness grows."""
+    uniform = np.full((128, 256, 3), 0.25)
+    atlas = world_maps.radiance_atlas(uniform)
+    directions = world_maps.texel_directions(16, 8).reshape(-1, 3)
+    for roughness in (0.0, 0.1, 0.5, 0.93, 1.0, float("nan")):
+        got = world_maps.radiance_reference(atlas, directions, np.nan_to_num(roughness))
+        np.testing.assert_allclose(got, 0.25, rtol=1e-5)
+    spot = np.zeros((128, 256, 3))
+    spot[60:68, 124:132] = 100.0
+    atlas = world_maps.radiance_atlas(spot)
+    at_spot = world_maps.texel_directions(256, 128)[64, 128]
+    sharp, rough = (world_maps.radiance_reference(atlas, at_spot, r)[0] for r in (0.0, 1.0))
+    assert sharp > 10.0 * rough > 0.0
