@@ -43,6 +43,9 @@ def on_depsgraph_update(scene, depsgraph) -> None:
     active.scene_updates += 1  # any edit: the viewport's accumulated samples start again
     for uid in _geometry_updates(depsgraph):
         active.meshes.mark_edited(uid)
+    images = [u.id.name for u in depsgraph.updates if isinstance(u.id, bpy.types.Image)]
+    if images and "world" in active.effect_caches:  # a repainted or reloaded image: its World maps go
+        active.effect_caches["world"].image_changed(images)
 
 
 @persistent

@@ -10,7 +10,7 @@ so a cached map is rebuilt exactly when the World or its image changes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -34,6 +34,7 @@ class WorldSource:
     offset: np.ndarray | None = None
     strength: float = 1.0  # the Background's (IMAGE)
     notes: tuple = ()  # warnings: what of the World is drawn differently
+    sun_shadow: bool = False  # EEVEE's World > Sun > Shadow: ours lights without one (warned)
 
 
 def _output_surface(tree):
@@ -150,15 +151,17 @@ def world_source(world) -> WorldSource | None:
             return None
     threshold = float(getattr(world, "sun_threshold", DEFAULT_SUN_THRESHOLD))
     threshold = threshold if np.isfinite(threshold) else DEFAULT_SUN_THRESHOLD
+    shadow = bool(getattr(world, "use_sun_shadow", False))
     image_source = _image_source(world, source, threshold)
     if image_source is not None:
-        return image_source
+        return replace(image_source, sun_shadow=shadow)
     original = getattr(world, "original", world)
     notes = ()
     if any(n.type == "LIGHT_PATH" for n in world.node_tree.nodes):
         notes = (f"World '{world.name}' uses a Light Path node: its light is baked as the camera sees the World",)
     return WorldSource(BAKE, world.name, (BAKE, world.name, threshold,
-                                          _fingerprint(world.node_tree)), threshold, world=original, notes=notes)
+                                          _fingerprint(world.node_tree)), threshold, world=original, notes=notes,
+                       sun_shadow=shadow)
 
 
 def _image_source(world, background, threshold: float) -> WorldSource | None:

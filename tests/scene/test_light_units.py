@@ -140,7 +140,8 @@ def test_uniform_world_is_the_ambient_and_the_background(addon, units_plane):
 
 
 def test_textured_or_empty_world(addon, units_plane):
-    """A World that is not one colour lends its viewport colour, with a warning; a World whose output
+    """A World that is not one colour (here a Noise Texture) is baked by Cycles and lights by its
+    harmonics (tests/effects/test_world_light.py), not by its viewport colour; a World whose output
     has nothing connected is black, as EEVEE renders it; no World: no ambient."""
     world = units_plane.world
     tree = world.node_tree
@@ -148,9 +149,9 @@ def test_textured_or_empty_world(addon, units_plane):
     sky = tree.nodes.new("ShaderNodeTexNoise")
     tree.links.new(sky.outputs["Color"], background.inputs["Color"])
     world.color = (0.05, 0.1, 0.2)
-    assert np.allclose(origin_value(addon, units_plane), (0.05, 0.1, 0.2), atol=1e-6)
-    warnings = addon.last_frame_stats()["warnings"]
-    assert len(warnings) == 1 and "not one uniform colour" in warnings[0] and "Viewport Display" in warnings[0]
+    assert np.allclose(origin_value(addon, units_plane), 0.5, atol=0.05)  # the noise's mean, about 0.5
+    stats = addon.last_frame_stats()
+    assert stats["world_light"]["kind"] == "BAKE" and not stats["warnings"]
     for link in list(tree.links):
         tree.links.remove(link)
     assert np.allclose(origin_value(addon, units_plane), 0.0, atol=1e-7)

@@ -152,6 +152,9 @@ def plan(snapshot, frame_plan, cache: WorldCache) -> None:
         frame_plan.warnings.append(f"{error}: the ambient and background use its Viewport Display colour")
         return
     frame_plan.warnings.extend(frame_plan.world.notes)
+    if frame_plan.world.sun is not None and source.sun_shadow:
+        frame_plan.warnings.append(f"World '{source.world_name}': its sun (the light above its Sun Threshold) casts "
+                                   "no shadow here (World > Sun > Shadow is on)")
 
 
 def passes(snapshot, frame_plan, graph) -> list[RenderPass]:
