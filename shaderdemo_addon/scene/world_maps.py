@@ -55,7 +55,8 @@ def direction_to_uv(directions) -> np.ndarray:
     flat = np.hypot(d[..., 0], d[..., 1])
     u = np.where(flat > 0.0, 0.5 - np.arctan2(d[..., 1], d[..., 0]) / (2.0 * np.pi), 0.5)
     v = 0.5 + np.arctan2(d[..., 2], flat) / np.pi
-    return np.stack([u, v], axis=-1)
+    uv = np.stack([u, v], axis=-1)
+    return np.where(np.abs(uv) < 2.0, uv, 0.5)  # not finite: the map's centre (as the GLSL)
 
 
 def sample_bilinear(image, uv) -> np.ndarray:
@@ -220,7 +221,8 @@ def radiance_reference(atlas, directions, roughness) -> np.ndarray:
     """float64 mirror of world_radiance(direction, roughness): the two levels around
     roughness x (LEVELS - 1), each bilinear, mixed."""
     uv = direction_to_uv(directions)
-    lod = np.clip(np.asarray(roughness, dtype=np.float64), 0.0, 1.0) * (LEVELS - 1)
+    roughness = np.asarray(roughness, dtype=np.float64)
+    lod = np.where(roughness > 0.0, np.minimum(roughness, 1.0), 0.0) * (LEVELS - 1)  # NaN: 0
     lod = np.broadcast_to(lod, uv.shape[:-1])
     low = np.floor(lod).astype(np.int64)
     out = np.zeros(uv.shape[:-1] + (3,))

@@ -20,6 +20,7 @@ from .world_maps import MISSING_IMAGE
 IMAGE, BAKE = "IMAGE", "BAKE"
 DEFAULT_SUN_THRESHOLD = 10.0  # EEVEE's World > Sun > Threshold default (4.2+)
 COORDINATE_OUTPUTS = {"Generated", "Object"}  # a World's view direction (Object: without an object)
+MAX_STRENGTH = 1.0e6  # a Background's Strength socket's own limit
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,27 +73,38 @@ def mapping_affine(vector_type: str, location, rotation, scale) -> tuple[np.ndar
     return rotate @ np.diag(scale), np.zeros(3)  # VECTOR
 
 
-def _environment_vector(node):
-    """(linear, offset) the Environment Texture's vector applies to the view direction; None when it
-    is not one we read (something other than Texture Coordinate -> Mapping)."""
+def _environment_vector(node, owner: str):
+    """(linear, offset, notes): what the Environment Texture's vector applies to the view direction;
+    None when it is not one we read (something other than Texture Coordinate -> Mapping). A Mapping
+    value that is not finite is not used (the identity), said in the notes."""
     source = _source_node(node.inputs["Vector"])
+    linear, offset, notes = np.eye(3), np.zeros(3), ()
     if source is None:
-        return np.eye(3), np.zeros(3)
-    linear, offset = np.eye(3), np.zeros(3)
+        return linear, offset, notes
     if source.type == "MAPPING":
-        inputs = source.inputs
-        if any(_source_node(inputs[name]) is not None for name in ("Location", "Rotation", "Scale")):
+        names = ("Location", "Rotation", "Scale")
+        sockets = [_input(source, name) for name in names]  # a Vector or Normal Mapping has no Location
+        if any(socket is not None and _source_node(socket) is not None for socket in sockets):
             return None
-        values = [np.array(inputs[name].default_value[:3], dtype=np.float64) for name in ("Location", "Rotation", "Scale")]
-        if not all(np.all(np.isfinite(v)) for v in values):
-            return None
-        linear, offset = mapping_affine(source.vector_type, *values)
-        source = _source_node(inputs["Vector"])
+        values = [np.array(socket.default_value[:3] if socket is not None else default, dtype=np.float64)
+                  for socket, default in zip(sockets, ((0.0,) * 3, (0.0,) * 3, (1.0,) * 3))]
+        bad = [f"{name} = {tuple(v.tolist())}" for name, v in zip(names, values) if not np.all(np.isfinite(v))]
+        if bad:
+            notes = (f"{owner}: Mapping '{source.name}' {', '.join(bad)} is not finite: the Mapping is not used",)
+        else:
+            linear, offset = mapping_affine(source.vector_type, *values)
+        source = _source_node(_input(source, "Vector"))
         if source is None:
-            return linear, offset
+            return linear, offset, notes
     if source.type != "TEX_COORD" or getattr(source, "object", None) is not None:
         return None
-    return (linear, offset) if _used_output(source) in COORDINATE_OUTPUTS else None
+    return (linear, offset, notes) if _used_output(source) in COORDINATE_OUTPUTS else None
+
+
+def _input(node, identifier: str):
+    """A node's input socket by identifier, None when the node (its type, its mode) has none or does
+    not use it (a Vector Mapping's Location)."""
+    return next((s for s in node.inputs if s.identifier == identifier and getattr(s, "enabled", True)), None)
 
 
 def _used_output(node) -> str | None:
@@ -149,39 +161,46 @@ def world_source(world) -> WorldSource | None:
         color, strength = source.inputs["Color"], source.inputs["Strength"]
         if _source_node(color) is None and _source_node(strength) is None:
             return None
-    threshold = float(getattr(world, "sun_threshold", DEFAULT_SUN_THRESHOLD))
-    threshold = threshold if np.isfinite(threshold) else DEFAULT_SUN_THRESHOLD
+    owner = f"World '{world.name}'"
+    threshold, notes = float(getattr(world, "sun_threshold", DEFAULT_SUN_THRESHOLD)), ()
+    if not (np.isfinite(threshold) and threshold >= 0.0):
+        notes = (f"{owner}: sun_threshold = {threshold} is not a number >= 0: {DEFAULT_SUN_THRESHOLD:g} (the "
+                 "default) used",)
+        threshold = DEFAULT_SUN_THRESHOLD
     shadow = bool(getattr(world, "use_sun_shadow", False))
-    image_source = _image_source(world, source, threshold)
+    image_source = _image_source(world, source, threshold, owner)
     if image_source is not None:
-        return replace(image_source, sun_shadow=shadow)
+        return replace(image_source, sun_shadow=shadow, notes=notes + image_source.notes)
     original = getattr(world, "original", world)
-    notes = ()
     if any(n.type == "LIGHT_PATH" for n in world.node_tree.nodes):
-        notes = (f"World '{world.name}' uses a Light Path node: its light is baked as the camera sees the World",)
+        notes += (f"{owner} uses a Light Path node: its light is baked as the camera sees the World",)
     return WorldSource(BAKE, world.name, (BAKE, world.name, threshold,
                                           _fingerprint(world.node_tree)), threshold, world=original, notes=notes,
                        sun_shadow=shadow)
 
 
-def _image_source(world, background, threshold: float) -> WorldSource | None:
+def _image_source(world, background, threshold: float, owner: str) -> WorldSource | None:
     """An Environment Texture (equirectangular) x an unlinked Strength into a Background."""
     if background.type != "BACKGROUND" or _source_node(background.inputs["Strength"]) is not None:
         return None
     node = _source_node(background.inputs["Color"])
     if node is None or node.type != "TEX_ENVIRONMENT" or node.projection != "EQUIRECTANGULAR":
         return None
-    vector = _environment_vector(node)
-    strength = float(background.inputs["Strength"].default_value)
-    if vector is None or not np.isfinite(strength):
+    vector = _environment_vector(node, owner)
+    if vector is None:
         return None
-    linear, offset = vector
+    linear, offset, notes = vector
+    strength = float(background.inputs["Strength"].default_value)
+    if not (np.isfinite(strength) and 0.0 <= strength <= MAX_STRENGTH):
+        used = 1.0 if not np.isfinite(strength) else float(np.clip(strength, 0.0, MAX_STRENGTH))
+        notes += (f"{owner}: Background Strength = {strength} is not within [0, {MAX_STRENGTH:g}]: {used:g} used",)
+        strength = used
     image = getattr(node, "image", None)
     image = getattr(image, "original", image)
     image_key = image_state(image) if image is not None else ("missing",)
     key = (IMAGE, world.name, image_key, linear.tobytes(), offset.tobytes(), strength, threshold)
     return WorldSource(IMAGE, world.name, key, threshold, image=image, linear=linear, offset=offset,
-                       strength=max(strength, 0.0))
+                       strength=strength, notes=notes)
 
 
 def srgb_to_linear(values) -> np.ndarray:

@@ -13,8 +13,11 @@ import math
 import bpy
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from helpers import world_cases
+from helpers.gpu_probe import world_on_gpu
 from helpers.paths import TESTS
 from helpers.renders import render_to_exr
 
@@ -217,3 +220,61 @@ def test_radiance_levels_reference():
     at_spot = world_maps.texel_directions(256, 128)[64, 128]
     sharp, rough = (world_maps.radiance_reference(atlas, at_spot, r)[0] for r in (0.0, 1.0))
     assert sharp > 10.0 * rough > 0.0
+
+
+def test_world_radiance_and_ambient_on_the_gpu(sphere, addon):
+    """world_radiance() (the specular lookup other shading calls) and world_ambient() on the GPU
+    against their float64 mirrors, over random directions and roughness and the hard inputs: zero,
+    NaN and infinite directions, roughness below 0, above 1 and NaN."""
+    sphere.world = world_cases.environment_world(rotation_z=math.radians(-40.0))
+    addon.render_image(sphere)
+    world = cached_maps(sphere.world)
+    rng = np.random.default_rng(7)
+    directions = rng.normal(size=(2000, 3))
+    roughness = rng.uniform(0.0, 1.0, size=(2000, 1))
+    hard = np.array([[0.0, 0.0, 0.0, 0.5], [np.nan, 0.0, 1.0, 0.3], [np.inf, 1.0, 0.0, 0.2],
+                     [0.0, 0.0, -1.0, -3.0], [1.0, 0.0, 0.0, 7.0], [0.0, 1.0, 0.0, np.nan], [0.0, 0.0, 1.0, 0.0]])
+    rays = np.concatenate([np.concatenate([directions, roughness], axis=1), hard])
+    normals = np.concatenate([directions / np.linalg.norm(directions, axis=1, keepdims=True),
+                              np.tile([0.0, 0.0, 1.0], (len(hard), 1))])
+    radiance, ambient = world_on_gpu(rays, normals, world)
+    assert np.all(np.isfinite(radiance)) and np.all(np.isfinite(ambient))
+    expected = world_maps.radiance_reference(world.atlas, rays[:, :3], rays[:, 3])
+    np.testing.assert_allclose(radiance, expected, rtol=2e-3, atol=2e-4)
+    expected = world_maps.diffuse_reference(world.diffuse, normals)
+    if world.sun is not None:
+        expected += np.maximum(normals @ world.sun.direction, 0.0)[:, None] * world.sun.irradiance / np.pi
+    np.testing.assert_allclose(ambient, expected, rtol=1e-4, atol=1e-5)
+
+
+HOSTILE = [math.nan, math.inf, -math.inf, 0.0, -1.0, 1e-30, 1e30, -1e30, 3.4e38, 0.5, 2.0]
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(strength=st.sampled_from(HOSTILE), threshold=st.sampled_from(HOSTILE), pixel=st.sampled_from(HOSTILE),
+       location=st.sampled_from(HOSTILE), rotation=st.sampled_from(HOSTILE), scale=st.sampled_from(HOSTILE),
+       vector_type=st.sampled_from(["POINT", "TEXTURE", "VECTOR", "NORMAL"]))
+def test_world_values_fuzz(sphere, addon, strength, threshold, pixel, location, rotation, scale, vector_type):
+    """Hostile World values written through RNA (which lets NaN through): every pixel finite, and a
+    Strength, Sun Threshold or Mapping value we cannot use named in the warnings."""
+    world = world_cases.environment_world("Fuzz", rotation_z=0.5, image=synthetic_image("FuzzImage", pixel))
+    mapping = next(n for n in world.node_tree.nodes if n.type == "MAPPING")
+    mapping.inputs["Location"].default_value = (location, 0.0, 0.0)
+    mapping.inputs["Rotation"].default_value = (0.0, rotation, 0.5)
+    mapping.inputs["Scale"].default_value = (1.0, scale, 1.0)
+    mapping.vector_type = vector_type  # Vector and Normal do not use the Location
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = strength
+    world.sun_threshold = threshold
+    sphere.world = world
+    sphere.render.resolution_x = sphere.render.resolution_y = 16
+    image = addon.render_image(sphere)
+    assert np.all(np.isfinite(image))
+    warnings = " ".join(addon.last_frame_stats()["warnings"])
+    read = world.node_tree.nodes["Background"].inputs["Strength"].default_value
+    if not (math.isfinite(read) and 0.0 <= read <= 1e6):
+        assert "Background Strength" in warnings
+    used = [s.default_value for s in mapping.inputs if s.identifier != "Vector" and s.enabled]
+    if not all(math.isfinite(v) for value in used for v in value):
+        assert "Mapping" in warnings
+    if not (math.isfinite(world.sun_threshold) and world.sun_threshold >= 0.0):
+        assert "sun_threshold" in warnings

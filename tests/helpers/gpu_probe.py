@@ -1,5 +1,5 @@
-"""GPU probes: tests/glsl/fuzz_probe_vert.glsl and wave_probe_vert.glsl run on many inputs at once
-(shaderdemo_addon.draw.probe), the GLSL itself against the float64 references."""
+"""GPU probes: tests/glsl/fuzz_probe_vert.glsl, wave_probe_vert.glsl and world_probe_vert.glsl run on many
+inputs at once (shaderdemo_addon.draw.probe), the GLSL itself against the float64 references."""
 
 from __future__ import annotations
 
@@ -63,6 +63,42 @@ def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tupl
 
     moved, normal = run_point_probe(wave_probe_shader(), {"pos": positions, "nor": normals}, 2, bind)
     return moved[:, :3], normal[:, :3]
+
+
+def world_on_gpu(rays: np.ndarray, normals: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
+    """(world_radiance(ray.xyz, ray.w), world_ambient(normal)) on the GPU for a WorldLight `world`
+    (effects/world: its radiance atlas texture, diffuse coefficients and sun). Built per call."""
+    interface = gpu.types.GPUStageInterfaceInfo("world_probe_interface")
+    interface.flat("VEC4", "probe_first")
+    interface.flat("VEC4", "probe_second")
+    info = scene_shader_info()
+    info.push_constant("INT", "width")
+    info.push_constant("INT", "height")
+    info.sampler(0, "FLOAT_2D", "world_radiance_atlas")
+    info.vertex_in(0, "VEC4", "a")
+    info.vertex_in(1, "VEC4", "b")
+    info.vertex_out(interface)
+    info.fragment_out(0, "VEC4", "out_first")
+    info.fragment_out(1, "VEC4", "out_second")
+    info.vertex_source(load_glsl("world_probe_vert.glsl"))
+    info.fragment_source(load_glsl("fuzz_probe_frag.glsl"))
+    shader = compile_shader(info)
+
+    def bind(shader):
+        frame_ubo = uniform_buffer(pack_frame_data(_NoCamera, [0.0] * 3, [], [], False, world=world))
+        shader.uniform_block("frame", frame_ubo)
+        shader.uniform_sampler("world_radiance_atlas", world.radiance)
+        return frame_ubo
+
+    padded = np.concatenate([normals, np.zeros((len(normals), 1))], axis=1)
+    radiance, ambient = run_point_probe(shader, {"a": rays, "b": padded}, 2, bind)
+    return radiance[:, :3], ambient[:, :3]
+
+
+class _NoCamera:  # FrameData is declared by a probe but its camera is not read
+    view_projection = np.eye(4)
+    position = np.zeros(3)
+    is_orthographic = False
 
 
 def release() -> None:

@@ -11,7 +11,8 @@ vec2 world_direction_uv(vec3 d)
   float flat_length = length(d.xy);
   float u = (flat_length > 0.0) ? 0.5 - atan(d.y, d.x) * WORLD_INV_TAU : 0.5;
   float v = (flat_length > 0.0 || d.z != 0.0) ? 0.5 + atan(d.z, flat_length) * WORLD_INV_PI : 0.5;
-  return vec2(u, v);
+  /* A direction that is not finite (NaN compares false): the map's centre. */
+  return vec2((abs(u) < 2.0) ? u : 0.5, (abs(v) < 2.0) ? v : 0.5);
 }
 
 vec3 world_map_texel(sampler2D map, ivec2 origin, ivec2 size, ivec2 t)

@@ -24,8 +24,8 @@ ivec2 world_level_size(int level)
 vec3 world_radiance(vec3 direction, float roughness)
 {
   vec2 uv = world_direction_uv(direction);
-  float lod = clamp(roughness, 0.0, 1.0) * float(WORLD_LEVELS - 1); /* NaN: clamp gives a bound */
-  int low = min(int(floor(lod)), WORLD_LEVELS - 1);
+  float lod = ((roughness > 0.0) ? min(roughness, 1.0) : 0.0) * float(WORLD_LEVELS - 1); /* NaN: 0 */
+  int low = clamp(int(floor(lod)), 0, WORLD_LEVELS - 1);
   int high = min(low + 1, WORLD_LEVELS - 1);
   vec3 a = world_map_bilinear(world_radiance_atlas, world_level_origin(low), world_level_size(low), uv);
   vec3 b = world_map_bilinear(world_radiance_atlas, world_level_origin(high), world_level_size(high), uv);
