@@ -7,7 +7,8 @@ the cost of making the World's maps (once per World change) and of a frame with 
     .venv/bin/python benchmarks/eevee_world_light.py [--samples 16] [--rounds 5]
 
 Ours is measured with L1 (EEVEE's) and L2 harmonics; the errors are over the sphere's pixels (its
-edge left out): of the mean colour, and per pixel (luminance) median and 95th percentile.
+edge left out): of the mean colour, and per pixel (luminance) median and 95th percentile. Cycles
+(`--cycles N` samples, 0 for none) is the third opinion: the mean errors of ours and of EEVEE against it.
 """
 
 from __future__ import annotations
@@ -32,10 +33,10 @@ from shaderdemo_addon.effects import world as world_effect  # noqa: E402
 from shaderdemo_addon.render import renderer  # noqa: E402
 
 
-def eevee_image(scene, folder: Path) -> np.ndarray:
-    """(H, W, 4) EEVEE's F12 render through a 32-bit EXR, row 0 at the top."""
+def eevee_image(scene, folder: Path, engine: str | None = None) -> np.ndarray:
+    """(H, W, 4) EEVEE's (or `engine`'s) F12 render through a 32-bit EXR, row 0 at the top."""
     from shaderdemo_addon.core import compat
-    scene.render.engine = compat.EEVEE_ENGINE
+    scene.render.engine = engine or compat.EEVEE_ENGINE
     settings = scene.render.image_settings
     settings.file_format, settings.color_depth, settings.color_mode = "OPEN_EXR", "32", "RGBA"
     scene.render.filepath = str(folder / "eevee.exr")
@@ -49,6 +50,13 @@ def eevee_image(scene, folder: Path) -> np.ndarray:
     return pixels.reshape(height, width, 4)[::-1].copy()
 
 
+def cycles_image(scene, folder: Path, samples: int) -> np.ndarray:
+    """Cycles' F12 (CPU, no denoising): the path-traced truth of the same scene."""
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples, scene.cycles.use_denoising, scene.cycles.device = samples, False, "CPU"
+    return eevee_image(scene, folder, engine="CYCLES")
+
+
 def ours(scene) -> tuple[np.ndarray, dict]:
     scene.render.engine = "SHADERDEMO"
     image = sd.render_image(scene)
@@ -59,6 +67,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--samples", type=int, default=16, help="EEVEE's render samples")
     parser.add_argument("--rounds", type=int, default=5, help="rounds of the timing")
+    parser.add_argument("--cycles", type=int, default=128, help="Cycles' samples for a third opinion (0: none)")
     args = parser.parse_args(argv)
     sd.register()
     sd.blender.gpu_context.ensure()
@@ -83,7 +92,12 @@ def main(argv: list[str]) -> int:
                 row[f"L{bands}"] = {**errors, "build_ms": stats["world_light"]["build_ms"], "first_frame_ms": first_ms}
             world_effect.DIFFUSE_BANDS = 1
             renderer.get_renderer().effect_caches["world"].clear()
-            ours(scene)
+            image = ours(scene)[0]
+            if args.cycles:
+                cycles = cycles_image(scene, Path(folder), args.cycles)
+                row["cycles_mean"] = cycles[..., :3][mask].mean(axis=0).tolist()
+                row["ours_vs_cycles"] = world_cases.sphere_errors(image, cycles, mask)["mean_error"]
+                row["eevee_vs_cycles"] = world_cases.sphere_errors(eevee, cycles, mask)["mean_error"]
             steady = []
             for _ in range(args.rounds):
                 start = time.perf_counter()
@@ -103,12 +117,13 @@ def main(argv: list[str]) -> int:
                 timings[name].append((time.perf_counter() - start) * 1000.0)
         uniform_stats = ours(uniform)[1]
     print(f"{'case':14} {'EEVEE mean':>24} {'L1 mean err':>11} {'L1 px med':>9} {'L1 px 95%':>9} "
-          f"{'L2 mean err':>11} {'L2 px 95%':>9} {'build ms':>9} {'frame ms':>9}")
+          f"{'L2 mean err':>11} {'L2 px 95%':>9} {'build ms':>9} {'frame ms':>9} {'ours-Cyc':>8} {'EEVEE-Cyc':>9}")
     for row in rows:
         l1, l2 = row["L1"], row["L2"]
         mean = ", ".join(f"{v:.3f}" for v in row["eevee_mean"])
         print(f"{row['case']:14} {mean:>24} {l1['mean_error']:11.2%} {l1['pixel_median']:9.2%} {l1['pixel_p95']:9.2%} "
-              f"{l2['mean_error']:11.2%} {l2['pixel_p95']:9.2%} {l1['build_ms']:9.0f} {row['frame_ms']['median']:9.1f}")
+              f"{l2['mean_error']:11.2%} {l2['pixel_p95']:9.2%} {l1['build_ms']:9.0f} {row['frame_ms']['median']:9.1f} "
+              f"{row.get('ours_vs_cycles', float('nan')):8.2%} {row.get('eevee_vs_cycles', float('nan')):9.2%}")
     cost = {name: {"median": float(np.median(v)), "spread": float(np.ptp(v))} for name, v in timings.items()}
     print(f"frame ms (64 px, interleaved, {args.rounds} rounds): uniform World {cost['uniform']['median']:.1f} "
           f"(spread {cost['uniform']['spread']:.1f}), HDRI World {cost['hdri']['median']:.1f} "

@@ -27,9 +27,9 @@ from shaderdemo_addon.scene import world_maps, world_nodes
 
 EEVEE_IMAGES = np.load(TESTS / "data" / "eevee_world_light.npz")
 EEVEE_NUMBERS = json.loads((TESTS / "data" / "eevee_world_light.json").read_text())
-# Over the sphere (its edge left out), of the mean colour: the Sky within the brief's 3 %; an HDRI
-# within 12 % (measured 9.6-11.7 %): EEVEE's own L1 harmonics of this HDRI are 0.88x the exact
-# projection (our Cycles bake of the same World gives our image path's numbers: docs/benchmarks.md).
+# Over the sphere (its edge left out), of the mean colour: the Sky within 3 % (measured 1.9 %); the
+# HDRI within 12 % (measured 5.4-11.7 %): EEVEE loses light of this HDRI, ours is within 2-3 % of
+# Cycles there and EEVEE 5-9 % below it (docs/benchmarks.md, "The World as light against EEVEE").
 MEAN_TOLERANCE = {"sky": 0.03, "hdri": 0.12, "hdri_rotated": 0.12}
 
 

@@ -16,42 +16,43 @@ from shaderdemo_addon.draw.shaders import compile_shader
 _shader = None
 
 
+def point_probe_info(name: str, varyings, inputs, outputs, vertex: str, fragment: str, frame: bool = True,
+                     defines=(), samplers=()):
+    """A one-point-per-input probe's create-info (draw/probe.py run_point_probe): flat (type, name)
+    varyings, vertex inputs and vec4 outputs in slot order, FLOAT_2D samplers, the frame block or not."""
+    interface = gpu.types.GPUStageInterfaceInfo(f"{name}_interface")
+    for kind, varying in varyings:
+        interface.flat(kind, varying)
+    info = scene_shader_info(defines, frame=frame)
+    for push in ("width", "height"):
+        info.push_constant("INT", push)
+    for slot, sampler in enumerate(samplers):
+        info.sampler(slot, "FLOAT_2D", sampler)
+    for slot, (kind, attribute) in enumerate(inputs):
+        info.vertex_in(slot, kind, attribute)
+    info.vertex_out(interface)
+    for slot, output in enumerate(outputs):
+        info.fragment_out(slot, "VEC4", output)
+    info.vertex_source(load_glsl(vertex))
+    info.fragment_source(load_glsl(fragment))
+    return info
+
+
 def probe_shader():
     global _shader
     if _shader is None:
-        interface = gpu.types.GPUStageInterfaceInfo("fuzz_probe_interface")
-        interface.flat("VEC4", "probe_first")
-        interface.flat("VEC4", "probe_second")
-        info = scene_shader_info((("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),))
-        for name in ("width", "height"):
-            info.push_constant("INT", name)
-        for slot, name in enumerate(("a", "b", "c")):
-            info.vertex_in(slot, "VEC4", name)
-        info.vertex_out(interface)
-        info.fragment_out(0, "VEC4", "out_first")
-        info.fragment_out(1, "VEC4", "out_second")
-        info.vertex_source(load_glsl("fuzz_probe_vert.glsl"))
-        info.fragment_source(load_glsl("fuzz_probe_frag.glsl"))
-        _shader = compile_shader(info)
+        _shader = compile_shader(point_probe_info(
+            "fuzz_probe", (("VEC4", "probe_first"), ("VEC4", "probe_second")),
+            (("VEC4", "a"), ("VEC4", "b"), ("VEC4", "c")), ("out_first", "out_second"), "fuzz_probe_vert.glsl",
+            "fuzz_probe_frag.glsl", defines=(("MAX_CEL_BANDS", str(MAX_CEL_BANDS)),)))
     return _shader
 
 
 def wave_probe_shader():
     """Built per call, as the wave tests call it a few times only."""
-    interface = gpu.types.GPUStageInterfaceInfo("wave_probe_interface")
-    interface.flat("VEC3", "probe_position")
-    interface.flat("VEC3", "probe_normal")
-    info = scene_shader_info(frame=False)
-    info.push_constant("INT", "width")
-    info.push_constant("INT", "height")
-    info.vertex_in(0, "VEC3", "pos")
-    info.vertex_in(1, "VEC3", "nor")
-    info.vertex_out(interface)
-    info.fragment_out(0, "VEC4", "out_position")
-    info.fragment_out(1, "VEC4", "out_normal")
-    info.vertex_source(load_glsl("wave_probe_vert.glsl"))
-    info.fragment_source(load_glsl("wave_probe_frag.glsl"))
-    return compile_shader(info)
+    return compile_shader(point_probe_info(
+        "wave_probe", (("VEC3", "probe_position"), ("VEC3", "probe_normal")), (("VEC3", "pos"), ("VEC3", "nor")),
+        ("out_position", "out_normal"), "wave_probe_vert.glsl", "wave_probe_frag.glsl", frame=False))
 
 
 def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tuple[np.ndarray, np.ndarray]:
@@ -68,20 +69,9 @@ def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tupl
 def world_on_gpu(rays: np.ndarray, normals: np.ndarray, world) -> tuple[np.ndarray, np.ndarray]:
     """(world_radiance(ray.xyz, ray.w), world_ambient(normal)) on the GPU for a WorldLight `world`
     (effects/world: its radiance atlas texture, diffuse coefficients and sun). Built per call."""
-    interface = gpu.types.GPUStageInterfaceInfo("world_probe_interface")
-    interface.flat("VEC4", "probe_first")
-    interface.flat("VEC4", "probe_second")
-    info = scene_shader_info()
-    info.push_constant("INT", "width")
-    info.push_constant("INT", "height")
-    info.sampler(0, "FLOAT_2D", "world_radiance_atlas")
-    info.vertex_in(0, "VEC4", "a")
-    info.vertex_in(1, "VEC4", "b")
-    info.vertex_out(interface)
-    info.fragment_out(0, "VEC4", "out_first")
-    info.fragment_out(1, "VEC4", "out_second")
-    info.vertex_source(load_glsl("world_probe_vert.glsl"))
-    info.fragment_source(load_glsl("fuzz_probe_frag.glsl"))
+    info = point_probe_info("world_probe", (("VEC4", "probe_first"), ("VEC4", "probe_second")),
+                            (("VEC4", "a"), ("VEC4", "b")), ("out_first", "out_second"), "world_probe_vert.glsl",
+                            "fuzz_probe_frag.glsl", samplers=("world_radiance_atlas",))
     shader = compile_shader(info)
 
     def bind(shader):

@@ -50,14 +50,9 @@ def cases() -> list[dict]:
     return out
 
 
-def plane_scene(scene) -> None:
-    """A 60 m white plane (Principled: roughness 1, no specular) at z = 0, the tiny camera, a black World."""
-    mesh = bpy.data.meshes.new("UnitsPlane")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=30.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    material = bpy.data.materials.new("UnitsWhite")
+def white_diffuse(name: str):
+    """A white diffuse material as EEVEE and Cycles see it: Principled, roughness 1, no specular."""
+    material = bpy.data.materials.new(name)
     material.diffuse_color = (1.0, 1.0, 1.0, 1.0)
     if material.node_tree is None:
         material.use_nodes = True
@@ -65,7 +60,17 @@ def plane_scene(scene) -> None:
     principled.inputs["Base Color"].default_value = (1.0, 1.0, 1.0, 1.0)
     principled.inputs["Roughness"].default_value = 1.0
     principled.inputs["Specular IOR Level"].default_value = 0.0
-    mesh.materials.append(material)
+    return material
+
+
+def plane_scene(scene) -> None:
+    """A 60 m white plane (Principled: roughness 1, no specular) at z = 0, the tiny camera, a black World."""
+    mesh = bpy.data.meshes.new("UnitsPlane")
+    bm = bmesh.new()
+    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=30.0)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.materials.append(white_diffuse("UnitsWhite"))
     plane = bpy.data.objects.new("UnitsPlane", mesh)
     scene.collection.objects.link(plane)
     camera_data = bpy.data.cameras.new("UnitsCamera")

@@ -12,6 +12,8 @@ import bmesh
 import bpy
 import numpy as np
 
+from .light_unit_cases import white_diffuse
+
 SIZE = 64  # pixels of the square render
 SCALE = 2.2  # the orthographic view's width (the sphere's radius is 1)
 HDRI = "forest.exr"  # in every bpy wheel: bpy.utils.system_resource('DATAFILES', path='studiolights/world')
@@ -20,18 +22,6 @@ CASES = ("hdri", "hdri_rotated", "sky")
 
 def hdri_path() -> str:
     return os.path.join(bpy.utils.system_resource("DATAFILES", path="studiolights/world"), HDRI)
-
-
-def white_diffuse(name: str = "WorldWhite"):
-    material = bpy.data.materials.new(name)
-    material.diffuse_color = (1.0, 1.0, 1.0, 1.0)
-    if material.node_tree is None:
-        material.use_nodes = True
-    principled = material.node_tree.nodes["Principled BSDF"]
-    principled.inputs["Base Color"].default_value = (1.0, 1.0, 1.0, 1.0)
-    principled.inputs["Roughness"].default_value = 1.0
-    principled.inputs["Specular IOR Level"].default_value = 0.0
-    return material
 
 
 def sphere_scene(scene) -> None:
@@ -43,7 +33,7 @@ def sphere_scene(scene) -> None:
         face.smooth = True
     bm.to_mesh(mesh)
     bm.free()
-    mesh.materials.append(white_diffuse())
+    mesh.materials.append(white_diffuse("WorldWhite"))
     ob = bpy.data.objects.new("WorldSphere", mesh)
     scene.collection.objects.link(ob)
     data = bpy.data.cameras.new("WorldCamera")
