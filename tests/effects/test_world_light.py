@@ -61,6 +61,9 @@ def cached_maps(world):
 
 @pytest.mark.parametrize("case", world_cases.CASES)
 def test_f12_within_eevee(sphere, addon, tmp_path, case):
+    if case == "sky" and bpy.app.version < (5, 0, 0):
+        pytest.skip("EEVEE's numbers are of 5.0's default Sky (Multiple Scattering); 4.2 and 4.5 default to "
+                    "Nishita: run benchmarks/eevee_world_light.py there for theirs")
     sphere.world = world_cases.case_world(case)
     image = render_to_exr(sphere, tmp_path / "world.exr", as_active=True)
     assert np.all(np.isfinite(image))

@@ -313,6 +313,9 @@ SEEN_IN_STATS = {
     # it lists the stages this frame produced; it shows the final image (a stage would replace the frame
     # the sweep checks), so it adds no pass
     "inspector": lambda stats: stats["stages"][0] == "FINAL" and len(stats["stages"]) > 1,
+    # it has no settings; the sweep's World is one colour, so it makes no maps and no pass (its own
+    # tests, tests/effects/test_world_light.py, draw Worlds that are not)
+    "world": lambda stats: stats["world_light"] is None,
 }
 
 

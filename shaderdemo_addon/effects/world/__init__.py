@@ -152,6 +152,10 @@ def plan(snapshot, frame_plan, cache: WorldCache) -> None:
         frame_plan.warnings.append(f"{error}: the ambient and background use its Viewport Display colour")
         return
     frame_plan.warnings.extend(frame_plan.world.notes)
+    values = snapshot.values
+    if "Env" in values.passes.names or values.world_light_group in values.passes.light_groups:
+        frame_plan.warnings.append(f"World '{source.world_name}': the Env pass and its light group's background "
+                                   "hold its Viewport Display colour, not its texture")
     if frame_plan.world.sun is not None and source.sun_shadow:
         frame_plan.warnings.append(f"World '{source.world_name}': its sun (the light above its Sun Threshold) casts "
                                    "no shadow here (World > Sun > Shadow is on)")
