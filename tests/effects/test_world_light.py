@@ -281,3 +281,18 @@ def test_world_values_fuzz(sphere, addon, strength, threshold, pixel, location, 
         assert "Mapping" in warnings
     if not (math.isfinite(world.sun_threshold) and world.sun_threshold >= 0.0):
         assert "sun_threshold" in warnings
+
+
+def test_uniform_world_radiance_is_its_colour(addon):
+    """world_radiance() under a uniform World (WorldCache.radiance_texture of no maps): its colour at
+    every direction and roughness, for shading that calls it whatever the World."""
+    from types import SimpleNamespace
+
+    cache = renderer.get_renderer().effect_caches["world"]
+    texture = cache.radiance_texture(None, (0.2, 0.3, 0.4))
+    assert cache.radiance_texture(None, (0.2, 0.3, 0.4)) is texture  # made once per colour
+    uniform = SimpleNamespace(radiance=texture, diffuse=np.zeros((9, 3)), sun=None)
+    rng = np.random.default_rng(3)
+    rays = np.concatenate([rng.normal(size=(300, 3)), rng.uniform(-0.5, 1.5, size=(300, 1))], axis=1)
+    radiance, _ = world_on_gpu(rays, np.tile([0.0, 0.0, 1.0], (300, 1)), uniform)
+    np.testing.assert_allclose(radiance, np.broadcast_to((0.2, 0.3, 0.4), radiance.shape), rtol=1e-6)
