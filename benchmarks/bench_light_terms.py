@@ -26,16 +26,10 @@ REPO = Path(__file__).resolve().parent.parent
 VARIANTS = ("plain", "properties", "linked")
 
 
-def run_one(repo: str, frames: int, size: int) -> dict:
-    """In this process: the variants' median milliseconds with `repo`'s add-on."""
-    sys.path.insert(0, repo)
-    import bpy
+def build_scene(bpy, size: int):
+    """The scene (also benchmarks/bench_principled.py's): (scene, the 16 spheres and the floor, the lights)."""
     import bmesh
 
-    import shaderdemo_addon as sd
-
-    sd.register()
-    sd.blender.gpu_context.ensure()
     scene = bpy.data.scenes.new("bench_light_terms")
     scene.render.engine = "SHADERDEMO"
     scene.render.resolution_x = scene.render.resolution_y = size
@@ -75,6 +69,20 @@ def run_one(repo: str, frames: int, size: int) -> dict:
         ob.rotation_euler = (math.radians(20), 0.0, 0.0)
         scene.collection.objects.link(ob)
         lights.append(ob)
+
+    return scene, objects, lights
+
+
+def run_one(repo: str, frames: int, size: int) -> dict:
+    """In this process: the variants' median milliseconds with `repo`'s add-on."""
+    sys.path.insert(0, repo)
+    import bpy
+
+    import shaderdemo_addon as sd
+
+    sd.register()
+    sd.blender.gpu_context.ensure()
+    scene, objects, lights = build_scene(bpy, size)
 
     def frame_ms():
         sd.render_image(scene)

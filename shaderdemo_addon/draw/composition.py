@@ -22,6 +22,8 @@ import numpy as np
 SLOT_CALLS = {
     "vertex": "{}(position, normal);",  # void f(inout vec3 position, inout vec3 normal): object space
     "normal": "{}(s);",  # void f(inout SurfacePoint s): the shading normal
+    # bool f(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color): a model in place of the family's
+    "shading": "if ({}(s, terms, light, color)) {{ return true; }}",
     "lit_terms": "terms += {}(s);",  # vec3 f(SurfacePoint s): added to the lit colour, as the specular is
     "after_lighting": "{}(s, color);",  # void f(SurfacePoint s, inout vec3 color): before the emission
 }
@@ -40,6 +42,9 @@ class SlotFiller:
     glsl: str
     used_by: Callable[[object], bool]
     effect: str = ""  # the effect's name, set by the registry
+    push_constants: tuple = ()  # (type, name) per-material inputs of its own (set by the family's draw)
+    # (name, make) per FLOAT_2D sampler it reads: make() -> (h, w, 4) float32, uploaded once by the renderer
+    samplers: tuple = ()
 
     def __post_init__(self) -> None:
         if self.slot not in SLOT_CALLS:

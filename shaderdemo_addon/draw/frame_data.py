@@ -17,7 +17,7 @@ MAX_LIGHT_VALUE = 1.0e6
 
 # std140 layouts of glsl/lib/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
-SUN_FLOATS = 8  # direction, color
+SUN_FLOATS = 12  # direction, color, specular
 LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
 # light_view_projection, light_view, cascade_scale[], cascade_offset[], depth[], tile[], then splits,
 # blend, view, bias, light, info
@@ -72,6 +72,8 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block[:, 3] = [slots.get(id(s), -1) for s in suns]
         block[:, 4:7] = finite_color([s.color[:3] * s.diffuse_factor for s in suns])  # a sun has no highlight
         block[:, 7] = [groups.get(s.light_group, -1) for s in suns]
+        block[:, 8:11] = finite_color([s.color[:3] * s.specular_factor for s in suns])
+        block[:, 11] = [np.sin(min(max(s.angle, 0.0), np.pi) / 2.0) for s in suns]
     if local_lights:
         block = data[LOCAL_LIGHTS_OFFSET:LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * len(local_lights)]
         block = block.reshape(-1, LOCAL_LIGHT_FLOATS)

@@ -100,6 +100,7 @@ class FrameResources:
     frame_raw: bytes = b""  # frame_ubo's bytes (a sample re-packs only the camera: frame_data.with_view_projection)
     view_projection: object = None  # the camera's world -> clip this sample (jittered), in the object blocks too
     object_effect_blocks: list = field(default_factory=list)  # the object effects' part of each ObjectData, once a frame
+    filler_textures: dict = field(default_factory=dict)  # slot fillers' sampler name -> texture (SlotFiller.samplers)
 
 
 @dataclass(frozen=True, eq=False)

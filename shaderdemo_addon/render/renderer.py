@@ -214,6 +214,7 @@ class Renderer:
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),
             shadow_textures=self.shadow_textures(plan.shadow_maps),
+            filler_textures=self.filler_textures(objects),
         )
 
     def _image_texture(self, image, warnings: list):
@@ -228,6 +229,20 @@ class Renderer:
                             "draws a missing image")
             return self.one_texel("missing", MISSING_IMAGE)
         return gpu.texture.from_image(image)
+
+    def filler_textures(self, objects) -> dict:
+        """The textures the slot fillers of these objects read (a Principled material's split-sum table),
+        each made once: none for a frame whose objects use no such filler."""
+        out = {}
+        for filler in dict.fromkeys(f for ob in objects for f in composition().fillers_of(ob)):
+            for name, make in filler.samplers:
+                if name not in self._texels:
+                    table = np.ascontiguousarray(make(), dtype=np.float32)
+                    self._texels[name] = gpu.types.GPUTexture(
+                        (table.shape[1], table.shape[0]), format="RGBA32F",
+                        data=gpu.types.Buffer("FLOAT", table.size, table.ravel()))
+                out[name] = self._texels[name]
+        return out
 
     def white_texture(self):
         return self.one_texel("white", (1.0, 1.0, 1.0))

@@ -30,7 +30,9 @@ class SunLight:
     shadow_resolution: int = 0  # per-light override, 0: the scene's
     uid: int = 0  # the light object's session_uid: what its cached shadow map is keyed by
     light_group: str = ""  # Object > Shading > Light Group (the Combined_<group> pass it lights)
-    diffuse_factor: float = 1.0  # Blender's Diffuse factor (a sun has no highlight: packed into its colour)
+    diffuse_factor: float = 1.0  # Blender's Diffuse factor (packed into its colour)
+    specular_factor: float = 1.0  # Blender's Specular factor (a Principled material's highlight)
+    angle: float = 0.0  # Blender's Angle: the sun's disk, radians (a Principled highlight's size)
     receivers: LinkSet | None = None  # Light Linking > Receivers (None: every object)
     blockers: LinkSet | None = None  # Light Linking > Blockers (None: every caster)
 
@@ -113,7 +115,8 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
                                       casts_shadow=bool(light.use_shadow),
                                       shadow_resolution=int(light.shaderdemo.shadows.resolution),
                                       uid=ob.original.session_uid, light_group=group,
-                                      diffuse_factor=float(light.diffuse_factor), **links))
+                                      diffuse_factor=float(light.diffuse_factor),
+                                      specular_factor=float(light.specular_factor), angle=float(light.angle), **links))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"

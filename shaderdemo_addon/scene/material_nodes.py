@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .principled import Bsdf, read_bsdf
+
 MISSING_IMAGE = (1.0, 0.0, 1.0)  # what EEVEE shows for an Image Texture without an image
 
 
@@ -58,6 +60,7 @@ class Shade:
     alpha: Alpha
     emission: np.ndarray
     unread: tuple = ()  # what of the shader is not drawn (principled_unread), named in a warning
+    bsdf: Bsdf | None = None  # a Principled BSDF's specular inputs (None: the surface is diffuse alone)
 
     def straight(self) -> tuple[Color | None, Alpha, np.ndarray]:
         """(surface, alpha, emission) not premultiplied: what the shader takes."""
@@ -249,11 +252,12 @@ def shade(node) -> Shade:
     if kind == "BSDF_PRINCIPLED":
         base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
         emission = _emission(node, "Emission Color", "Emission Strength")
-        unread = principled_unread(node)
+        bsdf, linked = read_bsdf(node, source_socket)
+        unread = principled_unread(node) + linked
         if alpha.source is not None or alpha.clip is not None:
-            return Shade(base, alpha, emission, unread)  # straight
+            return Shade(base, alpha, emission, unread, bsdf)  # straight
         a = min(max(alpha.factor, 0.0), 1.0)
-        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread)
+        return Shade(Color(base.factor * a, base.source), Alpha(a), emission * a, unread, bsdf)
     if kind == "BSDF_DIFFUSE":
         return Shade(color_value(_input(node, "Color")), Alpha(1.0), BLACK)
     if kind in {"EMISSION", "BACKGROUND"}:
@@ -270,39 +274,33 @@ def shade(node) -> Shade:
     raise Unsupported(node)
 
 
-# Principled inputs whose effect is not drawn (the surface is Lambert: base colour, alpha, emission),
-# named when they are above 0 or linked: (input, what it does).
-PRINCIPLED_LAYERS = (("Metallic", "metallic"), ("Transmission Weight", "transmission (glass)"),
-                     ("Coat Weight", "coat"), ("Sheen Weight", "sheen"),
+# Principled inputs whose effect is not drawn (metallic, specular and roughness are: scene/principled.py;
+# transmission sees the World alone: warned where drawn), named when above 0 or linked: (input, what it does).
+PRINCIPLED_LAYERS = (("Coat Weight", "coat"), ("Sheen Weight", "sheen"),
                      ("Subsurface Weight", "subsurface scattering"), ("Anisotropic", "anisotropy"))
-DEFAULT_SPECULAR = 0.5  # the Principled's Specular IOR Level: a default material's highlight is not warned
-GLOSSY_ROUGHNESS = 0.2  # below this roughness a Principled's specular is named (mirror-like highlights)
+GLASS_SEES_WORLD = ("its Principled transmission ('Transmission Weight' {}) shows the World through it, not "
+                    "the objects behind (no refraction of the scene)")
 
 
 def principled_unread(node) -> tuple:
-    """What of a Principled BSDF our Lambert surfaces do not draw, in words: its metallic,
-    transmission, coat, sheen, subsurface and anisotropy when above 0 (or linked); a linked Normal or
-    Coat Normal (a Normal Map or Bump node); its specular when above the default Specular IOR Level
-    of 0.5 or glossier than roughness 0.2 (the default material's broad highlight is not named)."""
+    """What of a Principled BSDF our surfaces do not draw, in words: its coat, sheen, subsurface and
+    anisotropy when above 0 (or linked); a linked Normal or Coat Normal (a Normal Map or Bump node); its
+    transmission's view of the objects behind (the World alone is seen through it)."""
     out = []
     for name, what in PRINCIPLED_LAYERS:
         socket = node.inputs.get(name)
         if socket is not None and (socket.is_linked or float(socket.default_value) > 0.0):
             shown = "linked" if socket.is_linked else f"{float(socket.default_value):g}"
             out.append(f"its Principled {what} ('{name}' {shown}) is not drawn")
+    transmission = node.inputs.get("Transmission Weight")
+    if transmission is not None and (transmission.is_linked or float(transmission.default_value) > 0.0):
+        out.append(GLASS_SEES_WORLD.format("linked" if transmission.is_linked else f"{float(transmission.default_value):g}"))
     for name in ("Normal", "Coat Normal"):
         socket = node.inputs.get(name)
         if socket is not None and socket.is_linked:
             found = source_socket(socket) if not socket.links[0].is_muted else None
             if found is not None:
                 out.append(f"its '{name}' input (node '{found[0].name}') is not read: the mesh's normals are drawn")
-    level, roughness = (node.inputs.get(n) for n in ("Specular IOR Level", "Roughness"))
-    if level is not None and roughness is not None and (level.is_linked or roughness.is_linked or (
-            float(level.default_value) > 0.0 and (float(level.default_value) > DEFAULT_SPECULAR + 1e-6
-                                                  or float(roughness.default_value) < GLOSSY_ROUGHNESS))):
-        shown = "linked" if level.is_linked or roughness.is_linked else (
-            f"Specular IOR Level {float(level.default_value):g}, Roughness {float(roughness.default_value):g}")
-        out.append(f"its Principled specular ({shown}) is not drawn: the surface is diffuse")
     return tuple(out)
 
 
@@ -330,15 +328,28 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     emission = w1 * first.emission + w2 * second.emission
     unread = tuple(dict.fromkeys((*(first.unread if w1 > 0.0 else ()), *(second.unread if w2 > 0.0 else ()))))
     sides = [(s.surface, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
+    bsdf, why = _mixed_bsdf(node, [(s, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0])
+    unread += why
     if not sides:
         return Shade(None, alpha, emission, unread)
     if len(sides) == 1:
         color, weight = sides[0]
-        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread)
+        return Shade(Color(color.factor * weight, color.source), alpha, emission, unread, bsdf)
     (c1, w1), (c2, w2) = sides
     if c1.source is None and c2.source is None:
-        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread)
+        return Shade(Color.constant(w1 * c1.factor + w2 * c2.factor), alpha, emission, unread, bsdf)
     if c1.source is not None and c2.source is not None or np.any((c2 if c1.source else c1).factor):
         raise Unsupported(node, "mixes two surfaces one of which has an image or attribute")
     textured, weight = (c1, w1) if c1.source is not None else (c2, w2)  # the other is black
-    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread)
+    return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread, bsdf)
+
+
+def _mixed_bsdf(node, surfaces) -> tuple[Bsdf | None, tuple]:
+    """The specular of mixed surfaces ((Shade, weight) with a surface): one Principled's; of two
+    different ones (or a Principled and a diffuse), the heavier side's, named."""
+    specs = [(s.bsdf, w) for s, w in surfaces]
+    if len(specs) < 2 or specs[0][0] == specs[1][0]:
+        return (specs[0][0] if specs else None), ()
+    chosen = max(specs, key=lambda pair: pair[1])[0]
+    return chosen, (f"node '{node.name}' mixes surfaces of different specular: the "
+                    f"{'diffuse' if chosen is None else 'Principled'} side's (the heavier) is drawn for both",)

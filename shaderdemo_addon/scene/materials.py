@@ -12,6 +12,7 @@ import numpy as np
 
 from . import boundary
 from .material_nodes import Unsupported, shade, source_socket
+from .principled import DEFAULT_SURFACE, Bsdf
 
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
 EXTENSIONS = ("REPEAT", "EXTEND", "CLIP", "MIRROR")  # Image Texture > Extension, in GLSL code order
@@ -40,13 +41,14 @@ class MaterialLook:
     transparent_shadow: bool = True  # Transparent Shadows (EEVEE's, not drawn: the whole surface casts)
     unread: tuple = ()  # what of it is not drawn (each named in the frame's warnings)
     name: str = ""  # the material's name ('' for the default look)
+    bsdf: Bsdf | None = None  # its Principled BSDF's specular (drawn in the Blender light units); None: diffuse
 
     @property
     def blended(self) -> bool:
         return self.blend == "BLEND"
 
 
-DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR)
+DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR, bsdf=DEFAULT_SURFACE)  # EEVEE's default surface
 
 
 def material_look(material, report: boundary.Report | None = None) -> MaterialLook:
@@ -156,6 +158,7 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         + (f" + attribute '{attribute or 'default'}'" if attribute is not None else ""),
         uv_map=uv_map,
         unread=unread,
+        bsdf=shaded.bsdf,
     )
 
 

@@ -15,7 +15,8 @@ import numpy as np
 from . import boundary, light_linking, light_units, motion
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
-from .materials import DEFAULT_BASE_COLOR, MaterialLook, material_look
+from .materials import DEFAULT_BASE_COLOR, DEFAULT_LOOK, MaterialLook, material_look
+from .principled import original_units_warning
 from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
 from .point_clouds import point_cloud_arrays
@@ -304,6 +305,17 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     return snapshot
 
 
+def _in_light_units(materials: list[MaterialLook], snapshot) -> list[MaterialLook]:
+    """The looks as the scene's light units draw them: Principled in the Blender units; in the Original
+    units Lambert (as the demo program), a material whose specular is more than Blender's default named."""
+    if snapshot.values.light_units == light_units.BLENDER:
+        return materials
+    for look in materials:
+        if look.bsdf is not None and not look.bsdf.plain and look.name:
+            snapshot.warnings.append(original_units_warning(look.name, look.bsdf))
+    return [replace(look, bsdf=None) if look.bsdf is not None else look for look in materials]
+
+
 def _split_by_camera(snapshot: SceneSnapshot) -> None:
     """snapshot.objects: what the camera draws; holdouts and shadow_only beside it (scene/visibility.py),
     each object's index its uniform block's place in the three lists in turn."""
@@ -372,6 +384,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         materials = [material_look(override, snapshot.report)] * max(len(ob.material_slots), 1)
     else:
         materials = [material_look(slot.material, snapshot.report) for slot in ob.material_slots]
+    materials = _in_light_units(materials or [DEFAULT_LOOK], snapshot)
     volumes = [look.name for look in materials if not look.drawn]
     for name in dict.fromkeys(volumes):
         snapshot.warnings.append(f"object '{original.name}': material '{name}' has only a Volume output: volumes "

@@ -31,6 +31,7 @@ OBJECT_FIELDS = setting_paths("Object")
 LIGHT_SETTING_FIELDS = setting_paths("Light")
 LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance", "exposure",
                 "diffuse_factor", "specular_factor", "angle", "shadow_filter_radius"]  # (those this light has)
+PRINCIPLED_VALUES = ["Metallic", "Roughness", "IOR", "Specular IOR Level", "Transmission Weight"]
 CAMERA_VALUES = ["lens", "sensor_width", "clip_start", "clip_end", "ortho_scale", "shift_x"]
 SHAPES = {
     "cube": lambda bm: bmesh.ops.create_cube(bm, size=1.0, calc_uvs=True),
@@ -127,6 +128,11 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
             if data.draw(st.booleans(), label="bad colour"):
                 material.diffuse_color = data.draw(st.lists(FLOATS, min_size=4, max_size=4), label="diffuse")
                 checks.append((material, "diffuse_color", "material", f"material '{material.name}'", "diffuse_color"))
+            principled = next((n for n in material.node_tree.nodes if n.type == "BSDF_PRINCIPLED"), None) \
+                if material.node_tree is not None else None
+            for name in PRINCIPLED_VALUES if principled is not None else ():  # GGX inputs: the pixels stay finite
+                if data.draw(st.booleans(), label=f"principled {name}"):
+                    principled.inputs[name].default_value = data.draw(FLOATS, label=name)
             fuzz_settings(data, ob.shaderdemo, OBJECT_FIELDS, "Object", f"object '{ob.name}'", checks)
 
         lights = []

@@ -13,6 +13,8 @@ from mathutils.bvhtree import BVHTree
 
 from helpers.scenes import in_blender_units, remove_light
 from helpers import light_unit_cases as cases
+from helpers import principled_cases
+from shaderdemo_addon.effects.lit.principled_reference import principled_reference
 
 from shaderdemo_addon.core import compat
 
@@ -264,14 +266,20 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     distance = np.linalg.norm(to_light, axis=-1)
     n_dot_l = np.clip(np.sum(normal * to_light, axis=-1) / np.maximum(distance, 1e-9), 0.0, None)
     irradiance = light.data.energy / (4 * math.pi**2 * distance**2) * n_dot_l
-    expected = base * (world + irradiance[..., None] * np.array(light.data.color))
+    lambert = base * (world + irradiance[..., None] * np.array(light.data.color))
+    # its default Principled material: the diffuse less what the specular reflects, plus the GGX highlight
+    snapshot = principled_cases.snapshot_of(scene, width, height)
+    view = -directions / np.linalg.norm(directions, axis=-1, keepdims=True)
+    expected = principled_reference(normal, position, view, base, snapshot.objects[0].material(0).bsdf,
+                                    snapshot.suns, snapshot.local_lights, world)
+    assert 0.9 < float(np.mean(expected[hit] / np.maximum(lambert[hit], 1e-6))) < 1.05
     # away from the silhouette and the cube's edges (where a pixel centre may fall on either face)
     same = hit.copy()
     for axis in (0, 1):
         for shift in (1, -1):
             same &= np.roll(hit, shift, axis) & (np.abs(np.roll(normal, shift, axis) - normal).max(axis=-1) < 1e-6)
     assert same.sum() > 1500
-    assert np.abs(image[..., :3] - expected)[same].max() < 1e-4
+    assert np.abs(image[..., :3] - expected)[same].max() < 2e-4  # float32 GGX and the table's bilinear lookup
     assert np.allclose(image[~hit][:, :3], world, atol=1e-6)  # the World as background
     faces = {name: same & (np.abs(normal - axis).max(axis=-1) < 1e-6) for name, axis in
              (("top", (0, 0, 1)), ("+x", (1, 0, 0)), ("-y", (0, -1, 0)))}
@@ -279,7 +287,9 @@ def test_blender_startup_scene_is_shaded_not_clipped(addon):
     assert min(len(top), len(side), len(dark)) > 200
     assert top.mean() - side.mean() > 0.1 and side.mean() > 0.15  # told apart, and both lit
     assert max(top.max(), side.max()) < 0.9 * base[0]  # not clipped to the base colour
-    assert np.allclose(dark, base[0] * world[0], atol=1e-5)
+    # the World alone: its diffuse and its reflection (a uniform World's, within 3 % of the diffuse alone)
+    assert np.allclose(dark, expected[..., 0][faces["-y"]], atol=2e-4)
+    assert np.allclose(dark, base[0] * world[0], rtol=0.03)
 
 
 def test_the_panel_shows_the_units_and_where_the_ambient_comes_from(addon, units_plane):

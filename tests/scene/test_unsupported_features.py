@@ -27,6 +27,13 @@ def _principled(scene, name: str, x: float, **inputs):
     return _plane(scene, name, x, material)
 
 
+def _textured_roughness(scene, name: str, x: float):
+    """A Principled whose Roughness comes from a Noise Texture (drawn with the socket's own value)."""
+    material, nodes, links, principled, _ = material_cases.node_material(name)
+    links.new(nodes.new("ShaderNodeTexNoise").outputs["Fac"], principled.inputs["Roughness"])
+    return _plane(scene, name, x, material)
+
+
 def _plane(scene, name: str, x: float, material):
     mesh = bpy.data.meshes.new(name)
     mesh.from_pydata([(x - 0.05, -0.05, 0), (x + 0.05, -0.05, 0), (x + 0.05, 0.05, 0), (x - 0.05, 0.05, 0)], [],
@@ -79,16 +86,15 @@ def _transparent_shadow(scene):
 # feature -> (what builds it in the plain scene, a text its warning or skipped note holds); each note names
 # the owner (object, material, light, camera, world, scene or view layer) and the feature
 FEATURES = {
-    "Principled metallic": (lambda s: _principled(s, "Chrome", -0.9, Metallic=1.0),
-                            "material 'Chrome': its Principled metallic"),
+    "Principled roughness from a texture": (lambda s: _textured_roughness(s, "Brushed", -0.9),
+                                            "material 'Brushed': its Principled 'Roughness' comes from node"),
     "Principled transmission (glass)": (lambda s: _principled(s, "Glassy", -0.75, Transmission_Weight=1.0),
-                                        "material 'Glassy': its Principled transmission (glass)"),
+                                        "material 'Glassy': its Principled transmission ('Transmission Weight' 1) "
+                                        "shows the World through it, not the objects behind"),
     "Principled coat": (lambda s: _principled(s, "Lacquer", -0.6, Coat_Weight=1.0), "material 'Lacquer': its Principled coat"),
     "Principled sheen": (lambda s: _principled(s, "Velvet", -0.45, Sheen_Weight=1.0), "material 'Velvet': its Principled sheen"),
     "Principled subsurface": (lambda s: _principled(s, "Skin", -0.3, Subsurface_Weight=1.0),
                               "material 'Skin': its Principled subsurface scattering"),
-    "Principled glossy specular": (lambda s: _principled(s, "Gloss", -0.15, Roughness=0.05, Specular_IOR_Level=0.5),
-                                   "material 'Gloss': its Principled specular"),
     "Normal Map node": (lambda s: _principled(s, "Bumpy", 0.0, Normal_Map=True), "material 'Bumpy': its 'Normal' input"),
     "Volume beside a surface": (lambda s: _plane(s, "Smoky", 0.15, _surface_and("Volume", "Smoky")),
                                 "material 'Smoky': its Volume output is not drawn"),

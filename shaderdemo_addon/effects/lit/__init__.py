@@ -10,6 +10,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
+from ...draw.composition import SlotFiller
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from .material_uniforms import set_material_uniforms
@@ -17,6 +18,7 @@ from .surface_variants import (NORMALS_TARGET, SURFACE_OUTPUTS, SurfaceFamily, S
                                surface_variant)
 from ...core.glsl_source import glsl_enum
 from ..shadows import shadow_target
+from .bsdf import lut
 
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
@@ -27,6 +29,18 @@ TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
 # x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_link, local_light_link)
 OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
+
+
+def draws_principled(ob) -> bool:
+    """A Lit object with a Principled material (in the Blender light units: the snapshot keeps their
+    specular there only): its variants compile the Principled shading, others never pay for it."""
+    return ob.shading_model == "LIT" and any(look.bsdf is not None for look in ob.materials)
+
+
+# The shading slot: principled_lib.glsl's model, its per-material inputs and its split-sum table (bsdf.py)
+SLOT_FILLERS = (SlotFiller("shading", "principled_shading", "principled_lib.glsl", draws_principled,
+                           push_constants=(("VEC4", "bsdf_params"), ("VEC4", "bsdf_tint")),
+                           samplers=(("bsdf_lut", lut),)),)
 
 
 def object_data(ob) -> np.ndarray:
@@ -101,6 +115,8 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
     shader.uniform_block("frame", ctx.resources.frame_ubo)
     for slot, texture in enumerate(ctx.resources.shadow_textures[:variant.shadows.count]):
         shader.uniform_sampler(f"shadow_map_{slot}", texture)
+    for name in variant.filler_samplers:
+        shader.uniform_sampler(name, ctx.resources.filler_textures[name])
     return shader
 
 
@@ -120,7 +136,8 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
             continue
         if look.color_attribute is not None:
             batch = mesh_gpu.color_batch(ob.entry.arrays, material_index, look.color_attribute) or batch
-        set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index])
+        set_material_uniforms(shader, look, ctx.resources, batch is not mesh_gpu.triangle_batches[material_index],
+                              principled=bool(variant.filler_push_constants))
         gpu.state.face_culling_set(back_faces(ob) if look.backface_culling else "NONE")
         triangles = len(ob.entry.arrays.triangles_by_material[material_index])
         if blended and not look.show_backface:

@@ -1,17 +1,20 @@
 #include "lighting_lib.glsl"
 #include "surface_lib.glsl"
 
-/* SHADING_MODEL_LIT: lit_color, the lit terms beside the specular; SHADING_MODEL_UNLIT: base + lit terms. */
+/* SHADING_MODEL_LIT: the shading slot's model (a Principled material's) or lit_color, the lit terms beside the
+ * specular; SHADING_MODEL_UNLIT: base + lit terms. */
 void main()
 {
   int shading_model = int(object_data.lit_shading.x + 0.5); /* effects/lit: OBJECT_DATA */
   SurfacePoint s = surface_point();
   slot_normal(s);
-  vec3 specular;
-  vec3 light = lit_light(s.normal, s.position, specular);
   vec3 terms = slot_lit_terms(s);
-  vec3 color = (shading_model == SHADING_MODEL_LIT) ? lit_color(light, specular + terms, s.base.rgb) :
-                                                      s.base.rgb + terms;
+  vec3 light, color;
+  if (!slot_shading(s, terms, light, color)) {
+    vec3 specular;
+    light = lit_light(s.normal, s.position, specular);
+    color = (shading_model == SHADING_MODEL_LIT) ? lit_color(light, specular + terms, s.base.rgb) : s.base.rgb + terms;
+  }
   slot_after_lighting(s, color);
   surface_alpha_test(s.base.a);
   out_color = surface_final_color(color, s.base.a);

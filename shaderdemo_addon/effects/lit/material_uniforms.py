@@ -18,12 +18,21 @@ def material_mode(look: MaterialLook, has_image: bool, has_attribute: bool = Fal
     return mode | BLEND_MODES.index(look.blend) << 6 | max(int(look.pass_index), 0) << 8
 
 
-def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False) -> None:
+LAMBERT = ((-1.0, 0.0, 0.0, 1.0), (1.0, 1.0, 1.0, 0.0))  # bsdf_params, bsdf_tint of a material drawn Lambert
+
+
+def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False,
+                          principled: bool = False) -> None:
     """Set one material's push constants and bind its image (a white texel when it has none or
     the image could not be loaded: its colour alone is used, with the renderer's warning);
-    has_attribute: the batch drawn carries the colour attribute the material reads."""
+    has_attribute: the batch drawn carries the colour attribute the material reads; principled: the
+    shader takes the Principled inputs (principled_lib.glsl; LAMBERT for a material without them)."""
     texture = resources.image_textures.get(look.image.name) if look.image is not None else None
     shader.uniform_float("base_color", look.base_color)
     shader.uniform_float("emission", (*look.emission, look.alpha_threshold))
     shader.uniform_int("material_mode", material_mode(look, texture is not None, has_attribute))
     shader.uniform_sampler("base_texture", texture if texture is not None else resources.white_texture)
+    if principled:
+        params, tint = look.bsdf.packed() if look.bsdf is not None else LAMBERT
+        shader.uniform_float("bsdf_params", params)
+        shader.uniform_float("bsdf_tint", tint)

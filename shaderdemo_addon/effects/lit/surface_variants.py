@@ -81,6 +81,15 @@ class SurfaceVariant:
     fillers: tuple[SlotFiller, ...] = ()  # in registry order
     render_passes: PassWrites | None = None
 
+    @property
+    def filler_push_constants(self) -> tuple:
+        """The per-material inputs its fillers take (set with the material's: material_uniforms.py)."""
+        return tuple(dict.fromkeys(c for f in self.fillers for c in f.push_constants))
+
+    @property
+    def filler_samplers(self) -> tuple:
+        return tuple(dict.fromkeys(name for f in self.fillers for name, _ in f.samplers))
+
     def defines(self) -> tuple:
         out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
         if self.render_passes is not None:
@@ -131,6 +140,10 @@ class SurfaceVariant:
         info.sampler(0, "FLOAT_2D", "base_texture")
         for slot in range(self.shadows.count):
             info.sampler(1 + slot, "DEPTH_2D", f"shadow_map_{slot}")
+        for constant in self.filler_push_constants:
+            info.push_constant(*constant)
+        for slot, name in enumerate(self.filler_samplers):
+            info.sampler(1 + self.shadows.count + slot, "FLOAT_2D", name)
         info.vertex_in(0, "VEC3", "pos")
         info.vertex_in(1, "VEC3", "nor")
         info.vertex_in(2, "VEC2", "uv")

@@ -6,8 +6,10 @@
 
 struct SunLight {
   vec4 direction; /* xyz: unit vector from the surface towards the light, w: shadow slot (-1 none) */
-  vec4 color;     /* rgb: light colour x strength x its Diffuse factor (a sun has no highlight),
-                     w: its light group's index this frame (-1 none) */
+  vec4 color;     /* rgb: light colour x strength x its Diffuse factor (the Lambert models have no sun
+                     highlight), w: its light group's index this frame (-1 none) */
+  vec4 specular;  /* rgb: light colour x strength x its Specular factor (a Principled highlight's),
+                     w: the sine of its angular radius (half its Angle) */
 };
 
 /* Spot and point lights. A point light is a spot whose cone never closes. */

@@ -148,6 +148,34 @@ vec3 view_vector(vec3 world_position)
   return safe_normalize(towards, vec3(0.0, 0.0, 1.0));
 }
 
+/* Where spot or point light i is seen from a world position: the unit vector towards it, its N.L-free
+ * radiance there (colour x cone x attenuation x light linking) with and without its shadow, and the
+ * light's angular size (its Radius seen from there: a Principled highlight's source size). */
+struct LocalLightAt {
+  vec3 l;
+  vec3 radiance;
+  vec3 unshadowed;
+  float angle; /* the sine of its angular radius */
+};
+
+LocalLightAt local_light_at(int i, vec3 world_position)
+{
+  LocalLight light = frame.local_lights[i];
+  LocalLightAt at;
+  vec3 to_light = light.position.xyz - world_position;
+  float d = length(to_light);
+  vec3 axis = light.direction.xyz;
+  at.l = safe_normalize(to_light, -axis);
+  /* 1 - cos(angle between -l and axis) = |(-l) - axis|^2 / 2, exact near 0. */
+  vec3 chord = -at.l - axis;
+  float cone = ((light.direction.w > 2.0) ? 1.0 :
+                spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w)) * local_light_link(i);
+  at.unshadowed = light.color.rgb * (cone * local_attenuation(light, d));
+  at.radiance = at.unshadowed * shadow_visibility(int(light.extra.x));
+  at.angle = min(light.position.w / max(d, 1e-20), 1.0);
+  return at;
+}
+
 /* Diffuse (rgb sum, x each light's Diffuse factor) and specular (rgb sum, x its Specular factor) of
  * every spot and point light that lights the object. Every shading model calls this first of its
  * light sums, so it also starts the render passes' sums. */
@@ -163,27 +191,17 @@ void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specul
   vec3 v = view_vector(world_position);
   for (int i = 0; i < count; i++) {
     LocalLight light = frame.local_lights[i];
-    vec3 to_light = light.position.xyz - world_position;
-    float d = length(to_light);
-    vec3 axis = light.direction.xyz;
-    vec3 l = safe_normalize(to_light, -axis);
-    /* 1 - cos(angle between -l and axis) = |(-l) - axis|^2 / 2, exact near 0. */
-    vec3 chord = -l - axis;
-    float cone = ((light.direction.w > 2.0) ? 1.0 :
-                  spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w)) * local_light_link(i);
-    float n_dot_l = max(dot(n, l), 0.0);
-    float visible = shadow_visibility(int(light.extra.x));
-    vec3 radiance = light.color.rgb * (cone * local_attenuation(light, d) * visible);
-    vec3 unshadowed = light.color.rgb * (cone * local_attenuation(light, d));
+    LocalLightAt at = local_light_at(i, world_position);
+    float n_dot_l = max(dot(n, at.l), 0.0);
     vec3 highlight = vec3(0.0);
     if (light.params.z > 0.0 && n_dot_l > 0.0) {
-      vec3 h = safe_normalize(l + v, n);
-      highlight = (light.params.z * light.extra.w) * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * radiance;
+      vec3 h = safe_normalize(at.l + v, n);
+      highlight = (light.params.z * light.extra.w) * pow(max(dot(n, h), 0.0), max(light.params.w, 1.0)) * at.radiance;
     }
     float lambert = n_dot_l * light.extra.z; /* x the Diffuse factor */
-    diffuse += lambert * radiance;
+    diffuse += lambert * at.radiance;
     specular += highlight;
-    pass_light_add(light.extra.y, lambert * radiance, highlight, lambert * unshadowed);
+    pass_light_add(light.extra.y, lambert * at.radiance, highlight, lambert * at.unshadowed);
   }
 }
 

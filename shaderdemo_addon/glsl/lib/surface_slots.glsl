@@ -13,6 +13,18 @@ void slot_normal(inout SurfacePoint s)
 #endif
 }
 
+/* A shading model of the material's own in place of the family's Lambert (the Principled BSDF): true
+ * when a filler shaded `color` (the lit `terms` in it) and `light` (the diffuse light it shows). */
+bool slot_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color)
+{
+  light = vec3(0.0);
+  color = vec3(0.0);
+#ifdef SLOT_SHADING
+  SLOT_SHADING
+#endif
+  return false;
+}
+
 /* Terms added to the lit colour, as the specular is (a rim light): inside the family's clamp. */
 vec3 slot_lit_terms(SurfacePoint s)
 {

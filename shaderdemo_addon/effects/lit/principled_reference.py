@@ -1,0 +1,46 @@
+"""float64 reference of principled_lib.glsl's principled_shading: the colour of Lit points with a Principled
+material under the frame's suns, spot and point lights and a uniform World (no shadows), for the tests and
+benchmarks/eevee_principled.py."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...draw.frame_data import finite_color
+from ..local_lights import _normalize, attenuation, spot_cone
+from .bsdf import closures, light_specular
+
+
+def principled_reference(normals, positions, view_dirs, base, bsdf, suns=(), local_lights=(), ambient=(0, 0, 0),
+                         saturate: bool = False) -> np.ndarray:
+    """(..., 3) colour: diffuse colour x (lights' N.L x colour + World) + reflectance x (lights' GGX
+    highlights + World) + transmittance x World, for unit normals and view directions (..., 3)."""
+    n, p, v = (np.asarray(a, np.float64) for a in (normals, positions, view_dirs))
+    diffuse_color, reflection, transmittance = closures(base, bsdf, np.clip(np.sum(n * v, axis=-1), 1e-4, 1.0))
+    diffuse = np.zeros(n.shape)
+    specular = np.zeros(n.shape)
+    for sun in suns:
+        l = np.broadcast_to(np.asarray(sun.direction_to_light, np.float64), n.shape)
+        n_dot_l = np.clip(np.sum(n * l, axis=-1), 0.0, None)[..., None]
+        color = finite_color(sun.color)
+        diffuse += n_dot_l * finite_color(color * sun.diffuse_factor)
+        source = np.sin(min(max(sun.angle, 0.0), np.pi) / 2.0)
+        specular += light_specular(n, v, l, bsdf.roughness, source)[..., None] * finite_color(color * sun.specular_factor)
+    for light in local_lights:
+        to_light = np.asarray(light.position, np.float64) - p
+        d = np.linalg.norm(to_light, axis=-1)
+        axis = np.asarray(light.axis, np.float64)
+        l = _normalize(to_light, -axis)
+        if light.one_minus_cos_half > 2.0:
+            cone = np.ones_like(d)
+        else:
+            chord = -l - axis
+            cone = spot_cone(0.5 * np.sum(chord * chord, axis=-1), light.one_minus_cos_half, light.blend_width)
+        radiance = (cone * attenuation(d, light))[..., None] * finite_color(light.color)
+        n_dot_l = np.clip(np.sum(n * l, axis=-1), 0.0, None)[..., None]
+        diffuse += n_dot_l * light.diffuse_factor * radiance
+        source = np.minimum(light.radius / np.maximum(d, 1e-20), 1.0)
+        specular += (light_specular(n, v, l, bsdf.roughness, source) * light.specular_factor)[..., None] * radiance
+    world = finite_color(ambient)[:3]
+    color = diffuse_color * (diffuse + world) + reflection * (specular + world) + transmittance * world
+    return np.clip(color, 0.0, 1.0) if saturate else np.clip(color, 0.0, 1e30)
