@@ -3,12 +3,13 @@ swept over roughness x metallic x light kind (sun, spot, point, a uniform World 
 over its inner disc and over the quadrant facing the light; the numbers tests/effects/test_principled.py
 holds (EEVEE is not run by the tests).
 
-    .venv/bin/python benchmarks/eevee_principled.py [--out DIR] [--cases TEXT] [--samples N]
+    .venv/bin/python benchmarks/eevee_principled.py [--out DIR] [--cases TEXT] [--samples N] [--ours-only]
 
 Each case is a 64x64 F12 render of EEVEE (16 samples: its soft shadows and jitter settle; light
 threshold 1e-6) and of ours, read from 32-bit EXR, and our float64 reference (principled_reference).
 Prints a table (ours / EEVEE per case) and writes DIR/eevee_principled.json (default: tests/data/; with
---cases, the other rows already there are kept). Also glass (Transmission Weight 1) under the World and a sun.
+--cases, the other rows already there are kept; --ours-only measures ours and the reference again beside
+the EEVEE numbers already there, after a change of ours, without EEVEE's 25 minutes). Also glass (Transmission Weight 1) under the World and a sun.
 """
 
 from __future__ import annotations
@@ -39,6 +40,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--out", default=str(REPO / "tests" / "data"))
     parser.add_argument("--cases", help="only the cases whose label contains this text")
     parser.add_argument("--samples", type=int, default=16)
+    parser.add_argument("--ours-only", action="store_true",
+                        help="measure ours and the reference again beside the stored EEVEE numbers (EEVEE not run)")
     args = parser.parse_args(argv)
     sd.register()
     sd.blender.gpu_context.ensure()
@@ -46,26 +49,29 @@ def main(argv: list[str]) -> int:
     scene.eevee.taa_render_samples = args.samples
     scene.eevee.light_threshold = 1e-6
     sphere = cases.build(scene)
+    path = Path(args.out) / "eevee_principled.json"
+    stored = {r["label"]: r for r in json.loads(path.read_text())["rows"]} if args.ours_only else {}
     rows = []
     with tempfile.TemporaryDirectory() as temp:
         for case in cases.cases():
-            if args.cases and args.cases not in case["label"]:
+            if (args.cases and args.cases not in case["label"]) or (args.ours_only and case["label"] not in stored):
                 continue
             light = cases.set_case(scene, sphere, case)
             start = time.perf_counter()
-            eevee = linear_render(scene, compat.EEVEE_ENGINE, cases.SIZE, cases.SIZE, Path(temp))
-            eevee_ms = (time.perf_counter() - start) * 1000.0
+            if args.ours_only:
+                eevee_means, eevee_ms = stored[case["label"]]["eevee"], stored[case["label"]]["eevee_ms"]
+            else:
+                eevee_means = cases.means(linear_render(scene, compat.EEVEE_ENGINE, cases.SIZE, cases.SIZE, Path(temp)))
+                eevee_ms = (time.perf_counter() - start) * 1000.0
             ours = linear_render(scene, "SHADERDEMO", cases.SIZE, cases.SIZE, Path(temp))
             reference = cases.reference(scene)
-            rows.append({"label": case["label"], "case": case, "eevee": cases.means(eevee), "ours": cases.means(ours),
+            rows.append({"label": case["label"], "case": case, "eevee": eevee_means, "ours": cases.means(ours),
                          "reference": cases.means(reference), "eevee_ms": eevee_ms})
             if light is not None:
                 remove_light(light)
             print_row(rows[-1])
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / "eevee_principled.json"
-    if args.cases and path.exists():  # a part of the sweep again: the other rows stay
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if (args.cases or args.ours_only) and path.exists():  # a part of the sweep again: the other rows stay
         measured = {r["label"] for r in rows}
         rows = [r for r in json.loads(path.read_text())["rows"] if r["label"] not in measured] + rows
     path.write_text(json.dumps({

@@ -107,6 +107,10 @@ def draw_material(layout, material) -> None:
         layout.prop(socket, "default_value", text=socket.name)
     elif look.source.startswith("Viewport Display"):
         layout.prop(material, "diffuse_color", text="Viewport Display")
+    if look.bsdf is not None:  # drawn in the Blender light units (docs/manual.md, "Principled shading")
+        b = look.bsdf
+        layout.label(text=f"Principled: metallic {b.metallic:.3g}, roughness {b.roughness:.3g}, IOR {b.ior:.3g}, "
+                          f"specular {b.specular_level:.3g}" + (f", transmission {b.transmission:.3g}" if b.transmission else ""))
     if any(look.emission):
         layout.label(text="Emission {:.3g}, {:.3g}, {:.3g}".format(*look.emission))
     if look.blend in {"CLIP", "BLEND"} or look.base_color[3] < 1.0 or look.alpha_from_image:

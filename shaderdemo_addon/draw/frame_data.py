@@ -70,9 +70,9 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
         block[:, 0:3] = [s.direction_to_light[:3] for s in suns]
         block[:, 3] = [slots.get(id(s), -1) for s in suns]
-        block[:, 4:7] = finite_color([s.color[:3] * s.diffuse_factor for s in suns])  # a sun has no highlight
+        block[:, 4:7] = finite_color([s.color[:3] * s.diffuse_factor for s in suns])  # the diffuse's
         block[:, 7] = [groups.get(s.light_group, -1) for s in suns]
-        block[:, 8:11] = finite_color([s.color[:3] * s.specular_factor for s in suns])
+        block[:, 8:11] = finite_color([s.color[:3] * s.specular_factor for s in suns])  # a Principled highlight's
         block[:, 11] = [np.sin(min(max(s.angle, 0.0), np.pi) / 2.0) for s in suns]
     if local_lights:
         block = data[LOCAL_LIGHTS_OFFSET:LOCAL_LIGHTS_OFFSET + LOCAL_LIGHT_FLOATS * len(local_lights)]

@@ -327,8 +327,9 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))
     emission = w1 * first.emission + w2 * second.emission
     unread = tuple(dict.fromkeys((*(first.unread if w1 > 0.0 else ()), *(second.unread if w2 > 0.0 else ()))))
-    sides = [(s.surface, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
-    bsdf, why = _mixed_bsdf(node, [(s, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0])
+    surfaces = [(s, w) for s, w in ((first, w1), (second, w2)) if s.surface is not None and w > 0.0]
+    sides = [(s.surface, w) for s, w in surfaces]
+    bsdf, why = _mixed_bsdf(node, surfaces)
     unread += why
     if not sides:
         return Shade(None, alpha, emission, unread)

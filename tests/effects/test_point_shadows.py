@@ -12,15 +12,18 @@ import bpy
 import numpy as np
 import pytest
 from helpers import point_shadow_cases as cases
+from helpers import principled_cases
 from helpers.paths import DATA
 from helpers.renders import render_to_exr
 from mathutils import Vector
 
+from shaderdemo_addon.effects.lit.principled_reference import principled_reference
 from shaderdemo_addon.effects.shadows.point_faces import face_of
+from shaderdemo_addon.scene.principled import DEFAULT_SURFACE
 
 # EEVEE's numbers of the box case (benchmarks/eevee_point_shadows.py, bpy 5.0.1): the floor under the box
 EEVEE_UNDER_BOX = 0.0
-LIT_AT_3M = 1000.0 / (4 * math.pi**2 * 9.0) * 0.8  # the default material's 0.8 grey, no box: 2.25
+LIT_AT_3M = 1000.0 / (4 * math.pi**2 * 9.0) * 0.8  # the default material's 0.8 grey's diffuse, no box: 2.25
 
 
 @pytest.fixture
@@ -60,7 +63,13 @@ def test_a_box_shadows_the_floor_under_it_as_in_eevee(addon, scene, tmp_path):
     shadowed = render_to_exr(scene, tmp_path / "box.exr")[..., :3].mean()
     assert shadowed == pytest.approx(EEVEE_UNDER_BOX, abs=1e-3)
     box.visible_shadow = False
-    assert render_to_exr(scene, tmp_path / "no_box.exr")[..., :3].mean() == pytest.approx(LIT_AT_3M, rel=2e-3)
+    # the floor has no material: EEVEE's default surface, a default Principled (its diffuse less what its
+    # specular reflects, plus the point light's GGX highlight straight back at the camera)
+    snapshot = principled_cases.snapshot_of(scene, 8, 8)
+    up = np.array([[0.0, 0.0, 1.0]])
+    lit = principled_reference(up, np.zeros((1, 3)), up, (0.8, 0.8, 0.8), DEFAULT_SURFACE, (), snapshot.local_lights)
+    assert lit.mean() > LIT_AT_3M  # the highlight is more than the diffuse loses
+    assert render_to_exr(scene, tmp_path / "no_box.exr")[..., :3].mean() == pytest.approx(lit.mean(), rel=2e-3)
     [shadow] = addon.last_frame_stats()["shadow_maps"]
     assert shadow["size"] == [3 * shadow["resolution"], 2 * shadow["resolution"]]  # six faces, 3 x 2
 

@@ -218,7 +218,11 @@ def test_the_panel_shows_what_the_material_gives(addon, material_scene):
     links.new(image.outputs["Color"], principled.inputs["Base Color"])
     layout = LabelRecorder()
     ui.draw_material(layout, textured)
-    assert layout.labels == [f"{textured.name}: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"]
+    assert layout.labels[0] == f"{textured.name}: Principled BSDF 'Principled BSDF' + image 'MaterialTexels'"
+    principled.inputs["Metallic"].default_value = 1.0
+    layout = LabelRecorder()
+    ui.draw_material(layout, textured)
+    assert layout.labels[1].startswith("Principled: metallic 1, roughness 1, IOR 1.5")
 
 
 @pytest.mark.parametrize("what", ["base", "emission", "alpha", "hue"])

@@ -64,6 +64,7 @@ def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> R
     groups = variant_groups(family, snapshot, plan, objects)
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
+    plan.warnings.extend(lost_highlight_warnings(objects, snapshot.local_lights))
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads)
@@ -83,6 +84,16 @@ def missing_attribute_warnings(objects) -> list[str]:
                            f"'{look.color_attribute or '(default)'}', which its mesh does not have as a point or "
                            "corner colour: the material's colour is drawn without it")
     return out
+
+
+def lost_highlight_warnings(objects, local_lights) -> list[str]:
+    """An object drawn Principled whose other materials have none: those draw no Blinn-Phong highlight of
+    a light's Spot and Point > Specular (the Principled variant has no Lambert path), named."""
+    if not any(light.specular_strength > 0.0 for light in local_lights):
+        return []
+    return [f"object '{ob.name}': its materials without a Principled BSDF draw no Spot and Point highlight beside "
+            "its Principled material (their diffuse alone)" for ob in objects
+            if draws_principled(ob) and any(look.bsdf is None for look in ob.materials)]
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:

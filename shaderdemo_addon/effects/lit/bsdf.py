@@ -142,7 +142,8 @@ def light_alpha2(roughness: float, source_angle) -> np.ndarray:
 def light_specular(normals, view_dirs, to_light, roughness: float, source_angle) -> np.ndarray:
     """(...): a light's highlight per unit reflectance and unit irradiance at normal incidence: GGX x
     height-correlated Smith x N.L over the lobe's albedo (the reflectance, with its Fresnel and multiple
-    scattering, multiplies it, as EEVEE's LTC lights do), for unit vectors (..., 3)."""
+    scattering, multiplies it, as EEVEE's LTC lights do), for unit vectors (..., 3). The albedo is the
+    material's lobe's (one lookup a point: a widened lobe's differs only near roughness 0, both ~1)."""
     n, v, l = (np.asarray(a, np.float64) for a in (normals, view_dirs, to_light))
     h = v + l
     h = h / np.maximum(np.linalg.norm(h, axis=-1, keepdims=True), 1e-12)
@@ -150,7 +151,7 @@ def light_specular(normals, view_dirs, to_light, roughness: float, source_angle)
     n_dot_v = np.clip(np.sum(n * v, axis=-1), MIN_COS, 1.0)
     n_dot_h = np.clip(np.sum(n * h, axis=-1), 0.0, 1.0)
     a2 = light_alpha2(roughness, source_angle)
-    albedo = lut_lookup(n_dot_v, np.sqrt(np.sqrt(a2)))[..., 3]
+    albedo = lut_lookup(n_dot_v, roughness)[..., 3]
     lit = n_dot_l > 0.0
     n_dot_l = np.where(lit, n_dot_l, 0.0)
     value = ggx_d(n_dot_h, a2) * smith_visibility(n_dot_l, n_dot_v, a2) * n_dot_l / np.maximum(albedo, 1e-4)

@@ -18,7 +18,9 @@ def material_mode(look: MaterialLook, has_image: bool, has_attribute: bool = Fal
     return mode | BLEND_MODES.index(look.blend) << 6 | max(int(look.pass_index), 0) << 8
 
 
-LAMBERT = ((-1.0, 0.0, 0.0, 1.0), (1.0, 1.0, 1.0, 0.0))  # bsdf_params, bsdf_tint of a material drawn Lambert
+# bsdf_params, bsdf_tint of a material without a Principled BSDF in a Principled variant: F0 0, no glass (its
+# diffuse alone, as the Lambert draws it; the light's add-on Blinn-Phong highlight is not drawn, warned)
+LAMBERT = ((0.0, 1.0, 0.0, 1.0), (1.0, 1.0, 1.0, 0.0))
 
 
 def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False,

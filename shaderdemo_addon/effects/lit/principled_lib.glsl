@@ -3,7 +3,7 @@
  * (bsdf_lut: GGX, height-correlated Smith), multiple scattering for metals, each light's GGX highlight
  * over the lobe's albedo (times the reflectance, as EEVEE's LTC lights), the World's uniform colour as
  * irradiance and prefiltered radiance. Push constants: bsdf_params = (metallic, roughness, dielectric F0,
- * IOR), metallic -1 for a material drawn Lambert; bsdf_tint = (specular tint, transmission). Mirrored in
+ * IOR); bsdf_tint = (specular tint, transmission). Mirrored in
  * float64 by effects/lit/bsdf.py. */
 
 #include "lighting_lib.glsl"
@@ -47,6 +47,7 @@ float ior_of_f0(float f0, float ior)
 }
 
 struct Closures {
+  float albedo;       /* the GGX lobe's at the material's roughness (the split sum's scale + bias) */
   vec3 diffuse;       /* the diffuse colour */
   vec3 reflection;    /* the specular reflectance (metal, glass and dielectric layers) */
   vec3 transmittance; /* what the glass lets through */
@@ -63,6 +64,7 @@ Closures principled_closures(vec3 base, float n_dot_v)
   float transmission = clamp(bsdf_tint.w, 0.0, 1.0);
   vec4 table = bsdf_table(n_dot_v, roughness);
   Closures c;
+  c.albedo = table.w;
   /* metal: F82-Tint, F0 the base colour, F82 the tint */
   vec3 f0 = clamp(base, 0.0, 1.0);
   const float f = 6.0 / 7.0;
@@ -96,21 +98,21 @@ float light_alpha2(float roughness, float source)
 }
 
 /* A light's highlight per unit reflectance, for unit irradiance at normal incidence (x pi: our lights'
- * colours are irradiance / pi): GGX x height-correlated Smith x N.L over the widened lobe's albedo. */
-float light_specular(vec3 n, vec3 v, vec3 l, float roughness, float source)
+ * colours are irradiance / pi): GGX x height-correlated Smith x N.L over the lobe's albedo (the
+ * material's: one lookup a point, not one a light; a widened lobe's differs only near roughness 0,
+ * where both are ~1). n_dot_v: clamped to [BSDF_MIN_COS, 1]. */
+float light_specular(vec3 n, vec3 v, vec3 l, float n_dot_v, float roughness, float source, float albedo)
 {
   float n_dot_l = dot(n, l);
   if (n_dot_l <= 0.0) {
     return 0.0;
   }
-  float n_dot_v = clamp(dot(n, v), BSDF_MIN_COS, 1.0);
   float n_dot_h = clamp(dot(n, safe_normalize(v + l, n)), 0.0, 1.0);
   float a2 = light_alpha2(roughness, source);
   float t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0;
   float d = a2 / max(BSDF_PI * t * t, 1e-30);
   float visibility = 0.5 / max(n_dot_l * sqrt(n_dot_v * n_dot_v * (1.0 - a2) + a2) +
                                n_dot_v * sqrt(n_dot_l * n_dot_l * (1.0 - a2) + a2), 1e-30);
-  float albedo = bsdf_table(n_dot_v, sqrt(sqrt(a2))).w;
   return BSDF_PI * d * visibility * n_dot_l / max(albedo, 1e-4);
 }
 
@@ -125,19 +127,17 @@ vec3 world_specular_light(vec3 r, float roughness)
   return frame.ambient.rgb;
 }
 
-/* The shading slot's filler: the Principled colour of the point (false for a material drawn Lambert). */
+/* The shading slot's filler: the Principled colour of the point. Always true, so the family's Lambert is
+ * compiled out (llvmpipe would run both sides of a branch): a material without a Principled BSDF is
+ * drawn here with F0 0 (material_uniforms.py: LAMBERT), its diffuse alone, as the Lambert would. */
 bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color)
 {
-  light = vec3(0.0);
-  color = vec3(0.0);
-  if (bsdf_params.x < -0.5) {
-    return false;
-  }
   compute_shadows(s.position, s.normal);
   pass_lights_begin();
   vec3 n = s.normal, v = s.view;
   float roughness = clamp(bsdf_params.y, 0.0, 1.0);
-  Closures c = principled_closures(s.base.rgb, clamp(dot(n, v), BSDF_MIN_COS, 1.0));
+  float n_dot_v = clamp(dot(n, v), BSDF_MIN_COS, 1.0);
+  Closures c = principled_closures(s.base.rgb, n_dot_v);
   vec3 diffuse = vec3(0.0), specular = vec3(0.0);
   for (int i = 0; i < SUNS_IN_FRAME; i++) {
     SunLight sun = frame.suns[i];
@@ -145,8 +145,8 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     float n_dot_l = max(dot(n, sun.direction.xyz), 0.0) * link;
     float visible = shadow_visibility(int(sun.direction.w));
     vec3 lit = (n_dot_l * visible) * sun.color.rgb;
-    vec3 highlight = (link * visible * light_specular(n, v, sun.direction.xyz, roughness, sun.specular.w)) *
-                     sun.specular.rgb * c.reflection;
+    float lobe = light_specular(n, v, sun.direction.xyz, n_dot_v, roughness, sun.specular.w, c.albedo);
+    vec3 highlight = (link * visible * lobe) * sun.specular.rgb * c.reflection;
     diffuse += lit;
     specular += highlight;
     pass_light_add(sun.color.w, lit, highlight, n_dot_l * sun.color.rgb);
@@ -155,7 +155,8 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     LocalLight local = frame.local_lights[i];
     LocalLightAt at = local_light_at(i, s.position);
     vec3 lit = (max(dot(n, at.l), 0.0) * local.extra.z) * at.radiance;
-    vec3 highlight = (light_specular(n, v, at.l, roughness, at.angle) * local.extra.w) * at.radiance * c.reflection;
+    float lobe = light_specular(n, v, at.l, n_dot_v, roughness, at.angle, c.albedo);
+    vec3 highlight = (lobe * local.extra.w) * at.radiance * c.reflection;
     diffuse += lit;
     specular += highlight;
     pass_light_add(local.extra.y, lit, highlight, (max(dot(n, at.l), 0.0) * local.extra.z) * at.unshadowed);

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...draw.frame_data import finite_color
-from ..local_lights import _normalize, attenuation, spot_cone
+from ..local_lights import local_light_at
 from .bsdf import closures, light_specular
 
 
@@ -27,16 +27,7 @@ def principled_reference(normals, positions, view_dirs, base, bsdf, suns=(), loc
         source = np.sin(min(max(sun.angle, 0.0), np.pi) / 2.0)
         specular += light_specular(n, v, l, bsdf.roughness, source)[..., None] * finite_color(color * sun.specular_factor)
     for light in local_lights:
-        to_light = np.asarray(light.position, np.float64) - p
-        d = np.linalg.norm(to_light, axis=-1)
-        axis = np.asarray(light.axis, np.float64)
-        l = _normalize(to_light, -axis)
-        if light.one_minus_cos_half > 2.0:
-            cone = np.ones_like(d)
-        else:
-            chord = -l - axis
-            cone = spot_cone(0.5 * np.sum(chord * chord, axis=-1), light.one_minus_cos_half, light.blend_width)
-        radiance = (cone * attenuation(d, light))[..., None] * finite_color(light.color)
+        l, radiance, d = local_light_at(p, light)
         n_dot_l = np.clip(np.sum(n * l, axis=-1), 0.0, None)[..., None]
         diffuse += n_dot_l * light.diffuse_factor * radiance
         source = np.minimum(light.radius / np.maximum(d, 1e-20), 1.0)

@@ -45,10 +45,9 @@ def attenuation(d: np.ndarray, light) -> np.ndarray:
     return inverse_square * window * window
 
 
-def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndarray, np.ndarray]:
-    """(diffuse, specular) rgb of one LocalLight at each point, in float64: the diffuse x its Diffuse
-    factor, the highlight x its Specular factor."""
-    normals = np.asarray(normals, dtype=np.float64)
+def local_light_at(positions, light) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(unit vectors towards the light, its radiance there (colour x cone x attenuation), distance) at
+    each position: lighting_lib.glsl's local_light_at without the shadow."""
     positions = np.asarray(positions, dtype=np.float64)
     axis = np.asarray(light.axis, dtype=np.float64)
     to_light = np.asarray(light.position, dtype=np.float64) - positions
@@ -59,8 +58,15 @@ def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndar
         cone = np.ones_like(d)
     else:
         cone = spot_cone(0.5 * np.sum(chord * chord, axis=-1), light.one_minus_cos_half, light.blend_width)
+    return l, (cone * attenuation(d, light))[..., None] * finite_color(light.color), d
+
+
+def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndarray, np.ndarray]:
+    """(diffuse, specular) rgb of one LocalLight at each point, in float64: the diffuse x its Diffuse
+    factor, the highlight x its Specular factor."""
+    normals = np.asarray(normals, dtype=np.float64)
+    l, radiance, _ = local_light_at(positions, light)
     n_dot_l = np.clip(np.sum(normals * l, axis=-1), 0.0, None)
-    radiance = (cone * attenuation(d, light))[..., None] * finite_color(light.color)
     diffuse = n_dot_l[..., None] * radiance * light.diffuse_factor
     specular = np.zeros_like(diffuse)
     if light.specular_strength > 0:
