@@ -1,7 +1,7 @@
 #include "lighting_lib.glsl"
 #include "surface_lib.glsl"
 
-/* LIT: the shading slot's model (a Principled material's) or lit_color, + lit terms; UNLIT: base + lit terms. */
+/* SHADING_MODEL_LIT: the shading slot's (Principled) or lit_color, + lit terms; SHADING_MODEL_UNLIT: base + terms. */
 void main()
 {
   int shading_model = int(object_data.lit_shading.x + 0.5); /* effects/lit: OBJECT_DATA */
