@@ -23,6 +23,8 @@ SLOT_CALLS = {
     "vertex": "{}(position, normal);",  # void f(inout vec3 position, inout vec3 normal): object space
     "vertex_outputs": "{}();",  # void f(): a surface's vertex stage writes the filler's own varyings
     "normal": "{}(s);",  # void f(inout SurfacePoint s): the shading normal
+    # bool f(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color): a model in place of the family's
+    "shading": "if ({}(s, terms, light, color)) {{ return true; }}",
     "lit_terms": "terms += {}(s);",  # vec3 f(SurfacePoint s): added to the lit colour, as the specular is
     "after_lighting": "{}(s, color);",  # void f(SurfacePoint s, inout vec3 color): before the emission
 }
@@ -35,13 +37,16 @@ OBJECT_HEADER_FLOATS = 16 + 16 + 16 + 4  # model, normal_matrix, model_view_proj
 @dataclass(frozen=True)
 class FillerInputs:
     """What a surface variant declares for a filler beyond the object block: per-material push constants
-    ((type, name)), samplers (names), vertex attributes ((type, name): a second vertex buffer of the
-    batches that carry them, draw/mesh_buffers.py) and varyings ((type, name), smooth)."""
+    ((type, name)) and samplers (names), vertex attributes ((type, name): a second vertex buffer of the
+    batches that carry them, draw/mesh_buffers.py), varyings ((type, name), smooth) and lookup tables."""
 
     push_constants: tuple = ()
     samplers: tuple = ()
     vertex_inputs: tuple = ()
     varyings: tuple = ()
+    # (name, make) per FLOAT_2D lookup table it reads, the same for every material: make() -> (h, w, 4)
+    # float32, uploaded once by the renderer and bound with the shader (a Principled's split-sum table)
+    tables: tuple = ()
 
 
 @dataclass(frozen=True)

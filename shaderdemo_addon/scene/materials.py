@@ -12,6 +12,7 @@ import numpy as np
 
 from . import boundary
 from .material_nodes import Unsupported, shade, source_socket
+from .principled import DEFAULT_SURFACE, Bsdf
 
 DEFAULT_BASE_COLOR = (0.8, 0.8, 0.8, 1.0)  # Blender's default material colour
 EXTENSIONS = ("REPEAT", "EXTEND", "CLIP", "MIRROR")  # Image Texture > Extension, in GLSL code order
@@ -42,6 +43,7 @@ class MaterialLook:
     name: str = ""  # the material's name ('' for the default look)
     normal: object = None  # a normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
     normal_uv_map: str = ""  # the UV map the normal's Image Texture names ('' = the active one)
+    bsdf: Bsdf | None = None  # its Principled BSDF's specular (drawn in the Blender light units); None: diffuse
 
     @property
     def blended(self) -> bool:
@@ -59,7 +61,7 @@ class MaterialLook:
         return tuple(image for image in (self.image, normal_image) if image is not None)
 
 
-DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR)
+DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR, bsdf=DEFAULT_SURFACE)  # EEVEE's default surface
 
 
 def material_look(material, report: boundary.Report | None = None) -> MaterialLook:
@@ -180,6 +182,7 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         unread=unread,
         normal=normal,
         normal_uv_map=normal_uv_map,
+        bsdf=shaded.bsdf,
     )
 
 

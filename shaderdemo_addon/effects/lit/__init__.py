@@ -10,13 +10,15 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
+from ...draw.composition import FillerInputs, SlotFiller
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
-from .material_uniforms import set_material_uniforms
+from .material_uniforms import set_material_uniforms, set_principled_inputs
 from .surface_variants import (NORMALS_TARGET, SURFACE_OUTPUTS, SurfaceFamily, SurfaceVariant, extra_targets,
                                surface_variant)
 from ...core.glsl_source import glsl_enum
 from ..shadows import shadow_target
+from .bsdf import lut
 
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
@@ -27,6 +29,19 @@ TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
 # x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_link, local_light_link)
 OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
+
+
+def draws_principled(ob) -> bool:
+    """A Lit object with a Principled material (in the Blender light units: the snapshot keeps their
+    specular there only): its variants compile the Principled shading, others never pay for it."""
+    return ob.shading_model == "LIT" and any(look.bsdf is not None for look in ob.materials)
+
+
+# The shading slot: principled_lib.glsl's model, its per-material inputs and its split-sum table (bsdf.py)
+SLOT_FILLERS = (SlotFiller("shading", "principled_shading", "principled_lib.glsl", draws_principled,
+                           inputs=FillerInputs(push_constants=(("VEC4", "bsdf_params"), ("VEC4", "bsdf_tint")),
+                                               tables=(("bsdf_lut", lut),)),
+                           set_material=set_principled_inputs),)
 
 
 def object_data(ob) -> np.ndarray:
@@ -50,6 +65,9 @@ def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> R
     groups = variant_groups(family, snapshot, plan, objects)
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
+    plan.warnings.extend(lost_highlight_warnings(objects, snapshot.local_lights))
+    if plan.world is not None and any(draws_principled(ob) for ob in objects):
+        plan.warnings.append(WORLD_REFLECTION)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads, sparse=not extra)
@@ -69,6 +87,20 @@ def missing_attribute_warnings(objects) -> list[str]:
                            f"'{look.color_attribute or '(default)'}', which its mesh does not have as a point or "
                            "corner colour: the material's colour is drawn without it")
     return out
+
+
+WORLD_REFLECTION = ("the World's reflections in Principled materials are its diffuse light around the reflection "
+                    "(blurred), not its image")
+
+
+def lost_highlight_warnings(objects, local_lights) -> list[str]:
+    """An object drawn Principled whose other materials have none: those draw no Blinn-Phong highlight of
+    a light's Spot and Point > Specular (the Principled variant has no Lambert path), named."""
+    if not any(light.specular_strength > 0.0 for light in local_lights):
+        return []
+    return [f"object '{ob.name}': its materials without a Principled BSDF draw no Spot and Point highlight beside "
+            "its Principled material (their diffuse alone)" for ob in objects
+            if draws_principled(ob) and any(look.bsdf is None for look in ob.materials)]
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
@@ -101,6 +133,8 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
     shader.uniform_block("frame", ctx.resources.frame_ubo)
     for slot, texture in enumerate(ctx.resources.shadow_textures[:variant.shadows.count]):
         shader.uniform_sampler(f"shadow_map_{slot}", texture)
+    for name in variant.filler_tables:
+        shader.uniform_sampler(name, ctx.resources.filler_textures[name])
     return shader
 
 

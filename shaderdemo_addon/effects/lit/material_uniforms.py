@@ -18,6 +18,11 @@ def material_mode(look: MaterialLook, has_image: bool, has_attribute: bool = Fal
     return mode | BLEND_MODES.index(look.blend) << 6 | max(int(look.pass_index), 0) << 8
 
 
+# bsdf_params, bsdf_tint of a material without a Principled BSDF in a Principled variant: F0 0, no glass (its
+# diffuse alone, as the Lambert draws it; the light's add-on Blinn-Phong highlight is not drawn, warned)
+LAMBERT = ((0.0, 1.0, 0.0, 1.0), (1.0, 1.0, 1.0, 0.0))
+
+
 def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: bool = False) -> None:
     """Set one material's push constants and bind its image (a white texel when it has none or
     the image could not be loaded: its colour alone is used, with the renderer's warning);
@@ -36,3 +41,11 @@ def _set_if_read(setter, name: str, value) -> None:
         setter(name, value)
     except ValueError:
         pass
+
+
+def set_principled_inputs(shader, look: MaterialLook, _resources) -> None:
+    """The Principled inputs (principled_lib.glsl) of one material in a Principled variant: its own, or
+    LAMBERT for a material without a Principled BSDF."""
+    params, tint = look.bsdf.packed() if look.bsdf is not None else LAMBERT
+    _set_if_read(shader.uniform_float, "bsdf_params", params)
+    _set_if_read(shader.uniform_float, "bsdf_tint", tint)

@@ -84,6 +84,17 @@ class SurfaceVariant:
     images: bool = False  # True: a material of its objects has an image (else the image path is compiled out)
     alpha_test: bool = False  # True: one may discard (may_discard; else no discard: llvmpipe tests depth early)
 
+    @property
+    def filler_samplers(self) -> tuple:
+        """Its fillers' per-material samplers (set by their set_material), then their lookup tables'
+        (bound with the shader: lit.bind_surface_shader), each once: sampler slots after the shadow maps."""
+        return tuple(dict.fromkeys([n for f in self.fillers for n in f.inputs.samplers]
+                                   + list(self.filler_tables)))
+
+    @property
+    def filler_tables(self) -> tuple:
+        return tuple(dict.fromkeys(name for f in self.fillers for name, _ in f.inputs.tables))
+
     def defines(self) -> tuple:
         out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
         if self.render_passes is not None:
@@ -148,7 +159,7 @@ class SurfaceVariant:
             info.vertex_in(location, kind, name)
         for constant in dict.fromkeys(c for i in inputs for c in i.push_constants):
             info.push_constant(*constant)
-        for slot, name in enumerate(dict.fromkeys(n for i in inputs for n in i.samplers), 1 + self.shadows.count):
+        for slot, name in enumerate(self.filler_samplers, 1 + self.shadows.count):
             info.sampler(slot, "FLOAT_2D", name)
         info.vertex_out(interface)
         outputs = self.render_passes.outputs() if self.render_passes is not None else ["out_color"]
