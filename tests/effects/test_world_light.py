@@ -296,3 +296,26 @@ def test_uniform_world_radiance_is_its_colour(addon):
     rays = np.concatenate([rng.normal(size=(300, 3)), rng.uniform(-0.5, 1.5, size=(300, 1))], axis=1)
     radiance, _ = world_on_gpu(rays, np.tile([0.0, 0.0, 1.0], (300, 1)), uniform)
     np.testing.assert_allclose(radiance, np.broadcast_to((0.2, 0.3, 0.4), radiance.shape), rtol=1e-6)
+
+
+def test_a_principled_metal_reflects_the_worlds_light_and_says_it_is_blurred(sphere, addon):
+    """A mirror-like metal under the HDRI: its reflection is the World's harmonics along the reflected
+    ray (Principled's world_specular_light), so each pixel follows the World, not one colour; the
+    blurred reflection is named. Under a uniform World the same metal is that colour x its reflectance."""
+    from shaderdemo_addon.effects.lit import WORLD_REFLECTION
+
+    principled = sphere.objects["WorldSphere"].data.materials[0].node_tree.nodes["Principled BSDF"]
+    principled.inputs["Metallic"].default_value = 1.0
+    principled.inputs["Roughness"].default_value = 0.3
+    sphere.world = world_cases.environment_world(rotation_z=math.radians(30.0))
+    image = addon.render_image(sphere)[..., :3]
+    mask, normals = sphere_normals()
+    cached = cached_maps(sphere.world)
+    view = np.array([0.0, 1.0, 0.0])  # from the camera at -Y into the scene
+    reflected = view - 2.0 * (normals @ view)[:, None] * normals
+    lit = world_maps.diffuse_reference(cached.diffuse, reflected)
+    ratio = image[mask].mean(axis=1) / np.maximum(lit.mean(axis=1), 1e-6)
+    assert np.isfinite(image).all()
+    assert np.std(image[mask].mean(axis=1)) > 0.02  # the World's light varies over the sphere
+    assert np.std(ratio) < 0.25 * np.mean(ratio)  # and the metal follows it along the reflected rays
+    assert WORLD_REFLECTION in addon.last_frame_stats()["warnings"]
