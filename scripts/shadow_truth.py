@@ -38,6 +38,7 @@ def teapot_scene(scene, floor_size: float, sd, clip_end: float = 100.0, lens: fl
     pot = sd.demos.add_teapot(scene, "TruthTeapot", resolution=8, height=1.2, color=(0.9, 0.6, 0.4, 1.0))
     pot.rotation_euler = (0.0, 0.0, 0.4)
     sun = sd.demos.add_sun(scene, "TruthSun", (1.0, 1.0, 1.0), SUN_DIRECTION, 0.8, shadow=True)
+    sun.data.angle = 0.0  # a point in the sky: the rays' hard shadow (Blender's default Angle softens it)
     data = bpy.data.cameras.new("TruthCamera")
     data.lens, data.clip_end = lens, clip_end
     camera = bpy.data.objects.new("TruthCamera", data)

@@ -91,7 +91,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
             projection = cascade.projection  # orthographic for a sun: a scale and an offset per axis
             block[scale + 4 * i:scale + 4 * i + 3] = np.diag(projection)[:3]
             block[offset + 4 * i:offset + 4 * i + 3] = projection[:3, 3]
-            block[depth + 4 * i:depth + 4 * i + 3] = [cascade.near, cascade.far, cascade.texel_world]
+            block[depth + 4 * i:depth + 4 * i + 4] = [cascade.near, cascade.far, cascade.texel_world, shadow.light_size]
             block[tile + 4 * i:tile + 4 * i + 3] = [*shadow.tile_origin(i), shadow.resolution]
             splits[i], blends[i] = cascade.end, cascade.blend
         block[tail:tail + 24] = [*splits, *blends, *shadow.view_distance, *shadow.bias, shadow.filter_code,

@@ -19,6 +19,7 @@ class FramePlan:
     render_passes: set = field(default_factory=set)  # pass names asked this frame (scene/render_passes.py)
     pass_outputs: list = field(default_factory=list)  # draw/pass_outputs.py PassOutput, as the effects made them
     changing: frozenset = frozenset()  # objects drawn differently per sample (motion blur: render/sample_cameras.py)
+    samples: int = 1  # the frame's render samples (a dithered shadow is drawn again for each of several)
     warnings: list = field(default_factory=list)
 
     def shadow_slot(self, light) -> int:

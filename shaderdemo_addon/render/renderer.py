@@ -94,7 +94,7 @@ class Renderer:
         self.meshes.end_frame(_live_object_uids)
         plan = FramePlan(render_passes=set(snapshot.values.passes.names))  # beside the snapshot, not changed from here on
         samples = frame_samples(snapshot, self._sample_count(snapshot), plan.warnings)
-        plan.changing = samples.changing
+        plan.changing, plan.samples = samples.changing, samples.total
         for effect in effects.EFFECTS:
             plan_hook = effect.hook("plan")
             if plan_hook is not None:
@@ -197,11 +197,11 @@ class Renderer:
                                     settings.saturate, plan.shadow_maps, settings.passes.light_groups,
                                     settings.world_light_group)
         images = {}
-        for ob in snapshot.objects:
+        objects = all_objects(snapshot)
+        for ob in objects:  # a shadow-only caster's too: its shadow reads its image's alpha
             for look in ob.materials:
                 if look.image is not None and look.image.name not in images:
                     images[look.image.name] = self._image_texture(look.image, plan.warnings)
-        objects = all_objects(snapshot)
         effect_blocks = object_effect_blocks(objects)
         return FrameResources(
             frame_raw=frame_raw,

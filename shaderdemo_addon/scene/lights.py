@@ -33,6 +33,7 @@ class SunLight:
     diffuse_factor: float = 1.0  # Blender's Diffuse factor (a sun has no highlight: packed into its colour)
     receivers: LinkSet | None = None  # Light Linking > Receivers (None: every object)
     blockers: LinkSet | None = None  # Light Linking > Blockers (None: every caster)
+    angle: float = 0.0  # Blender's Angle: the sun's disc in the sky, radians (its shadow's softness)
 
 
 # Radiant intensity per watt of a spot or point light, with the diffuse 1/pi folded in:
@@ -66,6 +67,7 @@ class LocalLight:
     specular_factor: float = 1.0  # Blender's Specular factor: the highlight's (with specular_strength)
     receivers: LinkSet | None = None
     blockers: LinkSet | None = None
+    soft_size: float = 0.0  # Blender's Radius (shadow_soft_size): its shadow's softness (0: hard)
 
     @property
     def falloff_code(self) -> int:
@@ -113,7 +115,8 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
                                       casts_shadow=bool(light.use_shadow),
                                       shadow_resolution=int(light.shaderdemo.shadows.resolution),
                                       uid=ob.original.session_uid, light_group=group,
-                                      diffuse_factor=float(light.diffuse_factor), **links))
+                                      diffuse_factor=float(light.diffuse_factor), angle=float(light.angle),
+                                      **links))
         return
     settings = light.shaderdemo
     spot = light.type == "SPOT"
@@ -130,12 +133,11 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         target=_track_target(ob.original, depsgraph), spot_size=float(light.spot_size) if spot else 2 * np.pi,
         casts_shadow=bool(light.use_shadow), shadow_resolution=int(settings.shadows.resolution),
         uid=ob.original.session_uid, light_group=group, diffuse_factor=float(light.diffuse_factor),
-        specular_factor=float(light.specular_factor), **links,
+        specular_factor=float(light.specular_factor), soft_size=float(light.shadow_soft_size), **links,
     ))
 
 
-# What a light says that is not drawn, off its default (a default is never warned about): a sun's
-# Angle above its default and a spot's or point's Radius with a shadow drawn (soft shadows: hard), a
+# What a light says that is not drawn, off its default (a default is never warned about): a
 # shadow's Filter (EEVEE's: the scene's Shadow filter is used), a spot's Square cone (it is round).
 # EEVEE's shadow-map quality settings (resolution limit, jitter) do not change what is shadowed: not warned.
 def not_drawn(name: str, light, data) -> list[str]:
@@ -152,12 +154,7 @@ def not_drawn(name: str, light, data) -> list[str]:
         return float(data.bl_rna.properties[prop].default)
 
     # read (so checked at the boundary, a bad value named) whether or not a shadow is drawn
-    angle = light.angle if light.type == "SUN" else 0.0
     filter_radius = light.shadow_filter_radius
-    if shadow and light.type == "SUN" and angle > default("angle") + 1e-6:
-        warn("angle", f"{np.degrees(angle):.3g} deg", "a soft shadow", "its shadow is hard")
-    if shadow and light.type in {"SPOT", "POINT"} and light.shadow_soft_size > 0.0:
-        warn("shadow_soft_size", f"{light.shadow_soft_size:g}", "a soft shadow", "its shadow is hard")
     if shadow and filter_radius != default("shadow_filter_radius"):
         warn("shadow_filter_radius", f"{filter_radius:g}", "EEVEE's shadow filter",
              "the scene's Shadow filter is used")

@@ -20,7 +20,7 @@ from .mesh_cache import CacheEntry, MeshCache
 from .mesh_sources import MeshSources
 from .point_clouds import point_cloud_arrays
 from .unsupported import (LIGHT_PROBES, NOT_DRAWN_TYPES, frame_notes, hair_notes, layer_world,
-                          transparent_shadow_notes, volume_note)
+                          volume_note)
 from .render_passes import NO_PASSES, PassRequest, pass_request
 from .visibility import DRAW, HIDDEN, HOLDOUT, LayerVisibility, casts_shadow
 
@@ -283,8 +283,6 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     snapshot.skipped[:] = [s for s in snapshot.skipped if not (s["object"] in quiet and s["reason"] == NO_GEOMETRY)]
     if probes:
         snapshot.warnings.append(LIGHT_PROBES)
-    shadowed = any(light.casts_shadow for light in (*snapshot.suns, *snapshot.local_lights))
-    snapshot.warnings.extend(transparent_shadow_notes(snapshot.objects, shadowed))
     if shutter is not None and sampling.render_samples <= 1:
         snapshot = replace(snapshot, motion=motion.FrameMotion(shutter))  # (a warning: it needs more samples)
     elif shutter is not None:

@@ -1,7 +1,6 @@
 """What of a scene Shader Demo does not draw, named in the frame's warnings (or its `skipped` list) so
 no image is silently wrong: Freestyle, a view layer's samples,
-world volumes, particle hair, volumes, Grease Pencil, light probes, opaque shadows of transparent
-materials (what a light says that is not drawn is named by scene/lights.py: not_drawn).
+world volumes, particle hair, volumes, Grease Pencil, light probes (what a light says that is not drawn is named by scene/lights.py: not_drawn).
 docs/manual.md's "Every scene feature" table lists what each feature becomes; the materials' own (Principled layers, normal inputs, volumes) are named by
 scene/materials.py. Every value is read through the boundary (its Blender limits)."""
 
@@ -77,21 +76,3 @@ def hair_notes(ob, view_layer) -> list[dict]:
                         "reason": f"particle system '{system.name}' (hair, {len(system.particles)} strands) is not "
                                   "drawn"})
     return out
-
-
-def transparent_shadow_notes(objects, shadowed: bool) -> list[str]:
-    """One line per material of a shadow-casting object whose alpha is below 1 (or from an image, or
-    clipped) and whose Transparent Shadows is on, when a light casts shadows: its shadow is the whole
-    surface's (EEVEE's transparent shadows are not drawn; with the setting off EEVEE's is the same)."""
-    if not shadowed:
-        return []
-    names = {}
-    for ob in objects:
-        if not ob.visible_shadow or not ob.values.shadows.cast:
-            continue
-        for look in ob.materials:
-            if look.drawn and look.transparent_shadow and (
-                    look.base_color[3] < 1.0 or look.alpha_from_image or look.blend == "CLIP"):
-                names.setdefault(look.name, None)
-    return [f"material '{name}': its shadow is cast by the whole surface (transparent shadows are not drawn)"
-            for name in names]

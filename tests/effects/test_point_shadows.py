@@ -49,9 +49,9 @@ def test_the_startup_scene_has_eevees_point_light_shadow(addon, startup_with_flo
     assert eevee.sum() > 0.05 * eevee.size  # a region worth comparing (EEVEE: ~9 % of the lower half)
     assert iou >= 0.95, iou
     stats = addon.last_frame_stats()
-    # its Radius (0.1) softens EEVEE's shadow edge; ours is hard, and says so (scene/lights.py: not_drawn)
-    assert [m["light"] for m in stats["shadow_maps"]] == ["Light"] and stats["warnings"] == [
-        "light 'Light': shadow_soft_size = 0.1 (a soft shadow) is not drawn: its shadow is hard"]
+    # its Radius (0.1) softens EEVEE's shadow edge and ours (effects/shadows/softness.py), without a warning
+    assert [(m["light"], m["soft"], m["light_size"]) for m in stats["shadow_maps"]] == [("Light", True, pytest.approx(0.1))]
+    assert stats["warnings"] == []
 
 
 def test_a_box_shadows_the_floor_under_it_as_in_eevee(addon, scene, tmp_path):

@@ -51,9 +51,12 @@ def cube(scene, name="Cube", size=1.0, **kwargs):
     return mesh_object(scene, name, lambda bm: bmesh.ops.create_cube(bm, size=size, calc_uvs=True), **kwargs)
 
 
-def sun(scene, name, color, direction_to_light, strength=1.0, shadow=False):
-    """A sun; shadows off unless asked (Blender's default is on), so tests run only what they test."""
-    return add_sun(scene, name, color, direction_to_light, strength, shadow)
+def sun(scene, name, color, direction_to_light, strength=1.0, shadow=False, angle=0.0):
+    """A sun; shadows off unless asked (Blender's default is on) and hard unless given an Angle (Blender's
+    default 0.526 degrees is a soft shadow), so tests run only what they test."""
+    ob = add_sun(scene, name, color, direction_to_light, strength, shadow)
+    ob.data.angle = angle
+    return ob
 
 
 def unit(v):

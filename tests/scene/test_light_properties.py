@@ -210,9 +210,9 @@ def test_factors_and_exposure_through_rna_nan(addon, plane):
 
 
 def test_what_is_not_drawn_is_named(addon, plane):
-    """A sun's Angle above its default and a spot's Radius with a shadow drawn (soft shadows: drawn
-    hard), a shadow's Filter radius, a spot's Square cone: one warning each naming the light and the
-    property. At their defaults, or with no shadow drawn, none."""
+    """A shadow's Filter radius, a spot's Square cone: one warning each naming the light and the
+    property. At their defaults, or with no shadow drawn, none; a sun's Angle and a spot's Radius are
+    drawn (soft shadows: tests/effects/test_soft_shadows.py), never warned."""
     sun = cases.add_property_light(plane, dict(kind="SUN", props={}))
     spot = cases.add_property_light(plane, dict(kind="SPOT", props={}))
     for ob in (sun, spot):
@@ -227,8 +227,7 @@ def test_what_is_not_drawn_is_named(addon, plane):
     value(addon, plane)
     warnings = addon.last_frame_stats()["warnings"]
     assert sorted(w.split(" = ")[0] for w in warnings) == sorted([
-        f"light '{sun.name}': angle", f"light '{spot.name}': shadow_filter_radius",
-        f"light '{spot.name}': shadow_soft_size", f"light '{spot.name}': use_square"]), warnings
+        f"light '{spot.name}': shadow_filter_radius", f"light '{spot.name}': use_square"]), warnings
     assert all(" is not drawn: " in w for w in warnings)
     for ob in (sun, spot):
         ob.data.use_shadow = False  # no shadow drawn: its softness and filter say nothing

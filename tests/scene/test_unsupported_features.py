@@ -70,12 +70,6 @@ def _grease_pencil(scene):
     link(scene, "Sketch", data)
 
 
-def _transparent_shadow(scene):
-    ob = _principled(scene, "Tinted", 0.6, Alpha=0.5)
-    ob.data.materials[0].surface_render_method = "BLENDED"
-    next(o for o in scene.objects if o.type == "LIGHT" and o.data.type == "SUN").data.use_shadow = True
-
-
 # feature -> (what builds it in the plain scene, a text its warning or skipped note holds); each note names
 # the owner (object, material, light, camera, world, scene or view layer) and the feature
 FEATURES = {
@@ -98,7 +92,6 @@ FEATURES = {
                              "object 'Mist': material 'Mist fog' has only a Volume output"),
     "a node not read (Glass BSDF)": (lambda s: _plane(s, "Bottle", 0.6, _fallback("ShaderNodeBsdfGlass", "Bottle")),
                                      "material 'Bottle': node 'Glass BSDF'"),
-    "transparent shadow": (_transparent_shadow, "material 'Tinted': its shadow is cast by the whole surface"),
     "Mesh to Volume": (cases.mesh_to_volume, "object 'Cloud': its volume (material 'Cloud fog') is not drawn"),
     "particle hair": (cases.particle_hair, "Furry: particle system 'Fur' (hair, 300 strands) is not drawn"),
     "Grease Pencil": (_grease_pencil, "Sketch: Grease Pencil objects are not drawn"),
@@ -109,10 +102,6 @@ FEATURES = {
     "area light": (lambda s: _light(s, "Panel", "AREA"), "light 'Panel' is an area light"),
     # a light's temperature, exposure, factors and linking are drawn (tests/scene/test_light_properties.py,
     # tests/effects/test_light_linking.py); what of a light is not drawn is named by scene/lights.py
-    "a sun's soft shadow": (lambda s: _light(s, "Wide", "SUN", angle=math.radians(5.0)),
-                            "light 'Wide': angle = 5 deg (a soft shadow) is not drawn"),
-    "a spot's soft shadow": (lambda s: _light(s, "Big", "SPOT", shadow_soft_size=0.25),
-                             "light 'Big': shadow_soft_size = 0.25 (a soft shadow) is not drawn"),
     "a square spot": (lambda s: _light(s, "Square", "SPOT", use_square=True),
                       "light 'Square': use_square = True (a square cone) is not drawn"),
 }

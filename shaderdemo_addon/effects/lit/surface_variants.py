@@ -46,6 +46,7 @@ class ShadowKey:
     cascaded: int = 0  # a bit per slot whose map takes the cascade path
     blend_bands: bool = False  # the second lookup in cascade bands, only when there are bands
     cube: int = 0  # a bit per slot whose map is a point light's six faces
+    soft: int = 0  # a bit per slot whose light has a size (soft shadows: effects/shadows ShadowMap.soft)
 
 
 @dataclass(frozen=True)
@@ -96,6 +97,8 @@ class SurfaceVariant:
                     out.append("SHADOW_BLEND_BANDS")
             if self.shadows.cube:
                 out.append(("SHADOW_CUBE", str(self.shadows.cube)))
+            if self.shadows.soft:
+                out.append(("SHADOW_SOFT", str(self.shadows.soft)))
         return tuple(out)
 
     @property
@@ -108,6 +111,8 @@ class SurfaceVariant:
                 parts += ["bands"] if self.shadows.blend_bands else []
             if self.shadows.cube:
                 parts.append(f"cube={self.shadows.cube}")
+            if self.shadows.soft:
+                parts.append(f"soft={self.shadows.soft}")
         parts += [t if t != CASCADE_TARGET else f"{t}={self.cascade_output_slot}" for t in self.outputs]
         if self.render_passes is not None:
             parts += ["=".join(d) if isinstance(d, tuple) else d.lower() for d in self.render_passes.defines()]
@@ -164,7 +169,8 @@ def shadow_key(plan) -> ShadowKey:
     cascaded = sum(1 << m.slot for m in maps if m.cascaded)
     bands = any(c.blend > 0 for m in maps if m.cascaded for c in m.cascades)
     cube = sum(1 << m.slot for m in maps if m.is_point)
-    return ShadowKey(len(maps), maps[0].filter_code, cascaded, bands and cascaded != 0, cube)
+    soft = sum(1 << m.slot for m in maps if m.soft)
+    return ShadowKey(len(maps), maps[0].filter_code, cascaded, bands and cascaded != 0, cube, soft)
 
 
 def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passes: PassWrites | None = None) -> SurfaceVariant:
@@ -210,6 +216,12 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
             cascaded = ((1 << shadows) - 1) & ~cube
             keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[0], cascaded, cascaded != 0, cube),
                                     output_sets[-1]))
+    for shadows in (1, max(shadow_counts)):  # soft shadows: every slot soft, on each kind of map, each filter
+        every = (1 << shadows) - 1
+        for shadow_filter in shadow_filters:
+            keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter, soft=every)))
+        keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[-1], every & 5, True, every & 2,
+                                                         every), output_sets[-1]))
     for filler in fillers:
         keys.add(SurfaceVariant(family, 1, 1, fillers=(filler,)))
     if fillers:

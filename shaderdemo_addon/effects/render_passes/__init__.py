@@ -45,6 +45,7 @@ SURFACE_OUTPUTS = (
     ("SHADOW", "pass_shadow", (("Shadow", (0, 1, 2)),), AVERAGE),
 )
 SHADOW_MAPS = "pass_shadow_maps"  # a shadow map's factor in the component of its slot
+SHADOW_MAP_COMPONENTS = 4  # the first four maps' factors (surface_lib.glsl: out_pass_shadow_maps)
 MAX_OUTPUTS = 6  # colour attachments a framebuffer of the gpu module takes
 FALLOFF_EXPONENTS = {"QUADRATIC": 2.0, "LINEAR": 1.0, "INVERSE_QUADRATIC": 0.5}
 
@@ -115,6 +116,10 @@ def _surface_outputs(snapshot, plan, graph, asked) -> list[tuple]:
             outputs.append((output, target))
             plan.pass_outputs.extend(PassOutput(name, target, components, samples) for name, components in made)
     maps = [m for m in plan.shadow_maps if SHADOW_FACTOR_PREFIX + m.source.name in asked]
+    plan.warnings.extend(f"render pass '{SHADOW_FACTOR_PREFIX + m.source.name}' is not written: only the first "
+                         f"{SHADOW_MAP_COMPONENTS} shadow maps have a factor pass" for m in maps
+                         if m.slot >= SHADOW_MAP_COMPONENTS)
+    maps = [m for m in maps if m.slot < SHADOW_MAP_COMPONENTS]
     if maps:
         outputs.append(("SHADOW_MAPS", SHADOW_MAPS))
         plan.pass_outputs.extend(PassOutput(SHADOW_FACTOR_PREFIX + m.source.name, SHADOW_MAPS, (m.slot,)) for m in maps)

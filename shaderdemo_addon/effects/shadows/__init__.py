@@ -28,15 +28,14 @@ import numpy as np
 
 from ...draw.composition import composition
 from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, object_vertex_glsl, scene_shader_info
-from ...core.cache_lifetime import ExpiresUnusedEntries
 from ...draw.frame_graph import FRAME, SAMPLE, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
-from . import cascades, point_faces
+from . import alpha_casters, cascades, point_faces, softness
+from .shadow_cache import DEPTH_FORMAT, ShadowCache
 
 FILTER_CODES = glsl_enum("SHADOW_FILTER", {"NONE": 0, "PCF3": 1, "PCF5": 2, "POISSON": 3})  # GLSL: SHADOW_FILTER_PCF3
 MAX_SPOT_FOV = math.radians(170.0)  # a wider spot is clipped: points outside its frustum are lit
-DEPTH_FORMAT = "DEPTH_COMPONENT32F"
 
 
 def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
@@ -48,7 +47,7 @@ def _build_depth_shader() -> gpu.types.GPUShaderCreateInfo:
     return info
 
 
-SHADERS = {"shadow_depth": _build_depth_shader}
+SHADERS = {"shadow_depth": _build_depth_shader, "shadow_depth_alpha": alpha_casters.build_shader}
 OBJECT_DATA = (("VEC4", "shadow_receiver"),)  # x: 1 where the object receives shadows (shadow_lib.glsl)
 
 
@@ -98,6 +97,8 @@ class ShadowMap:
     source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
     per_sample: bool = False  # a caster moves during the shutter: drawn again for every sample
+    light_size: float = 0.0  # a sun's tan(angle / 2), a spot's or point's radius (softness.py)
+    soft: bool = False  # its penumbra can reach past the hard filter: the soft lookup is compiled in
 
     @property
     def columns(self) -> int:
@@ -128,7 +129,7 @@ class ShadowMap:
     def describe(self) -> dict:
         """What the stats say of this map."""
         return {"light": self.light, "rendered": self.needs_render, "resolution": self.resolution,
-                "size": list(self.size),
+                "size": list(self.size), "soft": self.soft, "light_size": self.light_size,
                 "cascades": [{"index": c.index, "from": c.start, "to": c.end, "blend": c.blend,
                               "world_size": c.world_size, "texel_world": c.texel_world,
                               "casters": len(self.casters[c.index]),
@@ -219,57 +220,6 @@ def fit_spot(light, receiver_corners, caster_corners):
     return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
 
 
-class ShadowCache(ExpiresUnusedEntries):
-    stat_name = "shadow_maps"  # its count in the stats' `cached`
-
-    """Depth textures kept across frames and render paths, keyed by (scene, light, slot): a map is
-    re-rendered only when what it shows changed. Unused maps (a deleted light, a scene no longer
-    rendered) go after a while (ExpiresUnusedEntries)."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self._maps: dict[tuple, list] = {}  # (scene, light, slot) -> [content key, texture, use stamp, name]
-        self._fits: dict[tuple, tuple] = {}  # (scene, light) -> (what the fit depends on, the sun's cascades)
-
-    def fit(self, key: tuple, depends_on: bytes, fit):
-        """A sun's cascades: the last frame's when nothing they depend on changed (a still camera
-        fits nothing), else fit() again."""
-        cached = self._fits.get(key)
-        if cached is not None and cached[0] == depends_on:
-            return cached[1]
-        fits = fit()
-        self._fits[key] = (depends_on, fits)
-        return fits
-
-    def texture(self, key: tuple, content: tuple, size: tuple[int, int], name: str):
-        """(depth texture of `size`, whether it must be rendered this frame)."""
-        cached = self._maps.get(key)
-        if cached is not None and cached[0] == content:
-            cached[2] = self.use_stamp()
-            return cached[1], False
-        if cached is not None and (cached[1].width, cached[1].height) == tuple(size):
-            texture = cached[1]  # same size, new content: draw into it again
-        else:
-            texture = gpu.types.GPUTexture(tuple(size), format=DEPTH_FORMAT)
-        self._maps[key] = [content, texture, self.use_stamp(), name]
-        return texture, True
-
-    def end_frame(self) -> None:
-        now = time.monotonic()
-        for key, (_content, _texture, stamp, name) in list(self._maps.items()):
-            if self.unused_long_enough(stamp, now):
-                del self._maps[key]
-                self._fits.pop(key[:2], None)
-                self.freed_this_frame.append(f"shadow map of {name}")
-
-    def __len__(self) -> int:
-        return len(self._maps)
-
-    def clear(self) -> None:
-        self._maps.clear()
-        self._fits.clear()
-
-
 _CORNER_BITS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
 
 
@@ -299,13 +249,14 @@ Cache = ShadowCache  # the renderer keeps one across frames and hands it to plan
 def plan(snapshot, frame_plan, cache: ShadowCache) -> None:
     """The frame's shadow maps, in slot order, into the plan (lit, the inspector and the depth
     passes read them there)."""
-    frame_plan.shadow_maps = plan_maps(snapshot, cache, frame_plan.warnings, frame_plan.changing)
+    frame_plan.shadow_maps = plan_maps(snapshot, cache, frame_plan.warnings, frame_plan.changing, frame_plan.samples)
 
 
-def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()) -> list[ShadowMap]:
+def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset(), samples: int = 1) -> list[ShadowMap]:
     """Decide this frame's shadow maps (at most MAX_SHADOWS), each with its slot and its light: a
     sun's cascades follow the camera (fitted to the receivers it sees), a spot's map its cone;
-    `changing`: the objects drawn differently per sample (a map they cast into is drawn per sample)."""
+    `changing`: the objects drawn differently per sample (a map they cast into is drawn per sample, as
+    one a dithered caster casts into in a frame of several `samples`)."""
     receivers = [o for o in snapshot.objects if o.values.shadows.receive and o.entry.arrays.triangle_count]
     casters = [o for o in (*snapshot.objects, *snapshot.holdouts, *snapshot.shadow_only)
                if o.values.shadows.cast and o.visible_shadow and o.entry.arrays.triangle_count]
@@ -319,7 +270,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
     receiver_corners = receiver_boxes.reshape(-1, 3)
     settings = snapshot.values.shadows
     caster_key = tuple((o.entry.version, o.model.tobytes(), composition().vertex_state(o),
-                        tuple((m.drawn, m.shadow_backface_culling) for m in o.materials)) for o in casters)
+                        tuple((m.drawn, m.shadow_backface_culling, alpha_casters.key(m)) for m in o.materials))
+                  for o in casters)
     view_distance = tuple(float(v) for v in -snapshot.camera.view[2])  # -(view @ p).z
     limit = gpu.capabilities.max_texture_size_get()
     maps = []
@@ -368,9 +320,11 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
         slot = len(maps)
         key = (resolution, tuple(c.view_projection.round(9).tobytes() for c in fits),
                tuple(m.tobytes() for m in members), caster_key)
-        per_sample = any(casters[i].index in changing for m in members for i in m)
+        per_sample = any(casters[i].index in changing or (samples > 1 and any(map(alpha_casters.dithered,
+                                                                                  casters[i].materials)))
+                         for m in members for i in m)
         if per_sample:
-            key += (object(),)  # it ends holding the last sample's casters: never reused
+            key += (object(),)  # it ends holding the last sample's casters or dither: never reused
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
@@ -379,6 +333,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
                            view_distance=view_distance, per_sample=per_sample,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
                                                                  else light.position)[:3]))
+        shadow.light_size = softness.light_size(light)
+        shadow.soft = softness.reaches_past(shadow.light_size, fits, not is_sun, FILTER_RADIUS[settings.filter])
         shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, shadow.size,
                                                              light.name)
         maps.append(shadow)
@@ -411,32 +367,44 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
     return result
 
 
+def _bind_plain(shader, matrix):
+    shader.bind()
+    shader.uniform_float("light_view_projection", matrix)
+    return shader
+
+
 def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
     """Every cascade into its tile of the map (the viewport picks the tile; clipping keeps each
     cascade inside it), each drawing only the casters that reach it; a sun's cascades are timed."""
     shader = ctx.shaders.get("shadow_depth")
+    sample = ctx.sample.index if ctx.sample is not None else 0
     fb = gpu.types.GPUFrameBuffer(depth_slot=shadow.texture)
     width, height = shadow.size
     shadow.cascade_ms = []
     with fb.bind():
         set_pass_state(fb, width, height, depth_test="LESS_EQUAL", depth_write=True)
         fb.clear(depth=1.0)
-        shader.bind()
         for cascade in shadow.cascades:
             start = time.perf_counter()
             x, y = shadow.tile_origin(cascade.index)
             gpu.state.viewport_set(x, y, shadow.resolution, shadow.resolution)
-            shader.uniform_float("light_view_projection", cascade.view_projection.T.ravel().tolist())
+            matrix = cascade.view_projection.T.ravel().tolist()
+            drawn_with, bound = _bind_plain(shader, matrix), None  # bound: the look whose alpha is set
             for ob in shadow.casters[cascade.index]:
-                shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
                 for material, batch in mesh_buffers(ctx.meshes, ob.entry, ob.name).triangle_batches.items():
                     look = ob.material(material)
                     if not look.drawn:  # a volume casts no surface shadow
                         continue
+                    wanted = look if alpha_casters.casts_alpha(look) else None
+                    if wanted is not bound:  # only a material with alpha pays for the UVs and the image
+                        drawn_with = _bind_plain(shader, matrix) if wanted is None else \
+                            alpha_casters.bind(ctx, look, matrix, sample)
+                        bound = wanted
+                    drawn_with.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
                     # Backface Culling > Shadow: faces turned away from the light cast nothing
                     gpu.state.face_culling_set(("FRONT" if ob.mirrored else "BACK") if look.shadow_backface_culling
                                                else "NONE")
-                    batch.draw(shader)
+                    batch.draw(drawn_with)
                     ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
                 gpu.state.face_culling_set("NONE")
             if shadow.is_sun:

@@ -111,10 +111,82 @@ float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
 #  endif
 }
 
+/* Soft shadows from the light's size (PCSS: percentage-closer soft shadows), compiled in for the slots
+ * of SHADOW_SOFT (a bit per slot, compile-time: a scene without a light of size costs nothing). `size`
+ * is the light's (depth[].w: a sun's tan(angle / 2), a spot's or point's radius); the penumbra of a
+ * blocker at distance z_b over a receiver at z_r is, in texels of the receiver's map,
+ *   orthographic (sun):  size (z_r - z_b) / texel_world
+ *   perspective:         size (z_r - z_b) / z_b / (texel at unit distance x z_r)
+ * (texel_world: depth[].z, times z_r in perspective). A blocker search
+ * over the largest such disc (blockers at the near plane) averages the blockers' distances; the filter
+ * then compares over a disc of the penumbra's radius. Where either is within the hard filter's reach,
+ * or the search finds no blocker, the hard filter decides (a light of size 0, a receiver touching its
+ * occluder: exactly the hard shadow). Both discs are capped (SHADOW_SOFT_MAX_TEXELS): a huge light or a
+ * sun's angle near 180 degrees is a wide but finite penumbra. */
+#define SHADOW_SOFT_SEARCH_TAPS 16
+#define SHADOW_SOFT_FILTER_TAPS 32
+#define SHADOW_SOFT_MAX_TEXELS 48.0
+
+/* Point i of n on a Vogel (golden-angle) disc of radius 1: even cover for any n. */
+vec2 shadow_disc(int i, int n)
+{
+  float r = sqrt((float(i) + 0.5) / float(n));
+  float a = float(i) * 2.39996323;
+  return r * vec2(cos(a), sin(a));
+}
+
+/* The penumbra's radius in texels for a blocker at linear distance z_b (0 for one past the receiver). */
+float shadow_penumbra_texels(float scale, float perspective, float z_r, float z_b)
+{
+  float spread = scale * max(z_r - z_b, 0.0) / ((perspective > 0.5) ? max(z_b, 1e-30) : 1.0);
+  return min(spread, SHADOW_SOFT_MAX_TEXELS); /* NaN fails the callers' > tests: the hard filter */
+}
+
+float shadow_soft_compare(sampler2D map, vec2 uv, float receiver, vec4 tile, vec4 depth, float perspective,
+                          float tan_theta)
+{
+  float hard = float(SHADOW_FILTER == SHADOW_FILTER_PCF5 || SHADOW_FILTER == SHADOW_FILTER_POISSON ? 2 :
+                     (SHADOW_FILTER == SHADOW_FILTER_PCF3 ? 1 : 0));
+  float near = depth.x, far = depth.y;
+  float z_r = shadow_linear_depth(near, far, perspective, receiver);
+  float texel_world = depth.z * ((perspective > 0.5) ? z_r : 1.0); /* a texel's width at the receiver */
+  float scale = depth.w / max(texel_world, 1e-30);
+  float search = shadow_penumbra_texels(scale, perspective, z_r, near);
+  if (!(search > hard + 0.5)) {
+    return shadow_compare(map, uv, receiver, tile);
+  }
+  vec2 texel_position = tile.xy + uv * tile.z;
+  ivec2 first = ivec2(tile.xy);
+  ivec2 last = first + ivec2(int(tile.z) - 1);
+  /* a slanted receiver drops across a wide disc: compare it lower by its slope over the disc */
+  float slope = min(tan_theta, 2.0) * texel_world;
+  float searched = shadow_window_depth(near, far, perspective, z_r - slope * search);
+  float blockers = 0.0, blocker_depth = 0.0;
+  for (int i = 0; i < SHADOW_SOFT_SEARCH_TAPS; i++) {
+    ivec2 t = clamp(ivec2(texel_position + shadow_disc(i, SHADOW_SOFT_SEARCH_TAPS) * search), first, last);
+    float stored = texelFetch(map, t, 0).r;
+    if (stored < searched) {
+      blockers += 1.0;
+      blocker_depth += shadow_linear_depth(near, far, perspective, stored);
+    }
+  }
+  float radius = (blockers > 0.5) ? shadow_penumbra_texels(scale, perspective, z_r, blocker_depth / blockers) : 0.0;
+  if (!(radius > hard + 0.5)) {
+    return shadow_compare(map, uv, receiver, tile);
+  }
+  float compared = shadow_window_depth(near, far, perspective, z_r - slope * radius);
+  float lit = 0.0;
+  for (int i = 0; i < SHADOW_SOFT_FILTER_TAPS; i++) {
+    ivec2 t = clamp(ivec2(texel_position + shadow_disc(i, SHADOW_SOFT_FILTER_TAPS) * radius), first, last);
+    lit += (compared <= texelFetch(map, t, 0).r) ? 1.0 : 0.0;
+  }
+  return lit / float(SHADOW_SOFT_FILTER_TAPS);
+}
+
 /* A single map (a spot's perspective one, or a sun's without cascades): its matrix and tile 0. The
  * biases are in its texels (at unit distance for a spot: scaled by the distance). */
 float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, float sin_theta,
-                           float tan_theta)
+                           float tan_theta, bool soft)
 {
   float perspective = s.info.x;
   vec4 probe = s.light_view_projection * vec4(world_position, 1.0);
@@ -134,6 +206,9 @@ float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec
   float receiver = shadow_window_depth(
       near, far, perspective,
       shadow_linear_depth(near, far, perspective, window_depth) - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  if (soft) {
+    return shadow_soft_compare(map, uv, receiver, s.tile[0], s.depth[0], perspective, tan_theta);
+  }
   return shadow_compare(map, uv, receiver, s.tile[0]);
 }
 
@@ -142,7 +217,7 @@ float shadow_single_lookup(sampler2D map, ShadowData s, vec3 world_position, vec
  * read at (d_(a+1), d_(a+2)) / |d_a|; the distance along that axis is the face's depth. Biases are in
  * texels at that distance (depth[0].z: a texel at unit distance). */
 float shadow_cube_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, float sin_theta,
-                         float tan_theta)
+                         float tan_theta, bool soft)
 {
   float side = s.tile[0].z;
   vec3 offset = world_position - s.light.xyz;
@@ -164,13 +239,16 @@ float shadow_cube_lookup(sampler2D map, ShadowData s, vec3 world_position, vec3 
   float near = s.depth[0].x;
   float texel_world = s.depth[0].z * major;
   float receiver = shadow_window_depth(near, far, 1.0, major - (s.bias.x + s.bias.y * tan_theta) * texel_world);
+  if (soft) {
+    return shadow_soft_compare(map, uv, receiver, tile, s.depth[0], 1.0, tan_theta);
+  }
   return shadow_compare(map, uv, receiver, tile);
 }
 
 /* One cascade of a sun: light space (the sun's rotation) scaled and offset into its clip space.
  * Its values are selected from constant-index reads (see the top of this file). */
 float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_position, vec3 light_normal,
-                            float sin_theta, float tan_theta)
+                            float sin_theta, float tan_theta, bool soft)
 {
   vec4 scale = s.cascade_scale[0], offset = s.cascade_offset[0], depth = s.depth[0], tile = s.tile[0];
   if (c >= 1) {
@@ -191,11 +269,15 @@ float shadow_cascade_lookup(sampler2D map, ShadowData s, int c, vec3 light_posit
   }
   /* orthographic: window depth is linear in distance, so the bias is a plain offset */
   float receiver = window_depth - (s.bias.x + s.bias.y * tan_theta) * texel_world / max(depth.y - depth.x, 1e-30);
+  if (soft) {
+    return shadow_soft_compare(map, uv, receiver, tile, depth, 0.0, tan_theta);
+  }
   return shadow_compare(map, uv, receiver, tile);
 }
 
 /* 1 where the light reaches world_position, 0 in shadow, in between at filtered edges. */
-float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded, bool cube)
+float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, vec3 normal, bool cascaded, bool cube,
+                            bool soft)
 {
   vec3 to_light = (s.light.w > 0.5) ? safe_normalize(s.light.xyz - world_position, normal) : s.light.xyz;
   float cos_theta = clamp(dot(normal, to_light), 0.0, 1.0);
@@ -205,10 +287,10 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   float sin_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0));
   float tan_theta = min(sin_theta / max(cos_theta, 1e-3), 10.0);
   if (cube) {
-    return shadow_cube_lookup(map, s, world_position, normal, sin_theta, tan_theta);
+    return shadow_cube_lookup(map, s, world_position, normal, sin_theta, tan_theta, soft);
   }
   if (!cascaded) {
-    return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta);
+    return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta, soft);
   }
   /* the sun's cascade for the point's view distance; in a blend band, faded into the next one */
   float distance = shadow_view_distance(s, world_position);
@@ -218,12 +300,13 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   }
   vec3 light_position = mat3(s.light_view) * world_position + s.light_view[3].xyz;
   vec3 light_normal = mat3(s.light_view) * normal;
-  float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta);
+  float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta, soft);
 #  ifdef SHADOW_BLEND_BANDS /* compile-time: llvmpipe runs the band's lookup for every pixel, band or not */
   float band = s.blend[c]; /* 0 for the last cascade */
   if (band > 0.0 && distance > s.splits[c] - band) {
     float t = (distance - (s.splits[c] - band)) / band;
-    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta), t);
+    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta, soft),
+              t);
   }
 #  endif
   return lit;
@@ -250,6 +333,15 @@ vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
 #ifndef SHADOW_CASCADED
 #  define SHADOW_CASCADED 0
 #endif
+#ifndef SHADOW_SOFT
+#  define SHADOW_SOFT 0 /* bit i: slot i's light has a size (soft shadows), compile-time */
+#endif
+
+/* Slot i's visibility, its sampler and paths chosen at compile time. */
+#define SHADOW_SLOT(i) \
+  shadow_visible[i] = shadow_map_visibility(shadow_map_##i, frame.shadows[i], world_position, normal, \
+                                            (SHADOW_CASCADED & (1 << i)) != 0, (SHADOW_CUBE & (1 << i)) != 0, \
+                                            (SHADOW_SOFT & (1 << i)) != 0)
 
 /* Fill shadow_visible[] for this point: once per pixel, before the light loops. */
 void compute_shadows(vec3 world_position, vec3 normal)
@@ -259,23 +351,27 @@ void compute_shadows(vec3 world_position, vec3 normal)
     shadow_visible[i] = 1.0;
   }
   if (object_data.shadow_receiver.x > 0.5) { /* effects/shadows: OBJECT_DATA */
-    shadow_visible[0] = shadow_map_visibility(shadow_map_0, frame.shadows[0], world_position, normal,
-                                              (SHADOW_CASCADED & 1) != 0,
-                                              (SHADOW_CUBE & 1) != 0);
+    SHADOW_SLOT(0);
 #  if SHADOW_COUNT > 1
-    shadow_visible[1] = shadow_map_visibility(shadow_map_1, frame.shadows[1], world_position, normal,
-                                              (SHADOW_CASCADED & 2) != 0,
-                                              (SHADOW_CUBE & 2) != 0);
+    SHADOW_SLOT(1);
 #  endif
 #  if SHADOW_COUNT > 2
-    shadow_visible[2] = shadow_map_visibility(shadow_map_2, frame.shadows[2], world_position, normal,
-                                              (SHADOW_CASCADED & 4) != 0,
-                                              (SHADOW_CUBE & 4) != 0);
+    SHADOW_SLOT(2);
 #  endif
 #  if SHADOW_COUNT > 3
-    shadow_visible[3] = shadow_map_visibility(shadow_map_3, frame.shadows[3], world_position, normal,
-                                              (SHADOW_CASCADED & 8) != 0,
-                                              (SHADOW_CUBE & 8) != 0);
+    SHADOW_SLOT(3);
+#  endif
+#  if SHADOW_COUNT > 4
+    SHADOW_SLOT(4);
+#  endif
+#  if SHADOW_COUNT > 5
+    SHADOW_SLOT(5);
+#  endif
+#  if SHADOW_COUNT > 6
+    SHADOW_SLOT(6);
+#  endif
+#  if SHADOW_COUNT > 7
+    SHADOW_SLOT(7);
 #  endif
   }
 #endif

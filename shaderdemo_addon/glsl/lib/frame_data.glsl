@@ -1,7 +1,7 @@
 /* Uniform blocks shared by every pass (std140; packed by frame_data.py). */
 #define MAX_SUNS 32
 #define MAX_LOCAL_LIGHTS 16
-#define MAX_SHADOWS 4
+#define MAX_SHADOWS 8
 #define MAX_CASCADES 4
 
 struct SunLight {
@@ -31,7 +31,8 @@ struct ShadowData {
   vec4 cascade_scale[MAX_CASCADES];  /* xyz: cascade clip = light space x scale + offset */
   vec4 cascade_offset[MAX_CASCADES];
   vec4 depth[MAX_CASCADES];  /* x: near, y: far (along the light), z: world size of a texel (at unit
-                                distance for a spot), w: unused */
+                                distance for a spot), w: the light's size (a sun's tan(angle / 2), a
+                                spot's or point's radius; 0: hard) */
   vec4 tile[MAX_CASCADES];   /* xy: first texel of the cascade's tile in the map, z: tile side in texels */
   vec4 splits;     /* view distance where cascade i ends (unused cascades: 3e38) */
   vec4 blend;      /* width of the band before splits[i] in which cascade i fades into cascade i + 1 */
