@@ -182,6 +182,7 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
             levels = shadow.get("cascades", [])
             kind = f"{len(levels)} cascades" if levels else "1 map"
             state = "rendered" if shadow["rendered"] else "re-used"
+            state += ", soft" if shadow.get("soft") else ""  # the soft lookup compiled in for it
             col = layout.column(align=True)
             col.label(text=f"{shadow['light']}: {kind}, {shadow['size'][0]} x {shadow['size'][1]}, {state}",
                       icon="LIGHT_SUN" if levels else "LIGHT_SPOT")

@@ -11,6 +11,8 @@ from typing import Callable
 # Light counts that compile differently: none (the code is left out), one, several (a loop), the most.
 SUN_COUNT_CLASSES = (0, 1, 2)
 LOCAL_LIGHT_COUNT_CLASSES = (0, 1, 2)
+# Shadow-map counts: one, two, four (a slot's block repeats unchanged past the first), the most.
+SHADOW_COUNT_CLASSES = (1, 2, 4)
 
 
 def every_shader() -> dict[str, Callable]:
@@ -26,7 +28,7 @@ def every_shader() -> dict[str, Callable]:
         builders.update(effect.shaders)
     counts = ((*SUN_COUNT_CLASSES, MAX_SUNS), (*LOCAL_LIGHT_COUNT_CLASSES, MAX_LOCAL_LIGHTS))
     for family in (e.module.SURFACE_FAMILY for e in effects.EFFECTS if hasattr(e.module, "SURFACE_FAMILY")):
-        builders.update(every_surface_variant(family, counts, tuple(range(1, MAX_SHADOWS + 1)),
+        builders.update(every_surface_variant(family, counts, (*SHADOW_COUNT_CLASSES, MAX_SHADOWS),
                                               tuple(sorted(shadows.FILTER_CODES.values()))))
         builders.update(render_passes.every_pass_variant(family, 2, 2, MAX_SHADOWS, max(shadows.FILTER_CODES.values())))
     builders["point"] = lambda: shader_bindings.point_shader_info(0.0)  # the frames' shader-binding resync

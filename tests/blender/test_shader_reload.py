@@ -229,9 +229,9 @@ def test_a_missing_folder_is_a_warning_and_the_packaged_shaders_draw(addon, lit_
 
 
 def test_a_copy_that_changes_a_constant_python_shares_is_reported(addon, lit_sphere, shader_folder):
-    edit(shader_folder / "frame_data.glsl", "#define MAX_SHADOWS 4", "#define MAX_SHADOWS 3")
+    edit(shader_folder / "frame_data.glsl", "#define MAX_SHADOWS 8", "#define MAX_SHADOWS 3")
     _image, stats = frame(addon, lit_sphere)
-    assert any(w.startswith("frame_data.glsl:") and "MAX_SHADOWS is 3" in w and "uses 4" in w
+    assert any(w.startswith("frame_data.glsl:") and "MAX_SHADOWS is 3" in w and "uses 8" in w
                for w in stats["warnings"]), stats["warnings"]
 
 

@@ -334,7 +334,8 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun
                                                                  else light.position)[:3]))
         shadow.light_size = softness.light_size(light)
-        shadow.soft = softness.reaches_past(shadow.light_size, fits, not is_sun, FILTER_RADIUS[settings.filter])
+        shadow.soft = softness.reaches_past(shadow.light_size, fits, not is_sun, FILTER_RADIUS[settings.filter],
+                                            resolution)
         shadow.texture, shadow.needs_render = cache.texture((snapshot.scene_uid, light.uid, slot), key, shadow.size,
                                                              light.name)
         maps.append(shadow)

@@ -121,11 +121,12 @@ float shadow_compare(sampler2D map, vec2 uv, float receiver, vec4 tile)
  * over the largest such disc (blockers at the near plane) averages the blockers' distances; the filter
  * then compares over a disc of the penumbra's radius. Where either is within the hard filter's reach,
  * or the search finds no blocker, the hard filter decides (a light of size 0, a receiver touching its
- * occluder: exactly the hard shadow). Both discs are capped (SHADOW_SOFT_MAX_TEXELS): a huge light or a
- * sun's angle near 180 degrees is a wide but finite penumbra. */
+ * occluder: exactly the hard shadow). Both discs are capped at a share of the tile (SHADOW_SOFT_MAX_SHARE,
+ * 128 texels of a 2048 one): a huge light or a sun's angle near 180 degrees is a wide but finite
+ * penumbra. */
 #define SHADOW_SOFT_SEARCH_TAPS 16
 #define SHADOW_SOFT_FILTER_TAPS 32
-#define SHADOW_SOFT_MAX_TEXELS 48.0
+#define SHADOW_SOFT_MAX_SHARE 0.0625
 
 /* Point i of n on a Vogel (golden-angle) disc of radius 1: even cover for any n. */
 vec2 shadow_disc(int i, int n)
@@ -135,11 +136,12 @@ vec2 shadow_disc(int i, int n)
   return r * vec2(cos(a), sin(a));
 }
 
-/* The penumbra's radius in texels for a blocker at linear distance z_b (0 for one past the receiver). */
-float shadow_penumbra_texels(float scale, float perspective, float z_r, float z_b)
+/* The penumbra's radius in texels for a blocker at linear distance z_b (0 for one past the receiver),
+ * in a tile of `side` texels. */
+float shadow_penumbra_texels(float scale, float perspective, float z_r, float z_b, float side)
 {
   float spread = scale * max(z_r - z_b, 0.0) / ((perspective > 0.5) ? max(z_b, 1e-30) : 1.0);
-  return min(spread, SHADOW_SOFT_MAX_TEXELS); /* NaN fails the callers' > tests: the hard filter */
+  return min(spread, side * SHADOW_SOFT_MAX_SHARE); /* NaN fails the callers' > tests: the hard filter */
 }
 
 float shadow_soft_compare(sampler2D map, vec2 uv, float receiver, vec4 tile, vec4 depth, float perspective,
@@ -151,7 +153,7 @@ float shadow_soft_compare(sampler2D map, vec2 uv, float receiver, vec4 tile, vec
   float z_r = shadow_linear_depth(near, far, perspective, receiver);
   float texel_world = depth.z * ((perspective > 0.5) ? z_r : 1.0); /* a texel's width at the receiver */
   float scale = depth.w / max(texel_world, 1e-30);
-  float search = shadow_penumbra_texels(scale, perspective, z_r, near);
+  float search = shadow_penumbra_texels(scale, perspective, z_r, near, tile.z);
   if (!(search > hard + 0.5)) {
     return shadow_compare(map, uv, receiver, tile);
   }
@@ -170,7 +172,8 @@ float shadow_soft_compare(sampler2D map, vec2 uv, float receiver, vec4 tile, vec
       blocker_depth += shadow_linear_depth(near, far, perspective, stored);
     }
   }
-  float radius = (blockers > 0.5) ? shadow_penumbra_texels(scale, perspective, z_r, blocker_depth / blockers) : 0.0;
+  float radius = (blockers > 0.5) ? shadow_penumbra_texels(scale, perspective, z_r, blocker_depth / blockers, tile.z) :
+                                    0.0;
   if (!(radius > hard + 0.5)) {
     return shadow_compare(map, uv, receiver, tile);
   }

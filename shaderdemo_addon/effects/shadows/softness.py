@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 MAX_SUN_HALF_ANGLE = math.radians(89.0)  # a sun's angle up to 180 degrees: tan(angle / 2) stays finite
-MAX_TEXELS = 48.0  # shadow_lib.glsl: SHADOW_SOFT_MAX_TEXELS (the discs' cap)
+MAX_SHARE = 0.0625  # shadow_lib.glsl: SHADOW_SOFT_MAX_SHARE (the discs' cap, a share of the tile's side)
 
 
 def light_size(light) -> float:
@@ -25,19 +25,20 @@ def light_size(light) -> float:
     return max(float(light.soft_size), 0.0)
 
 
-def penumbra_texels(size: float, receiver: float, blocker: float, texel: float, perspective: bool) -> float:
+def penumbra_texels(size: float, receiver: float, blocker: float, texel: float, perspective: bool,
+                    side: int) -> float:
     """float64 mirror of shadow_lib.glsl's shadow_penumbra_texels: the penumbra's radius in texels of a
     blocker at distance `blocker` over a receiver at `receiver` (texel: its world size at distance 1 in
-    perspective, at any distance in orthographic), capped at MAX_TEXELS."""
+    perspective, at any distance in orthographic), capped at MAX_SHARE of the tile's `side`."""
     at_receiver = texel * (receiver if perspective else 1.0)
     spread = size / max(at_receiver, 1e-30) * max(receiver - blocker, 0.0) / (max(blocker, 1e-30) if perspective else 1.0)
-    return min(spread, MAX_TEXELS)
+    return min(spread, side * MAX_SHARE)
 
 
-def reaches_past(size: float, fits, perspective: bool, hard_radius: int) -> bool:
+def reaches_past(size: float, fits, perspective: bool, hard_radius: int, side: int) -> bool:
     """Whether a blocker at the map's near plane can cast a penumbra wider than the hard filter on a
     receiver at its far plane, on any of its tiles (cascades.CascadeFit): else the hard lookup is exact."""
     if not size > 0.0:
         return False
-    widest = max(penumbra_texels(size, c.far, c.near, c.texel_world, perspective) for c in fits)
+    widest = max(penumbra_texels(size, c.far, c.near, c.texel_world, perspective, side) for c in fits)
     return bool(np.isfinite(widest)) and widest > hard_radius + 0.5
