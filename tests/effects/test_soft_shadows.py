@@ -91,4 +91,5 @@ def test_the_last_frame_panel_says_a_map_is_soft(addon, scene, tmp_path):
 
     profile(addon, scene, tmp_path, ("SPOT", 0.5, 1.0, 4.0))
     labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
-    assert any(label.startswith("Light: 1 map, ") and label.endswith(", soft") for label in labels), labels
+    assert any(label.startswith("Light") and ": 1 map, " in label and label.endswith(", soft") for label in labels), \
+        [label for label in labels if "Light" in label]

@@ -70,12 +70,12 @@ def build(scene, case):
 
 def profile(render, scene, occluder) -> np.ndarray:
     """The floor's visibility across the edge (SIZE[0] values, x from -VIEW / 2): render(scene) -> (H, W, 4)."""
-    with_shadow = render(scene)[..., :3].mean(axis=-1)
     occluder.visible_shadow = False
     try:
         without = render(scene)[..., :3].mean(axis=-1)
     finally:
         occluder.visible_shadow = True
+    with_shadow = render(scene)[..., :3].mean(axis=-1)  # last: the frame's stats are the shadow's
     rows = slice(SIZE[1] // 4, SIZE[1] - SIZE[1] // 4)
     return with_shadow[rows].mean(axis=0) / np.maximum(without[rows].mean(axis=0), 1e-12)
 
