@@ -75,7 +75,7 @@ def timing(folder: Path) -> dict:
     case = ("SPOT", 0.5, 1.0, 4.0)
     scene, _ = case_scene(case, "SHADERDEMO")
     scene.render.resolution_x, scene.render.resolution_y = TIMING_SIZE
-    light = scene.objects["Light"].data
+    light = next(ob.data for ob in scene.objects if ob.type == "LIGHT")
     times = {"soft": [], "hard": []}
     for _ in range(5):
         for key, size in (("soft", 0.5), ("hard", 0.0)):
@@ -88,7 +88,7 @@ def timing(folder: Path) -> dict:
     for _ in range(3):
         sd.render.renderer.get_renderer().forget_scene_data()
         render_to_exr(scene, folder / "t.exr")
-        depth.append(sd.last_frame_stats()["ms"]["shadow_depth:Light"])
+        depth.append(sum(v for k, v in sd.last_frame_stats()["ms"].items() if k.startswith("shadow_depth")))
     stats = sd.last_frame_stats()
     return {"f12_ms": {k: statistics.median(v) for k, v in times.items()},
             "f12_ms_spread": {k: [min(v), max(v)] for k, v in times.items()},

@@ -1,7 +1,9 @@
 """Shadow maps for sun and spot lights: a depth pass from each light into a DEPTH_COMPONENT32F
 target, then the surface shaders project each point into light space (divide by w) and
 compare depths in GLSL (shadow_lib.glsl) with constant, slope-scaled and normal-offset
-biases, filtered by none, PCF 3x3, PCF 5x5 or a Poisson disc.
+biases, filtered by none, PCF 3x3, PCF 5x5 or a Poisson disc, and softened by the light's size
+(softness.py: PCSS, compiled in only for a light whose penumbra can pass the filter). A material whose
+shadow goes through its alpha is drawn with its own caster shader (alpha_casters.py).
 
 A sun's map holds 1-4 cascades fitted to what the camera sees (cascades.py), one tile each;
 the shader picks the cascade by the point's view distance and fades between neighbours in a
@@ -96,7 +98,7 @@ class ShadowMap:
     light_view: np.ndarray = field(default_factory=lambda: np.eye(4))  # a sun's world -> light space
     source: object = field(default=None, compare=False, repr=False)  # the snapshot's SunLight or LocalLight
     cascade_ms: list = field(default_factory=list)  # depth-pass milliseconds of each cascade, when rendered
-    per_sample: bool = False  # a caster moves during the shutter: drawn again for every sample
+    per_sample: bool = False  # a caster moves during the shutter, or is dithered: drawn again every sample
     light_size: float = 0.0  # a sun's tan(angle / 2), a spot's or point's radius (softness.py)
     soft: bool = False  # its penumbra can reach past the hard filter: the soft lookup is compiled in
 
