@@ -27,6 +27,7 @@ def visibility(addon, scene, tmp_path, name, samples=8):
 
 @pytest.mark.parametrize("name", list(cases.CASES))
 def test_a_card_with_alpha_shadows_the_floor_as_eevee(addon, scene, tmp_path, name):
+    addon.render.renderer.get_renderer().shaders.clear()  # what this frame compiles
     ours, _card = visibility(addon, scene, tmp_path, name)
     expected = json.loads((DATA / "eevee_soft_shadows.json").read_text())["alpha"][name]
     assert ours == pytest.approx(expected, abs=TOLERANCE)
