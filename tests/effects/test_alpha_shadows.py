@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 
+import bpy
 import pytest
 from helpers import alpha_shadow_cases as cases
 from helpers.paths import DATA
@@ -54,7 +55,6 @@ def test_a_dithered_shadow_converges_over_the_samples(addon, scene, tmp_path):
     """One sample: a single dithered cut, near the alpha; 16: within a few hundredths of it."""
     one, _ = visibility(addon, scene, tmp_path, "half dithered", samples=1)
     assert 0.3 < one < 0.7
-    for ob in list(scene.objects):
-        scene.collection.objects.unlink(ob)
+    bpy.data.batch_remove(list(scene.objects))  # the next case's objects keep their names
     many, _ = visibility(addon, scene, tmp_path, "half dithered", samples=16)
     assert many == pytest.approx(0.5, abs=0.03)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 
+import bpy
 import numpy as np
 import pytest
 from helpers import soft_shadow_cases as cases
@@ -53,8 +54,7 @@ def test_a_light_of_size_zero_stays_hard_and_compiles_no_soft_lookup(addon, scen
     """Its edge within about a pixel, as before soft shadows; no variant with the soft lookup."""
     addon.render.renderer.get_renderer().shaders.clear()
     for case in (("SPOT", 0.0, 1.0, 4.0), ("SUN", 0.0, 0.5, 0.0)):
-        for ob in list(scene.objects):
-            scene.collection.objects.unlink(ob)
+        bpy.data.batch_remove(list(scene.objects))  # the next case's objects keep their names
         visibility = profile(addon, scene, tmp_path, case)
         assert cases.penumbra_width(visibility) < 2.5 * PIXEL
         (shadow,) = addon.last_frame_stats()["shadow_maps"]

@@ -1,5 +1,6 @@
 """A material's look (scene/materials.py) as the surface shaders' inputs: `base_color`, `emission`
-(w: the alpha clip threshold) and `material_mode`, whose bits glsl/lib/surface_lib.glsl reads."""
+(w: the alpha clip threshold) and `material_mode`, whose bits glsl/lib/material_texture.glsl reads (for the
+surfaces and the shadow casters with alpha)."""
 
 from __future__ import annotations
 

@@ -220,8 +220,9 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
         every = (1 << shadows) - 1
         for shadow_filter in shadow_filters:
             keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter, soft=every)))
-        keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[-1], every & 5, True, every & 2,
-                                                         every), output_sets[-1]))
+        cascaded, cube = every & 0b101, every & 0b010  # slots 0 and 2 a sun's cascades, slot 1 a point's faces
+        keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filters[-1], cascaded, True, cube, every),
+                                output_sets[-1]))
     for filler in fillers:
         keys.add(SurfaceVariant(family, 1, 1, fillers=(filler,)))
     if fillers:
