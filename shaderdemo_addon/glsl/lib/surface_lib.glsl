@@ -4,6 +4,7 @@
 
 #include "image_lib.glsl"
 #include "surface_slots.glsl"
+#include "material_texture.glsl"
 
 #ifdef RENDER_PASSES
 vec4 out_color; /* a render-pass draw writes the passes alone (write_render_passes) */
@@ -13,29 +14,6 @@ vec3 surface_normal()
 {
   vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
   return gl_FrontFacing ? n : -n; /* meshes are two-sided, as in Blender's viewport */
-}
-
-/* material_mode, packed by effects/lit/material_uniforms.py: bits 0-1 the colour source
- * (MATERIAL_COLOR_*), bits 2-3 the image's extension (REPEAT, EXTEND, CLIP, MIRROR), bit 4 closest
- * interpolation, bit 5 alpha from the image, bits 6-7 the alpha mode (MATERIAL_ALPHA_*), bits 8 and
- * up the material's pass index. */
-#define MATERIAL_COLOR_CONSTANT 0
-#define MATERIAL_COLOR_IMAGE 1
-#define MATERIAL_COLOR_ATTRIBUTE 2
-#define MATERIAL_ALPHA_OPAQUE 0
-#define MATERIAL_ALPHA_CLIP 1
-#define MATERIAL_ALPHA_HASHED 2
-#define MATERIAL_ALPHA_BLEND 3
-
-int material_alpha_mode()
-{
-  return (material_mode >> 6) & 3;
-}
-
-/* The material's image at uv (image_lib.glsl), with its extension and interpolation. */
-vec4 image_color(vec2 uv)
-{
-  return image_lookup(base_texture, uv, (material_mode >> 2) & 3, ((material_mode >> 4) & 1) != 0);
 }
 
 /* The material's colour and alpha: base_color, times the image or the colour attribute when it
@@ -71,12 +49,6 @@ SurfacePoint surface_point()
   s.view = view_vector(v_world_position);
   s.base = surface_base_color();
   return s;
-}
-
-/* A stable per-pixel threshold in [0, 1) for dithered (hashed) alpha. */
-float alpha_hash(vec2 pixel)
-{
-  return fract(52.9829189 * fract(dot(pixel, vec2(0.06711056, 0.00583715))));
 }
 
 /* Alpha Clip and Dithered drop the fragment where it is not covered; Blended keeps it. */
