@@ -58,3 +58,6 @@ def test_a_dithered_shadow_converges_over_the_samples(addon, scene, tmp_path):
     bpy.data.batch_remove(list(scene.objects))  # the next case's objects keep their names
     many, _ = visibility(addon, scene, tmp_path, "half dithered", samples=16)
     assert many == pytest.approx(0.5, abs=0.03)
+    # a map drawn again each sample: later samples shade every pixel (none reuses the first sample's shadow)
+    render_to_exr(scene, tmp_path / "with_the_card.exr")
+    assert "drawn again each sample" in str(addon.last_frame_stats()["sparse_samples"]["full"])
