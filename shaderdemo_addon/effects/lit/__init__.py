@@ -66,7 +66,8 @@ def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> R
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
     plan.warnings.extend(lost_highlight_warnings(objects, snapshot.local_lights))
-    if plan.world is not None and any(draws_principled(ob) for ob in objects):
+    if plan.world is not None and any(reflects_sharply(look.bsdf) for ob in objects if draws_principled(ob)
+                                      for look in ob.materials):
         plan.warnings.append(WORLD_REFLECTION)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
     return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
@@ -87,6 +88,13 @@ def missing_attribute_warnings(objects) -> list[str]:
                            f"'{look.color_attribute or '(default)'}', which its mesh does not have as a point or "
                            "corner colour: the material's colour is drawn without it")
     return out
+
+
+def reflects_sharply(bsdf) -> bool:
+    """A Principled specular layer glossier than roughness 0.5 (a metal, glass or a dielectric specular):
+    where a textured World's image would show in it, which ours draws blurred (WORLD_REFLECTION)."""
+    return bsdf is not None and bsdf.roughness < 0.5 and (bsdf.metallic > 0.0 or bsdf.transmission > 0.0
+                                                            or bsdf.specular_level > 0.0)
 
 
 WORLD_REFLECTION = ("the World's reflections in Principled materials are its diffuse light around the reflection "
