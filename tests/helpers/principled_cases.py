@@ -62,6 +62,8 @@ def build(scene):
 
 def set_world(scene, rgb) -> None:
     world = scene.world
+    if world.node_tree is None:  # 4.x: a new World has no nodes until asked for them (5.0 always has)
+        world.use_nodes = True
     tree = world.node_tree
     background = next(n for n in tree.nodes if n.type == "BACKGROUND")
     background.inputs["Color"].default_value = (*rgb, 1.0)
