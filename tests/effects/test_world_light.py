@@ -65,8 +65,8 @@ def test_f12_within_eevee(sphere, addon, tmp_path, case):
         pytest.skip("EEVEE's numbers are of 5.0's default Sky (Multiple Scattering); 4.2 and 4.5 default to "
                     "Nishita: run benchmarks/eevee_world_light.py there for theirs")
     if case != "sky" and bpy.app.version < (4, 5, 0):
-        pytest.skip("EEVEE's numbers are 5.0.1's: on 4.2.23 our HDRI sphere is 23-27 % below them (not explained "
-                    "yet; run benchmarks/eevee_world_light.py there for 4.2's EEVEE)")
+        pytest.skip("EEVEE's numbers are of 5.0.1's studio HDRI forest.exr: 4.2 ships another file of that name "
+                    "(its md5 differs; ours is 23-27 % below on it): run benchmarks/eevee_world_light.py there for 4.2's")
     sphere.world = world_cases.case_world(case)
     image = render_to_exr(sphere, tmp_path / "world.exr", as_active=True)
     assert np.all(np.isfinite(image))
