@@ -135,7 +135,7 @@ def draw_surfaces(ctx: FrameContext, groups, extra=(), outline_ids=None) -> None
 
 
 def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
-    """Bind a surface shader variant with the frame's uniform block and shadow maps."""
+    """Bind a surface shader variant with the frame's uniform block, shadow maps and its fillers' lookup tables."""
     shader = ctx.shaders.get(variant.name, variant.build)
     shader.bind()
     shader.uniform_block("frame", ctx.resources.frame_ubo)
