@@ -14,15 +14,12 @@ alternating with this one. Prints a table; writes DIR/bench_light_terms.json.
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
 import statistics
-import subprocess
 import sys
-from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
+import checkouts  # benchmarks/ is the script's folder
+
 VARIANTS = ("plain", "properties", "linked")
 
 
@@ -117,26 +114,13 @@ def run_one(repo: str, frames: int, size: int) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--before", help="another checkout's folder: its add-on in the alternate processes")
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--frames", type=int, default=7)
-    parser.add_argument("--size", type=int, default=512)
-    parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
-    parser.add_argument("--child", help=argparse.SUPPRESS)
-    args = parser.parse_args(argv)
-    if args.child:
-        print("RESULT " + json.dumps(run_one(args.child, args.frames, args.size)), flush=True)
+    args = checkouts.arguments(__doc__, argv)
+    if checkouts.print_child_result(run_one, args):
         return 0
-    checkouts = {"after": str(REPO)} if not args.before else {"before": args.before, "after": str(REPO)}
-    runs: dict[str, list] = {name: [] for name in checkouts}
-    for round_index in range(args.rounds):
-        for name, repo in checkouts.items():
-            done = subprocess.run([sys.executable, __file__, "--child", repo, "--frames", str(args.frames),
-                                   "--size", str(args.size)], capture_output=True, text=True, check=True)
-            line = next(l for l in done.stdout.splitlines() if l.startswith("RESULT "))
-            runs[name].append(json.loads(line[len("RESULT "):]))
-            print(f"round {round_index + 1} {name}: {runs[name][-1]}", flush=True)
+    runs: dict[str, list] = {name: [] for name in checkouts.checkouts(args)}
+    for round_index, name, result in checkouts.rounds(__file__, args):
+        runs[name].append(result)
+        print(f"round {round_index + 1} {name}: {result}", flush=True)
     print("\n| checkout | variant | lit_objects ms: median | fastest | frame ms: median |")
     print("|---|---|---|---|---|")
     table = {}
@@ -147,9 +131,7 @@ def main(argv: list[str]) -> int:
             whole = statistics.median(r[variant]["frame_ms"] for r in results)
             table[f"{name} {variant}"] = {"lit_ms": lit, "lit_min_ms": fastest, "frame_ms": whole}
             print(f"| {name} | {variant} | {lit:.1f} | {fastest:.1f} | {whole:.1f} |")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "bench_light_terms.json").write_text(json.dumps({"runs": runs, "table": table}, indent=2))
+    checkouts.write_json(args, "bench_light_terms.json", {"runs": runs, "table": table})
     return 0
 
 

@@ -14,14 +14,12 @@ variant; writes DIR/bench_principled.json.
 
 from __future__ import annotations
 
-import argparse
-import json
 import statistics
-import subprocess
 import sys
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
+import checkouts  # benchmarks/ is the script's folder
+
 VARIANTS = ("lambert", "principled", "original units")
 
 
@@ -78,27 +76,14 @@ def run_one(repo: str, frames: int, size: int) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--before", help="another checkout's folder: its add-on in the alternate processes")
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--frames", type=int, default=7)
-    parser.add_argument("--size", type=int, default=512)
-    parser.add_argument("--out", default=str(REPO / "out" / "benchmarks"))
-    parser.add_argument("--child", help=argparse.SUPPRESS)
-    args = parser.parse_args(argv)
-    if args.child:
-        print("RESULT " + json.dumps(run_one(args.child, args.frames, args.size)), flush=True)
+    args = checkouts.arguments(__doc__, argv)
+    if checkouts.print_child_result(run_one, args):
         return 0
-    checkouts = {"after": str(REPO)} if not args.before else {"before": args.before, "after": str(REPO)}
-    runs: dict[str, dict] = {name: {v: [] for v in VARIANTS} for name in checkouts}
-    for round_index in range(args.rounds):
-        for name, repo in checkouts.items():
-            done = subprocess.run([sys.executable, __file__, "--child", repo, "--frames", str(args.frames),
-                                   "--size", str(args.size)], capture_output=True, text=True, check=True)
-            line = next(l for l in done.stdout.splitlines() if l.startswith("RESULT "))
-            for variant, values in json.loads(line[len("RESULT "):]).items():
-                runs[name][variant] += values
-            print(f"round {round_index + 1} {name} done", flush=True)
+    runs: dict[str, dict] = {name: {v: [] for v in VARIANTS} for name in checkouts.checkouts(args)}
+    for round_index, name, result in checkouts.rounds(__file__, args):
+        for variant, values in result.items():
+            runs[name][variant] += values
+        print(f"round {round_index + 1} {name} done", flush=True)
     print("\n| checkout | materials | lit_objects ms: median | fastest | slowest |")
     print("|---|---|---|---|---|")
     table = {}
@@ -106,9 +91,7 @@ def main(argv: list[str]) -> int:
         for variant, values in variants.items():
             table[f"{name} {variant}"] = {"median": statistics.median(values), "min": min(values), "max": max(values)}
             print(f"| {name} | {variant} | {statistics.median(values):.1f} | {min(values):.1f} | {max(values):.1f} |")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "bench_principled.json").write_text(json.dumps({"runs": runs, "table": table}, indent=2))
+    checkouts.write_json(args, "bench_principled.json", {"runs": runs, "table": table})
     return 0
 
 
