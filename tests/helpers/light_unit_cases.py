@@ -14,6 +14,8 @@ import bmesh
 import bpy
 from mathutils import Vector
 
+from .scenes import black_world
+
 SIZE = 8  # pixels a side: every pixel sees the origin to within 0.6 mm
 SPOT_SIZE_DEGREES, SPOT_BLEND = 60.0, 0.3
 
@@ -83,12 +85,7 @@ def plane_scene(scene) -> None:
     scene.render.resolution_x = scene.render.resolution_y = SIZE
     scene.render.resolution_percentage = 100
     scene.view_settings.view_transform = "Standard"
-    world = bpy.data.worlds.new("UnitsBlack")
-    world.color = (0.0, 0.0, 0.0)
-    if world.node_tree is None:  # 4.x: a new World has no nodes until asked for them (5.0 always has)
-        world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-    scene.world = world
+    black_world(scene, "UnitsBlack")
 
 
 def add_light(scene, case: dict):

@@ -15,7 +15,7 @@ import math
 
 import bpy
 import numpy as np
-from .scenes import link, ortho_camera
+from .scenes import black_world, link, ortho_camera
 
 SIZE = 32  # pixels a side; a grid block is 8x8 pixels
 GRID = 4
@@ -52,12 +52,7 @@ def base_scene(scene, uv_scale: float = 1.0) -> bpy.types.Object:
     render.filter_size = 0.0
     scene.view_settings.view_transform = "Standard"
     scene.view_settings.look = "None"
-    world = bpy.data.worlds.new("MaterialBlack")
-    world.color = (0.0, 0.0, 0.0)
-    if world.node_tree is None:
-        world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-    scene.world = world
+    black_world(scene, "MaterialBlack")
     if hasattr(scene, "shaderdemo"):
         scene.shaderdemo.light_units = "BLENDER"
         scene.shaderdemo.use_background_override = False

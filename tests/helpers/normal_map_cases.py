@@ -12,6 +12,8 @@ import bmesh
 import bpy
 import numpy as np
 
+from .scenes import black_world
+
 SIZE = 64
 SUN_TO_LIGHT = (0.45, 0.35, 0.82)
 CASES = {  # name -> what differs from a tangent-space map on the sphere at strength 1
@@ -144,9 +146,4 @@ def build(scene, name: str) -> None:
     scene.render.resolution_percentage = 100
     scene.view_settings.view_transform = "Standard"
     scene.render.film_transparent = True
-    world = bpy.data.worlds.new("NormalMapBlack")
-    world.color = (0.0, 0.0, 0.0)
-    if world.node_tree is None:
-        world.use_nodes = True
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
-    scene.world = world
+    black_world(scene, "NormalMapBlack")

@@ -87,6 +87,23 @@ def in_blender_units(scene):
     return scene
 
 
+def new_world(name: str):
+    """A new World with its nodes (4.x: a new World has none until asked for them; 5.0 always has)."""
+    world = bpy.data.worlds.new(name)
+    if world.node_tree is None:
+        world.use_nodes = True
+    return world
+
+
+def black_world(scene, name: str):
+    """A black World (colour and Background) as `scene`'s: no ambient light, the EEVEE comparisons' own."""
+    world = new_world(name)
+    world.color = (0.0, 0.0, 0.0)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.0, 0.0, 0.0, 1.0)
+    scene.world = world
+    return world
+
+
 def remove_light(ob) -> None:
     """Remove a light object and its light datablock."""
     data = ob.data

@@ -13,6 +13,7 @@ import bpy
 import numpy as np
 
 from .light_unit_cases import white_diffuse
+from .scenes import new_world
 
 SIZE = 64  # pixels of the square render
 SCALE = 2.2  # the orthographic view's width (the sphere's radius is 1)
@@ -48,13 +49,6 @@ def sphere_scene(scene) -> None:
     scene.view_settings.view_transform = "Standard"
     scene.shaderdemo.light_units = "BLENDER"
     scene.shaderdemo.use_background_override = False
-
-
-def new_world(name: str):
-    world = bpy.data.worlds.new(name)
-    if world.node_tree is None:  # 4.x: a new World has no nodes until asked for them
-        world.use_nodes = True
-    return world
 
 
 def environment_world(name: str = "WorldHDRI", rotation_z: float = 0.0, strength: float = 1.0, image=None):
