@@ -29,24 +29,26 @@ def set_material_uniforms(shader, look: MaterialLook, resources, has_attribute: 
     the image could not be loaded: its colour alone is used, with the renderer's warning);
     has_attribute: the batch drawn carries the colour attribute the material reads."""
     texture = resources.image_textures.get(look.image.name) if look.image is not None else None
-    _set_if_read(shader.uniform_float, "base_color", look.base_color)
-    _set_if_read(shader.uniform_float, "emission", (*look.emission, look.alpha_threshold))
-    _set_if_read(shader.uniform_int, "material_mode", material_mode(look, texture is not None, has_attribute))
+    set_if_read(shader.uniform_float, "base_color", look.base_color)
+    set_if_read(shader.uniform_float, "emission", (*look.emission, look.alpha_threshold))
+    set_if_read(shader.uniform_int, "material_mode", material_mode(look, texture is not None, has_attribute))
     shader.uniform_sampler("base_texture", texture if texture is not None else resources.white_texture)
 
 
-def _set_if_read(setter, name: str, value) -> None:
-    """Set a push constant the shader reads: a variant without the alpha test (surface_variants.py), or a
-    body edited by the user, may not read one, the compiler drops it, and setting it would raise."""
+def set_if_read(setter, name: str, value) -> bool:
+    """Set a push constant the shader reads (True), else nothing (False): a variant without the alpha test
+    (surface_variants.py), a draw whose outputs need no normal, or a body edited by the user, may not read
+    one, the compiler drops it, and setting it would raise."""
     try:
         setter(name, value)
     except ValueError:
-        pass
+        return False
+    return True
 
 
 def set_principled_inputs(shader, look: MaterialLook, _resources) -> None:
     """The Principled inputs (principled_lib.glsl) of one material in a Principled variant: its own, or
     LAMBERT for a material without a Principled BSDF."""
     params, tint = look.bsdf.packed() if look.bsdf is not None else LAMBERT
-    _set_if_read(shader.uniform_float, "bsdf_params", params)
-    _set_if_read(shader.uniform_float, "bsdf_tint", tint)
+    set_if_read(shader.uniform_float, "bsdf_params", params)
+    set_if_read(shader.uniform_float, "bsdf_tint", tint)

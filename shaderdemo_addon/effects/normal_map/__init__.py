@@ -15,6 +15,7 @@ import numpy as np
 
 from ...draw.composition import FillerInputs, SlotFiller
 from ...scene.materials import EXTENSIONS
+from ..lit.material_uniforms import set_if_read
 from ...scene.normal_inputs import BUMP, NORMAL_SPACES
 
 NORMAL_KINDS = {**{space: code for code, space in enumerate(NORMAL_SPACES)}, BUMP: 5}  # normal_map_lib.glsl
@@ -51,19 +52,14 @@ def set_normal_input(shader, look, resources) -> None:
     """One material's normal_input and image (a white texel and NO_NORMAL_INPUT without one); nothing for
     a draw whose outputs need no normal (an Unlit surface's colour, the index passes: the compiler dropped
     them)."""
-    try:
-        shader.uniform_from_name("normal_input")
-    except ValueError:
-        return
     normal = drawn_normal(look)
     texture = resources.image_textures.get(normal.image.name) if normal is not None else None
     if normal is None or texture is None:
-        shader.uniform_float("normal_input", (0.0, 0.0, 1.0, NO_NORMAL_INPUT))
-        shader.uniform_sampler("normal_map_texture", resources.white_texture)
-        return
-    shader.uniform_float("normal_input", (normal.strength, normal.distance, normal.filter_width,
-                                          float(normal_code(normal))))
-    shader.uniform_sampler("normal_map_texture", texture)
+        values, texture = (0.0, 0.0, 1.0, NO_NORMAL_INPUT), resources.white_texture
+    else:
+        values = (normal.strength, normal.distance, normal.filter_width, float(normal_code(normal)))
+    if set_if_read(shader.uniform_float, "normal_input", values):
+        shader.uniform_sampler("normal_map_texture", texture)
 
 
 SLOT_FILLERS = (
