@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .mesh_read import read_mesh
+
 NO_TANGENT = (0.0, 0.0, 0.0, 1.0)  # what EEVEE's shader reads without tangents: the mesh normal is kept
 
 
@@ -51,20 +53,15 @@ def mesh_tangents(mesh, uv_name: str) -> np.ndarray | None:
 
 
 def _mesh_arrays(mesh, uv_name: str):
-    mesh.calc_loop_triangles()
-    corners = len(mesh.loops)
-    positions = np.empty(len(mesh.vertices) * 3, np.float32)
-    mesh.vertices.foreach_get("co", positions)
-    corner_verts = np.empty(corners, np.int32)
-    mesh.loops.foreach_get("vertex_index", corner_verts)
-    normals = np.empty(corners * 3, np.float32)
-    mesh.corner_normals.foreach_get("vector", normals)
-    uvs = np.empty(corners * 2, np.float32)
-    mesh.uv_layers[uv_name].uv.foreach_get("vector", uvs)
-    triangles = np.empty(len(mesh.loop_triangles) * 3, np.int32)
-    mesh.loop_triangles.foreach_get("loops", triangles)
-    return (positions.reshape(-1, 3)[corner_verts], normals.reshape(-1, 3), uvs.reshape(-1, 2),
-            triangles.reshape(-1, 3), corner_verts)
+    """triangle_tangents' inputs, read as the mesh cache reads a mesh (mesh_read.read_mesh), with the UV
+    map `uv_name` in place of the render one."""
+    raw = read_mesh(mesh)
+    uvs = raw.uvs
+    if uv_name != raw.uv_map:
+        uvs = np.empty(len(raw.corner_verts) * 2, np.float32)
+        mesh.uv_layers[uv_name].uv.foreach_get("vector", uvs)
+        uvs = uvs.reshape(-1, 2)
+    return raw.positions[raw.corner_verts], raw.normals, uvs, raw.tri_corners, raw.corner_verts
 
 
 def triangle_tangents(positions, normals, uvs, triangles, corner_verts) -> np.ndarray:
