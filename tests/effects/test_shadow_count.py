@@ -10,7 +10,7 @@ import bmesh
 import bpy
 import numpy as np
 from helpers.renders import render_to_exr
-from helpers.scenes import in_blender_units, ortho_camera
+from helpers.scenes import bmesh_object, in_blender_units, ortho_camera
 
 from shaderdemo_addon.draw.frame_data import MAX_SHADOWS
 
@@ -18,22 +18,11 @@ SPACING = 1.0
 
 
 def _row(scene, count):
-    mesh = bpy.data.meshes.new("Floor")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=10.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    scene.collection.objects.link(bpy.data.objects.new("Floor", mesh))
+    bmesh_object(scene, "Floor", lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=10.0))
     for i in range(count):
         x = (i - (count - 1) / 2) * SPACING
-        mesh = bpy.data.meshes.new(f"Box{i}")
-        bm = bmesh.new()
-        bmesh.ops.create_cube(bm, size=0.2)
-        bm.to_mesh(mesh)
-        bm.free()
-        box = bpy.data.objects.new(f"Box{i}", mesh)
-        box.location, box.visible_camera = (x, 0.0, 1.0), False
-        scene.collection.objects.link(box)
+        box = bmesh_object(scene, f"Box{i}", lambda bm: bmesh.ops.create_cube(bm, size=0.2), (x, 0.0, 1.0))
+        box.visible_camera = False
         light = bpy.data.lights.new(f"Spot{i}", "SPOT")
         light.energy, light.use_shadow, light.spot_size, light.shadow_soft_size = 300.0, True, math.radians(40), 0.0
         ob = bpy.data.objects.new(f"Spot{i}", light)

@@ -11,6 +11,8 @@ import bmesh
 import bpy
 import numpy as np
 
+from .scenes import bmesh_object
+
 SIZE = (32, 32)
 VIEW = 0.8
 CHECKER = 8  # texels a side of the alpha checker
@@ -52,22 +54,15 @@ def card_material(name: str, case):
 
 def build(scene, name: str):
     """The case `name` of CASES in `scene` (empty, no World); returns the card."""
-    floor_mesh = bpy.data.meshes.new("Floor")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=5.0)
-    bm.to_mesh(floor_mesh)
-    bm.free()
-    scene.collection.objects.link(bpy.data.objects.new("Floor", floor_mesh))
-    mesh = bpy.data.meshes.new("Card")
-    bm = bmesh.new()
-    bm.loops.layers.uv.new("UVMap")  # calc_uvs fills a layer that exists
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=0.5, calc_uvs=True)
-    bm.to_mesh(mesh)
-    bm.free()
-    mesh.materials.append(card_material(f"Card {name}", CASES[name]))
-    card = bpy.data.objects.new("Card", mesh)
-    card.location.z, card.visible_camera = 1.0, False
-    scene.collection.objects.link(card)
+    bmesh_object(scene, "Floor", lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=5.0))
+
+    def card_grid(bm):
+        bm.loops.layers.uv.new("UVMap")  # calc_uvs fills a layer that exists
+        bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=0.5, calc_uvs=True)
+
+    card = bmesh_object(scene, "Card", card_grid, (0.0, 0.0, 1.0))
+    card.data.materials.append(card_material(f"Card {name}", CASES[name]))
+    card.visible_camera = False
     light = bpy.data.lights.new("Sun", "SUN")
     light.use_shadow, light.angle, light.energy = True, 0.0, 3.0
     scene.collection.objects.link(bpy.data.objects.new("Sun", light))

@@ -13,6 +13,8 @@ import bmesh
 import bpy
 import numpy as np
 
+from .scenes import bmesh_object
+
 SIZE = (160, 90)  # the startup camera's 16:9
 FLOOR_SIZE, FLOOR_Z = 20.0, -1.0
 BOX_LIGHT_HEIGHT, BOX_HEIGHT = 3.0, 1.5
@@ -20,15 +22,8 @@ BOX_LIGHT_HEIGHT, BOX_HEIGHT = 3.0, 1.5
 
 def add_floor(scene, size: float = FLOOR_SIZE, z: float = FLOOR_Z):
     """A square plane of `size` at height z, as Add > Mesh > Plane makes it (the default material grey)."""
-    mesh = bpy.data.meshes.new("Floor")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=size / 2)
-    bm.to_mesh(mesh)
-    bm.free()
-    floor = bpy.data.objects.new("Floor", mesh)
-    floor.location.z = z
-    scene.collection.objects.link(floor)
-    return floor
+    return bmesh_object(scene, "Floor", lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=size / 2),
+                        (0.0, 0.0, z))
 
 
 def shadow_region(with_shadow: np.ndarray, without_shadow: np.ndarray) -> np.ndarray:
@@ -55,15 +50,8 @@ def box_scene(scene):
     """A 1000 W point light 3 m over the origin of a floor, a 1 m box (hidden from the camera) half-way,
     seen by a 1 cm orthographic camera straight above the origin (every pixel sees the origin)."""
     add_floor(scene, 10.0, 0.0)
-    mesh = bpy.data.meshes.new("Box")
-    bm = bmesh.new()
-    bmesh.ops.create_cube(bm, size=1.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    box = bpy.data.objects.new("Box", mesh)
-    box.location.z = BOX_HEIGHT
+    box = bmesh_object(scene, "Box", lambda bm: bmesh.ops.create_cube(bm, size=1.0), (0.0, 0.0, BOX_HEIGHT))
     box.visible_camera = False
-    scene.collection.objects.link(box)
     light = bpy.data.objects.new("Point", bpy.data.lights.new("Point", "POINT"))
     light.data.energy, light.data.use_shadow = 1000.0, True
     light.location.z = BOX_LIGHT_HEIGHT

@@ -74,6 +74,19 @@ def ortho_pixel_centres(width, height, scale):
     return np.meshgrid(xs, ys)
 
 
+def bmesh_object(scene, name: str, build, location=(0.0, 0.0, 0.0)):
+    """A mesh object `build(bm)` makes, linked to `scene`, without a material (Blender's default surface),
+    as Add > Mesh makes one."""
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    build(bm)
+    bm.to_mesh(mesh)
+    bm.free()
+    ob = link(scene, name, mesh)
+    ob.location = location
+    return ob
+
+
 def floor(scene, half=3.0, name="Floor"):
     """A white flat-shaded square of 2 * half on the XY plane (one quad)."""
     return mesh_object(scene, name, lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=half),
