@@ -2,8 +2,9 @@
 against EEVEE's pixels (tests/data/eevee_normal_maps.npz, made by benchmarks/eevee_normal_maps.py) within
 a stated mean difference, and unlike the same scene without its normal input; the GPU's shading normal
 (the Normal pass) against the float64 references on a plane whose tangent frame and texels are known;
-the hard cases (strength 0 and huge, NaN and Inf texels, UVs that give no tangent) finite; and what is
-not drawn named: another UV map, a tessellated mesh, a mesh without UVs."""
+the hard cases (strength 0 and huge, NaN and Inf texels, UVs that give no tangent) finite; an animation
+render of two view layers into a multilayer EXR after an F12, in one process; and what is not drawn named:
+another UV map, a tessellated mesh, a mesh without UVs."""
 
 from __future__ import annotations
 
@@ -236,3 +237,25 @@ def test_a_tessellated_mesh_keeps_its_normals_under_a_tangent_space_map_and_says
     normals = normal_pass(scene, tmp_path)
     assert np.abs(normals - [0.0, 0.0, 1.0]).max() < 1e-5  # the subdivided corners have no tangents
     assert any(f"object '{plane.name}'" in w and "tessellated mesh" in w for w in last_frame_stats()["warnings"])
+
+
+def test_animation_render_of_two_view_layers_draws_the_map_in_each_as_f12_does(scene, tmp_path):
+    """One path after another in one process: F12's Normal pass, then bpy.ops.render.render(animation=True)
+    of two frames into a multilayer EXR with two view layers, each with the Normal pass: every layer of
+    every frame holds the same mapped normals as the F12."""
+    from helpers.exr import read_passes
+
+    pixels = random_colors(11)
+    textured_plane(scene, image_material("TANGENT", pixels))
+    ortho_camera(scene, scale=2.0)
+    still = normal_pass(scene, tmp_path)
+    second = scene.view_layers.new("Second")
+    second.use_pass_normal = True
+    multilayer_exr(scene, tmp_path / "frame_")
+    scene.frame_start, scene.frame_end = 1, 2
+    f12(scene, scene.view_layers[0], animation=True)
+    for frame in (1, 2):
+        channels = read_passes(tmp_path / f"frame_{frame:04d}.exr")
+        for layer in (scene.view_layers[0].name, "Second"):
+            assert np.abs(channels[layer, "Normal"][..., :3] - still).max() < REFERENCE_TOLERANCE
+    assert np.abs(still - [0.0, 0.0, 1.0]).mean() > 0.1  # the map is drawn
