@@ -1,16 +1,18 @@
 """Soft shadows from a light's size, EEVEE's and ours: the penumbra's 10-90 % width across a straight
 edge (tests/helpers/soft_shadow_cases.py) over a sweep of sun angles, spot radii and distances, with the
-width a disc light's geometry gives; the floor's light under a card whose material has alpha
+width a disc light's geometry gives and Cycles' (the path-traced reference, where EEVEE's sun penumbrae are
+narrower than the geometry); the floor's light under a card whose material has alpha
 (tests/helpers/alpha_shadow_cases.py: an alpha checker, a constant alpha Dithered and Blended, Transparent
 Shadows off); and what soft and alpha shadows cost.
 
-    .venv/bin/python benchmarks/eevee_soft_shadows.py [--out DIR] [--write-test-data] [--eevee edges,alpha]
+    .venv/bin/python benchmarks/eevee_soft_shadows.py [--out DIR] [--write-test-data] [--eevee edges,alpha,cycles]
 
 F12 through bpy.ops.render.render, 32-bit EXR, EEVEE at EEVEE_SAMPLES render samples (its shadows traced
 through its maps, jittered over the samples; defaults otherwise). --write-test-data writes EEVEE's
-profiles, widths and card values to tests/data/eevee_soft_shadows.json (tests/effects/test_soft_shadows.py
-and test_alpha_shadows.py hold ours to them); --eevee names the parts EEVEE renders again ("": none),
-the others read from there. Timing, at 960x540, interleaved rounds, medians of 5: F12
+profiles, widths and card values and Cycles' widths (CYCLES_SAMPLES, direct light only, no denoising) to
+tests/data/eevee_soft_shadows.json (tests/effects/test_soft_shadows.py and test_alpha_shadows.py hold ours
+to them); --eevee names the parts EEVEE (or Cycles: "cycles") renders again ("": none), the others read
+from there. Timing, at 960x540, interleaved rounds, medians of 5: F12
 of a case with its light soft against the same light of size 0 (the soft lookup not compiled in), and
 the depth pass of its map (what a light spread over the samples would draw once per sample instead of
 once). Prints a table, writes DIR/eevee_soft_shadows.json.
@@ -39,6 +41,7 @@ import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.core import compat  # noqa: E402
 
 EEVEE_SAMPLES = 32
+CYCLES_SAMPLES = 512
 TIMING_SIZE = (960, 540)
 
 
@@ -46,6 +49,7 @@ def case_scene(case, engine: str):
     scene = bpy.data.scenes.new(cases.case_name(case))
     scene.render.engine = engine
     scene.eevee.taa_render_samples = EEVEE_SAMPLES
+    scene.cycles.samples, scene.cycles.use_denoising, scene.cycles.max_bounces = CYCLES_SAMPLES, False, 0
     return scene, cases.build(scene, case)
 
 
@@ -109,24 +113,29 @@ def main(argv) -> int:
     parts = set(filter(None, args.eevee.split(",")))
     eevee = measure(compat.EEVEE_ENGINE, folder) if "edges" in parts else stored["cases"]
     eevee_alpha = measure_alpha(compat.EEVEE_ENGINE, folder) if "alpha" in parts else stored["alpha"]
+    cycles = {name: {"width": row["width"]} for name, row in measure("CYCLES", folder).items()} \
+        if "cycles" in parts else stored["cycles"]
     if args.write_test_data:
-        data_path.write_text(json.dumps({"eevee_samples": EEVEE_SAMPLES, "size": cases.SIZE, "view": cases.VIEW,
-                                         "cases": eevee, "alpha": eevee_alpha}, indent=1))
+        data_path.write_text(json.dumps({"eevee_samples": EEVEE_SAMPLES, "cycles_samples": CYCLES_SAMPLES,
+                                         "size": cases.SIZE, "view": cases.VIEW, "cases": eevee,
+                                         "cycles": cycles, "alpha": eevee_alpha}, indent=1))
     ours = measure("SHADERDEMO", folder)
     ours_alpha = measure_alpha("SHADERDEMO", folder)
     result = {"cases": {}, "alpha": {name: {"eevee": eevee_alpha[name], "ours": ours_alpha[name]}
                                       for name in alpha_shadow_cases.CASES}, "timing": timing(folder)}
-    print("| case | geometric width | EEVEE width | ours | ours / EEVEE | EEVEE edge mean | ours |")
-    print("|---|---|---|---|---|---|---|")
+    print("| case | geometric width | Cycles | EEVEE | ours | ours / Cycles | ours / EEVEE | EEVEE edge mean | ours |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for case in cases.CASES:
         name = cases.case_name(case)
         e, o = eevee[name], ours[name]
-        row = {"geometric": cases.geometric_width(case), "eevee": e["width"], "ours": o["width"],
+        row = {"geometric": cases.geometric_width(case), "cycles": cycles[name]["width"], "eevee": e["width"],
+               "ours": o["width"], "ratio_cycles": o["width"] / max(cycles[name]["width"], 1e-9),
                "ratio": o["width"] / max(e["width"], 1e-9), "eevee_edge_mean": e["edge_mean"],
                "ours_edge_mean": o["edge_mean"]}
         result["cases"][name] = row
-        print(f"| {name} | {row['geometric'] * 100:.1f} cm | {row['eevee'] * 100:.1f} cm | {row['ours'] * 100:.1f} cm "
-              f"| {row['ratio']:.2f} | {row['eevee_edge_mean']:.3f} | {row['ours_edge_mean']:.3f} |")
+        print(f"| {name} | {row['geometric'] * 100:.1f} cm | {row['cycles'] * 100:.1f} cm | {row['eevee'] * 100:.1f} cm "
+              f"| {row['ours'] * 100:.1f} cm | {row['ratio_cycles']:.2f} | {row['ratio']:.2f} | {row['eevee_edge_mean']:.3f} "
+              f"| {row['ours_edge_mean']:.3f} |")
     print("| card | EEVEE floor visibility | ours |")
     print("|---|---|---|")
     for name, row in result["alpha"].items():

@@ -1,7 +1,7 @@
 """Soft shadows from a light's size (effects/shadows/softness.py, shadow_lib.glsl shadow_soft_compare): the
-penumbra's 10-90 % width across a straight edge within 20 % of EEVEE's for spots on a sweep of radii and
-distances (benchmarks/eevee_soft_shadows.py, held in tests/data/eevee_soft_shadows.json), of a disc light's
-geometry for suns on a sweep of angles and heights (where EEVEE's is narrower than the geometry); a light of
+penumbra's 10-90 % width across a straight edge within 20 % of Cycles' on a sweep of sun angles, spot radii
+and distances, and of EEVEE's for the spots (benchmarks/eevee_soft_shadows.py, held in
+tests/data/eevee_soft_shadows.json; EEVEE's sun penumbrae are 0.70-0.80 of Cycles' and the geometry's); a light of
 size 0 stays hard with the soft lookup not compiled in; a huge light, a sun's angle of 180 degrees and a
 receiver touching its occluder stay finite."""
 
@@ -20,7 +20,7 @@ from helpers.scenes import in_blender_units
 
 from shaderdemo_addon.effects.shadows import softness
 
-TOLERANCE = 0.2  # of EEVEE's width
+TOLERANCE = 0.2  # of Cycles' (and for spots EEVEE's) width
 PIXEL = cases.VIEW / cases.SIZE[0]
 
 
@@ -36,15 +36,17 @@ def profile(addon, scene, tmp_path, case):
 
 
 @pytest.mark.parametrize("case", cases.CASES, ids=cases.case_name)
-def test_the_penumbra_is_as_wide_as_eevees_or_the_suns_geometry(addon, scene, tmp_path, case):
-    """A spot's within TOLERANCE of EEVEE's width; a sun's within TOLERANCE of the width its disc's geometry
-    gives (EEVEE's sun penumbrae measure 0.70-0.80 of it, ours 1.25-1.42x EEVEE's: docs/benchmarks.md,
-    "Soft and alpha shadows"); either within a pixel where the penumbra is a few pixels wide."""
+def test_the_penumbra_is_as_wide_as_cycles_and_a_spots_as_eevees(addon, scene, tmp_path, case):
+    """Within TOLERANCE of Cycles' width, and a spot's of EEVEE's too (EEVEE's sun penumbrae measure 0.70-0.80
+    of Cycles', which follow the disc's geometry, so ours are 1.06-1.42x EEVEE's there: docs/benchmarks.md,
+    "Soft and alpha shadows"); within a pixel where the penumbra is a few pixels wide."""
     visibility = profile(addon, scene, tmp_path, case)
-    reference = eevee()["cases"][cases.case_name(case)]["width"] if case[0] == "SPOT" else cases.geometric_width(case)
+    name = cases.case_name(case)
+    references = [eevee()["cycles"][name]["width"]] + ([eevee()["cases"][name]["width"]] if case[0] == "SPOT" else [])
     width = cases.penumbra_width(visibility)
     assert np.isfinite(visibility).all() and visibility.min() < 0.05 and visibility.max() > 0.95
-    assert abs(width - reference) <= max(TOLERANCE * reference, PIXEL), (width, reference)
+    for reference in references:
+        assert abs(width - reference) <= max(TOLERANCE * reference, PIXEL), (width, reference)
     (shadow,) = addon.last_frame_stats()["shadow_maps"]
     assert shadow["soft"] and addon.last_frame_stats()["warnings"] == []
     assert any("soft=1" in name for name in addon.render.renderer.get_renderer().shaders.compiled_names)
