@@ -33,7 +33,6 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tests"))
 
 import bpy  # noqa: E402
-import numpy as np  # noqa: E402
 
 from helpers import alpha_shadow_cases, soft_shadow_cases as cases  # noqa: E402
 from helpers.renders import render_to_exr  # noqa: E402

@@ -4,15 +4,18 @@ read ourselves (the Sky Texture of every type: Cycles and EEVEE share Blender's 
 The bake runs in a Blender process of its own (scene/world_bake_job.py): the World and what it uses
 are written to a temporary .blend (`bpy.data.libraries.write`), rendered through an equirectangular
 camera, and read back. It costs a Blender start and a small Cycles render (benchmarks/
-eevee_world_light.py measures it), once per World change: the maps are cached (effects/world).
+eevee_world_light.py measures it), once per World change: the maps are cached (effects/world). A
+viewport does not wait for it (BakeJob.poll); F12 does.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import bpy
@@ -36,18 +39,60 @@ def blender_command(script: Path, args: list[str]) -> list[str]:
     return [sys.executable, str(script), "--", *args]
 
 
+class BakeJob:
+    """One bake running in its own Blender process: poll() while it runs (a viewport draws on meanwhile),
+    wait() for it (F12), cancel() to stop it. Its output goes to a file, not a pipe: a pipe that nobody
+    reads fills up and stops the process."""
+
+    def __init__(self, world, width: int, samples: int = BAKE_SAMPLES) -> None:
+        self.world_name = world.name
+        self.started = time.monotonic()
+        self.folder = tempfile.mkdtemp(prefix="shaderdemo_world_")
+        blend = os.path.join(self.folder, "world.blend")
+        self.out = os.path.join(self.folder, "world.npy")
+        self.log_path = os.path.join(self.folder, "bake.log")
+        self.process = None
+        try:
+            bpy.data.libraries.write(blend, {world}, path_remap="ABSOLUTE", fake_user=True)
+            command = blender_command(JOB, [blend, world.name, self.out, str(int(width)), str(int(samples))])
+            with open(self.log_path, "w") as log:
+                self.process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, text=True)
+        except OSError as error:
+            self.cancel()
+            raise BakeError(f"Cycles could not bake World '{world.name}': {error}") from error
+
+    def running(self) -> bool:
+        return self.process is not None and self.process.poll() is None \
+            and time.monotonic() - self.started < BAKE_TIMEOUT
+
+    def poll(self) -> np.ndarray | None:
+        """The World's radiance once the bake has ended, None while it runs; BakeError if it failed."""
+        return None if self.running() else self.wait()
+
+    def wait(self) -> np.ndarray:
+        """(width / 2, width, 3) float64 radiance, waiting for the process to end."""
+        try:
+            code = self.process.wait(timeout=max(BAKE_TIMEOUT - (time.monotonic() - self.started), 0.0))
+        except subprocess.TimeoutExpired as error:
+            self.cancel()
+            raise BakeError(f"Cycles could not bake World '{self.world_name}': {error}") from error
+        try:
+            if code != 0 or not os.path.exists(self.out):
+                with open(self.log_path) as log:
+                    tail = log.read().strip().splitlines()[-1:]
+                raise BakeError(f"Cycles could not bake World '{self.world_name}' (exit {code}): {' '.join(tail)}")
+            return np.load(self.out).astype(np.float64)
+        finally:
+            self.cancel()
+
+    def cancel(self) -> None:
+        """Stop the process if it runs and remove its files."""
+        if self.process is not None and self.process.poll() is None:
+            self.process.kill()
+            self.process.wait()
+        shutil.rmtree(self.folder, ignore_errors=True)
+
+
 def bake_world(world, width: int, samples: int = BAKE_SAMPLES) -> np.ndarray:
     """(width / 2, width, 3) float64 radiance of `world` (an original bpy World) as Cycles renders it."""
-    with tempfile.TemporaryDirectory(prefix="shaderdemo_world_") as folder:
-        blend = os.path.join(folder, "world.blend")
-        out = os.path.join(folder, "world.npy")
-        bpy.data.libraries.write(blend, {world}, path_remap="ABSOLUTE", fake_user=True)
-        command = blender_command(JOB, [blend, world.name, out, str(int(width)), str(int(samples))])
-        try:
-            done = subprocess.run(command, capture_output=True, text=True, timeout=BAKE_TIMEOUT, check=False)
-        except (OSError, subprocess.TimeoutExpired) as error:
-            raise BakeError(f"Cycles could not bake World '{world.name}': {error}") from error
-        if done.returncode != 0 or not os.path.exists(out):
-            tail = (done.stderr or done.stdout or "").strip().splitlines()[-1:]
-            raise BakeError(f"Cycles could not bake World '{world.name}' (exit {done.returncode}): {' '.join(tail)}")
-        return np.load(out).astype(np.float64)
+    return BakeJob(world, width, samples).wait()

@@ -17,6 +17,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import bpy
 import gpu
 import numpy as np
 
@@ -29,6 +30,7 @@ from ...scene.world_nodes import BAKE, image_pixels, missing_image_pixels
 
 DIFFUSE_BANDS = 1  # EEVEE's L1 (benchmarks/eevee_world_light.py measures L1 and L2 against it)
 BAKE_WIDTH = 512  # a baked World's map: 512 x 256 texels (0.7 degrees)
+BAKE_POLL_SECONDS = 0.25  # how often the viewport's timer looks at a running bake
 
 SHADERS = {"world_background": lambda: fullscreen_shader_info(
     "world_background_frag.glsl", ("world_background",), uniform_blocks=(depth_block(),))}
@@ -59,11 +61,17 @@ def rgba_texture(rgb):
     return gpu.types.GPUTexture((width, height), format="RGBA32F", data=gpu.types.Buffer("FLOAT", rgba.size, rgba))
 
 
-def world_map(source) -> tuple[np.ndarray, tuple]:
-    """(the World's radiance in world space, notes) of a WorldSource."""
+def start_bake(source):
+    """A Cycles bake of the World of `source` (a WorldSource of kind BAKE), running in a process of its own."""
+    from ...scene.world_bake import BakeJob  # a Blender process: only when a World needs it
+    return BakeJob(source.world, BAKE_WIDTH)
+
+
+def world_map(source, baked: np.ndarray | None = None) -> tuple[np.ndarray, tuple]:
+    """(the World's radiance in world space, notes) of a WorldSource; `baked`: its bake's radiance if
+    it has been made already (else a BAKE source is baked here, waiting for it)."""
     if source.kind == BAKE:
-        from ...scene.world_bake import bake_world  # a Blender process: only when a World needs it
-        return world_maps.finite_radiance(bake_world(source.world, BAKE_WIDTH)), ()
+        return world_maps.finite_radiance(start_bake(source).wait() if baked is None else baked), ()
     pixels = image_pixels(source.image)
     notes = ()
     if pixels is None:
@@ -77,9 +85,9 @@ def world_map(source) -> tuple[np.ndarray, tuple]:
     return world_maps.finite_radiance(world * source.strength), notes
 
 
-def build_world_light(source) -> WorldLight:
+def build_world_light(source, baked: np.ndarray | None = None) -> WorldLight:
     start = time.perf_counter()
-    world, notes = world_map(source)
+    world, notes = world_map(source, baked)
     clamped, sun = world_maps.extract_sun(world, source.sun_threshold)
     diffuse = world_maps.diffuse_coefficients(world_maps.project_sh(clamped), DIFFUSE_BANDS)
     atlas = world_maps.radiance_atlas(clamped)
@@ -89,23 +97,50 @@ def build_world_light(source) -> WorldLight:
 
 class WorldCache(ExpiresUnusedEntries):
     """World maps by their source's key (scene/world_nodes.py): made on a World's first frame and
-    after any change of it or its image, kept across frames, F12s and the viewport."""
+    after any change of it or its image, kept across frames, F12s and the viewport. A World baked by
+    Cycles is baked while the viewport draws on (`pending`: its bakes by key, polled each frame and by
+    a timer that redraws the viewports when one ends); F12 waits for it."""
 
     stat_name = "world_maps"
 
     def __init__(self) -> None:
         super().__init__()
         self.entries: dict = {}
+        self.pending: dict = {}  # key -> BakeJob (scene/world_bake.py)
+        self.failed: dict = {}  # key -> the BakeError of a bake that failed (not tried again until the World changes)
         self.uniform: dict = {}  # the uniform World's radiance atlas: its colour and texture
 
-    def get(self, source) -> WorldLight:
+    def get(self, source, wait: bool = True) -> WorldLight | None:
+        """The World's maps; None while its bake runs, when not `wait`ing for it."""
         entry = self.entries.get(source.key)
         if entry is None:
-            entry = self.entries[source.key] = build_world_light(source)
+            baked = self._bake(source, wait) if source.kind == BAKE else None
+            if source.kind == BAKE and baked is None:
+                return None
+            entry = self.entries[source.key] = build_world_light(source, baked)
         elif not self.used_this_frame(entry.stamp):
             entry.built = False
         entry.stamp = self.use_stamp()
         return entry
+
+    def _bake(self, source, wait: bool) -> np.ndarray | None:
+        """The radiance Cycles bakes of the World of `source`: waited for, or None while it runs. A new
+        state of a World stops the bake of its previous one (a dragged Sky slider starts one bake at a time)."""
+        if source.key in self.failed:
+            raise self.failed[source.key]
+        job = self.pending.pop(source.key, None)
+        for key in [k for k, j in self.pending.items() if j.world_name == source.world_name]:
+            self.pending.pop(key).cancel()
+        try:
+            job = job or start_bake(source)
+            baked = job.wait() if wait else job.poll()
+        except RuntimeError as error:
+            self.failed[source.key] = error
+            raise
+        if baked is None:
+            self.pending[source.key] = job
+            _watch_bakes(self)
+        return baked
 
     def radiance_texture(self, world: WorldLight | None, ambient):
         """world_radiance()'s atlas for a frame: its World's, or one of the uniform World's colour
@@ -133,6 +168,42 @@ class WorldCache(ExpiresUnusedEntries):
     def clear(self) -> None:
         self.entries.clear()
         self.uniform = {}
+        for job in self.pending.values():
+            job.cancel()
+        self.pending.clear()
+        self.failed.clear()
+
+
+_watched: list = []  # the caches whose bakes the timer watches
+
+
+def _watch_bakes(cache: WorldCache) -> None:
+    if cache not in _watched:
+        _watched.append(cache)
+    if not bpy.app.timers.is_registered(_bake_tick):
+        bpy.app.timers.register(_bake_tick, first_interval=BAKE_POLL_SECONDS)
+
+
+def _bake_tick():
+    """Redraw the 3D views once a bake they wait for has ended (their next frame then builds its maps);
+    ends itself when no bake runs."""
+    if any(not job.running() for cache in _watched for job in cache.pending.values()):
+        wm = bpy.context.window_manager
+        for window in (wm.windows if wm is not None else []):
+            for area in window.screen.areas:
+                if area.type == "VIEW_3D":
+                    area.tag_redraw()
+    _watched[:] = [cache for cache in _watched if any(job.running() for job in cache.pending.values())]
+    return BAKE_POLL_SECONDS if _watched else None
+
+
+def stop() -> None:
+    """Unregister: no timer left, no bake left running."""
+    if bpy.app.timers.is_registered(_bake_tick):
+        bpy.app.timers.unregister(_bake_tick)
+    for cache in _watched:
+        cache.clear()
+    _watched.clear()
 
 
 Cache = WorldCache
@@ -147,9 +218,13 @@ def plan(snapshot, frame_plan, cache: WorldCache) -> None:
     if source is None:
         return
     try:
-        frame_plan.world = cache.get(source)
+        frame_plan.world = cache.get(source, wait=not snapshot.interactive)
     except RuntimeError as error:  # a bake that failed: the World's viewport colour, said
         frame_plan.warnings.append(f"{error}: the ambient and background use its Viewport Display colour")
+        return
+    if frame_plan.world is None:  # a viewport's bake still running: drawn again when it ends
+        frame_plan.warnings.append(f"World '{source.world_name}': Cycles is baking its light: until it ends the "
+                                   "ambient and background use its Viewport Display colour")
         return
     frame_plan.warnings.extend(frame_plan.world.notes)
     values = snapshot.values
