@@ -260,7 +260,7 @@ def _normal(node) -> tuple:
 PRINCIPLED_LAYERS = (("Coat Weight", "coat"), ("Sheen Weight", "sheen"),
                      ("Subsurface Weight", "subsurface scattering"), ("Anisotropic", "anisotropy"))
 GLASS_SEES_WORLD = ("its Principled transmission ('Transmission Weight' {}) shows the World through it, not "
-                    "the objects behind (no refraction of the scene)")
+                    "the objects behind (no refraction of the scene: as EEVEE draws it, Cycles refracts them)")
 
 
 def principled_unread(node) -> tuple:
