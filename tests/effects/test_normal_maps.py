@@ -220,11 +220,11 @@ def test_what_is_not_drawn_is_named(scene, tmp_path):
 
 
 def test_a_scene_without_normal_inputs_compiles_none_of_it(scene, tmp_path):
-    textured_plane(scene, bpy.data.materials.new("Plain"))
+    plane = textured_plane(scene, bpy.data.materials.new("Plain"))
     ortho_camera(scene, scale=2.0)
     render_to_exr(scene, tmp_path / "plain.exr", as_active=True)
     assert "normal_map" not in str(last_frame_stats()["slot_fillers"])
-    scene.objects["Plane"].data.materials[0] = image_material("TANGENT", random_colors())
+    plane.data.materials[0] = image_material("TANGENT", random_colors())
     render_to_exr(scene, tmp_path / "mapped.exr", as_active=True)
     assert "normal_map" in str(last_frame_stats()["slot_fillers"])
 
