@@ -21,6 +21,7 @@ from .frame_plan import FramePlan
 from .sample_cameras import frame_samples, frame_stats as camera_effect_stats
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.material_nodes import MISSING_IMAGE
+from ..scene.light_reach import light_list
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
 from ..draw.shaders import ShaderCache
@@ -139,6 +140,7 @@ class Renderer:
             suns_present=len(snapshot.suns),
             local_lights=min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
             local_lights_present=len(snapshot.local_lights),
+            local_light_pairs=local_light_pairs(snapshot),
             slot_fillers=slot_fillers(snapshot),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),
@@ -304,6 +306,13 @@ def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, to
                     for ob, block in zip(snapshot.objects, ctx.resources.object_effect_blocks))
     return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
             tuple(m.key for m in plan.shadow_maps), repr(snapshot.camera.lens))
+
+
+def local_light_pairs(snapshot: SceneSnapshot) -> list[int]:
+    """[object-light pairs shaded, objects x spot and point lights drawn]: the pairs whose light is in the
+    object's list (scene/light_reach.py; linking's receivers), of every pair."""
+    count = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    return [sum(len(light_list(o.light_masks[1], count)) for o in snapshot.objects), count * len(snapshot.objects)]
 
 
 def slot_fillers(snapshot: SceneSnapshot) -> dict:

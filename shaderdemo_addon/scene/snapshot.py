@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_linking, light_units, motion, world_nodes
+from . import boundary, light_linking, light_reach, light_units, motion, world_nodes
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, DEFAULT_LOOK, MaterialLook, material_look
@@ -93,6 +93,7 @@ class FrameValues:
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
     filter_size: float = 1.5  # Scene.render.filter_size: the film filter's radius in pixels (effects/sampling)
+    light_threshold: float = 0.01  # scene.eevee.light_threshold: where a light without a distance ends (light_reach.py)
     passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (none in the viewport)
     environment: tuple = (0.0, 0.0, 0.0, 1.0)  # the background before a transparent film (the Env pass)
     world_light_group: str = ""  # the World's Light Group: the ambient's and the background's
@@ -193,6 +194,8 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
     return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
                          purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes,
                        filter_size=float(render.filter_size), environment=tuple(environment), world_source=source,
+                       light_threshold=float(boundary.check_value(scene.eevee, "light_threshold", None,
+                                                                  f"scene '{scene.name}' EEVEE", report)),
                        world_background=drawn)
 
 
@@ -305,6 +308,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
     snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
+    snapshot.objects[:] = light_reach.reach_masks(snapshot.objects, snapshot.local_lights,
+                                                  snapshot.values.light_threshold)
     _split_by_camera(snapshot)
     snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once
     return snapshot

@@ -12,7 +12,9 @@ import numpy as np
 
 from ...draw.composition import FillerInputs, SlotFiller
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...draw.frame_data import MAX_LOCAL_LIGHTS
 from ...draw.mesh_buffers import mesh_buffers
+from ...scene.light_reach import light_list
 from .material_uniforms import set_material_uniforms, set_principled_inputs
 from .surface_variants import (NORMALS_TARGET, SURFACE_OUTPUTS, SurfaceFamily, SurfaceVariant, extra_targets,
                                surface_variant)
@@ -25,10 +27,11 @@ SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHA
 
 SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
-# lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's lights that
+# lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's suns that
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
-# x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_link, local_light_link)
-OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
+# x suns 0-15, y suns 16-31; z how many spot and point lights are in its list (scene/light_reach.py);
+# local_light_list: their indices, 4 bits each, 4 to a component (lighting_lib.glsl: object_local_light)
+OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"), ("VEC4", "local_light_list"))
 
 
 def draws_principled(ob) -> bool:
@@ -46,8 +49,10 @@ SLOT_FILLERS = (SlotFiller("shading", "principled_shading", "principled_lib.glsl
 
 def object_data(ob) -> np.ndarray:
     suns, local = ob.light_masks
+    lights = light_list(local, MAX_LOCAL_LIGHTS)
+    packed = [float(sum(i << (4 * j) for j, i in enumerate(lights[k:k + 4]))) for k in range(0, MAX_LOCAL_LIGHTS, 4)]
     return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0,
-                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(local & 0xFFFF), 0.0])
+                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(len(lights)), 0.0, *packed])
 
 
 def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple[SurfaceVariant, list]]:

@@ -153,7 +153,8 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     specular += highlight;
     pass_light_add(sun.color.w, lit, highlight, n_dot_l * sun.color.rgb);
   }
-  for (int i = 0; i < LOCAL_LIGHTS_IN_FRAME; i++) {
+  for (int k = 0; k < LOCAL_LIGHTS_OF_OBJECT; k++) {
+    int i = object_local_light(k);
     LocalLight local = frame.local_lights[i];
     LocalLightAt at = local_light_at(i, s.position);
     vec3 lit = (max(dot(n, at.l), 0.0) * local.extra.z) * at.radiance;

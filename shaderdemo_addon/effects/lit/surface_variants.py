@@ -16,6 +16,7 @@ import gpu
 from ...core.glsl_source import load_glsl
 from ...draw.composition import SLOT_CALLS, SURFACE_VERTEX_SLOTS, SlotFiller, composition, slot_files
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, object_vertex_glsl, scene_shader_info
+from ...scene.light_reach import light_list
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
 LIGHT_TARGET = "scene_light"  # the light reaching each surface, only when the inspector shows it
@@ -200,15 +201,18 @@ def shadow_key(plan) -> ShadowKey:
 
 
 def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passes: PassWrites | None = None) -> SurfaceVariant:
-    """The variant that draws `ob` (its slot fillers; None: no filler) this frame: the frame's light and
-    shadow-map counts, the normals, light and cascade outputs when a screen-space outline or the
+    """The variant that draws `ob` (its slot fillers; None: no filler) this frame: the frame's sun and
+    shadow-map counts, the spot and point lights in its list, the normals, light and cascade outputs when a screen-space outline or the
     inspector needs them; or, given `render_passes`, those passes alone. The image path and the alpha
     test are compiled in only when one of `ob`'s materials has an image, or may discard (may_discard); a
     render-pass draw keeps the alpha test (a draw of the normals alone reads the material's colour only
     there, and every material uniform it is given must stay in the shader)."""
     outputs = () if render_passes is not None else extra_targets(plan)
     looks = [ob.material(i) for i in ob.entry.arrays.triangles_by_material] if ob is not None else None
-    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+    local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    if ob is not None:  # the lights in its list (scene/light_reach.py): the others are not in its loop
+        local = len(light_list(ob.light_masks[1], local))
+    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), local,
                           shadow_key(plan), outputs, cascade_slot(plan) if CASCADE_TARGET in outputs else -1,
                           composition().fillers_of(ob) if ob is not None else (), render_passes,
                           looks is None or any(look.image is not None for look in looks),

@@ -63,8 +63,8 @@ void pass_light_add(float group, vec3 diffuse, vec3 specular, vec3 unshadowed)
 #endif
 }
 
-/* Light linking's receivers (scene/light_linking.py): 1 where the frame's sun / spot or point light i
- * lights this object, else 0. Its block's light_links holds 16 bits a component, exact in a float
+/* Light linking's receivers (scene/light_linking.py): 1 where the frame's sun i lights this object, else
+ * 0. Its block's light_links holds 16 bits a component, exact in a float
  * (effects/lit). A factor, not a branch: llvmpipe runs both sides of a branch under a mask, and a
  * `continue` masked the rest of every light's loop body (measured: +14 % of the surface pass). */
 float link_bit(float bits, int i)
@@ -75,9 +75,20 @@ float sun_link(int i)
 {
   return link_bit((i < 16) ? object_data.light_links.x : object_data.light_links.y, i & 15);
 }
-float local_light_link(int i)
+
+/* The spot and point lights that light this object and can reach it (scene/light_reach.py: linking's
+ * receivers, range and cone): how many (compile-time in a frame's variant: llvmpipe unrolls the loop),
+ * and the k-th's index in frame.local_lights, 4 bits each, 4 to a component of local_light_list. A light
+ * that does not reach the object is not in its loop at all. */
+#ifdef LOCAL_LIGHT_COUNT
+#  define LOCAL_LIGHTS_OF_OBJECT LOCAL_LIGHT_COUNT
+#else
+#  define LOCAL_LIGHTS_OF_OBJECT min(int(object_data.light_links.z + 0.5), LOCAL_LIGHTS_IN_FRAME)
+#endif
+int object_local_light(int k)
 {
-  return link_bit(object_data.light_links.z, i & 15);
+  uint indices = uint(max(object_data.local_light_list[k >> 2], 0.0) + 0.5);
+  return int((indices >> uint(4 * (k & 3))) & 15u);
 }
 
 /* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert), times the
@@ -150,7 +161,7 @@ vec3 view_vector(vec3 world_position)
 }
 
 /* Where spot or point light i is seen from a world position: the unit vector towards it, its N.L-free
- * radiance there (colour x cone x attenuation x light linking) with and without its shadow, and the
+ * radiance there (colour x cone x attenuation) with and without its shadow, and the
  * light's angular size (its Radius seen from there: a Principled highlight's source size). */
 struct LocalLightAt {
   vec3 l;
@@ -170,7 +181,7 @@ LocalLightAt local_light_at(int i, vec3 world_position)
   /* 1 - cos(angle between -l and axis) = |(-l) - axis|^2 / 2, exact near 0. */
   vec3 chord = -at.l - axis;
   float cone = ((light.direction.w > 2.0) ? 1.0 :
-                spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w)) * local_light_link(i);
+                spot_cone(0.5 * dot(chord, chord), light.direction.w, light.color.w));
   at.unshadowed = light.color.rgb * (cone * local_attenuation(light, d));
   at.radiance = at.unshadowed * shadow_visibility(int(light.extra.x));
   at.angle = min(light.position.w / max(d, 1e-20), 1.0);
@@ -178,19 +189,20 @@ LocalLightAt local_light_at(int i, vec3 world_position)
 }
 
 /* Diffuse (rgb sum, x each light's Diffuse factor) and specular (rgb sum, x its Specular factor) of
- * every spot and point light that lights the object. Every shading model calls this first of its
+ * every spot and point light in the object's list. Every shading model calls this first of its
  * light sums, so it also starts the render passes' sums. */
 void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specular)
 {
   diffuse = vec3(0.0);
   specular = vec3(0.0);
   pass_lights_begin();
-  const int count = LOCAL_LIGHTS_IN_FRAME;
+  const int count = LOCAL_LIGHTS_OF_OBJECT;
   if (count == 0) {
     return;
   }
   vec3 v = view_vector(world_position);
-  for (int i = 0; i < count; i++) {
+  for (int k = 0; k < count; k++) {
+    int i = object_local_light(k);
     LocalLight light = frame.local_lights[i];
     LocalLightAt at = local_light_at(i, world_position);
     float n_dot_l = max(dot(n, at.l), 0.0);
