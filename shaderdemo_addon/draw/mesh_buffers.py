@@ -60,9 +60,13 @@ class MeshBuffers:
             self._material_batches[key] = batch
         return self._material_batches[key]
 
+    @property
+    def edges_uploaded(self) -> bool:
+        return self._edge_batch is not None
+
     def edge_batch(self, arrays: MeshArrays) -> gpu.types.GPUBatch | None:
         """Lines over the mesh's vertices (None without edges); uploaded when first drawn."""
-        if self._edge_batch is None and len(arrays.edges):
+        if self._edge_batch is None and arrays.edge_count:
             vbo = vertex_buffer({"pos": arrays.vertex_positions})
             ibo = gpu.types.GPUIndexBuf(type="LINES", seq=arrays.edges)
             self._edge_batch = gpu.types.GPUBatch(type="LINES", buf=vbo, elem=ibo)

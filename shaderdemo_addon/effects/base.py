@@ -86,6 +86,9 @@ HOOKS = {
     "state_at": "state_at(ob, seconds) -> dict | None: an object's `state` entries at another time of the "
                 "frame's shutter (motion blur: the wave's phase at each sample's time), None when its state does "
                 "not follow the clock",
+    "mesh_arrays_needed": "mesh_arrays_needed(entry, values, frame_values) -> bool: whether drawing an object "
+                          "(its values) this frame reads its cached mesh's per-corner CPU arrays (kept, or read "
+                          "again, while one does; dropped once drawn otherwise: scene/mesh_cache.py)",
     "frame_stats": "frame_stats(snapshot, plan) -> dict: keys the effect adds to the frame's stats (the wave's "
                    "`waves`)",
     "after_frame": "after_frame(snapshot, interactive): after a frame was drawn (the wave's redraw clock)",

@@ -13,6 +13,7 @@ import gpu
 import numpy as np
 
 from .. import effects
+from ..core.memory import release_freed_memory
 from ..draw.composition import composition
 from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_effect_blocks, object_uniform_buffers,
                                pack_frame_data, uniform_buffer)
@@ -114,6 +115,9 @@ class Renderer:
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
             stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id, samples)
+            dropped = self.meshes.drop_drawn_arrays()  # what is on the GPU and read by nothing else
+            if purpose == "RENDER" or dropped or self.meshes.extracted_this_frame:
+                release_freed_memory()  # core/memory.py: an F12's or a new mesh's temporaries
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -131,6 +135,8 @@ class Renderer:
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
             verified=list(self.meshes.verified_this_frame),
+            restored=list(self.meshes.restored_this_frame),  # slim meshes read again (scene/mesh_cache.py)
+            mesh_cpu_bytes=self.meshes.resident_bytes,
             freed=self.meshes.freed_this_frame + [f for c in self.effect_caches.values() for f in c.freed_this_frame],
             cached={"meshes": len(self.meshes), **{c.stat_name: len(c) for c in self.effect_caches.values()}},
             objects=len(snapshot.objects),

@@ -23,6 +23,7 @@ from __future__ import annotations
 import itertools
 import time
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -95,6 +96,11 @@ class MeshCache(ExpiresUnusedEntries):
         self.uploaded_this_frame: list[str] = []  # entries whose GPU buffers were made (draw/mesh_buffers.py)
         self.tessellated_this_frame: list[str] = []
         self.verified_this_frame: list[str] = []
+        self.restored_this_frame: list[str] = []  # slim entries whose arrays were read again (drop_drawn_arrays)
+        # (entry, object values) -> whether drawing it reads its CPU arrays: set each frame by the snapshot
+        # from the effects' mesh_arrays_needed hooks
+        self.arrays_needed: Callable = lambda entry, values: False
+        self._drawn_with: dict[int, tuple] = {}  # id(entry) -> (entry, the values of the objects drawing it)
 
     def mark_edited(self, id_uid: int) -> None:
         """A depsgraph reported a geometry edit of this object or mesh (not a frame change)."""
@@ -112,6 +118,8 @@ class MeshCache(ExpiresUnusedEntries):
         self.extracted_this_frame = []
         self.uploaded_this_frame = []
         self.verified_this_frame = []
+        self.restored_this_frame = []
+        self._drawn_with = {}
 
     def _valid(self, entry: CacheEntry, source: MeshSource, signature: tuple) -> bool:
         if entry.signature != signature:
@@ -124,8 +132,9 @@ class MeshCache(ExpiresUnusedEntries):
         return (entry.scene == source.scene and self._frame_epoch.get(source.scene, 0) > entry.epoch
                 and not any(uid in time_dependent for uid in source.depends_on))
 
-    def arrays_for(self, source: MeshSource, object_eval) -> CacheEntry | None:
-        """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh).
+    def arrays_for(self, source: MeshSource, object_eval, values=None) -> CacheEntry | None:
+        """Cached or freshly extracted arrays for an evaluated mesh-like object (None: no mesh), drawn with
+        the object's `values`: a slim entry (drop_drawn_arrays) that they need the arrays of is read again.
 
         An entry in doubt (an edit was reported, or another frame of time-dependent geometry)
         is compared by fingerprint first: Blender reports a geometry update for every property
@@ -151,8 +160,39 @@ class MeshCache(ExpiresUnusedEntries):
                 object_eval.to_mesh_clear()
             entry.signature, entry.frame, entry.scene = signature, source.frame, source.scene
             entry.epoch = self._frame_epoch.get(source.scene, 0)
+        if not entry.arrays.resident and self.arrays_needed(entry, values):
+            self._read_again(entry, object_eval)
+        self._drawn_with.setdefault(id(entry), (entry, []))[1].append(values)
         entry.last_used = self.use_stamp()
         return entry
+
+    def _read_again(self, entry: CacheEntry, object_eval) -> None:
+        """The slim entry's arrays, read again from the same (unchanged) mesh; its buffers and derived data kept."""
+        mesh = object_eval.to_mesh()
+        try:
+            arrays = arrays_from_raw(read_mesh(mesh))
+        finally:
+            object_eval.to_mesh_clear()
+        arrays.corner_tangents = entry.arrays.corner_tangents
+        entry.arrays = arrays
+        self.restored_this_frame.append(entry.name)
+
+    def drop_drawn_arrays(self) -> int:
+        """After a frame: drop the CPU arrays of the meshes it drew whose GPU buffers exist and that nothing
+        drawing them reads (arrays_needed), so a mesh is not in memory twice. How many it dropped."""
+        dropped = 0
+        for entry, values in self._drawn_with.values():
+            if entry.buffers is not None and entry.arrays.resident and \
+                    not any(self.arrays_needed(entry, v) for v in values):
+                entry.arrays.drop_resident()
+                dropped += 1
+        return dropped
+
+    @property
+    def resident_bytes(self) -> int:
+        """The bytes of the cached meshes' CPU arrays (tessellated ones included)."""
+        entries = [*self._entries.values(), *(t for e in self._entries.values() for t in e.tessellated.values())]
+        return sum(e.arrays.resident_bytes for e in entries)
 
     def tessellated(self, entry: CacheEntry, settings: tuple, name: str) -> CacheEntry:
         """The entry's mesh subdivided with `settings` (edge, inside, partitioning, surface):

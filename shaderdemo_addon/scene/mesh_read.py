@@ -35,10 +35,41 @@ class MeshArrays:
 
     _weld: tuple[np.ndarray, np.ndarray] | None = None
     _smooth_normals: np.ndarray | None = None
+    _counts: tuple = ()  # (corners, edges) once the per-corner arrays were dropped (drop_resident)
 
     @property
     def triangle_count(self) -> int:
         return sum(len(t) for t in self.triangles_by_material.values())
+
+    @property
+    def resident(self) -> bool:
+        """Whether the per-corner and per-vertex arrays are in memory (drop_resident)."""
+        return self.corner_positions is not None
+
+    @property
+    def corner_count(self) -> int:
+        return len(self.corner_positions) if self.resident else self._counts[0]
+
+    @property
+    def edge_count(self) -> int:
+        return len(self.edges) if self.resident else self._counts[1]
+
+    def drop_resident(self) -> None:
+        """Drop the per-corner positions, normals and UVs, the vertices, corners' vertices and edges (44
+        bytes a corner and more: 84 MB of a 1 M-triangle Suzanne) once their GPU buffers are made and
+        nothing this frame reads them (scene/mesh_cache.py reads the mesh again when something does)."""
+        self._counts = (self.corner_count, self.edge_count)
+        self.corner_positions = self.corner_normals = self.corner_uvs = None
+        self.vertex_positions = self.edges = self.corner_vertices = None
+        self._weld = self._smooth_normals = None
+
+    @property
+    def resident_bytes(self) -> int:
+        """The bytes of its arrays in memory (the stats' mesh_cpu_bytes)."""
+        arrays = [self.corner_positions, self.corner_normals, self.corner_uvs, self.vertex_positions, self.edges,
+                  self.corner_vertices, *self.triangles_by_material.values(), *self.corner_colors.values(),
+                  *self.corner_tangents.values()]
+        return sum(a.nbytes for a in arrays if a is not None)
 
     def smooth_corner_normals(self) -> np.ndarray:
         """(corners, 3) unit normals averaged over every corner at the same position (the shape

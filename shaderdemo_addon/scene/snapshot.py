@@ -225,6 +225,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
     snapshot.warnings.extend(frame_notes(scene, view_layer, purpose, report))
+    needed = [hook for hook in (e.hook("mesh_arrays_needed") for e in effects) if hook is not None]
+    mesh_cache.arrays_needed = lambda entry, object_values: any(h(entry, object_values, values) for h in needed)
     override = view_layer.material_override  # View Layer > Material Override: every object drawn with it
     surfaces = bool(boundary.check_value(view_layer, "use_solid", None, f"view layer '{view_layer.name}'", report))
     probes = False
@@ -374,7 +376,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     shapes), drawn with its materials or the view layer's Material Override (`override`); `motion_of`:
     (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion)."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
-    entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
+    entry = mesh_cache.arrays_for(source, ob, values) if entry is None else entry
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
         return
@@ -382,7 +384,7 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     if arrays.dropped_triangles:
         snapshot.skipped.append({"object": original.name,
                                  "reason": f"{arrays.dropped_triangles} triangles with NaN/Inf coordinates not drawn"})
-    if arrays.triangle_count == 0 and len(arrays.edges) == 0:
+    if arrays.triangle_count == 0 and arrays.edge_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": NO_GEOMETRY})
         return
     if arrays.triangle_count == 0:

@@ -22,7 +22,7 @@ def read_tangents(arrays, object_eval, uv_maps) -> list[str]:
         try:
             for uv in missing:
                 tangents = None if mesh is None else mesh_tangents(mesh, uv or arrays.uv_map)
-                ok = tangents is not None and len(tangents) == len(arrays.corner_positions)
+                ok = tangents is not None and len(tangents) == arrays.corner_count
                 arrays.corner_tangents[uv] = tangents if ok else None
         finally:
             object_eval.to_mesh_clear()

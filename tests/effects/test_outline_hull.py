@@ -6,6 +6,7 @@ the silhouette but a self-occluding contour's own outline (the depth offset), th
 
 from __future__ import annotations
 
+import bpy
 import pytest
 from helpers.outlines import ANGLES, BLUE_BACKGROUND, MAGENTA, MESHES, depth_steps, inspector_far, outline_quality
 from helpers.scenes import ortho_camera, sun
@@ -74,3 +75,37 @@ def test_the_crease_rich_block_is_concave_and_flat_shaded(addon, scene):
             concave += (b.calc_center_median() - a.calc_center_median()).dot(a.normal) > 1e-4
     bm.free()
     assert sharp > 40 and concave >= 8, (sharp, concave)  # the pocket's and the groove's rims
+
+
+def test_the_hull_buffer_is_32_bytes_a_corner(addon, scene):
+    """The hull's four inputs as snorm int16 (hull.py: compact_hull), not 14 float32 (56 bytes)."""
+    ob = MESHES["suzanne"](scene)
+    ob.shaderdemo.shading_model = "CEL"
+    ortho_camera(scene, 3.0)
+    addon.render_image(scene, 64, 48)
+    assert addon.last_frame_stats()["outline_hull_bytes"] == 0  # no outline: no hull
+    ob.shaderdemo.outline.enabled = True
+    addon.render_image(scene, 64, 48)
+    corners = len(ob.data.loops)  # the vertex buffers are per mesh corner
+    assert addon.last_frame_stats()["outline_hull_bytes"] == 32 * corners
+
+
+def test_the_compact_hull_decodes_to_the_float_hull(addon, scene):
+    """What outline_vert.glsl reads back from the int16 hull: the unit vectors to 3.1e-5, the push to 6.2e-5
+    (of 1..4 widths), the count of distinct normals exactly, on the crease-rich block and a smooth sphere."""
+    import numpy as np
+
+    from shaderdemo_addon.effects.outline.hull import HULL_FACE_SLOTS, HULL_PUSH_CAP, compact_hull, hull_attributes
+    from shaderdemo_addon.scene.mesh_read import extract_mesh
+
+    for kind in ("cad_block", "sphere"):
+        ob = MESHES[kind](scene)
+        exact = hull_attributes(*extract_mesh(ob.data).welded())
+        decoded = {name: values.astype(np.float32) / np.float32(32767.0)
+                   for name, values in compact_hull(exact).items()}
+        for name in ("hull", "hull_a", "hull_b", "hull_c"):
+            assert np.abs(decoded[name][:, :3] - exact[name][:, :3]).max() <= 3.1e-5, (kind, name)
+        assert np.abs(decoded["hull"][:, 3] * HULL_PUSH_CAP - exact["hull"][:, 3]).max() <= 6.2e-5
+        count = np.floor(decoded["hull_a"][:, 3] * np.float32(HULL_FACE_SLOTS + 1) + 0.5)
+        assert np.array_equal(count, exact["hull_a"][:, 3]) and count.max() == (3 if kind == "cad_block" else 1), kind
+        bpy.data.objects.remove(ob)

@@ -27,7 +27,7 @@ from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPa
 from ...draw.pass_outputs import AVERAGE, PassOutput
 from ...core.glsl_source import load_glsl
 from ...scene.boundary import Report
-from .hull import hull_batches
+from .hull import BYTES_KEY, DERIVED_KEY, HULL_FACE_SLOTS, HULL_PUSH_CAP, hull_batches
 from .settings import checked_pixel_width, in_pixels
 
 HULL_TARGET = "outline_hull"  # the hulls drawn alone, only when the inspector shows them
@@ -60,8 +60,10 @@ def _build_outline_shader(write_pass: bool = False) -> gpu.types.GPUShaderCreate
     info.vertex_in(0, "VEC3", "pos")
     info.vertex_in(1, "VEC4", "hull")
     info.vertex_in(2, "VEC4", "hull_a")
-    info.vertex_in(3, "VEC3", "hull_b")
-    info.vertex_in(4, "VEC3", "hull_c")
+    info.vertex_in(3, "VEC4", "hull_b")
+    info.vertex_in(4, "VEC4", "hull_c")
+    info.define("HULL_PUSH_CAP", repr(float(HULL_PUSH_CAP)))  # hull.py: compact_hull's scales
+    info.define("HULL_FACE_SLOTS", str(HULL_FACE_SLOTS))
     info.fragment_out(0, "VEC4", "out_color")
     if write_pass:
         info.fragment_out(1, "VEC4", "out_outline")
@@ -142,3 +144,15 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
             for material, batch in hull_batches(ctx.meshes, ob.entry, ob.name).items():
                 batch.draw(shader)
                 ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+
+
+def frame_stats(snapshot, frame_plan) -> dict:
+    """outline_hull_bytes: the size of the hull buffers of the meshes this frame outlines, each once."""
+    entries = {id(o.entry): o.entry for o in hull_objects(snapshot)}
+    return {"outline_hull_bytes": sum(e.derived.get(BYTES_KEY, 0) for e in entries.values())}
+
+
+def mesh_arrays_needed(entry, values, frame_values) -> bool:
+    """The hull is made from the mesh's corners once (scene/mesh_cache.py keeps them till then)."""
+    return values is not None and values.outline.enabled and values.outline.mode == "HULL" \
+        and DERIVED_KEY not in entry.derived

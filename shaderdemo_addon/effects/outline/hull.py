@@ -7,7 +7,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ...draw.mesh_buffers import mesh_buffers, vertex_buffer
+from ...draw.mesh_buffers import mesh_buffers
 from ...scene.mesh_cache import CacheEntry, MeshCache
 from ...scene.welding import group_sums
 
@@ -62,15 +62,44 @@ def hull_attributes(group: np.ndarray, unit: np.ndarray) -> dict[str, np.ndarray
 
 
 DERIVED_KEY = "outline_hull"  # this effect's place in CacheEntry.derived
+BYTES_KEY = "outline_hull_bytes"  # the size of its hull buffer (the stats' outline_hull_bytes)
+HULL_INPUTS = ("hull", "hull_a", "hull_b", "hull_c")  # each 4 snorm int16 (outline_vert.glsl: HULL_PUSH_CAP)
+
+
+def compact_hull(attributes: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """hull_attributes as 4 snorm int16 each, 32 bytes a corner instead of 56 float32 (the largest
+    item of a 1 M-triangle scene's memory): unit vectors to 3e-5, the push over HULL_PUSH_CAP and the
+    count over HULL_FACE_SLOTS + 1, both decoded exactly (outline_vert.glsl)."""
+    out = {}
+    for name in HULL_INPUTS:
+        values = np.zeros((len(attributes[name]), 4), np.float64)
+        values[:, :attributes[name].shape[1]] = attributes[name]
+        out[name] = values
+    out["hull"][:, 3] /= HULL_PUSH_CAP
+    out["hull_a"][:, 3] /= HULL_FACE_SLOTS + 1
+    return {name: np.round(np.clip(v, -1.0, 1.0) * 32767.0).astype(np.int16) for name, v in out.items()}
+
+
+def snorm_buffer(attributes: dict[str, np.ndarray]) -> gpu.types.GPUVertBuf:
+    """A vertex buffer of (n, k) int16 arrays, each read by the shader as floats in -1..1."""
+    fmt = gpu.types.GPUVertFormat()
+    for name, values in attributes.items():
+        fmt.attr_add(id=name, comp_type="I16", len=values.shape[1], fetch_mode="INT_TO_FLOAT_UNIT")
+    vbo = gpu.types.GPUVertBuf(fmt, len(next(iter(attributes.values()))))
+    for name, values in attributes.items():
+        vbo.attr_fill(name, np.ascontiguousarray(values))
+    return vbo
 
 
 def hull_batches(meshes: MeshCache, entry: CacheEntry, name: str) -> dict[int, gpu.types.GPUBatch]:
     """Per material: the mesh's own vertex and index buffers (draw/mesh_buffers.py) plus one buffer
-    of hull_attributes, made when the entry is first outlined."""
+    of hull_attributes (compact_hull), made when the entry is first outlined."""
     batches = entry.derived.get(DERIVED_KEY)
     if batches is None:
         buffers = mesh_buffers(meshes, entry, name)
-        hull = vertex_buffer(hull_attributes(*entry.arrays.welded()))
+        attributes = compact_hull(hull_attributes(*entry.arrays.welded()))
+        hull = snorm_buffer(attributes)
+        entry.derived[BYTES_KEY] = sum(a.nbytes for a in attributes.values())
         entry.arrays.forget_welding()  # uploaded: not kept resident (benchmarks/bench_frame_overhead.py)
         batches = {}
         for material, ibo in buffers.index_buffers.items():

@@ -1,7 +1,10 @@
 #include "vertex_slot.glsl"
 #include "common_lib.glsl"
 
-/* Inverted hull: the object's own vertices (moved like its surface) pushed out so that the
+/* The hull's inputs are snorm int16 (hull.py: compact_hull): hull.w is the push over HULL_PUSH_CAP,
+ * hull_a.w the count of distinct normals over HULL_FACE_SLOTS + 1.
+ *
+ * Inverted hull: the object's own vertices (moved like its surface) pushed out so that the
  * outline is `outline_width` wide (world units, or pixels at any distance) on every silhouette
  * edge, with no gaps: every corner at one position moves to the same place.
  *
@@ -51,12 +54,12 @@ vec2 edge_outward(vec3 world, vec3 n_front, vec3 n_back, float pixel, vec2 away)
  * corner is on none. */
 bool silhouette_push(vec3 world, vec3 towards_viewer, float width_px, float pixel, vec2 away, out vec2 push)
 {
-  int count = (outline_smoothed != 0) ? 0 : int(hull_a.w + 0.5);
+  int count = (outline_smoothed != 0) ? 0 : int(hull_a.w * float(HULL_FACE_SLOTS + 1) + 0.5);
   push = vec2(0.0);
   if (count < 2) {
     return false;
   }
-  vec3 normals[3] = vec3[3](world_normal(hull_a.xyz), world_normal(hull_b), world_normal(hull_c));
+  vec3 normals[3] = vec3[3](world_normal(hull_a.xyz), world_normal(hull_b.xyz), world_normal(hull_c.xyz));
   vec2 outward[2] = vec2[2](vec2(0.0), vec2(0.0));
   int found = 0;
   for (int i = 0; i < 3; i++) {
@@ -106,7 +109,7 @@ void main()
   vec3 back = world.xyz - towards_viewer * (outline_depth_offset * width_px * pixel);
   vec2 push;
   if (!silhouette_push(world.xyz, towards_viewer, width_px, pixel, away, push)) {
-    float reach = (outline_smoothed != 0) ? 1.0 : abs(hull.w);
+    float reach = (outline_smoothed != 0) ? 1.0 : abs(hull.w) * HULL_PUSH_CAP;
     push = screen_of(world.xyz + n * (width_px * pixel * reach)) - screen_of(world.xyz);
   }
   float limit = outline_mitre_limit * width_px;

@@ -41,3 +41,8 @@ def prepare_objects(objects, frame) -> list:
                     ob.values.tessellation.surface)
         result[ob.index] = replace(ob, entry=frame.meshes.tessellated(ob.entry, settings, ob.name))
     return result
+
+
+def mesh_arrays_needed(entry, values, frame_values) -> bool:
+    """Tessellation subdivides the mesh's corners whenever its settings change: they stay in memory."""
+    return values is not None and values.tessellation.enabled

@@ -31,9 +31,14 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:
-    if not snapshot.values.wireframe.enabled or not any(len(o.entry.arrays.edges) for o in snapshot.objects):
+    if not snapshot.values.wireframe.enabled or not any(o.entry.arrays.edge_count for o in snapshot.objects):
         return []
     return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
+
+
+def mesh_arrays_needed(entry, values, frame_values) -> bool:
+    """The edge batch is made from the mesh's vertices and edges (scene/mesh_cache.py keeps them till then)."""
+    return frame_values.wireframe.enabled and (entry.buffers is None or not entry.buffers.edges_uploaded)
 
 
 def draw_wireframe(ctx: FrameContext) -> None:
