@@ -183,12 +183,23 @@ def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups
     object_effect_blocks; `light_groups`: the frame's group names (an object's index among them);
     `transforms` (index -> (model, normal matrix)) and `sample_blocks` (index -> effect floats): the
     objects a sample draws elsewhere or otherwise than the frame's snapshot (motion blur)."""
+    if not objects:
+        return []
     groups = light_group_indices(light_groups)
     transforms, sample_blocks = transforms or {}, sample_blocks or {}
-    blocks = []
-    for o, effects in zip(objects, effect_blocks):
-        model, normal = transforms.get(o.index, (o.model, o.normal_matrix))
-        blocks.append(uniform_buffer(pack_object_data(model, normal, view_projection,
-                                                      (float(o.pass_index), float(groups.get(o.light_group, -1))),
-                                                      sample_blocks.get(o.index, effects))))
-    return blocks
+    placed = [transforms.get(o.index, (o.model, o.normal_matrix)) for o in objects]
+    models = np.array([model for model, _ in placed], dtype=np.float64)
+    effects = np.array([sample_blocks.get(o.index, e) for o, e in zip(objects, effect_blocks)], np.float32)
+    data = np.empty((len(objects), OBJECT_HEADER_FLOATS + effects.shape[1]), np.float32)
+    # as pack_object_data, for every object at once (10 000 instances: one numpy product, not 10 000)
+    data[:, 0:16] = _column_major_stack(models)
+    data[:, 16:32] = _column_major_stack(np.array([normal for _, normal in placed], dtype=np.float64))
+    data[:, 32:48] = _column_major_stack(np.matmul(np.asarray(view_projection, np.float64), models))
+    data[:, 48:52] = [(float(o.pass_index), float(groups.get(o.light_group, -1)), 0.0, 0.0) for o in objects]
+    data[:, 52:] = effects
+    return [uniform_buffer(row.tobytes()) for row in data]
+
+
+def _column_major_stack(matrices: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) row-major matrices as (n, 16) GLSL column-major float32 (column_major of each)."""
+    return matrices.astype(np.float32).transpose(0, 2, 1).reshape(len(matrices), 16)
