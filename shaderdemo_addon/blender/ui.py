@@ -47,6 +47,7 @@ class VIEW3D_PT_shaderdemo_scene(ShaderDemoPanel, bpy.types.Panel):
 
         col = layout.column(heading="Lighting")
         col.prop(props, "light_units")
+        col.prop(scene.eevee, "light_threshold")  # EEVEE's: where a light without a distance ends (light_reach.py)
         if light_units.scene_light_units(scene) == light_units.ORIGINAL:
             col.prop(props, "ambient_color")
             col.prop(props, "saturate")
@@ -176,6 +177,11 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
                        f"{len(stats.get('hidden_from_camera', []))} hidden from the camera; lights drawn: "
                        f"{stats.get('suns', 0)} of {stats.get('suns_present', 0)} suns, "
                        f"{stats.get('local_lights', 0)} of {stats.get('local_lights_present', 0)} spot/point")
+        shaded, pairs = stats.get("local_light_pairs", [0, 0])
+        if pairs:  # scene/light_reach.py: the lights in each object's list
+            col.label(text=f"Spot/point lights shaded: {shaded} of {pairs} object-light pairs")
+        col.label(text=f"Mesh arrays in memory: {stats.get('mesh_cpu_bytes', 0) / 2**20:.1f} MiB, "
+                       f"hulls {stats.get('outline_hull_bytes', 0) / 2**20:.1f} MiB")
         col.label(text="Can show: " + ", ".join(s.replace("_", " ").title() for s in stats.get("stages", [])))
         box = layout.box()
         for name in stats["passes"]:

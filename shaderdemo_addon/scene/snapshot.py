@@ -240,6 +240,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     moves = (lambda instance: motion.instance_motion(instance, report)) if walk else (lambda _: None)
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
+    shared: dict = {}  # what one mesh's instances share (_add_object)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
     curve_like, meshed, instancers = [], set(), set()
@@ -270,7 +271,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
-                        layer.camera(original, instance), override=override, motion_of=moves(instance))
+                        layer.camera(original, instance), override=override, motion_of=moves(instance), shared=shared)
         elif ob.type == "POINTCLOUD":
             notes = []
             matrix = np.array(instance.matrix_world, dtype=np.float64)
@@ -371,10 +372,31 @@ HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
                 object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None, override=None,
-                motion_of: tuple | None = None) -> None:
+                motion_of: tuple | None = None, shared: dict | None = None) -> None:
     """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's
     shapes), drawn with its materials or the view layer's Material Override (`override`); `motion_of`:
-    (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion)."""
+    (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion).
+    `shared`: the settings, mesh and materials of the objects met so far, by what decides them, so that
+    10 000 instances of one mesh read them once (their transforms are their own)."""
+    key = (ob.as_pointer(), original.as_pointer(), source.key, settings.as_pointer(),
+           0 if override is None else override.as_pointer())
+    if shared is not None and key in shared:
+        if shared[key] is not None and np.isfinite(model).all():
+            _append_object(snapshot, original, source, model, *shared[key], camera_use, motion_of)
+        return
+    found = _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override)
+    if shared is not None:
+        shared[key] = found
+    if found is None:
+        return
+    if not np.isfinite(model).all():
+        snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
+        return
+    _append_object(snapshot, original, source, model, *found, camera_use, motion_of)
+
+
+def _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override):
+    """(values, entry, materials) of a drawable object, None (with the reason) when it draws nothing."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
     entry = mesh_cache.arrays_for(source, ob, values) if entry is None else entry
     if entry is None:
@@ -389,9 +411,6 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
         return
     if arrays.triangle_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": "no faces (edges shown in wireframe only)"})
-    if not np.isfinite(model).all():
-        snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
-        return
     if override is not None:  # every slot, and an object without slots, as EEVEE draws it
         materials = [material_look(override, snapshot.report)] * max(len(ob.material_slots), 1)
     else:
@@ -407,6 +426,10 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     for uv in read_tangents(entry.arrays, ob, sorted(tangent_maps)) if tangent_maps else ():
         snapshot.warnings.append(f"object '{original.name}': its mesh has no UV map '{uv or '(active render)'}' to "
                                  "give a tangent-space Normal Map tangents: the mesh's normals are drawn")
+    return values, entry, materials
+
+
+def _append_object(snapshot, original, source, model, values, entry, materials, camera_use, motion_of) -> None:
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),

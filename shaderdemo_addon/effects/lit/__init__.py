@@ -135,8 +135,9 @@ def draw_surfaces(ctx: FrameContext, groups, extra=(), outline_ids=None) -> None
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS", depth_write=True)
         for variant, objects in groups:
             shader = bind_surface_shader(ctx, variant)
+            bound = {}  # the material whose push constants the shader holds (one mesh's instances share it)
             for ob in objects:
-                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False)
+                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False, bound=bound)
 
 
 def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
@@ -152,11 +153,12 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
 
 
 def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
-                blended: bool = False) -> None:
+                blended: bool = False, bound: dict | None = None) -> None:
     """Draw one object's batches whose materials are (or, blended=False, are not) Blended, each with its
     material's Backface Culling; a Blended one with Show Backface off only where it is the object's
     nearest surface (a depth-only draw first, then the colour where the depth is equal, as EEVEE's
-    prepass does). Materials that draw nothing (a Volume output alone) are left out."""
+    prepass does). Materials that draw nothing (a Volume output alone) are left out. `bound`: the
+    material last set on this bound shader (its push constants are not set again for the next object)."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if NORMALS_TARGET in extra:
@@ -170,10 +172,14 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
                                             look.tangent_uv_map) or batch
         has_attribute = look.color_attribute is not None and \
             (look.color_attribute or ob.entry.arrays.default_color) in ob.entry.arrays.corner_colors
-        set_material_uniforms(shader, look, ctx.resources, has_attribute)
-        for filler in variant.fillers:
-            if filler.set_material is not None:
-                filler.set_material(shader, look, ctx.resources)
+        last = bound.get("material") if bound is not None else None
+        if last is None or last[0] is not look or last[1] != has_attribute:
+            set_material_uniforms(shader, look, ctx.resources, has_attribute)
+            for filler in variant.fillers:
+                if filler.set_material is not None:
+                    filler.set_material(shader, look, ctx.resources)
+            if bound is not None:
+                bound["material"] = (look, has_attribute)
         gpu.state.face_culling_set(back_faces(ob) if look.backface_culling else "NONE")
         triangles = len(ob.entry.arrays.triangles_by_material[material_index])
         if blended and not look.show_backface:

@@ -1,0 +1,112 @@
+"""10 000 instances of one small mesh (an icosphere on each vertex of a 100 x 100 grid: the depsgraph's
+instances, as Geometry Nodes' Instance on Points makes them), F12 wall clock and the surface pass, ours
+against Workbench (Render AA off and 8) in one process, and this checkout against another's (`--before
+DIR`) in alternate processes, interleaved rounds; prints a table (median and spread) and where a frame's
+CPU time goes (the stats), writes DIR/bench_instances.json.
+
+    .venv/bin/python benchmarks/bench_instances.py [--before DIR] [--rounds 3] [--frames 3] [--size 480]
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+
+import checkouts  # benchmarks/ is the script's folder
+
+CONFIGS = ("ours, 1 sample", "ours, 8 samples", "Workbench, AA off", "Workbench, 8 samples")
+SIDE = 100
+
+
+def build_scene(bpy, size: int):
+    import bmesh
+    import numpy as np
+
+    scene = bpy.data.scenes.new("bench_instances")
+    scene.render.resolution_x, scene.render.resolution_y = size, size * 9 // 16
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    camera.location, camera.rotation_euler = (0.0, -60.0, 50.0), (0.9, 0.0, 0.0)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    xs, ys = np.meshgrid(np.arange(SIDE) - SIDE / 2, np.arange(SIDE) - SIDE / 2)
+    points = bpy.data.meshes.new("Points")
+    points.from_pydata([(float(x), float(y), 0.0) for x, y in zip(xs.ravel(), ys.ravel())], [], [])
+    field = bpy.data.objects.new("Field", points)
+    field.instance_type = "VERTS"
+    scene.collection.objects.link(field)
+    mesh = bpy.data.meshes.new("Ico")
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=2, radius=0.4)
+    bm.to_mesh(mesh)
+    bm.free()
+    ico = bpy.data.objects.new("Ico", mesh)
+    ico.parent = field
+    scene.collection.objects.link(ico)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    scene.collection.objects.link(sun)
+    return scene
+
+
+def f12_ms(bpy, scene, config: str) -> float:
+    ours = config.startswith("ours")
+    scene.render.engine = "SHADERDEMO" if ours else "BLENDER_WORKBENCH"
+    scene.shaderdemo.sampling.render_samples = 8 if "8" in config else 1
+    scene.display.render_aa = "8" if "8" in config else "OFF"
+    start = time.perf_counter()
+    with bpy.context.temp_override(scene=scene, view_layer=scene.view_layers[0]):
+        bpy.ops.render.render()
+    return (time.perf_counter() - start) * 1000.0
+
+
+def run_one(repo: str, frames: int, size: int) -> dict:
+    sys.path.insert(0, repo)
+    import bpy
+
+    import shaderdemo_addon as sd
+
+    sd.register()
+    sd.blender.gpu_context.ensure()
+    scene = build_scene(bpy, size)
+    times: dict[str, list] = {config: [] for config in CONFIGS}
+    lit: dict[str, list] = {config: [] for config in CONFIGS if config.startswith("ours")}
+    for frame in range(frames + 1):  # frame 0: the warm-up
+        for config in CONFIGS:
+            ms = f12_ms(bpy, scene, config)
+            if frame:
+                times[config].append(ms)
+                if config in lit:
+                    lit[config].append(sd.last_frame_stats()["ms"].get("lit_objects", float("nan")))
+    objects = sd.last_frame_stats()["objects"]
+    sd.unregister()
+    return {"objects": objects, **{config: {"f12_ms": statistics.median(times[config]),
+                                            "lit_ms": statistics.median(lit[config]) if config in lit else None}
+                                   for config in CONFIGS}}
+
+
+def main(argv: list[str]) -> int:
+    args = checkouts.arguments(__doc__, argv)
+    if checkouts.print_child_result(run_one, args):
+        return 0
+    runs: dict[str, list] = {name: [] for name in checkouts.checkouts(args)}
+    for round_index, name, result in checkouts.rounds(__file__, args):
+        runs[name].append(result)
+        print(f"round {round_index + 1} {name}: {result}", flush=True)
+    print("\n| checkout | configuration | F12 ms: median of rounds | spread (min-max) | surface pass ms |")
+    print("|---|---|---|---|---|")
+    table = {}
+    for name, results in runs.items():
+        for config in CONFIGS:
+            medians = [r[config]["f12_ms"] for r in results]
+            lit = [r[config]["lit_ms"] for r in results if r[config]["lit_ms"] is not None]
+            table[f"{name} {config}"] = {"f12_ms": statistics.median(medians), "spread": [min(medians), max(medians)],
+                                         "lit_ms": statistics.median(lit) if lit else None}
+            print(f"| {name} | {config} | {statistics.median(medians):.0f} | {min(medians):.0f}-{max(medians):.0f} | "
+                  f"{statistics.median(lit):.0f} |" if lit else
+                  f"| {name} | {config} | {statistics.median(medians):.0f} | {min(medians):.0f}-{max(medians):.0f} | - |")
+    checkouts.write_json(args, "bench_instances.json", {"runs": runs, "table": table})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
