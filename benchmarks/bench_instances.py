@@ -23,12 +23,9 @@ def build_scene(bpy, size: int):
     import bmesh
     import numpy as np
 
-    scene = bpy.data.scenes.new("bench_instances")
-    scene.render.resolution_x, scene.render.resolution_y = size, size * 9 // 16
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    camera.location, camera.rotation_euler = (0.0, -60.0, 50.0), (0.9, 0.0, 0.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    scene = checkouts.camera_scene(bpy, "bench_instances", size, (0.0, -60.0, 50.0), (0.9, 0.0, 0.0))
+    scene.render.resolution_y = size * 9 // 16
+    scene.shaderdemo.light_units = "ORIGINAL"  # Lambert under the sun, as Workbench's studio light
     xs, ys = np.meshgrid(np.arange(SIDE) - SIDE / 2, np.arange(SIDE) - SIDE / 2)
     points = bpy.data.meshes.new("Points")
     points.from_pydata([(float(x), float(y), 0.0) for x, y in zip(xs.ravel(), ys.ravel())], [], [])
@@ -88,10 +85,7 @@ def main(argv: list[str]) -> int:
     args = checkouts.arguments(__doc__, argv)
     if checkouts.print_child_result(run_one, args):
         return 0
-    runs: dict[str, list] = {name: [] for name in checkouts.checkouts(args)}
-    for round_index, name, result in checkouts.rounds(__file__, args):
-        runs[name].append(result)
-        print(f"round {round_index + 1} {name}: {result}", flush=True)
+    runs = checkouts.collect(__file__, args)
     print("\n| checkout | configuration | F12 ms: median of rounds | spread (min-max) | surface pass ms |")
     print("|---|---|---|---|---|")
     table = {}

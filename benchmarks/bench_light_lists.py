@@ -26,15 +26,7 @@ def build_scene(bpy, size: int):
     """(scene, the 16 point lights): tiles of 3 m, 4 m apart, a sphere on each, a 2 W light 1.5 m above."""
     import bmesh
 
-    scene = bpy.data.scenes.new("bench_light_lists")
-    scene.render.engine = "SHADERDEMO"
-    scene.render.resolution_x = scene.render.resolution_y = size
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.sampling.render_samples = 1
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    camera.location, camera.rotation_euler = (0.0, -14.0, 16.0), (math.radians(40), 0.0, 0.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    scene = checkouts.camera_scene(bpy, "bench_light_lists", size, (0.0, -14.0, 16.0), (math.radians(40), 0.0, 0.0))
     lights = []
     for index in range(16):
         x, y = SPACING * (index % 4 - 1.5), SPACING * (index // 4 - 1.5)
@@ -94,10 +86,7 @@ def main(argv: list[str]) -> int:
     args = checkouts.arguments(__doc__, argv)
     if checkouts.print_child_result(run_one, args):
         return 0
-    runs: dict[str, list] = {name: [] for name in checkouts.checkouts(args)}
-    for round_index, name, result in checkouts.rounds(__file__, args):
-        runs[name].append(result)
-        print(f"round {round_index + 1} {name}: {result}", flush=True)
+    runs = checkouts.collect(__file__, args)
     print("\n| checkout | variant | lit_objects ms: median of rounds | spread (min-max) | fastest | light pairs shaded |")
     print("|---|---|---|---|---|---|")
     table = {}

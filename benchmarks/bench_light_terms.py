@@ -27,15 +27,7 @@ def build_scene(bpy, size: int):
     """The scene (also benchmarks/bench_principled.py's): (scene, the 16 spheres and the floor, the lights)."""
     import bmesh
 
-    scene = bpy.data.scenes.new("bench_light_terms")
-    scene.render.engine = "SHADERDEMO"
-    scene.render.resolution_x = scene.render.resolution_y = size
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.sampling.render_samples = 1
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    camera.location, camera.rotation_euler = (0.0, -9.0, 7.0), (math.radians(52), 0.0, 0.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
+    scene = checkouts.camera_scene(bpy, "bench_light_terms", size, (0.0, -9.0, 7.0), (math.radians(52), 0.0, 0.0))
     objects = []
     for index in range(17):
         mesh = bpy.data.meshes.new(f"M{index}")
@@ -117,10 +109,7 @@ def main(argv: list[str]) -> int:
     args = checkouts.arguments(__doc__, argv)
     if checkouts.print_child_result(run_one, args):
         return 0
-    runs: dict[str, list] = {name: [] for name in checkouts.checkouts(args)}
-    for round_index, name, result in checkouts.rounds(__file__, args):
-        runs[name].append(result)
-        print(f"round {round_index + 1} {name}: {result}", flush=True)
+    runs = checkouts.collect(__file__, args)
     print("\n| checkout | variant | lit_objects ms: median | fastest | frame ms: median |")
     print("|---|---|---|---|---|")
     table = {}

@@ -53,3 +53,27 @@ def write_json(args: argparse.Namespace, name: str, data: dict) -> None:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / name).write_text(json.dumps(data, indent=2))
+
+
+def collect(script: str, args: argparse.Namespace) -> dict[str, list]:
+    """Every round's child results by checkout name, each printed as it arrives."""
+    runs: dict[str, list] = {name: [] for name in checkouts(args)}
+    for round_index, name, result in rounds(script, args):
+        runs[name].append(result)
+        print(f"round {round_index + 1} {name}: {result}", flush=True)
+    return runs
+
+
+def camera_scene(bpy, name: str, size: int, location, rotation):
+    """A new Shader Demo scene in the Blender units at 1 sample, `size` pixels square, with a camera at
+    `location` turned by the Euler angles `rotation`."""
+    scene = bpy.data.scenes.new(name)
+    scene.render.engine = "SHADERDEMO"
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.shaderdemo.light_units = "BLENDER"
+    scene.shaderdemo.sampling.render_samples = 1
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    camera.location, camera.rotation_euler = location, rotation
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    return scene

@@ -173,7 +173,7 @@ class MeshCache(ExpiresUnusedEntries):
             arrays = arrays_from_raw(read_mesh(mesh))
         finally:
             object_eval.to_mesh_clear()
-        arrays.corner_tangents = entry.arrays.corner_tangents
+        arrays.corner_tangents, arrays.corner_colors = entry.arrays.corner_tangents, entry.arrays.corner_colors
         entry.arrays = arrays
         self.restored_this_frame.append(entry.name)
 

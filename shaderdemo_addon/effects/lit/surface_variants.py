@@ -202,8 +202,8 @@ def shadow_key(plan) -> ShadowKey:
 
 def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passes: PassWrites | None = None) -> SurfaceVariant:
     """The variant that draws `ob` (its slot fillers; None: no filler) this frame: the frame's sun and
-    shadow-map counts, the spot and point lights in its list, the normals, light and cascade outputs when a screen-space outline or the
-    inspector needs them; or, given `render_passes`, those passes alone. The image path and the alpha
+    shadow-map counts, the spot and point lights in its list, the normals, light and cascade outputs when a
+    screen-space outline or the inspector needs them; or, given `render_passes`, those passes alone. The image path and the alpha
     test are compiled in only when one of `ob`'s materials has an image, or may discard (may_discard); a
     render-pass draw keeps the alpha test (a draw of the normals alone reads the material's colour only
     there, and every material uniform it is given must stay in the shader)."""
