@@ -58,6 +58,8 @@ def test_a_light_beyond_its_custom_distance_is_not_in_the_objects_loop(addon, sc
     assert stats["local_lights"] == 2 and stats["local_light_pairs"] == [2, 4]  # each tile shades one light
     compiled = [name for name in stats["shaders_compiled"] if name.startswith("lit[")]
     assert compiled and all("local=1," in name for name in compiled)  # a loop of one light, not two
+    # the left tile's light is the frame's first (a constant index), the right's is read from its list
+    assert sorted("light_list" in name for name in compiled) == [False, True]
     scene.view_layers[0].update()  # the lights' matrix_world (the operator evaluated its own depsgraph)
     expected = reference([expected_light(ob) for ob in lights])
     assert np.abs(image[..., :3] - expected).max() < TOLERANCE

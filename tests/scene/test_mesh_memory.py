@@ -31,6 +31,7 @@ def test_drawn_meshes_drop_their_cpu_arrays_and_read_them_again_when_needed(addo
     sun(scene, "Key", (1, 1, 1), (0.4, 0.3, 1.0))
     ob = sphere(scene, "Ball", radius=1.0, segments=32, rings=16)
     ob.shaderdemo.shading_model = "CEL"
+    get_renderer().meshes.clear()  # no other test's meshes in the stats' sum
     before = addon.render_image(scene, SIZE, SIZE)
     stats = addon.last_frame_stats()
     triangles = 2 * 32 * 14 + 2 * 32  # a UV sphere's quads as two triangles, its caps' triangles

@@ -85,6 +85,9 @@ class SurfaceVariant:
     render_passes: PassWrites | None = None
     images: bool = False  # True: a material of its objects has an image (else the image path is compiled out)
     alpha_test: bool = False  # True: one may discard (may_discard; else no discard: llvmpipe tests depth early)
+    # True: its objects' spot and point lights are not the frame's first `local_lights` (LOCAL_LIGHT_LIST: their
+    # indices are read from the object block; else light k is frame light k, a constant index)
+    light_list: bool = False
 
     @property
     def filler_samplers(self) -> tuple:
@@ -115,6 +118,7 @@ class SurfaceVariant:
             if self.shadows.soft:
                 out.append(("SHADOW_SOFT", str(self.shadows.soft)))
         out += ([] if self.images else ["SURFACE_NO_IMAGE"]) + ([] if self.alpha_test else ["SURFACE_NO_ALPHA_TEST"])
+        out += ["LOCAL_LIGHT_LIST"] if self.light_list else []
         return tuple(out)
 
     @property
@@ -133,6 +137,7 @@ class SurfaceVariant:
         if self.render_passes is not None:
             parts += ["=".join(d) if isinstance(d, tuple) else d.lower() for d in self.render_passes.defines()]
         parts += (["image"] if self.images else []) + (["alpha_test"] if self.alpha_test else [])
+        parts += ["light_list"] if self.light_list else []
         parts += [f"+{f.function}" for f in self.fillers]
         return f"{self.family.name}[{','.join(parts)}]"
 
@@ -209,14 +214,15 @@ def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passe
     there, and every material uniform it is given must stay in the shader)."""
     outputs = () if render_passes is not None else extra_targets(plan)
     looks = [ob.material(i) for i in ob.entry.arrays.triangles_by_material] if ob is not None else None
-    local = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    lights = list(range(min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)))
     if ob is not None:  # the lights in its list (scene/light_reach.py): the others are not in its loop
-        local = len(light_list(ob.light_masks[1], local))
-    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), local,
+        lights = light_list(ob.light_masks[1], len(lights))
+    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), len(lights),
                           shadow_key(plan), outputs, cascade_slot(plan) if CASCADE_TARGET in outputs else -1,
                           composition().fillers_of(ob) if ob is not None else (), render_passes,
                           looks is None or any(look.image is not None for look in looks),
-                          looks is None or render_passes is not None or any(may_discard(look) for look in looks))
+                          looks is None or render_passes is not None or any(may_discard(look) for look in looks),
+                          lights != list(range(len(lights))))
 
 
 def may_discard(look) -> bool:
@@ -246,6 +252,8 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
             keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filter), output_sets[-1]))
     for images, alpha_test in ((True, True), (False, True), (True, False)):
         keys.add(SurfaceVariant(family, 1, 1, images=images, alpha_test=alpha_test))
+    keys.add(SurfaceVariant(family, 1, 1, light_list=True))
+    keys.add(SurfaceVariant(family, *most, light_list=True))
     for outputs in output_sets:
         keys.add(SurfaceVariant(family, 1, 1, ShadowKey(), outputs))
         keys.add(SurfaceVariant(family, 1, 1, ShadowKey(max(shadow_counts), shadow_filters[0]), outputs))

@@ -78,8 +78,9 @@ float sun_link(int i)
 
 /* The spot and point lights that light this object and can reach it (scene/light_reach.py: linking's
  * receivers, range and cone): how many (compile-time in a frame's variant: llvmpipe unrolls the loop),
- * and the k-th's index in frame.local_lights, 4 bits each, 4 to a component of local_light_list. A light
- * that does not reach the object is not in its loop at all. */
+ * and the k-th's index in frame.local_lights: k itself when they are the frame's first lights (a constant
+ * index), else (LOCAL_LIGHT_LIST) read 4 bits each, 4 to a component of local_light_list. A light that
+ * does not reach the object is not in its loop at all. */
 #ifdef LOCAL_LIGHT_COUNT
 #  define LOCAL_LIGHTS_OF_OBJECT LOCAL_LIGHT_COUNT
 #else
@@ -87,8 +88,12 @@ float sun_link(int i)
 #endif
 int object_local_light(int k)
 {
+#if defined(LOCAL_LIGHT_LIST) || !defined(LOCAL_LIGHT_COUNT)
   uint indices = uint(max(object_data.local_light_list[k >> 2], 0.0) + 0.5);
   return int((indices >> uint(4 * (k & 3))) & 15u);
+#else
+  return k;
+#endif
 }
 
 /* Sum over suns of max(N.L, 0) x colour (the original's additive Lambert), times the
