@@ -13,6 +13,7 @@ import gpu
 import numpy as np
 
 from .. import effects
+from ..core.memory import release_freed_memory
 from ..draw.composition import composition
 from ..draw.frame_data import (MAX_LOCAL_LIGHTS, MAX_SHADOWS, MAX_SUNS, object_effect_blocks, object_uniform_buffers,
                                pack_frame_data, uniform_buffer)
@@ -21,6 +22,7 @@ from .frame_plan import FramePlan
 from .sample_cameras import frame_samples, frame_stats as camera_effect_stats
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.material_nodes import MISSING_IMAGE
+from ..scene.light_reach import light_list
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
 from ..draw.shaders import ShaderCache
@@ -113,6 +115,9 @@ class Renderer:
         try:
             resync_shader_bindings()  # before the first draw (shaders freed in another context)
             stats = self._draw_samples(graph, ctx, snapshot, plan, interactive, between_samples, view_id, samples)
+            dropped = self.meshes.drop_drawn_arrays()  # what is on the GPU and read by nothing else
+            if purpose == "RENDER" or dropped or self.meshes.extracted_this_frame:
+                release_freed_memory()  # core/memory.py: an F12's or a new mesh's temporaries
         finally:
             gpu.state.viewport_set(*previous_viewport)
         texture = ctx.textures[graph.output]
@@ -130,6 +135,8 @@ class Renderer:
             tessellated=list(self.meshes.tessellated_this_frame),
             uploaded=list(self.meshes.uploaded_this_frame),
             verified=list(self.meshes.verified_this_frame),
+            restored=list(self.meshes.restored_this_frame),  # slim meshes read again (scene/mesh_cache.py)
+            mesh_cpu_bytes=self.meshes.resident_bytes,
             freed=self.meshes.freed_this_frame + [f for c in self.effect_caches.values() for f in c.freed_this_frame],
             cached={"meshes": len(self.meshes), **{c.stat_name: len(c) for c in self.effect_caches.values()}},
             objects=len(snapshot.objects),
@@ -139,6 +146,7 @@ class Renderer:
             suns_present=len(snapshot.suns),
             local_lights=min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
             local_lights_present=len(snapshot.local_lights),
+            local_light_pairs=local_light_pairs(snapshot),
             slot_fillers=slot_fillers(snapshot),
             shadow_maps=[m.describe() for m in plan.shadow_maps],
             stages=list(plan.stages),
@@ -304,6 +312,13 @@ def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, to
                     for ob, block in zip(snapshot.objects, ctx.resources.object_effect_blocks))
     return (ctx.width, ctx.height, total, updates, ctx.resources.frame_raw, objects, repr(snapshot.values),
             tuple(m.key for m in plan.shadow_maps), repr(snapshot.camera.lens))
+
+
+def local_light_pairs(snapshot: SceneSnapshot) -> list[int]:
+    """[object-light pairs shaded, objects x spot and point lights drawn]: the pairs whose light is in the
+    object's list (scene/light_reach.py; linking's receivers), of every pair."""
+    count = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    return [sum(len(light_list(o.light_masks[1], count)) for o in snapshot.objects), count * len(snapshot.objects)]
 
 
 def slot_fillers(snapshot: SceneSnapshot) -> dict:

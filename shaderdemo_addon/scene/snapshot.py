@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import boundary, light_linking, light_units, motion, world_nodes
+from . import boundary, light_linking, light_reach, light_units, motion, world_nodes
 from .camera import CameraView
 from .lights import LocalLight, SunLight, add_light
 from .materials import DEFAULT_BASE_COLOR, DEFAULT_LOOK, MaterialLook, material_look
@@ -93,6 +93,7 @@ class FrameValues:
     light_units: str = "ORIGINAL"  # light_units.py: 'BLENDER' (EEVEE's) or 'ORIGINAL' (the demo program's)
     notes: tuple = ()  # warnings about the settings (a World that is not one colour)
     filter_size: float = 1.5  # Scene.render.filter_size: the film filter's radius in pixels (effects/sampling)
+    light_threshold: float = 0.01  # scene.eevee.light_threshold: where a light without a distance ends (light_reach.py)
     passes: PassRequest = NO_PASSES  # the render passes the view layer asks for (none in the viewport)
     environment: tuple = (0.0, 0.0, 0.0, 1.0)  # the background before a transparent film (the Env pass)
     world_light_group: str = ""  # the World's Light Group: the ambient's and the background's
@@ -193,6 +194,8 @@ def read_frame_values(scene, effects, purpose: str = "RENDER", report: boundary.
     return FrameValues(ambient=ambient, saturate=saturate, background=background, target_format=props.target_format,
                          purpose=purpose, effects=boundary.OwnerValues(values), light_units=units, notes=notes,
                        filter_size=float(render.filter_size), environment=tuple(environment), world_source=source,
+                       light_threshold=float(boundary.check_value(scene.eevee, "light_threshold", None,
+                                                                  f"scene '{scene.name}' EEVEE", report)),
                        world_background=drawn)
 
 
@@ -222,6 +225,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
                              interactive=interactive, warnings=report.warnings, report=report)
     snapshot.warnings.extend(snapshot.values.notes)
     snapshot.warnings.extend(frame_notes(scene, view_layer, purpose, report))
+    needed = [hook for hook in (e.hook("mesh_arrays_needed") for e in effects) if hook is not None]
+    mesh_cache.arrays_needed = lambda entry, object_values: any(h(entry, object_values, values) for h in needed)
     override = view_layer.material_override  # View Layer > Material Override: every object drawn with it
     surfaces = bool(boundary.check_value(view_layer, "use_solid", None, f"view layer '{view_layer.name}'", report))
     probes = False
@@ -235,6 +240,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     moves = (lambda instance: motion.instance_motion(instance, report)) if walk else (lambda _: None)
     sources = MeshSources(depsgraph)
     layer = LayerVisibility(depsgraph.view_layer)
+    shared: dict = {}  # what one mesh's instances share (_add_object)
     # A curve or text object appears twice: as itself and as an instance of its evaluated
     # mesh. Draw the mesh instance; fall back to to_mesh() for curve types without one.
     curve_like, meshed, instancers = [], set(), set()
@@ -265,7 +271,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
             settings = (original if instance.is_instance else ob).shaderdemo
             _add_object(snapshot, ob, original, np.array(instance.matrix_world, dtype=np.float64),
                         mesh_cache, sources.source(ob, original, instance.is_instance), settings, object_settings,
-                        layer.camera(original, instance), override=override, motion_of=moves(instance))
+                        layer.camera(original, instance), override=override, motion_of=moves(instance), shared=shared)
         elif ob.type == "POINTCLOUD":
             notes = []
             matrix = np.array(instance.matrix_world, dtype=np.float64)
@@ -305,6 +311,8 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
     snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
+    snapshot.objects[:] = light_reach.reach_masks(snapshot.objects, snapshot.local_lights,
+                                                  snapshot.values.light_threshold)
     _split_by_camera(snapshot)
     snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once
     return snapshot
@@ -364,12 +372,33 @@ HAIR = "hair curves are not drawn (Shader Demo draws meshes, curves and text as 
 
 def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache, source, settings,
                 object_settings, camera_use: str = DRAW, entry: CacheEntry | None = None, override=None,
-                motion_of: tuple | None = None) -> None:
+                motion_of: tuple | None = None, shared: dict | None = None) -> None:
     """One drawable object: its cached mesh (or `entry`, made for it this frame: a point cloud's
     shapes), drawn with its materials or the view layer's Material Override (`override`); `motion_of`:
-    (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion)."""
+    (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion).
+    `shared`: the settings, mesh and materials of the objects met so far, by what decides them, so that
+    10 000 instances of one mesh read them once (their transforms are their own)."""
+    key = (ob.as_pointer(), original.as_pointer(), source.key, settings.as_pointer(),
+           0 if override is None else override.as_pointer())
+    if shared is not None and key in shared:
+        if shared[key] is not None and np.isfinite(model).all():
+            _append_object(snapshot, original, source, model, *shared[key], camera_use, motion_of)
+        return
+    found = _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override)
+    if shared is not None:
+        shared[key] = found
+    if found is None:
+        return
+    if not np.isfinite(model).all():
+        snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
+        return
+    _append_object(snapshot, original, source, model, *found, camera_use, motion_of)
+
+
+def _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override):
+    """(values, entry, materials) of a drawable object, None (with the reason) when it draws nothing."""
     values = boundary.object_settings(settings, original.name, snapshot.report, object_settings)
-    entry = mesh_cache.arrays_for(source, ob) if entry is None else entry
+    entry = mesh_cache.arrays_for(source, ob, values) if entry is None else entry
     if entry is None:
         snapshot.skipped.append({"object": original.name, "reason": "no mesh"})
         return
@@ -377,14 +406,11 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     if arrays.dropped_triangles:
         snapshot.skipped.append({"object": original.name,
                                  "reason": f"{arrays.dropped_triangles} triangles with NaN/Inf coordinates not drawn"})
-    if arrays.triangle_count == 0 and len(arrays.edges) == 0:
+    if arrays.triangle_count == 0 and arrays.edge_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": NO_GEOMETRY})
         return
     if arrays.triangle_count == 0:
         snapshot.skipped.append({"object": original.name, "reason": "no faces (edges shown in wireframe only)"})
-    if not np.isfinite(model).all():
-        snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
-        return
     if override is not None:  # every slot, and an object without slots, as EEVEE draws it
         materials = [material_look(override, snapshot.report)] * max(len(ob.material_slots), 1)
     else:
@@ -400,6 +426,10 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     for uv in read_tangents(entry.arrays, ob, sorted(tangent_maps)) if tangent_maps else ():
         snapshot.warnings.append(f"object '{original.name}': its mesh has no UV map '{uv or '(active render)'}' to "
                                  "give a tangent-space Normal Map tangents: the mesh's normals are drawn")
+    return values, entry, materials
+
+
+def _append_object(snapshot, original, source, model, values, entry, materials, camera_use, motion_of) -> None:
     snapshot.objects.append(DrawObject(
         name=original.name, key=source.key, entry=entry, model=model, normal_matrix=normal_matrix(model),
         materials=materials, shading_model=values.shading_model, values=values, index=len(snapshot.objects),

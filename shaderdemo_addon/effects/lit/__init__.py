@@ -12,7 +12,9 @@ import numpy as np
 
 from ...draw.composition import FillerInputs, SlotFiller
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...draw.frame_data import MAX_LOCAL_LIGHTS
 from ...draw.mesh_buffers import mesh_buffers
+from ...scene.light_reach import light_list
 from .material_uniforms import set_material_uniforms, set_principled_inputs
 from .surface_variants import (NORMALS_TARGET, SURFACE_OUTPUTS, SurfaceFamily, SurfaceVariant, extra_targets,
                                surface_variant)
@@ -25,10 +27,11 @@ SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHA
 
 SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
-# lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's lights that
+# lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's suns that
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
-# x suns 0-15, y suns 16-31, z spot and point lights 0-15 (lighting_lib.glsl: sun_link, local_light_link)
-OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"))
+# x suns 0-15, y suns 16-31; z how many spot and point lights are in its list (scene/light_reach.py);
+# local_light_list: their indices, 4 bits each, 4 to a component (lighting_lib.glsl: object_local_light)
+OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"), ("VEC4", "local_light_list"))
 
 
 def draws_principled(ob) -> bool:
@@ -46,8 +49,10 @@ SLOT_FILLERS = (SlotFiller("shading", "principled_shading", "principled_lib.glsl
 
 def object_data(ob) -> np.ndarray:
     suns, local = ob.light_masks
+    lights = light_list(local, MAX_LOCAL_LIGHTS)
+    packed = [float(sum(i << (4 * j) for j, i in enumerate(lights[k:k + 4]))) for k in range(0, MAX_LOCAL_LIGHTS, 4)]
     return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0,
-                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(local & 0xFFFF), 0.0])
+                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(len(lights)), 0.0, *packed])
 
 
 def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple[SurfaceVariant, list]]:
@@ -130,8 +135,9 @@ def draw_surfaces(ctx: FrameContext, groups, extra=(), outline_ids=None) -> None
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS", depth_write=True)
         for variant, objects in groups:
             shader = bind_surface_shader(ctx, variant)
+            bound = {}  # the material whose push constants the shader holds (one mesh's instances share it)
             for ob in objects:
-                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False)
+                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False, bound=bound)
 
 
 def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
@@ -147,11 +153,12 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
 
 
 def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
-                blended: bool = False) -> None:
+                blended: bool = False, bound: dict | None = None) -> None:
     """Draw one object's batches whose materials are (or, blended=False, are not) Blended, each with its
     material's Backface Culling; a Blended one with Show Backface off only where it is the object's
     nearest surface (a depth-only draw first, then the colour where the depth is equal, as EEVEE's
-    prepass does). Materials that draw nothing (a Volume output alone) are left out."""
+    prepass does). Materials that draw nothing (a Volume output alone) are left out. `bound`: the
+    material last set on this bound shader (its push constants are not set again for the next object)."""
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
     shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
     if NORMALS_TARGET in extra:
@@ -165,10 +172,14 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
                                             look.tangent_uv_map) or batch
         has_attribute = look.color_attribute is not None and \
             (look.color_attribute or ob.entry.arrays.default_color) in ob.entry.arrays.corner_colors
-        set_material_uniforms(shader, look, ctx.resources, has_attribute)
-        for filler in variant.fillers:
-            if filler.set_material is not None:
-                filler.set_material(shader, look, ctx.resources)
+        last = bound.get("material") if bound is not None else None
+        if last is None or last[0] is not look or last[1] != has_attribute:
+            set_material_uniforms(shader, look, ctx.resources, has_attribute)
+            for filler in variant.fillers:
+                if filler.set_material is not None:
+                    filler.set_material(shader, look, ctx.resources)
+            if bound is not None:
+                bound["material"] = (look, has_attribute)
         gpu.state.face_culling_set(back_faces(ob) if look.backface_culling else "NONE")
         triangles = len(ob.entry.arrays.triangles_by_material[material_index])
         if blended and not look.show_backface:
