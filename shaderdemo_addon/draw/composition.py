@@ -25,6 +25,8 @@ SLOT_CALLS = {
     "normal": "{}(s);",  # void f(inout SurfacePoint s): the shading normal
     # bool f(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color): a model in place of the family's
     "shading": "if ({}(s, terms, light, color)) {{ return true; }}",
+    # void f(SurfacePoint s, inout vec4 params, inout vec4 tint): a Principled's inputs at the point (its maps)
+    "principled_inputs": "{}(s, params, tint);",
     "lit_terms": "terms += {}(s);",  # vec3 f(SurfacePoint s): added to the lit colour, as the specular is
     "after_lighting": "{}(s, color);",  # void f(SurfacePoint s, inout vec3 color): before the emission
 }

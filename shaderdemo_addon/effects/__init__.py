@@ -32,6 +32,7 @@ EFFECTS = (
     effect("cel", "Cel Bands"),
     effect("rim", "Rim Light"),
     effect("normal_map", "Normal Maps"),
+    effect("principled_maps", "Principled Maps"),
     effect("blended", "Blended Materials"),
     effect("outline", "Outline"),
     effect("edge_outline", "Screen-Space Outline"),

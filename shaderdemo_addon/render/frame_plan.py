@@ -21,6 +21,7 @@ class FramePlan:
     world: object = None  # effects/world WorldLight: the World's maps (None: a uniform World)
     changing: frozenset = frozenset()  # objects drawn differently per sample (motion blur: render/sample_cameras.py)
     full_samples: list = field(default_factory=list)  # why an effect needs every pixel shaded per sample (a jitter of its own)
+    filler_textures: dict = field(default_factory=dict)  # per-material textures a filler made (its cache's), by key
     samples: int = 1  # the frame's render samples (a dithered shadow is drawn again for each of several)
     warnings: list = field(default_factory=list)
 

@@ -217,7 +217,7 @@ class Renderer:
             white_texture=self.white_texture(),
             fullscreen_batch=self.fullscreen_batch(),
             shadow_textures=self.shadow_textures(plan.shadow_maps),
-            filler_textures=self.filler_textures(objects),
+            filler_textures={**self.filler_textures(objects), **plan.filler_textures},
         )
 
     def _image_texture(self, image, warnings: list):

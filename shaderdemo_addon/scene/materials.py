@@ -44,6 +44,7 @@ class MaterialLook:
     normal: object = None  # a normal_inputs.SurfaceNormal: its shader's Normal input (effects/normal_map)
     normal_uv_map: str = ""  # the UV map the normal's Image Texture names ('' = the active one)
     bsdf: Bsdf | None = None  # its Principled BSDF's specular (drawn in the Blender light units); None: diffuse
+    maps_uv_map: str = ""  # the UV map the image of its Principled inputs (bsdf.maps) names ('' = the active one)
 
     @property
     def blended(self) -> bool:
@@ -56,9 +57,11 @@ class MaterialLook:
 
     @property
     def images(self) -> tuple:
-        """The images its shaders read: the base colour's (or alpha's) and the normal input's."""
+        """The images its shaders read: the base colour's (or alpha's), the normal input's and the Principled
+        inputs' (effects/principled_maps)."""
         normal_image = None if self.normal is None else self.normal.image
-        return tuple(image for image in (self.image, normal_image) if image is not None)
+        maps_image = None if self.bsdf is None or self.bsdf.maps is None else self.bsdf.maps.image
+        return tuple(image for image in (self.image, normal_image, maps_image) if image is not None)
 
 
 DEFAULT_LOOK = MaterialLook(DEFAULT_BASE_COLOR, bsdf=DEFAULT_SURFACE)  # EEVEE's default surface
@@ -163,9 +166,17 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         except Unsupported as unsupported:
             normal = None
             unread += (f"its 'Normal' input ({unsupported}) is not read: the mesh's normals are drawn",)
+    bsdf, maps_uv_map = shaded.bsdf, ""
+    if bsdf is not None and bsdf.maps is not None:
+        try:
+            maps_uv_map = _uv_map(bsdf.maps.image_node)
+        except Unsupported as unsupported:
+            bsdf = replace(bsdf, maps=None)
+            unread += (f"its Principled inputs' image ({unsupported}) is not read: their own values are drawn",)
     source = f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "") \
         + (f" + attribute '{attribute or 'default'}'" if attribute is not None else "") \
-        + (f" + {normal.kind.replace('_', ' ').lower()} '{normal.image.name}'" if normal is not None else "")
+        + (f" + {normal.kind.replace('_', ' ').lower()} '{normal.image.name}'" if normal is not None else "") \
+        + (f" + maps '{bsdf.maps.image.name}'" if bsdf is not None and bsdf.maps is not None else "")
     return MaterialLook(
         base_color=(*base.tolist(), alpha_factor),
         image=texture_node.image if texture_node is not None else None,
@@ -182,7 +193,8 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
         unread=unread,
         normal=normal,
         normal_uv_map=normal_uv_map,
-        bsdf=shaded.bsdf,
+        bsdf=bsdf,
+        maps_uv_map=maps_uv_map,
     )
 
 

@@ -1,13 +1,17 @@
 """A Principled BSDF's specular inputs as our surfaces take them: Metallic, Roughness, IOR, Specular IOR
 Level, Specular Tint and Transmission Weight, constants (or a Value node), each kept where Blender keeps
-it (EEVEE clamps metallic, roughness and transmission to [0, 1]). A linked input is drawn with its own
-value and named. Drawn by effects/lit (principled_lib.glsl) in the Blender light units."""
+it (EEVEE clamps metallic, roughness and transmission to [0, 1]). Metallic, Roughness and Specular IOR
+Level may come from an image through a chain of nodes (principled_maps.py: effects/principled_maps draws
+them); another linked input is drawn with its own value and named. Drawn by effects/lit
+(principled_lib.glsl) in the Blender light units."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from .principled_maps import PrincipledMaps, read_maps
 
 MAX_IOR = 1.0e6  # a huger IOR is a mirror already (F0 = 1 - 4e-6)
 
@@ -22,6 +26,7 @@ class Bsdf:
     specular_level: float = 0.5  # Specular IOR Level (0.5: the IOR's own F0)
     specular_tint: tuple = (1.0, 1.0, 1.0)
     transmission: float = 0.0
+    maps: PrincipledMaps | None = None  # the inputs read from an image (their constants above are unused)
 
     def packed(self) -> tuple[tuple, tuple]:
         """The two push constants: (metallic, roughness, dielectric F0, IOR), (tint rgb, transmission)."""
@@ -32,7 +37,7 @@ class Bsdf:
     def plain(self) -> bool:
         """Blender's broad default highlight and no metal or glass: the Original units' Lambert draws
         it without a word (as it always did)."""
-        return (self.metallic == 0.0 and self.transmission == 0.0 and self.specular_level <= 0.5 + 1e-6
+        return (self.maps is None and self.metallic == 0.0 and self.transmission == 0.0 and self.specular_level <= 0.5 + 1e-6
                 and (self.roughness >= GLOSSY_ROUGHNESS or self.specular_level == 0.0))
 
 
@@ -57,9 +62,10 @@ def _number(value: float, low: float, high: float, nan: float) -> float:
 
 
 def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
-    """(the node's Bsdf, what of it is not read, in words): constants and Value nodes are read; a
-    linked input (a texture, an attribute) is drawn with the socket's own value, named."""
-    values, unread = {}, []
+    """(the node's Bsdf, what of it is not read, in words): constants and Value nodes are read, chains of
+    them, and images through chains into the inputs principled_maps.py reads; another linked input (an
+    attribute, a texture into IOR) is drawn with the socket's own value, named."""
+    values, linked, unread = {}, {}, []
     for name in INPUTS:
         socket = node.inputs.get(name)
         if socket is None:
@@ -68,10 +74,15 @@ def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
         if found is not None and found[0].type == "VALUE":
             values[name] = found[0].outputs[0].default_value
             continue
-        if found is not None:
+        if found is not None and name == "Specular Tint":
             unread.append(f"its Principled '{name}' comes from node '{found[0].name}', which is not read: its "
                           "own value is drawn")
+        elif found is not None:
+            linked[name] = socket
         values[name] = socket.default_value
+    maps, constants, chain_unread = read_maps(node, linked)
+    values.update(constants)
+    unread += chain_unread
     tint = values.get("Specular Tint", (1.0, 1.0, 1.0))
     tint = tuple(_number(c, 0.0, 1.0e3, 1.0) for c in tuple(tint)[:3]) if hasattr(tint, "__len__") else (1.0,) * 3
     bsdf = Bsdf(metallic=_number(values.get("Metallic", 0.0), 0.0, 1.0, 0.0),
@@ -79,7 +90,7 @@ def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
                 ior=_number(values.get("IOR", 1.5), 1e-5, MAX_IOR, 1.5),
                 specular_level=_number(values.get("Specular IOR Level", 0.5), 0.0, 1.0e6, 0.5),
                 specular_tint=tint,
-                transmission=_number(values.get("Transmission Weight", 0.0), 0.0, 1.0, 0.0))
+                transmission=_number(values.get("Transmission Weight", 0.0), 0.0, 1.0, 0.0), maps=maps)
     return bsdf, tuple(unread)
 
 

@@ -3,11 +3,14 @@
  * (bsdf_lut: GGX, height-correlated Smith), multiple scattering for metals, each light's GGX highlight
  * over the lobe's albedo (times the reflectance, as EEVEE's LTC lights), the World's uniform colour as
  * irradiance and prefiltered radiance. Push constants: bsdf_params = (metallic, roughness, dielectric F0,
- * IOR); bsdf_tint = (specular tint, transmission). Mirrored in
- * float64 by effects/lit/bsdf.py. */
+ * IOR); bsdf_tint = (specular tint, transmission), changed per point by the principled_inputs slot (an
+ * image's maps). Mirrored in float64 by effects/lit/bsdf.py. */
 
 #include "lighting_lib.glsl"
 #include "surface_point.glsl"
+
+/* surface_slots.glsl (included after the fillers' files) */
+void slot_principled_inputs(SurfacePoint s, inout vec4 params, inout vec4 tint);
 
 #define BSDF_LUT_SIZE 64
 #define BSDF_MIN_COS 1e-4
@@ -55,13 +58,13 @@ struct Closures {
 
 /* A Principled node's closure weights at N.V, as EEVEE layers them: metal, then glass, then the
  * dielectric specular, then the diffuse, each layer taking its share of what is left. */
-Closures principled_closures(vec3 base, float n_dot_v)
+Closures principled_closures(vec3 base, float n_dot_v, vec4 params, vec4 tints)
 {
-  float metallic = clamp(bsdf_params.x, 0.0, 1.0);
-  float roughness = clamp(bsdf_params.y, 0.0, 1.0);
-  float ior = bsdf_params.w;
-  vec3 tint = max(bsdf_tint.rgb, vec3(0.0));
-  float transmission = clamp(bsdf_tint.w, 0.0, 1.0);
+  float metallic = clamp(params.x, 0.0, 1.0);
+  float roughness = clamp(params.y, 0.0, 1.0);
+  float ior = params.w;
+  vec3 tint = max(tints.rgb, vec3(0.0));
+  float transmission = clamp(tints.w, 0.0, 1.0);
   vec4 table = bsdf_table(n_dot_v, roughness);
   Closures c;
   c.albedo = table.w;
@@ -80,7 +83,7 @@ Closures principled_closures(vec3 base, float n_dot_v)
   c.transmittance = weight * transmission * base * clamp(1.0 - max(glass.r, max(glass.g, glass.b)), 0.0, 1.0);
   weight *= 1.0 - transmission;
   /* dielectric specular: F0 from the IOR x 2 Specular IOR Level, tinted */
-  float level_f0 = clamp(bsdf_params.z, 0.0, 1.0);
+  float level_f0 = clamp(params.z, 0.0, 1.0);
   vec3 dielectric = single_scatter(clamp(level_f0 * tint, 0.0, 1.0), vec3(dielectric_f90(ior_of_f0(level_f0, ior))),
                                    table); /* F0 0 (IOR 1, Specular IOR Level 0): F90 0, none */
   c.reflection += weight * dielectric;
@@ -137,9 +140,11 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
   compute_shadows(s.position, s.normal);
   pass_lights_begin();
   vec3 n = s.normal, v = s.view;
-  float roughness = clamp(bsdf_params.y, 0.0, 1.0);
+  vec4 params = bsdf_params, tint = bsdf_tint;
+  slot_principled_inputs(s, params, tint);
+  float roughness = clamp(params.y, 0.0, 1.0);
   float n_dot_v = clamp(dot(n, v), BSDF_MIN_COS, 1.0);
-  Closures c = principled_closures(s.base.rgb, n_dot_v);
+  Closures c = principled_closures(s.base.rgb, n_dot_v, params, tint);
   vec3 diffuse = vec3(0.0), specular = vec3(0.0);
   for (int i = 0; i < SUNS_IN_FRAME; i++) {
     SunLight sun = frame.suns[i];

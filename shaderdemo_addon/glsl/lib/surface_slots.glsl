@@ -25,6 +25,15 @@ bool slot_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 color)
   return false;
 }
 
+/* A Principled BSDF's inputs at the point (bsdf_params, bsdf_tint's layout), changed where the material
+ * reads them from an image (effects/principled_maps); principled_lib.glsl calls it. */
+void slot_principled_inputs(SurfacePoint s, inout vec4 params, inout vec4 tint)
+{
+#ifdef SLOT_PRINCIPLED_INPUTS
+  SLOT_PRINCIPLED_INPUTS
+#endif
+}
+
 /* Terms added to the lit colour, as the specular is (a rim light): inside the family's clamp. */
 vec3 slot_lit_terms(SurfacePoint s)
 {

@@ -1,0 +1,118 @@
+"""Principled inputs from an image: Metallic, Roughness and Specular IOR Level read from one Image Texture
+through a chain of nodes (a glTF ORM image's Separate Color, a roughness map's ColorRamp or Map Range),
+read by scene/principled_maps.py into a per-material table.
+
+No pass of its own: it fills the principled_inputs slot (principled_lib.glsl calls it) with
+principled_maps_lib.glsl for the Lit objects with such a material only (a constant-input Principled
+compiles and costs what it did). Per material: the image (a sampler, looked up once for every input it
+feeds), its table (a (1 + 256) x 3 RGBA32F texture, made once per distinct table and kept in this effect's
+Cache) and a push constant of the rows read and the image's extension and interpolation.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import time
+
+import gpu
+import numpy as np
+
+from ...core.cache_lifetime import ExpiresUnusedEntries
+from ...draw.composition import FillerInputs, SlotFiller
+from ...scene.materials import EXTENSIONS
+from ..lit import draws_principled
+from ..lit.material_uniforms import set_if_read
+
+NO_IMAGE_BIT = 1 << 6
+
+
+def mapped(look):
+    """The material's PrincipledMaps, None when its Principled inputs are constants."""
+    return look.bsdf.maps if look.bsdf is not None else None
+
+
+def has_maps(ob) -> bool:
+    return draws_principled(ob) and any(mapped(look) is not None for look in ob.materials)
+
+
+def map_mode(maps, has_texture: bool) -> int:
+    """principled_map_mode: the rows read, the image's extension (bits 3-4), closest (5), no image (6)."""
+    node = maps.image_node
+    extension = EXTENSIONS.index(node.extension) if node.extension in EXTENSIONS else 0
+    return maps.mask() | extension << 3 | int(node.interpolation == "Closest") << 5 | (0 if has_texture else NO_IMAGE_BIT)
+
+
+def table_key(look) -> str:
+    return "principled_map " + hashlib.sha1(table_of(look).tobytes()).hexdigest()
+
+
+def table_of(look) -> np.ndarray:
+    return mapped(look).table(look.bsdf.ior)
+
+
+def set_map_inputs(shader, look, resources) -> None:
+    """One material's image, table and mode (mode 0 and the white texel for a material without maps)."""
+    maps = mapped(look)
+    table = resources.filler_textures.get(table_key(look)) if maps is not None else None
+    texture = resources.image_textures.get(maps.image.name) if maps is not None else None
+    mode = map_mode(maps, texture is not None) if table is not None else 0
+    if set_if_read(shader.uniform_int, "principled_map_mode", mode):
+        shader.uniform_sampler("principled_map_texture", texture or resources.white_texture)
+        shader.uniform_sampler("principled_map_table", table or resources.white_texture)
+
+
+SLOT_FILLERS = (SlotFiller("principled_inputs", "principled_map_inputs", "principled_maps_lib.glsl", has_maps,
+                           inputs=FillerInputs(push_constants=(("INT", "principled_map_mode"),),
+                                               samplers=("principled_map_texture", "principled_map_table")),
+                           set_material=set_map_inputs),)
+
+
+class Cache(ExpiresUnusedEntries):
+    """The materials' tables by their bytes: uploaded on a table's first frame, kept while used."""
+
+    stat_name = "principled_map_tables"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.entries: dict = {}  # key -> [texture, stamp]
+
+    def texture(self, look):
+        key = table_key(look)
+        entry = self.entries.get(key)
+        if entry is None:
+            table = np.ascontiguousarray(table_of(look), np.float32)
+            texture = gpu.types.GPUTexture((table.shape[1], table.shape[0]), format="RGBA32F",
+                                           data=gpu.types.Buffer("FLOAT", table.size, table.ravel()))
+            entry = self.entries[key] = [texture, None]
+        entry[1] = self.use_stamp()
+        return key, entry[0]
+
+    def end_frame(self) -> None:
+        now = time.monotonic()
+        for key in [k for k, e in self.entries.items() if self.unused_long_enough(e[1], now)]:
+            del self.entries[key]
+            self.freed_this_frame.append(key)
+
+    def clear(self) -> None:
+        self.entries.clear()
+
+    def __len__(self) -> int:
+        return len(self.entries)
+
+
+def plan(snapshot, frame_plan, cache: Cache) -> None:
+    """The tables of this frame's materials with maps, as frame_plan.filler_textures; the UV map their image
+    names, when it is not the mesh's render one, named (the render one is drawn)."""
+    for ob in snapshot.objects:
+        if not has_maps(ob):
+            continue
+        for look in dict.fromkeys(ob.materials):
+            if mapped(look) is None:
+                continue
+            key, texture = cache.texture(look)
+            frame_plan.filler_textures[key] = texture
+            uv_map = look.maps_uv_map
+            if uv_map and uv_map != ob.entry.arrays.uv_map:
+                frame_plan.warnings.append(f"object '{ob.name}': material '{look.name}' reads its Principled inputs' "
+                                           f"image through the UV map '{uv_map}': the render UV map "
+                                           f"'{ob.entry.arrays.uv_map}' is drawn")

@@ -1,0 +1,146 @@
+"""Principled inputs from images, as users and the glTF importer build them: the Principled sphere of
+principled_cases (a sun and a dim uniform World) whose Metallic / Roughness / Specular IOR Level come from a
+generated 8-bit Non-Color image through a node chain; and a flat grid of texels (Closest) under the same
+light, whose every texel's colour the float64 reference gives.
+
+Shared by benchmarks/eevee_principled_textures.py (EEVEE's images, once, into
+tests/data/eevee_principled_textures.npz / .json) and tests/effects/test_principled_maps.py.
+"""
+
+from __future__ import annotations
+
+import bmesh
+import bpy
+import numpy as np
+
+from . import principled_cases as sphere_cases
+from . import scenes
+
+TEXELS = 32  # the generated images' size
+WORLD = (0.1, 0.1, 0.1)
+GRID = 8  # the flat grid's texels a side (Closest: blocks of SIZE / GRID pixels)
+
+
+def orm_pixels(size: int = TEXELS) -> np.ndarray:
+    """(size, size, 4) an ORM image as glTF stores it: R occlusion, G roughness (a ramp along u), B metallic
+    (bands along v), quantised to 8 bits."""
+    u = (np.arange(size) + 0.5) / size
+    rgba = np.ones((size, size, 4))
+    rgba[..., 0] = 1.0
+    rgba[..., 1] = 0.05 + 0.9 * u[None, :]
+    rgba[..., 2] = (np.floor(u * 4)[:, None] % 2) * np.ones((1, size))
+    return np.round(rgba * 255.0) / 255.0
+
+
+def gray_pixels(size: int = TEXELS) -> np.ndarray:
+    """(size, size, 4) a grey ramp along u with a ripple along v, 8 bits."""
+    u = (np.arange(size) + 0.5) / size
+    g = np.clip(u[None, :] * 0.8 + 0.1 + 0.1 * np.sin(2 * np.pi * 3 * u)[:, None], 0.0, 1.0)
+    return np.round(np.dstack([g, g, g, np.ones_like(g)]) * 255.0) / 255.0
+
+
+def new_image(name: str, pixels: np.ndarray):
+    image = bpy.data.images.get(name)
+    if image is None:
+        image = bpy.data.images.new(name, pixels.shape[1], pixels.shape[0], alpha=True, float_buffer=False)
+        image.colorspace_settings.name = "Non-Color"
+        image.pixels.foreach_set(np.ascontiguousarray(pixels, np.float32).ravel())
+        image.pack()
+    return image
+
+
+def image_node(nodes, image, interpolation: str = "Linear"):
+    node = nodes.new("ShaderNodeTexImage")
+    node.image, node.interpolation = image, interpolation
+    return node
+
+
+def gltf_orm(nodes, links, principled, image, roughness_factor: float = 0.9):
+    """As io_import_scene_gltf2 builds metallicRoughnessTexture: a UV Map node into the Image Texture, a
+    Separate Color, G (x the roughness factor, a Math Multiply) into Roughness, B into Metallic."""
+    uv = nodes.new("ShaderNodeUVMap")
+    uv.uv_map = "UVMap"
+    tex = image_node(nodes, image)
+    links.new(uv.outputs["UV"], tex.inputs["Vector"])
+    separate = nodes.new("ShaderNodeSeparateColor")
+    links.new(tex.outputs["Color"], separate.inputs["Color"])
+    factor = nodes.new("ShaderNodeMath")
+    factor.operation = "MULTIPLY"
+    links.new(separate.outputs["Green"], factor.inputs[0])
+    factor.inputs[1].default_value = roughness_factor
+    links.new(factor.outputs[0], principled.inputs["Roughness"])
+    links.new(separate.outputs["Blue"], principled.inputs["Metallic"])
+
+
+def roughness_ramp(nodes, links, principled, image):
+    """A Non-Color roughness map through a linear ColorRamp of three stops."""
+    tex = image_node(nodes, image)
+    ramp = nodes.new("ShaderNodeValToRGB")
+    elements = ramp.color_ramp.elements
+    elements[0].position, elements[0].color = 0.2, (0.05, 0.05, 0.05, 1.0)
+    elements[1].position, elements[1].color = 0.9, (0.9, 0.9, 0.9, 1.0)
+    middle = elements.new(0.5)
+    middle.color = (0.3, 0.3, 0.3, 1.0)
+    links.new(tex.outputs["Color"], ramp.inputs["Fac"])
+    links.new(ramp.outputs["Color"], principled.inputs["Roughness"])
+
+
+def metallic_mask(nodes, links, principled, image):
+    """A metallic mask (the ORM image's B bands) straight into Metallic, through Separate XYZ."""
+    tex = image_node(nodes, image)
+    separate = nodes.new("ShaderNodeSeparateXYZ")
+    links.new(tex.outputs["Color"], separate.inputs["Vector"])
+    links.new(separate.outputs["Z"], principled.inputs["Metallic"])
+
+
+def specular_map(nodes, links, principled, image):
+    """A grey map through Map Range (0.1..0.9 -> 0..1, clamped) and Invert into Specular IOR Level."""
+    tex = image_node(nodes, image)
+    invert = nodes.new("ShaderNodeInvert")
+    links.new(tex.outputs["Color"], invert.inputs["Color"])
+    remap = nodes.new("ShaderNodeMapRange")
+    remap.inputs["From Min"].default_value, remap.inputs["From Max"].default_value = 0.1, 0.9
+    links.new(invert.outputs["Color"], remap.inputs["Value"])
+    links.new(remap.outputs["Result"], principled.inputs["Specular IOR Level"])
+
+
+CASES = {  # name -> (builder, image pixels, base colour, constant roughness / metallic the map replaces)
+    "gltf orm": (gltf_orm, orm_pixels, sphere_cases.GOLD),
+    "roughness ramp": (roughness_ramp, gray_pixels, sphere_cases.GREY),
+    "metallic mask": (metallic_mask, orm_pixels, sphere_cases.GOLD),
+    "specular level map": (specular_map, gray_pixels, sphere_cases.GREY),
+}
+
+
+def build_sphere(scene):
+    """The Principled sphere (principled_cases.build, with a UV map 'UVMap' as Add > UV Sphere makes) lit by
+    its sun and a dim uniform World."""
+    ob = sphere_cases.build(scene)
+    bm = bmesh.new()
+    bm.loops.layers.uv.new("UVMap")
+    bmesh.ops.create_uvsphere(bm, u_segments=128, v_segments=64, radius=1.0, calc_uvs=True)
+    for face in bm.faces:
+        face.smooth = True
+    bm.to_mesh(ob.data)
+    bm.free()
+    sphere_cases.set_case(scene, ob, dict(kind="SUN", metallic=0.0, roughness=0.5))
+    sphere_cases.set_world(scene, WORLD)
+    return ob
+
+
+def set_maps(ob, name: str | None) -> None:
+    """The sphere's material with case `name`'s maps (None: its constant inputs, no image nodes)."""
+    material = ob.active_material
+    nodes, links = material.node_tree.nodes, material.node_tree.links
+    for node in [n for n in nodes if n.type not in {"BSDF_PRINCIPLED", "OUTPUT_MATERIAL"}]:
+        nodes.remove(node)
+    principled = sphere_cases.principled_node(ob)
+    if name is None:
+        return
+    build, pixels, base = CASES[name]
+    principled.inputs["Base Color"].default_value = base
+    build(nodes, links, principled, new_image(f"Map {pixels.__name__}", pixels()))
+
+
+def set_base(ob, name: str) -> None:
+    sphere_cases.principled_node(ob).inputs["Base Color"].default_value = CASES[name][2]
