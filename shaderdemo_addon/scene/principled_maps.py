@@ -22,6 +22,7 @@ ALPHA = (0.0, 0.0, 0.0, 1.0)
 CHANNELS = tuple(tuple(1.0 if i == c else 0.0 for i in range(4)) for c in range(3))
 MAPPED = ("Metallic", "Roughness", "Specular IOR Level")  # the table's rows, in GLSL order
 MAX_STOPS = 64
+MISSING_TEXEL = (1.0, 0.0, 1.0, 1.0)  # EEVEE's colour of an Image Texture without an image
 
 
 @dataclass(frozen=True)
@@ -32,9 +33,10 @@ class Chain:
     weights: tuple = LUMINANCE
     constant: float = 0.0
     ops: tuple = ()
+    missing: str = ""  # the Image Texture without an image whose magenta the constant is (named)
 
     def then(self, op: tuple) -> "Chain":
-        return Chain(self.image_node, self.weights, self.constant, (*self.ops, op))
+        return Chain(self.image_node, self.weights, self.constant, (*self.ops, op), self.missing)
 
     def evaluate(self, x) -> np.ndarray:
         """float64 value of the chain for channel values x (ignored for a constant chain)."""
@@ -68,6 +70,14 @@ class PrincipledMaps:
             out[row, 1:, 0] = socket_value(name, chain.evaluate(x), ior)
         return out
 
+    def value_range(self, name: str, ior: float) -> tuple[float, float] | None:
+        """(lowest, highest) of input `name`'s table row (Specular IOR Level's as the dielectric F0 it makes),
+        None when it is not mapped."""
+        if name not in dict(self.inputs):
+            return None
+        row = self.table(ior)[MAPPED.index(name), 1:, 0]
+        return float(row.min()), float(row.max())
+
     def mask(self) -> int:
         return sum(1 << MAPPED.index(name) for name, _ in self.inputs)
 
@@ -93,8 +103,10 @@ def _safe_divide(a, b):
 def _compatible_pow(x, y):
     x, y = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
     odd = np.fmod(-y, 2.0) != 0.0
-    negative = np.where(odd, -1.0, 1.0) * np.abs(x) ** y
-    return np.where(y == 0.0, 1.0, np.where(x < 0.0, negative, np.where(x == 0.0, 0.0, np.abs(x) ** y)))
+    with np.errstate(all="ignore"):  # 0 to a negative power: inf, replaced by 0 below (as Blender's GLSL)
+        magnitude = np.abs(x) ** y
+    negative = np.where(odd, -1.0, 1.0) * magnitude
+    return np.where(y == 0.0, 1.0, np.where(x < 0.0, negative, np.where(x == 0.0, 0.0, magnitude)))
 
 
 def _power(a, b):
@@ -222,7 +234,7 @@ def _float_chain(node, output) -> Chain:
 
 def _image(node, weights) -> Chain:
     if node.image is None:  # EEVEE's magenta for an Image Texture without an image
-        return Chain(constant=float(np.dot((1.0, 0.0, 1.0, 1.0), weights)))
+        return Chain(constant=float(np.dot(MISSING_TEXEL, weights)), missing=node.name)
     return Chain(node, tuple(float(w) for w in weights))
 
 
@@ -303,6 +315,9 @@ def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
                 continue
             if chain.image_node is None:
                 constants[name] = float(chain.evaluate(0.0))
+                if chain.missing:
+                    unread.append(f"its Principled '{name}' reads node '{chain.missing}', which has no image: "
+                                  "EEVEE's magenta (1, 0, 1) is read")
                 continue
             if name not in MAPPED:
                 raise Unsupported(chain.image_node, f"an image into '{name}' (Metallic, Roughness and Specular "

@@ -104,11 +104,11 @@ def specular_map(nodes, links, principled, image):
     links.new(remap.outputs["Result"], principled.inputs["Specular IOR Level"])
 
 
-CASES = {  # name -> (builder, image pixels, base colour, constant roughness / metallic the map replaces)
-    "gltf orm": (gltf_orm, orm_pixels, sphere_cases.GOLD),
-    "roughness ramp": (roughness_ramp, gray_pixels, sphere_cases.GREY),
-    "metallic mask": (metallic_mask, orm_pixels, sphere_cases.GOLD),
-    "specular level map": (specular_map, gray_pixels, sphere_cases.GREY),
+CASES = {  # name -> (builder, image pixels, base colour, the Roughness socket's own value)
+    "gltf orm": (gltf_orm, orm_pixels, sphere_cases.GOLD, 0.5),
+    "roughness ramp": (roughness_ramp, gray_pixels, sphere_cases.GREY, 0.5),
+    "metallic mask": (metallic_mask, orm_pixels, sphere_cases.GOLD, 0.5),
+    "specular level map": (specular_map, gray_pixels, sphere_cases.GREY, 0.25),
 }
 
 
@@ -137,10 +137,53 @@ def set_maps(ob, name: str | None) -> None:
     principled = sphere_cases.principled_node(ob)
     if name is None:
         return
-    build, pixels, base = CASES[name]
-    principled.inputs["Base Color"].default_value = base
+    build, pixels, _, _ = CASES[name]
     build(nodes, links, principled, new_image(f"Map {pixels.__name__}", pixels()))
 
 
 def set_base(ob, name: str) -> None:
-    sphere_cases.principled_node(ob).inputs["Base Color"].default_value = CASES[name][2]
+    """Case `name`'s base colour and Roughness socket value (the map's or not)."""
+    principled = sphere_cases.principled_node(ob)
+    principled.inputs["Base Color"].default_value = CASES[name][2]
+    principled.inputs["Roughness"].default_value = CASES[name][3]
+
+
+def build_grid(scene, pixels: np.ndarray):
+    """The Principled sphere's scene with a flat square instead, filling the camera (UVs 0..1 across it),
+    facing up under the sun; its material's image: `pixels` (GRID x GRID, Closest). Returns (object, the
+    Principled node, the image node, the node tree's nodes and links)."""
+    ob = build_sphere(scene)
+    bm = bmesh.new()
+    bm.loops.layers.uv.new("UVMap")
+    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=sphere_cases.SCALE / 2.0, calc_uvs=True)
+    bm.to_mesh(ob.data)
+    bm.free()
+    set_maps(ob, None)
+    tree = ob.active_material.node_tree
+    image = bpy.data.images.new("Grid texels", GRID, GRID, alpha=True, float_buffer=False)
+    image.colorspace_settings.name = "Non-Color"
+    image.pixels.foreach_set(np.ascontiguousarray(pixels, np.float32).ravel())
+    image.pack()
+    return ob, sphere_cases.principled_node(ob), image_node(tree.nodes, image, "Closest"), tree.nodes, tree.links
+
+
+def grid_pixels(seed: int = 7) -> np.ndarray:
+    """(GRID, GRID, 4) 8-bit texels, row 0 at the bottom: random, with 0 and 1 in every channel somewhere."""
+    rng = np.random.default_rng(seed)
+    rgba = np.round(rng.uniform(0.0, 1.0, (GRID, GRID, 4)) * 255.0) / 255.0
+    rgba[0, 0], rgba[0, 1], rgba[-1, -1] = (0.0, 0.0, 0.0, 0.0), (1.0, 1.0, 1.0, 1.0), (0.0, 1.0, 0.0, 1.0)
+    return rgba
+
+
+def block_centres(size: int = sphere_cases.SIZE) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(rows, columns, texel (j, i)) of the pixels inside each texel's block, a pixel in from its edges (row 0
+    of the image at the top: v = 1 there)."""
+    step = size // GRID
+    rows, cols, texels = [], [], []
+    for j in range(GRID):
+        for i in range(GRID):
+            top = size - (j + 1) * step
+            for r in range(top + 1, top + step - 1):
+                for c in range(i * step + 1, (i + 1) * step - 1):
+                    rows.append(r), cols.append(c), texels.append((j, i))
+    return np.array(rows), np.array(cols), np.array(texels)

@@ -91,10 +91,16 @@ def missing_attribute_warnings(objects) -> list[str]:
 
 
 def reflects_sharply(bsdf) -> bool:
-    """A Principled specular layer glossier than roughness 0.5 (a metal, glass or a dielectric specular):
+    """A Principled specular layer glossier than roughness 0.5 somewhere (a metal, glass or a dielectric
+    specular; the lowest roughness and highest metallic and specular an image of it gives):
     where a textured World's image would show in it, which ours draws blurred (WORLD_REFLECTION)."""
-    return bsdf is not None and bsdf.roughness < 0.5 and (bsdf.metallic > 0.0 or bsdf.transmission > 0.0
-                                                            or bsdf.specular_level > 0.0)
+    if bsdf is None:
+        return False
+    mapped = bsdf.maps.value_range if bsdf.maps is not None else lambda name, ior: None
+    roughness = (mapped("Roughness", bsdf.ior) or (bsdf.roughness,))[0]
+    metallic = (mapped("Metallic", bsdf.ior) or (0.0, bsdf.metallic))[1]
+    specular = (mapped("Specular IOR Level", bsdf.ior) or (0.0, bsdf.specular_level))[1]
+    return roughness < 0.5 and (metallic > 0.0 or bsdf.transmission > 0.0 or specular > 0.0)
 
 
 WORLD_REFLECTION = ("the World's reflections in Principled materials are its diffuse light around the reflection "

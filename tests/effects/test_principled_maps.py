@@ -1,0 +1,341 @@
+"""Principled inputs from images (scene/principled_maps.py, effects/principled_maps): Metallic, Roughness
+and Specular IOR Level through the node chains users and the glTF importer build, against a float64
+reference of each texel written out by hand here (Blender's node math and the socket's clamp), the hard
+values (a chain leaving [0, 1], division by 0, powers of negatives, log 0: none may reach the shader), a
+missing or unloadable image (EEVEE's magenta, named), a material of several slots, what a constant-input
+material compiles (nothing more), and F12 against EEVEE's images (benchmarks/eevee_principled_textures.py
+-> tests/data/eevee_principled_textures.npz / .json)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import bpy
+import numpy as np
+import pytest
+
+from helpers import material_cases
+from helpers import principled_cases as spheres
+from helpers import principled_map_cases as cases
+from helpers.paths import TESTS
+from helpers.renders import render_to_exr
+
+from shaderdemo_addon.effects.lit.principled_reference import principled_reference
+from shaderdemo_addon.scene import principled_maps
+from shaderdemo_addon.scene.materials import material_look
+
+GPU_TOLERANCE = 2e-3  # per pixel, GPU against the float64 reference (the split-sum table's interpolation)
+
+
+def _math(nodes, links, operation, first, second=None, value=0.0, clamp=False):
+    """A Math node of `first` (a socket, or a number) and `second` (a socket, or the number `value`)."""
+    node = nodes.new("ShaderNodeMath")
+    node.operation, node.use_clamp = operation, clamp
+    for index, given in enumerate((first, second if second is not None else value)):
+        if isinstance(given, (int, float)):
+            node.inputs[index].default_value = given
+        else:
+            links.new(given, node.inputs[index])
+    return node.outputs[0]
+
+
+def _separate(nodes, links, color):
+    node = nodes.new("ShaderNodeSeparateColor")
+    links.new(color, node.inputs["Color"])
+    return node.outputs
+
+
+def gltf(nodes, links, principled, tex):
+    rgb = _separate(nodes, links, tex.outputs["Color"])
+    links.new(_math(nodes, links, "MULTIPLY", rgb["Green"], value=0.9), principled.inputs["Roughness"])
+    links.new(rgb["Blue"], principled.inputs["Metallic"])
+
+
+def out_of_range(nodes, links, principled, tex):
+    rgb = _separate(nodes, links, tex.outputs["Color"])
+    scaled = _math(nodes, links, "SUBTRACT", _math(nodes, links, "MULTIPLY", rgb["Red"], value=5.0), value=2.0)
+    links.new(scaled, principled.inputs["Roughness"])
+    remap = nodes.new("ShaderNodeMapRange")
+    remap.clamp = False
+    for name, value in (("From Min", 0.25), ("From Max", 0.75), ("To Min", -1.0), ("To Max", 2.0)):
+        remap.inputs[name].default_value = value
+    links.new(rgb["Green"], remap.inputs["Value"])
+    links.new(remap.outputs["Result"], principled.inputs["Metallic"])
+
+
+def nan_math(nodes, links, principled, tex):
+    rgb = _separate(nodes, links, tex.outputs["Color"])
+    links.new(_math(nodes, links, "DIVIDE", 0.1, rgb["Red"]), principled.inputs["Roughness"])
+    below = _math(nodes, links, "SUBTRACT", rgb["Green"], value=0.5)
+    links.new(_math(nodes, links, "POWER", below, value=0.5), principled.inputs["Metallic"])
+    logarithm = _math(nodes, links, "LOGARITHM", rgb["Blue"], value=0.5)
+    links.new(_math(nodes, links, "SQRT", logarithm), principled.inputs["Specular IOR Level"])
+
+
+def ramp_and_alpha(nodes, links, principled, tex):
+    rgb = _separate(nodes, links, tex.outputs["Color"])
+    ramp = nodes.new("ShaderNodeValToRGB")
+    ramp.color_ramp.interpolation = "CONSTANT"
+    elements = ramp.color_ramp.elements
+    elements[0].position, elements[0].color = 0.0, (0.1, 0.1, 0.1, 1.0)
+    elements[1].position, elements[1].color = 0.8, (1.0, 1.0, 1.0, 1.0)
+    for position, value in ((0.3, 0.6), (0.6, 0.25)):
+        elements.new(position).color = (value, value, value, 1.0)
+    links.new(rgb["Red"], ramp.inputs["Fac"])
+    links.new(ramp.outputs["Color"], principled.inputs["Roughness"])
+    links.new(tex.outputs["Alpha"], principled.inputs["Metallic"])
+
+
+def mix_invert_clamp(nodes, links, principled, tex):
+    invert = nodes.new("ShaderNodeInvert")
+    invert.inputs["Fac"].default_value = 0.75
+    links.new(tex.outputs["Color"], invert.inputs["Color"])
+    rgb = _separate(nodes, links, invert.outputs["Color"])
+    mix = nodes.new("ShaderNodeMix")
+    mix.data_type = "FLOAT"
+    mix.inputs[0].default_value, mix.inputs[3].default_value = 0.3, 0.9
+    links.new(rgb["Red"], mix.inputs[2])
+    links.new(mix.outputs[0], principled.inputs["Metallic"])
+    clamp = nodes.new("ShaderNodeClamp")
+    clamp.inputs["Min"].default_value, clamp.inputs["Max"].default_value = 0.2, 0.6
+    links.new(_separate(nodes, links, tex.outputs["Color"])["Green"], clamp.inputs["Value"])
+    links.new(clamp.outputs[0], principled.inputs["Roughness"])
+
+
+def _ramp_constant(x):
+    return np.select([x >= 0.8, x >= 0.6, x >= 0.3], [1.0, 0.25, 0.6], 0.1)
+
+
+def _safe(values):
+    return np.nan_to_num(values, nan=0.0, posinf=0.0, neginf=0.0)
+
+
+GRID_CASES = {  # name -> (builder, texel rgba (..., 4) -> {input: the value Blender's nodes give})
+    "gltf": (gltf, lambda t: {"Roughness": 0.9 * t[..., 1], "Metallic": t[..., 2]}),
+    "out of range": (out_of_range, lambda t: {"Roughness": 5.0 * t[..., 0] - 2.0,
+                                              "Metallic": (t[..., 1] - 0.25) / 0.5 * 3.0 - 1.0}),
+    "nan math": (nan_math, lambda t: {
+        "Roughness": np.where(t[..., 0] != 0.0, 0.1 / np.where(t[..., 0] != 0.0, t[..., 0], 1.0), 0.0),
+        "Metallic": np.where(t[..., 1] >= 0.5, np.sqrt(np.maximum(t[..., 1] - 0.5, 0.0)), 0.0),
+        "Specular IOR Level": np.sqrt(np.maximum(_safe(np.where(t[..., 2] > 0.0, np.log(np.maximum(t[..., 2], 1e-300))
+                                                                / np.log(0.5), 0.0)), 0.0))}),
+    "ramp and alpha": (ramp_and_alpha, lambda t: {"Roughness": _ramp_constant(t[..., 0]), "Metallic": t[..., 3]}),
+    "mix invert clamp": (mix_invert_clamp, lambda t: {
+        "Metallic": 0.7 * (0.25 * t[..., 0] + 0.75 * (1.0 - t[..., 0])) + 0.3 * 0.9,
+        "Roughness": np.clip(t[..., 1], 0.2, 0.6)}),
+}
+
+
+def socket_clamped(values: dict) -> dict:
+    """As the Principled takes them (EEVEE): metallic and roughness in [0, 1], Specular IOR Level >= 0."""
+    return {name: np.clip(v, 0.0, 1.0) if name != "Specular IOR Level" else np.maximum(v, 0.0)
+            for name, v in values.items()}
+
+
+@pytest.fixture
+def grid(scene):
+    pixels = cases.grid_pixels()
+    ob, principled, tex, nodes, links = cases.build_grid(scene, pixels)
+    principled.inputs["Base Color"].default_value = spheres.GREY
+    return scene, ob, principled, tex, nodes, links, pixels
+
+
+def grid_reference(scene, ob, pixels, expected) -> tuple[np.ndarray, np.ndarray]:
+    """(the pixels inside the texels' blocks (rows, cols), their float64 colour): each texel's inputs by
+    `expected`, socket-clamped, through principled_reference on the flat square (normal and view +Z)."""
+    snapshot = spheres.snapshot_of(scene)
+    look = next(o for o in snapshot.objects if o.name == ob.name).material(0)
+    rows, cols, texels = cases.block_centres()
+    values = socket_clamped(expected(pixels))
+    out = np.zeros((len(rows), 3))
+    up = np.array([[0.0, 0.0, 1.0]])
+    for j in range(cases.GRID):
+        for i in range(cases.GRID):
+            inputs = {name: float(v[j, i]) for name, v in values.items()}
+            bsdf = replace(look.bsdf, maps=None, metallic=inputs.get("Metallic", look.bsdf.metallic),
+                           roughness=inputs.get("Roughness", look.bsdf.roughness),
+                           specular_level=inputs.get("Specular IOR Level", look.bsdf.specular_level))
+            color = principled_reference(up, up, up, look.base_color[:3], bsdf, snapshot.suns, (),
+                                         snapshot.values.ambient)
+            out[(texels[:, 0] == j) & (texels[:, 1] == i)] = color[0]
+    return (rows, cols), out
+
+
+@pytest.mark.parametrize("name", list(GRID_CASES))
+def test_gpu_matches_the_float64_reference_per_texel(addon, grid, name):
+    """Each texel's block of the flat square against principled_reference of the inputs Blender's nodes give
+    that texel (written out here, socket-clamped): within GPU_TOLERANCE, finite everywhere; the chain's
+    table (scene/principled_maps.py) against the same values at the texels to 1e-6."""
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    build, expected = GRID_CASES[name]
+    build(nodes, links, principled, tex)
+    look = material_look(ob.active_material)
+    assert look.bsdf.maps is not None and not look.unread, look.unread
+    table = look.bsdf.maps.table(look.bsdf.ior)
+    for input_name, values in socket_clamped(expected(pixels)).items():
+        row = principled_maps.MAPPED.index(input_name)
+        x = pixels @ table[row, 0].astype(np.float64)
+        got = np.interp(x, np.linspace(0.0, 1.0, principled_maps.TABLE_SIZE), table[row, 1:, 0])
+        want = principled_maps.socket_value(input_name, values, look.bsdf.ior)
+        assert np.allclose(got, want, atol=1e-6), input_name
+    image = addon.render_image(scene)
+    assert np.isfinite(image).all()
+    (rows, cols), reference = grid_reference(scene, ob, pixels, expected)
+    error = np.abs(image[rows, cols, :3] - reference)
+    assert error.max() < GPU_TOLERANCE, error.max()
+    assert np.ptp(reference, axis=0).max() > 0.05  # the texels differ (the image is read, not a constant)
+
+
+def test_the_hard_chains_keep_every_table_finite_and_in_range():
+    """Fuzz: chains of every op over extreme constants (0, +-1e30, inf, NaN) evaluate to finite socket values
+    in range on the whole [0, 1] table, as the GLSL reads them."""
+    rng = np.random.default_rng(3)
+    extremes = [0.0, -0.0, 1.0, -1.0, 1e-30, 1e30, -1e30, np.inf, -np.inf, np.nan, 0.5, 2.5]
+    x = np.linspace(0.0, 1.0, principled_maps.TABLE_SIZE)
+    for _ in range(400):
+        chain = principled_maps.Chain(image_node="image", weights=principled_maps.LUMINANCE)
+        for _ in range(rng.integers(1, 5)):
+            kind = rng.choice(["MATH", "MAP_RANGE", "CLAMP", "MIX", "INVERT"])
+            pick = lambda: float(rng.choice(extremes))  # noqa: E731
+            if kind == "MATH":
+                op = ("MATH", str(rng.choice(list(principled_maps.MATH))), int(rng.integers(0, 2)),
+                      (pick(), pick(), pick()), bool(rng.integers(0, 2)))
+            elif kind == "MAP_RANGE":
+                op = ("MAP_RANGE", str(rng.choice(["LINEAR", "STEPPED"])), pick(), pick(), pick(), pick(), pick(),
+                      bool(rng.integers(0, 2)))
+            elif kind == "CLAMP":
+                op = ("CLAMP", pick(), pick(), bool(rng.integers(0, 2)))
+            elif kind == "MIX":
+                op = ("MIX", pick(), pick(), bool(rng.integers(0, 2)))
+            else:
+                op = ("INVERT", min(max(pick(), 0.0), 1.0) if not np.isnan(pick()) else 0.5)
+            chain = chain.then(op)
+        for name in principled_maps.MAPPED:
+            values = principled_maps.socket_value(name, chain.evaluate(x), float(rng.choice([1.0, 1.5, 1e6, 1e-5])))
+            assert np.isfinite(values).all() and values.min() >= 0.0 and values.max() <= 1.0, (name, chain.ops)
+
+
+def test_blender_node_math_at_its_edges():
+    """Blender's safe math as its GLSL gives it: x / 0 = 0, a negative to a fractional power 0 and to a whole
+    power signed, log of 0 = 0, sqrt of a negative 0; a Map Range of an empty range 0; a ColorRamp's stops
+    against Blender's own ColorRamp.evaluate (Constant and Linear)."""
+    math = lambda op, a, b=0.0: float(principled_maps.MATH[op](np.float64(a), np.float64(b), np.float64(0.0)))  # noqa: E731
+    assert math("DIVIDE", 1.0, 0.0) == 0.0 and math("POWER", -2.0, 0.5) == 0.0 and math("POWER", -2.0, 3.0) == -8.0
+    assert math("POWER", 0.0, -1.0) == 0.0 and math("POWER", 0.0, 0.0) == 1.0 and math("LOGARITHM", 0.0, 10.0) == 0.0
+    assert math("SQRT", -1.0) == 0.0 and math("INVERSE_SQRT", 0.0) == 0.0 and math("MODULO", 1.0, 0.0) == 0.0
+    assert principled_maps.OPS["MAP_RANGE"](np.array([0.3]), "LINEAR", 0.5, 0.5, 0.0, 1.0, 4.0, False)[0] == 0.0
+    material, nodes, _, _, _ = material_cases.node_material("Ramp probe")
+    try:
+        ramp_node = nodes.new("ShaderNodeValToRGB")
+        ramp = ramp_node.color_ramp
+        ramp.elements[0].color, ramp.elements[1].position = (0.2, 0.5, 0.1, 0.3), 0.7
+        ramp.elements.new(0.4).color = (0.9, 0.1, 0.4, 0.8)
+        x = np.linspace(0.0, 1.0, 97)
+        for interpolation in ("CONSTANT", "LINEAR"):
+            ramp.interpolation = interpolation
+            stops = tuple((e.position, *e.color) for e in ramp.elements)
+            blender = np.array([ramp.evaluate(float(v)) for v in x], np.float64)
+            for channel, want in (("COLOR", blender[:, :3] @ principled_maps.LUMINANCE[:3]), ("ALPHA", blender[:, 3])):
+                assert np.allclose(principled_maps.OPS["RAMP"](x, interpolation, stops, channel), want, atol=1e-6)
+    finally:
+        bpy.data.materials.remove(material)
+
+
+def test_a_missing_or_unloadable_image_is_magenta_and_named(addon, grid):
+    """An Image Texture without an image reads EEVEE's magenta (1, 0, 1): G = 0 -> roughness 0, B = 1 ->
+    metallic 1, named in the material's warning; an image whose file is gone is drawn magenta by the
+    renderer's missing-image texel, named too; both finite."""
+    from shaderdemo_addon.render.renderer import last_frame_stats
+
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    gltf(nodes, links, principled, tex)
+    image = tex.image
+    tex.image = None
+    look = material_look(ob.active_material)
+    assert look.bsdf.maps is None and look.bsdf.roughness == 0.0 and look.bsdf.metallic == 1.0
+    rendered = addon.render_image(scene)
+    assert np.isfinite(rendered).all()
+    assert any(f"node '{tex.name}', which has no image" in w for w in last_frame_stats()["warnings"])
+    gone = bpy.data.images.new("Gone", 4, 4)
+    gone.source, gone.filepath = "FILE", "//no such folder/gone.png"
+    tex.image = gone
+    drawn = addon.render_image(scene)
+    assert np.isfinite(drawn).all()
+    assert any("'Gone' could not be loaded" in w for w in last_frame_stats()["warnings"])
+    assert np.allclose(drawn, rendered, atol=1e-4)  # the same magenta texel read through the image path
+    bpy.data.images.remove(gone)
+    tex.image = image
+
+
+def test_what_is_not_read_is_named_and_drawn_at_the_socket_value(addon, grid):
+    """An attribute into Roughness, a second image into Metallic, an HSV Separate Color, a Mapping into the
+    image's Vector: each named (material, node, socket), the rest of the material drawn."""
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    attribute = nodes.new("ShaderNodeAttribute")
+    attribute.attribute_name = "rough"
+    links.new(attribute.outputs["Fac"], principled.inputs["Roughness"])
+    other = cases.image_node(nodes, cases.new_image("Other map", cases.gray_pixels()))
+    links.new(other.outputs["Color"], principled.inputs["Specular IOR Level"])
+    hsv = nodes.new("ShaderNodeSeparateColor")
+    hsv.mode = "HSV"
+    links.new(tex.outputs["Color"], hsv.inputs["Color"])
+    links.new(hsv.outputs[2], principled.inputs["Metallic"])
+    look = material_look(ob.active_material)
+    unread = " ".join(look.unread)
+    assert f"'Roughness' (node '{attribute.name}'" in unread and "separates HSV" in unread
+    assert look.bsdf.maps is not None and [n for n, _ in look.bsdf.maps.inputs] == ["Specular IOR Level"]
+    links.new(tex.outputs["Color"], principled.inputs["Roughness"])  # a second image beside 'Other map'
+    unread = " ".join(material_look(ob.active_material).unread)
+    assert "a second image" in unread
+    mapping = nodes.new("ShaderNodeMapping")
+    links.new(mapping.outputs[0], tex.inputs["Vector"])  # the image the maps read (Roughness's, read first)
+    look = material_look(ob.active_material)
+    assert look.bsdf.maps is None and f"node '{mapping.name}'" in " ".join(look.unread)
+    assert np.isfinite(addon.render_image(scene)).all()
+
+
+def test_a_constant_input_material_compiles_what_it_did(addon, grid):
+    """The map filler is compiled only into the variants of objects with a mapped material: a constant-input
+    Principled object's variant has no principled_inputs slot (the same shader as before)."""
+    from shaderdemo_addon.render.renderer import last_frame_stats
+
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    addon.render_image(scene)
+    assert "principled_inputs" not in last_frame_stats()["slot_fillers"]
+    gltf(nodes, links, principled, tex)
+    addon.render_image(scene)
+    assert last_frame_stats()["slot_fillers"]["principled_inputs"] == ["principled_maps"]
+
+
+def test_several_slots_draw_each_material_as_alone(addon, grid):
+    """A square whose left half is the mapped material and right half a constant gold metal (two slots): each
+    half as the square drawn with that material alone."""
+    import bmesh
+
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    gltf(nodes, links, principled, tex)
+    mapped_alone = addon.render_image(scene)
+    gold, _, _, gold_principled, _ = material_cases.node_material("Gold slot")
+    gold_principled.inputs["Base Color"].default_value = spheres.GOLD
+    gold_principled.inputs["Metallic"].default_value = 1.0
+    gold_principled.inputs["Roughness"].default_value = 0.3
+    gold_principled.inputs["Specular IOR Level"].default_value = 0.5
+    mesh = ob.data
+    mapped_material = mesh.materials[0]
+    mesh.materials[0] = gold
+    gold_alone = addon.render_image(scene)
+    mesh.materials[0] = mapped_material
+    mesh.materials.append(gold)
+    bm = bmesh.new()
+    bm.from_mesh(mesh)
+    bmesh.ops.bisect_plane(bm, geom=bm.verts[:] + bm.edges[:] + bm.faces[:], plane_co=(0.0, 0.0, 0.0),
+                           plane_no=(1.0, 0.0, 0.0))
+    for face in bm.faces:
+        face.material_index = 1 if face.calc_center_median().x > 0.0 else 0
+    bm.to_mesh(mesh)
+    bm.free()
+    both = addon.render_image(scene)
+    half = spheres.SIZE // 2
+    assert np.allclose(both[:, :half - 1], mapped_alone[:, :half - 1], atol=1e-5)
+    assert np.allclose(both[:, half + 1:], gold_alone[:, half + 1:], atol=1e-5)
