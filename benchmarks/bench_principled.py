@@ -1,7 +1,8 @@
 """What Principled shading costs a sample against today's Lambert: the surface pass's GPU-synced
 milliseconds on one scene with its materials Diffuse BSDFs (Lambert: no Principled shader compiled),
-Principled (GGX from every light and the World) in the Blender units, and Principled in the Original
-units (Lambert again); this checkout against another's (the "before", e.g. a checkout of main) in
+Principled (GGX from every light and the World) in the Blender units, Principled with its Roughness and
+Metallic from a glTF-style ORM image (Separate Color, effects/principled_maps), and Principled in the
+Original units (Lambert again); this checkout against another's (the "before", e.g. a checkout of main) in
 interleaved rounds of separate processes, the variants interleaved frame by frame inside each.
 
     .venv/bin/python benchmarks/bench_principled.py [--before DIR] [--rounds 3] [--frames 7] [--size 512]
@@ -20,12 +21,20 @@ from pathlib import Path
 
 import checkouts  # benchmarks/ is the script's folder
 
-VARIANTS = ("lambert", "principled", "original units")
+VARIANTS = ("lambert", "principled", "principled orm map", "original units")
 
 
 def set_variant(scene, materials, variant: str) -> None:
     for material in materials:
         tree = material.node_tree
+        principled = next(n for n in tree.nodes if n.type == "BSDF_PRINCIPLED")
+        separate = next(n for n in tree.nodes if n.type == "SEPARATE_COLOR")
+        for name, channel in (("Roughness", "Green"), ("Metallic", "Blue")):
+            if variant == "principled orm map":
+                tree.links.new(separate.outputs[channel], principled.inputs[name])
+            else:
+                for link in list(principled.inputs[name].links):
+                    tree.links.remove(link)
         output = next(n for n in tree.nodes if n.type == "OUTPUT_MATERIAL")
         surface = next(n for n in tree.nodes if n.type == ("BSDF_DIFFUSE" if variant == "lambert" else "BSDF_PRINCIPLED"))
         tree.links.new(surface.outputs[0], output.inputs["Surface"])
@@ -39,6 +48,7 @@ def run_one(repo: str, frames: int, size: int) -> dict:
     import warnings
 
     import bpy
+    import numpy as np
 
     import shaderdemo_addon as sd
     from bench_light_terms import build_scene  # noqa: E402 (the same scene)
@@ -46,6 +56,11 @@ def run_one(repo: str, frames: int, size: int) -> dict:
     sd.register()
     sd.blender.gpu_context.ensure()
     scene, objects, _ = build_scene(bpy, size)
+    orm = bpy.data.images.new("ORM", 64, 64, alpha=False)
+    orm.colorspace_settings.name = "Non-Color"
+    texels = np.random.default_rng(1).uniform(0.0, 1.0, (64, 64, 4)).astype(np.float32)
+    orm.pixels.foreach_set(texels.ravel())
+    orm.pack()
     materials = []
     for index, ob in enumerate(objects):
         material = bpy.data.materials.new(f"P{index}")
@@ -56,6 +71,10 @@ def run_one(repo: str, frames: int, size: int) -> dict:
         principled.inputs["Metallic"].default_value = float(index % 2)
         principled.inputs["Roughness"].default_value = 0.3
         material.node_tree.nodes.new("ShaderNodeBsdfDiffuse")
+        image = material.node_tree.nodes.new("ShaderNodeTexImage")
+        image.image = orm
+        separate = material.node_tree.nodes.new("ShaderNodeSeparateColor")
+        material.node_tree.links.new(image.outputs["Color"], separate.inputs["Color"])
         ob.data.materials.append(material)
         materials.append(material)
 

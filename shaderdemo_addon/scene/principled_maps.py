@@ -325,7 +325,8 @@ def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
             if image_node is not None and not _same_lookup(image_node, chain.image_node):
                 raise Unsupported(chain.image_node, f"a second image (one image's channels are read, '{image_node.name}')")
         except Unsupported as unsupported:
-            unread.append(f"its Principled '{name}' ({unsupported}) is not read: its own value is drawn")
+            unread.append(f"its Principled '{name}' comes from {unsupported}, which is not read: its own value "
+                          "is drawn")
             continue
         image_node = image_node or chain.image_node
         mapped.append((name, chain))

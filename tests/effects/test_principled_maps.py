@@ -283,7 +283,7 @@ def test_what_is_not_read_is_named_and_drawn_at_the_socket_value(addon, grid):
     links.new(hsv.outputs[2], principled.inputs["Metallic"])
     look = material_look(ob.active_material)
     unread = " ".join(look.unread)
-    assert f"'Roughness' (node '{attribute.name}'" in unread and "separates HSV" in unread
+    assert f"'Roughness' comes from node '{attribute.name}'" in unread and "separates HSV" in unread
     assert look.bsdf.maps is not None and [n for n, _ in look.bsdf.maps.inputs] == ["Specular IOR Level"]
     links.new(tex.outputs["Color"], principled.inputs["Roughness"])  # a second image beside 'Other map'
     unread = " ".join(material_look(ob.active_material).unread)
@@ -339,3 +339,54 @@ def test_several_slots_draw_each_material_as_alone(addon, grid):
     half = spheres.SIZE // 2
     assert np.allclose(both[:, :half - 1], mapped_alone[:, :half - 1], atol=1e-5)
     assert np.allclose(both[:, half + 1:], gold_alone[:, half + 1:], atol=1e-5)
+
+
+def test_nan_and_infinite_node_constants_never_reach_the_image(addon, grid):
+    """Math, Map Range and Mix constants of NaN and +-inf in a mapped chain: the frame is finite and the
+    inputs are their socket's fallback or limit."""
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    rgb = _separate(nodes, links, tex.outputs["Color"])
+    links.new(_math(nodes, links, "MULTIPLY", rgb["Red"], value=float("nan")), principled.inputs["Roughness"])
+    remap = nodes.new("ShaderNodeMapRange")
+    remap.inputs["To Max"].default_value = float("inf")
+    links.new(rgb["Green"], remap.inputs["Value"])
+    links.new(remap.outputs["Result"], principled.inputs["Metallic"])
+    mix = nodes.new("ShaderNodeMix")
+    mix.data_type = "FLOAT"
+    mix.inputs[0].default_value, mix.inputs[3].default_value = 0.5, float("-inf")
+    links.new(rgb["Blue"], mix.inputs[2])
+    links.new(mix.outputs[0], principled.inputs["Specular IOR Level"])
+    look = material_look(ob.active_material)
+    table = look.bsdf.maps.table(look.bsdf.ior)
+    assert np.isfinite(table).all() and np.allclose(table[1, 1:, 0], 0.5)  # NaN roughness: the socket's 0.5
+    image = addon.render_image(scene)
+    assert np.isfinite(image).all() and image.min() >= 0.0
+
+
+EEVEE = json.loads((TESTS / "data" / "eevee_principled_textures.json").read_text())
+EEVEE_ROWS = {row["case"]: row for row in EEVEE["rows"]}
+EEVEE_SLACK = 0.002  # mean |ours - EEVEE| may exceed what was measured by this (a render's rounding)
+
+
+@pytest.fixture
+def map_sphere(scene):
+    ob = cases.build_sphere(scene)
+    scene.shaderdemo.sampling.property_unset("render_samples")  # the benchmark's: the default
+    return scene, ob
+
+
+@pytest.mark.parametrize("name", list(cases.CASES))
+def test_f12_matches_eevee(addon, map_sphere, tmp_path, name):
+    """F12 (write_still) of each case against EEVEE's stored image: the mean |ours - EEVEE| over the disc
+    within what the benchmark measured (+ EEVEE_SLACK) and under 30 % of what the map changes in
+    EEVEE's image (so the map is read: drawing the socket's constant, as before, is that far off)."""
+    scene, ob = map_sphere
+    cases.set_maps(ob, name)
+    cases.set_base(ob, name)
+    ours = render_to_exr(scene, tmp_path / "maps.exr")
+    eevee = np.load(TESTS / "data" / "eevee_principled_textures.npz")[name]
+    inner, _, _ = spheres.discs()
+    error = float(np.abs(ours[..., :3] - eevee)[inner].mean())
+    row = EEVEE_ROWS[name]
+    assert error <= row["ours_vs_eevee"] + EEVEE_SLACK, (error, row["ours_vs_eevee"])
+    assert error < 0.3 * row["map_difference"], (error, row["map_difference"])
