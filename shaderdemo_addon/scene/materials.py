@@ -47,6 +47,14 @@ class MaterialLook:
     maps_uv_map: str = ""  # the UV map the image of its Principled inputs (bsdf.maps) names ('' = the active one)
 
     @property
+    def batch_attribute(self) -> str | None:
+        """The colour attribute its batches carry ('' the default; None: none): the base colour's, else the
+        Principled inputs' (effects/principled_maps)."""
+        if self.color_attribute is not None or self.bsdf is None or self.bsdf.maps is None:
+            return self.color_attribute
+        return self.bsdf.maps.attribute
+
+    @property
     def blended(self) -> bool:
         return self.blend == "BLEND"
 
@@ -169,14 +177,15 @@ def _read_look(material, report: boundary.Report) -> MaterialLook:
     bsdf, maps_uv_map = shaded.bsdf, ""
     if bsdf is not None and bsdf.maps is not None:
         try:
-            maps_uv_map = _uv_map(bsdf.maps.image_node)
+            maps_uv_map = _maps_source(bsdf.maps, attribute)
         except Unsupported as unsupported:
             bsdf = replace(bsdf, maps=None)
-            unread += (f"its Principled inputs' image ({unsupported}) is not read: their own values are drawn",)
+            unread += (f"its Principled inputs' image or attribute ({unsupported}) is not read: their own values "
+                       "are drawn",)
     source = f"{found.bl_label} '{found.name}'" + (f" + image '{texture_node.image.name}'" if texture_node else "") \
         + (f" + attribute '{attribute or 'default'}'" if attribute is not None else "") \
         + (f" + {normal.kind.replace('_', ' ').lower()} '{normal.image.name}'" if normal is not None else "") \
-        + (f" + maps '{bsdf.maps.image.name}'" if bsdf is not None and bsdf.maps is not None else "")
+        + (f" + maps {_maps_named(bsdf.maps)}" if bsdf is not None and bsdf.maps is not None else "")
     return MaterialLook(
         base_color=(*base.tolist(), alpha_factor),
         image=texture_node.image if texture_node is not None else None,
@@ -228,6 +237,21 @@ def _uv_map(node) -> str:
     if source.type == "TEX_COORD" and output.identifier == "UV":
         return ""
     raise Unsupported(source, "feeds an Image Texture's Vector (a UV Map or Texture Coordinate UV is read)")
+
+
+def _maps_named(maps) -> str:
+    return f"'{maps.image.name}'" if maps.image is not None else f"attribute '{maps.attribute or 'default'}'"
+
+
+def _maps_source(maps, color_attribute: str | None) -> str:
+    """The UV map the Principled inputs' image names (''); Unsupported for a Mapping on it, or for a colour
+    attribute other than the base colour's (a batch carries one)."""
+    if maps.image_node is not None:
+        return _uv_map(maps.image_node)
+    if color_attribute is not None and color_attribute != maps.attribute:
+        raise Unsupported(maps.inputs[0][1].attribute_node, f"reads attribute '{maps.attribute or '(default)'}' beside the "
+                                                  f"base colour's '{color_attribute or '(default)'}'")
+    return ""
 
 
 def _fallback(material, display, report: boundary.Report, why: str) -> MaterialLook:

@@ -10,7 +10,7 @@ A chain of constants alone (a Math of a Value) is read as the constant it makes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -19,6 +19,7 @@ from .node_links import Unsupported, constant_value, source_socket
 TABLE_SIZE = 256  # samples of a chain over [0, 1]: an 8-bit image's texel values fall on them exactly
 LUMINANCE = (0.2126, 0.7152, 0.0722, 0.0)  # Blender's colour-to-float (Rec.709 luminance)
 ALPHA = (0.0, 0.0, 0.0, 1.0)
+AVERAGE = (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.0)  # an Attribute's Factor, and a vector into a float
 CHANNELS = tuple(tuple(1.0 if i == c else 0.0 for i in range(4)) for c in range(3))
 MAPPED = ("Metallic", "Roughness", "Specular IOR Level")  # the table's rows, in GLSL order
 MAX_STOPS = 64
@@ -27,20 +28,30 @@ MISSING_TEXEL = (1.0, 0.0, 1.0, 1.0)  # EEVEE's colour of an Image Texture witho
 
 @dataclass(frozen=True)
 class Chain:
-    """A float: `constant` (no image) or the image node's texel dotted with `weights`, then `ops` in order."""
+    """A float: `constant` (no source), or the image node's texel (or the colour attribute's value) dotted
+    with `weights`, then `ops` in order."""
 
     image_node: object = None
     weights: tuple = LUMINANCE
     constant: float = 0.0
     ops: tuple = ()
     missing: str = ""  # the Image Texture without an image whose magenta the constant is (named)
+    attribute: str | None = None  # the colour attribute read ('' the mesh's default) instead of an image
+    attribute_node: object = None  # the node reading it (named in warnings)
 
     def then(self, op: tuple) -> "Chain":
-        return Chain(self.image_node, self.weights, self.constant, (*self.ops, op), self.missing)
+        return replace(self, ops=(*self.ops, op))
+
+    @property
+    def source(self) -> tuple | None:
+        """('IMAGE', node), ('ATTRIBUTE', name) or None (a constant)."""
+        if self.image_node is not None:
+            return "IMAGE", self.image_node
+        return None if self.attribute is None else ("ATTRIBUTE", self.attribute)
 
     def evaluate(self, x) -> np.ndarray:
         """float64 value of the chain for channel values x (ignored for a constant chain)."""
-        value = np.asarray(x if self.image_node is not None else self.constant, np.float64)
+        value = np.asarray(x if self.source is not None else self.constant, np.float64)
         with np.errstate(all="ignore"):
             for op in self.ops:
                 value = OPS[op[0]](value, *op[1:])
@@ -49,14 +60,16 @@ class Chain:
 
 @dataclass(frozen=True)
 class PrincipledMaps:
-    """The Principled inputs read from one image: (input name, Chain) each, in MAPPED order."""
+    """The Principled inputs read from one image (or one colour attribute: `attribute`, image_node None):
+    (input name, Chain) each, in MAPPED order."""
 
     image_node: object
     inputs: tuple
+    attribute: str | None = None
 
     @property
     def image(self):
-        return self.image_node.image
+        return None if self.image_node is None else self.image_node.image
 
     def table(self, ior: float) -> np.ndarray:
         """(len(MAPPED), 1 + TABLE_SIZE, 4) float32: per row the channel weights, then the input's value
@@ -204,6 +217,9 @@ def _float_chain(node, output) -> Chain:
         return Chain(constant=float(node.outputs[0].default_value))
     if kind == "TEX_IMAGE":
         return _image(node, ALPHA if output.identifier == "Alpha" else LUMINANCE)
+    if kind in {"VERTEX_COLOR", "ATTRIBUTE"}:
+        weights = {"Alpha": ALPHA, "Fac": AVERAGE, "Vector": AVERAGE}.get(output.identifier, LUMINANCE)
+        return _attribute(node, weights)
     if kind in {"SEPARATE_COLOR", "SEPRGB", "SEPXYZ"}:
         if kind == "SEPARATE_COLOR" and node.mode != "RGB":
             raise Unsupported(node, f"separates {node.mode} (its RGB mode is read)")
@@ -238,6 +254,14 @@ def _image(node, weights) -> Chain:
     return Chain(node, tuple(float(w) for w in weights))
 
 
+def _attribute(node, weights) -> Chain:
+    """A Color Attribute node's, or a geometry Attribute node's, colour attribute (Blender: Fac the average)."""
+    if node.type == "ATTRIBUTE" and node.attribute_type != "GEOMETRY":
+        raise Unsupported(node, f"an {node.attribute_type.lower()} attribute (a geometry one is read)")
+    name = node.layer_name if node.type == "VERTEX_COLOR" else node.attribute_name
+    return Chain(weights=tuple(float(w) for w in weights), attribute=name, attribute_node=node)
+
+
 def _color_channel(socket, channel: int | None) -> Chain:
     """Channel `channel` (None: the luminance) of the colour feeding `socket`."""
     found = source_socket(socket)
@@ -251,6 +275,8 @@ def _color_node_channel(node, output, channel: int | None) -> Chain:
     weights = LUMINANCE if channel is None else CHANNELS[channel]
     if node.type == "TEX_IMAGE" and output.identifier == "Color":
         return _image(node, weights)
+    if node.type in {"VERTEX_COLOR", "ATTRIBUTE"} and output.identifier in {"Color", "Vector"}:
+        return _attribute(node, weights)
     if node.type == "RGB":
         return Chain(constant=float(np.dot(tuple(node.outputs[0].default_value)[:3] + (0.0,), weights)))
     if node.type == "INVERT":
@@ -269,7 +295,7 @@ def _math_chain(node) -> Chain:
     if node.operation not in MATH:
         raise Unsupported(node, f"its operation {node.operation}")
     chains = [_float_input(s) for s in list(node.inputs)[:used]]
-    linked = [i for i, c in enumerate(chains) if c.image_node is not None]
+    linked = [i for i, c in enumerate(chains) if c.source is not None]
     if len(linked) > 1:
         raise Unsupported(node, "combines two image values (one image value and constants are read)")
     position = linked[0] if linked else 0
@@ -286,9 +312,9 @@ def _mix_chain(node) -> Chain:
     factor = constant_value(inputs["Factor_Float"])
     factor = _unit(factor) if node.clamp_factor else float(factor)
     a, b = _float_input(inputs["A_Float"]), _float_input(inputs["B_Float"])
-    if a.image_node is not None and b.image_node is not None:
+    if a.source is not None and b.source is not None:
         raise Unsupported(node, "mixes two image values (one image value and a constant are read)")
-    x, other, x_is_a = (b, a, False) if b.image_node is not None else (a, b, True)
+    x, other, x_is_a = (b, a, False) if b.source is not None else (a, b, True)
     return x.then(("MIX", float(other.evaluate(0.0)), factor, x_is_a))
 
 
@@ -305,38 +331,46 @@ def _ramp_chain(node, output) -> Chain:
 def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
     """(the maps of a Principled node's MAPPED inputs, constants read from chains of constants by input name,
     what is not read, in words). `sockets`: input name -> its socket, for the linked inputs not Value nodes.
-    Inputs of a second image are not read (one image a material: one lookup)."""
+    Inputs of a second image or attribute are not read (one source a material: one lookup)."""
     mapped, constants, unread = [], {}, []
-    image_node = None
+    first = None
     for name, socket in sockets.items():
         try:
             chain = read_chain(socket)
             if chain is None:
                 continue
-            if chain.image_node is None:
+            if chain.source is None:
                 constants[name] = float(chain.evaluate(0.0))
                 if chain.missing:
                     unread.append(f"its Principled '{name}' reads node '{chain.missing}', which has no image: "
                                   "EEVEE's magenta (1, 0, 1) is read")
                 continue
             if name not in MAPPED:
-                raise Unsupported(chain.image_node, f"an image into '{name}' (Metallic, Roughness and Specular "
-                                                    "IOR Level are read)")
-            if image_node is not None and not _same_lookup(image_node, chain.image_node):
-                raise Unsupported(chain.image_node, f"a second image (one image's channels are read, '{image_node.name}')")
+                raise Unsupported(node, f"an image or attribute into '{name}' (Metallic, Roughness and Specular "
+                                        "IOR Level are read)")
+            if first is not None and not _same_source(first.source, chain.source):
+                raise Unsupported(node, f"a second image or attribute (one source is read: {_named(first.source)})")
         except Unsupported as unsupported:
             unread.append(f"its Principled '{name}' comes from {unsupported}, which is not read: its own value "
                           "is drawn")
             continue
-        image_node = image_node or chain.image_node
+        first = first or chain
         mapped.append((name, chain))
     mapped.sort(key=lambda pair: MAPPED.index(pair[0]))
-    maps = PrincipledMaps(image_node, tuple(mapped)) if mapped else None
+    maps = PrincipledMaps(first.image_node, tuple(mapped), first.attribute) if mapped else None
     return maps, constants, tuple(unread)
 
 
-def _same_lookup(a, b) -> bool:
-    """Two Image Texture nodes that look the same image up the same way (one texel fetch serves both)."""
+def _named(source: tuple) -> str:
+    return f"node '{source[1].name}'" if source[0] == "IMAGE" else f"attribute '{source[1] or '(default)'}'"
+
+
+def _same_source(a: tuple, b: tuple) -> bool:
+    """Two sources one lookup serves: the same attribute, or Image Texture nodes that look the same image up
+    the same way."""
+    if a[0] != b[0] or a[0] == "ATTRIBUTE":
+        return a == b
+    a, b = a[1], b[1]
     if a == b:
         return True
     same_vector = source_socket(a.inputs["Vector"]) == source_socket(b.inputs["Vector"])

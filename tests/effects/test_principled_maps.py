@@ -269,11 +269,11 @@ def test_a_missing_or_unloadable_image_is_magenta_and_named(addon, grid):
 
 
 def test_what_is_not_read_is_named_and_drawn_at_the_socket_value(addon, grid):
-    """An attribute into Roughness, a second image into Metallic, an HSV Separate Color, a Mapping into the
-    image's Vector: each named (material, node, socket), the rest of the material drawn."""
+    """An object attribute into Roughness, a second image, an HSV Separate Color, a Mapping into the image's
+    Vector: each named (material, node, socket), the rest of the material drawn."""
     scene, ob, principled, tex, nodes, links, pixels = grid
     attribute = nodes.new("ShaderNodeAttribute")
-    attribute.attribute_name = "rough"
+    attribute.attribute_type, attribute.attribute_name = "OBJECT", "rough"
     links.new(attribute.outputs["Fac"], principled.inputs["Roughness"])
     other = cases.image_node(nodes, cases.new_image("Other map", cases.gray_pixels()))
     links.new(other.outputs["Color"], principled.inputs["Specular IOR Level"])
@@ -293,6 +293,30 @@ def test_what_is_not_read_is_named_and_drawn_at_the_socket_value(addon, grid):
     look = material_look(ob.active_material)
     assert look.bsdf.maps is None and f"node '{mapping.name}'" in " ".join(look.unread)
     assert np.isfinite(addon.render_image(scene)).all()
+
+
+def test_a_colour_attribute_feeds_the_inputs_as_an_image_does(addon, grid):
+    """A Color Attribute (corner colours constant per block of the square) through Separate Color into
+    Roughness and Metallic: each block against the reference of its colour; a mesh without the attribute
+    reads 0, named."""
+    from shaderdemo_addon.render.renderer import last_frame_stats
+
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    cases.grid_faces(ob, pixels, "Wear")
+    attribute = nodes.new("ShaderNodeVertexColor")
+    attribute.layer_name = "Wear"
+    gltf(nodes, links, principled, attribute)
+    look = material_look(ob.active_material)
+    assert look.bsdf.maps.attribute == "Wear" and look.batch_attribute == "Wear" and not look.unread
+    image = addon.render_image(scene)
+    (rows, cols), reference = grid_reference(scene, ob, pixels, GRID_CASES["gltf"][1])
+    assert np.abs(image[rows, cols, :3] - reference).max() < GPU_TOLERANCE
+    attribute.layer_name = "Missing"
+    image = addon.render_image(scene)
+    assert any("colour attribute 'Missing'" in w for w in last_frame_stats()["warnings"])
+    (rows, cols), reference = grid_reference(scene, ob, np.broadcast_to([0.0, 0.0, 0.0, 1.0], pixels.shape),
+                                             GRID_CASES["gltf"][1])
+    assert np.abs(image[rows, cols, :3] - reference).max() < GPU_TOLERANCE
 
 
 def test_a_constant_input_material_compiles_what_it_did(addon, grid):

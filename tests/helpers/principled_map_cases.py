@@ -187,3 +187,21 @@ def block_centres(size: int = sphere_cases.SIZE) -> tuple[np.ndarray, np.ndarray
                 for c in range(i * step + 1, (i + 1) * step - 1):
                     rows.append(r), cols.append(c), texels.append((j, i))
     return np.array(rows), np.array(cols), np.array(texels)
+
+
+def grid_faces(ob, pixels: np.ndarray, attribute: str) -> None:
+    """The flat square split into GRID x GRID faces, with a corner colour attribute `attribute` of each face's
+    texel (`pixels`, row 0 at the bottom)."""
+    bm = bmesh.new()
+    bm.loops.layers.uv.new("UVMap")
+    bmesh.ops.create_grid(bm, x_segments=GRID, y_segments=GRID, size=sphere_cases.SCALE / 2.0, calc_uvs=True)
+    colors = bm.loops.layers.float_color.new(attribute)
+    half = sphere_cases.SCALE / 2.0
+    for face in bm.faces:
+        centre = face.calc_center_median()
+        i = min(int((centre.x + half) / (2 * half) * GRID), GRID - 1)
+        j = min(int((centre.y + half) / (2 * half) * GRID), GRID - 1)
+        for loop in face.loops:
+            loop[colors] = tuple(float(c) for c in pixels[j, i])
+    bm.to_mesh(ob.data)
+    bm.free()

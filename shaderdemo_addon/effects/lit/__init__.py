@@ -166,8 +166,8 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
         look = ob.material(material_index)
         if look.blended != blended or not look.drawn:
             continue
-        if look.color_attribute is not None or look.tangent_uv_map is not None:
-            batch = mesh_gpu.material_batch(ob.entry.arrays, material_index, look.color_attribute,
+        if look.batch_attribute is not None or look.tangent_uv_map is not None:
+            batch = mesh_gpu.material_batch(ob.entry.arrays, material_index, look.batch_attribute,
                                             look.tangent_uv_map) or batch
         has_attribute = look.color_attribute is not None and \
             (look.color_attribute or ob.entry.arrays.default_color) in ob.entry.arrays.corner_colors

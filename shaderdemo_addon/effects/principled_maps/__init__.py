@@ -23,7 +23,8 @@ from ...scene.materials import EXTENSIONS
 from ..lit import draws_principled
 from ..lit.material_uniforms import set_if_read
 
-NO_IMAGE_BIT = 1 << 6
+NO_IMAGE_BIT = 1 << 6  # principled_maps_lib.glsl: EEVEE's magenta texel
+ATTRIBUTE_BIT = 1 << 7  # the colour attribute (v_color) in place of the image
 
 
 def mapped(look):
@@ -36,8 +37,11 @@ def has_maps(ob) -> bool:
 
 
 def map_mode(maps, has_texture: bool) -> int:
-    """principled_map_mode: the rows read, the image's extension (bits 3-4), closest (5), no image (6)."""
+    """principled_map_mode: the rows read, the image's extension (bits 3-4), closest (5), no image (6), the
+    colour attribute instead (7)."""
     node = maps.image_node
+    if node is None:
+        return maps.mask() | ATTRIBUTE_BIT
     extension = EXTENSIONS.index(node.extension) if node.extension in EXTENSIONS else 0
     return maps.mask() | extension << 3 | int(node.interpolation == "Closest") << 5 | (0 if has_texture else NO_IMAGE_BIT)
 
@@ -54,7 +58,7 @@ def set_map_inputs(shader, look, resources) -> None:
     """One material's image, table and mode (mode 0 and the white texel for a material without maps)."""
     maps = mapped(look)
     table = resources.filler_textures.get(table_key(look)) if maps is not None else None
-    texture = resources.image_textures.get(maps.image.name) if maps is not None else None
+    texture = resources.image_textures.get(maps.image.name) if maps is not None and maps.image else None
     mode = map_mode(maps, texture is not None) if table is not None else 0
     if set_if_read(shader.uniform_int, "principled_map_mode", mode):
         shader.uniform_sampler("principled_map_texture", texture or resources.white_texture)
@@ -111,7 +115,12 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
                 continue
             key, texture = cache.texture(look)
             frame_plan.filler_textures[key] = texture
-            uv_map = look.maps_uv_map
+            arrays, uv_map = ob.entry.arrays, look.maps_uv_map
+            attribute = mapped(look).attribute
+            if attribute is not None and (attribute or arrays.default_color) not in arrays.corner_colors:
+                frame_plan.warnings.append(f"object '{ob.name}': material '{look.name}' reads its Principled inputs "
+                                           f"from the colour attribute '{attribute or '(default)'}', which its mesh "
+                                           "does not have as a point or corner colour: 0 is read")
             if uv_map and uv_map != ob.entry.arrays.uv_map:
                 frame_plan.warnings.append(f"object '{ob.name}': material '{look.name}' reads its Principled inputs' "
                                            f"image through the UV map '{uv_map}': the render UV map "

@@ -4,7 +4,8 @@
  * texel 0 the channel weights dotted with the image's texel, then the node chain's value at
  * PRINCIPLED_MAP_SIZE channel values over [0, 1], interpolated linearly (every chain costs the same).
  * principled_map_mode: bits 0-2 the rows read (metallic, roughness, dielectric F0), bits 3-4 the image's
- * extension, bit 5 closest, bit 6 no image (EEVEE's magenta texel). */
+ * extension, bit 5 closest, bit 6 no image (EEVEE's magenta texel), bit 7 the colour attribute (v_color) in
+ * place of the image. */
 
 #include "image_lib.glsl"
 #include "surface_point.glsl"
@@ -26,7 +27,10 @@ void principled_map_inputs(SurfacePoint s, inout vec4 params, inout vec4 tint)
 {
   int mode = principled_map_mode;
   vec4 texel = vec4(1.0, 0.0, 1.0, 1.0);
-  if (((mode >> 6) & 1) == 0) {
+  if (((mode >> 7) & 1) != 0) {
+    texel = v_color;
+  }
+  else if (((mode >> 6) & 1) == 0) {
     texel = image_lookup(principled_map_texture, v_uv, (mode >> 3) & 3, ((mode >> 5) & 1) != 0);
   }
   if ((mode & 1) != 0) {
