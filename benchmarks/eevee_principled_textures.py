@@ -1,11 +1,12 @@
 """EEVEE's Principled inputs from images against ours: the Principled sphere (tests/helpers/
 principled_map_cases.py) under a sun and a dim World, its Metallic / Roughness / Specular IOR Level from an
 8-bit Non-Color image as users and the glTF importer link them (an ORM image through Separate Color, a
-roughness map through a ColorRamp, a metallic mask, a specular map through Invert and Map Range); per case
+roughness map through a ColorRamp, a metallic mask, a specular map through Invert and Map Range, an opacity
+map through a Map Range into Alpha); per case
 the mean |ours - EEVEE| over the sphere's inner disc and the mean |EEVEE with the map - EEVEE with the
 socket's constant| (the difference the map makes: what ours drew before it read the map).
 
-    .venv/bin/python benchmarks/eevee_principled_textures.py [--out DIR] [--samples N]
+    .venv/bin/python benchmarks/eevee_principled_textures.py [--out DIR] [--samples N] [--cases TEXT]
 
 64x64 F12 renders through 32-bit EXR (EEVEE 16 samples, ours its default). Prints a table; writes
 DIR/eevee_principled_textures.json (the numbers) and .npz (EEVEE's images, which
@@ -44,6 +45,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=str(REPO / "tests" / "data"))
     parser.add_argument("--samples", type=int, default=16)
+    parser.add_argument("--cases", help="only the cases whose name contains this text (the others stored are kept)")
     args = parser.parse_args(argv)
     sd.register()
     sd.blender.gpu_context.ensure()
@@ -56,7 +58,7 @@ def main(argv: list[str]) -> int:
           "constant: ours - EEVEE | EEVEE s |")
     print("|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as temp:
-        for name in cases.CASES:
+        for name in (n for n in cases.CASES if not args.cases or args.cases in n):
             renders = {}
             for maps in (name, None):
                 cases.set_maps(sphere, maps)
@@ -77,6 +79,13 @@ def main(argv: list[str]) -> int:
                   f"{row['before_vs_eevee']:.4f} | {row['constant_ours_vs_eevee']:.4f} | {eevee_s:.1f} |", flush=True)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.cases and (out / "eevee_principled_textures.json").exists():  # the other cases stay
+        measured = {r["case"] for r in rows}
+        kept = [r for r in json.loads((out / "eevee_principled_textures.json").read_text())["rows"]
+                if r["case"] not in measured]
+        rows = kept + rows
+        stored = np.load(out / "eevee_principled_textures.npz")
+        images = {**{k: stored[k] for k in stored.files if k not in images}, **images}
     np.savez_compressed(out / "eevee_principled_textures.npz", **images)
     (out / "eevee_principled_textures.json").write_text(json.dumps({
         "blender": bpy.app.version_string, "gpu": __import__("gpu").platform.renderer_get(),

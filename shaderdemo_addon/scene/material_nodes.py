@@ -220,10 +220,13 @@ def shade(node) -> Shade:
     Add Shader of them)."""
     kind = node.type
     if kind == "BSDF_PRINCIPLED":
-        base, alpha = color_value(_input(node, "Base Color")), alpha_value(_input(node, "Alpha"))
+        base, (alpha, alpha_map) = color_value(_input(node, "Base Color")), _principled_alpha(node)
         emission = _emission(node, "Emission Color", "Emission Strength")
         normal, normal_unread = _normal(node)
-        bsdf, linked = read_bsdf(node, source_socket)
+        bsdf, linked = read_bsdf(node, source_socket, alpha_map)
+        if alpha_map is not None and (bsdf.maps is None or "Alpha" not in dict(bsdf.maps.inputs)):
+            raise Unsupported(source_socket(alpha_map)[0], "feeds Alpha (a constant, an Image Texture's Alpha, a "
+                                                           "Math of them, or the Principled inputs' image is read)")
         unread = principled_unread(node) + linked + normal_unread
         if alpha.source is not None or alpha.clip is not None:
             return Shade(base, alpha, emission, unread, normal, bsdf)  # straight
@@ -244,6 +247,16 @@ def shade(node) -> Shade:
         first, second = (_linked_shade(s) for s in node.inputs[0:2])
         return _combine(node, first, second, 1.0, 1.0)
     raise Unsupported(node)
+
+
+def _principled_alpha(node) -> tuple:
+    """(its Alpha, the Alpha socket when what feeds it is read with the Principled inputs' image or attribute
+    instead: scene/principled_maps.py; then alpha is 1 here and the map's in the shader)."""
+    socket = _input(node, "Alpha")
+    try:
+        return alpha_value(socket), None
+    except Unsupported:
+        return Alpha(1.0), socket
 
 
 def _normal(node) -> tuple:
@@ -300,8 +313,7 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
     """w1 x first + w2 x second, as Blender mixes (w1 + w2 = 1) or adds (1, 1) closures, all
     premultiplied: transparency adds by weight, so coverage is 1 - sum w (1 - a); surfaces and
     emissions add by weight (exact while at most one side has an image or attribute)."""
-    if first.alpha.source is not None or second.alpha.source is not None or first.alpha.clip is not None \
-            or second.alpha.clip is not None:
+    if any(s.alpha.source is not None or s.alpha.clip is not None or _mapped_alpha(s) for s in (first, second)):
         raise Unsupported(node, "mixes a shader whose alpha comes from an image")
     transparency = w1 * (1.0 - first.alpha.factor) + w2 * (1.0 - second.alpha.factor)
     alpha = Alpha(min(max(1.0 - transparency, 0.0), 1.0))
@@ -327,6 +339,10 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
         raise Unsupported(node, "mixes two surfaces one of which has an image or attribute")
     textured, weight = (c1, w1) if c1.source is not None else (c2, w2)  # the other is black
     return Shade(Color(textured.factor * weight, textured.source), alpha, emission, unread, normal, bsdf)
+
+
+def _mapped_alpha(shaded: Shade) -> bool:
+    return shaded.bsdf is not None and shaded.bsdf.maps is not None and "Alpha" in dict(shaded.bsdf.maps.inputs)
 
 
 def _mixed_bsdf(node, surfaces) -> tuple[Bsdf | None, tuple]:

@@ -55,6 +55,11 @@ class MaterialLook:
         return self.bsdf.maps.attribute
 
     @property
+    def alpha_mapped(self) -> bool:
+        """Its alpha comes from the Principled inputs' image or attribute (effects/principled_maps)."""
+        return self.bsdf is not None and self.bsdf.maps is not None and "Alpha" in dict(self.bsdf.maps.inputs)
+
+    @property
     def blended(self) -> bool:
         return self.blend == "BLEND"
 

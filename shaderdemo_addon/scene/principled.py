@@ -61,10 +61,11 @@ def _number(value: float, low: float, high: float, nan: float) -> float:
     return nan if value != value else min(max(value, low), high)
 
 
-def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
+def read_bsdf(node, source_socket, alpha_socket=None) -> tuple[Bsdf, tuple]:
     """(the node's Bsdf, what of it is not read, in words): constants and Value nodes are read, chains of
     them, and images through chains into the inputs principled_maps.py reads; another linked input (an
-    attribute, a texture into IOR) is drawn with the socket's own value, named."""
+    attribute, a texture into IOR) is drawn with the socket's own value, named. `alpha_socket`: the Alpha
+    input when its source is for the maps to read (material_nodes.py raises when they do not)."""
     values, linked, unread = {}, {}, []
     for name in INPUTS:
         socket = node.inputs.get(name)
@@ -80,7 +81,10 @@ def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
         elif found is not None:
             linked[name] = socket
         values[name] = socket.default_value
+    if alpha_socket is not None:  # an Alpha material_nodes.alpha_value does not read: the maps may
+        linked["Alpha"] = alpha_socket
     maps, constants, chain_unread = read_maps(node, linked)
+    chain_unread = tuple(u for u in chain_unread if not u.startswith("its Principled 'Alpha'"))  # named there
     values.update(constants)
     unread += chain_unread
     tint = values.get("Specular Tint", (1.0, 1.0, 1.0))
@@ -96,6 +100,7 @@ def read_bsdf(node, source_socket) -> tuple[Bsdf, tuple]:
 
 def original_units_warning(name: str, bsdf: Bsdf) -> str:
     """What a Principled material loses in the Original light units (Lambert there, as the demo program)."""
+    mapped = "" if bsdf.maps is None else f"; its {', '.join(n for n, _ in bsdf.maps.inputs)} from an image or attribute"
     return (f"material '{name}': its Principled specular (Metallic {bsdf.metallic:g}, Roughness {bsdf.roughness:g}, "
-            f"Specular IOR Level {bsdf.specular_level:g}, Transmission {bsdf.transmission:g}) is drawn in the Blender "
+            f"Specular IOR Level {bsdf.specular_level:g}, Transmission {bsdf.transmission:g}{mapped}) is drawn in the Blender "
             "light units only: this scene's Light Units are Original (Lambert)")

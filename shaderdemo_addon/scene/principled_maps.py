@@ -1,7 +1,7 @@
-"""A Principled BSDF's Metallic, Roughness and Specular IOR Level read from an Image Texture through the
-chains users (and the glTF importer) build: a channel of the image (Separate Color / Separate XYZ, the
-colour's luminance, its alpha), then Invert, Math, Map Range, Clamp, ColorRamp and a float Mix with
-constants. The chain is a tuple of ops, evaluated here in float64 (the reference) and tabulated once per
+"""A Principled BSDF's Metallic, Roughness, Specular IOR Level and Alpha read from an Image Texture (or a
+colour attribute) through the chains users (and the glTF importer) build: a channel of the image (Separate
+Color / Separate XYZ, the colour's luminance, its alpha), then Invert, Math, Map Range, Clamp, ColorRamp
+and a float Mix with constants. The chain is a tuple of ops, evaluated here in float64 (the reference) and tabulated once per
 material over the channel's [0, 1] (TABLE_SIZE samples), which effects/principled_maps reads on the GPU
 after one lookup of the image: any chain costs one table fetch pair a pixel, and NaN-making math never
 reaches a shader (it is replaced here, as the socket's value is clamped, before the table is uploaded).
@@ -21,7 +21,7 @@ LUMINANCE = (0.2126, 0.7152, 0.0722, 0.0)  # Blender's colour-to-float (Rec.709 
 ALPHA = (0.0, 0.0, 0.0, 1.0)
 AVERAGE = (1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0, 0.0)  # an Attribute's Factor, and a vector into a float
 CHANNELS = tuple(tuple(1.0 if i == c else 0.0 for i in range(4)) for c in range(3))
-MAPPED = ("Metallic", "Roughness", "Specular IOR Level")  # the table's rows, in GLSL order
+MAPPED = ("Metallic", "Roughness", "Specular IOR Level", "Alpha")  # the table's rows, in GLSL order
 MAX_STOPS = 64
 MISSING_TEXEL = (1.0, 0.0, 1.0, 1.0)  # EEVEE's colour of an Image Texture without an image
 
@@ -96,14 +96,14 @@ class PrincipledMaps:
 
 
 def socket_value(name: str, value, ior: float) -> np.ndarray:
-    """A chain's values as the Principled takes them: metallic and roughness clamped to [0, 1] (as EEVEE),
-    Specular IOR Level to [0, 1e6] then made the dielectric F0 at `ior`; NaN the socket's default."""
+    """A chain's values as the Principled takes them: metallic, roughness and alpha clamped to [0, 1] (as
+    EEVEE), Specular IOR Level to [0, 1e6] then made the dielectric F0 at `ior`; NaN the socket's default."""
     value = np.asarray(value, np.float64)
     if name == "Specular IOR Level":
         level = np.clip(np.nan_to_num(value, nan=0.5, posinf=1e6, neginf=0.0), 0.0, 1e6)
         ratio = (ior - 1.0) / (ior + 1.0)
         return np.minimum(ratio * ratio * 2.0 * level, 1.0)
-    fallback = 0.5 if name == "Roughness" else 0.0
+    fallback = {"Roughness": 0.5, "Alpha": 1.0}.get(name, 0.0)
     return np.clip(np.nan_to_num(value, nan=fallback, posinf=1.0, neginf=0.0), 0.0, 1.0)
 
 
@@ -346,8 +346,8 @@ def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
                                   "EEVEE's magenta (1, 0, 1) is read")
                 continue
             if name not in MAPPED:
-                raise Unsupported(node, f"an image or attribute into '{name}' (Metallic, Roughness and Specular "
-                                        "IOR Level are read)")
+                raise Unsupported(node, f"an image or attribute into '{name}' (Metallic, Roughness, Specular "
+                                        "IOR Level and Alpha are read)")
             if first is not None and not _same_source(first.source, chain.source):
                 raise Unsupported(node, f"a second image or attribute (one source is read: {_named(first.source)})")
         except Unsupported as unsupported:

@@ -319,6 +319,41 @@ def test_a_colour_attribute_feeds_the_inputs_as_an_image_does(addon, grid):
     assert np.abs(image[rows, cols, :3] - reference).max() < GPU_TOLERANCE
 
 
+def test_an_alpha_map_blends_and_dithers_as_its_chain_says(addon, grid):
+    """Alpha from the image's G through a Map Range, Blended over a transparent film: each block's alpha is
+    the chain's and its colour the reference's x alpha (premultiplied); Dithered compiles the alpha test;
+    a shadowed sun names the shadow the map does not cut."""
+    from shaderdemo_addon.effects.lit.surface_variants import may_discard
+    from shaderdemo_addon.render.renderer import last_frame_stats
+
+    scene, ob, principled, tex, nodes, links, pixels = grid
+    remap = nodes.new("ShaderNodeMapRange")
+    remap.inputs["From Min"].default_value, remap.inputs["From Max"].default_value = 0.2, 0.8
+    links.new(_separate(nodes, links, tex.outputs["Color"])["Green"], remap.inputs["Value"])
+    links.new(remap.outputs["Result"], principled.inputs["Alpha"])
+    gltf_roughness = _math(nodes, links, "MULTIPLY", _separate(nodes, links, tex.outputs["Color"])["Blue"], value=0.5)
+    links.new(gltf_roughness, principled.inputs["Roughness"])  # one lookup for both inputs
+    material = ob.active_material
+    material.surface_render_method = "BLENDED"
+    scene.render.film_transparent = True
+    scene.shaderdemo.use_background_override = False
+    look = material_look(material)
+    assert look.alpha_mapped and [n for n, _ in look.bsdf.maps.inputs] == ["Roughness", "Alpha"]
+    image = addon.render_image(scene)
+    alpha = np.clip((pixels[..., 1] - 0.2) / 0.6, 0.0, 1.0)
+    rows, cols, texels = cases.block_centres()
+    assert np.abs(image[rows, cols, 3] - alpha[texels[:, 0], texels[:, 1]]).max() < 1e-4
+    (rows, cols), reference = grid_reference(scene, ob, pixels, lambda t: {"Roughness": 0.5 * t[..., 2]})
+    premultiplied = reference * alpha[texels[:, 0], texels[:, 1]][:, None]
+    assert np.abs(image[rows, cols, :3] - premultiplied).max() < GPU_TOLERANCE
+    material.surface_render_method = "DITHERED"
+    assert may_discard(material_look(material))
+    spheres.set_case(scene, ob, dict(kind="SUN", metallic=0.0, roughness=0.5))  # a second sun, shadowed
+    next(o for o in scene.objects if o.type == "LIGHT" and o.data.use_shadow is False).data.use_shadow = True
+    assert np.isfinite(addon.render_image(scene)).all()
+    assert any("does not cut its shadow" in w for w in last_frame_stats()["warnings"])
+
+
 def test_a_constant_input_material_compiles_what_it_did(addon, grid):
     """The map filler is compiled only into the variants of objects with a mapped material: a constant-input
     Principled object's variant has no principled_inputs slot (the same shader as before)."""

@@ -104,11 +104,23 @@ def specular_map(nodes, links, principled, image):
     links.new(remap.outputs["Result"], principled.inputs["Specular IOR Level"])
 
 
+def alpha_map(nodes, links, principled, image):
+    """An opacity map (a grey image's Color, its luminance) through a Map Range (0.2..0.8 -> 0..1) into
+    Alpha, beside the constant base colour; the material Blended, its nearest surface only (Show Backface
+    off: a depth pre-pass in both renderers), as ours draws Dithered with one sample's dither."""
+    tex = image_node(nodes, image)
+    remap = nodes.new("ShaderNodeMapRange")
+    remap.inputs["From Min"].default_value, remap.inputs["From Max"].default_value = 0.2, 0.8
+    links.new(tex.outputs["Color"], remap.inputs["Value"])
+    links.new(remap.outputs["Result"], principled.inputs["Alpha"])
+
+
 CASES = {  # name -> (builder, image pixels, base colour, the Roughness socket's own value)
     "gltf orm": (gltf_orm, orm_pixels, sphere_cases.GOLD, 0.5),
     "roughness ramp": (roughness_ramp, gray_pixels, sphere_cases.GREY, 0.5),
     "metallic mask": (metallic_mask, orm_pixels, sphere_cases.GOLD, 0.5),
     "specular level map": (specular_map, gray_pixels, sphere_cases.GREY, 0.25),
+    "alpha map": (alpha_map, gray_pixels, sphere_cases.GREY, 0.5),
 }
 
 
@@ -136,8 +148,11 @@ def set_maps(ob, name: str | None) -> None:
         nodes.remove(node)
     principled = sphere_cases.principled_node(ob)
     if name is None:
+        material.surface_render_method, material.use_transparency_overlap = "DITHERED", True
         return
     build, pixels, _, _ = CASES[name]
+    material.surface_render_method = "BLENDED" if build is alpha_map else "DITHERED"
+    material.use_transparency_overlap = build is not alpha_map
     build(nodes, links, principled, new_image(f"Map {pixels.__name__}", pixels()))
 
 

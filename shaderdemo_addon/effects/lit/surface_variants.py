@@ -218,9 +218,9 @@ def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passe
 def may_discard(look) -> bool:
     """Whether the alpha test can drop a fragment of the material: it clips or dithers (Blender 5.0's
     default render method is Dithered) an alpha that can be below 1 (surface_lib.glsl: alpha is the
-    colour's, times the image's when alpha comes from it)."""
-    return look.blend in ("CLIP", "HASHED") and (
-        float(look.base_color[3]) < 1.0 or (look.image is not None and bool(look.alpha_from_image)))
+    colour's, times the image's when alpha comes from it; or the Principled maps')."""
+    return look.blend in ("CLIP", "HASHED") and (float(look.base_color[3]) < 1.0 or look.alpha_mapped
+                                                  or (look.image is not None and bool(look.alpha_from_image)))
 
 
 def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, shadow_filters) -> dict:

@@ -1,11 +1,12 @@
-"""Principled inputs from an image: Metallic, Roughness and Specular IOR Level read from one Image Texture
-through a chain of nodes (a glTF ORM image's Separate Color, a roughness map's ColorRamp or Map Range),
+"""Principled inputs from an image: Metallic, Roughness, Specular IOR Level and Alpha read from one Image
+Texture (or colour attribute) through a chain of nodes (a glTF ORM image's Separate Color, a roughness map's ColorRamp or Map Range),
 read by scene/principled_maps.py into a per-material table.
 
-No pass of its own: it fills the principled_inputs slot (principled_lib.glsl calls it) with
-principled_maps_lib.glsl for the Lit objects with such a material only (a constant-input Principled
+No pass of its own: it fills the normal slot (the lookup, and the alpha before the alpha test) and the
+principled_inputs slot (principled_lib.glsl calls it) with principled_maps_lib.glsl for the Lit objects with
+such a material only (a constant-input Principled
 compiles and costs what it did). Per material: the image (a sampler, looked up once for every input it
-feeds), its table (a (1 + 256) x 3 RGBA32F texture, made once per distinct table and kept in this effect's
+feeds), its table (a (1 + 256) x 4 RGBA32F texture, made once per distinct table and kept in this effect's
 Cache) and a push constant of the rows read and the image's extension and interpolation.
 """
 
@@ -23,8 +24,8 @@ from ...scene.materials import EXTENSIONS
 from ..lit import draws_principled
 from ..lit.material_uniforms import set_if_read
 
-NO_IMAGE_BIT = 1 << 6  # principled_maps_lib.glsl: EEVEE's magenta texel
-ATTRIBUTE_BIT = 1 << 7  # the colour attribute (v_color) in place of the image
+NO_IMAGE_BIT = 1 << 7  # principled_maps_lib.glsl: EEVEE's magenta texel
+ATTRIBUTE_BIT = 1 << 8  # the colour attribute (v_color) in place of the image
 
 
 def mapped(look):
@@ -37,13 +38,13 @@ def has_maps(ob) -> bool:
 
 
 def map_mode(maps, has_texture: bool) -> int:
-    """principled_map_mode: the rows read, the image's extension (bits 3-4), closest (5), no image (6), the
-    colour attribute instead (7)."""
+    """principled_map_mode: the rows read (bits 0-3), the image's extension (4-5), closest (6), no image (7),
+    the colour attribute instead (8)."""
     node = maps.image_node
     if node is None:
         return maps.mask() | ATTRIBUTE_BIT
     extension = EXTENSIONS.index(node.extension) if node.extension in EXTENSIONS else 0
-    return maps.mask() | extension << 3 | int(node.interpolation == "Closest") << 5 | (0 if has_texture else NO_IMAGE_BIT)
+    return maps.mask() | extension << 4 | int(node.interpolation == "Closest") << 6 | (0 if has_texture else NO_IMAGE_BIT)
 
 
 def table_key(look) -> str:
@@ -65,10 +66,13 @@ def set_map_inputs(shader, look, resources) -> None:
         shader.uniform_sampler("principled_map_table", table or resources.white_texture)
 
 
-SLOT_FILLERS = (SlotFiller("principled_inputs", "principled_map_inputs", "principled_maps_lib.glsl", has_maps,
-                           inputs=FillerInputs(push_constants=(("INT", "principled_map_mode"),),
-                                               samplers=("principled_map_texture", "principled_map_table")),
-                           set_material=set_map_inputs),)
+# the normal slot looks the source up (and sets the alpha) before the shading slot's principled_inputs read it
+MAP_INPUTS = FillerInputs(push_constants=(("INT", "principled_map_mode"),),
+                          samplers=("principled_map_texture", "principled_map_table"))
+SLOT_FILLERS = (SlotFiller("normal", "principled_map_sample", "principled_maps_lib.glsl", has_maps,
+                           inputs=MAP_INPUTS, set_material=set_map_inputs),
+                SlotFiller("principled_inputs", "principled_map_inputs", "principled_maps_lib.glsl", has_maps,
+                           inputs=MAP_INPUTS))
 
 
 class Cache(ExpiresUnusedEntries):
@@ -109,11 +113,15 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
     names, when it is not the mesh's render one, named (the render one is drawn)."""
     for ob in snapshot.objects:
         if not has_maps(ob):
+            frame_plan.warnings.extend(unlit_warnings(ob))
             continue
         for look in dict.fromkeys(ob.materials):
             if mapped(look) is None:
                 continue
             key, texture = cache.texture(look)
+            if look.alpha_mapped and frame_plan.shadow_maps:
+                frame_plan.warnings.append(f"material '{look.name}': its Alpha from an image or attribute does not "
+                                           "cut its shadow (the whole surface casts)")
             frame_plan.filler_textures[key] = texture
             arrays, uv_map = ob.entry.arrays, look.maps_uv_map
             attribute = mapped(look).attribute
@@ -125,3 +133,10 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
                 frame_plan.warnings.append(f"object '{ob.name}': material '{look.name}' reads its Principled inputs' "
                                            f"image through the UV map '{uv_map}': the render UV map "
                                            f"'{ob.entry.arrays.uv_map}' is drawn")
+
+
+def unlit_warnings(ob) -> list[str]:
+    """A material with maps on an object not drawn Principled (Cel, Unlit): they are not read there."""
+    return [f"object '{ob.name}': material '{look.name}': its Principled "
+            f"{', '.join(n for n, _ in mapped(look).inputs)} from an image or attribute are drawn on Lit objects only"
+            for look in dict.fromkeys(ob.materials) if mapped(look) is not None]
