@@ -224,7 +224,7 @@ def shade(node) -> Shade:
         emission = _emission(node, "Emission Color", "Emission Strength")
         normal, normal_unread = _normal(node)
         bsdf, linked = read_bsdf(node, source_socket, alpha_map)
-        if alpha_map is not None and (bsdf.maps is None or "Alpha" not in dict(bsdf.maps.inputs)):
+        if alpha_map is not None and (bsdf.maps is None or not bsdf.maps.reads("Alpha")):
             raise Unsupported(source_socket(alpha_map)[0], "feeds Alpha (a constant, an Image Texture's Alpha, a "
                                                            "Math of them, or the Principled inputs' image is read)")
         unread = principled_unread(node) + linked + normal_unread
@@ -342,7 +342,7 @@ def _combine(node, first: Shade, second: Shade, w1: float, w2: float) -> Shade:
 
 
 def _mapped_alpha(shaded: Shade) -> bool:
-    return shaded.bsdf is not None and shaded.bsdf.maps is not None and "Alpha" in dict(shaded.bsdf.maps.inputs)
+    return shaded.bsdf is not None and shaded.bsdf.maps is not None and shaded.bsdf.maps.reads("Alpha")
 
 
 def _mixed_bsdf(node, surfaces) -> tuple[Bsdf | None, tuple]:

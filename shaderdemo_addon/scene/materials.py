@@ -57,7 +57,7 @@ class MaterialLook:
     @property
     def alpha_mapped(self) -> bool:
         """Its alpha comes from the Principled inputs' image or attribute (effects/principled_maps)."""
-        return self.bsdf is not None and self.bsdf.maps is not None and "Alpha" in dict(self.bsdf.maps.inputs)
+        return self.bsdf is not None and self.bsdf.maps is not None and self.bsdf.maps.reads("Alpha")
 
     @property
     def blended(self) -> bool:
@@ -254,8 +254,8 @@ def _maps_source(maps, color_attribute: str | None) -> str:
     if maps.image_node is not None:
         return _uv_map(maps.image_node)
     if color_attribute is not None and color_attribute != maps.attribute:
-        raise Unsupported(maps.inputs[0][1].attribute_node, f"reads attribute '{maps.attribute or '(default)'}' beside the "
-                                                  f"base colour's '{color_attribute or '(default)'}'")
+        raise Unsupported(maps.inputs[0][1].attribute_node, f"reads attribute '{maps.attribute or '(default)'}' "
+                                                            f"beside the base colour's '{color_attribute or '(default)'}'")
     return ""
 
 

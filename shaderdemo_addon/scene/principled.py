@@ -1,8 +1,8 @@
 """A Principled BSDF's specular inputs as our surfaces take them: Metallic, Roughness, IOR, Specular IOR
 Level, Specular Tint and Transmission Weight, constants (or a Value node), each kept where Blender keeps
-it (EEVEE clamps metallic, roughness and transmission to [0, 1]). Metallic, Roughness and Specular IOR
-Level may come from an image through a chain of nodes (principled_maps.py: effects/principled_maps draws
-them); another linked input is drawn with its own value and named. Drawn by effects/lit
+it (EEVEE clamps metallic, roughness and transmission to [0, 1]). Metallic, Roughness, Specular IOR
+Level and Alpha may come from an image or attribute through a chain of nodes (principled_maps.py:
+effects/principled_maps draws them); another linked input is drawn with its own value and named. Drawn by effects/lit
 (principled_lib.glsl) in the Blender light units."""
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ class Bsdf:
     def plain(self) -> bool:
         """Blender's broad default highlight and no metal or glass: the Original units' Lambert draws
         it without a word (as it always did)."""
-        return (self.maps is None and self.metallic == 0.0 and self.transmission == 0.0 and self.specular_level <= 0.5 + 1e-6
-                and (self.roughness >= GLOSSY_ROUGHNESS or self.specular_level == 0.0))
+        return (self.maps is None and self.metallic == 0.0 and self.transmission == 0.0
+                and self.specular_level <= 0.5 + 1e-6 and (self.roughness >= GLOSSY_ROUGHNESS or self.specular_level == 0.0))
 
 
 DEFAULT_SURFACE = Bsdf()  # a new material's Principled, and EEVEE's surface of an object without one
@@ -84,9 +84,8 @@ def read_bsdf(node, source_socket, alpha_socket=None) -> tuple[Bsdf, tuple]:
     if alpha_socket is not None:  # an Alpha material_nodes.alpha_value does not read: the maps may
         linked["Alpha"] = alpha_socket
     maps, constants, chain_unread = read_maps(node, linked)
-    chain_unread = tuple(u for u in chain_unread if not u.startswith("its Principled 'Alpha'"))  # named there
     values.update(constants)
-    unread += chain_unread
+    unread += [why for name, why in chain_unread.items() if name != "Alpha"]  # an Alpha not read: material_nodes
     tint = values.get("Specular Tint", (1.0, 1.0, 1.0))
     tint = tuple(_number(c, 0.0, 1.0e3, 1.0) for c in tuple(tint)[:3]) if hasattr(tint, "__len__") else (1.0,) * 3
     bsdf = Bsdf(metallic=_number(values.get("Metallic", 0.0), 0.0, 1.0, 0.0),
@@ -102,5 +101,6 @@ def original_units_warning(name: str, bsdf: Bsdf) -> str:
     """What a Principled material loses in the Original light units (Lambert there, as the demo program)."""
     mapped = "" if bsdf.maps is None else f"; its {', '.join(n for n, _ in bsdf.maps.inputs)} from an image or attribute"
     return (f"material '{name}': its Principled specular (Metallic {bsdf.metallic:g}, Roughness {bsdf.roughness:g}, "
-            f"Specular IOR Level {bsdf.specular_level:g}, Transmission {bsdf.transmission:g}{mapped}) is drawn in the Blender "
+            f"Specular IOR Level {bsdf.specular_level:g}, Transmission {bsdf.transmission:g}{mapped}) is drawn in the "
+            "Blender "
             "light units only: this scene's Light Units are Original (Lambert)")

@@ -86,10 +86,13 @@ class PrincipledMaps:
     def value_range(self, name: str, ior: float) -> tuple[float, float] | None:
         """(lowest, highest) of input `name`'s table row (Specular IOR Level's as the dielectric F0 it makes),
         None when it is not mapped."""
-        if name not in dict(self.inputs):
+        if not self.reads(name):
             return None
         row = self.table(ior)[MAPPED.index(name), 1:, 0]
         return float(row.min()), float(row.max())
+
+    def reads(self, name: str) -> bool:
+        return any(n == name for n, _ in self.inputs)
 
     def mask(self) -> int:
         return sum(1 << MAPPED.index(name) for name, _ in self.inputs)
@@ -328,11 +331,11 @@ def _ramp_chain(node, output) -> Chain:
     return _float_input(node.inputs[0]).then(("RAMP", ramp.interpolation, stops, channel))
 
 
-def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
+def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, dict]:
     """(the maps of a Principled node's MAPPED inputs, constants read from chains of constants by input name,
-    what is not read, in words). `sockets`: input name -> its socket, for the linked inputs not Value nodes.
+    what is not read, in words, by input name). `sockets`: input name -> its socket, for the linked inputs not Value nodes.
     Inputs of a second image or attribute are not read (one source a material: one lookup)."""
-    mapped, constants, unread = [], {}, []
+    mapped, constants, unread = [], {}, {}
     first = None
     for name, socket in sockets.items():
         try:
@@ -342,8 +345,8 @@ def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
             if chain.source is None:
                 constants[name] = float(chain.evaluate(0.0))
                 if chain.missing:
-                    unread.append(f"its Principled '{name}' reads node '{chain.missing}', which has no image: "
-                                  "EEVEE's magenta (1, 0, 1) is read")
+                    unread[name] = (f"its Principled '{name}' reads node '{chain.missing}', which has no image: "
+                                    "EEVEE's magenta (1, 0, 1) is read")
                 continue
             if name not in MAPPED:
                 raise Unsupported(node, f"an image or attribute into '{name}' (Metallic, Roughness, Specular "
@@ -351,14 +354,13 @@ def read_maps(node, sockets: dict) -> tuple[PrincipledMaps | None, dict, tuple]:
             if first is not None and not _same_source(first.source, chain.source):
                 raise Unsupported(node, f"a second image or attribute (one source is read: {_named(first.source)})")
         except Unsupported as unsupported:
-            unread.append(f"its Principled '{name}' comes from {unsupported}, which is not read: its own value "
-                          "is drawn")
+            unread[name] = f"its Principled '{name}' comes from {unsupported}, which is not read: its own value is drawn"
             continue
         first = first or chain
         mapped.append((name, chain))
     mapped.sort(key=lambda pair: MAPPED.index(pair[0]))
     maps = PrincipledMaps(first.image_node, tuple(mapped), first.attribute) if mapped else None
-    return maps, constants, tuple(unread)
+    return maps, constants, unread
 
 
 def _named(source: tuple) -> str:

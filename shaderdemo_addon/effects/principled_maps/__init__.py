@@ -1,13 +1,13 @@
 """Principled inputs from an image: Metallic, Roughness, Specular IOR Level and Alpha read from one Image
-Texture (or colour attribute) through a chain of nodes (a glTF ORM image's Separate Color, a roughness map's ColorRamp or Map Range),
-read by scene/principled_maps.py into a per-material table.
+Texture (or colour attribute) through a chain of nodes (a glTF ORM image's Separate Color, a roughness
+map's ColorRamp or Map Range), read by scene/principled_maps.py into a per-material table.
 
 No pass of its own: it fills the normal slot (the lookup, and the alpha before the alpha test) and the
 principled_inputs slot (principled_lib.glsl calls it) with principled_maps_lib.glsl for the Lit objects with
-such a material only (a constant-input Principled
-compiles and costs what it did). Per material: the image (a sampler, looked up once for every input it
-feeds), its table (a (1 + 256) x 4 RGBA32F texture, made once per distinct table and kept in this effect's
-Cache) and a push constant of the rows read and the image's extension and interpolation.
+such a material only (a constant-input Principled compiles and costs what it did). Per material: the
+image (a sampler, looked up once for every input it feeds), its table (a (1 + 256) x 4 RGBA32F texture,
+made once per distinct table and kept in this effect's Cache) and a push constant of the rows read and the
+image's extension and interpolation.
 """
 
 from __future__ import annotations
@@ -138,5 +138,6 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
 def unlit_warnings(ob) -> list[str]:
     """A material with maps on an object not drawn Principled (Cel, Unlit): they are not read there."""
     return [f"object '{ob.name}': material '{look.name}': its Principled "
-            f"{', '.join(n for n, _ in mapped(look).inputs)} from an image or attribute are drawn on Lit objects only"
+            f"{', '.join(n for n, _ in mapped(look).inputs)} from an image or attribute are drawn on Lit objects "
+            "only"
             for look in dict.fromkeys(ob.materials) if mapped(look) is not None]
