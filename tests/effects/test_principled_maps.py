@@ -367,9 +367,9 @@ def test_a_constant_input_material_compiles_what_it_did(addon, grid):
     assert last_frame_stats()["slot_fillers"]["principled_inputs"] == ["principled_maps"]
 
 
-def test_several_slots_draw_each_material_as_alone(addon, grid):
-    """A square whose left half is the mapped material and right half a constant gold metal (two slots): each
-    half as the square drawn with that material alone."""
+def test_several_slots_draw_each_material_as_alone(addon, grid, tmp_path):
+    """A square whose left half is the mapped material and right half a constant gold metal (two slots), by
+    F12: each half as the square drawn with that material alone."""
     import bmesh
 
     scene, ob, principled, tex, nodes, links, pixels = grid
@@ -394,7 +394,7 @@ def test_several_slots_draw_each_material_as_alone(addon, grid):
         face.material_index = 1 if face.calc_center_median().x > 0.0 else 0
     bm.to_mesh(mesh)
     bm.free()
-    both = addon.render_image(scene)
+    both = render_to_exr(scene, tmp_path / "slots.exr")
     half = spheres.SIZE // 2
     assert np.allclose(both[:, :half - 1], mapped_alone[:, :half - 1], atol=1e-5)
     assert np.allclose(both[:, half + 1:], gold_alone[:, half + 1:], atol=1e-5)

@@ -333,7 +333,8 @@ def test_unused_entries_are_freed(addon, scene):
         addon.render_image(other, 8, 8)  # a scene left alone is freed after a while
         freed = addon.last_frame_stats()["freed"]
         assert "Subdivided" in freed and "shadow map of Key" in freed
-        assert addon.last_frame_stats()["cached"] == {"meshes": 0, "shadow_maps": 0, "world_maps": 0}
+        assert addon.last_frame_stats()["cached"] == {"meshes": 0, "shadow_maps": 0, "world_maps": 0,
+                                                      "principled_map_tables": 0}
     finally:
         cache.keep_frames, cache.keep_seconds, shadows.keep_frames, shadows.keep_seconds = kept
         bpy.data.batch_remove(list(other.objects))

@@ -73,7 +73,8 @@ def test_a_variants_defines_come_from_its_key():
 
 
 def test_every_slot_has_a_call_and_the_object_block_has_every_effects_members():
-    assert set(SLOT_CALLS) == {"vertex", "vertex_outputs", "normal", "shading", "lit_terms", "after_lighting"}
+    assert set(SLOT_CALLS) == {"vertex", "vertex_outputs", "normal", "shading", "principled_inputs", "lit_terms",
+                               "after_lighting"}
     name, members = composition().object_data_define
     assert name == "OBJECT_EFFECT_DATA"
     declared = [(e.name, *member, 1)[:4] for e in EFFECTS for member in (e.hook("OBJECT_DATA") or ())]

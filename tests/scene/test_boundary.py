@@ -43,6 +43,9 @@ def everything(addon):
     floor.scale = (4.0, 4.0, 0.05)
     floor.data.uv_layers.new(name="UVMap")  # a unit square on each face
     floor.data.materials[0] = normal_map_cases.normal_material({})  # a tangent-space Normal Map: the normal slot
+    tree = floor.data.materials[0].node_tree  # its image's Alpha into Roughness: the Principled maps
+    tree.links.new(next(n for n in tree.nodes if n.type == "TEX_IMAGE").outputs["Alpha"],
+                   tree.nodes["Principled BSDF"].inputs["Roughness"])
     ball = sphere(scene, "Ball", segments=12, rings=6)
     ball.location.z = 1.0
     s = ball.shaderdemo

@@ -47,18 +47,15 @@ def map_mode(maps, has_texture: bool) -> int:
     return maps.mask() | extension << 4 | int(node.interpolation == "Closest") << 6 | (0 if has_texture else NO_IMAGE_BIT)
 
 
-def table_key(look) -> str:
-    return "principled_map " + hashlib.sha1(table_of(look).tobytes()).hexdigest()
-
-
-def table_of(look) -> np.ndarray:
-    return mapped(look).table(look.bsdf.ior)
+def frame_key(look) -> tuple:
+    """Its table's key in the frame's filler_textures (the frame's looks live through the frame)."""
+    return "principled_map", id(mapped(look))
 
 
 def set_map_inputs(shader, look, resources) -> None:
     """One material's image, table and mode (mode 0 and the white texel for a material without maps)."""
     maps = mapped(look)
-    table = resources.filler_textures.get(table_key(look)) if maps is not None else None
+    table = resources.filler_textures.get(frame_key(look)) if maps is not None else None
     texture = resources.image_textures.get(maps.image.name) if maps is not None and maps.image else None
     mode = map_mode(maps, texture is not None) if table is not None else 0
     if set_if_read(shader.uniform_int, "principled_map_mode", mode):
@@ -85,21 +82,22 @@ class Cache(ExpiresUnusedEntries):
         self.entries: dict = {}  # key -> [texture, stamp]
 
     def texture(self, look):
-        key = table_key(look)
+        """The texture of the look's table (made once per distinct table)."""
+        table = np.ascontiguousarray(mapped(look).table(look.bsdf.ior), np.float32)
+        key = hashlib.sha1(table.tobytes()).hexdigest()
         entry = self.entries.get(key)
         if entry is None:
-            table = np.ascontiguousarray(table_of(look), np.float32)
             texture = gpu.types.GPUTexture((table.shape[1], table.shape[0]), format="RGBA32F",
                                            data=gpu.types.Buffer("FLOAT", table.size, table.ravel()))
             entry = self.entries[key] = [texture, None]
         entry[1] = self.use_stamp()
-        return key, entry[0]
+        return entry[0]
 
     def end_frame(self) -> None:
         now = time.monotonic()
         for key in [k for k, e in self.entries.items() if self.unused_long_enough(e[1], now)]:
             del self.entries[key]
-            self.freed_this_frame.append(key)
+            self.freed_this_frame.append(f"principled map table {key[:8]}")
 
     def clear(self) -> None:
         self.entries.clear()
@@ -118,11 +116,10 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
         for look in dict.fromkeys(ob.materials):
             if mapped(look) is None:
                 continue
-            key, texture = cache.texture(look)
+            frame_plan.filler_textures[frame_key(look)] = cache.texture(look)
             if look.alpha_mapped and frame_plan.shadow_maps:
                 frame_plan.warnings.append(f"material '{look.name}': its Alpha from an image or attribute does not "
                                            "cut its shadow (the whole surface casts)")
-            frame_plan.filler_textures[key] = texture
             arrays, uv_map = ob.entry.arrays, look.maps_uv_map
             attribute = mapped(look).attribute
             if attribute is not None and (attribute or arrays.default_color) not in arrays.corner_colors:
