@@ -14,7 +14,6 @@ import bpy
 import numpy as np
 
 from . import principled_cases as sphere_cases
-from . import scenes
 
 TEXELS = 32  # the generated images' size
 WORLD = (0.1, 0.1, 0.1)
