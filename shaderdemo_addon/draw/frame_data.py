@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.glsl_source import glsl_define, load_glsl
+from ..scene import area_lights
 from .composition import OBJECT_HEADER_FLOATS, VERTEX_SLOTS, composition, slot_defines, slot_files
 from .shaders import shader_info
 
@@ -18,7 +19,7 @@ MAX_LIGHT_VALUE = 1.0e6
 # std140 layouts of glsl/lib/frame_data.glsl. Every member is 4-byte scalars in vec4 units, so a
 # block is a float32 array (ints written through an int32 view) filled with numpy slices.
 SUN_FLOATS = 12  # direction, color, specular
-LOCAL_LIGHT_FLOATS = 20  # position, direction, color, params, extra
+LOCAL_LIGHT_FLOATS = 28  # position, direction, color, params, extra, area_x, area_y
 # light_view_projection, light_view, cascade_scale[], cascade_offset[], depth[], tile[], then splits,
 # blend, view, bias, light, info
 SHADOW_FLOATS = 16 + 16 + 4 * 4 * MAX_CASCADES + 6 * 4
@@ -50,6 +51,14 @@ def light_group_indices(light_groups) -> dict:
     return {name: index for index, name in enumerate(light_groups)}
 
 
+def area_members(light) -> list:
+    """An area light's area_x and area_y (frame_data.glsl); zeros for a spot or point light."""
+    if light.kind != "AREA":
+        return [0.0] * 8
+    return [*light.half_x[:3], float(light.ellipse), *light.half_y[:3],
+            area_lights.area(light.half_x, light.half_y, light.ellipse)]
+
+
 def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows=(), light_groups=(),
                     world_group: str = "", world=None) -> bytes:
     """FrameData bytes from a CameraView, SunLight and LocalLight lists (truncated to the GLSL maxima)
@@ -75,7 +84,8 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
             data[WORLD_SH_OFFSET + 32:WORLD_SH_OFFSET + 35] = world.sun.direction
             data[WORLD_SH_OFFSET + 36:WORLD_SH_OFFSET + 39] = finite_color(world.sun.irradiance / np.pi)
     suns, local_lights = suns[:MAX_SUNS], local_lights[:MAX_LOCAL_LIGHTS]
-    data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)), len(local_lights),
+    data[COUNTS_OFFSET:COUNTS_OFFSET + 4].view(np.int32)[:] = [len(suns), int(bool(saturate)),
+                                                               area_lights.counts(local_lights, MAX_LOCAL_LIGHTS)[0],
                                                                groups.get(world_group, -1)]
     if suns:
         block = data[SUNS_OFFSET:SUNS_OFFSET + SUN_FLOATS * len(suns)].reshape(-1, SUN_FLOATS)
@@ -91,7 +101,8 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         block[:] = [[*light.position[:3], light.radius, *light.axis[:3], light.one_minus_cos_half,
                      *finite_color(light.color[:3]), light.blend_width, light.range, light.falloff_code,
                      light.specular_strength, light.specular_hardness, slots.get(id(light), -1),
-                     groups.get(light.light_group, -1), light.diffuse_factor, light.specular_factor]
+                     groups.get(light.light_group, -1), light.diffuse_factor, light.specular_factor,
+                     *area_members(light)]
                     for light in local_lights]
     for shadow in shadows:
         block = data[SHADOWS_OFFSET + SHADOW_FLOATS * shadow.slot:SHADOWS_OFFSET + SHADOW_FLOATS * (shadow.slot + 1)]

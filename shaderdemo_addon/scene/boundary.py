@@ -103,6 +103,8 @@ RULES: dict[str, dict[str, Rule]] = {
         "cutoff_distance": number(0.0, MAX_DISTANCE),
         "exposure": number(-32.0, 32.0), "angle": number(0.0, math.pi),  # Temperature: lights.py's rules
         "diffuse_factor": number(0.0, MAX_COLOR), "specular_factor": number(0.0, MAX_COLOR),
+        "shape": ANY, "size": number(0.0, MAX_DISTANCE), "size_y": number(0.0, MAX_DISTANCE),  # area lights
+        "spread": number(0.0, math.pi),  # an area light's (only warned about: scene/area_lights.py)
         "shadow_filter_radius": ANY,  # only warned about (lights.py: not_drawn), checked for every light
     },
     "camera": {  # a camera that breaks one of these cannot make an image: UserError

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import boundary, light_units
+from . import area_lights, boundary, light_units
 from .light_linking import LinkSet, link_set
 from ..core.glsl_source import glsl_enum
 
@@ -44,10 +44,10 @@ FALLOFF_CODES = glsl_enum("LIGHT_FALLOFF", {"ORIGINAL": 0, "INVERSE_SQUARE": 1})
 POINT_LIGHT_CONE = 3.0  # a 1 - cos(half angle) above 2: the cone never closes
 @dataclass(frozen=True, eq=False)
 class LocalLight:
-    """A SPOT or POINT light in the form the shader and the float64 reference use."""
+    """A SPOT, POINT or AREA light in the form the shader and the float64 reference use."""
 
     name: str
-    kind: str  # 'SPOT' or 'POINT'
+    kind: str  # 'SPOT', 'POINT' or 'AREA' (the frame's area lights come after the others)
     position: np.ndarray
     axis: np.ndarray  # unit aim: the light's -Z
     color: np.ndarray  # rgb: colour x blackbody x energy x 2^exposure x INTENSITY_PER_WATT
@@ -69,6 +69,10 @@ class LocalLight:
     receivers: LinkSet | None = None
     blockers: LinkSet | None = None
     soft_size: float = 0.0  # Blender's Radius (shadow_soft_size): its shadow's softness (0: hard)
+    half_x: np.ndarray | None = None  # an AREA light's half-axes in world space (scene/area_lights.py)
+    half_y: np.ndarray | None = None
+    ellipse: bool = False  # an AREA light's Disk or Ellipse shape (else Square or Rectangle)
+    shape: str = ""
 
     @property
     def falloff_code(self) -> int:
@@ -89,7 +93,7 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
     light = boundary.light_values(ob, snapshot.report, light_settings)  # its values checked; None: not usable
     if light is None:
         return
-    if light.type not in {"SUN", "SPOT", "POINT"}:
+    if light.type not in {"SUN", "SPOT", "POINT", "AREA"}:
         snapshot.warnings.append(f"light '{ob.name}' is an {light.type.lower()} light, which Shader Demo ignores")
         return
     z_axis = world[:3, 2]  # a light shines along its -Z axis
@@ -120,6 +124,9 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
                                       specular_factor=float(light.specular_factor), angle=float(light.angle), **links))
         return
     settings = light.shaderdemo
+    if light.type == "AREA":
+        snapshot.local_lights.append(_area_light(ob, light, world, color, group, links))
+        return
     spot = light.type == "SPOT"
     half_angle = light.spot_size / 2.0 if spot else np.pi
     one_minus_cos_half = 2.0 * np.sin(half_angle / 2.0) ** 2 if spot else POINT_LIGHT_CONE
@@ -136,6 +143,20 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         uid=ob.original.session_uid, light_group=group, diffuse_factor=float(light.diffuse_factor),
         specular_factor=float(light.specular_factor), soft_size=float(light.shadow_soft_size), **links,
     ))
+
+
+def _area_light(ob, light, world, color, group, links) -> LocalLight:
+    """An AREA light: physical in both light units (its form factor is its fall-off), no Blinn-Phong
+    highlight in the Lambert models (a Principled material's GGX highlight is drawn)."""
+    z_axis = world[:3, 2]
+    return LocalLight(
+        name=ob.name, kind="AREA", position=world[:3, 3].copy(), axis=-z_axis / np.linalg.norm(z_axis),
+        color=color * area_lights.AREA_POWER_SCALE, one_minus_cos_half=POINT_LIGHT_CONE, blend_width=0.0,
+        range=float(light.cutoff_distance) if light.use_custom_distance else -1.0, falloff="INVERSE_SQUARE",
+        specular_strength=0.0, specular_hardness=1.0, spot_size=2 * np.pi, casts_shadow=bool(light.use_shadow),
+        shadow_resolution=int(light.shaderdemo.shadows.resolution), uid=ob.original.session_uid, light_group=group,
+        diffuse_factor=float(light.diffuse_factor), specular_factor=float(light.specular_factor),
+        **area_lights.area_fields(light, world), **links)
 
 
 # What a light says that is not drawn, off its default (a default is never warned about): a
@@ -161,6 +182,8 @@ def not_drawn(name: str, light, data) -> list[str]:
              "the scene's Shadow filter is used")
     if light.type == "SPOT" and light.use_square:
         warn("use_square", "True", "a square cone", "the cone is round")
+    if light.type == "AREA":
+        out += area_lights.not_drawn(name, light)
     return out
 
 

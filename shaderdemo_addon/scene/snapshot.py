@@ -304,6 +304,7 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         prepare = effect.hook("prepare_objects")
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
+    snapshot.local_lights.sort(key=lambda light: light.kind == "AREA")  # the shaders' area loop follows the others
     snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
     _split_by_camera(snapshot)
     snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once

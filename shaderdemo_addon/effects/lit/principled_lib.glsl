@@ -163,6 +163,15 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     specular += highlight;
     pass_light_add(local.extra.y, lit, highlight, (max(dot(n, at.l), 0.0) * local.extra.z) * at.unshadowed);
   }
+  for (int j = 0; j < AREA_LIGHTS_IN_FRAME; j++) { /* area_light_lib.glsl */
+    LocalLight area = frame.local_lights[AREA_FIRST + j];
+    AreaLightAt at = area_light_at(AREA_FIRST + j, s.position, n, reflect(-v, n));
+    vec3 highlight = (light_specular(n, v, at.l, n_dot_v, roughness, at.angle, c.albedo) * area.extra.w) * at.radiance *
+                     c.reflection;
+    diffuse += area.extra.z * at.diffuse;
+    specular += highlight;
+    pass_light_add(area.extra.y, area.extra.z * at.diffuse, highlight, area.extra.z * at.unshadowed);
+  }
   vec3 world_diffuse = world_diffuse_light(n);
   vec3 world_specular = world_specular_light(reflect(-v, n), roughness) * c.reflection;
   vec3 world_through = world_specular_light(-v, roughness) * c.transmittance; /* the glass's background */

@@ -15,6 +15,7 @@ import gpu
 
 from ...core.glsl_source import load_glsl
 from ...draw.composition import SLOT_CALLS, SURFACE_VERTEX_SLOTS, SlotFiller, composition, slot_files
+from ...scene import area_lights
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, object_vertex_glsl, scene_shader_info
 
 NORMALS_TARGET = "scene_normal"  # world normal + outline id, only when a screen-space outline asks
@@ -76,7 +77,7 @@ class SurfaceVariant:
 
     family: SurfaceFamily
     suns: int = 0
-    local_lights: int = 0
+    local_lights: int = 0  # spot and point lights
     shadows: ShadowKey = field(default_factory=ShadowKey)
     outputs: tuple[str, ...] = ()  # of SURFACE_OUTPUTS, in their order
     cascade_output_slot: int = -1  # the map the cascade output shows (with CASCADE_TARGET only)
@@ -84,6 +85,7 @@ class SurfaceVariant:
     render_passes: PassWrites | None = None
     images: bool = False  # True: a material of its objects has an image (else the image path is compiled out)
     alpha_test: bool = False  # True: one may discard (may_discard; else no discard: llvmpipe tests depth early)
+    area_lights: int = 0  # compiled out at 0: a frame without area lights runs no area code
 
     @property
     def filler_samplers(self) -> tuple:
@@ -97,7 +99,8 @@ class SurfaceVariant:
         return tuple(dict.fromkeys(name for f in self.fillers for name, _ in f.inputs.tables))
 
     def defines(self) -> tuple:
-        out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
+        out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights)),
+               ("AREA_LIGHT_COUNT", str(self.area_lights))]
         if self.render_passes is not None:
             out += self.render_passes.defines()
         out += [OUTPUT_DEFINES[target] for target in self.outputs]
@@ -119,6 +122,7 @@ class SurfaceVariant:
     @property
     def name(self) -> str:
         parts = [f"suns={self.suns}", f"local={self.local_lights}", f"shadows={self.shadows.count}"]
+        parts += [f"area={self.area_lights}"] if self.area_lights else []
         if self.shadows.count:
             parts.append(f"filter={self.shadows.filter}")
             if self.shadows.cascaded:
@@ -208,11 +212,13 @@ def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passe
     there, and every material uniform it is given must stay in the shader)."""
     outputs = () if render_passes is not None else extra_targets(plan)
     looks = [ob.material(i) for i in ob.entry.arrays.triangles_by_material] if ob is not None else None
-    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS),
+    spots, areas = area_lights.counts(snapshot.local_lights, MAX_LOCAL_LIGHTS)
+    return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), spots,
                           shadow_key(plan), outputs, cascade_slot(plan) if CASCADE_TARGET in outputs else -1,
                           composition().fillers_of(ob) if ob is not None else (), render_passes,
                           looks is None or any(look.image is not None for look in looks),
-                          looks is None or render_passes is not None or any(may_discard(look) for look in looks))
+                          looks is None or render_passes is not None or any(may_discard(look) for look in looks),
+                          areas)
 
 
 def may_discard(look) -> bool:

@@ -307,7 +307,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
             local = light_boxes @ light_view[:3, :3].T + light_view[:3, 3]
             low, high = local[..., :2].min(axis=1), local[..., :2].max(axis=1)
             members = [blocking[np.all((high >= c.rect[:2]) & (low <= c.rect[2:]), axis=1)] for c in fits]
-        elif light.kind == "POINT":
+        elif light.kind in ("POINT", "AREA"):  # an area light: the six faces from its centre
             # six faces share the map, 3 x 2: half the Shadow Map resolution each (a spot's memory x 1.5)
             resolution = min(resolution // 2, limit // point_faces.COLUMNS)
             fits = point_faces.point_faces(light, np.concatenate([receiver_corners, light_boxes.reshape(-1, 3)]),
@@ -333,7 +333,7 @@ def plan_maps(snapshot, cache: ShadowCache, warnings: list, changing=frozenset()
         shadow = ShadowMap(light=light.name, slot=slot, perspective=not is_sun, resolution=resolution, cascades=fits,
                            bias=settings.bias, filter_code=FILTER_CODES[settings.filter], key=key,
                            casters=tuple(tuple(casters[i] for i in m) for m in members), is_sun=is_sun,
-                           is_point=not is_sun and light.kind == "POINT",
+                           is_point=not is_sun and light.kind in ("POINT", "AREA"),
                            light_view=sun_view(light.direction_to_light) if is_sun else np.eye(4), source=light,
                            view_distance=view_distance, per_sample=per_sample,
                            light_vector=tuple(float(v) for v in (light.direction_to_light if is_sun

@@ -12,7 +12,8 @@ struct SunLight {
                      w: the sine of its angular radius (half its Angle) */
 };
 
-/* Spot and point lights. A point light is a spot whose cone never closes. */
+/* Spot, point and area lights (the frame's area lights after the others). A point light is a spot
+ * whose cone never closes; an area light's shape is its centre (position) and half-axes. */
 struct LocalLight {
   vec4 position;   /* xyz: world position, w: radius (inverse-square never divides by less) */
   vec4 direction;  /* xyz: unit aim (the light's -Z), w: 1 - cos(half cone angle); > 2 for a point light */
@@ -21,6 +22,8 @@ struct LocalLight {
                       z: specular strength, w: specular hardness (>= 1) */
   vec4 extra;      /* x: shadow slot (-1 none), y: light group index this frame (-1 none),
                       z: Diffuse factor (the diffuse light x), w: Specular factor (the highlight x) */
+  vec4 area_x;     /* an area light's: xyz half-axis along its X (world), w: 1 Disk or Ellipse, 0 Square or Rectangle */
+  vec4 area_y;     /* xyz: half-axis along its Y, w: its area (m^2); spot and point lights: zeros */
 };
 
 /* One light's shadow map (effects/shadows/__init__.py): a spot's single perspective map, a sun's single

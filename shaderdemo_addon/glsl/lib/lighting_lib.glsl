@@ -177,14 +177,17 @@ LocalLightAt local_light_at(int i, vec3 world_position)
   return at;
 }
 
+#include "area_light_lib.glsl"
+
 /* Diffuse (rgb sum, x each light's Diffuse factor) and specular (rgb sum, x its Specular factor) of
- * every spot and point light that lights the object. Every shading model calls this first of its
+ * every spot, point and area light that lights the object. Every shading model calls this first of its
  * light sums, so it also starts the render passes' sums. */
 void local_lights(vec3 n, vec3 world_position, out vec3 diffuse, out vec3 specular)
 {
   diffuse = vec3(0.0);
   specular = vec3(0.0);
   pass_lights_begin();
+  area_lights_lambert(n, world_position, diffuse);
   const int count = LOCAL_LIGHTS_IN_FRAME;
   if (count == 0) {
     return;

@@ -1,0 +1,147 @@
+/* Area lights (scene/area_lights.py): frame.local_lights[AREA_FIRST ..] after the spot and point lights.
+ * Diffuse: the exact projected solid angle of the shape (a polygon clipped to the horizon: a rectangle,
+ * or a 16-gon of the ellipse's area), times the light's colour over its area; a light seen smaller than
+ * AREA_SMALL radians is its point-light limit. The highlight: a representative point (the shape's point
+ * nearest the reflected ray) with the lobe widened by the light's size. Mirrored in float64 by
+ * effects/local_lights/area.py. */
+
+#ifdef AREA_LIGHT_COUNT
+#  define AREA_LIGHTS_IN_FRAME AREA_LIGHT_COUNT
+#else
+#  define AREA_LIGHTS_IN_FRAME 0
+#endif
+#define AREA_FIRST LOCAL_LIGHTS_IN_FRAME
+#define AREA_SMALL 0.02
+#define AREA_ELLIPSE_SIDES 16
+/* The 16-gon's radius over the ellipse's: the same area (pi / (8 sin(pi / 8)), square-rooted). */
+#define AREA_ELLIPSE_SCALE 1.0130029
+#define AREA_PI 3.14159265358979
+
+/* The arc from a to b (unit vectors) weighted by its plane's normal along n: twice one edge's share of
+ * the projected solid angle. Zero for a degenerate edge (the point on the edge's line). */
+float area_edge(vec3 a, vec3 b, vec3 n)
+{
+  vec3 c = cross(a, b);
+  float s = length(c);
+  return (s > 1e-12) ? atan(s, dot(a, b)) / s * dot(c, n) : 0.0;
+}
+
+/* Vertex k of light `light`'s shape relative to the shading point `p`, counter-clockwise about its +Z. */
+vec3 area_vertex(LocalLight light, int k, int sides, vec3 p)
+{
+  float t = (sides == 4) ? (float(k) + 0.5) * (0.5 * AREA_PI) : float(k) * (2.0 * AREA_PI / float(AREA_ELLIPSE_SIDES));
+  float r = (sides == 4) ? 1.41421356 : AREA_ELLIPSE_SCALE;
+  return light.position.xyz - p + r * (cos(t) * light.area_x.xyz + sin(t) * light.area_y.xyz);
+}
+
+/* The light's projected solid angle at p about n: its polygon clipped to the horizon (Sutherland-Hodgman
+ * with one exit and one entry: the shape is convex), each edge an arc. */
+float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
+{
+  int sides = (light.area_x.w > 0.5) ? AREA_ELLIPSE_SIDES : 4;
+  vec3 a = area_vertex(light, 0, sides, p);
+  float ha = dot(a, n);
+  vec3 exit_point = vec3(0.0), entry_point = vec3(0.0);
+  bool clipped = false;
+  float sum = 0.0;
+  for (int k = 1; k <= sides; k++) {
+    vec3 b = area_vertex(light, k, sides, p);
+    float hb = dot(b, n);
+    vec3 ua = safe_normalize(a, n), ub = safe_normalize(b, n);
+    if (ha >= 0.0 && hb >= 0.0) {
+      sum += area_edge(ua, ub, n);
+    }
+    else if (ha >= 0.0 || hb >= 0.0) {
+      vec3 x = safe_normalize(a + (b - a) * (ha / (ha - hb)), n);
+      clipped = true;
+      if (ha >= 0.0) {
+        sum += area_edge(ua, x, n);
+        exit_point = x;
+      }
+      else {
+        sum += area_edge(x, ub, n);
+        entry_point = x;
+      }
+    }
+    a = b;
+    ha = hb;
+  }
+  if (clipped) {
+    sum += area_edge(exit_point, entry_point, n);
+  }
+  return max(0.5 * sum, 0.0);
+}
+
+/* Custom Distance's window (local_attenuation's, without the inverse square: the form factor is it). */
+float area_window(float d, float range)
+{
+  if (range < -0.5) {
+    return 1.0;
+  }
+  float x = clamp(d / max(range, 1e-30), 0.0, 1.0);
+  float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
+  return (range <= 0.0) ? 0.0 : window * window;
+}
+
+/* Where area light i (its index in frame.local_lights) is seen from p with normal n: its diffuse light
+ * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vector
+ * to its representative point, its light there as a point light's (colour / distance^2, for unit N.L),
+ * and its angular size (the sine of its equivalent disk's angular radius). */
+struct AreaLightAt {
+  vec3 diffuse;
+  vec3 unshadowed;
+  vec3 l;
+  vec3 radiance;
+  float angle;
+};
+
+AreaLightAt area_light_at(int i, vec3 p, vec3 n, vec3 r)
+{
+  LocalLight light = frame.local_lights[i];
+  AreaLightAt at;
+  vec3 to_light = light.position.xyz - p;
+  float d = length(to_light);
+  vec3 axis = light.direction.xyz; /* the light shines along it: a point behind its plane gets nothing */
+  float height = -dot(to_light, axis);
+  float area = max(light.area_y.w, 1e-30);
+  float radius = light.position.w;
+  float visible = (height > 0.0) ? local_light_link(i) * area_window(d, light.params.x) : 0.0;
+  vec3 l_centre = safe_normalize(to_light, -axis);
+  float psa;
+  if (radius < AREA_SMALL * d) { /* its point-light limit: area x both cosines / d^2 */
+    psa = area * max(height / d, 0.0) * max(dot(n, l_centre), 0.0) / (d * d);
+  }
+  else {
+    psa = (height > 0.0) ? area_projected_solid_angle(light, p, n) : 0.0;
+  }
+  at.unshadowed = light.color.rgb * (visible * psa / area);
+  at.diffuse = at.unshadowed * shadow_visibility(int(light.extra.x));
+  /* the representative point: where r meets the light's plane (far along r when it does not), clamped
+   * into the shape */
+  float towards = dot(r, axis);
+  vec3 hit = (towards < -1e-4) ? p + r * (height / -towards) : p + r * (1e4 * max(d, radius));
+  vec3 local = hit - light.position.xyz;
+  vec2 uv = vec2(dot(local, light.area_x.xyz) / max(dot(light.area_x.xyz, light.area_x.xyz), 1e-30),
+                 dot(local, light.area_y.xyz) / max(dot(light.area_y.xyz, light.area_y.xyz), 1e-30));
+  uv = (light.area_x.w > 0.5) ? uv / max(length(uv), 1.0) : clamp(uv, -1.0, 1.0);
+  vec3 to_point = light.position.xyz + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz - p;
+  at.l = safe_normalize(to_point, l_centre);
+  /* a facing disk of the light's area at its distance: its irradiance (exact for one) */
+  float facing = max(height / max(d, 1e-30), 0.0);
+  at.radiance = light.color.rgb * (visible * facing / (d * d + area / AREA_PI)) * shadow_visibility(int(light.extra.x));
+  at.angle = radius / sqrt(d * d + radius * radius);
+  return at;
+}
+
+/* The area lights' diffuse (x each one's Diffuse factor) into the Lambert models' sums and the passes;
+ * no Blinn-Phong highlight (a Principled material draws their GGX highlight). */
+void area_lights_lambert(vec3 n, vec3 p, inout vec3 diffuse)
+{
+  for (int j = 0; j < AREA_LIGHTS_IN_FRAME; j++) {
+    int i = AREA_FIRST + j;
+    AreaLightAt at = area_light_at(i, p, n, n);
+    float factor = frame.local_lights[i].extra.z;
+    diffuse += factor * at.diffuse;
+    pass_light_add(frame.local_lights[i].extra.y, factor * at.diffuse, vec3(0.0), factor * at.unshadowed);
+  }
+}
