@@ -14,18 +14,27 @@ import math
 import numpy as np
 
 AREA_POWER_SCALE = 1.0 / math.pi**2  # colour per watt: radiance P / (pi A), with the diffuse 1/pi
-MIN_SIZE = 1.0e-3  # m: Blender allows 0; a light this small is its point-light limit (no area divides by 0)
+MIN_SIZE = 1.0e-3  # m: a smaller side is drawn this long (its light is the same: P / A x A), no area divides by 0
 MAX_SIZE = 1.0e6  # m: the half-axes stay far inside float32 around the shading point
 ELLIPSES = {"DISK", "ELLIPSE"}
+
+
+def _sizes(light) -> list[float]:
+    square = light.shape in {"SQUARE", "DISK"}
+    return [float(light.size), float(light.size if square else light.size_y)]
+
+
+def lights_nothing(light, world: np.ndarray) -> bool:
+    """Whether the light has no area (a Size or Size Y of 0, or a scale of 0): EEVEE draws no light then
+    (measured: 0 on the floor where 1 cm gives 11)."""
+    return any(size * float(np.linalg.norm(world[:3, column])) <= 0.0 for column, size in enumerate(_sizes(light)))
 
 
 def half_axes(light, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The shape's half-axes along the light's X and Y in world space: Size (and Size Y for a rectangle
     or an ellipse) x the object's scale, each at least MIN_SIZE / 2 long."""
-    square = light.shape in {"SQUARE", "DISK"}
-    sizes = [float(light.size), float(light.size if square else light.size_y)]
     axes = []
-    for column, size in zip((0, 1), sizes):
+    for column, size in enumerate(_sizes(light)):
         axis = world[:3, column]
         length = float(np.linalg.norm(axis))
         direction = axis / length if length > 1e-12 else np.eye(3)[column]

@@ -125,7 +125,8 @@ def add_light(snapshot, ob, world: np.ndarray, depsgraph, light_settings) -> Non
         return
     settings = light.shaderdemo
     if light.type == "AREA":
-        snapshot.local_lights.append(_area_light(ob, light, world, color, group, links))
+        if not area_lights.lights_nothing(light, world):  # a size 0 lights nothing, as in EEVEE
+            snapshot.local_lights.append(_area_light(ob, light, world, color, group, links))
         return
     spot = light.type == "SPOT"
     half_angle = light.spot_size / 2.0 if spot else np.pi

@@ -1,5 +1,5 @@
 """float64 reference of principled_lib.glsl's principled_shading: the colour of Lit points with a Principled
-material under the frame's suns, spot and point lights and a uniform World (no shadows), for the tests and
+material under the frame's suns, spot, point and area lights and a uniform World (no shadows), for the tests and
 benchmarks/eevee_principled.py."""
 
 from __future__ import annotations
@@ -8,7 +8,8 @@ import numpy as np
 
 from ...draw.frame_data import finite_color
 from ..local_lights import local_light_at
-from .bsdf import closures, light_specular
+from ..local_lights.area import area_diffuse, area_highlight_light
+from .bsdf import closures, light_alpha2, light_specular
 
 
 def principled_reference(normals, positions, view_dirs, base, bsdf, suns=(), local_lights=(), ambient=(0, 0, 0),
@@ -27,6 +28,14 @@ def principled_reference(normals, positions, view_dirs, base, bsdf, suns=(), loc
         source = np.sin(min(max(sun.angle, 0.0), np.pi) / 2.0)
         specular += light_specular(n, v, l, bsdf.roughness, source)[..., None] * finite_color(color * sun.specular_factor)
     for light in local_lights:
+        if light.kind == "AREA":  # effects/local_lights/area.py
+            diffuse += area_diffuse(n, p, light)
+            l, centre, radiance, source = area_highlight_light(p, n, v, light)
+            own = light_alpha2(bsdf.roughness, 0.0) / light_alpha2(bsdf.roughness, source)
+            lobe = (own * light_specular(n, v, centre, bsdf.roughness, source)
+                    + (1.0 - own) * own * light_specular(n, v, l, bsdf.roughness, 0.0))
+            specular += (lobe * light.specular_factor)[..., None] * radiance
+            continue
         l, radiance, d = local_light_at(p, light)
         n_dot_l = np.clip(np.sum(n * l, axis=-1), 0.0, None)[..., None]
         diffuse += n_dot_l * light.diffuse_factor * radiance

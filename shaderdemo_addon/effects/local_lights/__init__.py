@@ -1,4 +1,4 @@
-"""Spot and point lights: the float64 reference of lighting_lib.glsl's local_lights().
+"""Spot and point lights (area lights: area.py): the float64 reference of lighting_lib.glsl's local_lights().
 
 They are shaded in the LIT pass with the suns (one pass, one loop over a UBO array),
 so this module holds the reference the tests and accuracy reports compare with.
@@ -65,6 +65,11 @@ def local_light_reference(normals, positions, view_dirs, light) -> tuple[np.ndar
     """(diffuse, specular) rgb of one LocalLight at each point, in float64: the diffuse x its Diffuse
     factor, the highlight x its Specular factor."""
     normals = np.asarray(normals, dtype=np.float64)
+    if light.kind == "AREA":  # no Blinn-Phong highlight (area_light_lib.glsl: area_lights_lambert)
+        from .area import area_diffuse
+
+        diffuse = area_diffuse(normals, positions, light)
+        return diffuse, np.zeros_like(diffuse)
     l, radiance, _ = local_light_at(positions, light)
     n_dot_l = np.clip(np.sum(normals * l, axis=-1), 0.0, None)
     diffuse = n_dot_l[..., None] * radiance * light.diffuse_factor

@@ -16,7 +16,8 @@ ELLIPSE_SCALE = float(np.sqrt(np.pi / (ELLIPSE_SIDES / 2 * np.sin(2 * np.pi / EL
 
 
 def polygon(light) -> np.ndarray:
-    """(sides, 3) world vertices of the light's shape, counter-clockwise about its +Z."""
+    """(sides, 3) world vertices of the light's shape in order around it (counter-clockwise about its +Z,
+    clockwise for a mirrored light)."""
     if light.ellipse:
         t, r = np.arange(ELLIPSE_SIDES) * (2 * np.pi / ELLIPSE_SIDES), ELLIPSE_SCALE
     else:
@@ -54,7 +55,7 @@ def projected_solid_angle(vertices, points, normals) -> np.ndarray:
     exit_point = np.take_along_axis(x, exits.argmax(axis=1)[:, None, None], axis=1)[:, 0]
     entry_point = np.take_along_axis(x, entries.argmax(axis=1)[:, None, None], axis=1)[:, 0]
     closing = np.where(clipped, _edge(exit_point, entry_point, n[:, 0]), 0.0)
-    return np.maximum(0.5 * (total.sum(axis=1) + closing), 0.0).reshape(points.shape[:-1])
+    return np.abs(0.5 * (total.sum(axis=1) + closing)).reshape(points.shape[:-1])  # either winding
 
 
 def _window(d, light_range: float):
@@ -84,9 +85,10 @@ def area_diffuse(normals, positions, light) -> np.ndarray:
     return (visible * psa / size)[..., None] * finite_color(light.color) * light.diffuse_factor
 
 
-def area_highlight_light(positions, normals, view_dirs, light) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(unit vector to the representative point, the light there as a point light's (rgb, for unit N.L),
-    the sine of the light's angular radius) at each point: what area_light_at() gives the highlight."""
+def area_highlight_light(positions, normals, view_dirs, light) -> tuple:
+    """(unit vectors to the representative point and to the centre, the light as a point light's (rgb, for
+    unit N.L), the sine of the light's angular radius) at each point: what area_light_at() gives the
+    highlight."""
     positions = np.asarray(positions, np.float64)
     n = np.broadcast_to(np.asarray(normals, np.float64), positions.shape)
     v = np.broadcast_to(np.asarray(view_dirs, np.float64), positions.shape)
@@ -106,9 +108,10 @@ def area_highlight_light(positions, normals, view_dirs, light) -> tuple[np.ndarr
     else:
         uv = np.clip(uv, -1.0, 1.0)
     to_point = centre + uv[..., :1] * light.half_x + uv[..., 1:] * light.half_y - positions
-    l = _normalize(to_point, _normalize(to_light, -axis))
+    centre_l = _normalize(to_light, -axis)
+    l = _normalize(to_point, centre_l)
     size = area_lights.area(light.half_x, light.half_y, light.ellipse)
     facing = np.maximum(height / np.maximum(d, 1e-30), 0.0)
     visible = (height > 0) * _window(d, light.range)
     radiance = (visible * facing / (d * d + size / np.pi))[..., None] * finite_color(light.color)
-    return l, radiance, light.radius / np.sqrt(d * d + light.radius**2)
+    return l, centre_l, radiance, light.radius / np.sqrt(d * d + light.radius**2)

@@ -26,7 +26,7 @@ float area_edge(vec3 a, vec3 b, vec3 n)
   return (s > 1e-12) ? atan(s, dot(a, b)) / s * dot(c, n) : 0.0;
 }
 
-/* Vertex k of light `light`'s shape relative to the shading point `p`, counter-clockwise about its +Z. */
+/* Vertex k of light `light`'s shape relative to the shading point `p`, around it in order. */
 vec3 area_vertex(LocalLight light, int k, int sides, vec3 p)
 {
   float t = (sides == 4) ? (float(k) + 0.5) * (0.5 * AREA_PI) : float(k) * (2.0 * AREA_PI / float(AREA_ELLIPSE_SIDES));
@@ -69,7 +69,7 @@ float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
   if (clipped) {
     sum += area_edge(exit_point, entry_point, n);
   }
-  return max(0.5 * sum, 0.0);
+  return abs(0.5 * sum); /* either winding: a mirrored light's (negative scale) is clockwise */
 }
 
 /* Custom Distance's window (local_attenuation's, without the inverse square: the form factor is it). */
@@ -84,13 +84,17 @@ float area_window(float d, float range)
 }
 
 /* Where area light i (its index in frame.local_lights) is seen from p with normal n: its diffuse light
- * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vector
- * to its representative point, its light there as a point light's (colour / distance^2, for unit N.L),
- * and its angular size (the sine of its equivalent disk's angular radius). */
+ * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vectors
+ * to its representative point and to its centre, its light as a point light's (colour / distance^2, for
+ * unit N.L), and its angular size (the sine of its equivalent disk's angular radius). A Principled
+ * highlight mixes the lobe at the representative point (normalised by the widened lobe's peak, Karis
+ * 2013: a light larger than the lobe) with the lobe widened by the light's size towards its centre (a
+ * light smaller than the lobe), by the share of the widened lobe the light's size makes. */
 struct AreaLightAt {
   vec3 diffuse;
   vec3 unshadowed;
   vec3 l;
+  vec3 centre;
   vec3 radiance;
   float angle;
 };
@@ -126,6 +130,7 @@ AreaLightAt area_light_at(int i, vec3 p, vec3 n, vec3 r)
   uv = (light.area_x.w > 0.5) ? uv / max(length(uv), 1.0) : clamp(uv, -1.0, 1.0);
   vec3 to_point = light.position.xyz + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz - p;
   at.l = safe_normalize(to_point, l_centre);
+  at.centre = l_centre;
   /* a facing disk of the light's area at its distance: its irradiance (exact for one) */
   float facing = max(height / max(d, 1e-30), 0.0);
   at.radiance = light.color.rgb * (visible * facing / (d * d + area / AREA_PI)) * shadow_visibility(int(light.extra.x));
