@@ -1,7 +1,7 @@
 """EEVEE's area lights against ours in the Blender units: the numbers tests/scene/test_area_lights.py holds
 (EEVEE is not run by the tests), and the cost of an area light.
 
-    .venv/bin/python benchmarks/eevee_area_lights.py [--out DIR] [--cases TEXT] [--ours-only] [--no-timing]
+    .venv/bin/python benchmarks/eevee_area_lights.py [--out DIR] [--cases TEXT] [--ours-only] [--no-timing] [--cycles]
 
 tests/helpers/area_light_cases.py's cases: (1) the diffuse floor, one area light over the white plane
 (shape x size x distance x tilt, spread, size 0, 100 m, an ellipse with an axis 0, a light partly below
@@ -12,9 +12,11 @@ at 16 samples, and our float64 reference (principled_reference); (3) the shadow,
 area light and the floor (64x64, 16 samples): the floor's value at the centre, the shadow region (the
 floor keeping under half its light, point_shadow_cases.shadow_region) and its intersection over union
 with ours. Every render is an F12 (bpy.ops.render.render) read from 32-bit EXR. (4) Cost: ours at 960x540,
-a floor and a sphere under one spot light and 0, 1 or 4 area lights, interleaved rounds, medians.
+a floor and a sphere under one spot light and 0, 1 (a square), 2 (and a disk) or 4 area lights, interleaved
+rounds, medians of the F12 and of the surface pass.
 Prints tables; writes DIR/eevee_area_lights.json (default tests/data/; --cases keeps the other rows;
---ours-only measures ours again beside the stored EEVEE numbers).
+--ours-only measures ours again beside the stored EEVEE numbers; --cycles adds Cycles' floor values, a
+third opinion where EEVEE and ours differ).
 """
 
 from __future__ import annotations
@@ -53,9 +55,12 @@ def new_scene(name: str, samples: int = 1):
     return scene
 
 
-def floor_rows(folder: Path, only, stored) -> list[dict]:
+def floor_rows(folder: Path, only, stored, cycles: bool = False) -> list[dict]:
     scene = new_scene("area_floor")
     unit_cases.plane_scene(scene)
+    if cycles:
+        scene.render.engine = "CYCLES"  # its settings exist once it is the engine
+        scene.cycles.samples = 256
     rows = []
     for case in cases.floor_cases():
         if only and only not in case["label"] or (stored is not None and case["label"] not in stored):
@@ -63,9 +68,13 @@ def floor_rows(folder: Path, only, stored) -> list[dict]:
         light = cases.add_area_light(scene, case)
         eevee = stored[case["label"]]["eevee"] if stored is not None else engine_value(scene, compat.EEVEE_ENGINE, folder)[0]
         ours = float(engine_value(scene, "SHADERDEMO", folder)[0])
+        row = dict(label=case["label"], case=case, eevee=float(eevee), ours=ours)
+        if cycles or (stored is not None and "cycles" in stored[case["label"]]):
+            row["cycles"] = float(engine_value(scene, "CYCLES", folder)[0]) if cycles else stored[case["label"]]["cycles"]
         remove_light(light)
-        rows.append(dict(label=case["label"], case=case, eevee=float(eevee), ours=ours))
-        print(f"| {case['label']} | {eevee:.5g} | {ours:.5g} | {_percent(ours, eevee)} |", flush=True)
+        rows.append(row)
+        print(f"| {case['label']} | {eevee:.5g} | {ours:.5g} | {_percent(ours, eevee)} | "
+              f"{row.get('cycles', float('nan')):.5g} |", flush=True)
     return rows
 
 
@@ -114,7 +123,8 @@ def shadow_result(folder: Path, stored) -> dict:
 
 
 def timing(folder: Path, rounds: int = 5) -> dict:
-    """ms of an F12 at TIMING_SIZE under one spot light and 0, 1 or 4 area lights (interleaved rounds)."""
+    """ms of an F12 and of its surface pass at TIMING_SIZE under one spot light and area lights (interleaved
+    rounds)."""
     scene = new_scene("area_timing")
     scene.render.resolution_x, scene.render.resolution_y = TIMING_SIZE
     scene.render.resolution_percentage = 100
@@ -129,19 +139,22 @@ def timing(folder: Path, rounds: int = 5) -> dict:
         case = dict(shape=("SQUARE", "DISK", "RECTANGLE", "ELLIPSE")[k], size=1.0, size_y=0.5, height=3.0,
                     tilt=30.0 * k - 45.0, spread=180.0, facing=True, shift=0.0, specular_factor=1.0)
         lights.append(cases.add_area_light(scene, case, f"TimingArea{k}"))
-    times = {0: [], 1: [], 4: []}
+    configs = {"spot": 0, "spot + square": 1, "spot + square, disk": 2, "spot + 4 area lights": 4}
+    times = {name: [] for name in configs}
+    surface = {name: [] for name in configs}
     for _ in range(rounds):
-        for count in times:
+        for name, count in configs.items():
             for k, ob in enumerate(lights):
                 ob.hide_render = k >= count
-            linear_render(scene, "SHADERDEMO", *TIMING_SIZE, folder)  # the variant compiled, maps drawn
+            linear_render(scene, "SHADERDEMO", *TIMING_SIZE, folder)  # the variant compiled
             start = time.perf_counter()
             linear_render(scene, "SHADERDEMO", *TIMING_SIZE, folder)
-            times[count].append((time.perf_counter() - start) * 1000.0)
-    stats = sd.last_frame_stats()
-    return dict(size=list(TIMING_SIZE), rounds=rounds, median_ms={k: statistics.median(v) for k, v in times.items()},
-                spread_ms={k: [min(v), max(v)] for k, v in times.items()},
-                surface_ms=stats.get("ms", {}).get("lit", None))
+            times[name].append((time.perf_counter() - start) * 1000.0)
+            surface[name].append(sd.last_frame_stats()["ms"]["lit_objects"])  # the surface pass alone
+    return dict(size=list(TIMING_SIZE), rounds=rounds, f12_ms={k: statistics.median(v) for k, v in times.items()},
+                f12_spread_ms={k: [min(v), max(v)] for k, v in times.items()},
+                surface_ms={k: statistics.median(v) for k, v in surface.items()},
+                surface_spread_ms={k: [min(v), max(v)] for k, v in surface.items()})
 
 
 def _percent(ours: float, eevee: float) -> str:
@@ -154,14 +167,15 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--cases", help="only the cases whose label contains this text")
     parser.add_argument("--ours-only", action="store_true", help="EEVEE not run: its stored numbers kept")
     parser.add_argument("--no-timing", action="store_true")
+    parser.add_argument("--cycles", action="store_true", help="the floor cases with Cycles (256 samples) too")
     args = parser.parse_args(argv)
     sd.register()
     path = Path(args.out) / "eevee_area_lights.json"
     old = json.loads(path.read_text()) if path.exists() else {}
     stored = (lambda key: {r["label"]: r for r in old.get(key, [])} if args.ours_only else None)
     folder = Path(tempfile.mkdtemp())
-    print("| floor case | EEVEE | ours | ours / EEVEE |\n|---|---|---|---|")
-    floor = floor_rows(folder, args.cases, stored("floor"))
+    print("| floor case | EEVEE | ours | ours / EEVEE | Cycles |\n|---|---|---|---|---|")
+    floor = floor_rows(folder, args.cases, stored("floor"), args.cycles)
     print("| highlight case (disc / facing quadrant, red) | EEVEE | ours | reference |\n|---|---|---|---|")
     highlight = highlight_rows(folder, args.cases, stored("highlight"))
     shadow = shadow_result(folder, old.get("shadow") if args.ours_only else None) if not args.cases else old.get("shadow")
@@ -172,8 +186,11 @@ def main(argv: list[str]) -> int:
     cost = old.get("timing")
     if not args.no_timing and not args.cases:
         cost = timing(folder)
-        print(f"F12 {cost['size'][0]}x{cost['size'][1]} ms (median of {cost['rounds']}, [min, max]): " +
-              ", ".join(f"{k} area lights {v:.0f} {cost['spread_ms'][k]}" for k, v in cost["median_ms"].items()))
+        print(f"{cost['size'][0]}x{cost['size'][1]}, ms, median of {cost['rounds']} [min, max]:")
+        print("| lights | F12 | surface pass |\n|---|---|---|")
+        for k in cost["f12_ms"]:
+            print(f"| {k} | {cost['f12_ms'][k]:.0f} {[round(x) for x in cost['f12_spread_ms'][k]]} "
+                  f"| {cost['surface_ms'][k]:.0f} {[round(x) for x in cost['surface_spread_ms'][k]]} |")
     if args.cases:  # a part of the sweep again: the other rows stay
         for key, rows in (("floor", floor), ("highlight", highlight)):
             measured = {r["label"] for r in rows}

@@ -228,3 +228,50 @@ def test_a_frame_without_area_lights_compiles_none(addon, scene):
     area_light(scene)
     addon.render_image(scene)
     assert any("local=1" in name and "area=1" in name for name in last_frame_stats()["shaders_compiled"])
+
+
+def brute_force_highlight(light, n, v, roughness: float, steps: int = 56) -> np.ndarray:
+    """Per point: the GGX highlight per unit reflectance integrated over a midpoint grid of the (square)
+    light's surface, each patch a point light of colour / A x cos x dA / d^2."""
+    from shaderdemo_addon.effects.lit.bsdf import light_specular
+
+    s = (np.arange(steps) + 0.5) / steps * 2 - 1
+    u, w = (g.ravel() for g in np.meshgrid(s, s))
+    patches = light.position + u[:, None] * light.half_x + w[:, None] * light.half_y
+    total = np.zeros(len(n))
+    for chunk in np.array_split(patches, 16):
+        to = chunk[None] - n[:, None]  # the points are the unit sphere's: position = normal
+        d2 = np.sum(to * to, axis=-1)
+        l = to / np.sqrt(d2)[..., None]
+        cos_light = np.maximum(-(l @ light.axis), 0.0)
+        spec = light_specular(np.broadcast_to(n[:, None], l.shape), np.broadcast_to(v[:, None], l.shape), l,
+                              roughness, 0.0)
+        total += np.sum(spec * cos_light / d2, axis=-1)
+    return total * light.color[0] / steps**2  # (colour / A) x dA, dA = A / steps^2
+
+
+@pytest.mark.parametrize("roughness, mean_error, pixel_error", [(0.1, 0.01, 0.3), (0.3, 0.03, 0.15),
+                                                                 (0.6, 0.02, 0.02), (1.0, 0.01, 0.01)])
+def test_the_highlight_is_near_its_integral_over_the_light(roughness, mean_error, pixel_error):
+    """The sphere's highlight (principled_cases' view) under a 1 m square 4.7 m away, per unit reflectance:
+    ours against the brute-force integral over the light, the mean over the disc and the mean per-pixel
+    error (of the mean). Measured: 0.4 / 2.3 / 1.1 / 0.7 % and 0.24 / 0.13 / 0.014 / 0.008; the lobe
+    widened alone was 0.77 per pixel at roughness 0.1 (a round blob for a square light), the representative
+    point alone 5 % too dim from roughness 0.3."""
+    from shaderdemo_addon.effects.lit.bsdf import light_alpha2, light_specular
+
+    towards = unit(principled_cases.LIGHT_AT)
+    side = unit(np.cross(towards, [0.0, 0.0, 1.0]))
+    light = light_at("SQUARE", 0.5 * side, 0.5 * np.cross(towards, side), principled_cases.LIGHT_AT)
+    light = LocalLight(**{**light.__dict__, "radius": math.sqrt(1.0 / math.pi)})
+    inner, _, normals = principled_cases.discs()
+    n = normals[inner]
+    v = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
+    l, centre, radiance, source = area.area_highlight_light(n, n, v, light)
+    a2 = light_alpha2(roughness, 0.0)
+    own, karis = a2 / light_alpha2(roughness, source), a2 / (np.sqrt(a2) + 0.5 * source) ** 2
+    ours = (own * light_specular(n, v, centre, roughness, source)
+            + (1 - own) * karis * light_specular(n, v, l, roughness, 0.0)) * radiance[:, 0]
+    truth = brute_force_highlight(light, n, v, roughness)
+    assert abs(ours.mean() / truth.mean() - 1.0) < mean_error
+    assert np.abs(ours - truth).mean() / truth.mean() < pixel_error

@@ -166,9 +166,10 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
   for (int j = 0; j < AREA_LIGHTS_IN_FRAME; j++) { /* area_light_lib.glsl */
     LocalLight area = frame.local_lights[AREA_FIRST + j];
     AreaLightAt at = area_light_at(AREA_FIRST + j, s.position, n, reflect(-v, n));
-    float own = light_alpha2(roughness, 0.0) / light_alpha2(roughness, at.angle); /* the lobe's share */
-    float lobe = mix(light_specular(n, v, at.centre, n_dot_v, roughness, at.angle, c.albedo),
-                     light_specular(n, v, at.l, n_dot_v, roughness, 0.0, c.albedo) * own, 1.0 - own);
+    float a2 = light_alpha2(roughness, 0.0), own = a2 / light_alpha2(roughness, at.angle); /* area_light_lib */
+    float karis = a2 / ((sqrt(a2) + 0.5 * at.angle) * (sqrt(a2) + 0.5 * at.angle));
+    float lobe = mix(karis * light_specular(n, v, at.l, n_dot_v, roughness, 0.0, c.albedo),
+                     light_specular(n, v, at.centre, n_dot_v, roughness, at.angle, c.albedo), own);
     vec3 highlight = (lobe * area.extra.w) * at.radiance * c.reflection;
     diffuse += area.extra.z * at.diffuse;
     specular += highlight;

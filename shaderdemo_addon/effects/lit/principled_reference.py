@@ -31,9 +31,10 @@ def principled_reference(normals, positions, view_dirs, base, bsdf, suns=(), loc
         if light.kind == "AREA":  # effects/local_lights/area.py
             diffuse += area_diffuse(n, p, light)
             l, centre, radiance, source = area_highlight_light(p, n, v, light)
-            own = light_alpha2(bsdf.roughness, 0.0) / light_alpha2(bsdf.roughness, source)
+            a2 = light_alpha2(bsdf.roughness, 0.0)
+            own, karis = a2 / light_alpha2(bsdf.roughness, source), a2 / (np.sqrt(a2) + 0.5 * source) ** 2
             lobe = (own * light_specular(n, v, centre, bsdf.roughness, source)
-                    + (1.0 - own) * own * light_specular(n, v, l, bsdf.roughness, 0.0))
+                    + (1.0 - own) * karis * light_specular(n, v, l, bsdf.roughness, 0.0))
             specular += (lobe * light.specular_factor)[..., None] * radiance
             continue
         l, radiance, d = local_light_at(p, light)

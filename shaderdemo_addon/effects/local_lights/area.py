@@ -20,7 +20,7 @@ def polygon(light) -> np.ndarray:
     clockwise for a mirrored light)."""
     if light.ellipse:
         t, r = np.arange(ELLIPSE_SIDES) * (2 * np.pi / ELLIPSE_SIDES), ELLIPSE_SCALE
-    else:
+    else:  # the corners (1, 1), (-1, 1), (-1, -1), (1, -1) along the half-axes
         t, r = (np.arange(4) + 0.5) * (np.pi / 2), np.sqrt(2.0)
     return (np.asarray(light.position, np.float64) + r * (np.cos(t)[:, None] * light.half_x
                                                          + np.sin(t)[:, None] * light.half_y))

@@ -26,28 +26,28 @@ float area_edge(vec3 a, vec3 b, vec3 n)
   return (s > 1e-12) ? atan(s, dot(a, b)) / s * dot(c, n) : 0.0;
 }
 
-/* Vertex k of light `light`'s shape relative to the shading point `p`, around it in order. */
-vec3 area_vertex(LocalLight light, int k, int sides, vec3 p)
-{
-  float t = (sides == 4) ? (float(k) + 0.5) * (0.5 * AREA_PI) : float(k) * (2.0 * AREA_PI / float(AREA_ELLIPSE_SIDES));
-  float r = (sides == 4) ? 1.41421356 : AREA_ELLIPSE_SCALE;
-  return light.position.xyz - p + r * (cos(t) * light.area_x.xyz + sin(t) * light.area_y.xyz);
-}
-
-/* The light's projected solid angle at p about n: its polygon clipped to the horizon (Sutherland-Hodgman
- * with one exit and one entry: the shape is convex), each edge an arc. */
+/* The light's projected solid angle at p about n: its polygon (the rectangle's corners, or the 16-gon
+ * around the ellipse, stepped by a rotation: no trigonometry a vertex) clipped to the horizon
+ * (Sutherland-Hodgman with one exit and one entry: the shape is convex), each edge an arc. */
 float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
 {
-  int sides = (light.area_x.w > 0.5) ? AREA_ELLIPSE_SIDES : 4;
-  vec3 a = area_vertex(light, 0, sides, p);
+  bool ellipse = light.area_x.w > 0.5;
+  int sides = ellipse ? AREA_ELLIPSE_SIDES : 4;
+  /* (cos, sin) of the step, and the first vertex's coordinates along the half-axes */
+  vec2 step = ellipse ? vec2(0.92387953, 0.38268343) : vec2(0.0, 1.0);
+  vec2 uv = ellipse ? vec2(AREA_ELLIPSE_SCALE, 0.0) : vec2(1.0, 1.0);
+  vec3 centre = light.position.xyz - p;
+  vec3 a = centre + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz;
+  vec3 ua = safe_normalize(a, n);
   float ha = dot(a, n);
   vec3 exit_point = vec3(0.0), entry_point = vec3(0.0);
   bool clipped = false;
   float sum = 0.0;
   for (int k = 1; k <= sides; k++) {
-    vec3 b = area_vertex(light, k, sides, p);
+    uv = vec2(uv.x * step.x - uv.y * step.y, uv.x * step.y + uv.y * step.x);
+    vec3 b = centre + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz;
+    vec3 ub = safe_normalize(b, n);
     float hb = dot(b, n);
-    vec3 ua = safe_normalize(a, n), ub = safe_normalize(b, n);
     if (ha >= 0.0 && hb >= 0.0) {
       sum += area_edge(ua, ub, n);
     }
@@ -64,6 +64,7 @@ float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
       }
     }
     a = b;
+    ua = ub;
     ha = hb;
   }
   if (clipped) {
@@ -87,9 +88,11 @@ float area_window(float d, float range)
  * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vectors
  * to its representative point and to its centre, its light as a point light's (colour / distance^2, for
  * unit N.L), and its angular size (the sine of its equivalent disk's angular radius). A Principled
- * highlight mixes the lobe at the representative point (normalised by the widened lobe's peak, Karis
- * 2013: a light larger than the lobe) with the lobe widened by the light's size towards its centre (a
- * light smaller than the lobe), by the share of the widened lobe the light's size makes. */
+ * highlight (principled_lib.glsl) mixes the lobe at the representative point, normalised by
+ * (alpha / (alpha + size / 2))^2 (Karis 2013: right for a light larger than the lobe, its shape), with the
+ * lobe widened by the light's size towards its centre (right for a light smaller than the lobe), by the
+ * widened lobe's share that is the lobe's own: within 2.5 % of a brute-force integral over the light of
+ * the sphere's mean highlight at every roughness (tests/effects/test_area_lights.py). */
 struct AreaLightAt {
   vec3 diffuse;
   vec3 unshadowed;
