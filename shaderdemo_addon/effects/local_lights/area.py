@@ -12,14 +12,19 @@ from . import _normalize
 
 SMALL = 0.02  # area_light_lib.glsl: AREA_SMALL
 ELLIPSE_SIDES = 16
-ELLIPSE_SCALE = float(np.sqrt(np.pi / (ELLIPSE_SIDES / 2 * np.sin(2 * np.pi / ELLIPSE_SIDES))))
+ELLIPSE_FAR = 0.25  # AREA_ELLIPSE_FAR: an ellipse seen smaller than this (radius / distance) is an 8-gon
 
 
-def polygon(light) -> np.ndarray:
+def equal_area_scale(sides: int) -> float:
+    """The radius of the regular n-gon of the unit circle's area."""
+    return float(np.sqrt(np.pi / (sides / 2 * np.sin(2 * np.pi / sides))))
+
+
+def polygon(light, sides: int = ELLIPSE_SIDES) -> np.ndarray:
     """(sides, 3) world vertices of the light's shape in order around it (counter-clockwise about its +Z,
-    clockwise for a mirrored light)."""
+    clockwise for a mirrored light): a rectangle's corners, or the `sides`-gon of an ellipse's area."""
     if light.ellipse:
-        t, r = np.arange(ELLIPSE_SIDES) * (2 * np.pi / ELLIPSE_SIDES), ELLIPSE_SCALE
+        t, r = np.arange(sides) * (2 * np.pi / sides), equal_area_scale(sides)
     else:  # the corners (1, 1), (-1, 1), (-1, -1), (1, -1) along the half-axes
         t, r = (np.arange(4) + 0.5) * (np.pi / 2), np.sqrt(2.0)
     return (np.asarray(light.position, np.float64) + r * (np.cos(t)[:, None] * light.half_x
@@ -80,7 +85,11 @@ def area_diffuse(normals, positions, light) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         point = size * np.maximum(height / d, 0.0) * np.maximum(np.sum(normals * l, axis=-1), 0.0) / (d * d)
     small = light.radius < SMALL * d
-    psa = np.where(small, np.nan_to_num(point), projected_solid_angle(polygon(light), positions, normals))
+    psa = projected_solid_angle(polygon(light), positions, normals)
+    if light.ellipse:
+        far = light.radius < ELLIPSE_FAR * d
+        psa = np.where(far, projected_solid_angle(polygon(light, ELLIPSE_SIDES // 2), positions, normals), psa)
+    psa = np.where(small, np.nan_to_num(point), psa)
     visible = (height > 0) * _window(d, light.range)
     return (visible * psa / size)[..., None] * finite_color(light.color) * light.diffuse_factor
 

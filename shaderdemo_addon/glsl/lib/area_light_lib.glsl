@@ -1,7 +1,7 @@
 /* Area lights (scene/area_lights.py): frame.local_lights[AREA_FIRST ..] after the spot and point lights.
  * Diffuse: the exact projected solid angle of the shape (a polygon clipped to the horizon: a rectangle,
  * or a 16-gon of the ellipse's area), times the light's colour over its area; a light seen smaller than
- * AREA_SMALL radians is its point-light limit. The highlight: a representative point (the shape's point
+ * AREA_SMALL radians is its point-light limit (an ellipse seen under AREA_ELLIPSE_FAR: an 8-gon). The highlight: a representative point (the shape's point
  * nearest the reflected ray) with the lobe widened by the light's size. Mirrored in float64 by
  * effects/local_lights/area.py. */
 
@@ -13,8 +13,11 @@
 #define AREA_FIRST LOCAL_LIGHTS_IN_FRAME
 #define AREA_SMALL 0.02
 #define AREA_ELLIPSE_SIDES 16
-/* The 16-gon's radius over the ellipse's: the same area (pi / (8 sin(pi / 8)), square-rooted). */
+/* The 16-gon's and the 8-gon's radius over the ellipse's: the same area (sqrt(pi / (n/2 sin(2 pi / n)))). */
 #define AREA_ELLIPSE_SCALE 1.0130029
+#define AREA_OCTAGON_SCALE 1.0539074
+/* An ellipse whose equivalent radius is under this share of its distance: the 8-gon. */
+#define AREA_ELLIPSE_FAR 0.25
 #define AREA_PI 3.14159265358979
 
 /* The arc from a to b (unit vectors) weighted by its plane's normal along n: twice one edge's share of
@@ -32,11 +35,13 @@ float area_edge(vec3 a, vec3 b, vec3 n)
 float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
 {
   bool ellipse = light.area_x.w > 0.5;
-  int sides = ellipse ? AREA_ELLIPSE_SIDES : 4;
-  /* (cos, sin) of the step, and the first vertex's coordinates along the half-axes */
-  vec2 step = ellipse ? vec2(0.92387953, 0.38268343) : vec2(0.0, 1.0);
-  vec2 uv = ellipse ? vec2(AREA_ELLIPSE_SCALE, 0.0) : vec2(1.0, 1.0);
   vec3 centre = light.position.xyz - p;
+  /* an ellipse seen from afar is as exact as an 8-gon of its area (0.06 %): half the edges */
+  bool near = light.position.w >= AREA_ELLIPSE_FAR * length(centre);
+  int sides = ellipse ? (near ? AREA_ELLIPSE_SIDES : AREA_ELLIPSE_SIDES / 2) : 4;
+  /* (cos, sin) of the step, and the first vertex's coordinates along the half-axes */
+  vec2 step = ellipse ? (near ? vec2(0.92387953, 0.38268343) : vec2(0.70710678, 0.70710678)) : vec2(0.0, 1.0);
+  vec2 uv = ellipse ? vec2(near ? AREA_ELLIPSE_SCALE : AREA_OCTAGON_SCALE, 0.0) : vec2(1.0, 1.0);
   vec3 a = centre + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz;
   vec3 ua = safe_normalize(a, n);
   float ha = dot(a, n);
@@ -48,21 +53,15 @@ float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
     vec3 b = centre + uv.x * light.area_x.xyz + uv.y * light.area_y.xyz;
     vec3 ub = safe_normalize(b, n);
     float hb = dot(b, n);
-    if (ha >= 0.0 && hb >= 0.0) {
-      sum += area_edge(ua, ub, n);
-    }
-    else if (ha >= 0.0 || hb >= 0.0) {
-      vec3 x = safe_normalize(a + (b - a) * (ha / (ha - hb)), n);
-      clipped = true;
-      if (ha >= 0.0) {
-        sum += area_edge(ua, x, n);
-        exit_point = x;
-      }
-      else {
-        sum += area_edge(x, ub, n);
-        entry_point = x;
-      }
-    }
+    /* the edge's part above the horizon, without branches (llvmpipe would run both sides of each):
+     * from a or the crossing to b or the crossing; none when both ends are below */
+    vec3 x = safe_normalize(a + (b - a) * (ha / ((ha != hb) ? ha - hb : 1.0)), n);
+    bool a_up = ha >= 0.0, b_up = hb >= 0.0;
+    float part = area_edge(a_up ? ua : x, b_up ? ub : x, n);
+    sum += (a_up || b_up) ? part : 0.0;
+    exit_point = (a_up && !b_up) ? x : exit_point;
+    entry_point = (!a_up && b_up) ? x : entry_point;
+    clipped = clipped || (a_up != b_up);
     a = b;
     ua = ub;
     ha = hb;
