@@ -20,8 +20,8 @@ ELLIPSES = {"DISK", "ELLIPSE"}
 
 
 def _sizes(light) -> list[float]:
-    square = light.shape in {"SQUARE", "DISK"}
-    return [float(light.size), float(light.size if square else light.size_y)]
+    size, size_y = float(light.size), float(light.size_y)  # both read (so checked at the boundary) for any shape
+    return [size, size if light.shape in {"SQUARE", "DISK"} else size_y]
 
 
 def lights_nothing(light, world: np.ndarray) -> bool:

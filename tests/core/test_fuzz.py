@@ -8,6 +8,7 @@ CI runs a bounded profile; `HYPOTHESIS_PROFILE=long` runs 20x more examples loca
 
 from __future__ import annotations
 
+import math
 import os
 from types import SimpleNamespace
 
@@ -131,3 +132,43 @@ def test_wave_stays_finite(gpu_ready, height, wavelength, phase, mode, points):
     ref_positions, _ = wave.wave_reference(points.astype(np.float64), normals, params)
     small = np.abs(params[1] * points[:, :2].astype(np.float64)).max(axis=1) < 100  # float32 sin is exact enough there
     assert np.abs(got_positions - ref_positions)[small].max(initial=0.0) < 1e-3 * max(1.0, abs(height))
+
+
+@given(shape=st.sampled_from(["SQUARE", "RECTANGLE", "DISK", "ELLIPSE"]), size=values(0.0, 1e6),
+       size_y=values(0.0, 1e6), height=values(-1e3, 1e3), tilt=values(0.0, 3.2), power=values(0.0, 1e7),
+       units=st.sampled_from(["BLENDER", "ORIGINAL"]))
+@settings(max_examples=12, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_y, height, tilt, power, units):
+    """An area light over the white floor (helpers.area_light_cases): sizes 0 .. 1e6 m, on the floor's
+    plane, under it, edge-on and grazing, powers 0 .. 1e7 W; the Principled and the Lambert paths. No NaN
+    or Inf; the GPU within 1e-3 of the brightest reference pixel and 1e-6 of the light's radiance."""
+    import bpy
+
+    from helpers import area_light_cases as cases
+    from shaderdemo_addon.scene import area_lights
+
+    scene = bpy.data.scenes.new("fuzz_area")
+    try:
+        scene.render.engine = "SHADERDEMO"
+        cases.floor_scene(scene, units)
+        height = float(flush_denormals(np.float64(height)))  # the GPU flushes a denormal position to 0
+        location = (0.3, -0.2, height)
+        aim = (0.3 + math.sin(tilt), -0.2, height - math.cos(tilt))
+        ob = cases.area_light(scene, shape=shape, size=float(size), size_y=float(size_y), location=location,
+                              aim_at=aim, power=float(power))
+        image = gpu_ready.render_image(scene)[..., :3]
+        assert np.isfinite(image).all()
+        lights = [] if not gpu_ready.last_frame_stats()["local_lights"] else [cases.expected_light(ob)]
+        expected = cases.floor_reference(lights)
+        assert np.isfinite(expected).all()
+        # float32's arcs of a light seen edge-on or from within a pixel of it cancel to ~1e-7 of its
+        # radiance (pi x colour / area: what it gives a point it covers whole)
+        covered = np.pi * float(lights[0].color.max()) / area_lights.area(lights[0].half_x, lights[0].half_y,
+                                                                          lights[0].ellipse) if lights else 0.0
+        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-6 * covered
+    finally:
+        objects = [o for o in scene.objects]
+        data = [o.data for o in objects]
+        bpy.data.batch_remove(objects)
+        bpy.data.batch_remove([d for d in data if d is not None])
+        bpy.data.scenes.remove(scene)

@@ -6,7 +6,7 @@ and the light's shadow factor, as the other lights'."""
 from __future__ import annotations
 
 import json
-import bpy
+
 import numpy as np
 import pytest
 

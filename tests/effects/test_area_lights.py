@@ -9,58 +9,16 @@ import math
 import bpy
 import numpy as np
 import pytest
-from mathutils import Vector
 
+from helpers import area_light_cases as cases
 from helpers import principled_cases
-from helpers.light_unit_cases import white_diffuse
-from helpers.scenes import black_world, in_blender_units, link, ortho_camera, ortho_pixel_centres, unit
+from helpers.scenes import link, unit
 
-from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.effects.local_lights import area
-from shaderdemo_addon.scene import area_lights
 from shaderdemo_addon.scene.lights import LocalLight
 
-SIZE = 64
-SCALE = 8.0
 # float32 shading of the same sums (each edge's arc, the clipping): 1e-3 of the brightest pixel
 RELATIVE_TOLERANCE = 1e-3
-
-
-def area_light(scene, shape="SQUARE", size=1.0, size_y=0.5, location=(0.5, 0.3, 2.0), aim_at=(0.2, 0.0, 0.0),
-               power=300.0, color=(1.0, 0.9, 0.8), scale=(1.0, 1.0, 1.0), distance=None, diffuse=1.0, roll=0.3):
-    data = bpy.data.lights.new("TestArea", "AREA")
-    data.use_shadow = False
-    data.energy, data.color, data.shape, data.size, data.size_y = power, color, shape, size, size_y
-    data.diffuse_factor = diffuse
-    if distance is not None:
-        data.use_custom_distance, data.cutoff_distance = True, distance
-    ob = link(scene, "TestArea", data)
-    ob.location, ob.scale = location, scale
-    direction = Vector(aim_at) - Vector(location)
-    if direction.length > 0:
-        ob.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
-        ob.rotation_euler.rotate_axis("Z", roll)  # the shape turned about its normal
-    return ob
-
-
-def expected_light(ob) -> LocalLight:
-    """The reference's light from Blender's own values (not from scene/lights.py): half-axes from the world
-    matrix's columns times Size / 2, colour x Power / pi^2."""
-    data = ob.data
-    for scene in ob.users_scene:
-        scene.view_layers[0].update()
-    matrix = np.array(ob.matrix_world)
-    square = data.shape in ("SQUARE", "DISK")
-    half_x, half_y = (matrix[:3, i] * max(size * np.linalg.norm(matrix[:3, i]), 1e-3) / 2 / np.linalg.norm(matrix[:3, i])
-                      for i, size in enumerate((data.size, data.size if square else data.size_y)))
-    ellipse = data.shape in ("DISK", "ELLIPSE")
-    radius = math.sqrt(area_lights.area(half_x, half_y, ellipse) / math.pi)
-    return LocalLight(name=ob.name, kind="AREA", position=matrix[:3, 3], axis=-unit(matrix[:3, 2]),
-                      color=np.array(data.color) * data.energy / math.pi**2, radius=max(radius, 1e-3),
-                      one_minus_cos_half=3.0, blend_width=0.0,
-                      range=data.cutoff_distance if data.use_custom_distance else -1.0, falloff="INVERSE_SQUARE",
-                      specular_strength=0.0, specular_hardness=1.0, diffuse_factor=data.diffuse_factor,
-                      half_x=half_x, half_y=half_y, ellipse=ellipse)
 
 
 def quadrature(light, point, normal, steps: int = 800) -> float:
@@ -119,30 +77,6 @@ def test_a_facing_disk_matches_its_closed_form():
         assert got == pytest.approx(math.pi * r * r / (h * h + r * r), rel=5e-3)
 
 
-def floor_scene(scene, units="BLENDER"):
-    """A white diffuse floor filling the view (Principled, no specular), no ambient light: in the Blender
-    units the Principled path draws it, in the Original units (not saturated) the Lambert path."""
-    in_blender_units(scene)
-    if units == "ORIGINAL":
-        scene.shaderdemo.light_units, scene.shaderdemo.saturate = "ORIGINAL", False
-        scene.shaderdemo.ambient_color = (0.0, 0.0, 0.0)
-    black_world(scene, "AreaBlack")
-    ortho_camera(scene, SCALE)
-    mesh = bpy.data.meshes.new("Floor")
-    half = SCALE / 2
-    mesh.from_pydata([(-half, -half, 0), (half, -half, 0), (half, half, 0), (-half, half, 0)], [], [(0, 1, 2, 3)])
-    mesh.materials.append(white_diffuse("FloorWhite"))
-    link(scene, "Floor", mesh)
-    scene.render.resolution_x = scene.render.resolution_y = SIZE
-
-
-def floor_reference(lights):
-    x, y = ortho_pixel_centres(SIZE, SIZE, SCALE)
-    positions = np.stack([x, y, np.zeros_like(x)], axis=-1)
-    up = np.broadcast_to([0.0, 0.0, 1.0], positions.shape)
-    return shade_reference(up, np.ones(3), (), [0.0] * 3, False, positions, lights, up)
-
-
 CASES = {
     "square": dict(shape="SQUARE"),
     "rectangle_scaled": dict(shape="RECTANGLE", size=2.0, size_y=0.4, scale=(1.0, 2.0, 1.0)),
@@ -162,10 +96,10 @@ CASES = {
 @pytest.mark.parametrize("units", ["BLENDER", "ORIGINAL"])
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_gpu_matches_the_reference_on_a_floor(addon, scene, case, units):
-    floor_scene(scene, units)
-    ob = area_light(scene, **CASES[case])
+    cases.floor_scene(scene, units)
+    ob = cases.area_light(scene, **CASES[case])
     image = addon.render_image(scene)[..., :3]
-    expected = floor_reference([expected_light(ob)])
+    expected = cases.floor_reference([cases.expected_light(ob)])
     assert np.isfinite(image).all()
     error = np.abs(image - expected)
     assert error.max() <= RELATIVE_TOLERANCE * max(expected.max(), 1e-3), (case, error.max(), expected.max())
@@ -177,16 +111,16 @@ def test_gpu_matches_the_reference_on_a_floor(addon, scene, case, units):
 @pytest.mark.parametrize("shape, size, size_y, scale", [("SQUARE", 0.0, 1.0, 1.0), ("ELLIPSE", 2.0, 0.0, 1.0),
                                                         ("RECTANGLE", 1.0, 1.0, 0.0)])
 def test_a_light_of_size_0_lights_nothing_as_in_eevee(addon, scene, shape, size, size_y, scale):
-    floor_scene(scene)
-    area_light(scene, shape=shape, size=size, size_y=size_y, scale=(1.0, scale, 1.0), power=5000.0)
+    cases.floor_scene(scene)
+    cases.area_light(scene, shape=shape, size=size, size_y=size_y, scale=(1.0, scale, 1.0), power=5000.0)
     image = addon.render_image(scene)[..., :3]
     assert np.isfinite(image).all() and image.max() == 0.0
     assert addon.last_frame_stats()["local_lights"] == 0
 
 
 def test_a_light_facing_away_or_behind_the_floor_lights_nothing(addon, scene):
-    floor_scene(scene)
-    ob = area_light(scene, location=(0.0, 0.0, 1.0), aim_at=(0.0, 0.0, 2.0), power=5000.0)
+    cases.floor_scene(scene)
+    ob = cases.area_light(scene, location=(0.0, 0.0, 1.0), aim_at=(0.0, 0.0, 2.0), power=5000.0)
     assert np.abs(addon.render_image(scene)[..., :3]).max() == 0.0
     ob.location, ob.rotation_euler = (0.0, 0.0, -1.0), (0.0, 0.0, 0.0)  # below the floor, facing down
     assert np.abs(addon.render_image(scene)[..., :3]).max() == 0.0
@@ -197,11 +131,9 @@ def test_a_principled_sphere_matches_the_reference(addon, scene, metallic, rough
     """Per pixel of the inner disc, of the brightest reference pixel (the highlight is HDR: up to ~50): the
     mean error 1e-3 and 5e-3 at 99 % of the pixels (the mesh's 128 x 64 facets against the exact sphere);
     roughness 0, a mirror of the light whose edge moves with the facets' normals: finite and lit."""
-    from helpers import area_light_cases
-
     sphere = principled_cases.build(scene)
     scene.shaderdemo.sampling.render_samples = 1
-    area_light_cases.set_highlight_case(scene, sphere, dict(shape="SQUARE", metallic=metallic, roughness=roughness))
+    cases.set_highlight_case(scene, sphere, dict(shape="SQUARE", metallic=metallic, roughness=roughness))
     image = addon.render_image(scene)[..., :3]
     reference = principled_cases.reference(scene)
     inner, _, _ = principled_cases.discs()
@@ -218,14 +150,14 @@ def test_a_frame_without_area_lights_compiles_none(addon, scene):
     from helpers.renders import fresh_shader_cache
     from shaderdemo_addon.render.renderer import last_frame_stats
 
-    floor_scene(scene)
+    cases.floor_scene(scene)
     spot = bpy.data.lights.new("Spot", "SPOT")
     link(scene, "Spot", spot).location = (0.0, 0.0, 3.0)
     fresh_shader_cache()
     addon.render_image(scene)
     compiled = last_frame_stats()["shaders_compiled"]
     assert any("local=1" in name for name in compiled) and not any("area=" in name for name in compiled)
-    area_light(scene)
+    cases.area_light(scene)
     addon.render_image(scene)
     assert any("local=1" in name and "area=1" in name for name in last_frame_stats()["shaders_compiled"])
 

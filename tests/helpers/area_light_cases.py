@@ -2,7 +2,8 @@
 orthographic view), a Principled sphere under an area light (principled_cases' means: the inner disc and
 the quadrant facing the light), and a box between an area light and the floor (the value in its shadow and
 a 64 px view of the floor around it). Shared by benchmarks/eevee_area_lights.py (EEVEE's numbers, once,
-into tests/data/eevee_area_lights.json) and tests/scene/test_area_lights.py (ours against them)."""
+into tests/data/eevee_area_lights.json) and tests/scene/test_area_lights.py (ours against them); and a
+white floor under an area light with its float64 reference (the GPU tests and the fuzz)."""
 
 from __future__ import annotations
 
@@ -10,10 +11,16 @@ import math
 
 import bmesh
 import bpy
+import numpy as np
 from mathutils import Vector
 
 from . import principled_cases
-from .scenes import bmesh_object, link, ortho_camera
+from .light_unit_cases import white_diffuse
+from .scenes import black_world, bmesh_object, in_blender_units, link, ortho_camera, ortho_pixel_centres, unit
+
+from shaderdemo_addon.effects.lit import shade_reference
+from shaderdemo_addon.scene import area_lights
+from shaderdemo_addon.scene.lights import LocalLight
 
 POWER = 1000.0  # W
 SHADOW_SIZE = 64  # px, the shadowed floor's view
@@ -67,6 +74,73 @@ def add_area_light(scene, case: dict, name: str = "Area"):
     ob.location = towards * case["height"] + Vector((case["shift"], 0.0, 0.0))
     ob.rotation_euler = (-towards if case["facing"] else towards).to_track_quat("-Z", "Y").to_euler()
     return ob
+
+
+# --- the GPU against the float64 reference (tests/effects/test_area_lights.py, tests/core/test_fuzz.py) ------
+
+FLOOR_SIZE, FLOOR_SCALE = 64, 8.0  # px, m across
+
+
+def area_light(scene, shape="SQUARE", size=1.0, size_y=0.5, location=(0.5, 0.3, 2.0), aim_at=(0.2, 0.0, 0.0),
+               power=300.0, color=(1.0, 0.9, 0.8), scale=(1.0, 1.0, 1.0), distance=None, diffuse=1.0, roll=0.3):
+    data = bpy.data.lights.new("TestArea", "AREA")
+    data.use_shadow = False
+    data.energy, data.color, data.shape, data.size, data.size_y = power, color, shape, size, size_y
+    data.diffuse_factor = diffuse
+    if distance is not None:
+        data.use_custom_distance, data.cutoff_distance = True, distance
+    ob = link(scene, "TestArea", data)
+    ob.location, ob.scale = location, scale
+    direction = Vector(aim_at) - Vector(location)
+    if direction.length > 0:
+        ob.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
+        ob.rotation_euler.rotate_axis("Z", roll)  # the shape turned about its normal
+    return ob
+
+
+def expected_light(ob) -> LocalLight:
+    """The reference's light from Blender's own values (not from scene/lights.py): half-axes from the world
+    matrix's columns times Size / 2, colour x Power / pi^2."""
+    data = ob.data
+    for scene in ob.users_scene:
+        scene.view_layers[0].update()
+    matrix = np.array(ob.matrix_world)
+    square = data.shape in ("SQUARE", "DISK")
+    half_x, half_y = (matrix[:3, i] * max(size * np.linalg.norm(matrix[:3, i]), 1e-3) / 2 / np.linalg.norm(matrix[:3, i])
+                      for i, size in enumerate((data.size, data.size if square else data.size_y)))
+    ellipse = data.shape in ("DISK", "ELLIPSE")
+    radius = math.sqrt(area_lights.area(half_x, half_y, ellipse) / math.pi)
+    return LocalLight(name=ob.name, kind="AREA", position=matrix[:3, 3], axis=-unit(matrix[:3, 2]),
+                      color=np.array(data.color) * data.energy / math.pi**2, radius=max(radius, 1e-3),
+                      one_minus_cos_half=3.0, blend_width=0.0,
+                      range=data.cutoff_distance if data.use_custom_distance else -1.0, falloff="INVERSE_SQUARE",
+                      specular_strength=0.0, specular_hardness=1.0, diffuse_factor=data.diffuse_factor,
+                      half_x=half_x, half_y=half_y, ellipse=ellipse)
+
+
+def floor_scene(scene, units="BLENDER"):
+    """A white diffuse floor filling the view (Principled, no specular), no ambient light: in the Blender
+    units the Principled path draws it, in the Original units (not saturated) the Lambert path."""
+    in_blender_units(scene)
+    if units == "ORIGINAL":
+        scene.shaderdemo.light_units, scene.shaderdemo.saturate = "ORIGINAL", False
+        scene.shaderdemo.ambient_color = (0.0, 0.0, 0.0)
+    black_world(scene, "AreaBlack")
+    ortho_camera(scene, FLOOR_SCALE)
+    mesh = bpy.data.meshes.new("Floor")
+    half = FLOOR_SCALE / 2
+    mesh.from_pydata([(-half, -half, 0), (half, -half, 0), (half, half, 0), (-half, half, 0)], [], [(0, 1, 2, 3)])
+    mesh.materials.append(white_diffuse("FloorWhite"))
+    link(scene, "Floor", mesh)
+    scene.render.resolution_x = scene.render.resolution_y = FLOOR_SIZE
+    scene.shaderdemo.sampling.render_samples = 1  # the reference is per pixel centre
+
+
+def floor_reference(lights):
+    x, y = ortho_pixel_centres(FLOOR_SIZE, FLOOR_SIZE, FLOOR_SCALE)
+    positions = np.stack([x, y, np.zeros_like(x)], axis=-1)
+    up = np.broadcast_to([0.0, 0.0, 1.0], positions.shape)
+    return shade_reference(up, np.ones(3), (), [0.0] * 3, False, positions, lights, up)
 
 
 # --- the Principled highlight ------------------------------------------------------------------------------

@@ -62,10 +62,17 @@ def test_f12_matches_eevee_on_the_diffuse_floor(addon, floor_scene, tmp_path):
             (case["label"], value, row["eevee"], why)
 
 
-def highlight_tolerance(case: dict) -> float:
-    """ours / EEVEE of the sphere's disc mean: within 2 % at roughness 0.6 and 1, 10 % below (a
-    representative point's highlight against EEVEE's LTC: docs/manual.md, "Area lights")."""
-    return 0.02 if case["roughness"] >= 0.6 else 0.1
+def highlight_expected(case: dict) -> tuple[float, float]:
+    """(ours / EEVEE of the sphere's disc mean, tolerance): a dielectric within 2 % (measured 0.6 %), a metal
+    within 3 % (+1.9 % at roughness 0.1, -2.8 % at 0.3, -1.1 % at 1), but at roughness 0.6 13.5 % above
+    EEVEE: EEVEE's LTC lobe loses its part below the horizon (the point light's case, docs/manual.md,
+    "Principled shading"); the brute-force integral over the light is within 1.1 % of ours there
+    (tests/effects/test_area_lights.py)."""
+    if case["metallic"] == 0.0:
+        return 1.0, 0.02
+    if case["roughness"] == 0.6:
+        return 1.135, 0.02
+    return 1.0, 0.03
 
 
 @pytest.mark.parametrize("label", list(HIGHLIGHT))
@@ -76,7 +83,8 @@ def test_f12_highlight_matches_eevee(addon, scene, tmp_path, label):
     disc, _ = principled_cases.means(render_to_exr(scene, tmp_path / "highlight.exr"))
     remove_light(light)
     assert np.isfinite(disc).all()
-    assert np.allclose(disc, HIGHLIGHT[label]["eevee"][0], rtol=highlight_tolerance(case), atol=1e-3), \
+    ratio, tolerance = highlight_expected(case)
+    assert np.allclose(np.asarray(disc) / HIGHLIGHT[label]["eevee"][0], ratio, rtol=tolerance), \
         (label, disc, HIGHLIGHT[label]["eevee"][0])
 
 
@@ -116,5 +124,6 @@ def test_an_animation_of_a_moving_light_and_a_frame_after_another_path(addon, fl
     assert values[0] == pytest.approx(FLOOR["square 1 m at 1 m, 0 deg"]["eevee"], rel=FLOOR_TOLERANCE)
     assert values[2] == pytest.approx(FLOOR["square 1 m at 3 m, 0 deg"]["eevee"], rel=FLOOR_TOLERANCE)
     assert values[0] > values[1] > values[2]
-    floor_scene.frame_set(2)
-    assert f12_value(floor_scene, tmp_path / "two.exr") == pytest.approx(values[1], rel=1e-5)
+    floor_scene.frame_set(2)  # the user's F12 of the scene on screen at frame 2
+    assert float(render_to_exr(floor_scene, tmp_path / "two.exr", as_active=True)[..., :3].mean()) == \
+        pytest.approx(values[1], rel=1e-5)

@@ -30,7 +30,8 @@ SCENE_FIELDS = setting_paths("Scene")
 OBJECT_FIELDS = setting_paths("Object")
 LIGHT_SETTING_FIELDS = setting_paths("Light")
 LIGHT_VALUES = ["color", "energy", "spot_size", "spot_blend", "shadow_soft_size", "cutoff_distance", "exposure",
-                "diffuse_factor", "specular_factor", "angle", "shadow_filter_radius"]  # (those this light has)
+                "diffuse_factor", "specular_factor", "angle", "shadow_filter_radius", "size", "size_y",
+                "spread"]  # (those this light has)
 PRINCIPLED_VALUES = ["Metallic", "Roughness", "IOR", "Specular IOR Level", "Transmission Weight"]
 CAMERA_VALUES = ["lens", "sensor_width", "clip_start", "clip_end", "ortho_scale", "shift_x"]
 SHAPES = {
@@ -145,6 +146,8 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
             made.append(ob)
             ob.location, ob.rotation_euler = (index - 1.0, -2.0, 4.0), (0.4, 0.2 * index, 0.0)
             light.use_shadow = data.draw(st.booleans(), label="shadow")
+            if kind == "AREA":
+                light.shape = data.draw(st.sampled_from(["SQUARE", "RECTANGLE", "DISK", "ELLIPSE"]), label="shape")
             owner = f"light '{ob.name}'"
             fuzz_settings(data, light, LIGHT_VALUES, "light", owner, checks, id_property=False)
             fuzz_settings(data, light.shaderdemo, LIGHT_SETTING_FIELDS, "Light", owner, checks)
