@@ -175,7 +175,7 @@ class VIEW3D_PT_shaderdemo_stats(ShaderDemoPanel, bpy.types.Panel):
         col.label(text=f"{stats.get('objects', 0)} objects, {len(stats.get('holdouts', []))} holdouts, "
                        f"{len(stats.get('hidden_from_camera', []))} hidden from the camera; lights drawn: "
                        f"{stats.get('suns', 0)} of {stats.get('suns_present', 0)} suns, "
-                       f"{stats.get('local_lights', 0)} of {stats.get('local_lights_present', 0)} spot/point")
+                       f"{stats.get('local_lights', 0)} of {stats.get('local_lights_present', 0)} spot/point/area")
         col.label(text="Can show: " + ", ".join(s.replace("_", " ").title() for s in stats.get("stages", [])))
         box = layout.box()
         for name in stats["passes"]:

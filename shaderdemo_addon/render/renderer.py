@@ -193,7 +193,7 @@ class Renderer:
         if len(snapshot.suns) > MAX_SUNS:
             plan.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
         if len(snapshot.local_lights) > MAX_LOCAL_LIGHTS:
-            plan.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
+            plan.warnings.append(f"{len(snapshot.local_lights)} spot/point/area lights: only the first "
                                  f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
                                     settings.saturate, plan.shadow_maps, settings.passes.light_groups,

@@ -108,7 +108,8 @@ FEATURES = {
     "Freestyle": (lambda s: setattr(s.render, "use_freestyle", True), "Freestyle lines are not drawn"),
     "view layer samples": (lambda s: setattr(s.view_layers[0], "samples", 4), "its Samples override (4) is not read"),
     "world volume": (_world_volume, "its Volume (world fog) is not drawn"),
-    "area light": (lambda s: _light(s, "Panel", "AREA"), "light 'Panel' is an area light"),
+    "an area light's spread": (lambda s: _light(s, "Panel", "AREA", spread=math.radians(30.0)),
+                               "light 'Panel': spread = 30 deg (Cycles' emission cone) is not drawn"),
     # a light's temperature, exposure, factors and linking are drawn (tests/scene/test_light_properties.py,
     # tests/effects/test_light_linking.py); what of a light is not drawn is named by scene/lights.py
     "a square spot": (lambda s: _light(s, "Square", "SPOT", use_square=True),

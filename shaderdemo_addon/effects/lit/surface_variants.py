@@ -246,6 +246,10 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
         for shadow_filter in shadow_filters:
             keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter)))
             keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filter), output_sets[-1]))
+    for areas in (1, 2):  # area lights alone, and after the most spot and point lights (16 in all)
+        keys.add(SurfaceVariant(family, 1, 0, area_lights=areas))
+        keys.add(SurfaceVariant(family, most[0], most[1] - areas, ShadowKey(max(shadow_counts), shadow_filters[-1]),
+                                output_sets[-1], area_lights=areas))
     for images, alpha_test in ((True, True), (False, True), (True, False)):
         keys.add(SurfaceVariant(family, 1, 1, images=images, alpha_test=alpha_test))
     for outputs in output_sets:
