@@ -207,3 +207,20 @@ def test_the_highlight_is_near_its_integral_over_the_light(roughness, mean_error
     truth = brute_force_highlight(light, n, v, roughness)
     assert abs(ours.mean() / truth.mean() - 1.0) < mean_error
     assert np.abs(ours - truth).mean() / truth.mean() < pixel_error
+
+
+def test_its_widget_is_its_outline(addon, scene):
+    """Light widgets in the render: an area light's outline (a 2 m square seen from above: lines through its
+    corners, none inside it away from its normal's line, which points at the camera's centre)."""
+    cases.floor_scene(scene)
+    cases.area_light(scene, size=2.0, location=(0.0, 0.0, 2.0), aim_at=(0.0, 0.0, 0.0), roll=0.0)
+    plain = addon.render_image(scene)
+    scene.shaderdemo.widgets.in_render = True
+    changed = np.any(np.abs(addon.render_image(scene) - plain) > 1e-6, axis=-1)
+    size, scale = cases.FLOOR_SIZE, cases.FLOOR_SCALE
+    px = lambda x, y: (int((scale / 2 - y) / scale * size), int((x + scale / 2) / scale * size))  # noqa: E731
+    for x, y in ((1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0), (0.0, 1.0), (1.0, 0.0)):
+        r, c = px(x, y)
+        assert changed[r - 1:r + 2, c - 1:c + 2].any(), (x, y)
+    r, c = px(0.5, 0.5)
+    assert not changed[r - 2:r + 3, c - 2:c + 3].any()

@@ -1,6 +1,7 @@
 """Light widgets as line batches (there is no geometry-shader stage): for each spot a line from
 the light to its target with marks at its start, middle and end and the cone's rim at the range
-distance; a star for each point light; an arrow for each sun. Drawn after shading and never
+distance; a star for each point light; an area light's outline and a line along its light; an arrow for
+each sun. Drawn after shading and never
 written to depth, so they take no part in lighting or shadows; parts hidden behind geometry are
 drawn dimmed (a second draw with the depth test reversed), as an X-ray overlay.
 
@@ -68,6 +69,20 @@ def point_widget(light) -> np.ndarray:
     return np.array([[centre - e * 0.2, centre + e * 0.2] for e in np.eye(3)])
 
 
+def area_widget(light) -> np.ndarray:
+    """An area light's outline (its corners, or the ellipse through 48 points) and a line along its light
+    from the centre, as long as its larger half-axis."""
+    centre = np.asarray(light.position, dtype=np.float64)
+    angles = np.linspace(0.0, 2 * np.pi, (RIM_SEGMENTS if light.ellipse else 4) + 1)
+    if not light.ellipse:
+        angles = angles + np.pi / 4  # the corners, at (+-1, +-1) along the half-axes
+    scale = 1.0 if light.ellipse else np.sqrt(2.0)
+    rim = centre + scale * (np.cos(angles)[:, None] * light.half_x + np.sin(angles)[:, None] * light.half_y)
+    reach = max(float(np.linalg.norm(light.half_x)), float(np.linalg.norm(light.half_y)))
+    normal = np.array([[centre, centre + np.asarray(light.axis, dtype=np.float64) * reach]])
+    return np.concatenate([np.stack([rim[:-1], rim[1:]], axis=1), normal])
+
+
 def sun_widget(sun) -> np.ndarray:
     """An arrow from the sun's position along the direction its light travels."""
     start = np.asarray(sun.position, dtype=np.float64)
@@ -89,7 +104,7 @@ def widget_lines(snapshot) -> list[tuple[tuple, np.ndarray]]:
     """(colour, segments) for every light of the snapshot."""
     lines = [(widget_color(s.color), sun_widget(s)) for s in snapshot.suns]
     for light in snapshot.local_lights:
-        shape = spot_widget(light) if light.kind == "SPOT" else point_widget(light)
+        shape = {"SPOT": spot_widget, "AREA": area_widget}.get(light.kind, point_widget)(light)
         lines.append((widget_color(light.color), shape))
     return lines
 
