@@ -66,8 +66,7 @@ def area_fields(light, world: np.ndarray) -> dict:
     half_x, half_y = half_axes(light, world)
     ellipse = light.shape in ELLIPSES
     radius = equivalent_radius(half_x, half_y, ellipse)
-    return dict(half_x=half_x, half_y=half_y, ellipse=ellipse, radius=max(radius, 1e-3), soft_size=radius,
-                shape=str(light.shape))
+    return dict(half_x=half_x, half_y=half_y, ellipse=ellipse, radius=max(radius, 1e-3), soft_size=radius)
 
 
 def counts(local_lights, limit: int) -> tuple[int, int]:

@@ -72,7 +72,6 @@ class LocalLight:
     half_x: np.ndarray | None = None  # an AREA light's half-axes in world space (scene/area_lights.py)
     half_y: np.ndarray | None = None
     ellipse: bool = False  # an AREA light's Disk or Ellipse shape (else Square or Rectangle)
-    shape: str = ""
 
     @property
     def falloff_code(self) -> int:

@@ -116,6 +116,8 @@ float light_specular(vec3 n, vec3 v, vec3 l, float n_dot_v, float roughness, flo
   return BSDF_PI * d * visibility * n_dot_l / max(albedo, 1e-4);
 }
 
+#include "area_principled_lib.glsl"
+
 /* The World's light: irradiance / pi at normal n, and the radiance reflected along r prefiltered by
  * roughness: the World's harmonics (world_light_lib.glsl) for both; its colour for a uniform World. */
 vec3 world_diffuse_light(vec3 n)
@@ -163,18 +165,7 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     specular += highlight;
     pass_light_add(local.extra.y, lit, highlight, (max(dot(n, at.l), 0.0) * local.extra.z) * at.unshadowed);
   }
-  for (int j = 0; j < AREA_LIGHTS_IN_FRAME; j++) { /* area_light_lib.glsl */
-    LocalLight area = frame.local_lights[AREA_FIRST + j];
-    AreaLightAt at = area_light_at(AREA_FIRST + j, s.position, n, reflect(-v, n));
-    float a2 = light_alpha2(roughness, 0.0), own = a2 / light_alpha2(roughness, at.angle); /* area_light_lib */
-    float karis = a2 / ((sqrt(a2) + 0.5 * at.angle) * (sqrt(a2) + 0.5 * at.angle));
-    float lobe = mix(karis * light_specular(n, v, at.l, n_dot_v, roughness, 0.0, c.albedo),
-                     light_specular(n, v, at.centre, n_dot_v, roughness, at.angle, c.albedo), own);
-    vec3 highlight = (lobe * area.extra.w) * at.radiance * c.reflection;
-    diffuse += area.extra.z * at.diffuse;
-    specular += highlight;
-    pass_light_add(area.extra.y, area.extra.z * at.diffuse, highlight, area.extra.z * at.unshadowed);
-  }
+  area_lights_principled(s.position, n, v, n_dot_v, roughness, c, diffuse, specular);
   vec3 world_diffuse = world_diffuse_light(n);
   vec3 world_specular = world_specular_light(reflect(-v, n), roughness) * c.reflection;
   vec3 world_through = world_specular_light(-v, roughness) * c.transmittance; /* the glass's background */

@@ -86,12 +86,11 @@ float area_window(float d, float range)
 /* Where area light i (its index in frame.local_lights) is seen from p with normal n: its diffuse light
  * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vectors
  * to its representative point and to its centre, its light as a point light's (colour / distance^2, for
- * unit N.L), and its angular size (the sine of its equivalent disk's angular radius). A Principled
- * highlight (principled_lib.glsl) mixes the lobe at the representative point, normalised by
- * (alpha / (alpha + size / 2))^2 (Karis 2013: right for a light larger than the lobe, its shape), with the
- * lobe widened by the light's size towards its centre (right for a light smaller than the lobe), by the
- * widened lobe's share that is the lobe's own: within 2.5 % of a brute-force integral over the light of
- * the sphere's mean highlight at every roughness (tests/effects/test_area_lights.py). */
+ * unit N.L), and its angular size (the sine of its equivalent disk's angular radius): what a Principled
+ * highlight needs (effects/lit/area_principled_lib.glsl). The representative point is right for a light
+ * larger than the lobe (its shape), the centre with the widened lobe for one smaller: mixed, the sphere's
+ * mean highlight is within 2.5 % of a brute-force integral over the light at every roughness
+ * (tests/effects/test_area_lights.py). */
 struct AreaLightAt {
   vec3 diffuse;
   vec3 unshadowed;
