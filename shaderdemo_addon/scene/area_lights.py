@@ -16,6 +16,9 @@ import numpy as np
 AREA_POWER_SCALE = 1.0 / math.pi**2  # colour per watt: radiance P / (pi A), with the diffuse 1/pi
 MIN_SIZE = 1.0e-3  # m: a smaller side is drawn this long (its light is the same: P / A x A), no area divides by 0
 MAX_SIZE = 1.0e6  # m: the half-axes stay far inside float32 around the shading point
+# A side is at least this share of the other: float32 keeps the narrow side's width beside the long one's
+# coordinates (a line light's light is the same at any width: P / A x A), but for points that close to it.
+MIN_ASPECT = 1.0e-4
 ELLIPSES = {"DISK", "ELLIPSE"}
 
 
@@ -32,14 +35,15 @@ def lights_nothing(light, world: np.ndarray) -> bool:
 
 def half_axes(light, world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The shape's half-axes along the light's X and Y in world space: Size (and Size Y for a rectangle
-    or an ellipse) x the object's scale, each at least MIN_SIZE / 2 long."""
-    axes = []
+    or an ellipse) x the object's scale, each at least MIN_SIZE and MIN_ASPECT of the other long."""
+    directions, lengths = [], []
     for column, size in enumerate(_sizes(light)):
         axis = world[:3, column]
         length = float(np.linalg.norm(axis))
-        direction = axis / length if length > 1e-12 else np.eye(3)[column]
-        axes.append(direction * 0.5 * min(max(size * length, MIN_SIZE), MAX_SIZE))
-    return axes[0], axes[1]
+        directions.append(axis / length if length > 1e-12 else np.eye(3)[column])
+        lengths.append(min(max(size * length, MIN_SIZE), MAX_SIZE))
+    narrowest = MIN_ASPECT * max(lengths)
+    return tuple(direction * 0.5 * max(length, narrowest) for direction, length in zip(directions, lengths))
 
 
 def area(half_x: np.ndarray, half_y: np.ndarray, ellipse: bool) -> float:

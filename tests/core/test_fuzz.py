@@ -141,7 +141,7 @@ def test_wave_stays_finite(gpu_ready, height, wavelength, phase, mode, points):
 def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_y, height, tilt, power, units):
     """An area light over the white floor (helpers.area_light_cases): sizes 0 .. 1e6 m, on the floor's
     plane, under it, edge-on and grazing, powers 0 .. 1e7 W; the Principled and the Lambert paths. No NaN
-    or Inf; the GPU within 1e-3 of the brightest reference pixel and 1e-6 of the light's radiance."""
+    or Inf; the GPU within 1e-3 of the brightest reference pixel and 1e-5 of the light's radiance."""
     import bpy
 
     from helpers import area_light_cases as cases
@@ -161,11 +161,11 @@ def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_
         lights = [] if not gpu_ready.last_frame_stats()["local_lights"] else [cases.expected_light(ob)]
         expected = cases.floor_reference(lights)
         assert np.isfinite(expected).all()
-        # float32's arcs of a light seen edge-on or from within a pixel of it cancel to ~1e-7 of its
-        # radiance (pi x colour / area: what it gives a point it covers whole)
+        # float32's arcs of a light seen edge-on or from right beside it cancel: up to 16 arcs of up to pi
+        # each at float32's 6e-8, ~1e-5 of its radiance (pi x colour / area: what a point it covers gets)
         covered = np.pi * float(lights[0].color.max()) / area_lights.area(lights[0].half_x, lights[0].half_y,
                                                                           lights[0].ellipse) if lights else 0.0
-        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-6 * covered
+        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-5 * covered
     finally:
         objects = [o for o in scene.objects]
         data = [o.data for o in objects]

@@ -100,14 +100,18 @@ def area_light(scene, shape="SQUARE", size=1.0, size_y=0.5, location=(0.5, 0.3, 
 
 def expected_light(ob) -> LocalLight:
     """The reference's light from Blender's own values (not from scene/lights.py): half-axes from the world
-    matrix's columns times Size / 2, colour x Power / pi^2."""
+    matrix's columns times Size / 2 (each 1 mm to 1e6 m, and 1e-4 of the other at least), colour x Power /
+    pi^2."""
     data = ob.data
     for scene in ob.users_scene:
         scene.view_layers[0].update()
     matrix = np.array(ob.matrix_world)
     square = data.shape in ("SQUARE", "DISK")
-    half_x, half_y = (matrix[:3, i] * max(size * np.linalg.norm(matrix[:3, i]), 1e-3) / 2 / np.linalg.norm(matrix[:3, i])
-                      for i, size in enumerate((data.size, data.size if square else data.size_y)))
+    scales = [np.linalg.norm(matrix[:3, i]) for i in (0, 1)]
+    sides = [min(max(size * scale, 1e-3), 1e6) for size, scale in zip((data.size, data.size if square else data.size_y),
+                                                                    scales)]
+    sides = [max(side, 1e-4 * max(sides)) for side in sides]  # MIN_ASPECT
+    half_x, half_y = (matrix[:3, i] / scales[i] * sides[i] / 2 for i in (0, 1))
     ellipse = data.shape in ("DISK", "ELLIPSE")
     radius = math.sqrt(area_lights.area(half_x, half_y, ellipse) / math.pi)
     return LocalLight(name=ob.name, kind="AREA", position=matrix[:3, 3], axis=-unit(matrix[:3, 2]),
