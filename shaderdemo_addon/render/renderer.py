@@ -201,7 +201,7 @@ class Renderer:
         if len(snapshot.suns) > MAX_SUNS:
             plan.warnings.append(f"{len(snapshot.suns)} sun lights: only the first {MAX_SUNS} are used")
         if len(snapshot.local_lights) > MAX_LOCAL_LIGHTS:
-            plan.warnings.append(f"{len(snapshot.local_lights)} spot/point lights: only the first "
+            plan.warnings.append(f"{len(snapshot.local_lights)} spot/point/area lights: only the first "
                                  f"{MAX_LOCAL_LIGHTS} are used")
         frame_raw = pack_frame_data(snapshot.camera, settings.ambient, snapshot.suns, snapshot.local_lights,
                                     settings.saturate, plan.shadow_maps, settings.passes.light_groups,
@@ -317,7 +317,7 @@ def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, to
 def local_light_pairs(snapshot: SceneSnapshot) -> list[int]:
     """[object-light pairs shaded, objects x spot and point lights drawn]: the pairs whose light is in the
     object's list (scene/light_reach.py; linking's receivers), of every pair."""
-    count = min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)
+    count = sum(light.kind != "AREA" for light in snapshot.local_lights[:MAX_LOCAL_LIGHTS])
     return [sum(len(light_list(o.light_masks[1], count)) for o in snapshot.objects), count * len(snapshot.objects)]
 
 

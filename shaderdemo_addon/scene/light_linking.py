@@ -73,5 +73,5 @@ def receiver_masks(objects, suns, local_lights) -> list:
     each, bit i for the frame's light i; the objects themselves when no light has receivers."""
     if not any(light.receivers is not None for light in (*suns, *local_lights)):
         return objects
-    return [replace(ob, light_masks=(light_mask(ob.uid, suns), light_mask(ob.uid, local_lights)))
+    return [replace(ob, light_masks=(light_mask(ob.uid, suns), light_mask(ob.uid, local_lights), ALL))
             for ob in objects]

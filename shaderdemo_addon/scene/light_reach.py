@@ -59,6 +59,8 @@ def reach_mask(objects, local_lights, threshold: float) -> np.ndarray:
     centre, radius = (low + high) / 2.0, np.linalg.norm(high - low, axis=1) / 2.0
     ranges = light_ranges(local_lights, threshold)
     for i, light in enumerate(local_lights):
+        if light.kind == "AREA":
+            continue  # in every object's loop: the area loop (area_light_lib.glsl) is not the object's list
         position = np.asarray(light.position[:3], dtype=np.float64)
         nearest = np.clip(position, low, high)  # the box's point nearest the light
         distance = np.linalg.norm(nearest - position, axis=1)
@@ -108,7 +110,7 @@ def reach_masks(objects, local_lights, threshold: float) -> list:
     still = [o for o in objects if o.motion is None]
     masks = dict(zip((id(o) for o in still), reach_mask(still, local_lights, threshold)))
     return [ob if id(ob) not in masks or masks[id(ob)] == -1 else
-            replace(ob, light_masks=(ob.light_masks[0], int(ob.light_masks[1] & masks[id(ob)])))
+            replace(ob, light_masks=(ob.light_masks[0], int(ob.light_masks[1] & masks[id(ob)]), *ob.light_masks[2:]))
             for ob in objects]
 
 

@@ -50,7 +50,7 @@ class DrawObject:
     vertex_reach: tuple = (0.0, 0.0, 0.0)
     uid: int = 0  # the original object's session_uid (an instance's: the object it instances): light linking's key
     # the frame's lights that light it (light linking's receivers): bit i of (suns, spot and point lights)
-    light_masks: tuple = (light_linking.ALL, light_linking.ALL)
+    light_masks: tuple = (light_linking.ALL, light_linking.ALL, light_linking.ALL)  # suns, spot/point, area lights
     # motion blur (scene/motion.py): its transform across the shutter (None: it stays at `model`), its
     # motion steps (ob.cycles.motion_steps; 0: motion blur is off for it, ob.cycles.use_motion_blur) and
     # what it is at every time of the frame (motion.instance_key, () when the frame has no motion blur)
@@ -310,9 +310,14 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         prepare = effect.hook("prepare_objects")
         if prepare is not None:
             snapshot.objects[:] = prepare(snapshot.objects, frame)
+    snapshot.local_lights.sort(key=lambda light: light.kind == "AREA")  # the shaders' area loop follows the others
     snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
     snapshot.objects[:] = light_reach.reach_masks(snapshot.objects, snapshot.local_lights,
                                                   snapshot.values.light_threshold)
+    spots = sum(light.kind != "AREA" for light in snapshot.local_lights)
+    if spots < len(snapshot.local_lights):  # the area lights' bits apart: bit j for area light j
+        snapshot.objects[:] = [replace(ob, light_masks=(*ob.light_masks[:2], ob.light_masks[1] >> spots))
+                               for ob in snapshot.objects]
     _split_by_camera(snapshot)
     snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once
     return snapshot

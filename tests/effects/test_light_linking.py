@@ -4,7 +4,7 @@ blocker collection which objects cast its shadow, for suns, spots and points (th
 on Lit and Cel surfaces, against EEVEE's numbers of benchmarks/eevee_light_properties.py (also through
 F12 and the viewport);
 an unlinked light is exactly as if it were not there for that object, at any of the 32 sun and 16
-spot/point slots; instances follow the object they instance; a light no blocker reaches draws no map."""
+spot/point slots, and an area light likewise; instances follow the object they instance; a light no blocker reaches draws no map."""
 
 from __future__ import annotations
 
@@ -192,6 +192,36 @@ def test_an_unlinked_light_is_as_if_absent_in_every_slot(addon, linking):
     assert 0.5 * everything["box"].min() < linked["box"].min() < everything["box"].min() - 0.05
     cases.remove_links(made)
     for light in suns + points:
+        remove_light(light)
+
+
+def area_above(scene, name: str, power: float, x: float):
+    light = point_above(scene, name, power, x)
+    light.data.type, light.data.shape, light.data.size = "AREA", "SQUARE", 0.5
+    light.data.energy = power
+    return light
+
+
+def test_an_unlinked_area_light_is_as_if_absent(addon, linking):
+    """A point light and two area lights after it (the area lights' own bits, light_links.w); the box
+    excluded from the second area light: at the box the frame equals the frame without it, at the floor
+    the frame with it; the first still lights the box."""
+    point = point_above(linking, "Point", 200.0, -0.5)
+    areas = [area_above(linking, f"Area{i}", 300.0 + 200.0 * i, 0.5 * i) for i in range(2)]
+    everything = {where: probe(addon, linking, where) for where in ("floor", "box")}
+    made = cases.set_links(linking, areas[1], "receiver", {"LinkBox": "EXCLUDE"})
+    linked = {where: probe(addon, linking, where) for where in ("floor", "box")}
+    assert addon.last_frame_stats()["local_lights"] == 3
+    areas[1].hide_render = True
+    without = probe(addon, linking, "box")
+    assert np.allclose(linked["floor"], everything["floor"], rtol=1e-6)
+    assert np.allclose(linked["box"], without, rtol=1e-6)
+    assert linked["box"].min() < everything["box"].min() - 0.05  # the second area light lit the box before
+    areas[1].hide_render = False
+    areas[0].hide_render = point.hide_render = True
+    assert probe(addon, linking, "box").max() <= 1e-6  # the second alone: nothing on the box
+    cases.remove_links(made)
+    for light in [point, *areas]:
         remove_light(light)
 
 

@@ -29,7 +29,8 @@ SURFACE_FAMILY = SurfaceFamily("lit", "lit_frag.glsl")
 TARGETS = {name: TargetSpec("RGBA16F") for name in SURFACE_OUTPUTS}
 # lit_shading x: the object's SHADING_MODELS code (lit_frag.glsl); light_links: the frame's suns that
 # light it (light linking's receivers, scene/light_linking.py), 16 bits a component (exact in a float):
-# x suns 0-15, y suns 16-31; z how many spot and point lights are in its list (scene/light_reach.py);
+# x suns 0-15, y suns 16-31; z how many spot and point lights are in its list (scene/light_reach.py); w the
+# area lights that light it (bit j: the frame's area light j);
 # local_light_list: their indices, 4 bits each, 4 to a component (lighting_lib.glsl: object_local_light)
 OBJECT_DATA = (("VEC4", "lit_shading"), ("VEC4", "light_links"), ("VEC4", "local_light_list"))
 
@@ -48,11 +49,11 @@ SLOT_FILLERS = (SlotFiller("shading", "principled_shading", "principled_lib.glsl
 
 
 def object_data(ob) -> np.ndarray:
-    suns, local = ob.light_masks
+    suns, local, areas = ob.light_masks
     lights = light_list(local, MAX_LOCAL_LIGHTS)
     packed = [float(sum(i << (4 * j) for j, i in enumerate(lights[k:k + 4]))) for k in range(0, MAX_LOCAL_LIGHTS, 4)]
     return np.array([float(SHADING_MODELS.get(ob.shading_model, 0)), 0.0, 0.0, 0.0,
-                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(len(lights)), 0.0, *packed])
+                     float(suns & 0xFFFF), float((suns >> 16) & 0xFFFF), float(len(lights)), float(areas & 0xFFFF), *packed])
 
 
 def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple[SurfaceVariant, list]]:

@@ -119,6 +119,8 @@ float light_specular(vec3 n, vec3 v, vec3 l, float n_dot_v, float roughness, flo
   return BSDF_PI * d * visibility * n_dot_l / max(albedo, 1e-4);
 }
 
+#include "area_principled_lib.glsl"
+
 /* The World's light: irradiance / pi at normal n, and the radiance reflected along r prefiltered by
  * roughness: the World's harmonics (world_light_lib.glsl) for both; its colour for a uniform World. */
 vec3 world_diffuse_light(vec3 n)
@@ -169,6 +171,7 @@ bool principled_shading(SurfacePoint s, vec3 terms, out vec3 light, out vec3 col
     specular += highlight;
     pass_light_add(local.extra.y, lit, highlight, (max(dot(n, at.l), 0.0) * local.extra.z) * at.unshadowed);
   }
+  area_lights_principled(s.position, n, v, n_dot_v, roughness, c, diffuse, specular);
   vec3 world_diffuse = world_diffuse_light(n);
   vec3 world_specular = world_specular_light(reflect(-v, n), roughness) * c.reflection;
   vec3 world_through = world_specular_light(-v, roughness) * c.transmittance; /* the glass's background */

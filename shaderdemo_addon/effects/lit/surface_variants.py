@@ -15,6 +15,7 @@ import gpu
 
 from ...core.glsl_source import load_glsl
 from ...draw.composition import SLOT_CALLS, SURFACE_VERTEX_SLOTS, SlotFiller, composition, slot_files
+from ...scene import area_lights
 from ...draw.frame_data import MAX_LOCAL_LIGHTS, MAX_SUNS, object_vertex_glsl, scene_shader_info
 from ...scene.light_reach import light_list
 
@@ -77,7 +78,7 @@ class SurfaceVariant:
 
     family: SurfaceFamily
     suns: int = 0
-    local_lights: int = 0
+    local_lights: int = 0  # spot and point lights
     shadows: ShadowKey = field(default_factory=ShadowKey)
     outputs: tuple[str, ...] = ()  # of SURFACE_OUTPUTS, in their order
     cascade_output_slot: int = -1  # the map the cascade output shows (with CASCADE_TARGET only)
@@ -88,6 +89,7 @@ class SurfaceVariant:
     # True: its objects' spot and point lights are not the frame's first `local_lights` (LOCAL_LIGHT_LIST: their
     # indices are read from the object block; else light k is frame light k, a constant index)
     light_list: bool = False
+    area_lights: int = 0  # compiled out at 0: a frame without area lights runs no area code
 
     @property
     def filler_samplers(self) -> tuple:
@@ -101,7 +103,8 @@ class SurfaceVariant:
         return tuple(dict.fromkeys(name for f in self.fillers for name, _ in f.inputs.tables))
 
     def defines(self) -> tuple:
-        out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights))]
+        out = [*self.family.defines, ("SUN_COUNT", str(self.suns)), ("LOCAL_LIGHT_COUNT", str(self.local_lights)),
+               ("AREA_LIGHT_COUNT", str(self.area_lights))]
         if self.render_passes is not None:
             out += self.render_passes.defines()
         out += [OUTPUT_DEFINES[target] for target in self.outputs]
@@ -124,6 +127,7 @@ class SurfaceVariant:
     @property
     def name(self) -> str:
         parts = [f"suns={self.suns}", f"local={self.local_lights}", f"shadows={self.shadows.count}"]
+        parts += [f"area={self.area_lights}"] if self.area_lights else []
         if self.shadows.count:
             parts.append(f"filter={self.shadows.filter}")
             if self.shadows.cascaded:
@@ -214,15 +218,16 @@ def surface_variant(family: SurfaceFamily, snapshot, plan, ob=None, render_passe
     there, and every material uniform it is given must stay in the shader)."""
     outputs = () if render_passes is not None else extra_targets(plan)
     looks = [ob.material(i) for i in ob.entry.arrays.triangles_by_material] if ob is not None else None
-    lights = list(range(min(len(snapshot.local_lights), MAX_LOCAL_LIGHTS)))
+    spots, areas = area_lights.counts(snapshot.local_lights, MAX_LOCAL_LIGHTS)
+    lights = list(range(spots))  # the frame's spot and point lights (its area lights follow them)
     if ob is not None:  # the lights in its list (scene/light_reach.py): the others are not in its loop
-        lights = light_list(ob.light_masks[1], len(lights))
+        lights = light_list(ob.light_masks[1], spots)
     return SurfaceVariant(family, min(len(snapshot.suns), MAX_SUNS), len(lights),
                           shadow_key(plan), outputs, cascade_slot(plan) if CASCADE_TARGET in outputs else -1,
                           composition().fillers_of(ob) if ob is not None else (), render_passes,
                           looks is None or any(look.image is not None for look in looks),
                           looks is None or render_passes is not None or any(may_discard(look) for look in looks),
-                          lights != list(range(len(lights))))
+                          lights != list(range(len(lights))), areas)
 
 
 def may_discard(look) -> bool:
@@ -250,6 +255,10 @@ def every_surface_variant(family: SurfaceFamily, light_counts, shadow_counts, sh
         for shadow_filter in shadow_filters:
             keys.add(SurfaceVariant(family, 1, 1, ShadowKey(shadows, shadow_filter)))
             keys.add(SurfaceVariant(family, *most, ShadowKey(shadows, shadow_filter), output_sets[-1]))
+    for areas in (1, 2):  # area lights alone, and after the most spot and point lights (16 in all)
+        keys.add(SurfaceVariant(family, 1, 0, area_lights=areas))
+        keys.add(SurfaceVariant(family, most[0], most[1] - areas, ShadowKey(max(shadow_counts), shadow_filters[-1]),
+                                output_sets[-1], area_lights=areas))
     for images, alpha_test in ((True, True), (False, True), (True, False)):
         keys.add(SurfaceVariant(family, 1, 1, images=images, alpha_test=alpha_test))
     keys.add(SurfaceVariant(family, 1, 1, light_list=True))
