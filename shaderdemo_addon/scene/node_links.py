@@ -19,7 +19,7 @@ def source_socket(socket):
     Group Input to the Group node it is reached through); a group input nothing feeds comes as a
     GroupDefault, a constant node of that input's value."""
     start, path = _unwrap(socket)
-    socket = start
+    socket = valued = start  # valued: the last input whose own value counts if nothing feeds it (not a reroute's)
     while socket is not None and socket.is_linked:
         link = socket.links[0]
         if link.is_muted or not link.is_valid:
@@ -33,14 +33,14 @@ def source_socket(socket):
             if not path:
                 return None  # a Group Input outside any use of its group (a tree that is not a material's)
             outer = path[-1]
-            socket, path = _by_identifier(outer.inputs, link.from_socket.identifier, outer), path[:-1]
+            socket = valued = _by_identifier(outer.inputs, link.from_socket.identifier, outer)
+            path = path[:-1]
         elif node.type == "GROUP":
-            socket, path = _group_output_input(node, link.from_socket), path + (node,)
+            socket = valued = _group_output_input(node, link.from_socket)
+            path = path + (node,)
         else:
             return (GroupMember(node, path), link.from_socket) if path else (node, link.from_socket)
-    if socket is start or socket is None:
-        return None
-    return _group_default(socket, start)
+    return None if valued is start else _group_default(valued, start)
 
 
 class GroupMember:

@@ -2,7 +2,8 @@
 its Base Color and Roughness from the Group Input), a colour group (an Image Texture mixed with a colour
 inside, nested in a second group), and a pass-through group whose input nothing feeds (its value, a float
 into a colour as grey) each render through F12 exactly as the same material without the groups, with no
-warning; a node we do not read inside a group, and a group with no Group Output, are named."""
+warning; a dangling reroute leaves the input its own value; a node we do not read inside a group, and a
+group with no Group Output, are named."""
 
 from __future__ import annotations
 
@@ -167,3 +168,17 @@ def test_what_a_group_holds_that_is_not_read_is_named(addon, lit, tmp_path, case
     expected = "Noise Texture" if case == "unread node inside" else "has no Group Output"
     assert any(f"material 'Odd {case}'" in w and expected in w for w in warnings), warnings
 
+
+
+def test_a_dangling_reroute_leaves_the_inputs_own_value(addon, lit, tmp_path):
+    """A reroute nothing feeds, into Base Color: the socket's own colour, as without the reroute (a
+    reroute has no value of its own), also inside a group whose Group Output it feeds."""
+    flat, _tree, bsdf, _out = material_of("FlatOwn")
+    bsdf.inputs["Base Color"].default_value = (0.7, 0.3, 0.1, 1.0)
+    rerouted, tree, bsdf, _out = material_of("Rerouted")
+    bsdf.inputs["Base Color"].default_value = (0.7, 0.3, 0.1, 1.0)
+    tree.links.new(tree.nodes.new("NodeReroute").outputs[0], bsdf.inputs["Base Color"])
+    flat_image = render(lit, flat, tmp_path, "flat")
+    rerouted_image = render(lit, rerouted, tmp_path, "rerouted")
+    assert addon.last_frame_stats()["warnings"] == []
+    np.testing.assert_array_equal(rerouted_image, flat_image)
