@@ -88,7 +88,9 @@ def test_panels_show_only_where_they_apply(addon, startup):
     light.data.type = "SUN"
     assert shown("shadows", "Light", light) and not shown("local_lights", "Light", light)
     light.data.type = "POINT"
-    assert shown("local_lights", "Light", light) and not shown("shadows", "Light", light)
+    assert shown("local_lights", "Light", light) and shown("shadows", "Light", light)  # its six faces' resolution
+    light.data.type = "AREA"
+    assert shown("shadows", "Light", light)
     assert shown("blur", "Scene", cube, space="PROPERTIES")
     assert not shown("blur", "Scene", cube, engine="CYCLES", space="PROPERTIES")  # another engine's Properties
 

@@ -94,7 +94,7 @@ def draw_light(layout, settings, context) -> None:
 
 
 def shadow_light(_context, light) -> bool:
-    return light.type in {"SUN", "SPOT"}
+    return light.type in {"SUN", "SPOT", "POINT", "AREA"}  # every kind casts its shadow (a point's and an area's: six faces)
 
 
 SETTINGS = {"Scene": Settings(ShadowsSceneSettings, SCENE_RULES, draw=draw_scene),
