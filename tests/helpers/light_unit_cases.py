@@ -14,7 +14,7 @@ import bmesh
 import bpy
 from mathutils import Vector
 
-from .scenes import black_world
+from .scenes import black_world, bmesh_object
 
 SIZE = 8  # pixels a side: every pixel sees the origin to within 0.6 mm
 SPOT_SIZE_DEGREES, SPOT_BLEND = 60.0, 0.3
@@ -67,14 +67,9 @@ def white_diffuse(name: str):
 
 def plane_scene(scene) -> None:
     """A 60 m white plane (Principled: roughness 1, no specular) at z = 0, the tiny camera, a black World."""
-    mesh = bpy.data.meshes.new("UnitsPlane")
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=30.0)
-    bm.to_mesh(mesh)
-    bm.free()
-    mesh.materials.append(white_diffuse("UnitsWhite"))
-    plane = bpy.data.objects.new("UnitsPlane", mesh)
-    scene.collection.objects.link(plane)
+    plane = bmesh_object(scene, "UnitsPlane", lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1,
+                                                                                   size=30.0))
+    plane.data.materials.append(white_diffuse("UnitsWhite"))
     camera_data = bpy.data.cameras.new("UnitsCamera")
     camera_data.type, camera_data.ortho_scale = "ORTHO", 0.01
     camera_data.clip_start, camera_data.clip_end = 0.01, 10.0

@@ -15,6 +15,8 @@ import bmesh
 import bpy
 import numpy as np
 
+from .scenes import bmesh_object
+
 SIZE = (128, 16)  # pixels across and along the edge
 VIEW = 4.0  # metres across (the camera's ortho_scale)
 DATA = "eevee_soft_shadows.json"
@@ -31,15 +33,8 @@ def case_name(case) -> str:
 
 
 def _plane(scene, name, half, location):
-    mesh = bpy.data.meshes.new(name)
-    bm = bmesh.new()
-    bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=half)
-    bm.to_mesh(mesh)
-    bm.free()
-    ob = bpy.data.objects.new(name, mesh)
-    ob.location = location
-    scene.collection.objects.link(ob)
-    return ob
+    return bmesh_object(scene, name, lambda bm: bmesh.ops.create_grid(bm, x_segments=1, y_segments=1, size=half),
+                        location)
 
 
 def build(scene, case):

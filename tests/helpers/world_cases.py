@@ -13,7 +13,7 @@ import bpy
 import numpy as np
 
 from .light_unit_cases import white_diffuse
-from .scenes import new_world
+from .scenes import bmesh_object, new_world
 
 SIZE = 64  # pixels of the square render
 SCALE = 2.2  # the orthographic view's width (the sphere's radius is 1)
@@ -27,16 +27,10 @@ def hdri_path() -> str:
 
 def sphere_scene(scene) -> None:
     """The sphere at the origin and the camera at -Y looking at it (+Z up), no lights."""
-    mesh = bpy.data.meshes.new("WorldSphere")
-    bm = bmesh.new()
-    bmesh.ops.create_uvsphere(bm, u_segments=96, v_segments=48, radius=1.0)
-    for face in bm.faces:
-        face.smooth = True
-    bm.to_mesh(mesh)
-    bm.free()
-    mesh.materials.append(white_diffuse("WorldWhite"))
-    ob = bpy.data.objects.new("WorldSphere", mesh)
-    scene.collection.objects.link(ob)
+    ball = bmesh_object(scene, "WorldSphere", lambda bm: bmesh.ops.create_uvsphere(
+        bm, u_segments=96, v_segments=48, radius=1.0))
+    ball.data.shade_smooth()
+    ball.data.materials.append(white_diffuse("WorldWhite"))
     data = bpy.data.cameras.new("WorldCamera")
     data.type, data.ortho_scale = "ORTHO", SCALE
     camera = bpy.data.objects.new("WorldCamera", data)
