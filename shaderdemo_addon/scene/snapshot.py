@@ -383,21 +383,17 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     (instance key, motion blur on, steps) when the frame has motion blur (motion.instance_motion).
     `shared`: the settings, mesh and materials of the objects met so far, by what decides them, so that
     10 000 instances of one mesh read them once (their transforms are their own)."""
-    key = (ob.as_pointer(), original.as_pointer(), source.key, settings.as_pointer(),
-           0 if override is None else override.as_pointer())
-    if shared is not None and key in shared:
-        if shared[key] is not None and np.isfinite(model).all():
-            _append_object(snapshot, original, source, model, *shared[key], camera_use, motion_of)
-        return
-    found = _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override)
-    if shared is not None:
-        shared[key] = found
-    if found is None:
-        return
     if not np.isfinite(model).all():
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return
-    _append_object(snapshot, original, source, model, *found, camera_use, motion_of)
+    key = (ob.as_pointer(), original.as_pointer(), source.key, settings.as_pointer(),
+           0 if override is None else override.as_pointer())
+    shared = {} if shared is None else shared
+    if key not in shared:
+        shared[key] = _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry,
+                                   override)
+    if shared[key] is not None:
+        _append_object(snapshot, original, source, model, *shared[key], camera_use, motion_of)
 
 
 def _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry, override):
