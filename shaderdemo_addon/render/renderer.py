@@ -22,6 +22,7 @@ from .frame_plan import FramePlan
 from .sample_cameras import frame_samples, frame_stats as camera_effect_stats
 from ..draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, FrameGraph, FrameResources, TargetSpec, TexturePool, clear_texture
 from ..scene.material_nodes import MISSING_IMAGE
+from ..scene import area_lights
 from ..scene.light_reach import light_list
 from ..scene.mesh_cache import MeshCache
 from ..draw.shader_bindings import resync_shader_bindings
@@ -317,7 +318,7 @@ def viewport_key(snapshot: SceneSnapshot, ctx: FrameContext, plan: FramePlan, to
 def local_light_pairs(snapshot: SceneSnapshot) -> list[int]:
     """[object-light pairs shaded, objects x spot and point lights drawn]: the pairs whose light is in the
     object's list (scene/light_reach.py; linking's receivers), of every pair."""
-    count = sum(light.kind != "AREA" for light in snapshot.local_lights[:MAX_LOCAL_LIGHTS])
+    count, _areas = area_lights.counts(snapshot.local_lights, MAX_LOCAL_LIGHTS)
     return [sum(len(light_list(o.light_masks[1], count)) for o in snapshot.objects), count * len(snapshot.objects)]
 
 
