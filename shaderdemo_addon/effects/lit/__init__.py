@@ -21,6 +21,7 @@ from .surface_variants import (NORMALS_TARGET, SURFACE_OUTPUTS, SurfaceFamily, S
 from ...core.glsl_source import glsl_enum
 from ..shadows import shadow_target
 from .bsdf import lut
+from . import draw_order
 
 SHADING_MODELS = glsl_enum("SHADING_MODEL", {"LIT": 0, "UNLIT": 1})  # GLSL: SHADING_MODEL_LIT, _UNLIT
 
@@ -68,7 +69,8 @@ def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple
 def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
-    groups = variant_groups(family, snapshot, plan, objects)
+    groups, plan.draw_order[name] = draw_order.ordered_groups(variant_groups(family, snapshot, plan, objects),
+                                                              snapshot, plan)
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
     plan.warnings.extend(lost_highlight_warnings(objects, snapshot.local_lights))
@@ -121,6 +123,12 @@ def lost_highlight_warnings(objects, local_lights) -> list[str]:
     return [f"object '{ob.name}': its materials without a Principled BSDF draw no Spot and Point highlight beside "
             "its Principled material (their diffuse alone)" for ob in objects
             if draws_principled(ob) and any(look.bsdf is None for look in ob.materials)]
+
+
+def frame_stats(snapshot, plan) -> dict:
+    """draw_order: the surface passes' rule (draw_order.py); draw_order_moved: per pass, how many objects
+    it drew elsewhere than in the snapshot's order of their variant's group."""
+    return {"draw_order": draw_order.DRAW_ORDER, "draw_order_moved": dict(plan.draw_order)}
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:

@@ -1,0 +1,134 @@
+"""The order a surface pass draws its opaque objects in: nearest first, so that the early depth test
+skips the shading of what a nearer object hides (llvmpipe's does: docs/benchmarks.md, "Draw order"),
+without changing a pixel.
+
+The depth test is LESS: where two surfaces' depths are equal in float32 the first drawn stays, as in
+Workbench (which draws in the depsgraph's order, benchmarks/workbench_depth.py). Only two objects whose
+fragments can have the same depth can make the order show, and a fragment's depth lies within its
+object's depth range: the view depths of its bounds' corners (widened by its vertex reach), through the
+projection. So two objects whose ranges come closer than DEPTH_MARGIN keep the order they had (the
+snapshot's, as variant_groups groups it), and the others are drawn nearest first: the greedy linear
+extension of that partial order. Objects that can be drawn next are pairwise apart in depth, so the
+nearest point, the centre or the farthest point of their ranges would all pick the same one.
+
+Once a frame, from the snapshot's bounds and camera: the jitter, a thin lens's eye and its sheared
+frustum leave every point's view depth as it was, so every sample draws in the same order; an object
+that moves across the shutter (motion blur) is taken to reach every depth, and a camera that moves
+makes every object keep its order.
+"""
+
+from __future__ import annotations
+
+import heapq
+
+import numpy as np
+
+from ...scene.light_reach import world_corners
+
+FRONT_TO_BACK, BACK_TO_FRONT, SNAPSHOT = "front_to_back", "back_to_front", "snapshot"
+# The rule the surface passes use (benchmarks/bench_draw_order.py compares them; every one draws the same image).
+DRAW_ORDER = FRONT_TO_BACK
+# Whether objects of different shader variants may interleave (more shader binds) or each variant's group
+# is ordered within itself, the groups in their order (measured: docs/benchmarks.md, "Draw order").
+ACROSS_VARIANTS = False
+# Window-depth distance under which two ranges may share a float32 depth: 64 float32 steps below 1. The GPU
+# computes a depth as z / w in -1..1 mapped to 0..1, so its error is a few steps of 1 at any depth.
+DEPTH_MARGIN = 2.0 ** -18
+MAX_CLUSTER = 1024  # objects whose ranges chain into one cluster larger than this keep their order (n^2 test)
+
+
+def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
+    """(variant, objects) groups in drawing order (DRAW_ORDER), and how many objects moved from where
+    `groups` had them."""
+    sequence = [(variant, ob) for variant, objects in groups for ob in objects]
+    if DRAW_ORDER == SNAPSHOT or len(sequence) < 2:
+        return groups, 0
+    low, high = depth_ranges([ob for _, ob in sequence], snapshot, plan)
+    if ACROSS_VARIANTS:
+        order = draw_sequence(low, high, DRAW_ORDER)
+        runs: list = []
+        for variant, ob in (sequence[i] for i in order):
+            if runs and runs[-1][0] == variant:
+                runs[-1][1].append(ob)
+            else:
+                runs.append((variant, [ob]))
+        return runs, int((order != np.arange(len(order))).sum())
+    out, start, moved = [], 0, 0
+    for variant, objects in groups:
+        part = slice(start, start + len(objects))
+        order = draw_sequence(low[part], high[part], DRAW_ORDER)
+        out.append((variant, [objects[i] for i in order]))
+        moved += int((order != np.arange(len(order))).sum())
+        start += len(objects)
+    return out, moved
+
+
+def depth_ranges(objects, snapshot, plan) -> tuple[np.ndarray, np.ndarray]:
+    """(N,) nearest and farthest window depth (0 at clip start, 1 at clip end) each object's
+    fragments can have: its bounds' view depths mapped by the projection, clamped to 0..1; 0..1 for
+    an object that moves across the shutter, and for all when the camera does or the projection mixes
+    x or y into depth (none of Blender's do)."""
+    count = len(objects)
+    camera = snapshot.camera
+    projection = np.asarray(camera.projection, dtype=np.float64)
+    motion = snapshot.motion
+    if plan.samples > 1 and motion is not None and motion.camera is not None \
+            or np.any(projection[2:, :2] != 0.0):
+        return np.zeros(count), np.ones(count)
+    view = np.asarray(camera.view, dtype=np.float64)
+    z = world_corners(objects) @ view[2, :3] + view[2, 3]  # (N, 8) view z, negative in front
+    low, high = window_depth(z.max(axis=1), projection), window_depth(z.min(axis=1), projection)
+    moving = np.array([ob.index in plan.changing and ob.motion is not None for ob in objects], dtype=bool)
+    return np.where(moving, 0.0, low), np.where(moving, 1.0, high)
+
+
+def window_depth(z: np.ndarray, projection: np.ndarray) -> np.ndarray:
+    """The depth test's value of view z (GL's mapping), clamped to 0..1; 0 behind a perspective eye
+    (the part of an object there is clipped at the near plane)."""
+    clip_z = projection[2, 2] * z + projection[2, 3]
+    clip_w = projection[3, 2] * z + projection[3, 3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        depth = 0.5 * clip_z / clip_w + 0.5
+    return np.clip(np.where(clip_w > 0.0, depth, 0.0), 0.0, 1.0)
+
+
+def draw_sequence(low: np.ndarray, high: np.ndarray, rule: str = FRONT_TO_BACK) -> np.ndarray:
+    """Indices of the ranges [low, high] in drawing order: a pair closer than DEPTH_MARGIN keeps its
+    order (i before j for i < j), the others nearest first (BACK_TO_FRONT: farthest first). Ranges
+    chained by overlaps form clusters, which are apart and go whole; inside a cluster, the nearest
+    range whose earlier overlapping ranges are all drawn goes next."""
+    count = len(low)
+    if count < 2 or rule == SNAPSHOT:
+        return np.arange(count)
+    by_low = np.argsort(low, kind="stable")
+    reach = np.maximum.accumulate(high[by_low])
+    starts = np.flatnonzero(low[by_low][1:] > reach[:-1] + DEPTH_MARGIN) + 1
+    clusters = [np.sort(c) for c in np.split(by_low, starts)]
+    key = low if rule == FRONT_TO_BACK else -high
+    if rule != FRONT_TO_BACK:
+        clusters.reverse()
+    out = []
+    for members in clusters:
+        if 1 < len(members) <= MAX_CLUSTER:
+            members = members[_linear_extension(low[members], high[members], key[members])]
+        out.append(members)
+    return np.concatenate(out)
+
+
+def _linear_extension(low: np.ndarray, high: np.ndarray, key: np.ndarray) -> np.ndarray:
+    """The order of one cluster: smallest key first among the ranges whose earlier overlapping ranges
+    are drawn."""
+    meets = (low[:, None] <= high[None, :] + DEPTH_MARGIN) & (low[None, :] <= high[:, None] + DEPTH_MARGIN)
+    before = np.triu(meets, 1)  # before[i, j]: i is drawn before j
+    waiting = before.sum(axis=0)
+    ready = [(key[i], i) for i in np.flatnonzero(waiting == 0)]
+    heapq.heapify(ready)
+    order = []
+    while ready:
+        _, i = heapq.heappop(ready)
+        order.append(i)
+        after = before[i]
+        waiting[after] -= 1
+        for j in np.flatnonzero(after & (waiting == 0)):
+            heapq.heappush(ready, (key[j], j))
+    return np.array(order, dtype=np.intp)

@@ -1,0 +1,205 @@
+"""Front-to-back order of the opaque surface draws (effects/lit/draw_order.py): the order itself on
+depth ranges (apart: nearest first; closer than the margin, chained through a floor, or in a cluster
+too large: the order they had); and images that it leaves as the snapshot's order draws them, to the
+bit: coplanar surfaces (the first drawn stays, where drawing the nearer first would show the other),
+an object straddling the camera plane, a mirrored instance, cel and lit passes, the depth-precision
+sweep's planes closer than float32 can tell, an object that moves across the shutter; and the stats
+that say which rule ran and how many objects it moved."""
+
+from __future__ import annotations
+
+import bpy
+import numpy as np
+import pytest
+
+from helpers import depth_cases
+from helpers.camera_effects import quad, unlit
+from helpers.scenes import link, material, sphere, sun
+from shaderdemo_addon.effects.lit import draw_order
+from shaderdemo_addon.effects.lit.draw_order import (BACK_TO_FRONT, DEPTH_MARGIN, FRONT_TO_BACK, SNAPSHOT,
+                                                    draw_sequence)
+
+RED, GREEN = (1.0, 0.0, 0.0, 1.0), (0.0, 1.0, 0.0, 1.0)
+
+
+@pytest.fixture
+def rule():
+    """Sets draw_order's module switches for one test; puts them back after it."""
+    kept = draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS
+
+    def use(name: str, across: bool = False) -> None:
+        draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS = name, across
+
+    yield use
+    draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS = kept
+
+
+def sequence(ranges, rule_name=FRONT_TO_BACK) -> list:
+    low, high = np.array(ranges, dtype=np.float64).T
+    return draw_sequence(low, high, rule_name).tolist()
+
+
+def test_ranges_apart_go_nearest_first_or_farthest_first():
+    ranges = [(0.7, 0.8), (0.1, 0.2), (0.4, 0.5), (0.3, 0.35)]
+    assert sequence(ranges) == [1, 3, 2, 0]
+    assert sequence(ranges, BACK_TO_FRONT) == [0, 2, 3, 1]
+    assert sequence(ranges, SNAPSHOT) == [0, 1, 2, 3]
+
+
+def test_overlapping_ranges_keep_their_order_and_a_floor_pins_only_itself():
+    assert sequence([(0.5, 0.7), (0.2, 0.6)]) == [0, 1]  # they meet: the first stays first
+    # a floor (1) meeting everything: 0 before it, 2 and 3 after it, and those two nearest first
+    ranges = [(0.5, 0.6), (0.0, 1.0), (0.2, 0.3), (0.1, 0.15)]
+    assert sequence(ranges) == [0, 1, 3, 2]
+    assert sequence(ranges, BACK_TO_FRONT) == [0, 1, 2, 3]
+    # chains: 0 meets 1 and 1 meets 2 (not 0 and 2): one cluster, each meeting pair in order
+    assert sequence([(0.4, 0.5), (0.3, 0.45), (0.2, 0.35), (0.0, 0.1)]) == [3, 0, 1, 2]
+
+
+def test_ranges_closer_than_the_margin_keep_their_order():
+    near = 0.5
+    assert sequence([(near + DEPTH_MARGIN / 2, 0.6), (0.4, near)]) == [0, 1]
+    assert sequence([(near + DEPTH_MARGIN * 2, 0.6), (0.4, near)]) == [1, 0]
+    assert DEPTH_MARGIN == 64 * float(np.spacing(np.float32(0.75)))  # 64 float32 steps below 1
+
+
+def test_a_cluster_larger_than_the_limit_keeps_its_order(monkeypatch):
+    ranges = [(0.5 - 0.01 * i, 0.6 - 0.01 * i) for i in range(6)]  # each meets the next: one chain
+    far = [(0.9, 0.95)]
+    assert sequence(far + ranges) == [1, 2, 3, 4, 5, 6, 0]  # in order inside: the chain, then the far one
+    ranges = [(0.5 - 0.2 * (i % 2), 0.55 - 0.2 * (i % 2)) for i in range(4)] + [(0.0, 1.0)]
+    assert sequence(ranges) == [1, 3, 0, 2, 4]
+    monkeypatch.setattr(draw_order, "MAX_CLUSTER", 4)
+    assert sequence(ranges) == [0, 1, 2, 3, 4]
+
+
+def plane_mesh(name: str, quads) -> bpy.types.Mesh:
+    """A mesh of the given quads, each four corners."""
+    mesh = bpy.data.meshes.new(name)
+    vertices = [corner for q in quads for corner in q]
+    mesh.from_pydata(vertices, [], [tuple(range(4 * i, 4 * i + 4)) for i in range(len(quads))])
+    return mesh
+
+
+SHARED = [(-1.0, 2.0, -1.0), (1.0, 2.0, -1.0), (1.0, 2.0, 1.0), (-1.0, 2.0, 1.0)]  # facing -Y, at y = 2
+NEARER = [(1.6, -1.0, -1.5), (2.2, -1.0, -1.5), (2.2, -1.0, -0.9), (1.6, -1.0, -0.9)]  # off to the side, nearer
+
+
+def order_scene(scene, second_made_first: bool = False):
+    """A perspective camera at y = -8 looking along +Y. 'First' (red) and 'Second' (green) share the quad
+    SHARED bit for bit (equal depths: the first drawn stays); Second also has a quad nearer the camera, so
+    drawing the nearest first would draw Second first. Behind them a row of spheres made farthest first
+    (one mirrored, one cel shaded), and a long bar from behind the camera to beside the quad."""
+    data = bpy.data.cameras.new("OrderCamera")
+    data.clip_start, data.clip_end = 0.1, 100.0
+    camera = link(scene, "OrderCamera", data)
+    camera.location, camera.rotation_euler = (0.0, -8.0, 0.0), (np.pi / 2, 0.0, 0.0)
+    scene.camera = camera
+    scene.render.resolution_x = scene.render.resolution_y = 64
+    planes = [("First", RED, [SHARED]), ("Second", GREEN, [SHARED, NEARER])]
+    for name, color, quads in planes[::-1] if second_made_first else planes:
+        mesh = plane_mesh(name, quads)
+        mesh.materials.append(material(name, color))
+        unlit(link(scene, name, mesh))
+    for i in range(4):  # y = 14, 11, 8, 5: made farthest first
+        ob = sphere(scene, f"Row{i}", radius=1.2, segments=24, rings=12, color=(0.3 + 0.2 * i, 0.6, 0.4, 1.0))
+        ob.location = (-1.0 + 0.7 * i, 14.0 - 3.0 * i, -0.2 * i)
+        if i == 1:
+            ob.scale = (-1.0, 1.0, 1.0)  # mirrored: its faces' winding reversed
+        if i == 2:
+            ob.shaderdemo.shading_model = "CEL"
+    bar = quad(scene, "Bar", -0.3, 0.3, -12.0, 6.0, 0.0, (0.2, 0.4, 1.0, 1.0))
+    bar.location, bar.rotation_euler = (-2.6, 0.0, -1.4), (0.0, 0.3, 0.0)  # from y = -12 (behind) to 6
+    bpy.data.objects["Row3"].data.materials[0].use_backface_culling = True
+    scene.shaderdemo.sampling.render_samples = 1
+
+
+def test_every_rule_draws_the_snapshot_order_image(addon, scene, rule):
+    order_scene(scene)
+    sun(scene, "Sun", (1.0, 1.0, 1.0), (0.3, -1.0, 0.6))
+    images, moved = {}, {}
+    for name, across in ((SNAPSHOT, False), (FRONT_TO_BACK, False), (BACK_TO_FRONT, False), (FRONT_TO_BACK, True)):
+        rule(name, across)
+        images[name, across] = addon.render_image(scene)
+        stats = addon.last_frame_stats()
+        assert stats["draw_order"] == name
+        moved[name, across] = stats["draw_order_moved"]
+    for key, image in images.items():
+        assert np.array_equal(image, images[SNAPSHOT, False]), key
+    assert moved[SNAPSHOT, False] == {"lit_objects": 0, "cel_objects": 0}
+    assert moved[FRONT_TO_BACK, False]["lit_objects"] >= 3  # the three lit spheres, nearest first
+    assert moved[FRONT_TO_BACK, True]["lit_objects"] >= 3
+    assert moved[BACK_TO_FRONT, False]["cel_objects"] == 0  # one cel object: nothing to move
+    image = images[SNAPSHOT, False]
+    shared = image[26:38, 28:36]  # inside SHARED on screen
+    assert np.abs(shared - RED).max() <= 1e-6  # the first drawn stays: Second would cover it if drawn first
+    assert np.any(np.all(np.abs(image - GREEN) <= 1e-6, axis=-1))  # Second's nearer quad is drawn
+    assert np.any(np.all(np.abs(image[..., :3] - (0.2, 0.4, 1.0)) <= 1e-6, axis=-1))  # and the bar
+
+
+def test_the_first_made_coplanar_surface_stays_in_either_order(addon, scene, rule):
+    """The same scene with Second made first: Second stays on the shared quad (the rule follows the
+    order the surfaces had, not their distance)."""
+    order_scene(scene, second_made_first=True)
+    rule(FRONT_TO_BACK)
+    image = addon.render_image(scene)
+    assert np.abs(image[26:38, 28:36] - GREEN).max() <= 1e-6
+    rule(SNAPSHOT)
+    assert np.array_equal(addon.render_image(scene), image)
+
+
+def test_planes_closer_than_float32_keep_their_order_those_apart_are_moved(addon, scene, rule):
+    """The depth-precision sweep's back-first cases: where the planes are less than half a float32 step
+    apart the image is the snapshot order's; they are moved (the front plane drawn first, shown
+    everywhere) exactly where their depths are more than the margin apart."""
+    depth_cases.build(scene)
+    counts = {"close": 0, "kept": 0, "moved": 0}
+    for case in depth_cases.cases():
+        if case[4] != "back_first" or case[5] != "oblique":
+            continue
+        depth_cases.set_case(scene, case)
+        start, end, distance, gap = case[:4]
+        apart = (end / (end - start)) * (start / distance - start / (distance + gap))  # window depths, float64
+        rule(FRONT_TO_BACK)
+        sorted_image = addon.render_image(scene)
+        moved = addon.last_frame_stats()["draw_order_moved"]["lit_objects"]
+        if depth_cases.separation_in_ulps(case) < 0.5:
+            rule(SNAPSHOT)
+            assert np.array_equal(sorted_image, addon.render_image(scene)), depth_cases.key(case)
+            counts["close"] += 1
+        if apart < DEPTH_MARGIN / 2:
+            assert moved == 0, depth_cases.key(case)
+            counts["kept"] += 1
+        elif apart > DEPTH_MARGIN * 2:
+            assert moved == 2 and depth_cases.front_share(sorted_image) == 1.0, depth_cases.key(case)
+            counts["moved"] += 1
+    assert counts["close"] >= 30 and counts["kept"] >= counts["close"] and counts["moved"] >= 20, counts
+
+
+def test_an_object_moving_across_the_shutter_keeps_its_place(addon, scene, rule):
+    """Made in the order far, mover, near: without motion blur near and far swap (the mover is apart
+    from both); with it the mover may be anywhere during the shutter, so each keeps its order to it."""
+    data = bpy.data.cameras.new("OrthoOrder")
+    data.type, data.ortho_scale, data.clip_start, data.clip_end = "ORTHO", 8.0, 0.1, 50.0
+    camera = link(scene, "OrthoOrder", data)
+    camera.location = (0.0, 0.0, 20.0)
+    scene.camera = camera
+    scene.render.resolution_x = scene.render.resolution_y = 32
+    quad(scene, "Far", -3.0, 1.0, -3.0, 1.0, -5.0, RED)
+    mover = quad(scene, "Mover", -1.0, 1.0, -1.0, 1.0, 0.0, (1.0, 1.0, 1.0, 1.0))
+    quad(scene, "Near", -1.0, 3.0, -1.0, 3.0, 5.0, GREEN)
+    for frame, x in ((1, -2.0), (3, 2.0)):
+        mover.location.x = x
+        mover.keyframe_insert("location", index=0, frame=frame)
+    scene.frame_set(2)
+    scene.shaderdemo.sampling.render_samples = 4
+    rule(FRONT_TO_BACK)
+    addon.render_image(scene)
+    assert addon.last_frame_stats()["draw_order_moved"]["lit_objects"] == 2  # near, mover, far
+    scene.render.use_motion_blur = True
+    blurred = addon.render_image(scene)
+    stats = addon.last_frame_stats()
+    assert stats["camera_effects"]["moving_objects"] == 1
+    assert stats["draw_order_moved"]["lit_objects"] == 0
+    rule(SNAPSHOT)
+    assert np.array_equal(addon.render_image(scene), blurred)
