@@ -23,7 +23,7 @@ class FramePlan:
     full_samples: list = field(default_factory=list)  # why an effect needs every pixel shaded per sample (a jitter of its own)
     filler_textures: dict = field(default_factory=dict)  # per-material textures a filler made (its cache's), by key
     samples: int = 1  # the frame's render samples (a dithered shadow is drawn again for each of several)
-    draw_order: dict = field(default_factory=dict)  # surface pass -> objects it draws out of the snapshot's order
+    draw_order: dict = field(default_factory=dict)  # surface pass -> objects it moved, its shader binds
     warnings: list = field(default_factory=list)
 
     def shadow_slot(self, light) -> int:

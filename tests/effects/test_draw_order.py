@@ -25,13 +25,13 @@ RED, GREEN = (1.0, 0.0, 0.0, 1.0), (0.0, 1.0, 0.0, 1.0)
 @pytest.fixture
 def rule():
     """Sets draw_order's module switches for one test; puts them back after it."""
-    kept = draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS
+    kept = draw_order.DRAW_ORDER, draw_order.INTERLEAVE_UP_TO
 
-    def use(name: str, across: bool = False) -> None:
-        draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS = name, across
+    def use(name: str, interleave_up_to: int = kept[1]) -> None:
+        draw_order.DRAW_ORDER, draw_order.INTERLEAVE_UP_TO = name, interleave_up_to
 
     yield use
-    draw_order.DRAW_ORDER, draw_order.ACROSS_VARIANTS = kept
+    draw_order.DRAW_ORDER, draw_order.INTERLEAVE_UP_TO = kept
 
 
 def sequence(ranges, rule_name=FRONT_TO_BACK) -> list:
@@ -89,7 +89,8 @@ def order_scene(scene, second_made_first: bool = False):
     """A perspective camera at y = -8 looking along +Y. 'First' (red) and 'Second' (green) share the quad
     SHARED bit for bit (equal depths: the first drawn stays); Second also has a quad nearer the camera, so
     drawing the nearest first would draw Second first. Behind them a row of spheres made farthest first
-    (one mirrored, one cel shaded), and a long bar from behind the camera to beside the quad."""
+    (one mirrored with a rim light, one cel shaded), and a long bar from behind the camera to beside the
+    quad."""
     data = bpy.data.cameras.new("OrderCamera")
     data.clip_start, data.clip_end = 0.1, 100.0
     camera = link(scene, "OrderCamera", data)
@@ -106,6 +107,7 @@ def order_scene(scene, second_made_first: bool = False):
         ob.location = (-1.0 + 0.7 * i, 14.0 - 3.0 * i, -0.2 * i)
         if i == 1:
             ob.scale = (-1.0, 1.0, 1.0)  # mirrored: its faces' winding reversed
+            ob.shaderdemo.rim.enabled = True  # a variant of its own
         if i == 2:
             ob.shaderdemo.shading_model = "CEL"
     bar = quad(scene, "Bar", -0.3, 0.3, -12.0, 6.0, 0.0, (0.2, 0.4, 1.0, 1.0))
@@ -118,19 +120,22 @@ def test_every_rule_draws_the_snapshot_order_image(addon, scene, rule):
     order_scene(scene)
     sun(scene, "Sun", (1.0, 1.0, 1.0), (0.3, -1.0, 0.6))
     images, moved = {}, {}
-    for name, across in ((SNAPSHOT, False), (FRONT_TO_BACK, False), (BACK_TO_FRONT, False), (FRONT_TO_BACK, True)):
-        rule(name, across)
-        images[name, across] = addon.render_image(scene)
+    for name, interleave in ((SNAPSHOT, 0), (FRONT_TO_BACK, 0), (BACK_TO_FRONT, 0), (FRONT_TO_BACK, 64)):
+        rule(name, interleave)  # 0: each variant's group ordered within itself; 64: across the variants
+        images[name, interleave] = addon.render_image(scene)
         stats = addon.last_frame_stats()
         assert stats["draw_order"] == name
-        moved[name, across] = stats["draw_order_moved"]
+        moved[name, interleave] = stats["draw_order_passes"]
     for key, image in images.items():
-        assert np.array_equal(image, images[SNAPSHOT, False]), key
-    assert moved[SNAPSHOT, False] == {"lit_objects": 0, "cel_objects": 0}
-    assert moved[FRONT_TO_BACK, False]["lit_objects"] >= 3  # the three lit spheres, nearest first
-    assert moved[FRONT_TO_BACK, True]["lit_objects"] >= 3
-    assert moved[BACK_TO_FRONT, False]["cel_objects"] == 0  # one cel object: nothing to move
-    image = images[SNAPSHOT, False]
+        assert np.array_equal(image, images[SNAPSHOT, 0]), key
+    lit, cel = ({key: passes[name] for key, passes in moved.items()} for name in ("lit_objects", "cel_objects"))
+    assert lit[SNAPSHOT, 0] == {"moved": 0, "shader_binds": 2} and cel[SNAPSHOT, 0] == {"moved": 0, "shader_binds": 1}
+    # the rim sphere's variant is drawn after the others' group, or (across the variants) between the
+    # spheres nearer and farther than it: one bind more
+    assert lit[FRONT_TO_BACK, 0] == {"moved": 3, "shader_binds": 2}  # Row3 and the bar before Row0
+    assert lit[FRONT_TO_BACK, 64] == {"moved": 4, "shader_binds": 3}  # ... and Row1 before Row0 too
+    assert lit[BACK_TO_FRONT, 0]["moved"] >= 2 and cel[BACK_TO_FRONT, 0]["moved"] == 0  # one cel object
+    image = images[SNAPSHOT, 0]
     shared = image[26:38, 28:36]  # inside SHARED on screen
     assert np.abs(shared - RED).max() <= 1e-6  # the first drawn stays: Second would cover it if drawn first
     assert np.any(np.all(np.abs(image - GREEN) <= 1e-6, axis=-1))  # Second's nearer quad is drawn
@@ -162,7 +167,7 @@ def test_planes_closer_than_float32_keep_their_order_those_apart_are_moved(addon
         apart = (end / (end - start)) * (start / distance - start / (distance + gap))  # window depths, float64
         rule(FRONT_TO_BACK)
         sorted_image = addon.render_image(scene)
-        moved = addon.last_frame_stats()["draw_order_moved"]["lit_objects"]
+        moved = addon.last_frame_stats()["draw_order_passes"]["lit_objects"]["moved"]
         if depth_cases.separation_in_ulps(case) < 0.5:
             rule(SNAPSHOT)
             assert np.array_equal(sorted_image, addon.render_image(scene)), depth_cases.key(case)
@@ -195,11 +200,11 @@ def test_an_object_moving_across_the_shutter_keeps_its_place(addon, scene, rule)
     scene.shaderdemo.sampling.render_samples = 4
     rule(FRONT_TO_BACK)
     addon.render_image(scene)
-    assert addon.last_frame_stats()["draw_order_moved"]["lit_objects"] == 2  # near, mover, far
+    assert addon.last_frame_stats()["draw_order_passes"]["lit_objects"]["moved"] == 2  # near, mover, far
     scene.render.use_motion_blur = True
     blurred = addon.render_image(scene)
     stats = addon.last_frame_stats()
     assert stats["camera_effects"]["moving_objects"] == 1
-    assert stats["draw_order_moved"]["lit_objects"] == 0
+    assert stats["draw_order_passes"]["lit_objects"]["moved"] == 0
     rule(SNAPSHOT)
     assert np.array_equal(addon.render_image(scene), blurred)

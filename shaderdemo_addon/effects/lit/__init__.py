@@ -69,8 +69,8 @@ def variant_groups(family: SurfaceFamily, snapshot, plan, objects) -> list[tuple
 def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> RenderPass:
     """A pass drawing `objects`; it also writes the normals and light targets when a screen outline
     or the inspector needs them, and reads the frame's shadow maps when there are any."""
-    groups, plan.draw_order[name] = draw_order.ordered_groups(variant_groups(family, snapshot, plan, objects),
-                                                              snapshot, plan)
+    groups, moved = draw_order.ordered_groups(variant_groups(family, snapshot, plan, objects), snapshot, plan)
+    plan.draw_order[name] = {"moved": moved, "shader_binds": len(groups)}
     extra = extra_targets(plan)
     plan.warnings.extend(missing_attribute_warnings(objects))
     plan.warnings.extend(lost_highlight_warnings(objects, snapshot.local_lights))
@@ -126,9 +126,9 @@ def lost_highlight_warnings(objects, local_lights) -> list[str]:
 
 
 def frame_stats(snapshot, plan) -> dict:
-    """draw_order: the surface passes' rule (draw_order.py); draw_order_moved: per pass, how many objects
-    it drew elsewhere than in the snapshot's order of their variant's group."""
-    return {"draw_order": draw_order.DRAW_ORDER, "draw_order_moved": dict(plan.draw_order)}
+    """draw_order: the surface passes' rule (draw_order.py); draw_order_passes: per pass, the objects it
+    drew elsewhere than the snapshot's order grouped by variant had them, and its shader binds."""
+    return {"draw_order": draw_order.DRAW_ORDER, "draw_order_passes": dict(plan.draw_order)}
 
 
 def passes(snapshot, plan, graph) -> list[RenderPass]:

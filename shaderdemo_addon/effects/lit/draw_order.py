@@ -23,14 +23,13 @@ import heapq
 
 import numpy as np
 
-from ...scene.light_reach import world_corners
-
 FRONT_TO_BACK, BACK_TO_FRONT, SNAPSHOT = "front_to_back", "back_to_front", "snapshot"
 # The rule the surface passes use (benchmarks/bench_draw_order.py compares them; every one draws the same image).
 DRAW_ORDER = FRONT_TO_BACK
-# Whether objects of different shader variants may interleave (more shader binds) or each variant's group
-# is ordered within itself, the groups in their order (measured: docs/benchmarks.md, "Draw order").
-ACROSS_VARIANTS = False
+# A pass of at most this many objects orders them across its shader variants (a shader bind wherever the
+# variant changes); a larger one orders each variant's group within itself, the groups in their
+# order (their objects stay together, a bind each). Measured: docs/benchmarks.md, "Draw order".
+INTERLEAVE_UP_TO = 64
 # Window-depth distance under which two ranges may share a float32 depth: 64 float32 steps below 1. The GPU
 # computes a depth as z / w in -1..1 mapped to 0..1, so its error is a few steps of 1 at any depth.
 DEPTH_MARGIN = 2.0 ** -18
@@ -44,7 +43,7 @@ def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
     if DRAW_ORDER == SNAPSHOT or len(sequence) < 2:
         return groups, 0
     low, high = depth_ranges([ob for _, ob in sequence], snapshot, plan)
-    if ACROSS_VARIANTS:
+    if len(sequence) <= INTERLEAVE_UP_TO:
         order = draw_sequence(low, high, DRAW_ORDER)
         runs: list = []
         for variant, ob in (sequence[i] for i in order):
@@ -75,11 +74,19 @@ def depth_ranges(objects, snapshot, plan) -> tuple[np.ndarray, np.ndarray]:
     if plan.samples > 1 and motion is not None and motion.camera is not None \
             or np.any(projection[2:, :2] != 0.0):
         return np.zeros(count), np.ones(count)
-    view = np.asarray(camera.view, dtype=np.float64)
-    z = world_corners(objects) @ view[2, :3] + view[2, 3]  # (N, 8) view z, negative in front
-    low, high = window_depth(z.max(axis=1), projection), window_depth(z.min(axis=1), projection)
-    moving = np.array([ob.index in plan.changing and ob.motion is not None for ob in objects], dtype=bool)
-    return np.where(moving, 0.0, low), np.where(moving, 1.0, high)
+    bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64).reshape(-1, 2, 3)
+    reach = np.array([o.vertex_reach for o in objects], dtype=np.float64).reshape(-1, 3)
+    models = np.array([o.model for o in objects], dtype=np.float64).reshape(-1, 4, 4)
+    # view z is affine in object space: its row through the model, over the box's centre and half sizes
+    row = np.einsum("j,njk->nk", np.asarray(camera.view, dtype=np.float64)[2], models)
+    centre, half = bounds.mean(axis=1), (bounds[:, 1] - bounds[:, 0]) / 2.0 + reach
+    z = (row[:, :3] * centre).sum(axis=1) + row[:, 3]
+    spread = (np.abs(row[:, :3]) * half).sum(axis=1)
+    low, high = window_depth(z + spread, projection), window_depth(z - spread, projection)  # view z < 0 in front
+    if plan.changing:
+        moving = np.array([ob.index in plan.changing and ob.motion is not None for ob in objects], dtype=bool)
+        low, high = np.where(moving, 0.0, low), np.where(moving, 1.0, high)
+    return low, high
 
 
 def window_depth(z: np.ndarray, projection: np.ndarray) -> np.ndarray:
@@ -102,17 +109,18 @@ def draw_sequence(low: np.ndarray, high: np.ndarray, rule: str = FRONT_TO_BACK) 
         return np.arange(count)
     by_low = np.argsort(low, kind="stable")
     reach = np.maximum.accumulate(high[by_low])
-    starts = np.flatnonzero(low[by_low][1:] > reach[:-1] + DEPTH_MARGIN) + 1
-    clusters = [np.sort(c) for c in np.split(by_low, starts)]
-    key = low if rule == FRONT_TO_BACK else -high
+    cluster = np.empty(count, dtype=np.intp)
+    cluster[by_low] = np.cumsum(np.concatenate([[0], low[by_low][1:] > reach[:-1] + DEPTH_MARGIN]))
     if rule != FRONT_TO_BACK:
-        clusters.reverse()
-    out = []
-    for members in clusters:
-        if 1 < len(members) <= MAX_CLUSTER:
-            members = members[_linear_extension(low[members], high[members], key[members])]
-        out.append(members)
-    return np.concatenate(out)
+        cluster = cluster.max() - cluster
+    order = np.lexsort((np.arange(count), cluster))  # the clusters nearest first, each in its own order
+    sizes = np.bincount(cluster)
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    key = low if rule == FRONT_TO_BACK else -high
+    for c in np.flatnonzero((sizes > 2) & (sizes <= MAX_CLUSTER)):  # two that meet keep their order
+        part = order[starts[c]:starts[c] + sizes[c]]
+        order[starts[c]:starts[c] + sizes[c]] = part[_linear_extension(low[part], high[part], key[part])]
+    return order
 
 
 def _linear_extension(low: np.ndarray, high: np.ndarray, key: np.ndarray) -> np.ndarray:
