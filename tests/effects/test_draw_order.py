@@ -3,7 +3,8 @@ depth ranges (apart: nearest first; closer than the margin, chained through a fl
 too large: the order they had); and images that it leaves as the snapshot's order draws them, to the
 bit: coplanar surfaces (the first drawn stays, where drawing the nearer first would show the other),
 an object straddling the camera plane, a mirrored instance, cel and lit passes, the depth-precision
-sweep's planes closer than float32 can tell, an object that moves across the shutter; and the stats
+sweep's planes closer than float32 can tell, a waved surface, an object or a camera that moves across
+the shutter; and the stats
 that say which rule ran and how many objects it moved."""
 
 from __future__ import annotations
@@ -208,3 +209,34 @@ def test_an_object_moving_across_the_shutter_keeps_its_place(addon, scene, rule)
     assert stats["draw_order_passes"]["lit_objects"]["moved"] == 0
     rule(SNAPSHOT)
     assert np.array_equal(addon.render_image(scene), blurred)
+    mover.animation_data_clear()  # now the camera moves: every object keeps its order
+    for frame, y in ((1, -0.5), (3, 0.5)):
+        camera.location.y = y
+        camera.keyframe_insert("location", index=1, frame=frame)
+    scene.frame_set(2)
+    rule(FRONT_TO_BACK)
+    addon.render_image(scene)
+    stats = addon.last_frame_stats()
+    assert stats["camera_effects"]["camera_moves"] and stats["camera_effects"]["moving_objects"] == 0
+    assert stats["draw_order_passes"]["lit_objects"]["moved"] == 0
+
+
+def test_a_waved_surface_reaches_as_far_as_its_height(addon, scene, rule):
+    """A plane made first under a box: flat, the box (nearer, apart) is drawn first; waved 0.6 high, its
+    range reaches the box's and the two keep their order. The images are the snapshot order's."""
+    data = bpy.data.cameras.new("WaveOrder")
+    data.type, data.ortho_scale, data.clip_start, data.clip_end = "ORTHO", 6.0, 0.1, 20.0
+    camera = link(scene, "WaveOrder", data)
+    camera.location = (0.0, 0.0, 10.0)
+    scene.camera = camera
+    scene.render.resolution_x = scene.render.resolution_y = 32
+    plane = quad(scene, "Waved", -2.0, 2.0, -2.0, 2.0, 0.0, RED)
+    box = sphere(scene, "Above", radius=0.4, segments=12, rings=6, color=GREEN)
+    box.location = (0.5, 0.5, 1.0)  # its bounds from 0.6 up
+    for height, moved in ((0.0, 2), (0.6, 0)):
+        plane.shaderdemo.wave.enabled, plane.shaderdemo.wave.height = height > 0.0, height
+        rule(FRONT_TO_BACK)
+        image = addon.render_image(scene)
+        assert addon.last_frame_stats()["draw_order_passes"]["lit_objects"]["moved"] == moved, height
+        rule(SNAPSHOT)
+        assert np.array_equal(addon.render_image(scene), image)

@@ -14,7 +14,10 @@ nearest point, the centre or the farthest point of their ranges would all pick t
 Once a frame, from the snapshot's bounds and camera: the jitter, a thin lens's eye and its sheared
 frustum leave every point's view depth as it was, so every sample draws in the same order; an object
 that moves across the shutter (motion blur) is taken to reach every depth, and a camera that moves
-makes every object keep its order.
+makes every object keep its order. The other depth-tested draws keep the snapshot's order: the holdouts
+and the outline hulls shade a flat colour (nothing to skip), the render passes' second draw of the
+surfaces finds the depth complete (every hidden fragment fails already), and Blended objects go back to
+front (effects/blended).
 """
 
 from __future__ import annotations
