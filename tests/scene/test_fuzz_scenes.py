@@ -167,13 +167,14 @@ def test_random_scenes_render_finite_frames_that_name_every_bad_value(addon, dat
         warnings = "\n".join(stats["warnings"])
         skipped_lights = {i["owner"] for i in stats["invalid_values"] if i["outcome"].endswith("not used")}
         skipped = {note["object"]: note["reason"] for note in stats["skipped"]}
-        for name in not_finite_transforms:  # named as a skipped object, its materials not read
+        for name in not_finite_transforms:  # named as a skipped object, its settings and materials not read
             assert skipped.get(name) == "transform is not finite", stats["skipped"]
+        skipped_objects = {f"object '{name}'" for name in not_finite_transforms}
         for owner, name in expected:
             if owner in skipped_lights:  # a light whose value skips it is checked no further
                 continue
-            if materials_of.get(owner) in not_finite_transforms:
-                continue
+            if materials_of.get(owner) in not_finite_transforms or owner in skipped_objects:
+                continue  # a skipped object's settings and materials are not read
             assert (owner, name) in flagged, (owner, name, stats["warnings"])
             assert f"{owner}: {name} = " in warnings
         for owner in skipped_lights:
