@@ -74,7 +74,7 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
         data[16:20] = [*camera.towards_viewer[:3], 0.0]
     else:
         data[16:20] = [*camera.position[:3], 1.0]
-    data[20:24] = [*finite_color(ambient[:3]), 1.0]
+    data[20:24] = [*finite_color(ambient[:3]), 0.0]  # w: the sample's turn (with_view_projection), sample 0's
     if world is not None:
         coefficients = np.clip(np.nan_to_num(np.asarray(world.diffuse, dtype=np.float64)), -MAX_LIGHT_VALUE,
                                MAX_LIGHT_VALUE)
@@ -124,13 +124,15 @@ def pack_frame_data(camera, ambient, suns, local_lights, saturate: bool, shadows
     return data.tobytes()
 
 
-def with_view_projection(raw: bytes, view_projection, camera_position=None) -> bytes:
-    """FrameData bytes `raw` with another camera view_projection (a sample's jitter, lens point and time)
-    and, given, its camera_position (the eye, or an orthographic view's direction towards the viewer)."""
+def with_view_projection(raw: bytes, view_projection, camera_position=None, turn: float = 0.0) -> bytes:
+    """FrameData bytes `raw` with another camera view_projection (a sample's jitter, lens point and time),
+    given, its camera_position (the eye, or an orthographic view's direction towards the viewer), and the
+    sample's dither turn (ambient.w: effects/sampling sample_turn)."""
     data = np.frombuffer(raw, np.float32).copy()
     data[VIEW_PROJECTION] = column_major(view_projection)
     if camera_position is not None:
         data[16:19] = np.asarray(camera_position, dtype=np.float64)[:3]
+    data[23] = turn
     return data.tobytes()
 
 

@@ -33,7 +33,7 @@ from ..draw.frame_graph import (FRAME, RESOLVE, SAMPLE, SCENE_COLOR, SCENE_DEPTH
                                 SampleCamera, TexturePool)
 from ..draw.fullscreen import draw_fullscreen_into
 from ..draw.pass_outputs import AVERAGE, FIRST
-from ..effects.sampling import sample_offsets
+from ..effects.sampling import sample_offsets, sample_turn
 from ..scene.snapshot import all_objects
 from . import sparse_samples
 from .sample_cameras import FrameSamples, sample_view
@@ -147,7 +147,8 @@ def draw_samples(graph: FrameGraph, ctx: FrameContext, pool: TexturePool, clear_
         ctx.sample = sample.camera
         view_projection = sample.camera.view_projection
         eye = sample.eye if varying.varies else None  # (the frame's own, already packed, otherwise)
-        ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection, eye)),
+        ctx.resources = replace(ctx.resources, frame_ubo=uniform_buffer(with_view_projection(raw, view_projection, eye,
+                                                                                         sample_turn(index))),
                                 object_ubos=object_uniform_buffers(objects, view_projection,
                                                                    ctx.resources.object_effect_blocks,
                                                                    ctx.snapshot.values.passes.light_groups,

@@ -182,7 +182,7 @@ def test_the_inspector_colours_the_cascades_and_shows_each_map(addon, scene, tea
     red = (floor_rows[:, 0] > 1.5 * floor_rows[:, 1]) & (floor_rows[:, 0] > 1.5 * floor_rows[:, 2])
     assert red[-5:].all()  # the floor nearest the camera: cascade 0
     hues = {tuple(np.round(p[:3] / max(p[:3].max(), 1e-6), 1)) for p in tinted[5:HEIGHT // 2, :].reshape(-1, 4)}
-    assert len(hues) > 4  # farther cascades and blends in other colours
+    assert len(hues) >= 3  # farther cascades in their colours (a band is dithered between two: no blend hues)
     assert np.abs(tinted - final).max() > 0.2
     scene.shaderdemo.inspector.stage = "SHADOW_MAP"
     sun_atlas = addon.render_image(scene, 64, 64)

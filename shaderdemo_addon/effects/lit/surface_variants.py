@@ -47,7 +47,7 @@ class ShadowKey:
     count: int = 0
     filter: int = 0  # a shadows.FILTER_CODES code (one scene setting)
     cascaded: int = 0  # a bit per slot whose map takes the cascade path
-    blend_bands: bool = False  # the second lookup in cascade bands, only when there are bands
+    blend_bands: bool = False  # the cascade bands' dither, only when there are bands
     cube: int = 0  # a bit per slot whose map is a point light's six faces
     soft: int = 0  # a bit per slot whose light has a size (soft shadows: effects/shadows ShadowMap.soft)
 

@@ -23,6 +23,15 @@ import numpy as np
 
 from ...draw.fullscreen import fullscreen_shader_info
 
+GOLDEN = 0.6180339887  # a dither's turn per sample: any N consecutive samples spread their thresholds evenly
+
+
+def sample_turn(index: int) -> float:
+    """Sample `index`'s turn in [0, 1): what per-pixel dithers (a Dithered material's shadow, a cascade
+    band's choice) add to their threshold, so that their samples average to what they dither."""
+    return (index * GOLDEN) % 1.0
+
+
 # render/sparse_samples.py's rule: a second difference of depth beyond this fraction of the first
 # differences is a coverage edge or crease; of colour beyond this (any channel, linear) a shading edge
 SPARSE_DEPTH_RELATIVE, SPARSE_DEPTH_FLOOR, SPARSE_COLOR_CURVATURE = 0.25, 1e-6, 0.01

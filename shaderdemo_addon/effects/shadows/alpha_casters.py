@@ -12,8 +12,7 @@ import gpu
 
 from ...draw.frame_data import object_vertex_glsl, scene_shader_info
 from ...core.glsl_source import load_glsl
-
-GOLDEN = 0.6180339887  # the dither's turn per sample: any N samples spread their thresholds evenly
+from ..sampling import sample_turn
 
 
 def build_shader() -> gpu.types.GPUShaderCreateInfo:
@@ -61,5 +60,5 @@ def bind(ctx, look, light_view_projection, sample: int):
     shader.bind()
     shader.uniform_float("light_view_projection", light_view_projection)
     set_material_uniforms(shader, look, ctx.resources)
-    shader.uniform_float("alpha_seed", (sample * GOLDEN) % 1.0)
+    shader.uniform_float("alpha_seed", sample_turn(sample))
     return shader

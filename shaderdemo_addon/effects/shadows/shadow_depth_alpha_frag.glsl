@@ -12,7 +12,7 @@ void main()
   }
   alpha = clamp(alpha, 0.0, 1.0);
   bool clipped = ((material_mode >> 6) & 3) == MATERIAL_ALPHA_CLIP;
-  if (clipped ? alpha < emission.w : alpha <= fract(alpha_hash(gl_FragCoord.xy) + alpha_seed)) {
+  if (clipped ? alpha < emission.w : alpha <= fract(pixel_hash(gl_FragCoord.xy) + alpha_seed)) {
     discard;
   }
 }

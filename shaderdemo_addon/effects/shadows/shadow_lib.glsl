@@ -1,3 +1,4 @@
+#include "common_lib.glsl"
 /* Shadow-map lookups, compared in GLSL (a SHADOW_2D sampler does not compare on llvmpipe).
  * Compiled in only when the frame has shadow maps: SHADOW_COUNT (1..MAX_SHADOWS) maps, each
  * read through its own sampler with a compile-time index (llvmpipe runs every branch, so a
@@ -45,27 +46,30 @@ float shadow_view_distance(ShadowData s, vec3 world_position)
   return dot(s.view.xyz, world_position) + s.view.w;
 }
 
-/* How much of each cascade (x..w: 0..3) a point's shadow comes from: one, or two in a blend band;
- * none beyond the last one. A single map (a spot's, or a sun's without cascades) is cascade 0. */
-vec4 shadow_cascade_weights(ShadowData s, vec3 world_position)
+/* The cascade a point's shadow is read from (0..3; -1 beyond the last one: past every receiver the
+ * camera sees). In a blend band at a cascade's far end, the next one for a share t of the pixels (t
+ * rising across the band), a dither turned each render sample (frame.ambient.w), so the samples average
+ * to the blend of the two with one lookup a pixel: llvmpipe runs both sides of a branch, so a blend of
+ * two lookups cost every pixel the second one, band or not (docs/benchmarks.md, Sun cascades). A single
+ * map (a spot's, or a sun's without cascades) is cascade 0. */
+int shadow_cascade_choice(ShadowData s, vec3 world_position)
 {
-  vec4 weights = vec4(0.0);
   if (s.info.y < 1.5) {
-    weights.x = 1.0;
-    return weights;
+    return 0;
   }
   float distance = shadow_view_distance(s, world_position);
   int c = shadow_cascade_index(s, distance);
   if (distance > s.splits[c]) {
-    return weights;
+    return -1;
   }
-  float band = s.blend[c];
-  float t = (band > 0.0) ? clamp((distance - (s.splits[c] - band)) / band, 0.0, 1.0) : 0.0;
-  weights[c] = 1.0 - t;
-  if (t > 0.0) {
-    weights[c + 1] = t;
+#ifdef SHADOW_BLEND_BANDS /* compile-time: no band test where there are no bands */
+  float band = s.blend[c]; /* 0 for the last cascade */
+  if (band > 0.0 && distance > s.splits[c] - band) {
+    float t = (distance - (s.splits[c] - band)) / band;
+    c += (fract(pixel_hash(gl_FragCoord.xy) + frame.ambient.w) < t) ? 1 : 0;
   }
-  return weights;
+#endif
+  return c;
 }
 
 #ifdef SHADOW_COUNT
@@ -295,36 +299,26 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
   if (!cascaded) {
     return shadow_single_lookup(map, s, world_position, normal, sin_theta, tan_theta, soft);
   }
-  /* the sun's cascade for the point's view distance; in a blend band, faded into the next one */
-  float distance = shadow_view_distance(s, world_position);
-  int c = shadow_cascade_index(s, distance);
-  if (distance > s.splits[c]) {
+  int c = shadow_cascade_choice(s, world_position); /* in a blend band, dithered into the next one */
+  if (c < 0) {
     return 1.0; /* beyond the last cascade: past every receiver the camera sees */
   }
   vec3 light_position = mat3(s.light_view) * world_position + s.light_view[3].xyz;
   vec3 light_normal = mat3(s.light_view) * normal;
-  float lit = shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta, soft);
-#  ifdef SHADOW_BLEND_BANDS /* compile-time: llvmpipe runs the band's lookup for every pixel, band or not */
-  float band = s.blend[c]; /* 0 for the last cascade */
-  if (band > 0.0 && distance > s.splits[c] - band) {
-    float t = (distance - (s.splits[c] - band)) / band;
-    lit = mix(lit, shadow_cascade_lookup(map, s, c + 1, light_position, light_normal, sin_theta, tan_theta, soft),
-              t);
-  }
-#  endif
-  return lit;
+  return shadow_cascade_lookup(map, s, c, light_position, light_normal, sin_theta, tan_theta, soft);
 }
 #endif
 
 #ifdef WRITE_CASCADE
-/* The pass inspector's cascade view: the shaded value as grey, tinted by the cascade(s) of the
- * first sun's map (red, green, blue, yellow; white: no cascade covers the point). */
+/* The pass inspector's cascade view: the shaded value as grey, tinted by the cascade the first sun's map
+ * is read from (red, green, blue, yellow; white: no cascade covers the point): the bands' dither shows,
+ * and averages over the render samples to the blend. */
 vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
 {
-  vec4 w = shadow_cascade_weights(frame.shadows[SHADOW_CASCADE_SLOT], world_position);
-  float covered = w.x + w.y + w.z + w.w;
-  vec3 tint = w.x * vec3(1.0, 0.25, 0.2) + w.y * vec3(0.25, 0.9, 0.25) + w.z * vec3(0.25, 0.45, 1.0) +
-              w.w * vec3(1.0, 0.85, 0.2) + (1.0 - covered) * vec3(1.0);
+  int c = shadow_cascade_choice(frame.shadows[SHADOW_CASCADE_SLOT], world_position);
+  vec3 tint = (c == 0) ? vec3(1.0, 0.25, 0.2) :
+              (c == 1) ? vec3(0.25, 0.9, 0.25) :
+              (c == 2) ? vec3(0.25, 0.45, 1.0) : (c == 3) ? vec3(1.0, 0.85, 0.2) : vec3(1.0);
   float grey = clamp(dot(shaded, vec3(0.2126, 0.7152, 0.0722)), 0.0, 1.0);
   return tint * (0.25 + 0.75 * grey);
 }

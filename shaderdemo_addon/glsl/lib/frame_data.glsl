@@ -50,7 +50,8 @@ struct ShadowData {
 struct FrameData {
   mat4 view_projection;
   vec4 camera_position;  /* xyz: eye (perspective) or unit vector towards the viewer (ortho); w: 1 or 0 */
-  vec4 ambient;          /* rgb: ambient floor (the World's diffuse light's constant term) */
+  vec4 ambient;          /* rgb: ambient floor (the World's diffuse light's constant term); w: the render
+                          * sample's turn in [0, 1), which dithers step by (effects/sampling sample_turn) */
   ivec4 counts;          /* x: suns, y: saturate (1) or HDR (0), z: local lights, w: the World's light group (-1 none) */
   SunLight suns[MAX_SUNS];
   LocalLight local_lights[MAX_LOCAL_LIGHTS];

@@ -2,6 +2,7 @@
  * them: the material_mode bits, its image, the dithered-alpha threshold. Needs the `material_mode`
  * push constant and the `base_texture` sampler (effects/lit/material_uniforms.py sets both). */
 
+#include "common_lib.glsl"
 #include "image_lib.glsl"
 
 /* material_mode, packed by effects/lit/material_uniforms.py: bits 0-1 the colour source
@@ -27,8 +28,3 @@ vec4 image_color(vec2 uv)
   return image_lookup(base_texture, uv, (material_mode >> 2) & 3, ((material_mode >> 4) & 1) != 0);
 }
 
-/* A stable per-pixel threshold in [0, 1) for dithered (hashed) alpha. */
-float alpha_hash(vec2 pixel)
-{
-  return fract(52.9829189 * fract(dot(pixel, vec2(0.06711056, 0.00583715))));
-}

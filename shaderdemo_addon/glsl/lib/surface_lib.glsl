@@ -57,7 +57,7 @@ void surface_alpha_test(float alpha)
 #ifndef SURFACE_NO_ALPHA_TEST /* compiled out where no material of the object may discard (surface_variants.py) */
   int mode = material_alpha_mode();
   if ((mode == MATERIAL_ALPHA_CLIP && alpha < emission.w) ||
-      (mode == MATERIAL_ALPHA_HASHED && alpha <= alpha_hash(gl_FragCoord.xy)))
+      (mode == MATERIAL_ALPHA_HASHED && alpha <= pixel_hash(gl_FragCoord.xy)))
   {
     discard;
   }
