@@ -229,3 +229,31 @@ def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
     addon.render_image(scene, 64, 48)
     labels = drawn_labels(ui.VIEW3D_PT_shaderdemo_stats, scene)
     assert f"{key.name}: 4 cascades, 2048 x 2048, re-used" in labels
+
+
+def test_a_far_plane_at_infinity_keeps_the_sun_shadow(addon, scene):
+    """Clip Start 1e-6 with Clip End 100 puts the far plane at infinity in Blender's float32 projection:
+    the cascades end at the farthest receiver instead (the sun cast no shadow, silently, before) and
+    split the view as with Clip Start 0.1; no RuntimeWarning on the way."""
+    import warnings
+
+    box = cube(scene, size=1.0)
+    box.location = (0.0, 0.0, 0.5)
+    from helpers.scenes import floor
+    floor(scene, half=5.0)
+    sun(scene, "Key", (1, 1, 1), (0.6, 0.3, 1.0), 0.8, shadow=True)
+    camera = bpy.data.objects.new("FarCamera", bpy.data.cameras.new("FarCamera"))
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    camera.location, camera.rotation_euler = (0.0, -6.0, 4.0), (np.radians(55.0), 0.0, 0.0)
+    splits = {}
+    for start in (0.1, 1e-6):
+        camera.data.clip_start, camera.data.clip_end = start, 100.0
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            image = addon.render_image(scene, 64, 48)
+        assert np.isfinite(image).all()
+        maps = addon.last_frame_stats()["shadow_maps"]
+        assert len(maps) == 1 and len(maps[0]["cascades"]) == 4, start
+        splits[start] = [(c["from"], c["to"]) for c in maps[0]["cascades"]]
+    assert np.allclose(splits[1e-6], splits[0.1], rtol=1e-6)

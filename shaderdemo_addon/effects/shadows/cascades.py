@@ -46,20 +46,25 @@ class CascadeFit:
 
 
 def camera_depth_range(projection: np.ndarray) -> tuple[float, float]:
-    """View distances (-z in view space) of the near and far clip planes of a projection."""
+    """View distances (-z in view space) of the near and far clip planes of a projection; the far one
+    infinite where the projection puts it there (a Clip Start 1e-6 of a Clip End of 100 is one in
+    float32, as Blender makes the matrix)."""
     inverse = np.linalg.inv(projection)
-    ends = np.array([[0.0, 0.0, -1.0, 1.0], [0.0, 0.0, 1.0, 1.0]]) @ inverse.T
-    return tuple(float(-e[2] / e[3]) for e in ends)
+    near, far = np.array([[0.0, 0.0, -1.0, 1.0], [0.0, 0.0, 1.0, 1.0]]) @ inverse.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        far_distance = -far[2] / far[3]
+    return float(-near[2] / near[3]), float(far_distance) if far_distance > 0 and np.isfinite(far_distance) else math.inf
 
 
 def frustum_slice(camera, start: float, end: float) -> np.ndarray:
     """(8, 3) world corners of the part of the camera's frustum between view distances start and end
     (corner 4 ix + 2 iy + iz: ix, iy the NDC side, iz 0 at `start`)."""
     inverse = np.linalg.inv(camera.projection)
-    ndc = np.array([[x, y, z, 1.0] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
+    # the four corner lines through the near plane and NDC depth 0 (finite even when the far plane is not)
+    ndc = np.array([[x, y, z, 1.0] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 0.0)])
     view = ndc @ inverse.T
     view = view[:, :3] / view[:, 3:]
-    near_points, far_points = view[0::2], view[1::2]  # the four corner lines, at the clip planes
+    near_points, far_points = view[0::2], view[1::2]
     near_depth, far_depth = -near_points[:, 2:], -far_points[:, 2:]
     span = np.where(np.abs(far_depth - near_depth) > 1e-30, far_depth - near_depth, 1e-30)
     corners = np.empty((8, 3))
@@ -192,6 +197,8 @@ def visible_range(camera, receiver_boxes: np.ndarray, max_distance: float = 0.0)
     near, far = camera_depth_range(camera.projection)
     if max_distance > 0.0:
         far = min(far, max_distance)
+    if not np.isfinite(far) and len(receiver_boxes):  # a far plane at infinity: the farthest receiver's corner
+        far = max(float(view_distance(camera, receiver_boxes.reshape(-1, 3)).max()), near) * 1.01 + 1e-6
     if not (far > near):
         return None
     points = clip_boxes(frustum_slice(camera, near, far), receiver_boxes)
