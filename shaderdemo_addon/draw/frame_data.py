@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..core.glsl_source import glsl_define, load_glsl
@@ -13,6 +15,9 @@ MAX_SUNS = glsl_define("frame_data.glsl", "MAX_SUNS")
 MAX_LOCAL_LIGHTS = glsl_define("frame_data.glsl", "MAX_LOCAL_LIGHTS")
 MAX_SHADOWS = glsl_define("frame_data.glsl", "MAX_SHADOWS")
 MAX_CASCADES = glsl_define("frame_data.glsl", "MAX_CASCADES")
+# One uniform buffer of object blocks: GL's guaranteed MAX_UNIFORM_BLOCK_SIZE (llvmpipe's is 65536; measured
+# both: docs/benchmarks.md, "Instances")
+OBJECT_CHUNK_BYTES = 16384
 # Largest light colour x strength we upload: keeps every sum finite in float32.
 MAX_LIGHT_VALUE = 1.0e6
 
@@ -156,15 +161,18 @@ def pack_object_data(model, normal_matrix, view_projection=None, pass_data=(0.0,
 
 def scene_shader_info(defines=(), frame: bool = True, fillers=None):
     """shader_info(defines) with the scene's uniform blocks: FrameData `frame` at slot 0 (frame=False:
-    its types only, for shaders that read no frame data) and ObjectData `object_data` at slot 1, with
-    the object effects' members; and the calls of `fillers`' slots (None: every vertex-slot filler,
-    for the object shaders that are not surface variants: hulls, edges, shadow casters)."""
+    its types only, for shaders that read no frame data) and a chunk of ObjectData blocks `object_chunk`
+    at slot 1 (read as `object_data`: frame_data.glsl), with the object effects' members; and the calls
+    of `fillers`' slots (None: every vertex-slot filler, for the object shaders that are not surface
+    variants: hulls, edges, shadow casters)."""
     fillers = composition().slot_fillers(VERTEX_SLOTS) if fillers is None else fillers
-    info = shader_info((*defines, composition().object_data_define, *slot_defines(fillers)))
+    info = shader_info((*defines, composition().object_data_define, ("OBJECT_CHUNK", str(object_chunk_size())),
+                        *slot_defines(fillers)))
     info.typedef_source(load_glsl("frame_data.glsl"))  # read per build: live editing
     if frame:
         info.uniform_buf(0, "FrameData", "frame")
-    info.uniform_buf(1, "ObjectData", "object_data")
+    info.uniform_buf(1, "ObjectChunk", "object_chunk")
+    info.push_constant("INT", "object_base")  # the slot of a draw's first object in its chunk
     return info
 
 
@@ -187,15 +195,51 @@ def object_effect_blocks(objects) -> list[np.ndarray]:
     return [composition().object_floats(o) for o in objects]
 
 
+def object_chunk_size() -> int:
+    """How many ObjectData blocks one uniform buffer holds: as many as fit OBJECT_CHUNK_BYTES."""
+    return max(1, OBJECT_CHUNK_BYTES // (4 * (OBJECT_HEADER_FLOATS + composition().effect_floats)))
+
+
+@dataclass(frozen=True)
+class ObjectBlocks:
+    """The frame's ObjectData blocks for one camera: object i (DrawObject.index) in slot i % chunk of
+    uniform buffer i // chunk; consecutive objects of one chunk can be drawn as the instances of one
+    draw (draw/instancing.py)."""
+
+    ubos: list
+    chunk: int
+
+    def bind(self, shader, index: int) -> None:
+        """Bind the chunk of object `index` and make it the draw's first object."""
+        shader.uniform_block("object_chunk", self.ubos[index // self.chunk])
+        shader.uniform_int("object_base", index % self.chunk)
+
+
+def object_blocks_of(rows: np.ndarray) -> ObjectBlocks:
+    """ObjectBlocks from the blocks' floats (n, floats) in index order, the last chunk padded with zeros (a
+    bound buffer is never smaller than the block the shaders declare)."""
+    chunk = object_chunk_size()
+    count = -(-len(rows) // chunk)
+    padded = np.zeros((count * chunk, rows.shape[1]), np.float32)
+    padded[:len(rows)] = rows
+    return ObjectBlocks([uniform_buffer(part.tobytes()) for part in padded.reshape(count, -1)], chunk)
+
+
+def single_object_blocks(raw: bytes) -> ObjectBlocks:
+    """One made-up object's ObjectData (pack_object_data) as its own chunk, for a draw of its own (the
+    light widgets, the probes): bind with .bind(shader, 0)."""
+    return object_blocks_of(np.frombuffer(raw, np.float32)[None, :])
+
+
 def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups=(), transforms=None,
-                           sample_blocks=None) -> list:
+                           sample_blocks=None) -> ObjectBlocks:
     """The ObjectData blocks of `objects` (by DrawObject.index) for one camera: a sample's jitter moves
     each object's model-view-projection, so a sample makes them again; `effect_blocks`: the frame's
     object_effect_blocks; `light_groups`: the frame's group names (an object's index among them);
     `transforms` (index -> (model, normal matrix)) and `sample_blocks` (index -> effect floats): the
     objects a sample draws elsewhere or otherwise than the frame's snapshot (motion blur)."""
     if not objects:
-        return []
+        return ObjectBlocks([], object_chunk_size())
     groups = light_group_indices(light_groups)
     transforms, sample_blocks = transforms or {}, sample_blocks or {}
     placed = [transforms.get(o.index, (o.model, o.normal_matrix)) for o in objects]
@@ -208,7 +252,7 @@ def object_uniform_buffers(objects, view_projection, effect_blocks, light_groups
     data[:, 32:48] = _column_major_stack(np.matmul(np.asarray(view_projection, np.float64), models))
     data[:, 48:52] = [(float(o.pass_index), float(groups.get(o.light_group, -1)), 0.0, 0.0) for o in objects]
     data[:, 52:] = effects
-    return [uniform_buffer(row.tobytes()) for row in data]
+    return object_blocks_of(data)
 
 
 def _column_major_stack(matrices: np.ndarray) -> np.ndarray:

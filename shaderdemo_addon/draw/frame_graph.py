@@ -97,7 +97,7 @@ class FrameResources:
     """The GPU objects every pass of a frame shares (made by the renderer once per frame)."""
 
     frame_ubo: object  # FrameData (frame_data.glsl): camera, ambient, lights, shadow maps
-    object_ubos: list  # ObjectData per snapshot object, by DrawObject.index
+    object_ubos: object  # frame_data.ObjectBlocks: the ObjectData of every object, by DrawObject.index
     image_textures: dict  # image name -> GPU texture, for materials' Image Texture nodes
     white_texture: object  # 1x1 white: an untextured material's sampler
     fullscreen_batch: object  # one triangle covering the target (fullscreen.py)
@@ -167,12 +167,18 @@ class FrameContext:
     textures: dict[str, object] = field(default_factory=dict)
     draw_calls: int = 0
     triangles: int = 0
+    instanced_draws: int = 0  # draws of several objects' instances (draw/instancing.py)
+    instanced_objects: int = 0  # the objects those draws drew
     resources: FrameResources | None = None  # the GPU objects the frame's passes share
     sample: SampleCamera | None = None  # the sample being drawn, its index and projections
 
-    def count_draw(self, triangles: int) -> None:
+    def count_draw(self, triangles: int, instances: int = 1) -> None:
+        """One draw call of `triangles` in all; `instances` > 1: an instanced draw of that many objects."""
         self.draw_calls += 1
         self.triangles += triangles
+        if instances > 1:
+            self.instanced_draws += 1
+            self.instanced_objects += instances
 
 
 class FrameGraph:
@@ -228,12 +234,15 @@ class FrameGraph:
                 if name not in ctx.textures:
                     self._allocate(name, ctx, pool, clear_color, stats)
             draws, triangles = ctx.draw_calls, ctx.triangles
+            instanced = (ctx.instanced_draws, ctx.instanced_objects)
             render_pass.run(ctx)
             _sync(ctx.textures[render_pass.writes[0]])
             if render_pass.name not in stats["ms"]:
                 stats["passes"].append(render_pass.name)
                 stats["pass_draw_calls"][render_pass.name] = ctx.draw_calls - draws  # one run's (every run's)
                 stats["pass_triangles"][render_pass.name] = ctx.triangles - triangles
+                stats["pass_instanced"][render_pass.name] = (ctx.instanced_draws - instanced[0],
+                                                             ctx.instanced_objects - instanced[1])
             stats["ms"][render_pass.name] = stats["ms"].get(render_pass.name, 0.0) + (time.perf_counter() - start) * 1000.0
             stats["pass_runs"][render_pass.name] = stats["pass_runs"].get(render_pass.name, 0) + 1
         gpu.state.depth_test_set("NONE")
@@ -246,13 +255,17 @@ class FrameGraph:
         stats["triangles"] = sum(stats["pass_triangles"].values())
         stats["draw_calls_all_samples"] = ctx.draw_calls
         stats["triangles_all_samples"] = ctx.triangles
+        # of draw_calls: the instanced draws (draw/instancing.py) and how many objects they drew
+        stats["instanced_draws"] = sum(draws for draws, _ in stats["pass_instanced"].values())
+        stats["instanced_objects"] = sum(objects for _, objects in stats["pass_instanced"].values())
         return stats
 
     def begin(self, ctx: FrameContext) -> dict:
         """The frame's statistics, started: the provided targets bound, a background pass added when
         nothing draws the output."""
         stats = {"passes": [], "ms": {}, "pass_runs": {}, "pass_draw_calls": {}, "pass_triangles": {}, "textures": [],
-                 "draw_calls": 0, "triangles": 0, "draw_calls_all_samples": 0, "triangles_all_samples": 0}
+                 "pass_instanced": {}, "draw_calls": 0, "triangles": 0, "draw_calls_all_samples": 0,
+                 "triangles_all_samples": 0, "instanced_draws": 0, "instanced_objects": 0}
         for name, texture in self.provided.items():
             ctx.textures[name] = texture
             stats["textures"].append({"name": name, "size": [texture.width, texture.height],

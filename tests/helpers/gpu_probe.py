@@ -8,7 +8,8 @@ import numpy as np
 
 from shaderdemo_addon.effects.cel import MAX_CEL_BANDS, cel_block
 from shaderdemo_addon.draw.composition import composition
-from shaderdemo_addon.draw.frame_data import pack_frame_data, pack_object_data, scene_shader_info, uniform_buffer
+from shaderdemo_addon.draw.frame_data import (pack_frame_data, pack_object_data, scene_shader_info, single_object_blocks,
+                                              uniform_buffer)
 from shaderdemo_addon.draw.probe import run_point_probe
 from shaderdemo_addon.core.glsl_source import load_glsl
 from shaderdemo_addon.draw.shaders import compile_shader
@@ -58,9 +59,10 @@ def wave_probe_shader():
 def wave_on_gpu(positions: np.ndarray, normals: np.ndarray, wave_params) -> tuple[np.ndarray, np.ndarray]:
     """wave_displace() run on the GPU for each (position, normal): what the shader computes."""
     def bind(shader):
-        ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), effect_data=composition().block({"wave": wave_params})))
-        shader.uniform_block("object_data", ubo)
-        return ubo
+        blocks = single_object_blocks(pack_object_data(np.eye(4), np.eye(4),
+                                                       effect_data=composition().block({"wave": wave_params})))
+        blocks.bind(shader, 0)
+        return blocks
 
     moved, normal = run_point_probe(wave_probe_shader(), {"pos": positions, "nor": normals}, 2, bind)
     return moved[:, :3], normal[:, :3]
@@ -107,10 +109,10 @@ def run(a: np.ndarray, b: np.ndarray, c: np.ndarray, thresholds, factors) -> tup
     def bind(shader):
         frame_ubo = uniform_buffer(pack_frame_data(NoCamera, [0.0] * 3, [], [], True))
         bands = cel_block(thresholds, factors, soft=False)  # the cel effect's ObjectData members
-        object_ubo = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), effect_data=composition().block({"cel": bands})))
+        object_blocks = single_object_blocks(pack_object_data(np.eye(4), np.eye(4), effect_data=composition().block({"cel": bands})))
         shader.uniform_block("frame", frame_ubo)
-        shader.uniform_block("object_data", object_ubo)
-        return frame_ubo, object_ubo
+        object_blocks.bind(shader, 0)
+        return frame_ubo, object_blocks
 
     first, second = run_point_probe(probe_shader(), {"a": a, "b": b, "c": c}, 2, bind)
     return first, second

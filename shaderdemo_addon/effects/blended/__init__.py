@@ -29,10 +29,23 @@ def object_variants(snapshot, plan, objects, render_passes=None) -> list:
 
 def draw_by_family(ctx, variants: list, objects, blended: bool) -> None:
     """Each of `objects` by its variant (object_variants) into the bound framebuffer: its Blended
-    materials, or (blended=False) the others."""
+    materials one object a draw (in the given order, each with its own depth-only draw first), or
+    (blended=False) the others, consecutive objects of one variant in instanced runs (lit.surface_runs)."""
+    if blended:
+        for variant, ob in zip(variants, objects):
+            shader = lit.bind_surface_shader(ctx, variant)
+            lit.draw_object(ctx, shader, variant, ob, blended=True)
+        return
+    groups = []  # consecutive objects of one variant
     for variant, ob in zip(variants, objects):
+        if groups and groups[-1][0] == variant:
+            groups[-1][1].append(ob)
+        else:
+            groups.append((variant, [ob]))
+    for variant, runs in lit.surface_runs(groups):
         shader = lit.bind_surface_shader(ctx, variant)
-        lit.draw_object(ctx, shader, variant, ob, blended=blended)
+        for run in runs:
+            lit.draw_run(ctx, shader, variant, run, blended=False)
 
 
 def back_to_front(snapshot, objects) -> list:

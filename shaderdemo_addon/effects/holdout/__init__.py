@@ -9,6 +9,7 @@ waved like the faces), drawn over the triangles with no depth pull.
 
 from __future__ import annotations
 
+from ...draw import instancing
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ..wireframe import SHADER_NAME as FLAT_SHADER
@@ -31,9 +32,9 @@ def draw_holdouts(ctx: FrameContext) -> None:
         shader.uniform_block("frame", ctx.resources.frame_ubo)
         shader.uniform_float("wire_color", HOLE)
         shader.uniform_float("depth_bias", 0.0)
-        for ob in ctx.snapshot.holdouts:
+        for run in instancing.runs(ctx.snapshot.holdouts):
+            ob = run[0]
             mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
-            shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
+            instancing.bind(ctx, shader, run)
             for material_index, batch in mesh_gpu.triangle_batches.items():
-                batch.draw(shader)
-                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material_index]))
+                instancing.draw(ctx, shader, batch, run, len(ob.entry.arrays.triangles_by_material[material_index]))

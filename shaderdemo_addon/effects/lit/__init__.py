@@ -12,6 +12,7 @@ import numpy as np
 
 from ...draw.composition import FillerInputs, SlotFiller
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
+from ...draw import instancing
 from ...draw.frame_data import MAX_LOCAL_LIGHTS
 from ...draw.mesh_buffers import mesh_buffers
 from ...scene.light_reach import light_list
@@ -76,8 +77,19 @@ def surface_pass(name: str, family: SurfaceFamily, objects, snapshot, plan) -> R
                                       for look in ob.materials):
         plan.warnings.append(WORLD_REFLECTION)
     reads = tuple(shadow_target(m) for m in plan.shadow_maps)
-    return RenderPass(name, lambda ctx: draw_surfaces(ctx, groups, extra, plan.outline_ids),
+    grouped = surface_runs(groups, extra, plan.outline_ids)
+    return RenderPass(name, lambda ctx: draw_surfaces(ctx, grouped, extra, plan.outline_ids),
                       writes=(SCENE_COLOR, SCENE_DEPTH, *extra), reads=reads, sparse=not extra)
+
+
+def surface_runs(groups, extra=(), outline_ids=None) -> list[tuple[SurfaceVariant, list]]:
+    """Each variant group's objects cut into instanced runs (draw/instancing.py): one mesh's instances
+    with the same materials (and, when the normals target is written, the same outline id) are one draw
+    per material."""
+    def key(ob):
+        return id(ob.materials), outline_ids.get(ob.index, 0) if NORMALS_TARGET in extra else 0
+
+    return [(variant, instancing.runs(objects, key)) for variant, objects in groups]
 
 
 def missing_attribute_warnings(objects) -> list[str]:
@@ -132,19 +144,19 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
 
 
 def draw_surfaces(ctx: FrameContext, groups, extra=(), outline_ids=None) -> None:
-    """Draw the opaque, clipped and dithered materials of each group's objects with its variant
-    (variant_groups), one draw per material; what a shading model needs per object is in its object
-    block (OBJECT_DATA). Blended materials are drawn later, back to front (effects/blended)."""
+    """Draw the opaque, clipped and dithered materials of each group's runs with its variant
+    (surface_runs), one draw per material and run; what a shading model needs per object is in its
+    object block (OBJECT_DATA). Blended materials are drawn later, back to front (effects/blended)."""
     fb = framebuffer(ctx, (SCENE_COLOR, *extra), SCENE_DEPTH)
     with fb.bind():
         # LESS: where two surfaces' depths are equal in float32 (closer than it can tell apart), the first
         # drawn stays, as in Workbench (measured: benchmarks/workbench_depth.py)
         set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS", depth_write=True)
-        for variant, objects in groups:
+        for variant, runs in groups:
             shader = bind_surface_shader(ctx, variant)
             bound = {}  # the material whose push constants the shader holds (one mesh's instances share it)
-            for ob in objects:
-                draw_object(ctx, shader, variant, ob, extra, outline_ids, blended=False, bound=bound)
+            for run in runs:
+                draw_run(ctx, shader, variant, run, extra, outline_ids, blended=False, bound=bound)
 
 
 def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
@@ -161,13 +173,22 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
 
 def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
                 blended: bool = False, bound: dict | None = None) -> None:
-    """Draw one object's batches whose materials are (or, blended=False, are not) Blended, each with its
-    material's Backface Culling; a Blended one with Show Backface off only where it is the object's
+    """Draw one object's batches (draw_run of it alone)."""
+    draw_run(ctx, shader, variant, [ob], extra, outline_ids, blended, bound)
+
+
+def draw_run(ctx: FrameContext, shader, variant: SurfaceVariant, run, extra=(), outline_ids=None,
+             blended: bool = False, bound: dict | None = None) -> None:
+    """Draw a run's batches (instancing.runs: one mesh, its materials, its culling) whose materials are
+    (or, blended=False, are not) Blended, each with its material's Backface Culling, one draw per
+    material for the whole run; a Blended one with Show Backface off only where it is the object's
     nearest surface (a depth-only draw first, then the colour where the depth is equal, as EEVEE's
-    prepass does). Materials that draw nothing (a Volume output alone) are left out. `bound`: the
-    material last set on this bound shader (its push constants are not set again for the next object)."""
+    prepass does: its runs are of one object). Materials that draw nothing (a Volume output alone) are
+    left out. `bound`: the material last set on this bound shader (its push constants are not set again
+    for the next run)."""
+    ob = run[0]
     mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
-    shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
+    instancing.bind(ctx, shader, run)
     if NORMALS_TARGET in extra:
         shader.uniform_float("outline_id", float(outline_ids.get(ob.index, 0)))
     for material_index, batch in mesh_gpu.triangle_batches.items():
@@ -192,12 +213,10 @@ def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=()
         if blended and not look.show_backface:
             gpu.state.color_mask_set(False, False, False, False)
             gpu.state.depth_mask_set(True)
-            batch.draw(shader)
-            ctx.count_draw(triangles)
+            instancing.draw(ctx, shader, batch, run, triangles)
             gpu.state.color_mask_set(True, True, True, True)
             gpu.state.depth_mask_set(False)
-        batch.draw(shader)
-        ctx.count_draw(triangles)
+        instancing.draw(ctx, shader, batch, run, triangles)
     gpu.state.face_culling_set("NONE")
 
 

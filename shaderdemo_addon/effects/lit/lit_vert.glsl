@@ -5,6 +5,7 @@ void main()
 {
   vec3 position = pos;
   vec3 normal = nor;
+  v_object_index = OBJECT_INDEX; /* this instance's object, for the fragment stage's object_data */
   slot_vertex(position, normal);
   vec4 world = object_data.model * vec4(position, 1.0);
   v_world_position = world.xyz;

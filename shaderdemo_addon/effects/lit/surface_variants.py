@@ -153,6 +153,7 @@ class SurfaceVariant:
         interface.smooth("VEC3", "v_normal")
         interface.smooth("VEC2", "v_uv")
         interface.smooth("VEC4", "v_color")
+        interface.flat("INT", "v_object_index")  # the fragment stage's object (frame_data.glsl: OBJECT_INDEX)
         inputs = [f.inputs for f in self.fillers]
         for kind, name in dict.fromkeys(v for i in inputs for v in i.varyings):
             interface.smooth(kind, name)

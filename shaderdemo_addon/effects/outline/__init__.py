@@ -22,6 +22,7 @@ import dataclasses
 import gpu
 import numpy as np
 
+from ...draw import instancing
 from ...draw.frame_data import object_vertex_glsl, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, TargetSpec, framebuffer, set_pass_state
 from ...draw.pass_outputs import AVERAGE, PassOutput
@@ -125,13 +126,14 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
     shader = ctx.shaders.get("outline_hull_pass" if outline_pass else "outline_hull")
     fb = framebuffer(ctx, (color, OUTLINE_PASS) if outline_pass else (color,), depth)
     with fb.bind():
-        for ob in objects:
+        for run in instancing.runs(objects, key=lambda o: id(o.values)):  # one mesh's instances, one setting
+            ob = run[0]
             mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True,
                            culling="BACK" if mirrored else "FRONT")
             shader.bind()
             shader.uniform_block("frame", ctx.resources.frame_ubo)
-            shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
+            instancing.bind(ctx, shader, run)
             settings = ob.values
             shader.uniform_float("outline_color", (*settings.outline.color[:3], 1.0))
             shader.uniform_float("viewport_size", (float(ctx.width), float(ctx.height)))
@@ -142,8 +144,7 @@ def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str 
             shader.uniform_float("outline_depth_offset", float(settings.outline.depth_offset))
             shader.uniform_int("outline_smoothed", int(settings.outline.hull_normals == "SMOOTHED"))
             for material, batch in hull_batches(ctx.meshes, ob.entry, ob.name).items():
-                batch.draw(shader)
-                ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+                instancing.draw(ctx, shader, batch, run, len(ob.entry.arrays.triangles_by_material[material]))
 
 
 def frame_stats(snapshot, frame_plan) -> dict:

@@ -29,6 +29,7 @@ import gpu
 import numpy as np
 
 from ...draw.composition import composition
+from ...draw import instancing
 from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, object_vertex_glsl, scene_shader_info
 from ...draw.frame_graph import FRAME, SAMPLE, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
@@ -396,7 +397,9 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
             gpu.state.viewport_set(x, y, shadow.resolution, shadow.resolution)
             matrix = cascade.view_projection.T.ravel().tolist()
             drawn_with, bound = _bind_plain(shader, matrix), None  # bound: the look whose alpha is set
-            for ob in shadow.casters[cascade.index]:
+            # one mesh's instances with one set of materials: one draw per material (draw/instancing.py)
+            for run in instancing.runs(shadow.casters[cascade.index], key=lambda o: id(o.materials)):
+                ob = run[0]
                 for material, batch in mesh_buffers(ctx.meshes, ob.entry, ob.name).triangle_batches.items():
                     look = ob.material(material)
                     if not look.drawn:  # a volume casts no surface shadow
@@ -406,12 +409,11 @@ def draw_depth(ctx: FrameContext, shadow: ShadowMap) -> None:
                         drawn_with = _bind_plain(shader, matrix) if wanted is None else \
                             alpha_casters.bind(ctx, look, matrix, sample)
                         bound = wanted
-                    drawn_with.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
+                    instancing.bind(ctx, drawn_with, run)
                     # Backface Culling > Shadow: faces turned away from the light cast nothing
                     gpu.state.face_culling_set(("FRONT" if ob.mirrored else "BACK") if look.shadow_backface_culling
                                                else "NONE")
-                    batch.draw(drawn_with)
-                    ctx.count_draw(len(ob.entry.arrays.triangles_by_material[material]))
+                    instancing.draw(ctx, drawn_with, batch, run, len(ob.entry.arrays.triangles_by_material[material]))
                 gpu.state.face_culling_set("NONE")
             if shadow.is_sun:
                 fb.read_depth(x, y, 1, 1)  # sync: the cascade's own cost

@@ -13,7 +13,7 @@ from __future__ import annotations
 import gpu
 import numpy as np
 
-from ...draw.frame_data import pack_object_data, uniform_buffer
+from ...draw.frame_data import pack_object_data, single_object_blocks
 from ...draw.frame_graph import SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from .. import wireframe
 
@@ -141,14 +141,14 @@ def draw_widgets(ctx: FrameContext, output: str, frame_batches: dict | None = No
         frame_batches["batches"] = widget_batches(ctx.snapshot)
     batches = frame_batches["batches"]
     # world space: the model is the identity, object -> clip is this sample's camera
-    in_world = uniform_buffer(pack_object_data(np.eye(4), np.eye(4), view_projection=ctx.resources.view_projection))
+    in_world = single_object_blocks(pack_object_data(np.eye(4), np.eye(4), view_projection=ctx.resources.view_projection))
     fb = framebuffer(ctx, (output,), SCENE_DEPTH)
     with fb.bind():
         for depth_test, dimming in (("GREATER", HIDDEN_DIMMING), ("LESS_EQUAL", 1.0)):
             set_pass_state(fb, ctx.width, ctx.height, depth_test=depth_test, depth_write=False)
             shader.bind()
             shader.uniform_block("frame", ctx.resources.frame_ubo)
-            shader.uniform_block("object_data", in_world)
+            in_world.bind(shader, 0)
             shader.uniform_float("depth_bias", wireframe.DEPTH_BIAS)
             for color, batch in batches:
                 shader.uniform_float("wire_color", (*(color * dimming), 1.0))

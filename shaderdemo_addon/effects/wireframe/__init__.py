@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import gpu
 
+from ...draw import instancing
 from ...draw.frame_data import object_vertex_glsl, scene_shader_info
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, FrameContext, RenderPass, framebuffer, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
@@ -51,10 +52,9 @@ def draw_wireframe(ctx: FrameContext) -> None:
         shader.uniform_block("frame", ctx.resources.frame_ubo)
         shader.uniform_float("wire_color", (*ctx.snapshot.values.wireframe.color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
-        for ob in ctx.snapshot.objects:
-            batch = mesh_buffers(ctx.meshes, ob.entry, ob.name).edge_batch(ob.entry.arrays)
+        for run in instancing.runs(ctx.snapshot.objects):  # one mesh's instances: one draw of its edges
+            batch = mesh_buffers(ctx.meshes, run[0].entry, run[0].name).edge_batch(run[0].entry.arrays)
             if batch is None:
                 continue
-            shader.uniform_block("object_data", ctx.resources.object_ubos[ob.index])
-            batch.draw(shader)
-            ctx.count_draw(0)
+            instancing.bind(ctx, shader, run)
+            instancing.draw(ctx, shader, batch, run, 0)

@@ -72,3 +72,21 @@ struct ObjectData {
                           frame (-1 none), zw unused (surface_lib.glsl: write_render_passes) */
   OBJECT_EFFECT_DATA
 };
+
+/* The drawn objects' blocks, OBJECT_CHUNK to a uniform buffer (draw/frame_data.py: ObjectBlocks), so that
+ * one instanced draw reaches every instance's block: instance gl_InstanceID of a draw is the object in
+ * slot object_base + gl_InstanceID (a draw of one object: gl_InstanceID 0, object_base its slot). The
+ * fragment stage reads the slot its vertex stage passed on (v_object_index, flat: a surface's interface);
+ * every stage reads its object as `object_data`. */
+#ifndef OBJECT_CHUNK
+#  define OBJECT_CHUNK 1
+#endif
+struct ObjectChunk {
+  ObjectData objects[OBJECT_CHUNK];
+};
+#ifdef GPU_VERTEX_SHADER
+#  define OBJECT_INDEX (object_base + gl_InstanceID)
+#else
+#  define OBJECT_INDEX v_object_index
+#endif
+#define object_data object_chunk.objects[OBJECT_INDEX]
