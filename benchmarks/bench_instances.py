@@ -1,21 +1,24 @@
 """10 000 instances of one small mesh (an icosphere on each vertex of a 100 x 100 grid: the depsgraph's
 instances, as Geometry Nodes' Instance on Points makes them), F12 wall clock and the surface pass, ours
+(instanced draws, and per-object draws: draw/instancing.py's ENABLED off, where the checkout has it)
 against Workbench (Render AA off and 8) in one process, and this checkout against another's (`--before
-DIR`) in alternate processes, interleaved rounds; prints a table (median and spread) and where a frame's
-CPU time goes (the stats), writes DIR/bench_instances.json.
+DIR`) in alternate processes, interleaved rounds; prints a table (median and spread, the draws an image
+and the objects drawn by instanced draws), writes DIR/bench_instances.json.
 
     .venv/bin/python benchmarks/bench_instances.py [--before DIR] [--rounds 3] [--frames 3] [--size 480]
 """
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
 import time
 
 import checkouts  # benchmarks/ is the script's folder
 
-CONFIGS = ("ours, 1 sample", "ours, 8 samples", "Workbench, AA off", "Workbench, 8 samples")
+CONFIGS = ("ours, 1 sample", "ours, 8 samples", "ours per object, 1 sample", "ours per object, 8 samples",
+           "Workbench, AA off", "Workbench, 8 samples")
 SIDE = 100
 
 
@@ -45,8 +48,10 @@ def build_scene(bpy, size: int):
     return scene
 
 
-def f12_ms(bpy, scene, config: str) -> float:
+def f12_ms(bpy, scene, config: str, instancing=None) -> float:
     ours = config.startswith("ours")
+    if instancing is not None:
+        instancing.ENABLED = "per object" not in config
     scene.render.engine = "SHADERDEMO" if ours else "BLENDER_WORKBENCH"
     scene.shaderdemo.sampling.render_samples = 8 if "8" in config else 1
     scene.display.render_aa = "8" if "8" in config else "OFF"
@@ -62,23 +67,34 @@ def run_one(repo: str, frames: int, size: int) -> dict:
 
     import shaderdemo_addon as sd
 
+    try:
+        from shaderdemo_addon.draw import instancing
+    except ImportError:  # a checkout from before instanced draws: its draws are per object
+        instancing = None
+    configs = [c for c in CONFIGS if instancing is not None or "per object" not in c]
     sd.register()
     sd.blender.gpu_context.ensure()
     scene = build_scene(bpy, size)
-    times: dict[str, list] = {config: [] for config in CONFIGS}
-    lit: dict[str, list] = {config: [] for config in CONFIGS if config.startswith("ours")}
+    times: dict[str, list] = {config: [] for config in configs}
+    lit: dict[str, list] = {config: [] for config in configs if config.startswith("ours")}
+    draws: dict[str, tuple] = {}
     for frame in range(frames + 1):  # frame 0: the warm-up
-        for config in CONFIGS:
-            ms = f12_ms(bpy, scene, config)
+        for config in configs:
+            ms = f12_ms(bpy, scene, config, instancing)
             if frame:
                 times[config].append(ms)
                 if config in lit:
-                    lit[config].append(sd.last_frame_stats()["ms"].get("lit_objects", float("nan")))
+                    stats = sd.last_frame_stats()
+                    lit[config].append(stats["ms"].get("lit_objects", float("nan")))
+                    draws[config] = (stats["draw_calls"], stats.get("instanced_objects", 0))
     objects = sd.last_frame_stats()["objects"]
+    if instancing is not None:
+        instancing.ENABLED = True
     sd.unregister()
     return {"objects": objects, **{config: {"f12_ms": statistics.median(times[config]),
-                                            "lit_ms": statistics.median(lit[config]) if config in lit else None}
-                                   for config in CONFIGS}}
+                                            "lit_ms": statistics.median(lit[config]) if config in lit else None,
+                                            "draws": draws.get(config)}
+                                   for config in configs}}
 
 
 def main(argv: list[str]) -> int:
@@ -86,18 +102,23 @@ def main(argv: list[str]) -> int:
     if checkouts.print_child_result(run_one, args):
         return 0
     runs = checkouts.collect(__file__, args)
-    print("\n| checkout | configuration | F12 ms: median of rounds | spread (min-max) | surface pass ms |")
-    print("|---|---|---|---|---|")
+    print("\n| checkout | configuration | F12 ms: median of rounds | spread (min-max) | surface pass ms | "
+          "draws an image | instanced objects |")
+    print("|---|---|---|---|---|---|---|")
     table = {}
     for name, results in runs.items():
         for config in CONFIGS:
+            if config not in results[0]:
+                continue
             medians = [r[config]["f12_ms"] for r in results]
             lit = [r[config]["lit_ms"] for r in results if r[config]["lit_ms"] is not None]
+            draws = results[-1][config]["draws"] or ("-", "-")
             table[f"{name} {config}"] = {"f12_ms": statistics.median(medians), "spread": [min(medians), max(medians)],
-                                         "lit_ms": statistics.median(lit) if lit else None}
+                                         "lit_ms": statistics.median(lit) if lit else None,
+                                         "draws": results[-1][config]["draws"]}
             print(f"| {name} | {config} | {statistics.median(medians):.0f} | {min(medians):.0f}-{max(medians):.0f} | "
-                  f"{statistics.median(lit):.0f} |" if lit else
-                  f"| {name} | {config} | {statistics.median(medians):.0f} | {min(medians):.0f}-{max(medians):.0f} | - |")
+                  f"{f'{statistics.median(lit):.0f}' if lit else '-'} | {draws[0]} | {draws[1]} |")
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     checkouts.write_json(args, "bench_instances.json", {"runs": runs, "table": table})
     return 0
 

@@ -61,12 +61,12 @@ def instanced_scene(scene):
     ortho_camera(scene, 12.0)
     ground = floor(scene, 6.0)
     ground.location.z = -0.6
-    ico_mesh = bpy.data.meshes.new("Ico")
+    mesh = bpy.data.meshes.new("Ico")
     bm = bmesh.new()
     bmesh.ops.create_icosphere(bm, subdivisions=1, radius=0.35)
     for face in bm.faces:
         face.material_index = face.index % 2
-    bm.to_mesh(mesh := ico_mesh)
+    bm.to_mesh(mesh)
     bm.free()
     red, green = material("Red", (0.9, 0.2, 0.1, 1.0)), material("Green", (0.2, 0.8, 0.3, 1.0))
     red.use_backface_culling = True
