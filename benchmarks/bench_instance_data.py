@@ -1,8 +1,8 @@
 """Where one instanced draw reads each instance's data on llvmpipe: uniform buffers of chunks of blocks
 (one draw_instanced per chunk, the instance's block at object_base + gl_InstanceID) against an RGBA32F
 texture (one texel row per instance, texelFetch in both stages, one draw_instanced for all), and one draw
-per instance (today's fallback) beside them. 10 000 instances of a 320-triangle icosphere on a 100 x 100
-grid, a 104-float block per instance (the size of our ObjectData), the blocks made again every frame (as
+per instance (the fallback) beside them. 10 000 instances of an 80- and of a 320-triangle icosphere
+(bench_instances.py's, and one subdivision more) on a 100 x 100 grid, a 104-float block per instance (the size of our ObjectData), the blocks made again every frame (as
 every sample makes them), each frame timed to a one-texel read-back; configurations interleaved round
 by round, median and spread of the rounds' medians. GLSL: benchmarks/glsl/instance_data_*.glsl.
 
@@ -52,7 +52,7 @@ def shader(chunk: int | None):
     return compile_shader(info)
 
 
-def icosphere_batch(sh):
+def icosphere_batch(sh, subdivisions: int):
     import bmesh
     import bpy
     import numpy as np
@@ -60,7 +60,7 @@ def icosphere_batch(sh):
 
     mesh = bpy.data.meshes.new("BenchIco")
     bm = bmesh.new()
-    bmesh.ops.create_icosphere(bm, subdivisions=2, radius=0.4)
+    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=0.4)
     bm.to_mesh(mesh)
     bm.free()
     mesh.calc_loop_triangles()
@@ -151,37 +151,41 @@ def main(argv: list[str]) -> int:
     data = blocks(projection)
     shaders = {config: shader(None if config.startswith("texture") else (39 if "39" in config else 157))
                for config in CONFIGS}
-    batch, triangles = icosphere_batch(shaders[CONFIGS[0]])
     color = gpu.types.GPUTexture((width, height), format="RGBA16F")
     depth = gpu.types.GPUTexture((width, height), format="DEPTH_COMPONENT32F")
     fb = gpu.types.GPUFrameBuffer(color_slots=(color,), depth_slot=depth)
-    images, medians = {}, {config: [] for config in CONFIGS}
-    for round_index in range(args.rounds + 1):  # round 0: the warm-up
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    tables = {}
+    for subdivisions in (2, 3):
+        batch, triangles = icosphere_batch(shaders[CONFIGS[0]], subdivisions)
+        images, medians = {}, {config: [] for config in CONFIGS}
+        for round_index in range(args.rounds + 1):  # round 0: the warm-up
+            for config in CONFIGS:
+                times = [frame_ms(gpu, fb, shaders[config], batch, data, config, width, height)
+                         for _ in range(args.frames)]
+                if round_index:
+                    medians[config].append(statistics.median(times))
+                if config not in images:
+                    buffer = gpu.types.Buffer("FLOAT", width * height * 4)
+                    with fb.bind():
+                        fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
+                    images[config] = np.frombuffer(buffer, np.float32).copy()
+        reference = images[CONFIGS[-1]]
+        print(f"\n{SIDE * SIDE} instances x {triangles} triangles, {width}x{height}")
+        print("| instance data | frame ms: median of rounds | spread | draws | max difference from one draw per instance |")
+        print("|---|---|---|---|---|")
+        table = tables[triangles] = {}
         for config in CONFIGS:
-            times = [frame_ms(gpu, fb, shaders[config], batch, data, config, width, height) for _ in range(args.frames)]
-            if round_index:
-                medians[config].append(statistics.median(times))
-            if config not in images:
-                buffer = gpu.types.Buffer("FLOAT", width * height * 4)
-                with fb.bind():
-                    fb.read_color(0, 0, width, height, 4, 0, "FLOAT", data=buffer)
-                images[config] = np.frombuffer(buffer, np.float32).copy()
-    reference = images[CONFIGS[-1]]
-    print(f"\n{SIDE * SIDE} instances x {triangles} triangles, {width}x{height}, load average "
-          f"{' '.join(f'{v:.2f}' for v in os.getloadavg())}")
-    print("| instance data | frame ms: median of rounds | spread | draws | max difference from one draw per instance |")
-    print("|---|---|---|---|---|")
-    table = {}
-    for config in CONFIGS:
-        chunk = None if config.startswith("texture") else (39 if "39" in config else 157)
-        draws = 1 if chunk is None else (SIDE * SIDE if config.startswith("one draw") else -(-SIDE * SIDE // chunk))
-        values = medians[config]
-        difference = float(np.abs(images[config] - reference).max())
-        table[config] = {"ms": statistics.median(values), "spread": [min(values), max(values)], "draws": draws,
-                         "max_difference": difference}
-        print(f"| {config} | {statistics.median(values):.0f} | {min(values):.0f}-{max(values):.0f} | {draws} | "
-              f"{difference:.2g} |")
-    checkouts.write_json(args, "bench_instance_data.json", {"table": table, "load": os.getloadavg(),
+            chunk = None if config.startswith("texture") else (39 if "39" in config else 157)
+            draws = 1 if chunk is None else (SIDE * SIDE if config.startswith("one draw") else -(-SIDE * SIDE // chunk))
+            values = medians[config]
+            difference = float(np.abs(images[config] - reference).max())
+            table[config] = {"ms": statistics.median(values), "spread": [min(values), max(values)], "draws": draws,
+                             "max_difference": difference}
+            print(f"| {config} | {statistics.median(values):.0f} | {min(values):.0f}-{max(values):.0f} | {draws} | "
+                  f"{difference:.2g} |")
+    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    checkouts.write_json(args, "bench_instance_data.json", {"tables": tables, "load": os.getloadavg(),
                                                            "rounds": args.rounds, "frames": args.frames})
     del shaders, batch, fb, color, depth
     sd.unregister()
