@@ -1,9 +1,9 @@
 """A Geometry Nodes scene of many instances of one mesh, built as a user builds it (Instance on Points of
 an Object Info), for the instanced draws (draw/instancing.py) against the per-object ones: a grid of
 two-material icospheres (one material with Backface Culling), randomly turned, one of them mirrored
-(Scale Instances by -1 in X), a second instancer of cubes of another material, a floor, a shadowed sun
-and a spot whose range reaches only some instances (their light lists differ), hull outlines on the
-spheres."""
+(Scale Instances by -1 in X), a second instancer of cubes of another material, a floor, a shadowed sun,
+a sun linked to the cubes alone (light linking) and a spot whose range reaches only some instances (their
+light lists differ), hull outlines on the spheres."""
 
 from __future__ import annotations
 
@@ -91,6 +91,10 @@ def instanced_scene(scene):
     boxes = link(scene, "Boxes", points_mesh("BoxPoints", [(x + 0.5, 5.2, 0.0) for x in np.linspace(-5, 4, 8)]))
     boxes.modifiers.new("Instances", "NODES").node_group = instance_tree("BoxInstances", box, seed=3)
     sun(scene, "Key", (1.0, 0.95, 0.9), (0.4, -0.5, 1.0), shadow=True)
+    rim = sun(scene, "Rim", (0.9, 0.3, 0.8), (-0.6, 0.4, 0.8))
+    receivers = bpy.data.collections.new("RimReceivers")  # light linking: the boxes' instances alone
+    receivers.objects.link(box)
+    rim.light_linking.receiver_collection = receivers
     spot = bpy.data.lights.new("Spot", "SPOT")
     spot.energy, spot.color, spot.spot_size = 400.0, (0.3, 0.5, 1.0), 1.2
     spot.use_custom_distance, spot.cutoff_distance = True, 4.0  # reaches only the spheres near it

@@ -79,3 +79,5 @@ def test_runs_split_where_a_draw_differs(instances):
         assert len({id(o.entry) for o in run}) == 1
         assert len(set(instancing.mirrored_flags(run).tolist())) == 1
     assert any(len(run) == 1 and run[0].mirrored for run in runs)
+    assert len({o.light_masks[1] for o in snapshot.objects}) > 1  # the spot's reach: light lists differ
+    assert len({o.light_masks[0] for o in snapshot.objects}) > 1  # the linked sun: the boxes' alone
