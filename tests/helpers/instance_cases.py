@@ -1,7 +1,7 @@
 """A Geometry Nodes scene of many instances of one mesh, built as a user builds it (Instance on Points of
 an Object Info), for the instanced draws (draw/instancing.py) against the per-object ones: a grid of
 two-material icospheres (one material with Backface Culling), randomly turned, one of them mirrored
-(Scale Instances by -1 in X), a second instancer of cubes of another material, a floor, a shadowed sun,
+(Scale Instances by -1 in X), a second instancer of Cel-shaded cubes of another material, a floor, a shadowed sun,
 a sun linked to the cubes alone (light linking) and a spot whose range reaches only some instances (their
 light lists differ), hull outlines on the spheres."""
 
@@ -88,6 +88,7 @@ def instanced_scene(scene):
     box = link(scene, "Box", cube_mesh)
     box.hide_render = True
     box.pass_index = 7
+    box.shaderdemo.shading_model = "CEL"  # the cel family's pass draws instances too
     boxes = link(scene, "Boxes", points_mesh("BoxPoints", [(x + 0.5, 5.2, 0.0) for x in np.linspace(-5, 4, 8)]))
     boxes.modifiers.new("Instances", "NODES").node_group = instance_tree("BoxInstances", box, seed=3)
     sun(scene, "Key", (1.0, 0.95, 0.9), (0.4, -0.5, 1.0), shadow=True)

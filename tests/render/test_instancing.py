@@ -1,7 +1,7 @@
 """Instanced draws (draw/instancing.py): Geometry Nodes instances of one mesh drawn by one draw per
 material and run give the image the per-object draws give, bit for bit (Combined, Normal and IndexOB
-of an F12 through bpy.ops.render.render), in every pass that draws surfaces (lit, outline hulls, the
-shadow map, the render passes), while the stats show the draws that did not run."""
+of an F12 through bpy.ops.render.render), in every pass that draws surfaces (lit, cel, outline hulls,
+the shadow map, the render passes), while the stats show the draws that did not run."""
 
 from __future__ import annotations
 
@@ -57,6 +57,7 @@ def test_instanced_draws_equal_per_object_draws(instances, tmp_path):
     assert stats["draw_calls"] * 4 < alone["draw_calls"]
     for name in ("lit_objects", "outline_hulls"):
         assert stats["pass_draw_calls"][name] * 4 < alone["pass_draw_calls"][name], name
+    assert stats["pass_draw_calls"]["cel_objects"] < alone["pass_draw_calls"]["cel_objects"] == 8  # the boxes
     shadow = next(name for name in stats["pass_draw_calls"] if name.startswith("shadow_depth"))
     assert stats["pass_draw_calls"][shadow] * 4 < alone["pass_draw_calls"][shadow]
     render_pass = next(name for name in stats["pass_draw_calls"] if name.startswith("render_pass_surface"))
