@@ -136,7 +136,7 @@ def frame_ms(gpu, fb, sh, batch, data, config: str, width: int, height: int) -> 
 def main(argv: list[str]) -> int:
     args = checkouts.arguments(__doc__, ["--rounds", "5", "--frames", "5", "--size", "480", *argv])
     sys.path.insert(0, str(checkouts.REPO))
-    import bpy  # noqa: F401
+    import bpy
     import gpu
     import numpy as np
 
@@ -154,7 +154,7 @@ def main(argv: list[str]) -> int:
     color = gpu.types.GPUTexture((width, height), format="RGBA16F")
     depth = gpu.types.GPUTexture((width, height), format="DEPTH_COMPONENT32F")
     fb = gpu.types.GPUFrameBuffer(color_slots=(color,), depth_slot=depth)
-    print(f"load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
+    print(f"Blender {bpy.app.version_string}, load average {' '.join(f'{v:.2f}' for v in os.getloadavg())}")
     tables = {}
     for subdivisions in (2, 3):
         batch, triangles = icosphere_batch(shaders[CONFIGS[0]], subdivisions)
