@@ -82,3 +82,21 @@ def test_runs_split_where_a_draw_differs(instances):
     assert any(len(run) == 1 and run[0].mirrored for run in runs)
     assert len({o.light_masks[1] for o in snapshot.objects}) > 1  # the spot's reach: light lists differ
     assert len({o.light_masks[0] for o in snapshot.objects}) > 1  # the linked sun: the boxes' alone
+
+
+def test_the_viewport_draws_instances_alike(instances, addon):
+    """The viewport path (render_image(viewport=True): the viewport's depsgraph and samples) too."""
+    from shaderdemo_addon.render.renderer import get_renderer, last_frame_stats
+
+    images, stats = [], []
+    for enabled in (False, True):
+        get_renderer().effect_caches["shadows"].clear()
+        instancing.ENABLED = enabled
+        try:
+            images.append(addon.render_image(instances, 96, 96, viewport=True))
+        finally:
+            instancing.ENABLED = True
+        stats.append(last_frame_stats())
+    assert np.array_equal(images[0], images[1])
+    assert stats[0]["instanced_objects"] == 0 < stats[1]["instanced_objects"]
+    assert stats[1]["pass_draw_calls"]["lit_objects"] * 4 < stats[0]["pass_draw_calls"]["lit_objects"]
