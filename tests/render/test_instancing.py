@@ -1,6 +1,6 @@
 """Instanced draws (draw/instancing.py): Geometry Nodes instances of one mesh drawn by one draw per
 material and run give the image the per-object draws give, bit for bit (Combined, Normal and IndexOB
-of an F12 through bpy.ops.render.render), in every pass that draws surfaces (lit, cel, outline hulls,
+of an F12 through bpy.ops.render.render; the viewport's image), in every pass that draws surfaces (lit, cel, outline hulls,
 the shadow map, the render passes), while the stats show the draws that did not run."""
 
 from __future__ import annotations
