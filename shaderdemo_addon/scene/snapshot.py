@@ -386,8 +386,9 @@ def _add_object(snapshot, ob, original, model: np.ndarray, mesh_cache: MeshCache
     if not np.isfinite(model).all():
         snapshot.skipped.append({"object": original.name, "reason": "transform is not finite"})
         return
-    key = (ob.as_pointer(), original.as_pointer(), source.key, settings.as_pointer(),
-           0 if override is None else override.as_pointer())
+    # not the evaluated object's pointer: the depsgraph's instance iterator hands its first instances of
+    # one object in copies of their own (measured: 12 instances of one mesh were 3 draws for it)
+    key = (original.as_pointer(), source.key, settings.as_pointer(), 0 if override is None else override.as_pointer())
     shared = {} if shared is None else shared
     if key not in shared:
         shared[key] = _object_look(snapshot, ob, original, mesh_cache, source, settings, object_settings, entry,

@@ -165,7 +165,12 @@ def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_
         # each at float32's 6e-8, ~1e-5 of its radiance (pi x colour / area: what a point it covers gets)
         covered = np.pi * float(lights[0].color.max()) / area_lights.area(lights[0].half_x, lights[0].half_y,
                                                                           lights[0].ellipse) if lights else 0.0
-        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-5 * covered
+        # a long light's corners are rounded to float32 steps of its long side, which is up to 1e4 of its short
+        # side (area_lights' floor): where a surface cuts it, the clipped polygon's short side moves by 16 such
+        # steps of the long one (measured: a 1.27 m x 12.7 km light through the floor, 2.1e-3 of the pixel)
+        sides = sorted(float(np.linalg.norm(h)) for h in (lights[0].half_x, lights[0].half_y)) if lights else (1, 1)
+        elongated = 16 * 6e-8 * sides[1] / max(sides[0], 1e-30) * float(expected.max())
+        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-5 * covered + elongated
     finally:
         objects = [o for o in scene.objects]
         data = [o.data for o in objects]

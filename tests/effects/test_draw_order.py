@@ -240,3 +240,42 @@ def test_a_waved_surface_reaches_as_far_as_its_height(addon, scene, rule):
         assert addon.last_frame_stats()["draw_order_passes"]["lit_objects"]["moved"] == moved, height
         rule(SNAPSHOT)
         assert np.array_equal(addon.render_image(scene), image)
+
+
+def test_units_move_whole_and_keep_their_objects_order():
+    """Consecutive instances of one mesh are one unit: the units go nearest first by their ranges' union,
+    each unit's objects together in their order (what keeps an instanced draw whole)."""
+    low, high = np.array([0.8, 0.7, 0.1, 0.5, 0.2]), np.array([0.85, 0.75, 0.15, 0.55, 0.25])
+    unit = np.array([0, 0, 1, 2, 2])  # unit 0 spans 0.7..0.85, unit 2 spans 0.2..0.55
+    assert draw_order.units_order(low, high, unit).tolist() == [2, 3, 4, 0, 1]
+    assert draw_order.units_order(low, high, np.arange(5)).tolist() == draw_sequence(low, high).tolist()
+
+
+def test_instances_of_one_mesh_stay_one_instanced_draw_in_any_order(addon, scene, rule):
+    """Twelve instances in a row, listed farthest first: drawn nearest first one by one they would be
+    twelve draws; as one unit they stay one instanced draw, and the image is the snapshot order's."""
+    import bmesh
+
+    points = bpy.data.meshes.new("Row")
+    points.from_pydata([(0.0, 40.0 - 3.0 * i, 0.0) for i in range(12)], [], [])
+    row = link(scene, "Row", points)
+    row.instance_type = "VERTS"
+    mesh = bpy.data.meshes.new("RowBall")
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=2, radius=0.5)
+    bm.to_mesh(mesh)
+    bm.free()
+    mesh.materials.append(material("RowBall", (0.8, 0.6, 0.2, 1.0)))
+    ball = link(scene, "RowBall", mesh)
+    ball.parent = row
+    sun(scene, "RowSun", (1.0, 1.0, 1.0), (0.3, -0.5, 1.0))
+    camera = link(scene, "RowCamera", bpy.data.cameras.new("RowCamera"))
+    camera.location, camera.rotation_euler = (4.0, -6.0, 2.0), (np.radians(85.0), 0.0, np.radians(-8.0))
+    scene.camera = camera
+    images = {}
+    for order in (SNAPSHOT, FRONT_TO_BACK):
+        draw_order.DRAW_ORDER = order
+        images[order] = addon.render_image(scene, 64, 48)
+        stats = addon.last_frame_stats()
+        assert stats["pass_draw_calls"]["lit_objects"] == 1 and stats["instanced_objects"] >= 12, stats["pass_instanced"]
+    assert np.array_equal(images[SNAPSHOT], images[FRONT_TO_BACK])

@@ -46,8 +46,9 @@ def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
     if DRAW_ORDER == SNAPSHOT or len(sequence) < 2:
         return groups, 0
     low, high = depth_ranges([ob for _, ob in sequence], snapshot, plan)
+    unit = instance_units(sequence)
     if len(sequence) <= INTERLEAVE_UP_TO:
-        order = draw_sequence(low, high, DRAW_ORDER)
+        order = units_order(low, high, unit, DRAW_ORDER)
         runs: list = []
         for variant, ob in (sequence[i] for i in order):
             if runs and runs[-1][0] == variant:
@@ -58,11 +59,34 @@ def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
     out, start, moved = [], 0, 0
     for variant, objects in groups:
         part = slice(start, start + len(objects))
-        order = draw_sequence(low[part], high[part], DRAW_ORDER)
+        order = units_order(low[part], high[part], unit[part] - unit[start], DRAW_ORDER)
         out.append((variant, [objects[i] for i in order]))
         moved += int((order != np.arange(len(order))).sum())
         start += len(objects)
     return out, moved
+
+
+def instance_units(sequence) -> np.ndarray:
+    """The unit of each (variant, object): a run of instances of one mesh with one variant in consecutive
+    object slots, which draw/instancing.py can draw as one. The order moves units whole, so that sorting
+    never cuts an instanced draw into many."""
+    starts = [True] + [not (variant is before_variant and ob.entry is before.entry and ob.index == before.index + 1)
+                       for (before_variant, before), (variant, ob) in zip(sequence, sequence[1:])]
+    return np.cumsum(starts) - 1
+
+
+def units_order(low: np.ndarray, high: np.ndarray, unit: np.ndarray, rule: str = FRONT_TO_BACK) -> np.ndarray:
+    """draw_sequence of the units (each the union of its objects' ranges), each unit's objects together
+    in their order: two objects whose ranges meet are in units whose ranges meet, so they keep theirs."""
+    count = int(unit.max()) + 1 if len(unit) else 0
+    if count == len(unit):
+        return draw_sequence(low, high, rule)
+    unit_low, unit_high = np.full(count, np.inf), np.full(count, -np.inf)
+    np.minimum.at(unit_low, unit, low)
+    np.maximum.at(unit_high, unit, high)
+    rank = np.empty(count, dtype=np.intp)
+    rank[draw_sequence(unit_low, unit_high, rule)] = np.arange(count)
+    return np.lexsort((np.arange(len(unit)), rank[unit]))
 
 
 def depth_ranges(objects, snapshot, plan) -> tuple[np.ndarray, np.ndarray]:
