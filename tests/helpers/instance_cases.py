@@ -11,7 +11,7 @@ import bmesh
 import bpy
 import numpy as np
 
-from helpers.scenes import floor, link, material, ortho_camera, sun
+from helpers.scenes import floor, geometry_nodes_tree, link, material, ortho_camera, sun
 
 GRID = 10  # 10 x 10 spheres: more than one object chunk (frame_data.object_chunk_size)
 MIRRORED = 5  # the point index whose instance is scaled by -1 in X
@@ -20,10 +20,7 @@ MIRRORED = 5  # the point index whose instance is scaled by -1 in X
 def instance_tree(name: str, instanced, mirrored: int | None = None, seed: int = 0):
     """Geometry Nodes: an instance of `instanced` (Object Info, As Instance) on each of the object's points,
     turned by a random rotation; the instance of point `mirrored` scaled by (-1, 1, 1)."""
-    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
-    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
-    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
-    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    tree, group_in, group_out = geometry_nodes_tree(name)
     info = tree.nodes.new("GeometryNodeObjectInfo")
     info.inputs["Object"].default_value = instanced
     info.inputs["As Instance"].default_value = True

@@ -18,7 +18,7 @@ import bpy
 import numpy as np
 
 from . import material_cases
-from .scenes import link, ortho_camera
+from .scenes import geometry_nodes_tree, link, ortho_camera
 
 POINTS_SIZE = 128  # pixels a side of the point-cloud cases
 POINTS_SCALE = 2.2  # their orthographic scale
@@ -63,10 +63,7 @@ def one_sample(scene, size: int) -> None:
 def _points_tree(name: str, radius_attribute: bool):
     """Geometry Nodes: the mesh's vertices as points (Mesh to Points), the radius from the mesh's
     `radius` point attribute (Named Attribute), or no radius attribute at all (removed)."""
-    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
-    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
-    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
-    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    tree, group_in, group_out = geometry_nodes_tree(name)
     to_points = tree.nodes.new("GeometryNodeMeshToPoints")
     tree.links.new(group_in.outputs[0], to_points.inputs["Mesh"])
     last = to_points.outputs["Points"]
@@ -282,10 +279,7 @@ def mesh_to_volume(scene):
     """A cube made a volume by Geometry Nodes (Mesh to Volume), its material volume-only."""
     material_cases.base_scene(scene).hide_render = True
     ob = _cube(scene, "Cloud", 0.4, volume_material("Cloud fog"))
-    tree = bpy.data.node_groups.new("ToVolume", "GeometryNodeTree")
-    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
-    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
-    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    tree, group_in, group_out = geometry_nodes_tree("ToVolume")
     to_volume = tree.nodes.new("GeometryNodeMeshToVolume")
     set_material = tree.nodes.new("GeometryNodeSetMaterial")
     set_material.inputs["Material"].default_value = ob.data.materials[0]

@@ -126,3 +126,12 @@ def remove_light(ob) -> None:
 
 __all__ = ["BACKGROUND", "Euler", "cube", "floor", "in_blender_units", "link", "material", "mesh_object",
            "ortho_camera", "ortho_pixel_centres", "remove_light", "sphere", "sun", "unit"]
+
+
+def geometry_nodes_tree(name: str):
+    """A Geometry Nodes group with a Geometry input and output, as a modifier's tree needs: (tree, its Group
+    Input node, its Group Output node)."""
+    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    return tree, tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")

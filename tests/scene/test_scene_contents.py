@@ -8,7 +8,7 @@ from __future__ import annotations
 import bpy
 import numpy as np
 import pytest
-from helpers.scenes import BACKGROUND, link, material, ortho_camera
+from helpers.scenes import BACKGROUND, geometry_nodes_tree, link, material, ortho_camera
 from helpers.renders import render_to_exr
 
 SIZE, SCALE = 96, 3.0  # pixels, ortho scale: 1/32 world unit per pixel
@@ -26,10 +26,7 @@ def points_object(scene, name: str, points, radius: float, color):
     mesh.from_pydata(points, [], [])
     mesh.materials.append(material(name, color))
     ob = link(scene, name, mesh)
-    tree = bpy.data.node_groups.new(name, "GeometryNodeTree")
-    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
-    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
-    group_in, group_out = tree.nodes.new("NodeGroupInput"), tree.nodes.new("NodeGroupOutput")
+    tree, group_in, group_out = geometry_nodes_tree(name)
     to_points = tree.nodes.new("GeometryNodeMeshToPoints")
     to_points.inputs["Radius"].default_value = radius
     set_material = tree.nodes.new("GeometryNodeSetMaterial")  # points carry no material of the mesh's
