@@ -14,11 +14,12 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from helpers import gpu_probe
+from helpers.scenes import ortho_pixel_centres
 from shaderdemo_addon.effects import cel, local_lights
 from shaderdemo_addon.effects.shadows import linear_depth_reference
 
@@ -137,6 +138,10 @@ def test_wave_stays_finite(gpu_ready, height, wavelength, phase, mode, points):
 @given(shape=st.sampled_from(["SQUARE", "RECTANGLE", "DISK", "ELLIPSE"]), size=values(0.0, 1e6),
        size_y=values(0.0, 1e6), height=values(-1e3, 1e3), tilt=values(0.0, 3.2), power=values(0.0, 1e7),
        units=st.sampled_from(["BLENDER", "ORIGINAL"]))
+@example(shape="RECTANGLE", size=1.401298464324817e-45, size_y=12718.0, height=0.0, tilt=2.0, power=86.0,
+         units="BLENDER")  # 1e4 times longer than wide, through the floor (found by this fuzz)
+@example(shape="RECTANGLE", size=338149.4375, size_y=1e6, height=-1.401298464324817e-45, tilt=2.703125,
+         power=1173334.0, units="BLENDER")  # 1000 km through the floor: points beside its plane (found by this fuzz)
 @settings(max_examples=12, suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_y, height, tilt, power, units):
     """An area light over the white floor (helpers.area_light_cases): sizes 0 .. 1e6 m, on the floor's
@@ -170,7 +175,17 @@ def test_area_lights_stay_finite_and_match_float64(gpu_ready, shape, size, size_
         # steps of the long one (measured: a 1.27 m x 12.7 km light through the floor, 2.1e-3 of the pixel)
         sides = sorted(float(np.linalg.norm(h)) for h in (lights[0].half_x, lights[0].half_y)) if lights else (1, 1)
         elongated = 16 * 6e-8 * sides[1] / max(sides[0], 1e-30) * float(expected.max())
-        assert np.abs(image - expected).max() <= 1e-3 * max(expected.max(), 1e-3) + 1e-5 * covered + elongated
+        bound = np.full(image.shape[:2], 1e-3 * max(expected.max(), 1e-3) + 1e-5 * covered + elongated)
+        # a floor point within 16 float32 steps of the light's size from its plane may fall on either side of it
+        # (measured: a 338 km x 1000 km light through the floor gave a point beside its plane 1.05e-6, not 5e-8)
+        if lights:
+            light = lights[0]
+            normal = np.cross(light.half_x, light.half_y)
+            x, y = ortho_pixel_centres(cases.FLOOR_SIZE, cases.FLOOR_SIZE, cases.FLOOR_SCALE)
+            offset = np.stack([x, y, np.zeros_like(x)], axis=-1) - light.position
+            reach = 16 * 6e-8 * (np.linalg.norm(light.position) + sides[0] + sides[1])
+            bound[np.abs(offset @ normal) <= reach * max(np.linalg.norm(normal), 1e-300)] += covered
+        assert (np.abs(image - expected).max(axis=-1) <= bound).all(), np.abs(image - expected).max()
     finally:
         objects = [o for o in scene.objects]
         data = [o.data for o in objects]
