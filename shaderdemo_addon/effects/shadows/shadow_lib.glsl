@@ -1,4 +1,3 @@
-#include "common_lib.glsl"
 /* Shadow-map lookups, compared in GLSL (a SHADOW_2D sampler does not compare on llvmpipe).
  * Compiled in only when the frame has shadow maps: SHADOW_COUNT (1..MAX_SHADOWS) maps, each
  * read through its own sampler with a compile-time index (llvmpipe runs every branch, so a
@@ -9,6 +8,8 @@
  * offsetting light space, and a cascade's values are picked from constant-index reads by
  * selects: measured on llvmpipe, reading the UBO arrays with the per-pixel cascade index made
  * the lit pass 3x slower than a single map. */
+
+#include "common_lib.glsl"
 
 #ifdef SHADOW_COUNT
 float shadow_visible[MAX_SHADOWS];
@@ -311,8 +312,8 @@ float shadow_map_visibility(sampler2D map, ShadowData s, vec3 world_position, ve
 
 #ifdef WRITE_CASCADE
 /* The pass inspector's cascade view: the shaded value as grey, tinted by the cascade the first sun's map
- * is read from (red, green, blue, yellow; white: no cascade covers the point): the bands' dither shows,
- * and averages over the render samples to the blend. */
+ * is read from (red, green, blue, yellow; white: no cascade covers the point): the inspector draws one
+ * sample, so a band shows its dither. */
 vec3 shadow_cascade_tint(vec3 world_position, vec3 shaded)
 {
   int c = shadow_cascade_choice(frame.shadows[SHADOW_CASCADE_SLOT], world_position);
