@@ -99,7 +99,11 @@ def demo_rows(ids, width: int, height: int, frames: int) -> list[dict]:
     for demo_id in ids:
         scene = sd.demos.demo_scene(demo_id)
         scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
-        row = {"demo": sd.demos.slug(demo_id), "ours_ms": ours(scene, width, height, frames)}
+        row = {"demo": sd.demos.slug(demo_id), "samples": scene.shaderdemo.sampling.render_samples,
+               "ours_ms": ours(scene, width, height, frames)}
+        kept, scene.shaderdemo.sampling.render_samples = scene.shaderdemo.sampling.render_samples, 1
+        row["ours_1_sample_ms"] = ours(scene, width, height, frames)  # EEVEE's sample count here
+        scene.shaderdemo.sampling.render_samples = kept
         undo = peer_setup(scene)
         try:
             for engine, key in ((compat.EEVEE_ENGINE, "eevee_ms"), ("BLENDER_WORKBENCH", "workbench_ms")):
@@ -112,16 +116,18 @@ def demo_rows(ids, width: int, height: int, frames: int) -> list[dict]:
             for step in reversed(undo):
                 step()
         row["vs_eevee"] = row["eevee_ms"] / row["ours_ms"]
+        row["vs_eevee_1_sample"] = row["eevee_ms"] / row["ours_1_sample_ms"]
         row["vs_workbench"] = row["workbench_ms"] / row["ours_ms"]
         rows.append(row)
-        print(f"  {row['demo']:18} ours {row['ours_ms']:7.1f} ms  EEVEE {row['eevee_ms']:7.1f} ms  "
+        print(f"  {row['demo']:18} ours {row['ours_ms']:7.1f} ms ({row['samples']} samples), "
+              f"{row['ours_1_sample_ms']:7.1f} ms (1)  EEVEE {row['eevee_ms']:7.1f} ms  "
               f"Workbench {row['workbench_ms']:7.1f} ms", flush=True)
     print(f"\nDemo frames at {width}x{height}, median of {frames}; {peer_scene.load()}")
-    print("| demo | ours ms | EEVEE (1 sample) ms | x | Workbench ms | x |")
-    print("|---|---|---|---|---|---|")
+    print("| demo | ours ms (its samples) | Workbench ms (Render AA 8) | x | ours ms, 1 sample | EEVEE ms, 1 sample | x |")
+    print("|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['demo']} | {r['ours_ms']:.1f} | {r['eevee_ms']:.0f} | {r['vs_eevee']:.0f}x | "
-              f"{r['workbench_ms']:.0f} | {r['vs_workbench']:.1f}x |")
+        print(f"| {r['demo']} | {r['ours_ms']:.1f} ({r['samples']}) | {r['workbench_ms']:.0f} | {r['vs_workbench']:.1f}x | "
+              f"{r['ours_1_sample_ms']:.1f} | {r['eevee_ms']:.0f} | {r['vs_eevee_1_sample']:.0f}x |")
     return rows
 
 
