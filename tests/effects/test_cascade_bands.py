@@ -10,6 +10,8 @@ import math
 import bpy
 import numpy as np
 import pytest
+from helpers.exr import read_passes
+from helpers.renders import f12, multilayer_exr
 from helpers.scenes import material, sun
 
 from scripts import shadow_truth
@@ -98,3 +100,25 @@ def test_each_sample_turns_the_dither_so_any_run_of_samples_spreads_its_threshol
             for place in np.linspace(0.0, 1.0, 21):  # the share reading the next cascade, any pixel's threshold
                 for threshold in (0.0, 0.37, 0.91):
                     assert abs(np.mean(np.mod(threshold + turns, 1.0) < place) - place) <= 2.0 / n
+
+
+def test_every_render_path_draws_the_same_bands(addon, scene, tmp_path):
+    """An F12 into a multilayer EXR of two view layers, then an animation render of two frames, in one
+    process: every layer of every frame is render_image's frame, the inspector's dithered band at one
+    sample and the final image at 8 samples (each path turns its samples alike)."""
+    banded_floor(scene)
+    scene.view_layers.new("Second")
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = WIDTH, HEIGHT, 100
+    scene.frame_start, scene.frame_end = 1, 2
+    for stage, samples in (("SHADOW_CASCADES", 1), ("FINAL", 8)):
+        scene.shaderdemo.inspector.stage, scene.shaderdemo.sampling.render_samples = stage, samples
+        expected = addon.render_image(scene, WIDTH, HEIGHT)[..., :3]
+        multilayer_exr(scene, tmp_path / f"{stage}.exr")
+        f12(scene, scene.view_layers[0], write_still=True)
+        frames = [read_passes(tmp_path / f"{stage}.exr")]
+        multilayer_exr(scene, tmp_path / f"{stage}_")
+        f12(scene, scene.view_layers[0], animation=True)
+        frames += [read_passes(tmp_path / f"{stage}_{n:04d}.exr") for n in (1, 2)]
+        for channels in frames:
+            for layer in (scene.view_layers[0].name, "Second"):
+                assert np.abs(channels[layer, "Combined"][..., :3] - expected).max() <= 1e-6, (stage, layer)

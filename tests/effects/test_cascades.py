@@ -6,6 +6,7 @@ import bpy
 import numpy as np
 import pytest
 from helpers.scenes import cube, ortho_camera, sun
+from helpers.renders import render_to_exr
 from helpers.viewport import Viewport
 
 from scripts import shadow_truth
@@ -231,10 +232,10 @@ def test_the_last_frame_panel_lists_the_cascades(addon, scene, teapot_floor):
     assert f"{key.name}: 4 cascades, 2048 x 2048, re-used" in labels
 
 
-def test_a_far_plane_at_infinity_keeps_the_sun_shadow(addon, scene):
+def test_a_far_plane_at_infinity_keeps_the_sun_shadow(addon, scene, tmp_path):
     """Clip Start 1e-6 with Clip End 100 puts the far plane at infinity in Blender's float32 projection:
     the cascades end at the farthest receiver instead (the sun cast no shadow, silently, before) and
-    split the view as with Clip Start 0.1; no RuntimeWarning on the way."""
+    split the view as with Clip Start 0.1; no RuntimeWarning on the way; F12 draws the same frame."""
     import warnings
 
     box = cube(scene, size=1.0)
@@ -249,11 +250,14 @@ def test_a_far_plane_at_infinity_keeps_the_sun_shadow(addon, scene):
     splits = {}
     for start in (0.1, 1e-6):
         camera.data.clip_start, camera.data.clip_end = start, 100.0
+        scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = 64, 48, 100
         with warnings.catch_warnings():
             warnings.simplefilter("error", RuntimeWarning)
-            image = addon.render_image(scene, 64, 48)
+            image = addon.render_image(scene)
         assert np.isfinite(image).all()
         maps = addon.last_frame_stats()["shadow_maps"]
         assert len(maps) == 1 and len(maps[0]["cascades"]) == 4, start
         splits[start] = [(c["from"], c["to"]) for c in maps[0]["cascades"]]
+        assert np.abs(render_to_exr(scene, tmp_path / f"{start}.exr") - image).max() <= 1e-6
+        assert len(addon.last_frame_stats()["shadow_maps"]) == 1
     assert np.allclose(splits[1e-6], splits[0.1], rtol=1e-6)

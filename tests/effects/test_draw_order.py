@@ -15,6 +15,7 @@ import pytest
 
 from helpers import depth_cases
 from helpers.camera_effects import quad, unlit
+from helpers.renders import load_exr, render_to_exr
 from helpers.scenes import link, material, sphere, sun
 from shaderdemo_addon.effects.lit import draw_order
 from shaderdemo_addon.effects.lit.draw_order import (BACK_TO_FRONT, DEPTH_MARGIN, FRONT_TO_BACK, SNAPSHOT,
@@ -279,3 +280,28 @@ def test_instances_of_one_mesh_stay_one_instanced_draw_in_any_order(addon, scene
         stats = addon.last_frame_stats()
         assert stats["pass_draw_calls"]["lit_objects"] == 1 and stats["instanced_objects"] >= 12, stats["pass_instanced"]
     assert np.array_equal(images[SNAPSHOT], images[FRONT_TO_BACK])
+
+
+def test_f12_and_an_animation_render_draw_the_snapshot_order_image(addon, scene, rule, tmp_path):
+    """The order scene at 8 samples through Blender's operator, one path after another in one process: an
+    F12 written as EXR and an animation render of two frames draw, nearest first, the snapshot order's
+    image, and the shared quad stays the first made's."""
+    order_scene(scene)
+    sun(scene, "Sun", (1.0, 1.0, 1.0), (0.3, -1.0, 0.6))
+    scene.shaderdemo.sampling.render_samples = 8
+    scene.frame_start, scene.frame_end = 1, 2
+    settings = scene.render.image_settings
+    frames = {}
+    for name in (SNAPSHOT, FRONT_TO_BACK):
+        rule(name)
+        frames[name, "F12"] = render_to_exr(scene, tmp_path / f"{name}.exr", as_active=True)
+        assert addon.last_frame_stats()["draw_order"] == name
+        scene.render.filepath = str(tmp_path / f"{name}_")
+        settings.file_format, settings.color_depth = "OPEN_EXR", "32"
+        bpy.ops.render.render(animation=True, scene=scene.name)
+        for n in (1, 2):
+            frames[name, n] = load_exr(tmp_path / f"{name}_{n:04d}.exr")
+    for key, image in frames.items():
+        assert np.array_equal(image, frames[SNAPSHOT, "F12"]), key
+    assert addon.last_frame_stats()["draw_order_passes"]["lit_objects"]["moved"] > 0
+    assert np.abs(frames[FRONT_TO_BACK, "F12"][26:38, 28:36, :3] - RED[:3]).max() <= 1e-6
