@@ -205,10 +205,6 @@ def read_chain(socket) -> Chain | None:
     return _float_chain(*found)
 
 
-def _constant(socket) -> Chain:
-    return Chain(constant=float(constant_value(socket)))
-
-
 def _float_input(socket) -> Chain:
     found = source_socket(socket)
     return Chain(constant=float(socket.default_value)) if found is None else _float_chain(*found)

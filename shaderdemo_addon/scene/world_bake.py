@@ -92,7 +92,3 @@ class BakeJob:
             self.process.wait()
         shutil.rmtree(self.folder, ignore_errors=True)
 
-
-def bake_world(world, width: int, samples: int = BAKE_SAMPLES) -> np.ndarray:
-    """(width / 2, width, 3) float64 radiance of `world` (an original bpy World) as Cycles renders it."""
-    return BakeJob(world, width, samples).wait()

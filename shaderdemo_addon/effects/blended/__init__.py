@@ -34,7 +34,7 @@ def draw_by_family(ctx, variants: list, objects, blended: bool) -> None:
     if blended:
         for variant, ob in zip(variants, objects):
             shader = lit.bind_surface_shader(ctx, variant)
-            lit.draw_object(ctx, shader, variant, ob, blended=True)
+            lit.draw_run(ctx, shader, variant, [ob], blended=True)
         return
     groups = []  # consecutive objects of one variant
     for variant, ob in zip(variants, objects):

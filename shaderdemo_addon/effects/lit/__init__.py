@@ -179,12 +179,6 @@ def bind_surface_shader(ctx: FrameContext, variant: SurfaceVariant):
     return shader
 
 
-def draw_object(ctx: FrameContext, shader, variant: SurfaceVariant, ob, extra=(), outline_ids=None,
-                blended: bool = False, bound: dict | None = None) -> None:
-    """Draw one object's batches (draw_run of it alone)."""
-    draw_run(ctx, shader, variant, [ob], extra, outline_ids, blended, bound)
-
-
 def draw_run(ctx: FrameContext, shader, variant: SurfaceVariant, run, extra=(), outline_ids=None,
              blended: bool = False, bound: dict | None = None) -> None:
     """Draw a run's batches (instancing.runs: one mesh, its materials, its culling) whose materials are
