@@ -12,6 +12,7 @@ import numpy as np
 
 from ...draw.frame_graph import SCENE_COLOR, SCENE_DEPTH, RenderPass, framebuffer, set_pass_state
 from .. import cel, lit
+from ..lit import draw_order
 from ..shadows import shadow_target
 
 
@@ -27,22 +28,23 @@ def object_variants(snapshot, plan, objects, render_passes=None) -> list:
     return [lit.surface_variant(families[o.shading_model], snapshot, plan, o, render_passes) for o in objects]
 
 
-def draw_by_family(ctx, variants: list, objects, blended: bool) -> None:
-    """Each of `objects` by its variant (object_variants) into the bound framebuffer: its Blended
-    materials one object a draw (in the given order, each with its own depth-only draw first), or
-    (blended=False) the others, consecutive objects of one variant in instanced runs (lit.surface_runs)."""
-    if blended:
-        for variant, ob in zip(variants, objects):
-            shader = lit.bind_surface_shader(ctx, variant)
-            lit.draw_run(ctx, shader, variant, [ob], blended=True)
-        return
-    groups = []  # consecutive objects of one variant
+def draw_blended(ctx, variants: list, objects) -> None:
+    """The Blended materials of each of `objects` by its variant (object_variants) into the bound
+    framebuffer, one object a draw in the given order (each with its own depth-only draw first)."""
     for variant, ob in zip(variants, objects):
-        if groups and groups[-1][0] == variant:
-            groups[-1][1].append(ob)
-        else:
-            groups.append((variant, [ob]))
-    for variant, runs in lit.surface_runs(groups):
+        shader = lit.bind_surface_shader(ctx, variant)
+        lit.draw_run(ctx, shader, variant, [ob], blended=True)
+
+
+def surface_groups(variants: list, objects) -> list:
+    """Consecutive objects of one variant (object_variants), each group cut into instanced runs
+    (lit.surface_runs): what draw_groups draws, made once a frame."""
+    return lit.surface_runs(draw_order.consecutive(zip(variants, objects)))
+
+
+def draw_groups(ctx, groups) -> None:
+    """The materials that are not Blended of surface_groups' runs into the bound framebuffer."""
+    for variant, runs in groups:
         shader = lit.bind_surface_shader(ctx, variant)
         for run in runs:
             lit.draw_run(ctx, shader, variant, run, blended=False)
@@ -71,7 +73,7 @@ def passes(snapshot, plan, graph) -> list[RenderPass]:
         with fb.bind():
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False,
                            blend="ALPHA_PREMULT")
-            draw_by_family(ctx, variants, ordered, blended=True)
+            draw_blended(ctx, variants, ordered)
             set_pass_state(fb, ctx.width, ctx.height)  # leave blending off for the passes after
 
     return [RenderPass("blended_objects", draw, writes=(SCENE_COLOR,), reads=(SCENE_DEPTH, *reads), sparse=True)]

@@ -20,10 +20,11 @@ HOLE = (0.0, 0.0, 0.0, 0.0)
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not any(o.entry.arrays.triangle_count for o in snapshot.holdouts):
         return []
-    return [RenderPass("holdouts", draw_holdouts, writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
+    runs = instancing.runs(snapshot.holdouts)  # once a frame: every sample draws the same runs
+    return [RenderPass("holdouts", lambda ctx: draw_holdouts(ctx, runs), writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
 
 
-def draw_holdouts(ctx: FrameContext) -> None:
+def draw_holdouts(ctx: FrameContext, runs) -> None:
     shader = ctx.shaders.get(FLAT_SHADER)
     fb = framebuffer(ctx, (SCENE_COLOR,), SCENE_DEPTH)
     with fb.bind():
@@ -32,7 +33,7 @@ def draw_holdouts(ctx: FrameContext) -> None:
         shader.uniform_block("frame", ctx.resources.frame_ubo)
         shader.uniform_float("wire_color", HOLE)
         shader.uniform_float("depth_bias", 0.0)
-        for run in instancing.runs(ctx.snapshot.holdouts):
+        for run in runs:
             ob = run[0]
             mesh_gpu = mesh_buffers(ctx.meshes, ob.entry, ob.name)
             instancing.bind(ctx, shader, run)

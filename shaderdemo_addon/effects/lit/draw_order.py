@@ -23,6 +23,8 @@ front (effects/blended).
 from __future__ import annotations
 
 import heapq
+import itertools
+from operator import itemgetter
 
 import numpy as np
 
@@ -49,13 +51,7 @@ def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
     unit = instance_units(sequence)
     if len(sequence) <= INTERLEAVE_UP_TO:
         order = units_order(low, high, unit, DRAW_ORDER)
-        runs: list = []
-        for variant, ob in (sequence[i] for i in order):
-            if runs and runs[-1][0] == variant:
-                runs[-1][1].append(ob)
-            else:
-                runs.append((variant, [ob]))
-        return runs, int((order != np.arange(len(order))).sum())
+        return consecutive(sequence[i] for i in order), int((order != np.arange(len(order))).sum())
     out, start, moved = [], 0, 0
     for variant, objects in groups:
         part = slice(start, start + len(objects))
@@ -64,6 +60,11 @@ def ordered_groups(groups: list, snapshot, plan) -> tuple[list, int]:
         moved += int((order != np.arange(len(order))).sum())
         start += len(objects)
     return out, moved
+
+
+def consecutive(pairs) -> list:
+    """(variant, objects) groups of the consecutive (variant, object) pairs of one variant, in their order."""
+    return [(variant, [ob for _, ob in group]) for variant, group in itertools.groupby(pairs, key=itemgetter(0))]
 
 
 def instance_units(sequence) -> np.ndarray:

@@ -104,29 +104,31 @@ def hull_objects(snapshot) -> list:
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     objects = hull_objects(snapshot)
     asked = outline_pass_asked(plan)
+    runs = instancing.runs(objects, key=lambda o: id(o.values))  # one mesh's instances, one setting; once a frame
     if not objects:  # the pass, if asked, holds what it was cleared to until a screen outline draws
         return [RenderPass("outline_pass", lambda ctx: None, writes=(OUTLINE_PASS,))] if asked else []
     if asked:
-        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects, outline_pass=True),
+        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, runs, outline_pass=True),
                             writes=(SCENE_COLOR, SCENE_DEPTH, OUTLINE_PASS))]
     else:
-        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, objects), writes=(SCENE_COLOR, SCENE_DEPTH),
+        hulls = [RenderPass("outline_hulls", lambda ctx: draw_hulls(ctx, runs), writes=(SCENE_COLOR, SCENE_DEPTH),
                             sparse=True)]
     if snapshot.values.inspector.stage == "OUTLINE_HULL":  # the original's "first pass" picture
         graph.declare(HULL_TARGET, TargetSpec("RGBA16F"))
         graph.declare(HULL_DEPTH, TargetSpec("DEPTH_COMPONENT32F"))
-        hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, objects, HULL_TARGET, HULL_DEPTH),
+        hulls.append(RenderPass("outline_hull_alone", lambda ctx: draw_hulls(ctx, runs, HULL_TARGET, HULL_DEPTH),
                                 writes=(HULL_TARGET, HULL_DEPTH)))
     return hulls
 
 
-def draw_hulls(ctx: FrameContext, objects, color: str = SCENE_COLOR, depth: str = SCENE_DEPTH,
+def draw_hulls(ctx: FrameContext, runs, color: str = SCENE_COLOR, depth: str = SCENE_DEPTH,
                outline_pass: bool = False) -> None:
-    """The hulls into `color` and `depth`; with `outline_pass` into OUTLINE_PASS too (the same draw)."""
+    """The hulls of `runs` (instancing.runs of the hull objects) into `color` and `depth`; with
+    `outline_pass` into OUTLINE_PASS too (the same draw)."""
     shader = ctx.shaders.get("outline_hull_pass" if outline_pass else "outline_hull")
     fb = framebuffer(ctx, (color, OUTLINE_PASS) if outline_pass else (color,), depth)
     with fb.bind():
-        for run in instancing.runs(objects, key=lambda o: id(o.values)):  # one mesh's instances, one setting
+        for run in runs:
             ob = run[0]
             mirrored = np.linalg.det(ob.model[:3, :3]) < 0.0  # mirrored winding: the hull's front is its back
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=True,

@@ -32,7 +32,7 @@ from ...draw.pass_outputs import AVERAGE, FIRST, PassOutput
 from ...draw.depth_reconstruction import bind_depth, depth_block
 from ...scene.render_passes import LIGHT_GROUP_PREFIX, SHADOW_FACTOR_PREFIX
 from ..lit.surface_variants import PassWrites, ShadowKey, SurfaceVariant
-from ..blended import draw_by_family, object_variants, surface_families
+from ..blended import draw_groups, object_variants, surface_families, surface_groups
 from ..shadows import shadow_target
 
 DEPTH_POSITION, MIST_ENVIRONMENT = "pass_depth_position", "pass_mist_environment"
@@ -156,14 +156,14 @@ def _surface_pass(name: str, chunk, objects, snapshot, plan) -> RenderPass:
     """One draw of `objects` writing `chunk`'s outputs (light groups last, consecutive: the shader
     writes out_group_0.. for LIGHT_GROUP_FIRST..)."""
     targets = tuple(target for _, target in chunk)
-    variants = object_variants(snapshot, plan, objects, _chunk_writes(chunk))
+    groups = surface_groups(object_variants(snapshot, plan, objects, _chunk_writes(chunk)), objects)
 
     def draw(ctx: FrameContext) -> None:
         fb = framebuffer(ctx, targets, SCENE_DEPTH)
         with fb.bind():
             # the surfaces drawn already wrote the depth: only what is in front is written
             set_pass_state(fb, ctx.width, ctx.height, depth_test="LESS_EQUAL", depth_write=False)
-            draw_by_family(ctx, variants, objects, blended=False)
+            draw_groups(ctx, groups)
 
     reads = (SCENE_DEPTH, *(shadow_target(m) for m in plan.shadow_maps))
     return RenderPass(name, draw, writes=targets, reads=reads)

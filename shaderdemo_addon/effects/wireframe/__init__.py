@@ -34,7 +34,9 @@ SHADERS = {SHADER_NAME: build_wire_shader}
 def passes(snapshot, plan, graph) -> list[RenderPass]:
     if not snapshot.values.wireframe.enabled or not any(o.entry.arrays.edge_count for o in snapshot.objects):
         return []
-    return [RenderPass("wireframe", draw_wireframe, writes=(SCENE_COLOR, SCENE_DEPTH), sparse=True)]
+    runs = instancing.runs(snapshot.objects)  # one mesh's instances: one draw of its edges; once a frame
+    return [RenderPass("wireframe", lambda ctx: draw_wireframe(ctx, runs), writes=(SCENE_COLOR, SCENE_DEPTH),
+                       sparse=True)]
 
 
 def mesh_arrays_needed(entry, values, frame_values) -> bool:
@@ -42,7 +44,7 @@ def mesh_arrays_needed(entry, values, frame_values) -> bool:
     return frame_values.wireframe.enabled and (entry.buffers is None or not entry.buffers.edges_uploaded)
 
 
-def draw_wireframe(ctx: FrameContext) -> None:
+def draw_wireframe(ctx: FrameContext, runs) -> None:
     shader = ctx.shaders.get(SHADER_NAME)
     fb = framebuffer(ctx, (SCENE_COLOR,), SCENE_DEPTH)
     with fb.bind():
@@ -52,7 +54,7 @@ def draw_wireframe(ctx: FrameContext) -> None:
         shader.uniform_block("frame", ctx.resources.frame_ubo)
         shader.uniform_float("wire_color", (*ctx.snapshot.values.wireframe.color[:3], 1.0))
         shader.uniform_float("depth_bias", DEPTH_BIAS)
-        for run in instancing.runs(ctx.snapshot.objects):  # one mesh's instances: one draw of its edges
+        for run in runs:
             batch = mesh_buffers(ctx.meshes, run[0].entry, run[0].name).edge_batch(run[0].entry.arrays)
             if batch is None:
                 continue
