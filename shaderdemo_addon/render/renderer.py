@@ -155,7 +155,8 @@ class Renderer:
             render_passes=[output.name for output in plan.pass_outputs],
             unsupported_passes=list(snapshot.values.passes.unsupported),
             skipped=snapshot.skipped,
-            warnings=snapshot.warnings + plan.warnings + self.shaders.frame_warnings(),
+            # each once: an effect's warning of an object or material is made again for each of its instances
+            warnings=list(dict.fromkeys(snapshot.warnings + plan.warnings + self.shaders.frame_warnings())),
             invalid_values=list(snapshot.report.issues),  # what the boundary replaced (also in warnings)
             total_ms=(time.perf_counter() - start) * 1000.0,
         )

@@ -319,7 +319,6 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
         snapshot.objects[:] = [replace(ob, light_masks=(*ob.light_masks[:2], ob.light_masks[1] >> spots))
                                for ob in snapshot.objects]
     _split_by_camera(snapshot)
-    snapshot.warnings[:] = list(dict.fromkeys(snapshot.warnings))  # an object's instances name it once
     return snapshot
 
 

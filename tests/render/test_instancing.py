@@ -100,3 +100,21 @@ def test_the_viewport_draws_instances_alike(instances, addon):
     assert np.array_equal(images[0], images[1])
     assert stats[0]["instanced_objects"] == 0 < stats[1]["instanced_objects"]
     assert stats[1]["pass_draw_calls"]["lit_objects"] * 4 < stats[0]["pass_draw_calls"]["lit_objects"]
+
+
+def test_a_warning_of_an_instanced_mesh_is_said_once(instances, addon):
+    """The spheres' red material reads a colour attribute their mesh does not have: the warning naming it
+    is said once in the stats, not once for each of the GRID x GRID instances (each draws the colour alone)."""
+    import bpy
+
+    red = bpy.data.materials["Red"]
+    red.use_nodes = True
+    attribute = red.node_tree.nodes.new("ShaderNodeVertexColor")
+    attribute.layer_name = "Missing"
+    principled = next(n for n in red.node_tree.nodes if n.type == "BSDF_PRINCIPLED")
+    red.node_tree.links.new(attribute.outputs["Color"], principled.inputs["Base Color"])
+    addon.render_image(instances, 64, 64)
+    warnings = addon.last_frame_stats()["warnings"]
+    named = [w for w in warnings if "'Missing'" in w]
+    assert len(named) == 1, named[:3]
+    assert len(warnings) == len(set(warnings))
