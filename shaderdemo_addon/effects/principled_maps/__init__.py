@@ -116,7 +116,8 @@ def plan(snapshot, frame_plan, cache: Cache) -> None:
         for look in dict.fromkeys(ob.materials):
             if mapped(look) is None:
                 continue
-            frame_plan.filler_textures[frame_key(look)] = cache.texture(look)
+            if frame_key(look) not in frame_plan.filler_textures:  # once a frame: one mesh's instances share it
+                frame_plan.filler_textures[frame_key(look)] = cache.texture(look)
             if look.alpha_mapped and frame_plan.shadow_maps:
                 frame_plan.warnings.append(f"material '{look.name}': its Alpha from an image or attribute does not "
                                            "cut its shadow (the whole surface casts)")
