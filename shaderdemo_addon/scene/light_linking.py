@@ -69,9 +69,11 @@ def light_mask(uid: int, lights) -> int:
 
 
 def receiver_masks(objects, suns, local_lights) -> list:
-    """`objects` (DrawObjects) with their `light_masks`: (the suns, the spot and point lights) that light
-    each, bit i for the frame's light i; the objects themselves when no light has receivers."""
+    """`objects` (DrawObjects) with their `light_masks`: (the suns, the spot, point and area lights, the area
+    lights alone) that light each, bit i for the frame's light i of each list (area light j: bit j of the
+    third); the objects themselves when no light has receivers."""
     if not any(light.receivers is not None for light in (*suns, *local_lights)):
         return objects
-    return [replace(ob, light_masks=(light_mask(ob.uid, suns), light_mask(ob.uid, local_lights), ALL))
-            for ob in objects]
+    areas = [light for light in local_lights if light.kind == "AREA"]
+    return [replace(ob, light_masks=(light_mask(ob.uid, suns), light_mask(ob.uid, local_lights),
+                                     light_mask(ob.uid, areas))) for ob in objects]

@@ -314,10 +314,6 @@ def build_snapshot(depsgraph, camera: CameraView, mesh_cache: MeshCache, purpose
     snapshot.objects[:] = light_linking.receiver_masks(snapshot.objects, snapshot.suns, snapshot.local_lights)
     snapshot.objects[:] = light_reach.reach_masks(snapshot.objects, snapshot.local_lights,
                                                   snapshot.values.light_threshold)
-    spots = sum(light.kind != "AREA" for light in snapshot.local_lights)
-    if spots < len(snapshot.local_lights):  # the area lights' bits apart: bit j for area light j
-        snapshot.objects[:] = [replace(ob, light_masks=(*ob.light_masks[:2], ob.light_masks[1] >> spots))
-                               for ob in snapshot.objects]
     _split_by_camera(snapshot)
     return snapshot
 
