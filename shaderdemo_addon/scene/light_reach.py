@@ -38,14 +38,20 @@ def light_ranges(local_lights, threshold: float) -> np.ndarray:
 CORNERS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
 
 
-def world_corners(objects) -> np.ndarray:
-    """(N, 8, 3) world-space corners of each object's bounds (widened by its vertex reach)."""
+def local_corners(objects) -> np.ndarray:
+    """(N, 8, 3) object-space corners of each object's bounds, widened by its vertex reach."""
     bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64).reshape(-1, 2, 3)
     reach = np.array([o.vertex_reach for o in objects], dtype=np.float64).reshape(-1, 3)
-    models = np.array([o.model for o in objects], dtype=np.float64).reshape(-1, 4, 4)
     low, high = bounds[:, 0] - reach, bounds[:, 1] + reach
-    local = low[:, None, :] + CORNERS[None] * (high - low)[:, None, :]
-    return np.einsum("nij,nkj->nki", models[:, :3, :3], local) + models[:, None, :3, 3]
+    return low[:, None, :] + CORNERS[None] * (high - low)[:, None, :]
+
+
+def world_corners(objects, local: np.ndarray | None = None) -> np.ndarray:
+    """(N, 8, 3) world-space corners of each object's bounds (local_corners, or `local` given), at the
+    frame's transform: what DrawObject.world_bounds gives, for all objects at once."""
+    local = local_corners(objects) if local is None else local
+    models = np.array([o.model for o in objects], dtype=np.float64).reshape(-1, 4, 4)
+    return local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
 
 
 def reach_mask(objects, local_lights, threshold: float) -> np.ndarray:

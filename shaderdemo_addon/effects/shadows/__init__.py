@@ -34,6 +34,7 @@ from ...draw.frame_data import MAX_SHADOWS, NO_SPLIT, object_vertex_glsl, scene_
 from ...draw.frame_graph import FRAME, SAMPLE, FrameContext, RenderPass, TargetSpec, set_pass_state
 from ...draw.mesh_buffers import mesh_buffers
 from ...core.glsl_source import glsl_enum, load_glsl
+from ...scene.light_reach import CORNERS, local_corners, world_corners
 from . import alpha_casters, cascades, point_faces, softness
 from .shadow_cache import DEPTH_FORMAT, ShadowCache
 
@@ -223,26 +224,19 @@ def fit_spot(light, receiver_corners, caster_corners):
     return _perspective(fov, near, far) @ view, near, far, 2 * math.tan(fov / 2)
 
 
-_CORNER_BITS = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=np.float64)
-
-
 def world_boxes(objects) -> np.ndarray:
-    """(N, 8, 3) world corners of the objects' bounds, widened by their vertex_reach: what
-    DrawObject.world_bounds gives, for all objects at once (1000 objects: 15 ms -> 1 ms)."""
-    bounds = np.array([o.entry.arrays.bounds for o in objects], dtype=np.float64)  # (N, 2, 3)
-    reach = np.array([o.vertex_reach for o in objects], dtype=np.float64)  # (N, 3)
-    bounds[:, 0] -= reach
-    bounds[:, 1] += reach
-    local = bounds[:, 0, None, :] + _CORNER_BITS[None] * (bounds[:, 1] - bounds[:, 0])[:, None, :]
-    models = np.array([o.model for o in objects])
-    boxes = local @ models[:, :3, :3].transpose(0, 2, 1) + models[:, None, :3, 3]
+    """(N, 8, 3) world corners of the objects' bounds, widened by their vertex_reach (light_reach.world_corners:
+    1000 objects 15 ms -> 1 ms against DrawObject.world_bounds one by one), an object that moves across the
+    shutter boxed along its path."""
+    local = local_corners(objects)
+    boxes = world_corners(objects, local)
     for i, ob in enumerate(objects):
         if ob.motion is not None:  # the box around its corners along the whole shutter
             steps = len(ob.motion.translations)
             path = np.concatenate([local[i] @ m[:3, :3].T + m[:3, 3]
                                    for m in (ob.motion.at(t) for t in np.linspace(0.0, 1.0, 4 * (steps - 1) + 1))])
             low, high = path.min(axis=0), path.max(axis=0)
-            boxes[i] = low + _CORNER_BITS * (high - low)
+            boxes[i] = low + CORNERS * (high - low)
     return boxes
 
 
