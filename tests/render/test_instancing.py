@@ -105,9 +105,8 @@ def test_the_viewport_draws_instances_alike(instances, addon):
 def test_a_warning_of_an_instanced_mesh_is_said_once(instances, addon):
     """The spheres' red material reads a colour attribute their mesh does not have: the warning naming it
     is said once in the stats, not once for each of the GRID x GRID instances (each draws the colour alone)."""
-    import bpy
-
-    red = bpy.data.materials["Red"]
+    ico = next(ob for ob in instances.objects if ob.type == "MESH" and ob.hide_render and ob.pass_index == 3)
+    red = ico.data.materials[0]
     red.use_nodes = True
     attribute = red.node_tree.nodes.new("ShaderNodeVertexColor")
     attribute.layer_name = "Missing"
