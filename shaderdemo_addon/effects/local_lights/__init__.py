@@ -35,14 +35,18 @@ def spot_cone(one_minus_cos: np.ndarray, one_minus_cos_half: float, blend_width:
 def attenuation(d: np.ndarray, light) -> np.ndarray:
     if light.falloff == "ORIGINAL":
         return np.ones_like(d) if light.range < -0.5 else range_falloff(d, light.range)
-    inverse_square = 1.0 / np.maximum(d * d, light.radius**2)
-    if light.range < -0.5:  # -1: no custom distance
-        return inverse_square
-    if light.range <= 0:
+    return 1.0 / np.maximum(d * d, light.radius**2) * range_window(d, light.range)
+
+
+def range_window(d: np.ndarray, light_range: float) -> np.ndarray:
+    """A Custom Distance's smooth end, (1 - (d / range)^4)^2 clamped: 1 without one (-1), 0 at range 0."""
+    if light_range < -0.5:  # -1: no custom distance
+        return np.ones_like(d)
+    if light_range <= 0:
         return np.zeros_like(d)
-    x = np.clip(d / light.range, 0.0, 1.0)
+    x = np.clip(d / light_range, 0.0, 1.0)
     window = np.clip(1.0 - x**4, 0.0, 1.0)
-    return inverse_square * window * window
+    return window * window
 
 
 def local_light_at(positions, light) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

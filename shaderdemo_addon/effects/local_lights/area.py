@@ -8,7 +8,7 @@ import numpy as np
 
 from ...draw.frame_data import finite_color
 from ...scene import area_lights
-from . import _normalize
+from . import _normalize, range_window
 
 SMALL = 0.02  # area_light_lib.glsl: AREA_SMALL
 ELLIPSE_SIDES = 16
@@ -63,15 +63,6 @@ def projected_solid_angle(vertices, points, normals) -> np.ndarray:
     return np.abs(0.5 * (total.sum(axis=1) + closing)).reshape(points.shape[:-1])  # either winding
 
 
-def _window(d, light_range: float):
-    if light_range < -0.5:
-        return np.ones_like(d)
-    if light_range <= 0:
-        return np.zeros_like(d)
-    x = np.clip(d / light_range, 0.0, 1.0)
-    return np.clip(1.0 - x**4, 0.0, 1.0) ** 2
-
-
 def area_diffuse(normals, positions, light) -> np.ndarray:
     """rgb diffuse light of area light `light` (a LocalLight of kind 'AREA') at each point, x its Diffuse
     factor, without its shadow: area_light_lib.glsl's area_light_at().diffuse."""
@@ -90,7 +81,7 @@ def area_diffuse(normals, positions, light) -> np.ndarray:
         far = light.radius < ELLIPSE_FAR * d
         psa = np.where(far, projected_solid_angle(polygon(light, ELLIPSE_SIDES // 2), positions, normals), psa)
     psa = np.where(small, np.nan_to_num(point), psa)
-    visible = (height > 0) * _window(d, light.range)
+    visible = (height > 0) * range_window(d, light.range)
     return (visible * psa / size)[..., None] * finite_color(light.color) * light.diffuse_factor
 
 
@@ -121,6 +112,6 @@ def area_highlight_light(positions, normals, view_dirs, light) -> tuple:
     l = _normalize(to_point, centre_l)
     size = area_lights.area(light.half_x, light.half_y, light.ellipse)
     facing = np.maximum(height / np.maximum(d, 1e-30), 0.0)
-    visible = (height > 0) * _window(d, light.range)
+    visible = (height > 0) * range_window(d, light.range)
     radiance = (visible * facing / (d * d + size / np.pi))[..., None] * finite_color(light.color)
     return l, centre_l, radiance, light.radius / np.sqrt(d * d + light.radius**2)

@@ -72,17 +72,6 @@ float area_projected_solid_angle(LocalLight light, vec3 p, vec3 n)
   return abs(0.5 * sum); /* either winding: a mirrored light's (negative scale) is clockwise */
 }
 
-/* Custom Distance's window (local_attenuation's, without the inverse square: the form factor is it). */
-float area_window(float d, float range)
-{
-  if (range < -0.5) {
-    return 1.0;
-  }
-  float x = clamp(d / max(range, 1e-30), 0.0, 1.0);
-  float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
-  return (range <= 0.0) ? 0.0 : window * window;
-}
-
 /* Where area light i (its index in frame.local_lights) is seen from p with normal n: its diffuse light
  * (N.L included) with and without its shadow; for a highlight along the reflected ray r, the unit vectors
  * to its representative point and to its centre, its light as a point light's (colour / distance^2, for
@@ -116,7 +105,7 @@ AreaLightAt area_light_at(int i, vec3 p, vec3 n, vec3 r)
   float height = -dot(to_light, axis);
   float area = max(light.area_y.w, 1e-30);
   float radius = light.position.w;
-  float visible = (height > 0.0) ? area_light_link(i - AREA_FIRST) * area_window(d, light.params.x) : 0.0;
+  float visible = (height > 0.0) ? area_light_link(i - AREA_FIRST) * range_window(d, light.params.x) : 0.0;
   vec3 l_centre = safe_normalize(to_light, -axis);
   float psa;
   if (radius < AREA_SMALL * d) { /* its point-light limit: area x both cosines / d^2 */

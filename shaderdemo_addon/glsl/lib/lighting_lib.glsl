@@ -135,6 +135,19 @@ float spot_cone(float one_minus_cos, float one_minus_cos_half, float blend_width
 }
 
 /* Distance attenuation of one local light at distance d. */
+/* A Custom Distance's smooth end, so the light ends at its range without a step: (1 - (d / range)^4)^2,
+ * 1 without one (range -1: compared with -0.5, denormals flush to 0), 0 at range 0. An area light's
+ * diffuse takes it without the inverse square (its form factor is that). */
+float range_window(float d, float range)
+{
+  if (range < -0.5) {
+    return 1.0;
+  }
+  float x = clamp(d / max(range, 1e-30), 0.0, 1.0);
+  float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
+  return (range <= 0.0) ? 0.0 : window * window;
+}
+
 float local_attenuation(LocalLight light, float d)
 {
   float range = light.params.x; /* -1: no custom distance (compare with -0.5: denormals flush to 0) */
@@ -144,17 +157,7 @@ float local_attenuation(LocalLight light, float d)
   }
   /* LIGHT_FALLOFF_INVERSE_SQUARE */
   float radius = light.position.w;
-  float inverse_square = 1.0 / max(d * d, radius * radius);
-  if (range < -0.5) {
-    return inverse_square;
-  }
-  if (range <= 0.0) {
-    return 0.0;
-  }
-  /* Smooth window so the light ends at its range without a step. */
-  float x = clamp(d / range, 0.0, 1.0);
-  float window = clamp(1.0 - x * x * x * x, 0.0, 1.0);
-  return inverse_square * window * window;
+  return range_window(d, range) / max(d * d, radius * radius);
 }
 
 /* Direction towards the viewer at a world position. */
