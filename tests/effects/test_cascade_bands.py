@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from helpers.exr import read_passes
 from helpers.renders import f12, multilayer_exr
-from helpers.scenes import material, sun
+from helpers.scenes import floor, link, sun
 
 from scripts import shadow_truth
 from shaderdemo_addon.draw.frame_data import pack_frame_data, with_view_projection
@@ -27,14 +27,10 @@ RED, GREEN = np.array([1.0, 0.25, 0.2]), np.array([0.25, 0.9, 0.25])  # cascades
 def banded_floor(scene):
     """A 60-unit floor under a sun, a perspective camera looking along it, 4 cascades with wide bands,
     the inspector on the cascade view."""
-    mesh = bpy.data.meshes.new("BandFloor")
-    mesh.from_pydata([(-30, -30, 0), (30, -30, 0), (30, 30, 0), (-30, 30, 0)], [], [(0, 1, 2, 3)])
-    mesh.materials.append(material("BandFloor", (1.0, 1.0, 1.0, 1.0)))
-    scene.collection.objects.link(bpy.data.objects.new("BandFloor", mesh))
+    floor(scene, half=30.0, name="BandFloor")
     sun(scene, "BandSun", (1.0, 1.0, 1.0), (-0.5, 0.3, 0.8), strength=1.0, shadow=True)
-    camera = bpy.data.objects.new("BandCamera", bpy.data.cameras.new("BandCamera"))
+    camera = link(scene, "BandCamera", bpy.data.cameras.new("BandCamera"))
     camera.location, camera.rotation_euler = CAMERA, (math.radians(72.0), 0.0, 0.0)
-    scene.collection.objects.link(camera)
     scene.camera = camera
     props = scene.shaderdemo
     props.shadows.cascade_count, props.shadows.cascade_blend = 4, 0.5

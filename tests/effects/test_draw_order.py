@@ -16,7 +16,7 @@ import pytest
 from helpers import depth_cases
 from helpers.camera_effects import quad, unlit
 from helpers.renders import load_exr, render_to_exr
-from helpers.scenes import link, material, sphere, sun
+from helpers.scenes import bmesh_object, link, material, ortho_camera, sphere, sun
 from shaderdemo_addon.effects.lit import draw_order
 from shaderdemo_addon.effects.lit.draw_order import (BACK_TO_FRONT, DEPTH_MARGIN, FRONT_TO_BACK, SNAPSHOT,
                                                     draw_sequence)
@@ -186,11 +186,8 @@ def test_planes_closer_than_float32_keep_their_order_those_apart_are_moved(addon
 def test_an_object_moving_across_the_shutter_keeps_its_place(addon, scene, rule):
     """Made in the order far, mover, near: without motion blur near and far swap (the mover is apart
     from both); with it the mover may be anywhere during the shutter, so each keeps its order to it."""
-    data = bpy.data.cameras.new("OrthoOrder")
-    data.type, data.ortho_scale, data.clip_start, data.clip_end = "ORTHO", 8.0, 0.1, 50.0
-    camera = link(scene, "OrthoOrder", data)
-    camera.location = (0.0, 0.0, 20.0)
-    scene.camera = camera
+    camera = ortho_camera(scene, 8.0, location=(0.0, 0.0, 20.0))
+    camera.data.clip_start, camera.data.clip_end = 0.1, 50.0
     scene.render.resolution_x = scene.render.resolution_y = 32
     quad(scene, "Far", -3.0, 1.0, -3.0, 1.0, -5.0, RED)
     mover = quad(scene, "Mover", -1.0, 1.0, -1.0, 1.0, 0.0, (1.0, 1.0, 1.0, 1.0))
@@ -225,11 +222,8 @@ def test_an_object_moving_across_the_shutter_keeps_its_place(addon, scene, rule)
 def test_a_waved_surface_reaches_as_far_as_its_height(addon, scene, rule):
     """A plane made first under a box: flat, the box (nearer, apart) is drawn first; waved 0.6 high, its
     range reaches the box's and the two keep their order. The images are the snapshot order's."""
-    data = bpy.data.cameras.new("WaveOrder")
-    data.type, data.ortho_scale, data.clip_start, data.clip_end = "ORTHO", 6.0, 0.1, 20.0
-    camera = link(scene, "WaveOrder", data)
-    camera.location = (0.0, 0.0, 10.0)
-    scene.camera = camera
+    camera = ortho_camera(scene, 6.0, location=(0.0, 0.0, 10.0))
+    camera.data.clip_start, camera.data.clip_end = 0.1, 20.0
     scene.render.resolution_x = scene.render.resolution_y = 32
     plane = quad(scene, "Waved", -2.0, 2.0, -2.0, 2.0, 0.0, RED)
     box = sphere(scene, "Above", radius=0.4, segments=12, rings=6, color=GREEN)
@@ -261,13 +255,8 @@ def test_instances_of_one_mesh_stay_one_instanced_draw_in_any_order(addon, scene
     points.from_pydata([(0.0, 40.0 - 3.0 * i, 0.0) for i in range(12)], [], [])
     row = link(scene, "Row", points)
     row.instance_type = "VERTS"
-    mesh = bpy.data.meshes.new("RowBall")
-    bm = bmesh.new()
-    bmesh.ops.create_icosphere(bm, subdivisions=2, radius=0.5)
-    bm.to_mesh(mesh)
-    bm.free()
-    mesh.materials.append(material("RowBall", (0.8, 0.6, 0.2, 1.0)))
-    ball = link(scene, "RowBall", mesh)
+    ball = bmesh_object(scene, "RowBall", lambda bm: bmesh.ops.create_icosphere(bm, subdivisions=2, radius=0.5))
+    ball.data.materials.append(material("RowBall", (0.8, 0.6, 0.2, 1.0)))
     ball.parent = row
     sun(scene, "RowSun", (1.0, 1.0, 1.0), (0.3, -0.5, 1.0))
     camera = link(scene, "RowCamera", bpy.data.cameras.new("RowCamera"))
@@ -275,7 +264,7 @@ def test_instances_of_one_mesh_stay_one_instanced_draw_in_any_order(addon, scene
     scene.camera = camera
     images = {}
     for order in (SNAPSHOT, FRONT_TO_BACK):
-        draw_order.DRAW_ORDER = order
+        rule(order)
         images[order] = addon.render_image(scene, 64, 48)
         stats = addon.last_frame_stats()
         assert stats["pass_draw_calls"]["lit_objects"] == 1 and stats["instanced_objects"] >= 12, stats["pass_instanced"]
