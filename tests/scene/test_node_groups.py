@@ -73,6 +73,16 @@ def render(scene, look, tmp_path, name: str):
     return render_to_exr(scene, tmp_path / f"{name}.exr")
 
 
+def renders_as_flat(addon, scene, tmp_path, look, flat):
+    """F12s of `flat` then `look`: the image of `look`, asserted without a warning and equal to `flat`'s to
+    the bit."""
+    flat_image = render(scene, flat, tmp_path, "flat")
+    image = render(scene, look, tmp_path, look.name)
+    assert addon.last_frame_stats()["warnings"] == []
+    np.testing.assert_array_equal(image, flat_image)
+    return image
+
+
 def test_a_shader_group_renders_as_its_contents(addon, lit, tmp_path):
     flat, _tree, bsdf, _out = material_of("Flat")
     bsdf.inputs["Base Color"].default_value = (0.2, 0.5, 0.8, 1.0)
@@ -91,10 +101,7 @@ def test_a_shader_group_renders_as_its_contents(addon, lit, tmp_path):
     use.inputs["Color"].default_value = (0.2, 0.5, 0.8, 1.0)
     use.inputs["Roughness"].default_value = 0.3
     tree.links.new(use.outputs["Shader"], out.inputs["Surface"])
-    flat_image = render(lit, flat, tmp_path, "flat")
-    grouped_image = render(lit, grouped, tmp_path, "grouped")
-    assert addon.last_frame_stats()["warnings"] == []
-    np.testing.assert_array_equal(grouped_image, flat_image)
+    grouped_image = renders_as_flat(addon, lit, tmp_path, grouped, flat)
     assert grouped_image[SIZE // 2, SIZE // 2, 2] > grouped_image[SIZE // 2, SIZE // 2, 0]  # its blue base
 
 
@@ -128,10 +135,7 @@ def test_a_nested_colour_group_of_an_image_renders_as_its_contents(addon, lit, t
     use = group_node(tree, outer)
     use.inputs["Tint"].default_value = (0.5, 0.9, 0.9, 1.0)
     tree.links.new(use.outputs["Color"], bsdf.inputs["Base Color"])
-    flat_image = render(lit, flat, tmp_path, "flat")
-    grouped_image = render(lit, grouped, tmp_path, "grouped")
-    assert addon.last_frame_stats()["warnings"] == []
-    np.testing.assert_array_equal(grouped_image, flat_image)
+    grouped_image = renders_as_flat(addon, lit, tmp_path, grouped, flat)
     assert np.ptp(grouped_image[SIZE // 4:3 * SIZE // 4, SIZE // 4:3 * SIZE // 4, 0]) > 0.1  # the checker shows
 
 
@@ -146,10 +150,7 @@ def test_an_unfed_group_input_gives_its_value_a_float_into_a_colour_as_grey(addo
     use = group_node(tree, group)
     use.inputs["Amount"].default_value = 0.35
     tree.links.new(use.outputs["Color"], bsdf.inputs["Base Color"])
-    flat_image = render(lit, flat, tmp_path, "flat")
-    grouped_image = render(lit, grouped, tmp_path, "grouped")
-    assert addon.last_frame_stats()["warnings"] == []
-    np.testing.assert_array_equal(grouped_image, flat_image)
+    renders_as_flat(addon, lit, tmp_path, grouped, flat)
 
 
 @pytest.mark.parametrize("case", ["unread node inside", "no Group Output"])
@@ -178,7 +179,4 @@ def test_a_dangling_reroute_leaves_the_inputs_own_value(addon, lit, tmp_path):
     rerouted, tree, bsdf, _out = material_of("Rerouted")
     bsdf.inputs["Base Color"].default_value = (0.7, 0.3, 0.1, 1.0)
     tree.links.new(tree.nodes.new("NodeReroute").outputs[0], bsdf.inputs["Base Color"])
-    flat_image = render(lit, flat, tmp_path, "flat")
-    rerouted_image = render(lit, rerouted, tmp_path, "rerouted")
-    assert addon.last_frame_stats()["warnings"] == []
-    np.testing.assert_array_equal(rerouted_image, flat_image)
+    renders_as_flat(addon, lit, tmp_path, rerouted, flat)
