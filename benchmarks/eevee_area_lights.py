@@ -34,7 +34,6 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tests"))
 
 import bpy  # noqa: E402
-import numpy as np  # noqa: E402
 
 from eevee_light_units import engine_value, linear_render  # noqa: E402  (benchmarks/ is the script's folder)
 from helpers import area_light_cases as cases  # noqa: E402
@@ -111,13 +110,11 @@ def shadow_result(folder: Path, stored) -> dict:
         render = lambda s: linear_render(s, engine, size, size, folder)  # noqa: E731
         with_shadow, without_shadow = point_shadow_cases.render_both(scene, box, render)
         region = point_shadow_cases.shadow_region(with_shadow, without_shadow)
-        centre = with_shadow[size // 2 - 1:size // 2 + 1, size // 2 - 1:size // 2 + 1, :3].mean()
-        lit = without_shadow[size // 2 - 1:size // 2 + 1, size // 2 - 1:size // 2 + 1, :3].mean()
-        result[label] = dict(centre=float(centre), centre_unshadowed=float(lit), pixels=int(region.sum()),
-                             region=np.packbits(region.ravel()).tobytes().hex(),
+        result[label] = dict(centre=cases.shadow_centre(with_shadow),
+                             centre_unshadowed=cases.shadow_centre(without_shadow), pixels=int(region.sum()),
+                             region=cases.packed_region(region),
                              floor_mean=float(with_shadow[..., :3].mean()))
-    regions = [np.unpackbits(np.frombuffer(bytes.fromhex(result[k]["region"]), np.uint8))[:size * size].astype(bool)
-               for k in ("eevee", "ours")]
+    regions = [cases.stored_region(result[k]["region"]) for k in ("eevee", "ours")]
     result["iou"] = float((regions[0] & regions[1]).sum() / max((regions[0] | regions[1]).sum(), 1))
     return result
 

@@ -29,25 +29,16 @@ def shadow_scene(scene):
     return scene, box, light
 
 
-def region_of(stored: dict) -> np.ndarray:
-    bits = np.unpackbits(np.frombuffer(bytes.fromhex(stored["region"]), np.uint8))[:SIZE * SIZE]
-    return bits.astype(bool).reshape(SIZE, SIZE)
-
-
-def centre(image: np.ndarray) -> float:
-    return float(image[SIZE // 2 - 1:SIZE // 2 + 1, SIZE // 2 - 1:SIZE // 2 + 1, :3].mean())
-
-
 def test_an_area_light_casts_eevees_shadow(addon, shadow_scene):
     """The box's shadow on the floor: the region within 0.9 intersection over union of EEVEE's (measured
     0.96), the floor dark under the box's centre as in EEVEE (0 there), its light elsewhere unchanged."""
     scene, box, _light = shadow_scene
     with_shadow, without_shadow = point_shadow_cases.render_both(scene, box, addon.render_image)
     region = point_shadow_cases.shadow_region(with_shadow, without_shadow)
-    eevee = region_of(SHADOW["eevee"])
+    eevee = cases.stored_region(SHADOW["eevee"]["region"])
     assert (region & eevee).sum() / (region | eevee).sum() > 0.9
-    assert centre(with_shadow) < 0.01 * centre(without_shadow)
-    assert centre(without_shadow) == pytest.approx(SHADOW["eevee"]["centre_unshadowed"], rel=0.02)
+    assert cases.shadow_centre(with_shadow) < 0.01 * cases.shadow_centre(without_shadow)
+    assert cases.shadow_centre(without_shadow) == pytest.approx(SHADOW["eevee"]["centre_unshadowed"], rel=0.02)
     maps = addon.last_frame_stats()
     assert not any("shadow" in w and "ShadowArea" in w for w in maps["warnings"])
 

@@ -16,7 +16,8 @@ from mathutils import Vector
 
 from . import principled_cases
 from .light_unit_cases import white_diffuse
-from .scenes import black_world, bmesh_object, in_blender_units, link, ortho_camera, ortho_pixel_centres, unit
+from .scenes import (black_world, bmesh_object, in_blender_units, link, ortho_camera, ortho_pixel_centres,
+                     remove_light, unit)
 
 from shaderdemo_addon.effects.lit import shade_reference
 from shaderdemo_addon.scene import area_lights
@@ -165,9 +166,7 @@ def set_highlight_case(scene, sphere, case: dict):
     point = dict(case, kind="POINT")
     light = principled_cases.set_case(scene, sphere, point)  # the material, the World and the light's place
     where, rotation = light.location.copy(), light.rotation_euler.copy()
-    data = light.data
-    bpy.data.objects.remove(light)
-    bpy.data.lights.remove(data)
+    remove_light(light)
     data = bpy.data.lights.new("HighlightArea", "AREA")
     data.energy, data.shape, data.size, data.use_shadow, data.specular_factor = POWER, case["shape"], 1.0, False, 1.0
     ob = link(scene, data.name, data)
@@ -189,3 +188,20 @@ def shadow_scene(scene):
     scene.render.resolution_x = scene.render.resolution_y = SHADOW_SIZE
     scene.render.resolution_percentage = 100
     return box, light
+
+
+def shadow_centre(image: np.ndarray) -> float:
+    """The mean RGB of the shadowed floor's 2 x 2 centre pixels (under the box)."""
+    half = SHADOW_SIZE // 2
+    return float(image[half - 1:half + 1, half - 1:half + 1, :3].mean())
+
+
+def packed_region(region: np.ndarray) -> str:
+    """A (SHADOW_SIZE, SHADOW_SIZE) bool region as the hex of its packed bits (stored in the JSON)."""
+    return np.packbits(region.ravel()).tobytes().hex()
+
+
+def stored_region(packed: str) -> np.ndarray:
+    """packed_region's inverse."""
+    bits = np.unpackbits(np.frombuffer(bytes.fromhex(packed), np.uint8))[:SHADOW_SIZE * SHADOW_SIZE]
+    return bits.astype(bool).reshape(SHADOW_SIZE, SHADOW_SIZE)
