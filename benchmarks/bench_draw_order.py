@@ -33,6 +33,7 @@ sys.path.insert(0, str(REPO))
 import bpy  # noqa: E402
 import numpy as np  # noqa: E402
 
+import checkouts  # noqa: E402  (benchmarks/ is the script's folder)
 import shaderdemo_addon as sd  # noqa: E402
 from shaderdemo_addon.effects.lit import draw_order  # noqa: E402
 
@@ -64,16 +65,9 @@ def suzanne_mesh(levels: int):
 
 
 def build_scene(width: int, height: int, levels: int, rim: bool):
-    scene = bpy.data.scenes.new("bench_draw_order")
-    scene.render.engine = sd.blender.ENGINE_ID
-    scene.render.resolution_x, scene.render.resolution_y, scene.render.resolution_percentage = width, height, 100
-    scene.shaderdemo.light_units = "BLENDER"
-    scene.shaderdemo.sampling.render_samples = 1
+    scene = checkouts.camera_scene(bpy, "bench_draw_order", width, (0.0, -6.0, 0.4), (math.radians(88), 0.0, 0.0))
+    scene.render.resolution_y, scene.render.resolution_percentage = height, 100
     scene.eevee.light_threshold = 0.0  # every light in every object's list: 16 lights a fragment
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    camera.location, camera.rotation_euler = (0.0, -6.0, 0.4), (math.radians(88), 0.0, 0.0)
-    scene.collection.objects.link(camera)
-    scene.camera = camera
     mesh = suzanne_mesh(levels)
     material = bpy.data.materials.new("Grey")
     material.diffuse_color = (0.7, 0.7, 0.7, 1.0)
