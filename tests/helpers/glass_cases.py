@@ -10,7 +10,7 @@ import math
 
 import bpy
 
-from .scenes import link, new_world
+from .scenes import link, new_world, ortho_camera
 
 SIZE = 32
 DATA = "eevee_glass.json"
@@ -43,10 +43,7 @@ def build(scene) -> None:
     bsdf.inputs["Roughness"].default_value = 0.0
     _pane(scene, "Wall", 4.0, 3.0, wall)
     _pane(scene, "Pane", 0.6, 0.0, glass)
-    camera = link(scene, "Camera", bpy.data.cameras.new("Camera"))
-    camera.data.type, camera.data.ortho_scale = "ORTHO", 2.0
-    camera.location, camera.rotation_euler = (0.0, -5.0, 0.0), (math.pi / 2.0, 0.0, 0.0)
-    scene.camera = camera
+    ortho_camera(scene, 2.0, location=(0.0, -5.0, 0.0), rotation=(math.pi / 2.0, 0.0, 0.0))
     world = new_world("Grey")
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (WORLD_GREY, WORLD_GREY, WORLD_GREY, 1.0)
     scene.world = world
